@@ -21,6 +21,7 @@ __all__ = [
     "ImageError",
     "SegmentationError",
     "StudyDataError",
+    "OptionError",
 ]
 
 
@@ -95,3 +96,14 @@ class SegmentationError(CreatorError):
 
 class StudyDataError(CreatorError):
     """Questionnaire data is invalid (names the rows and columns at fault)."""
+
+
+class OptionError(CreatorError):
+    """An option of a pipeline function has the wrong type or is out of its range.
+
+    ``argument`` names the option at fault.
+    """
+
+    def __init__(self, message: str, hint: str = "", where=None, argument: str = ""):
+        super().__init__(message, hint, where)
+        self.argument = argument

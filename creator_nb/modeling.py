@@ -11,10 +11,12 @@ by :func:`from_strokes` and by the photo pipeline (MagicToon regions).
 """
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 
 import numpy as np
+from PIL import Image
 
 from .algorithms import contour as _contour
 from .algorithms.inflate import (HEIGHT_MODES, boundary_distance, height_field,
@@ -26,14 +28,41 @@ from .algorithms.triangulate import (area_for_target, boundary_edges,
                                      edge_length_for_area, triangulate_loops)
 from .algorithms.normals import signed_volume
 from .algorithms.winding import signed_area
-from .errors import CreatorError, ModelingError, SketchError
+from .checks import Range, as_rgba_image, check_choice, check_flag, check_number, check_points
+from .errors import CreatorError, ModelingError, OptionError, SketchError
 from .raster import render_strokes
 from .scene import Model, Stroke
 
-__all__ = ["Frame", "contour_spacing", "from_strokes", "model_from_loops", "STEPS"]
+__all__ = ["Frame", "contour_spacing", "from_strokes", "model_from_loops", "STEPS", "LIMITS",
+           "MAX_TEXTURE", "MAX_STROKES", "MAX_FRONT_VERTICES"]
 
 #: The pipeline's steps, in order, as named in timings and progress reports.
 STEPS = ("contour", "triangulate", "inflate", "smooth", "texture")
+
+#: Allowed values of the numeric options, checked before any work is done.
+LIMITS = {
+    "target_vertices": Range(50, 200_000, integer=True),
+    "max_area": Range(0.0, 1e12, lo_open=True),
+    "thickness": Range(0.0, 10.0, lo_open=True, why="1 gives round cross-sections."),
+    "smooth_iterations": Range(0, 200, integer=True),
+    "min_angle": Range(0.0, 34.0, why="Ruppert's refinement (Triangle) is only sure to finish "
+                                      "for minimum angles up to about 34 degrees."),
+    "close_tolerance": Range(0.0, 10.0),
+    "canvas_size": Range(1, 16384, integer=True),
+}
+
+#: Longest side, in pixels, of the canvas a drawing is rendered on and of a
+#: model's texture: a bigger drawing is scaled down to it, never allocated whole.
+MAX_TEXTURE = 2048
+
+#: Most strokes one call accepts.
+MAX_STROKES = 10_000
+
+#: Most front-face vertices a ``max_area`` may ask for (the model has about twice as many).
+MAX_FRONT_VERTICES = 250_000
+
+#: Margin, in pixels, around the strokes' box when they are rendered without an image.
+_MARGIN = 16
 
 
 @dataclass(frozen=True)
@@ -85,6 +114,65 @@ class _Clock:
             self.progress(k / len(self.steps), step)
 
 
+def _front_vertices(area: float, max_area: float) -> float:
+    """Vertices of the front face for a maximum-area constraint (inverse of ``area_for_target``)."""
+    return 0.78 * float(area) / float(max_area)
+
+
+def _as_list(items, name: str) -> list:
+    """A list of strokes/loops; a lone (k, 2) array or a string is refused with a hint."""
+    if items is None:
+        return []
+    if isinstance(items, (str, bytes, dict)):
+        raise OptionError(f"{name} must be a list of point arrays, not a {type(items).__name__}.",
+                          f"Pass {name}=[points, ...].", argument=name)
+    if isinstance(items, np.ndarray) and items.ndim == 2 and items.shape[1] == 2 \
+            and np.issubdtype(items.dtype, np.number):
+        raise OptionError(f"{name} is one (k, 2) array, not a list of them.",
+                          f"Wrap it in a list: {name}=[points].", argument=name)
+    try:
+        return list(items)
+    except TypeError:
+        raise OptionError(f"{name} must be a list, not {type(items).__name__}.",
+                          f"Pass {name}=[points, ...].", argument=name) from None
+
+
+def _check_shape_options(inflation, thickness, smooth_iterations, min_angle):
+    inflation = check_choice(inflation, "inflation", HEIGHT_MODES)
+    thickness = check_number(thickness, "thickness", LIMITS["thickness"])
+    smooth_iterations = check_number(smooth_iterations, "smooth_iterations", LIMITS["smooth_iterations"])
+    min_angle = check_number(min_angle, "min_angle", LIMITS["min_angle"])
+    return inflation, thickness, smooth_iterations, min_angle
+
+
+def _check_rect(rect, image):
+    try:
+        r = np.asarray(rect, dtype=float).reshape(4)
+    except (TypeError, ValueError):
+        raise OptionError(f"texture_rect must be four numbers (x0, y0, x1, y1), not {rect!r:.40}.",
+                          argument="texture_rect") from None
+    if not np.isfinite(r).all() or r[2] <= r[0] or r[3] <= r[1]:
+        raise OptionError(f"texture_rect {tuple(r.tolist())} is not a rectangle (x0 < x1, y0 < y1).",
+                          argument="texture_rect")
+    if image is not None and (r[2] <= 0 or r[3] <= 0 or r[0] >= image.shape[1] or r[1] >= image.shape[0]):
+        raise OptionError(f"texture_rect {tuple(r.tolist())} lies outside the {image.shape[1]} x "
+                          f"{image.shape[0]} image.", argument="texture_rect")
+    return tuple(r.tolist())
+
+
+def _cap_texture(crop: np.ndarray) -> np.ndarray:
+    """The crop as an RGBA texture, scaled down to at most :data:`MAX_TEXTURE` px a side.
+
+    UVs are relative to the texture's rectangle, so scaling keeps them valid.
+    """
+    h, w = crop.shape[:2]
+    k = MAX_TEXTURE / max(h, w)
+    if k < 1.0:
+        size = (max(int(round(w * k)), 1), max(int(round(h * k)), 1))
+        return np.asarray(Image.fromarray(np.ascontiguousarray(crop), "RGBA").resize(size, Image.LANCZOS)).copy()
+    return np.ascontiguousarray(crop).copy()
+
+
 def _orient(loops, holes):
     outer = [L if signed_area(L) > 0 else L[::-1] for L in loops]
     inner = [L if signed_area(L) < 0 else L[::-1] for L in holes]
@@ -102,8 +190,9 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
     loops : list of (k, 2) float arrays
         Outer boundaries in drawing pixels (x right, y down), any orientation,
         not crossing each other.
-    image : (H, W, 3|4) uint8 array, optional
-        The drawing: its content is cropped into the texture and the UVs index
+    image : (H, W, 3|4) array, optional
+        The drawing (uint8; float 0-1, uint16, grey and bool images are
+        converted, see :func:`creator_nb.checks.as_rgba_image`): its content is cropped into the texture and the UVs index
         it. Without one the model gets a plain paper-coloured texture.
     holes : list of (k, 2) float arrays
         Hole loops inside the outer ones.
@@ -145,20 +234,42 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
         ``timings`` (seconds per step) and ``boundary`` (indices of the
         silhouette vertices).
     """
-    if inflation not in HEIGHT_MODES:
-        raise ModelingError(f"Unknown inflation {inflation!r}.", f"Use one of {HEIGHT_MODES}.")
+    inflation, thickness, smooth_iterations, min_angle = _check_shape_options(
+        inflation, thickness, smooth_iterations, min_angle)
+    if target_vertices is not None:
+        target_vertices = check_number(target_vertices, "target_vertices", LIMITS["target_vertices"])
+    if max_area is not None:
+        max_area = check_number(max_area, "max_area", LIMITS["max_area"])
+    if frame is not None and not isinstance(frame, Frame):
+        raise OptionError(f"frame must be a Frame, not {type(frame).__name__}.", argument="frame")
+    if image is not None:
+        image = as_rgba_image(image, "image")
+    if texture_rect is not None:
+        texture_rect = _check_rect(texture_rect, image)
     clock = _clock or _Clock(progress, STEPS[1:])
-    loops = [np.asarray(L, dtype=float) for L in loops if len(L) >= 3]
+    loops = [check_points(L, f"loop {i + 1}") for i, L in enumerate(_as_list(loops, "loops"))]
+    loops = [L for L in loops if len(L) >= 3]
     if not loops:
         raise SketchError("There is no outline to inflate.", "Draw a closed outline first.")
-    outer, inner = _orient(loops, [np.asarray(H, dtype=float) for H in holes])
+    holes = [check_points(H, f"hole {i + 1}") for i, H in enumerate(_as_list(holes, "holes"))]
+    outer, inner = _orient(loops, [H for H in holes if len(H) >= 3])
     area = sum(signed_area(L) for L in outer) + sum(signed_area(L) for L in inner)
-    if area <= 0:
+    if not area > 0:
         raise SketchError("The outline encloses no area.", "Draw a bigger closed outline.")
     if max_area is None:
         max_area = area_for_target(area, (target_vertices or 3000) // 2)
     max_area = float(max_area)
+    if _front_vertices(area, max_area) > MAX_FRONT_VERTICES:
+        smallest = area_for_target(area, MAX_FRONT_VERTICES)
+        raise OptionError(
+            f"max_area={max_area:g} px^2 would make about {_front_vertices(area, max_area):,.0f} vertices "
+            f"on this outline, more than the {MAX_FRONT_VERTICES:,} allowed.",
+            f"Use max_area of at least {smallest:.3g} px^2 (or a smaller target_vertices).",
+            argument="max_area")
     spacing = 0.85 * edge_length_for_area(max_area)
+    # a wiggly outline cannot ask for more boundary samples than the mesh can hold
+    perimeter = sum(_contour.polyline_length(L, closed=True) for L in outer + inner)
+    spacing = max(spacing, perimeter / MAX_FRONT_VERTICES)
     rings = []
     for L in outer + inner:
         R = resample(L, spacing, closed=True)
@@ -166,7 +277,8 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
             R = resample(L, _contour.polyline_length(L, closed=True) / 8.0, closed=True)
         rings.append(R)
 
-    V2, F2 = triangulate_loops(rings, max_area, min_angle=min_angle)
+    budget = 4 * _front_vertices(area, max_area) + 2 * sum(len(R) for R in rings) + 1000
+    V2, F2 = triangulate_loops(rings, max_area, min_angle=min_angle, max_steiner=budget)
     if len(F2) == 0:
         raise ModelingError("The outline could not be triangulated.",
                             "Redraw the shape with a simpler outline.")
@@ -205,7 +317,7 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
     lo = np.vstack(rings).min(axis=0)
     hi = np.vstack(rings).max(axis=0)
     if image is not None:
-        img = np.asarray(image)
+        img = image
         H, W = img.shape[:2]
         if texture_rect is None:
             box = content_box(img)
@@ -216,15 +328,13 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
                 x1, y1 = max(x1, box[2]), max(y1, box[3])
             texture_rect = (max(x0, 0), max(y0, 0), min(x1, W), min(y1, H))
         x0, y0, x1, y1 = (int(v) for v in texture_rect)
-        crop = img[y0:y1, x0:x1]  # crop first: regions of a big drawing copy only their own pixels
-        if crop.size == 0:
+        x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, W), min(y1, H)
+        texture_rect = (x0, y0, x1, y1)
+        texture = img[y0:y1, x0:x1]  # crop first: regions of a big drawing copy only their own pixels
+        if texture.size == 0:
             raise ModelingError("The drawing's texture area is empty.",
                                 "Check that the outline lies inside the image.")
-        if crop.ndim == 2:
-            crop = np.repeat(crop[..., None], 3, axis=2)
-        texture = np.empty(crop.shape[:2] + (4,), dtype=np.uint8)
-        texture[..., :3] = crop[..., :3]
-        texture[..., 3] = crop[..., 3] if crop.shape[-1] == 4 else 255
+        texture = _cap_texture(texture)
     else:
         texture_rect = (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
         texture = np.full((4, 4, 4), 245, dtype=np.uint8)
@@ -245,16 +355,57 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
 
 
 def _split_strokes(strokes):
+    """Checked pen outlines (k, 2) and all drawable items (Stroke or (k, 2) arrays)."""
+    items = _as_list(strokes, "strokes")
+    if len(items) > MAX_STROKES:
+        raise OptionError(f"There are {len(items)} strokes, more than the {MAX_STROKES} allowed.",
+                          "Draw fewer strokes, or merge them.", argument="strokes")
     pen, all_items = [], []
-    for s in strokes:
+    for i, s in enumerate(items):
         if isinstance(s, Stroke):
             all_items.append(s)
             if s.tool == "pen":
-                pen.append(s.points)
+                pen.append(np.asarray(s.points, dtype=float))
         else:
-            all_items.append(s)
-            pen.append(s)
+            P = check_points(s, f"stroke {i + 1}")
+            all_items.append(P)
+            pen.append(P)
     return pen, all_items
+
+
+@dataclass(frozen=True)
+class _Work:
+    """Map from drawing pixels into the strokes' own box: ``work = (x - offset) * scale``."""
+
+    offset: tuple
+    scale: float
+
+    @classmethod
+    def fit(cls, points, margin=_MARGIN, limit=MAX_TEXTURE):
+        lo, hi = points.min(axis=0), points.max(axis=0)
+        ext = float((hi - lo).max())
+        k = min(1.0, (limit - 2 * margin) / max(ext, 1e-9))
+        return cls((float(lo[0]) - margin / k, float(lo[1]) - margin / k), k)
+
+    def size(self, points):
+        """Canvas (width, height) holding working-box ``points`` and the margin, capped."""
+        hi = points.max(axis=0) + _MARGIN
+        return int(min(np.ceil(hi[0]) + 1, MAX_TEXTURE)), int(min(np.ceil(hi[1]) + 1, MAX_TEXTURE))
+
+    def points(self, P):
+        return (np.asarray(P, dtype=float) - np.asarray(self.offset)) * self.scale
+
+    def item(self, s):
+        if isinstance(s, Stroke):
+            return dataclasses.replace(s, points=self.points(s.points), width=max(s.width * self.scale, 1.0))
+        return self.points(s)
+
+    def unmap_frame(self, meta):
+        """Rewrite a model's ``origin_px``/``px_per_unit`` from the working box to drawing pixels."""
+        ox, oy = meta["origin_px"]
+        meta["origin_px"] = [ox / self.scale + self.offset[0], oy / self.scale + self.offset[1]]
+        meta["px_per_unit"] = meta["px_per_unit"] / self.scale
+        meta["work_frame"] = {"offset": list(self.offset), "scale": self.scale}
 
 
 def contour_spacing(pen_strokes, target_vertices: int) -> float:
@@ -286,10 +437,14 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
         Each a (k, 2) array of canvas pixels (x right, y down), or a
         :class:`~creator_nb.scene.Stroke` (pen strokes make the outline; pen
         strokes and fills make the texture).
-    image : (H, W, 3|4) uint8 array, optional
-        The texture source; default: the strokes rendered on white paper.
+    image : (H, W, 3|4) array, optional
+        The texture source (converted as in :func:`model_from_loops`); default:
+        the strokes rendered on white paper, in their own bounding box (plus a
+        margin), scaled down when it is more than :data:`MAX_TEXTURE` px across.
     canvas_size : (width, height), optional
-        Size of the drawing surface for rendering (default: fits the strokes).
+        Size of the drawing surface for rendering. Used when every stroke lies
+        on it and it is at most :data:`MAX_TEXTURE` px a side; otherwise the
+        strokes' own box is used.
     target_vertices : int
         Approximate vertex count of the model.
     holes : bool
@@ -305,7 +460,9 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
     stages : dict, optional
         Filled with the intermediates: ``pen`` (the pen strokes), ``contour``
         (the :class:`~creator_nb.algorithms.contour.ContourResult`), ``image``
-        (the texture source), and those of :func:`model_from_loops`.
+        (the texture source), ``work_frame`` (None, or the map into the
+        strokes' own box the other stages are then in), and those of
+        :func:`model_from_loops`.
 
     Returns
     -------
@@ -319,22 +476,55 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
     creator_nb.errors.SketchError
         (and subclasses) when the strokes do not describe a shape; the message
         says what is wrong and what to do.
+    creator_nb.errors.OptionError
+        An option has the wrong type or is outside :data:`LIMITS` (names it).
+    creator_nb.errors.ImageError
+        ``image`` is not a usable picture.
     """
+    target_vertices = check_number(target_vertices, "target_vertices", LIMITS["target_vertices"])
+    close_tolerance = check_number(close_tolerance, "close_tolerance", LIMITS["close_tolerance"])
+    holes, allow_parts = check_flag(holes, "holes"), check_flag(allow_parts, "allow_parts")
+    inflation, thickness, smooth_iterations, min_angle = _check_shape_options(
+        inflation, thickness, smooth_iterations, min_angle)
+    if canvas_size is not None:
+        try:
+            canvas_size = tuple(canvas_size)
+        except TypeError:
+            canvas_size = (canvas_size,)
+        if len(canvas_size) != 2:
+            raise OptionError(f"canvas_size must be (width, height), not {canvas_size!r:.40}.",
+                              argument="canvas_size")
+        canvas_size = tuple(check_number(v, "canvas_size", LIMITS["canvas_size"]) for v in canvas_size)
+    if image is not None:
+        image = as_rgba_image(image, "image")
+    if progress is not None and not callable(progress):
+        raise OptionError("progress must be a function(fraction, step) or None.", argument="progress")
     clock = _Clock(progress, STEPS)
-    pen, items = _split_strokes(list(strokes) if strokes is not None else [])
+    pen, items = _split_strokes(strokes)
+    work = None
+    warnings = []
+    if image is None and pen:
+        allp = np.vstack(pen)
+        fits = canvas_size is not None and (allp >= 0).all() and (allp[:, 0] < canvas_size[0]).all() \
+            and (allp[:, 1] < canvas_size[1]).all() and max(canvas_size) <= MAX_TEXTURE
+        if not fits:  # render in the strokes' own box, scaled down if it is huge
+            work = _Work.fit(allp)
+            pen = [work.points(P) for P in pen]
+            items = [work.item(s) for s in items]
+            canvas_size = work.size(np.vstack(pen))
+            if work.scale < 1.0:
+                warnings.append(f"the drawing is {float((allp.max(0) - allp.min(0)).max()):.0f} px across; "
+                                f"it was scaled by {work.scale:.3g} to fit a {MAX_TEXTURE} px texture")
     spacing = contour_spacing(pen, target_vertices)
     result = _contour.union_strokes(pen, spacing=spacing, close_tolerance=close_tolerance,
                                     holes=holes, allow_parts=allow_parts)
     clock.done("contour")
     outer, inner = result.outer, result.holes
     if image is None:
-        allp = np.vstack(result.loops)
-        if canvas_size is None:
-            canvas_size = (int(np.ceil(allp[:, 0].max() + 16)), int(np.ceil(allp[:, 1].max() + 16)))
         image = render_strokes(items, int(canvas_size[0]), int(canvas_size[1]))
         clock.done("texture", report=False)
     if stages is not None:
-        stages.update(pen=pen, contour=result, image=image)
+        stages.update(pen=pen, contour=result, image=image, work_frame=work)
     try:
         model = model_from_loops(outer, image, holes=inner, name=name,
                                  target_vertices=target_vertices, inflation=inflation,
@@ -346,7 +536,9 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
         raise ModelingError(f"Building the model failed ({type(exc).__name__}: {exc}).",
                             "Try redrawing the outline more simply; your drawing is kept.") from exc
     meta = dict(model.meta)
-    meta["warnings"] = list(result.warnings)
+    if work is not None:
+        work.unmap_frame(meta)
+    meta["warnings"] = warnings + list(result.warnings)
     meta["timings"] = dict(clock.timings)
     model.meta = meta
     return model

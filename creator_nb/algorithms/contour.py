@@ -29,28 +29,46 @@ from scipy.spatial import cKDTree
 from ..errors import (DegenerateStrokeError, DisconnectedShapesError,
                       EmptySketchError, InvalidStrokeError, OpenStrokeError,
                       SelfCrossingError)
-from .strokes import dedupe, polyline_length, resample, smooth
-from .winding import signed_area, winding_number
+from .strokes import dedupe, polyline_length, resample, simplify, smooth
+from .winding import points_inside, signed_area, winding_number
 
-__all__ = ["boolean_loops", "close_stroke", "union_strokes", "ContourResult"]
+__all__ = ["boolean_loops", "close_stroke", "union_strokes", "ContourResult", "MAX_STROKE_POINTS",
+           "MAX_STROKE_SAMPLES"]
 
 ADD, SUBTRACT = 1, -1
+
+#: Most raw points of one stroke kept for contour analysis (see :func:`.strokes.simplify`).
+MAX_STROKE_POINTS = 4096
+
+#: Most resampled points of one stroke; a longer stroke is resampled more coarsely.
+MAX_STROKE_SAMPLES = 20_000
 
 
 def _cross(a, b):
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
-def _membership(Q, polys, ops):
-    """Inside-ness of points after applying the polygons' ops in order."""
+def _membership(Q, polys, ops, groups=None):
+    """Inside-ness of points after applying the polygons' ops in order.
+
+    Polygons with the same ``groups`` label (consecutive) form one region whose
+    winding numbers add up (outer loops and their holes); the group's op is
+    that of its first polygon.
+    """
     inside = np.zeros(len(Q), dtype=bool)
-    for P, op in zip(polys, ops):
-        w = winding_number(Q, P) != 0
-        inside = (inside | w) if op == ADD else (inside & ~w)
+    if groups is None:
+        groups = range(len(polys))
+    w = np.zeros(len(Q), dtype=np.int64)
+    labels = list(groups)
+    for k, (P, op) in enumerate(zip(polys, ops)):
+        w += winding_number(Q, P)
+        if k + 1 == len(polys) or labels[k + 1] != labels[k]:
+            inside = (inside | (w != 0)) if op == ADD else (inside & (w == 0))
+            w[:] = 0
     return inside
 
 
-def boolean_loops(polygons, ops=None, min_area=0.0):
+def boolean_loops(polygons, ops=None, min_area=0.0, groups=None):
     """Boundary loops of a region built from closed polygons.
 
     The region starts empty; each polygon in turn is added (``op = 1``: union
@@ -67,6 +85,10 @@ def boolean_loops(polygons, ops=None, min_area=0.0):
         Operation per polygon; default all 1 (union).
     min_area : float
         Loops whose absolute area is below this are dropped.
+    groups : sequence of int, optional
+        Consecutive polygons with the same label form one region (their
+        winding numbers add up: an outer loop and its holes, as returned by
+        this function), combined with the op of its first polygon.
 
     Returns
     -------
@@ -77,9 +99,14 @@ def boolean_loops(polygons, ops=None, min_area=0.0):
         Points where the region's boundary touches itself (two loops meet at
         a point), e.g. the crossing of a figure-eight.
     """
-    polys = [np.asarray(P, dtype=float) for P in polygons if len(P) >= 3]
     if ops is None:
-        ops = [ADD] * len(polys)
+        ops = [ADD] * len(polygons)
+    if groups is None:
+        groups = list(range(len(polygons)))
+    keep = [k for k, P in enumerate(polygons) if len(P) >= 3]
+    polys = [np.asarray(polygons[k], dtype=float) for k in keep]
+    ops = [ops[k] for k in keep]
+    groups = [groups[k] for k in keep]
     if not polys:
         return [], np.zeros((0, 2))
     sizes = np.array([len(P) for P in polys])
@@ -146,8 +173,8 @@ def boolean_loops(polygons, ops=None, min_area=0.0):
     c = 0.5 * (P0[rep] + P1[rep])
     nrm = np.column_stack([-seg[rep, 1], seg[rep, 0]]) / np.maximum(seg_len[rep], 1e-300)[:, None]
     eps = _offset(c, P0, P1, rep, 1e-3 * seg_len[rep])[:, None]
-    left = _membership(c + eps * nrm, polys, ops)
-    right = _membership(c - eps * nrm, polys, ops)
+    left = _membership(c + eps * nrm, polys, ops, groups)
+    right = _membership(c - eps * nrm, polys, ops, groups)
     keep_run = np.zeros(n_runs, dtype=np.int8)
     keep_run[run[rep]] = np.where(left & ~right, 1, np.where(right & ~left, -1, 0))
     k = keep_run[run]
@@ -292,6 +319,56 @@ def _fmt(p):
     return f"({p[0]:.0f}, {p[1]:.0f})"
 
 
+def _stroke_points(raw, si):
+    if isinstance(raw, (str, bytes, dict)) or raw is None:
+        raise InvalidStrokeError(f"Stroke {si + 1} is a {type(raw).__name__}, not a list of (x, y) numbers.",
+                                 "Pass each stroke as a (k, 2) array of canvas pixels.")
+    try:
+        P = np.array(raw, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidStrokeError(f"Stroke {si + 1} is not a list of (x, y) numbers.",
+                                 "Pass each stroke as a (k, 2) array of canvas pixels.") from None
+    if P.ndim != 2 or P.shape[1] != 2:
+        raise InvalidStrokeError(f"Stroke {si + 1} has shape {P.shape}, not (k, 2).",
+                                 "Pass each stroke as a (k, 2) array of x, y canvas pixels.")
+    bad = ~np.isfinite(P).all(axis=1)
+    if bad.any():
+        raise InvalidStrokeError(
+            f"Stroke {si + 1} has {int(bad.sum())} point(s) that are not numbers (NaN or infinite), "
+            f"first at point {int(np.flatnonzero(bad)[0])}.",
+            "Remove those points or redraw the stroke.")
+    return P
+
+
+def _box(P):
+    return np.concatenate([P.min(axis=0), P.max(axis=0)])
+
+
+def _combine(region, C, op, spacing, sliver):
+    """The shape so far (loops) with polygon ``C`` added or cut out.
+
+    The work is that of two polygons, whatever the number of strokes before
+    (CREATOR's contour analysis is incremental in the same way). Quick
+    answers first: a polygon whose box misses the shape's box is a new
+    separate loop; one lying inside the shape or within half a sample of its
+    outline (a stroke traced twice) adds nothing.
+    """
+    if not region:
+        return [C] if op == ADD else []
+    R = np.vstack(region)
+    rb, cb = _box(R), _box(C)
+    apart = (cb[0] > rb[2]) or (cb[2] < rb[0]) or (cb[1] > rb[3]) or (cb[3] < rb[1])
+    if apart:
+        return region + [C] if op == ADD else region
+    if op == ADD:
+        near = cKDTree(R).query(C, k=1, distance_upper_bound=0.75 * spacing)[0] < np.inf
+        if near.all() or (near | points_inside(C, region)).all():
+            return region
+    loops, _ = boolean_loops(region + [C], [ADD] * len(region) + [op], min_area=sliver,
+                             groups=[0] * len(region) + [1])
+    return loops
+
+
 def union_strokes(strokes, *, spacing=2.0, smoothing=1.0, close_tolerance=0.5,
                   holes=False, allow_parts=False, min_extent=3.0):
     """Outline loops of the shape drawn by a list of strokes.
@@ -325,36 +402,34 @@ def union_strokes(strokes, *, spacing=2.0, smoothing=1.0, close_tolerance=0.5,
     EmptySketchError, InvalidStrokeError, DegenerateStrokeError,
     OpenStrokeError, SelfCrossingError, DisconnectedShapesError
     """
-    if strokes is None or len(strokes) == 0:
+    strokes = list(strokes) if strokes is not None else []
+    if len(strokes) == 0:
         raise EmptySketchError("There is nothing drawn yet.",
                                "Draw a closed outline (a loop back to where you started), then make 3D.")
     rng = np.random.default_rng(12345)
     warnings, polys, ops, index = [], [], [], []
+    region = []          # loops of the shape so far (outer > 0, holes < 0)
+    seen = {}            # exact repeats of a stroke are skipped
+    sliver = 0.5 * spacing * spacing
     for si, raw in enumerate(strokes):
-        try:
-            P = np.asarray(raw, dtype=float)
-        except (TypeError, ValueError):
-            raise InvalidStrokeError(f"Stroke {si + 1} is not a list of (x, y) numbers.",
-                                     "Pass each stroke as a (k, 2) array of canvas pixels.") from None
-        if P.ndim != 2 or P.shape[1] != 2:
-            raise InvalidStrokeError(f"Stroke {si + 1} has shape {P.shape}, not (k, 2).",
-                                     "Pass each stroke as a (k, 2) array of x, y canvas pixels.")
-        bad = ~np.isfinite(P).all(axis=1)
-        if bad.any():
-            raise InvalidStrokeError(
-                f"Stroke {si + 1} has {int(bad.sum())} point(s) that are not numbers (NaN or infinite), "
-                f"first at point {int(np.flatnonzero(bad)[0])}.",
-                "Remove those points or redraw the stroke.")
+        P = _stroke_points(raw, si)
         P = dedupe(P)
+        key = P.tobytes()
+        if key in seen:
+            warnings.append(f"stroke {si + 1} repeats stroke {seen[key] + 1} and was skipped")
+            continue
+        seen[key] = si
         extent = float(np.linalg.norm(P.max(axis=0) - P.min(axis=0))) if len(P) else 0.0
         if len(P) < 3 or extent < min_extent:
             warnings.append(f"stroke {si + 1} is a dot or too short and was skipped")
             continue
-        Q = smooth(resample(P, spacing), smoothing)
+        P = simplify(P, 0.05 * spacing, MAX_STROKE_POINTS)
+        step = max(spacing, polyline_length(P) / MAX_STROKE_SAMPLES)
+        Q = smooth(resample(P, step), smoothing)
         if len(Q) < 3:
             warnings.append(f"stroke {si + 1} is too short and was skipped")
             continue
-        gap_pts = resample(np.vstack([Q[-1], Q[0]]), spacing)[1:-1]
+        gap_pts = resample(np.vstack([Q[-1], Q[0]]), step)[1:-1]
         C = np.vstack([Q, gap_pts]) if len(gap_pts) else Q
         # break exact ties between integer mouse samples of different strokes
         C = C + rng.uniform(-1e-3, 1e-3, size=C.shape) * spacing
@@ -370,7 +445,7 @@ def union_strokes(strokes, *, spacing=2.0, smoothing=1.0, close_tolerance=0.5,
                 "Draw a closed outline, such as a circle around the shape.", where=Q[0])
         # close the stroke, if it may be closed
         if not close_tolerance or not close_stroke(Q, tolerance=close_tolerance):
-            ends_inside = bool(polys) and _membership(Q[[0, -1]], polys, ops).all()
+            ends_inside = bool(region) and points_inside(Q[[0, -1]], region).all()
             if not ends_inside:
                 gap = float(np.linalg.norm(Q[-1] - Q[0]))
                 raise OpenStrokeError(
@@ -393,17 +468,20 @@ def union_strokes(strokes, *, spacing=2.0, smoothing=1.0, close_tolerance=0.5,
             warnings.append(f"stroke {si + 1} crossed itself; its small loops were dropped")
         C = outer[0]
         op = ADD
-        if holes and polys and _membership(C, polys, ops).all():
+        if holes and region and points_inside(C, region).all():
             op = SUBTRACT
         polys.append(C)
         ops.append(op)
         index.append(si)
+        region = _combine(region, C, op, spacing, sliver)
     if not polys:
         raise DegenerateStrokeError(
             "None of the strokes draws a shape: they are dots or too short.",
             "Draw a closed outline, bigger than a few pixels.")
     total = sum(abs(signed_area(P)) for P in polys)
-    loops, _ = boolean_loops(polys, ops, min_area=max(4 * spacing * spacing, 1e-4 * total))
+    min_area = max(4 * spacing * spacing, 1e-4 * total)
+    loops = [L for L in region if abs(signed_area(L)) > min_area]
+    loops.sort(key=lambda L: -abs(signed_area(L)))
     if not loops:
         raise DegenerateStrokeError("The strokes enclose no area.", "Draw a closed outline.")
     outer = [L for L in loops if signed_area(L) > 0]

@@ -7,10 +7,11 @@ lightly smoothed before contour analysis.
 """
 from __future__ import annotations
 
+import igl
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
-__all__ = ["dedupe", "polyline_length", "resample", "smooth"]
+__all__ = ["dedupe", "polyline_length", "resample", "smooth", "simplify"]
 
 
 def dedupe(P: np.ndarray, tol: float = 1e-9) -> np.ndarray:
@@ -103,3 +104,44 @@ def smooth(P: np.ndarray, sigma: float = 1.0, closed: bool = False) -> np.ndarra
     out = gaussian_filter1d(P, sigma, axis=0, mode="nearest")
     out[0], out[-1] = P[0], P[-1]
     return out
+
+
+def simplify(P: np.ndarray, tol: float, max_points: int = 4096) -> np.ndarray:
+    """Bound a raw stroke's size before any quadratic work sees it.
+
+    First Ramer-Douglas-Peucker simplification within ``tol`` (libigl's
+    ``ramer_douglas_peucker``: drops points that add nothing, e.g. the 10^5
+    samples of a slow, clean stroke); then, if more than ``max_points``
+    remain (a noisy stroke whose jitter exceeds ``tol``), a box filter over
+    consecutive points and decimation to ``max_points`` points, which
+    averages the jitter away instead of keeping it.
+
+    Parameters
+    ----------
+    P : (k, 2) float array
+        Finite points in drawing order.
+    tol : float
+        RDP tolerance in the points' units (> 0).
+    max_points : int
+        Most points returned (>= 3).
+
+    Returns
+    -------
+    (j, 2) float array, j <= max(k, 1), j <= max_points
+        A new array; the first and last points are kept.
+    """
+    P = dedupe(np.asarray(P, dtype=float))
+    if len(P) < 3:
+        return P.copy()
+    if tol > 0 and len(P) > 8:
+        S, _ = igl.ramer_douglas_peucker(np.ascontiguousarray(P), float(tol))
+        P = np.asarray(S, dtype=float)
+    max_points = max(int(max_points), 3)
+    if len(P) <= max_points:
+        return P.copy()
+    w = int(np.ceil(len(P) / (max_points - 2)))
+    inner = P[1:-1]
+    n = len(inner) // w * w
+    body = inner[:n].reshape(-1, w, 2).mean(axis=1)
+    tail = inner[n:].mean(axis=0, keepdims=True) if n < len(inner) else np.zeros((0, 2))
+    return np.vstack([P[:1], body, tail, P[-1:]])

@@ -12,9 +12,16 @@ from __future__ import annotations
 import numpy as np
 import triangle
 
+from ..errors import ModelingError
 from .winding import signed_area, winding_number
 
-__all__ = ["triangulate_loops", "boundary_edges", "edge_length_for_area", "area_for_target"]
+__all__ = ["triangulate_loops", "boundary_edges", "edge_length_for_area", "area_for_target",
+           "MAX_MIN_ANGLE"]
+
+#: Largest minimum angle (degrees) for which Ruppert's refinement is sure to
+#: finish (Shewchuk, "Delaunay refinement algorithms for triangular mesh
+#: generation", 2002: up to about 33.8 degrees in practice).
+MAX_MIN_ANGLE = 34.0
 
 
 def edge_length_for_area(max_area: float) -> float:
@@ -50,7 +57,7 @@ def _hole_point(L: np.ndarray) -> np.ndarray | None:
     return None
 
 
-def triangulate_loops(loops, max_area: float, min_angle: float = 30.0):
+def triangulate_loops(loops, max_area: float, min_angle: float = 30.0, max_steiner: int | None = None):
     """Quality triangulation of the region bounded by ``loops``.
 
     Parameters
@@ -62,7 +69,11 @@ def triangulate_loops(loops, max_area: float, min_angle: float = 30.0):
         Maximum triangle area (Triangle's ``a``), in squared input units.
     min_angle : float
         Minimum angle in degrees for Ruppert's refinement (Triangle's ``q``;
-        at most about 33 to be sure it terminates).
+        at most :data:`MAX_MIN_ANGLE` to be sure it terminates).
+    max_steiner : int, optional
+        Most Steiner points Triangle may add (its ``S`` switch): bounds the
+        work and memory whatever the input; when it is reached the mesh is
+        valid but some triangles miss the angle bound.
 
     Returns
     -------
@@ -72,6 +83,11 @@ def triangulate_loops(loops, max_area: float, min_angle: float = 30.0):
         Triangles, positive (counter-clockwise in the input frame's sense)
         orientation.
     """
+    if not (0.0 <= float(min_angle) <= MAX_MIN_ANGLE):
+        raise ModelingError(f"min_angle={min_angle} is out of range.",
+                            f"Use 0 to {MAX_MIN_ANGLE:g} degrees: Ruppert's refinement may not finish above.")
+    if not (np.isfinite(max_area) and max_area > 0):
+        raise ModelingError(f"max_area={max_area} must be a positive number.")
     loops = [np.asarray(L, dtype=float) for L in loops]
     pts = np.vstack(loops)
     segs = []
@@ -86,6 +102,8 @@ def triangulate_loops(loops, max_area: float, min_angle: float = 30.0):
     if holes:
         data["holes"] = np.array(holes)
     flags = f"pq{min_angle:g}a{max_area:.10g}Q"
+    if max_steiner is not None:
+        flags += f"S{max(int(max_steiner), 0)}"
     out = triangle.triangulate(data, flags)
     V = np.asarray(out["vertices"], dtype=float)
     F = np.asarray(out["triangles"], dtype=np.int64)
