@@ -98,10 +98,11 @@ class StudyDataError(CreatorError):
     """Questionnaire data is invalid (names the rows and columns at fault)."""
 
 
-class OptionError(CreatorError):
+class OptionError(ModelingError):
     """An option of a pipeline function has the wrong type or is out of its range.
 
-    ``argument`` names the option at fault.
+    ``argument`` names the option at fault. A :class:`ModelingError`, so code
+    that caught those for a bad option still does.
     """
 
     def __init__(self, message: str, hint: str = "", where=None, argument: str = ""):

@@ -59,8 +59,11 @@ class Stroke:
     tool: str = "pen"
 
     def __post_init__(self):
-        pts = np.asarray(self.points, dtype=float) if not isinstance(self.points, np.ndarray) \
-            else self.points.astype(float, copy=True)
+        try:
+            pts = np.array(self.points, dtype=float)
+        except (TypeError, ValueError):
+            raise InvalidStrokeError(f"a stroke's points must be (x, y) numbers, not {type(self.points).__name__} "
+                                     f"{self.points!r:.40}.", "Pass a list of (x, y) pairs in canvas pixels.") from None
         if pts.ndim == 1 and pts.size == 2:
             pts = pts.reshape(1, 2)
         if pts.ndim != 2 or pts.shape[1] != 2:
@@ -72,7 +75,7 @@ class Stroke:
         object.__setattr__(self, "color", _check_color(self.color))
         if self.tool not in TOOLS:
             raise InvalidStrokeError(f"unknown stroke tool {self.tool!r}.", f"Use one of {TOOLS}.")
-        w = float(self.width)
+        w = float(self.width) if isinstance(self.width, (int, float, np.number)) else float("nan")
         if not np.isfinite(w) or w <= 0:
             raise InvalidStrokeError(f"stroke width {self.width!r} must be a positive number.")
         object.__setattr__(self, "width", w)

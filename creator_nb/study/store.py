@@ -17,12 +17,15 @@ import contextlib
 import hashlib
 import hmac
 import json
+import math
+import numbers
 import os
 import sqlite3
 import uuid
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 
+import numpy as np
 import pandas as pd
 
 from ..errors import StudyDataError
@@ -44,6 +47,94 @@ CREATE TABLE IF NOT EXISTS responses (
     meta         TEXT NOT NULL DEFAULT '{}'
 )
 """
+
+
+_ITEMS = {"sus": SUS_COLUMNS, "tlx": TLX_DIMENSIONS,
+          "tlx_pairs": tuple(pair_column(a, b) for a, b in TLX_PAIRS)}
+
+#: Column names of :meth:`ResponseStore.to_frame` tables that meta keys may not take.
+RESERVED_META = frozenset({"participant", "task", "response_id", "submitted_at", "instrument", "answers",
+                           "question", "choice", "option", "rank"}
+                          | set(SUS_COLUMNS) | set(TLX_DIMENSIONS) | set(_ITEMS["tlx_pairs"]))
+
+
+def _scalar(value, where: str):
+    """A JSON scalar from a Python or numpy scalar (numpy ints/floats/bools/strings converted)."""
+    if value is None or isinstance(value, str):
+        return value
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, numbers.Integral):
+        return int(value)
+    if isinstance(value, numbers.Real):
+        v = float(value)
+        if not math.isfinite(v):
+            raise StudyDataError(f"{where} is {v}, not a finite number.", hint="Store a number or leave it out.")
+        return v
+    raise StudyDataError(f"{where} is a {type(value).__name__} ({value!r:.40}), not a number or text.",
+                         hint="Store numbers, text, True/False or None.")
+
+
+def _check_answers(instrument: str, answers) -> dict:
+    if not isinstance(answers, dict):
+        raise StudyDataError(f"The answers of a {instrument} response must be a dict {{item: value}}, "
+                             f"not a {type(answers).__name__}.",
+                             hint="Pass e.g. {'sus1': 4, 'sus2': 2, ...}.")
+    out = {}
+    known = _ITEMS.get(instrument)
+    for key, value in answers.items():
+        if not isinstance(key, str) or not key.strip():
+            raise StudyDataError(f"Answer key {key!r:.40} is not an item name.", hint="Use text keys.")
+        if known is not None and key not in known:
+            raise StudyDataError(f"{key!r} is not a {instrument} item.",
+                                 hint=f"Use {', '.join(known[:3])} ... {known[-1]}.")
+        where = f"answer {key!r}"
+        if instrument == "preference" and isinstance(value, dict):
+            ranks = {}
+            for opt, rank in value.items():
+                r = _scalar(rank, f"{where}, option {opt!r}")
+                if not isinstance(opt, str) or isinstance(r, (bool, str)) or r is None or r != int(r):
+                    raise StudyDataError(f"{where}: ranking {{option: rank}} needs text options and whole ranks.")
+                ranks[opt] = int(r)
+            out[key] = ranks
+            continue
+        v = _scalar(value, where)
+        if instrument in ("sus", "tlx") and (isinstance(v, (str, bool))):
+            raise StudyDataError(f"{where} is {v!r}, not a number.", hint="Store the answer's number.")
+        if instrument in ("tlx_pairs", "preference") and v is not None and not isinstance(v, str):
+            raise StudyDataError(f"{where} is {v!r}, not the chosen option's name.")
+        out[key] = v
+    return out
+
+
+def _check_meta(meta) -> dict:
+    if meta is None:
+        return {}
+    if not isinstance(meta, dict):
+        raise StudyDataError(f"A response's meta must be a dict, not a {type(meta).__name__}.")
+    out = {}
+    for key, value in meta.items():
+        if not isinstance(key, str):
+            raise StudyDataError(f"Meta key {key!r:.40} is not text.")
+        if key in RESERVED_META:
+            raise StudyDataError(f"Meta key {key!r} would hide the {key!r} column of the response tables.",
+                                 hint=f"Rename it (e.g. 'meta_{key}').")
+        out[key] = _scalar(value, f"meta {key!r}")
+    return out
+
+
+def _check_id(value, what: str, required: bool) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        if required:
+            raise StudyDataError(f"A response needs a {what} id, not None.",
+                                 hint="Give every participant a (pseudonymous) id.")
+        return ""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (str, numbers.Integral)):
+        raise StudyDataError(f"The {what} id must be text or a whole number, not {type(value).__name__}.")
+    text = str(value).strip()
+    if required and not text:
+        raise StudyDataError(f"A response needs a {what} id.")
+    return text
 
 
 def new_response_id() -> str:
@@ -120,16 +211,36 @@ class ResponseStore:
         self.path = os.fspath(path)
         folder = os.path.dirname(os.path.abspath(self.path))
         os.makedirs(folder, exist_ok=True)
+        if os.path.isdir(self.path):
+            raise StudyDataError(f"The response store {self.path!r} is a folder.",
+                                 hint="Pass the path of a file, e.g. 'responses.db'.")
         with self._connect() as con:
             con.execute(_SCHEMA)
+            cols = [r[1] for r in con.execute("PRAGMA table_info(responses)")]
+        expected = ["response_id", "instrument", "participant", "task", "submitted_at", "answers", "meta"]
+        if cols != expected:
+            raise StudyDataError(f"{self.path!r} has a 'responses' table that is not a response store's "
+                                 f"(columns {cols}).", hint="Pass another path.")
 
     @contextlib.contextmanager
     def _connect(self):
-        con = sqlite3.connect(self.path, timeout=30)
         try:
-            con.execute("PRAGMA synchronous=FULL")
-            with con:  # one transaction: committed on success, rolled back on error
-                yield con
+            con = sqlite3.connect(self.path, timeout=30)
+        except sqlite3.Error as exc:
+            raise StudyDataError(f"Cannot open the response store {self.path!r}: {exc}.",
+                                 hint="Pass the path of a new or existing store file.") from None
+        try:
+            try:
+                con.execute("PRAGMA synchronous=FULL")
+                with con:  # one transaction: committed on success, rolled back on error
+                    yield con
+            except sqlite3.DatabaseError as exc:
+                if isinstance(exc, sqlite3.IntegrityError):
+                    raise
+                raise StudyDataError(
+                    f"{self.path!r} is not a response store ({exc}).",
+                    hint="It is not an SQLite database made by ResponseStore: pass another path; "
+                         "the file was left as it was.") from None
         finally:
             con.close()
 
@@ -145,17 +256,21 @@ class ResponseStore:
         bool
             True if it was inserted, False if its ``response_id`` was already there.
         """
+        if not isinstance(response, Response):
+            raise StudyDataError(f"add() takes a Response, not a {type(response).__name__}.")
         if response.instrument not in INSTRUMENTS:
             raise StudyDataError(f"Unknown instrument {response.instrument!r}.",
                                  hint=f"Use one of {', '.join(INSTRUMENTS)}.")
-        if not str(response.participant).strip():
-            raise StudyDataError("A response needs a participant id.")
+        participant = _check_id(response.participant, "participant", True)
+        task = _check_id(response.task, "task", False)
+        answers = _check_answers(response.instrument, response.answers)
+        meta = _check_meta(response.meta)
+        rid = _check_id(response.response_id, "response", True)
         with self._connect() as con:
             cur = con.execute(
                 "INSERT OR IGNORE INTO responses VALUES (?, ?, ?, ?, ?, ?, ?)",
-                (response.response_id, response.instrument, str(response.participant).strip(),
-                 str(response.task or ""), response.submitted_at,
-                 json.dumps(response.answers, sort_keys=True), json.dumps(response.meta, sort_keys=True)))
+                (rid, response.instrument, participant, task, str(response.submitted_at),
+                 json.dumps(answers, sort_keys=True), json.dumps(meta, sort_keys=True)))
             return cur.rowcount == 1
 
     def responses(self, instrument: str | None = None) -> list[Response]:
@@ -196,9 +311,15 @@ class ResponseStore:
         if instrument not in items:
             raise StudyDataError(f"Unknown instrument {instrument!r}.",
                                  hint="Use sus, tlx, tlx_pairs, choice or ranking.")
-        rows = [{"participant": r.participant, "task": r.task, **{c: r.answers.get(c) for c in items[instrument]},
-                 "response_id": r.response_id, "submitted_at": r.submitted_at, **r.meta}
-                for r in self.responses(instrument)]
+        rows = []
+        for r in self.responses(instrument):
+            if not isinstance(r.answers, dict):  # written by an older version that did not check
+                raise StudyDataError(f"Response {r.response_id} has answers of type {type(r.answers).__name__}, "
+                                     "not a dict.", hint="Delete that row from the store file.")
+            meta = {(f"meta_{k}" if k in RESERVED_META else k): v for k, v in (r.meta or {}).items()}
+            rows.append({"participant": r.participant, "task": r.task,
+                         **{c: r.answers.get(c) for c in items[instrument]},
+                         "response_id": r.response_id, "submitted_at": r.submitted_at, **meta})
         df = pd.DataFrame(rows, columns=None if rows else ["participant", "task", *items[instrument]])
         if "scale" in df.columns and df["scale"].nunique() == 1:
             df.attrs["scale"] = df["scale"].iloc[0]
