@@ -65,6 +65,13 @@ _TLX_KEYWORDS = {
     "frustration": "frustration", "frustrated": "frustration", "fr": "frustration",
 }
 _MAX_LISTED = 12
+_CAMEL = re.compile(r"(?<=[a-z])(?=[A-Z])")
+_RANGE = re.compile(r"(\d+)\s*(?:-|\u2013|\u2014|to)\s*(\d+)")
+_DECIMAL_COMMA = re.compile(r"[+-]?\d+,\d+")
+#: Participant columns used only when no better one exists (Qualtrics' own response id).
+_PARTICIPANT_FALLBACK = {"responseid", "responseidentifier"}
+#: Export codings of the forms' scales: code scale -> (form scale, offset added to the codes).
+_CODINGS = {"0-4": ("1-5", 1)}
 _SYSTEM_SYNONYMS = re.compile(r"\b(tool|app|application|website|product|software|interface)\b")
 
 
@@ -79,9 +86,11 @@ def normalize_label(text) -> str:
     Returns
     -------
     str
-        ``"  Strongly  Agree!"`` -> ``"strongly agree"``.
+        ``"  Strongly  Agree!"`` -> ``"strongly agree"``; CamelCase is split
+        (``"MentalDemand"`` -> ``"mental demand"``).
     """
-    return " ".join(re.sub(r"[^0-9a-z]+", " ", str(text).lower()).split())
+    text = _CAMEL.sub(" ", str(text))  # "MentalDemand" -> "Mental Demand"
+    return " ".join(re.sub(r"[^0-9a-z]+", " ", text.lower()).split())
 
 
 def item_columns(instrument: str) -> tuple[str, ...]:
@@ -166,26 +175,37 @@ def _raise_cells(problems, what: str, hint: str):
     raise StudyDataError(f"{len(problems)} invalid {what}: {listed}{more}.", hint=hint)
 
 
-def _code(value, mapping: dict[str, float]):
-    """A cell -> a number, or None if it cannot be read."""
+def _code(value, mapping: dict[str, float], shift: float = 0.0, check_labels: bool = True):
+    """A cell -> (number or None, reason or None).
+
+    Plain numbers get ``shift`` added (0-based export codes); a label is looked
+    up in ``mapping``; a cell with both ("5 - Strongly agree") must agree.
+    """
     if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool):
-        return float(value)
+        return float(value) + shift, None
     text = str(value).strip()
     try:
-        return float(text)
+        return float(text) + shift, None
     except ValueError:
         pass
+    if _DECIMAL_COMMA.fullmatch(text):  # "57,5" from a decimal-comma locale
+        return float(text.replace(",", ".")) + shift, None
     norm = normalize_label(text)
     if norm in mapping:
-        return float(mapping[norm])
+        return float(mapping[norm]), None
     digits = re.findall(r"\d+", norm)  # "5 - Strongly agree", "Strongly agree (5)"
     words = normalize_label(re.sub(r"\d+", " ", norm))
-    if len(digits) == 1 and (not words or words in mapping):
-        return float(digits[0])
-    return None
+    if len(digits) == 1 and not words:
+        return float(digits[0]) + shift, None
+    if len(digits) == 1 and words in mapping:
+        number = float(digits[0]) + shift
+        if check_labels and number != float(mapping[words]):
+            return None, (f"the number {digits[0]} and the label {words!r} ({float(mapping[words]):g}) disagree")
+        return number, None
+    return None, None
 
 
-def _convert(df, columns, mapping, line_offset, lo, hi, integer):
+def _convert(df, columns, mapping, line_offset, lo, hi, integer, shift=0.0, check_labels=True):
     """Map every answer cell to a number in [lo, hi]; gather all bad cells."""
     problems, out = [], {}
     for col in columns:
@@ -196,9 +216,10 @@ def _convert(df, columns, mapping, line_offset, lo, hi, integer):
                 problems.append(f"{_where(idx, line_offset)}, column {col!r}: missing")
                 values.append(np.nan)
                 continue
-            code = _code(cell, mapping)
+            code, reason = _code(cell, mapping, shift, check_labels)
             if code is None or not (lo <= code <= hi) or (integer and code != int(code)):
-                problems.append(f"{_where(idx, line_offset)}, column {col!r}: {cell!r}")
+                problems.append(f"{_where(idx, line_offset)}, column {col!r}: {cell!r}"
+                                + (f" ({reason})" if reason else ""))
             values.append(np.nan if code is None else code)
         out[col] = values
     return out, problems
@@ -283,14 +304,20 @@ def from_frame(df: pd.DataFrame, instrument: str, *, participant: str | None = N
         raise StudyDataError(f"Expected a pandas DataFrame, got {type(df).__name__}.")
     if layout not in ("auto", "wide", "long"):
         raise StudyDataError(f"Unknown layout {layout!r}.", hint='Use "auto", "wide" or "long".')
-    if scale is not None and scale not in TLX_SCALES:
-        raise StudyDataError(f"Unknown TLX scale {scale!r}.", hint='Use "0-100" or "1-5".')
+    allowed = ("1-5", "0-4") if instrument == "sus" else tuple(TLX_SCALES) + tuple(_CODINGS)
+    if scale is not None and scale not in allowed:
+        raise StudyDataError(f"Unknown {instrument.upper()} scale {scale!r}.",
+                             hint=f"Use one of {', '.join(map(repr, allowed))}.")
     df = df.rename(columns=lambda c: str(c).strip())
     if df.columns.duplicated().any():
         dups = sorted(set(df.columns[df.columns.duplicated()]))
         raise StudyDataError(f"Duplicate column names: {', '.join(map(repr, dups))}.")
     if df.empty:
         raise StudyDataError("The table has no rows.")
+    if participant is None and not any(normalize_label(c).replace(" ", "") in _PARTICIPANT_ALIASES
+                                       for c in df.columns):
+        fallback = [c for c in df.columns if normalize_label(c).replace(" ", "") in _PARTICIPANT_FALLBACK]
+        participant = fallback[0] if len(fallback) == 1 else None
     pid = _find_column(df, participant, _PARTICIPANT_ALIASES, "participant", True)
     tsk = _find_column(df.drop(columns=[pid]), task, _TASK_ALIASES, "task", False)
     keys = [pid] + ([tsk] if tsk else [])
@@ -334,13 +361,13 @@ def from_frame(df: pd.DataFrame, instrument: str, *, participant: str | None = N
             + "Name them with columns={header: item}.")
 
     codes = _resolve_mapping(instrument, mapping)
-    if instrument == "sus":
-        lo, hi, integer, used = 1, 5, True, None
-    else:
-        used = scale or _infer_scale(df[list(wanted)], codes)
-        lo, hi, step = TLX_SCALES[used]
-        integer = used == "1-5"
-    values, problems = _convert(df, wanted, codes, _line_offset, lo, hi, integer)
+    headers = [c for c, n in renames.items() if n in wanted]
+    coded = scale or _infer_scale(df[list(wanted)], codes, instrument, headers)
+    used, shift = _CODINGS.get(coded, (coded, 0))
+    lo, hi, _step = TLX_SCALES[used]
+    integer = used == "1-5"
+    values, problems = _convert(df, wanted, codes, _line_offset, lo, hi, integer, shift,
+                                check_labels=used == "1-5")
     present_pairs = [p for p in pairs if p in df.columns]
     choices = {}
     for p in present_pairs:
@@ -380,14 +407,56 @@ def from_frame(df: pd.DataFrame, instrument: str, *, participant: str | None = N
         out[c] = df[c].to_numpy()
     out = out.reset_index(drop=True)
     out.attrs = {"instrument": instrument}
-    if used:
+    if instrument == "tlx":
         out.attrs["scale"] = used
+    if coded != used:
+        out.attrs["codes"] = coded
     return out
 
 
-def _infer_scale(block: pd.DataFrame, codes) -> str:
-    nums = [c for c in (_code(v, codes) for v in block.to_numpy().ravel() if not pd.isna(v)) if c is not None]
-    return "1-5" if nums and min(nums) >= 1 and max(nums) <= 5 else "0-100"
+def _infer_scale(block: pd.DataFrame, codes, instrument: str, headers) -> str:
+    """The answers' scale, from a range in the item headers or from the numbers.
+
+    Refuses (with the ``scale=`` to pass) what the data cannot decide: answers
+    all between 0 and 5 that include 0 could be 0-based codes of a 1-5 form
+    or very low marks on the 0-100 scale.
+    """
+    said = set()
+    for h in headers:
+        for a, b in _RANGE.findall(str(h)):
+            said.add(f"{int(a)}-{int(b)}")
+    allowed = ("1-5", "0-4") if instrument == "sus" else tuple(TLX_SCALES) + tuple(_CODINGS)
+    said &= set(allowed)
+    if len(said) == 1:
+        return said.pop()
+    nums = []
+    for v in block.to_numpy().ravel():
+        if pd.isna(v):
+            continue
+        text = str(v).strip()
+        if _DECIMAL_COMMA.fullmatch(text):
+            text = text.replace(",", ".")
+        try:
+            nums.append(float(text))
+        except ValueError:
+            pass  # a label, or a bad cell reported later
+    if not nums:
+        return "1-5"
+    lo, hi = min(nums), max(nums)
+    if instrument == "sus":
+        if lo == 0 and hi <= 4:
+            raise StudyDataError(
+                "The SUS answers are numbers from 0 to 4, not the questionnaire's 1 to 5.",
+                hint='If the export codes the five answers 0-4, pass scale="0-4"; otherwise fix the 0 cells.')
+        return "1-5"
+    if hi > 5:
+        return "0-100"
+    if lo >= 1:
+        return "1-5"
+    raise StudyDataError(
+        f"The TLX answers are all between {lo:g} and {hi:g}: a 1-5 form exported as 0-4 codes, "
+        "or very low marks on the 0-100 scale? The data cannot tell.",
+        hint='Pass scale="0-4" (a 1-5 form coded 0-4), scale="1-5" or scale="0-100".')
 
 
 def read_csv(path: str | os.PathLike, instrument: str = "sus", **kwargs) -> pd.DataFrame:
