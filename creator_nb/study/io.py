@@ -24,6 +24,7 @@ and columns at fault.
 from __future__ import annotations
 
 import difflib
+import io
 import os
 import re
 
@@ -153,6 +154,10 @@ def _find_column(df: pd.DataFrame, explicit, aliases: set[str], what: str, requi
                                  hint=f"Columns are: {', '.join(map(str, df.columns))}.")
         return explicit
     hits = [c for c in df.columns if normalize_label(c).replace(" ", "") in aliases]
+    if not hits:  # "Participant ID (as given by the experimenter)"
+        hits = [c for c in df.columns
+                if any("".join(normalize_label(c).split()[:k]) in aliases for k in (1, 2))
+                and len(normalize_label(c).split()) <= 8]
     if len(hits) > 1:
         raise StudyDataError(f"Several columns could be the {what}: {', '.join(map(repr, hits))}.",
                              hint=f"Name the right one with {what}=...")
@@ -470,7 +475,11 @@ def read_csv(path: str | os.PathLike, instrument: str = "sus", **kwargs) -> pd.D
         Which questionnaire it holds.
     **kwargs
         ``participant``, ``task``, ``columns``, ``mapping``, ``layout``, ``scale``
-        as in :func:`from_frame`; ``sep`` and ``encoding`` go to :func:`pandas.read_csv`.
+        as in :func:`from_frame`; ``sep`` (default: sniffed from the header
+        among ``,`` ``;`` and tab) and ``encoding`` (default: UTF-8 with or
+        without a byte-order mark, else Windows-1252) for reading the file.
+        Blank rows are skipped (line numbers stay those of the file), and a
+        Qualtrics export's two extra header rows are recognised.
 
     Returns
     -------
@@ -482,12 +491,74 @@ def read_csv(path: str | os.PathLike, instrument: str = "sus", **kwargs) -> pd.D
     StudyDataError
         The file is missing or unreadable, or its contents are invalid.
     """
-    read_kw = {k: kwargs.pop(k) for k in ("sep", "encoding") if k in kwargs}
-    try:
-        raw = pd.read_csv(path, dtype=str, skipinitialspace=True, **read_kw)
-    except FileNotFoundError:
-        raise StudyDataError(f"No such file: {os.fspath(path)!r}.") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise StudyDataError(f"Cannot read {os.fspath(path)!r} as CSV: {exc}.",
-                             hint="Check the separator (sep=...) and encoding (encoding=...).") from None
+    sep = kwargs.pop("sep", None)
+    encodings = [kwargs.pop("encoding")] if "encoding" in kwargs else ["utf-8-sig", "cp1252"]
+    name = os.fspath(path)
+    if not os.path.isfile(name):
+        raise StudyDataError(f"No such file: {name!r}.")
+    raw = None
+    for enc in encodings:
+        try:
+            with open(name, encoding=enc, newline="") as fh:
+                text = fh.read()
+        except UnicodeDecodeError:
+            continue
+        except (OSError, LookupError) as exc:
+            raise StudyDataError(f"Cannot read {name!r}: {exc}.") from None
+        try:
+            raw = pd.read_csv(io.StringIO(text), dtype=str, sep=sep or _sniff_sep(text),
+                              skipinitialspace=True, skip_blank_lines=False)
+        except (pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+            raise StudyDataError(f"Cannot read {name!r} as CSV: {exc}.",
+                                 hint="Check the separator (sep=...) and encoding (encoding=...).") from None
+        break
+    if raw is None:
+        raise StudyDataError(f"Cannot decode {name!r} as {' or '.join(encodings)}.",
+                             hint="Pass encoding=... (e.g. 'latin-1').")
+    raw = _drop_blank_rows(raw)
+    raw = _qualtrics_headers(raw, instrument)
     return from_frame(raw, instrument, _line_offset=2, **kwargs)
+
+
+def _sniff_sep(text: str) -> str:
+    """The separator of a CSV export: the most frequent of , ; tab outside quotes in its header."""
+    header = re.sub(r'"[^"]*"', "", text.lstrip("\ufeff").split("\n", 1)[0])
+    counts = {c: header.count(c) for c in (",", ";", "\t")}
+    best = max(counts, key=counts.get)
+    return best if counts[best] else ","
+
+
+def _drop_blank_rows(raw: pd.DataFrame) -> pd.DataFrame:
+    """Rows with no answer at all (blank lines, ",,,,"): dropped, line numbers kept."""
+    blank = raw.apply(lambda col: col.isna() | (col.astype(str).str.strip() == "")).all(axis=1)
+    return raw[~blank]
+
+
+def _qualtrics_headers(raw: pd.DataFrame, instrument: str) -> pd.DataFrame:
+    """Qualtrics exports have two more header rows: the question texts, then ``{"ImportId": ...}``.
+
+    The question texts name the items (a matrix question's ``Q5_1`` header says
+    nothing; its text "... - I think that I would like to use this system
+    frequently" does), so they replace the short headers they identify; both
+    rows are dropped.
+    """
+    top = raw.head(2)
+    marks = [i for i, (_, row) in enumerate(top.iterrows())
+             if row.astype(str).str.contains('"ImportId"', regex=False).any()]
+    if not marks:
+        return raw
+    last = marks[0]
+    matcher = _match_sus if _check_instrument(instrument) == "sus" else _match_tlx
+    renames = {}
+    if last >= 1:
+        texts = raw.iloc[0]
+        for col in raw.columns:
+            text = texts[col]
+            if not isinstance(text, str) or not text.strip():
+                continue
+            tail = re.split(r"\s+-\s+", text.strip())[-1]
+            for cand in (tail, text):
+                if matcher(cand) is not None and cand not in raw.columns:
+                    renames[col] = cand
+                    break
+    return raw.iloc[last + 1:].rename(columns=renames)
