@@ -141,3 +141,18 @@ def test_collinear_and_integer_duplicate_strokes():
     res = union_strokes([sq, sq.copy(), sq + [50, 0]])
     assert len(res.loops) == 1
     assert area(res.loops) == pytest.approx(150 * 100, rel=0.03)
+
+
+def test_grouped_loops_combine_as_one_region():
+    from shapely.geometry import Polygon
+
+    from creator_nb.algorithms.contour import boolean_loops
+    from creator_nb.algorithms.winding import signed_area
+    t = np.linspace(0, 2 * np.pi, 200, endpoint=False)
+    ring = lambda cx, r: np.column_stack([cx + r * np.cos(t), 200 + r * np.sin(t)])  # noqa: E731
+    annulus, _ = boolean_loops([ring(200, 100), ring(200, 50)], [1, -1])
+    assert len(annulus) == 2
+    # the annulus as one group (outer + hole add up), then a disc over part of its hole
+    loops, _ = boolean_loops(annulus + [ring(260, 40)], [1, 1, 1], groups=[0, 0, 1])
+    want = Polygon(ring(200, 100)).difference(Polygon(ring(200, 50))).union(Polygon(ring(260, 40))).area
+    assert sum(signed_area(L) for L in loops) == pytest.approx(want, rel=0.01)

@@ -41,3 +41,19 @@ def test_smooth_closed_circle_barely_moves():
     P = np.column_stack([np.cos(t), np.sin(t)]) * 100
     S = smooth(P, 1.0, closed=True)
     assert np.abs(np.linalg.norm(S, axis=1) - 100).max() < 0.05
+
+
+def test_simplify_bounds_points_and_keeps_the_shape():
+    from creator_nb.algorithms.strokes import simplify
+    t = np.linspace(0, 2 * np.pi, 100_000)
+    clean = np.column_stack([300 + 150 * np.cos(t), 300 + 150 * np.sin(t)])
+    S = simplify(clean, 0.05, 4096)
+    assert len(S) < 2000 and np.array_equal(S[0], clean[0]) and np.array_equal(S[-1], clean[-1])
+    assert np.abs(np.hypot(S[:, 0] - 300, S[:, 1] - 300) - 150).max() < 0.06
+    noisy = clean + np.random.default_rng(0).normal(0, 1.0, clean.shape)
+    N = simplify(noisy, 0.05, 4096)
+    assert len(N) <= 4096
+    assert np.abs(np.hypot(N[1:-1, 0] - 300, N[1:-1, 1] - 300) - 150).std() < 0.5  # jitter averaged away
+    before = noisy.copy()
+    simplify(noisy, 0.05, 100)
+    assert np.array_equal(noisy, before)

@@ -59,3 +59,16 @@ def test_boundary_edges_of_two_triangles():
     F = np.array([[0, 1, 2], [0, 2, 3]])
     E = boundary_edges(F)
     assert sorted(map(tuple, np.sort(E, axis=1))) == [(0, 1), (0, 3), (1, 2), (2, 3)]
+
+
+def test_steiner_budget_bounds_the_work_and_min_angle_is_checked():
+    from creator_nb.algorithms.triangulate import triangulate_loops
+    from creator_nb.errors import ModelingError
+    t = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    L = np.column_stack([np.cos(t), np.sin(t)]) * 100
+    V, F = triangulate_loops([L], 1.0, 30.0, max_steiner=500)
+    assert len(V) <= 64 + 500 and len(F) > 0
+    free, _ = triangulate_loops([L], 1.0, 30.0)
+    assert len(free) > len(V)
+    with pytest.raises(ModelingError):
+        triangulate_loops([L], 10.0, 40.0)
