@@ -55,7 +55,18 @@ import creator_nb
 from creator_nb.modeling import from_strokes
 if sys.argv[1] in ("sus_export", "tlx_camel", "tlx_0_4", "store_not_sqlite"):
     import creator_nb.study  # imported before the clock starts
-rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+def status(key):
+    with open("/proc/self/status") as fh:
+        for line in fh:
+            if line.startswith(key):
+                return int(line.split()[1])  # kB
+
+try:  # reset the peak (VmHWM) to the current RSS, so the peak after the call is the call's
+    with open("/proc/self/clear_refs", "w") as fh:
+        fh.write("5")
+    RESET, rss0 = True, status("VmRSS:")
+except OSError:  # no reset: growth is then that of ru_maxrss (the imports' peak may hide it)
+    RESET, rss0 = False, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 CASE = sys.argv[1]
 SETUP = json.loads(sys.argv[4])
 TRACE = sys.argv[5] == "1"
@@ -127,7 +138,7 @@ except Exception as exc:
 dt = time.perf_counter() - t
 peak = tracemalloc.get_traced_memory()[1] if TRACE else float("nan")
 print(json.dumps({"time": dt, "peak_mb": peak / 2**20,
-                  "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                  "rss_mb": (status("VmHWM:") if RESET else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss) / 1024,
                   "import_rss_mb": rss0 / 1024, "out": out, "kind": kind}))
 '''
 
@@ -246,8 +257,8 @@ def main(argv=None):
             for label, root in (("before", before), ("after", REPO)):
                 r = run_case(root, case, setup, mem, args.timeout, args.tracemalloc)
                 print(f"{case if label == 'before' else '':<17} {label:<6} {fmt(r)}", flush=True)
-        print(f"(all cases: {time.perf_counter() - t_all:.0f} s. RSS growth = peak resident memory of the "
-              "child minus that after its imports; max RSS includes the imports)")
+        print(f"(all cases: {time.perf_counter() - t_all:.0f} s. RSS growth = the call's peak resident memory "
+              "(VmHWM) minus the resident memory before it; max RSS = that peak, imports included)")
     t_ref, t_ours, _, rel = reference_union(args.timeout)
     print(f"reference: shapely.unary_union of the 200 circles {t_ref * 1e3:.0f} ms; from_strokes (whole "
           f"pipeline) {t_ours:.2f} s; union area difference {100 * rel:.2f} %")
