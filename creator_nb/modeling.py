@@ -137,6 +137,16 @@ def _as_list(items, name: str) -> list:
                           f"Pass {name}=[points, ...].", argument=name) from None
 
 
+def _check_hooks(name, progress, stages):
+    if not isinstance(name, str):
+        raise OptionError(f"name must be text, not {type(name).__name__}.", argument="name")
+    if progress is not None and not callable(progress):
+        raise OptionError("progress must be a function(fraction, step) or None.", argument="progress")
+    if stages is not None and not isinstance(stages, dict):
+        raise OptionError(f"stages must be a dict to fill, or None, not {type(stages).__name__}.",
+                          argument="stages")
+
+
 def _check_shape_options(inflation, thickness, smooth_iterations, min_angle):
     inflation = check_choice(inflation, "inflation", HEIGHT_MODES)
     thickness = check_number(thickness, "thickness", LIMITS["thickness"])
@@ -236,6 +246,7 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
     """
     inflation, thickness, smooth_iterations, min_angle = _check_shape_options(
         inflation, thickness, smooth_iterations, min_angle)
+    _check_hooks(name, progress, stages)
     if target_vertices is not None:
         target_vertices = check_number(target_vertices, "target_vertices", LIMITS["target_vertices"])
     if max_area is not None:
@@ -497,8 +508,7 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
         canvas_size = tuple(check_number(v, "canvas_size", LIMITS["canvas_size"]) for v in canvas_size)
     if image is not None:
         image = as_rgba_image(image, "image")
-    if progress is not None and not callable(progress):
-        raise OptionError("progress must be a function(fraction, step) or None.", argument="progress")
+    _check_hooks(name, progress, stages)
     clock = _Clock(progress, STEPS)
     pen, items = _split_strokes(strokes)
     work = None

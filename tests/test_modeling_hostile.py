@@ -88,7 +88,8 @@ BAD_OPTIONS = [("target_vertices", -5), ("target_vertices", 10 ** 9), ("target_v
                ("thickness", 1e6), ("min_angle", 40), ("min_angle", -1), ("smooth_iterations", -1),
                ("smooth_iterations", 10 ** 6), ("close_tolerance", float("inf")), ("holes", "abc"),
                ("allow_parts", "yes"), ("inflation", "balloon"), ("inflation", None), ("canvas_size", (0, 10)),
-               ("canvas_size", 5), ("canvas_size", (1e9, 10)), ("progress", 3), ("target_vertices", True)]
+               ("canvas_size", 5), ("canvas_size", (1e9, 10)), ("progress", 3), ("target_vertices", True),
+               ("name", 3), ("stages", [])]
 
 
 @pytest.mark.parametrize("name, value", BAD_OPTIONS)

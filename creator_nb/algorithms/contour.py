@@ -340,33 +340,67 @@ def _stroke_points(raw, si):
     return P
 
 
+class _Region:
+    """The shape drawn so far: loops (outer > 0, holes < 0) with their bounding boxes.
+
+    Each new polygon only meets the loops whose boxes overlap its own, so the
+    work per stroke is that of the few loops it touches, not of everything
+    drawn before (CREATOR's contour analysis is incremental in the same way).
+    """
+
+    def __init__(self):
+        self.loops = []
+        self.boxes = np.zeros((0, 4))
+
+    def __bool__(self):
+        return bool(self.loops)
+
+    def touching(self, box) -> np.ndarray:
+        """Indices of the loops whose boxes overlap ``box`` (x0, y0, x1, y1)."""
+        B = self.boxes
+        return np.flatnonzero((B[:, 0] <= box[2]) & (B[:, 2] >= box[0]) & (B[:, 1] <= box[3]) & (B[:, 3] >= box[1]))
+
+    def inside(self, Q) -> np.ndarray:
+        """Whether points lie inside the shape (non-zero winding over the loops near them)."""
+        Q = np.asarray(Q, dtype=float).reshape(-1, 2)
+        near = self.touching(_box(Q))
+        if not len(near):
+            return np.zeros(len(Q), dtype=bool)
+        return points_inside(Q, [self.loops[k] for k in near])
+
+    def combine(self, C, op, spacing, sliver):
+        """Add (``op = 1``) or cut out (``op = -1``) polygon ``C``.
+
+        A polygon meeting no loop's box is a new separate loop; one lying inside
+        the shape or within about half a sample of its outline (a stroke traced
+        twice) adds nothing; otherwise the touched loops and ``C`` are combined.
+        """
+        cb = _box(C)
+        near = self.touching(cb)
+        if not len(near):
+            if op == ADD:
+                self._set(np.ones(len(self.loops), dtype=bool), [C])
+            return
+        touched = [self.loops[k] for k in near]
+        if op == ADD:
+            R = np.vstack(touched)
+            close = cKDTree(R).query(C, k=1, distance_upper_bound=0.75 * spacing)[0] < np.inf
+            if close.all() or (close | points_inside(C, touched)).all():
+                return
+        loops, _ = boolean_loops(touched + [C], [ADD] * len(touched) + [op], min_area=sliver,
+                                 groups=[0] * len(touched) + [1])
+        rest = np.ones(len(self.loops), dtype=bool)
+        rest[near] = False
+        self._set(rest, loops)
+
+    def _set(self, keep, new):
+        """Keep the loops where ``keep`` is True, append ``new``; boxes are computed for the new ones only."""
+        self.loops = [L for L, k in zip(self.loops, keep) if k] + list(new)
+        self.boxes = np.vstack([self.boxes[keep], np.array([_box(L) for L in new]).reshape(-1, 4)])
+
+
 def _box(P):
     return np.concatenate([P.min(axis=0), P.max(axis=0)])
-
-
-def _combine(region, C, op, spacing, sliver):
-    """The shape so far (loops) with polygon ``C`` added or cut out.
-
-    The work is that of two polygons, whatever the number of strokes before
-    (CREATOR's contour analysis is incremental in the same way). Quick
-    answers first: a polygon whose box misses the shape's box is a new
-    separate loop; one lying inside the shape or within half a sample of its
-    outline (a stroke traced twice) adds nothing.
-    """
-    if not region:
-        return [C] if op == ADD else []
-    R = np.vstack(region)
-    rb, cb = _box(R), _box(C)
-    apart = (cb[0] > rb[2]) or (cb[2] < rb[0]) or (cb[1] > rb[3]) or (cb[3] < rb[1])
-    if apart:
-        return region + [C] if op == ADD else region
-    if op == ADD:
-        near = cKDTree(R).query(C, k=1, distance_upper_bound=0.75 * spacing)[0] < np.inf
-        if near.all() or (near | points_inside(C, region)).all():
-            return region
-    loops, _ = boolean_loops(region + [C], [ADD] * len(region) + [op], min_area=sliver,
-                             groups=[0] * len(region) + [1])
-    return loops
 
 
 def union_strokes(strokes, *, spacing=2.0, smoothing=1.0, close_tolerance=0.5,
@@ -408,7 +442,7 @@ def union_strokes(strokes, *, spacing=2.0, smoothing=1.0, close_tolerance=0.5,
                                "Draw a closed outline (a loop back to where you started), then make 3D.")
     rng = np.random.default_rng(12345)
     warnings, polys, ops, index = [], [], [], []
-    region = []          # loops of the shape so far (outer > 0, holes < 0)
+    region = _Region()   # the shape so far
     seen = {}            # exact repeats of a stroke are skipped
     sliver = 0.5 * spacing * spacing
     for si, raw in enumerate(strokes):
@@ -445,7 +479,7 @@ def union_strokes(strokes, *, spacing=2.0, smoothing=1.0, close_tolerance=0.5,
                 "Draw a closed outline, such as a circle around the shape.", where=Q[0])
         # close the stroke, if it may be closed
         if not close_tolerance or not close_stroke(Q, tolerance=close_tolerance):
-            ends_inside = bool(region) and points_inside(Q[[0, -1]], region).all()
+            ends_inside = bool(region) and region.inside(Q[[0, -1]]).all()
             if not ends_inside:
                 gap = float(np.linalg.norm(Q[-1] - Q[0]))
                 raise OpenStrokeError(
@@ -468,19 +502,19 @@ def union_strokes(strokes, *, spacing=2.0, smoothing=1.0, close_tolerance=0.5,
             warnings.append(f"stroke {si + 1} crossed itself; its small loops were dropped")
         C = outer[0]
         op = ADD
-        if holes and region and points_inside(C, region).all():
+        if holes and region and region.inside(C).all():
             op = SUBTRACT
         polys.append(C)
         ops.append(op)
         index.append(si)
-        region = _combine(region, C, op, spacing, sliver)
+        region.combine(C, op, spacing, sliver)
     if not polys:
         raise DegenerateStrokeError(
             "None of the strokes draws a shape: they are dots or too short.",
             "Draw a closed outline, bigger than a few pixels.")
     total = sum(abs(signed_area(P)) for P in polys)
     min_area = max(4 * spacing * spacing, 1e-4 * total)
-    loops = [L for L in region if abs(signed_area(L)) > min_area]
+    loops = [L for L in region.loops if abs(signed_area(L)) > min_area]
     loops.sort(key=lambda L: -abs(signed_area(L)))
     if not loops:
         raise DegenerateStrokeError("The strokes enclose no area.", "Draw a closed outline.")

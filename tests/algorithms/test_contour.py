@@ -156,3 +156,36 @@ def test_grouped_loops_combine_as_one_region():
     loops, _ = boolean_loops(annulus + [ring(260, 40)], [1, 1, 1], groups=[0, 0, 1])
     want = Polygon(ring(200, 100)).difference(Polygon(ring(200, 50))).union(Polygon(ring(260, 40))).area
     assert sum(signed_area(L) for L in loops) == pytest.approx(want, rel=0.01)
+
+
+def _count_boolean_work(monkeypatch):
+    from creator_nb.algorithms import contour as C
+    seen = []
+    real = C.boolean_loops
+
+    def counting(polygons, *a, **k):
+        seen.append(sum(len(P) for P in polygons))
+        return real(polygons, *a, **k)
+    monkeypatch.setattr(C, "boolean_loops", counting)
+    return seen
+
+
+@pytest.mark.parametrize("layout", ["apart", "overlapping"])
+def test_union_work_grows_linearly_with_the_strokes(monkeypatch, layout):
+    """Each stroke meets only the loops near it: the points fed to the boolean step stay
+    proportional to the strokes' own points, however many strokes came before."""
+    from creator_nb.algorithms.contour import union_strokes
+    from tests.conftest import circle
+    rng = np.random.default_rng(2)
+    work = {}
+    for n in (50, 200):
+        if layout == "apart":
+            g = int(np.ceil(np.sqrt(n)))
+            strokes = [circle(40 * (k % g), 40 * (k // g), 12, n=40) for k in range(n)]
+        else:
+            strokes = [circle(300 + rng.uniform(-60, 60), 300 + rng.uniform(-60, 60), 50, n=60) for _ in range(n)]
+        seen = _count_boolean_work(monkeypatch)
+        union_strokes(strokes, allow_parts=True, spacing=2.0)
+        monkeypatch.undo()
+        work[n] = sum(seen)
+    assert work[200] < 4 * work[50] * 1.5   # linear (x4 strokes), not quadratic (x16)
