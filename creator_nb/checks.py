@@ -18,10 +18,13 @@ import numpy as np
 from .errors import ImageError, InvalidStrokeError, OptionError
 
 __all__ = ["Range", "check_number", "check_choice", "check_flag", "check_points", "as_rgba_image",
-           "MAX_IMAGE_PIXELS"]
+           "MAX_IMAGE_PIXELS", "MAX_COORDINATE"]
 
 #: Largest image accepted as a texture source (width x height).
 MAX_IMAGE_PIXELS = 8192 * 8192
+
+#: Largest magnitude of a stroke coordinate, in pixels (beyond it sizes overflow).
+MAX_COORDINATE = 1e12
 
 
 @dataclass(frozen=True)
@@ -125,6 +128,9 @@ def check_points(raw, label: str) -> np.ndarray:
         raise InvalidStrokeError(
             f"{label.capitalize()} has {int(bad.sum())} point(s) that are not numbers (NaN or infinite), "
             f"first at point {int(np.flatnonzero(bad)[0])}.", "Remove those points or redraw the stroke.")
+    if len(P) and np.abs(P).max() > MAX_COORDINATE:
+        raise InvalidStrokeError(f"{label.capitalize()} has coordinates beyond {MAX_COORDINATE:g} px.",
+                                 "Scale the drawing to canvas pixels first.")
     return P
 
 

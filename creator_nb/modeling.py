@@ -376,7 +376,7 @@ def _split_strokes(strokes):
         if isinstance(s, Stroke):
             all_items.append(s)
             if s.tool == "pen":
-                pen.append(np.asarray(s.points, dtype=float))
+                pen.append(check_points(s.points, f"stroke {i + 1}"))
         else:
             P = check_points(s, f"stroke {i + 1}")
             all_items.append(P)

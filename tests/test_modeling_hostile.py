@@ -174,3 +174,16 @@ def test_junk_gives_a_creator_error_or_a_closed_model(strokes, tv):
         return
     check_closed_manifold(m)
     assert m.UV.min() >= -1e-9 and m.UV.max() <= 1 + 1e-9
+
+
+@pytest.mark.parametrize("scale", [1e300, 1e13])
+def test_absurd_coordinates_are_refused(scale):
+    with pytest.raises(InvalidStrokeError, match="beyond"):
+        from_strokes([circle() * scale, -circle() * scale])
+
+
+def test_stroke_objects_with_nan_points_are_refused():
+    P = circle()
+    P[5] = np.nan
+    with pytest.raises(InvalidStrokeError, match="not numbers"):
+        from_strokes([Stroke(P)])
