@@ -7,6 +7,8 @@ user interface can point at the problem instead of showing a traceback.
 """
 from __future__ import annotations
 
+from traitlets import TraitError
+
 __all__ = [
     "CreatorError",
     "SketchError",
@@ -21,6 +23,7 @@ __all__ = [
     "ImageError",
     "SegmentationError",
     "StudyDataError",
+    "InvalidModelError",
 ]
 
 
@@ -95,3 +98,11 @@ class SegmentationError(CreatorError):
 
 class StudyDataError(CreatorError):
     """Questionnaire data is invalid (names the rows and columns at fault)."""
+
+
+class InvalidModelError(CreatorError, TraitError):
+    """A model's arrays do not fit together (F indexes a missing vertex, UV or W rows differ from V).
+
+    Also a :class:`traitlets.TraitError`, so ``hold_trait_notifications`` rolls
+    the rejected assignment back and the model stays as it was.
+    """

@@ -14,9 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import traitlets
-from traitlets import Bool, Dict, Float, HasTraits, Instance, Int, List, Unicode
+from traitlets import Bool, Dict, Float, Instance, Int, List, Unicode
 
-from .errors import InvalidStrokeError
+from .errors import InvalidModelError, InvalidStrokeError
+from .stored import Stored, register_value
 from .traits import Array
 
 __all__ = ["Stroke", "Model", "Scene", "TOOLS"]
@@ -90,34 +91,56 @@ class Stroke:
         return {"color": self.color, "width": self.width, "tool": self.tool}
 
 
-class Model(HasTraits):
-    """A textured triangle mesh in world units (x right, y up, z towards the viewer)."""
+register_value("stroke", Stroke,
+               lambda s: {"points": s.points, **s.to_dict()},
+               lambda d: Stroke(d["points"], color=d["color"], width=d["width"], tool=d["tool"]))
 
-    name = Unicode("model", help="Display name of the model.")
-    V = Array(dtype=np.float64, shape=(None, 3), help="Vertex positions, (n, 3) float64, world units.")
-    F = Array(dtype=np.int64, shape=(None, 3), help="Triangles, (m, 3) int64 indices into V, counter-clockwise seen from outside.")
-    UV = Array(dtype=np.float64, shape=(None, 2), help="Texture coordinates, (n, 2) float64, OpenGL convention (v = 0 at the image bottom).")
-    texture = Array(dtype=np.uint8, shape=(None, None, 4), help="Texture image, (h, w, 4) uint8 RGBA, top row first.")
-    W = Array(dtype=np.float64, shape=(None, None), help="Skinning weights, (n, k) float64 rows summing to one (filled by rigging).")
-    meta = Dict(help="Provenance and frame: px_per_unit, origin_px, the options used, step timings.")
 
-    def __init__(self, **kwargs):
-        super().__init__(**kwargs)
-        self._check_topology()
+class Model(Stored):
+    """A textured triangle mesh in world units (x right, y up, z towards the viewer).
 
-    @traitlets.observe("V", "F", "UV")
-    def _on_geometry(self, change):
-        self._check_topology()
+    ``V``, ``F``, ``UV`` and ``W`` are checked against each other when they are
+    assigned: a rejected assignment raises :class:`~creator_nb.errors.InvalidModelError`
+    and leaves the model as it was. To change the vertex count, assign the
+    arrays together with :meth:`set_geometry` (or inside
+    ``hold_trait_notifications()``, which validates them at the end).
+    """
 
-    def _check_topology(self):
-        if self.V is None or self.F is None:
-            return
-        n = len(self.V)
-        if self.F.size and (self.F.min() < 0 or self.F.max() >= n):
-            raise traitlets.TraitError(
-                f"F indexes vertex {int(self.F.max())} but V has only {n} vertices")
-        if self.UV is not None and len(self.UV) != n and self.UV.size:
-            raise traitlets.TraitError(f"UV has {len(self.UV)} rows but V has {n}")
+    name = Unicode("model", help="Display name of the model.").tag(stored=True)
+    V = Array(dtype=np.float64, shape=(None, 3), help="Vertex positions, (n, 3) float64, world units.").tag(stored=True)
+    F = Array(dtype=np.int64, shape=(None, 3), help="Triangles, (m, 3) int64 indices into V, counter-clockwise seen from outside.").tag(stored=True)
+    UV = Array(dtype=np.float64, shape=(None, 2), help="Texture coordinates, (n, 2) float64, OpenGL convention (v = 0 at the image bottom).").tag(stored=True)
+    texture = Array(dtype=np.uint8, shape=(None, None, 4), help="Texture image, (h, w, 4) uint8 RGBA, top row first.").tag(stored="png")
+    W = Array(dtype=np.float64, shape=(None, None), help="Skinning weights, (n, k) float64 rows summing to one (filled by rigging).").tag(stored=True)
+    meta = Dict(help="Provenance and frame: px_per_unit, origin_px, the options used, step timings.").tag(stored=True)
+
+    @traitlets.validate("V", "F", "UV", "W")
+    def _valid_geometry(self, proposal):
+        value = proposal["value"]
+        arrays = {k: getattr(self, k) for k in ("V", "F", "UV", "W")}
+        arrays[proposal["trait"].name] = value
+        problem = _geometry_problem(**arrays)
+        if problem:
+            raise InvalidModelError(problem, "Assign V, F, UV and W together with Model.set_geometry.")
+        return value
+
+    def set_geometry(self, V, F, UV=None, W=None) -> None:
+        """Replace the mesh at once (validated together; on error nothing changes).
+
+        Parameters
+        ----------
+        V : (n, 3) array_like of float
+        F : (m, 3) array_like of int
+        UV : (n, 2) array_like of float, optional
+        W : (n, k) array_like of float, optional
+            Dropped (set to None) when not given and the vertex count changes.
+        """
+        if W is None and self.W is not None and len(self.W) != len(np.asarray(V)):
+            W = None
+        elif W is None:
+            W = self.W
+        with self.hold_trait_notifications():
+            self.V, self.F, self.UV, self.W = V, F, UV, W
 
     @property
     def n_vertices(self) -> int:
@@ -136,7 +159,22 @@ class Model(HasTraits):
         return f"<Model {self.name!r}: {self.n_vertices} vertices, {self.n_faces} triangles>"
 
 
-class Scene(HasTraits):
+def _geometry_problem(V, F, UV, W) -> str:
+    """What is inconsistent between a model's arrays, or '' when they fit together."""
+    if V is None:
+        return "" if F is None or not F.size else "F has triangles but there is no V"
+    n = len(V)
+    if F is not None and F.size and (F.min() < 0 or F.max() >= n):
+        bad = int(F.max()) if F.max() >= n else int(F.min())
+        return f"F indexes vertex {bad} but V has only {n} vertices"
+    if UV is not None and UV.size and len(UV) != n:
+        return f"UV has {len(UV)} rows but V has {n}"
+    if W is not None and W.size and len(W) != n:
+        return f"W has {len(W)} rows but V has {n}"
+    return ""
+
+
+class Scene(Stored):
     """Everything a creator_nb session holds: the drawing, the models, the selection.
 
     Strokes change only through :meth:`add_stroke`, :meth:`set_strokes`,
@@ -144,20 +182,20 @@ class Scene(HasTraits):
     assigns a new list (so observers fire) and records undo history.
     """
 
-    canvas_width = Int(600, help="Width of the drawing surface in pixels.")
-    canvas_height = Int(450, help="Height of the drawing surface in pixels.")
-    strokes = List(Instance(Stroke), help="The drawing: pen strokes and fills, in order.")
-    models = List(Instance(Model), help="3D models made from the drawing or loaded.")
-    selection = Int(-1, help="Index into models of the selected model, -1 for none.")
-    tool = Unicode("pen", help="Current drawing tool: 'pen', 'fill' or 'eraser' (the eraser removes strokes it touches).")
-    pen_color = Unicode("#222222", help="Current pen colour, '#rrggbb'.")
-    pen_width = Float(4.0, help="Current pen width in canvas pixels.")
-    # Room for later capabilities (rigging, animation, AR); empty until they are used.
-    skeletons = Dict(help="Skeletons by model name: {'J': (k,3), 'P': (k,), 'names': [...]} (rigging).")
-    clips = List(Dict(), help="Animation clips: keyframes per model (animation).")
-    current_frame = Int(0, help="Current animation frame.")
-    fps = Float(24.0, help="Animation frame rate (CREATOR uses 24 fps).")
-    instances = List(Dict(), help="Placed copies of models with their transforms (MagicToon copy, AR).")
+    canvas_width = Int(600, help="Width of the drawing surface in pixels.").tag(stored=True)
+    canvas_height = Int(450, help="Height of the drawing surface in pixels.").tag(stored=True)
+    strokes = List(Instance(Stroke), help="The drawing: pen strokes and fills, in order.").tag(stored=True)
+    models = List(Instance(Model), help="3D models made from the drawing or loaded.").tag(stored=True)
+    selection = Int(-1, help="Index into models of the selected model, -1 for none.").tag(stored=True)
+    tool = Unicode("pen", help="Current drawing tool: 'pen', 'fill' or 'eraser' (the eraser removes strokes it touches).").tag(stored=True)
+    pen_color = Unicode("#222222", help="Current pen colour, '#rrggbb'.").tag(stored=True)
+    pen_width = Float(4.0, help="Current pen width in canvas pixels.").tag(stored=True)
+    # Room for later capabilities (animation, AR); empty until they are used.
+    clips = List(Dict(), help="Animation clips: keyframes per model (animation).").tag(stored=True)
+    current_time = Float(0.0, help="Current animation time in seconds; every view follows it "
+                                   "(frame = round(current_time * fps)).").tag(stored=True)
+    fps = Float(24.0, help="Animation frame rate in frames per second (CREATOR uses 24).").tag(stored=True)
+    instances = List(Dict(), help="Placed copies of models with their transforms (MagicToon copy, AR).").tag(stored=True)
     busy = Bool(False, help="True while a long step (make 3D) runs.")
     drawing = Instance(object, allow_none=True,
                        help="The photographed drawing behind the current models (a "
@@ -179,6 +217,25 @@ class Scene(HasTraits):
         if proposal["value"] not in ("pen", "fill", "eraser"):
             raise traitlets.TraitError("tool must be 'pen', 'fill' or 'eraser'")
         return proposal["value"]
+
+    @traitlets.validate("fps")
+    def _valid_fps(self, proposal):
+        value = float(proposal["value"])
+        if not np.isfinite(value) or not 1.0 <= value <= 240.0:
+            raise traitlets.TraitError(f"fps must be between 1 and 240, got {proposal['value']!r}")
+        return value
+
+    @traitlets.validate("current_time")
+    def _valid_time(self, proposal):
+        value = float(proposal["value"])
+        if not np.isfinite(value) or value < 0:
+            raise traitlets.TraitError(f"current_time must be a finite time >= 0 s, got {proposal['value']!r}")
+        return value
+
+    @property
+    def current_frame(self) -> int:
+        """The frame shown now: ``round(current_time * fps)``."""
+        return int(round(self.current_time * self.fps))
 
     @traitlets.validate("selection")
     def _valid_selection(self, proposal):
@@ -273,9 +330,9 @@ class Scene(HasTraits):
 
         The drawing change is undoable; widgets observing this scene update.
         """
+        keep = [n for n in self.stored_traits() if n not in ("strokes", "models", "selection")]
         with self.hold_trait_notifications():
-            for name in ("canvas_width", "canvas_height", "tool", "pen_color", "pen_width",
-                         "skeletons", "clips", "current_frame", "fps", "instances", "drawing"):
+            for name in keep + ["drawing"]:
                 setattr(self, name, getattr(other, name))
         self.set_strokes(other.strokes)
         self.set_models(other.models, select=other.selection)

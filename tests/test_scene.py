@@ -80,3 +80,40 @@ def test_scene_validates_pen():
         sc.tool = "spray"
     with pytest.raises(InvalidStrokeError):
         sc.pen_color = "blue"
+
+
+def test_a_rejected_geometry_leaves_the_model_as_it_was():
+    from creator_nb.errors import CreatorError, InvalidModelError
+    m = Model(V=np.zeros((4, 3)), F=[[0, 1, 2], [1, 2, 3]], UV=np.zeros((4, 2)))
+    with pytest.raises(InvalidModelError, match="indexes vertex 3") as info:
+        m.V = np.zeros((2, 3))
+    assert isinstance(info.value, CreatorError)
+    assert m.V.shape == (4, 3)
+    with pytest.raises(InvalidModelError, match="UV"):
+        m.UV = np.zeros((3, 2))
+    with pytest.raises(InvalidModelError, match="W has"):
+        m.W = np.ones((3, 2))
+    assert m.UV.shape == (4, 2) and m.W is None
+    with pytest.raises(InvalidModelError):          # a bad set of arrays rolls back as a whole
+        m.set_geometry(np.zeros((3, 3)), [[0, 1, 3]])
+    assert m.V.shape == (4, 3) and m.F.shape == (2, 3)
+    m.W = np.full((4, 2), 0.5)
+    m.set_geometry(np.ones((3, 3)), [[0, 1, 2]], UV=np.zeros((3, 2)))
+    assert m.V.shape == (3, 3) and m.W is None       # weights of other vertices are dropped
+
+
+def test_stored_traits_are_declared_once():
+    assert {"strokes", "models", "selection", "current_time", "fps", "clips", "instances"} <= set(Scene.stored_traits())
+    assert "busy" not in Scene.stored_traits() and "drawing" not in Scene.stored_traits()
+    assert Model.stored_traits()["texture"] == "png"
+
+
+def test_time_and_frame():
+    sc = Scene()
+    sc.current_time = 1.5
+    assert sc.current_frame == 36
+    with pytest.raises(traitlets.TraitError):
+        sc.current_time = -1
+    with pytest.raises(traitlets.TraitError):
+        sc.fps = 0
+    assert sc.fps == 24.0

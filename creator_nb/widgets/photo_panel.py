@@ -50,6 +50,9 @@ class PhotoPanel(W.VBox):
         self.canvas.on_mouse_move(self.on_mouse_move)
         self.canvas.on_mouse_up(self.on_mouse_up)
         super().__init__([W.HBox([self.upload, self.send]), self.canvas, self.status])
+        # the preview follows scene.drawing, whoever sets it (this panel, another one, Make 3D, a file)
+        self.scene.observe(self._on_drawing, "drawing")
+        self._on_drawing()
 
     @property
     def result(self):
@@ -65,17 +68,26 @@ class PhotoPanel(W.VBox):
         if change["new"]:
             self.load(change["new"])
 
-    def load(self, image):
-        """Make models from ``image`` (anything :func:`from_drawing` takes); errors go to the status line."""
-        try:
-            self.result = from_drawing(image, **self.options)
-        except CreatorError as exc:
-            self.result = None
+    def _on_drawing(self, change=None):
+        if self.result is None:
             self.send.disabled = True
+            with hold_canvas():
+                self.canvas.clear()
+        else:
+            self.send.disabled = False
+            self.draw()
+
+    def load(self, image):
+        """Make models from ``image`` (anything :func:`from_drawing` takes); errors go to the status line.
+
+        On an error the photo shown before (and its regions) stays.
+        """
+        try:
+            result = from_drawing(image, **self.options)
+        except CreatorError as exc:
             self._say(exc.user_message(), error=True)
             return None
-        self.send.disabled = False
-        self.draw()
+        self.result = result
         note = " ".join(self.result.warnings)
         self._say(f"{len(self.result.models)} regions. Drag across regions to merge them. {note}")
         if self.auto_send:
@@ -110,7 +122,6 @@ class PhotoPanel(W.VBox):
         except CreatorError as exc:
             self._say(exc.user_message(), error=True)
             return None
-        self.draw()
         self._say(f"Merged: {len(self.result.models)} regions now.")
         if self.auto_send:
             self.send_to_scene()

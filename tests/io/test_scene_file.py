@@ -19,9 +19,9 @@ def same_scene(a: Scene, b: Scene):
         for key in ("V", "F", "UV", "texture", "W"):
             x, y = getattr(m, key), getattr(n, key)
             assert (x is None and y is None) or (np.array_equal(x, y) and x.dtype == y.dtype)
-    for k in ("canvas_width", "canvas_height", "selection", "tool", "pen_color", "pen_width",
-              "skeletons", "clips", "current_frame", "fps", "instances"):
-        assert getattr(a, k) == getattr(b, k), k
+    for k in Scene.stored_traits():
+        if k not in ("strokes", "models"):
+            assert getattr(a, k) == getattr(b, k), k
 
 
 def test_round_trip_of_a_real_scene(tmp_path):
@@ -35,7 +35,9 @@ def test_round_trip_of_a_real_scene(tmp_path):
     path = sc.save(tmp_path / "s.creator.zip") or tmp_path / "s.creator.zip"
     same_scene(sc, Scene.load(path))
     with zipfile.ZipFile(path) as z:
-        assert set(z.namelist()) == {"scene.json", "arrays.npz", "texture0.png"}
+        names = set(z.namelist())
+        assert "scene.json" in names and "images/0.png" in names
+        assert all(n.endswith(".npy") for n in names - {"scene.json", "images/0.png"})
         assert "pickle" not in z.read("scene.json").decode()
 
 
@@ -76,9 +78,8 @@ def test_save_is_atomic_and_keeps_the_old_file_on_failure(tmp_path):
     path = tmp_path / "s.zip"
     sc.save(path)
     before = path.read_bytes()
-    sc.instances = [{"bad": object()}] if False else []
-    sc.skeletons = {"x": {"J": np.zeros(3)}}  # not JSON: refused, old file untouched
-    with pytest.raises(SceneFileError, match="JSON"):
+    sc.instances = [{"bad": object()}]  # not storable: refused, old file untouched
+    with pytest.raises(SceneFileError, match=r"instances\[0\]\['bad'\].*object"):
         sc.save(path)
     assert path.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["s.zip"]

@@ -39,5 +39,19 @@ def test_upload_drag_merge_and_errors():
     ev(None, {"event": "mouse_down", "x": w * 0.5, "y": h * 0.3}, [])
     ev(None, {"event": "mouse_up", "x": w * 0.5 + 5, "y": h * 0.3}, [])
     assert len(scene.models) == n - 1 and "at least two" in panel.status.value
+    kept = panel.result
     panel.upload.value = (_entry("x.png", memoryview(b"abc")),)
-    assert panel.result is None and panel.send.disabled and "not an image" in panel.status.value
+    # a bad upload says so and keeps the photo and regions shown before
+    assert panel.result is kept and not panel.send.disabled and "not an image" in panel.status.value
+
+
+def test_panels_follow_scene_drawing():
+    scene = Scene()
+    first = PhotoPanel(scene, auto_send=False)
+    rgb, _ = synthetic_drawing(0)
+    first.load(rgb)
+    second = PhotoPanel(scene)               # a second panel on the same scene shows the same photo
+    assert second.result is first.result and not second.send.disabled
+    assert (second.canvas.width, second.canvas.height) == (first.canvas.width, first.canvas.height)
+    scene.drawing = None                     # e.g. Make 3D from the sketch: no stale preview is left
+    assert first.send.disabled and second.send.disabled
