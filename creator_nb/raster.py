@@ -11,10 +11,15 @@ import numpy as np
 from PIL import Image, ImageDraw
 from skimage.segmentation import flood
 
+from .checks import MAX_IMAGE_PIXELS, Range, check_number
+from .errors import ImageError
+
 __all__ = ["render_strokes", "DrawingCache", "BACKGROUND"]
 
 #: Paper colour of an empty drawing, RGBA.
 BACKGROUND = (255, 255, 255, 255)
+
+_SIDE = Range(1, 16384, integer=True)
 
 
 def _hex(color: str):
@@ -37,7 +42,22 @@ def render_strokes(strokes, width: int, height: int, base=None) -> np.ndarray:
     Returns
     -------
     (height, width, 4) uint8 array, top row first.
+
+    Raises
+    ------
+    OptionError
+        ``width`` or ``height`` is not a whole number from 1 to 16384.
+    ImageError
+        The image would exceed :data:`creator_nb.checks.MAX_IMAGE_PIXELS`, or
+        ``base`` is not a (height, width, 4) image.
     """
+    width = check_number(width, "width", _SIDE)
+    height = check_number(height, "height", _SIDE)
+    if width * height > MAX_IMAGE_PIXELS:
+        raise ImageError(f"A {width} x {height} image is larger than the {MAX_IMAGE_PIXELS} pixels allowed.",
+                         "Render a smaller canvas.")
+    if base is not None and np.shape(base) != (height, width, 4):
+        raise ImageError(f"base has shape {np.shape(base)}, not ({height}, {width}, 4).")
     if base is None:
         img = Image.new("RGBA", (int(width), int(height)), BACKGROUND)
     else:

@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from creator_nb.examples import example_strokes
 from creator_nb.raster import BACKGROUND, DrawingCache, render_strokes
@@ -28,3 +29,16 @@ def test_cache_matches_full_render_and_handles_undo():
         cache.render(strokes[:k])
     assert np.array_equal(cache.render(strokes), render_strokes(strokes, 600, 450))
     assert np.array_equal(cache.render(strokes[:3]), render_strokes(strokes[:3], 600, 450))
+
+
+@pytest.mark.parametrize("w, h", [(0, 10), (-5, 10), (10 ** 6, 10 ** 6), (2.5, 10), ("640", 480)])
+def test_render_refuses_absurd_sizes(w, h):
+    from creator_nb.errors import CreatorError
+    with pytest.raises(CreatorError):
+        render_strokes([], w, h)
+
+
+def test_render_strokes_at_negative_coordinates():
+    t = np.linspace(0, 2 * np.pi, 50)
+    img = render_strokes([np.column_stack([-20 + 40 * np.cos(t), -20 + 40 * np.sin(t)])], 64, 64)
+    assert img.shape == (64, 64, 4) and (img[..., 0] < 128).any()

@@ -281,9 +281,16 @@ class ResponseStore:
             sql, args = sql + " WHERE instrument = ?", (instrument,)
         with self._connect() as con:
             rows = con.execute(sql + " ORDER BY rowid", args).fetchall()
-        return [Response(instrument=r[1], participant=r[2], task=r[3], response_id=r[0],
-                         submitted_at=r[4], answers=json.loads(r[5]), meta=json.loads(r[6]))
-                for r in rows]
+        out = []
+        for r in rows:
+            try:
+                answers, meta = json.loads(r[5]), json.loads(r[6])
+            except (TypeError, ValueError):
+                raise StudyDataError(f"Response {r[0]} in {self.path!r} is not readable JSON.",
+                                     hint="The file was changed by another program; delete that row.") from None
+            out.append(Response(instrument=r[1], participant=r[2], task=r[3], response_id=r[0],
+                                submitted_at=r[4], answers=answers, meta=meta))
+        return out
 
     def __len__(self) -> int:
         with self._connect() as con:

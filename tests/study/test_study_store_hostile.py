@@ -67,3 +67,17 @@ def test_preference_answers_are_checked(tmp_path):
     with pytest.raises(StudyDataError):
         store.add(Response("preference", "P2", {"Q4": {"A": 1.5}}))
     assert store.to_frame("ranking")["rank"].tolist() == [1, 2]
+
+
+def test_rows_changed_by_another_program_are_a_clear_error(tmp_path):
+    import sqlite3
+    store = ResponseStore(tmp_path / "r.db")
+    store.add(Response("sus", "P1", sus()))
+    with sqlite3.connect(tmp_path / "r.db") as con:
+        con.execute("UPDATE responses SET answers = '[3, 3'")
+    with pytest.raises(StudyDataError, match="not readable"):
+        store.to_frame("sus")
+    with sqlite3.connect(tmp_path / "r.db") as con:
+        con.execute("UPDATE responses SET answers = '[3, 3]'")  # a list, stored by an older version
+    with pytest.raises(StudyDataError, match="not a dict"):
+        store.to_frame("sus")
