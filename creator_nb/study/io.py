@@ -492,10 +492,19 @@ def read_csv(path: str | os.PathLike, instrument: str = "sus", **kwargs) -> pd.D
         The file is missing or unreadable, or its contents are invalid.
     """
     sep = kwargs.pop("sep", None)
-    encodings = [kwargs.pop("encoding")] if "encoding" in kwargs else ["utf-8-sig", "cp1252"]
+    given = "encoding" in kwargs
+    encodings = [kwargs.pop("encoding")] if given else ["utf-8-sig", "cp1252"]
     name = os.fspath(path)
     if not os.path.isfile(name):
         raise StudyDataError(f"No such file: {name!r}.")
+    with open(name, "rb") as fh:
+        magic = fh.read(4)
+    if magic.startswith(b"PK\x03\x04") or magic.startswith(b"\xd0\xcf\x11\xe0"):
+        raise StudyDataError(f"{name!r} is an Excel workbook, not a CSV file.",
+                             hint="Save it as CSV, or read it with pandas.read_excel and pass the table "
+                                  "to from_frame().")
+    if not given and magic[:2] in (b"\xff\xfe", b"\xfe\xff"):
+        encodings = ["utf-16"]  # Excel's "Unicode text" export
     raw = None
     for enc in encodings:
         try:

@@ -181,3 +181,19 @@ def test_qualtrics_export_with_two_extra_header_rows(tmp_path):
     # without a participant column of its own, Qualtrics' ResponseId is used
     df2 = read_csv(write(tmp_path, text.replace("PID", "Colour"), "q2.csv"), instrument="sus")
     assert df2["participant"].tolist() == [f"R_{k:04d}" for k in range(N)]
+
+
+def test_excel_unicode_text_export_utf16_tabs(tmp_path):
+    ids, A = sus_answers(11)
+    text = sus_export(ids, A, sep="\t")
+    df = read_csv(write(tmp_path, text, "unicode.txt", "utf-16"), instrument="sus")
+    assert (df[list(SUS_COLUMNS)].to_numpy() == A).all()
+
+
+def test_an_excel_workbook_is_named_as_such(tmp_path):
+    p = tmp_path / "export.csv"
+    p.write_bytes(b"PK\x03\x04" + b"\x00" * 100)
+    with pytest.raises(StudyDataError, match="Excel workbook"):
+        read_csv(p, instrument="sus")
+    with pytest.raises(StudyDataError, match="No such file"):
+        read_csv(tmp_path / "missing.csv", instrument="sus")
