@@ -76,7 +76,8 @@ def circ(cx, cy, r, n=100):
     return np.column_stack([cx + r * np.cos(t), cy + r * np.sin(t)])
 
 def model(m):
-    return f"model {len(m.V)} V, texture {m.texture.shape[1]}x{m.texture.shape[0]}, UV [{m.UV.min():.2f}, {m.UV.max():.2f}]"
+    h, w = m.texture.shape[:2]
+    return f"model {len(m.V)} V, texture {w}x{h}, UV [{m.UV.min():.2f}, {m.UV.max():.2f}]"
 
 rng = np.random.default_rng(0)
 def run():

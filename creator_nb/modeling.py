@@ -170,6 +170,14 @@ def _check_rect(rect, image):
     return tuple(r.tolist())
 
 
+def _image_source(image) -> np.ndarray:
+    """A (h, w, 3|4) uint8 image as it is (no copy: regions crop it), anything else converted."""
+    if isinstance(image, np.ndarray) and image.dtype == np.uint8 and image.ndim == 3 \
+            and image.shape[2] in (3, 4) and image.shape[0] and image.shape[1]:
+        return image
+    return as_rgba_image(image, "image")
+
+
 def _cap_texture(crop: np.ndarray) -> np.ndarray:
     """The crop as an RGBA texture, scaled down to at most :data:`MAX_TEXTURE` px a side.
 
@@ -202,7 +210,9 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
         not crossing each other.
     image : (H, W, 3|4) array, optional
         The drawing (uint8; float 0-1, uint16, grey and bool images are
-        converted, see :func:`creator_nb.checks.as_rgba_image`): its content is cropped into the texture and the UVs index
+        converted, see :func:`creator_nb.checks.as_rgba_image`): its content
+        is cropped into the texture (at most :data:`MAX_TEXTURE` px a side,
+        scaled down beyond) and the UVs index
         it. Without one the model gets a plain paper-coloured texture.
     holes : list of (k, 2) float arrays
         Hole loops inside the outer ones.
@@ -254,7 +264,7 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
     if frame is not None and not isinstance(frame, Frame):
         raise OptionError(f"frame must be a Frame, not {type(frame).__name__}.", argument="frame")
     if image is not None:
-        image = as_rgba_image(image, "image")
+        image = _image_source(image)
     if texture_rect is not None:
         texture_rect = _check_rect(texture_rect, image)
     clock = _clock or _Clock(progress, STEPS[1:])
@@ -345,6 +355,8 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
         if texture.size == 0:
             raise ModelingError("The drawing's texture area is empty.",
                                 "Check that the outline lies inside the image.")
+        if texture.shape[2] == 3:
+            texture = np.concatenate([texture, np.full(texture.shape[:2] + (1,), 255, np.uint8)], axis=2)
         texture = _cap_texture(texture)
     else:
         texture_rect = (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
@@ -507,7 +519,7 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
                               argument="canvas_size")
         canvas_size = tuple(check_number(v, "canvas_size", LIMITS["canvas_size"]) for v in canvas_size)
     if image is not None:
-        image = as_rgba_image(image, "image")
+        image = _image_source(image)
     _check_hooks(name, progress, stages)
     clock = _Clock(progress, STEPS)
     pen, items = _split_strokes(strokes)

@@ -9,7 +9,6 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from shapely.geometry import Polygon
 from shapely.ops import unary_union
 
-import creator_nb
 from creator_nb.errors import CreatorError, ImageError, InvalidStrokeError, OptionError
 from creator_nb.modeling import LIMITS, MAX_TEXTURE, Frame, from_strokes, model_from_loops
 from creator_nb.scene import Stroke

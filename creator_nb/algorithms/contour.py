@@ -13,7 +13,12 @@ Beyond the report, this module
   exact at the crossing points rather than at the nearest sample;
 * resolves a stroke that crosses itself: a small loop (an overshoot when
   closing a shape) is dropped, a figure-eight is reported;
-* can make an inner closed stroke a hole (``holes=True``).
+* can make an inner closed stroke a hole (``holes=True``);
+* bounds the work whatever the input: a stroke's raw points are simplified
+  (:func:`.strokes.simplify`) and its samples capped, exact repeats are
+  skipped, and each stroke is combined only with the loops of the shape so far
+  whose bounding boxes it meets, so the cost grows with the number of strokes
+  and points, not with their product.
 
 All coordinates are canvas pixels (x right, y down). A loop with positive
 :func:`~.winding.signed_area` bounds the shape with the shape on its left; a
@@ -430,6 +435,8 @@ def union_strokes(strokes, *, spacing=2.0, smoothing=1.0, close_tolerance=0.5,
     Returns
     -------
     ContourResult
+        ``polygons`` holds every stroke that took part, including those that
+        added nothing to the shape (drawn inside it, or traced over it).
 
     Raises
     ------
