@@ -73,7 +73,7 @@ def render_strokes(strokes, width: int, height: int, base=None) -> np.ndarray:
         rgba = _hex(color)
         if tool == "fill":
             x, y = (int(round(v)) for v in pts[0])
-            if 0 <= x < width and 0 <= y < height:
+            if 0 <= x < width and 0 <= y < height and img.getpixel((x, y)) != rgba:  # else nothing changes
                 arr = np.array(img)
                 packed = arr.view(np.uint32)[..., 0]  # RGBA bytes as one number
                 mask = flood(packed, (y, x), tolerance=0)

@@ -42,3 +42,16 @@ def test_render_strokes_at_negative_coordinates():
     t = np.linspace(0, 2 * np.pi, 50)
     img = render_strokes([np.column_stack([-20 + 40 * np.cos(t), -20 + 40 * np.sin(t)])], 64, 64)
     assert img.shape == (64, 64, 4) and (img[..., 0] < 128).any()
+
+
+def test_repeated_fills_give_the_same_image(monkeypatch):
+    t = np.linspace(0, 2 * np.pi, 60)
+    ring = Stroke(np.column_stack([32 + 20 * np.cos(t), 32 + 20 * np.sin(t)]))
+    fill = Stroke([[32, 32]], color="#ff0000", tool="fill")
+    once = render_strokes([ring, fill], 64, 64)
+    import creator_nb.raster as R
+    calls = []
+    real = R.flood
+    monkeypatch.setattr(R, "flood", lambda *a, **k: calls.append(1) or real(*a, **k))
+    many = render_strokes([ring] + [fill] * 50, 64, 64)
+    assert np.array_equal(once, many) and len(calls) == 1
