@@ -390,7 +390,7 @@ class _Region:
         if op == ADD:
             R = np.vstack(touched)
             close = cKDTree(R).query(C, k=1, distance_upper_bound=0.75 * spacing)[0] < np.inf
-            if close.all() or (close | points_inside(C, touched)).all():
+            if close.all() or points_inside(C[~close], touched).all():
                 return
         loops, _ = boolean_loops(touched + [C], [ADD] * len(touched) + [op], min_area=sliver,
                                  groups=[0] * len(touched) + [1])
