@@ -186,3 +186,20 @@ def test_stroke_objects_with_nan_points_are_refused():
     P[5] = np.nan
     with pytest.raises(InvalidStrokeError, match="not numbers"):
         from_strokes([Stroke(P)])
+
+
+JUNK = st.one_of(st.none(), st.booleans(), st.integers(-10 ** 12, 10 ** 12), st.floats(allow_nan=True),
+                 st.text(max_size=3), st.lists(st.integers(), max_size=2))
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.dictionaries(st.sampled_from(["target_vertices", "thickness", "min_angle", "smooth_iterations",
+                                        "close_tolerance", "holes", "allow_parts", "inflation", "canvas_size",
+                                        "name"]), JUNK, min_size=1, max_size=3))
+def test_junk_options_give_an_option_error_or_a_closed_model(options):
+    try:
+        m = from_strokes([circle(n=60)], **options)
+    except OptionError as err:
+        assert err.argument in options
+        return
+    check_closed_manifold(m)
