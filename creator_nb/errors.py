@@ -95,3 +95,7 @@ class SegmentationError(CreatorError):
 
 class StudyDataError(CreatorError):
     """Questionnaire data is invalid (names the rows and columns at fault)."""
+
+
+class RenderError(CreatorError):
+    """A static picture of models cannot be made with the options given."""

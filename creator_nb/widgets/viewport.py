@@ -14,6 +14,7 @@ import pythreejs as p3
 
 from ..algorithms.normals import vertex_normals
 from ..scene import Model, Scene
+from ..view_setup import BACKGROUND, DEFAULT_CAMERA, DEFAULT_LIGHTS, TOON_SHININESS
 
 __all__ = ["Viewport", "model_geometry"]
 
@@ -54,21 +55,22 @@ class Viewport(W.VBox):
     def __init__(self, scene: Scene | None = None, width: int = 420, height: int = 420,
                  toon: bool = False, **kwargs):
         self.scene = scene if scene is not None else Scene()
-        self.camera = p3.PerspectiveCamera(position=[0.0, 0.0, 3.6], up=[0, 1, 0], fov=38,
-                                           aspect=width / height, near=0.01, far=100)
+        cam = DEFAULT_CAMERA
+        self.camera = p3.PerspectiveCamera(position=list(cam.position), up=list(cam.up), fov=cam.fov,
+                                           aspect=width / height, near=cam.near, far=cam.far)
         self.root = p3.Group()
         # an explicit shadow object: without one three r97 logs "t.on is not a function"
-        key = p3.DirectionalLight(color="#ffffff", position=[2.5, 4.0, 6.0], intensity=0.6,
-                                  shadow=p3.DirectionalLightShadow())
-        fill = p3.DirectionalLight(color="#ffffff", position=[-3.0, -1.0, -4.0], intensity=0.25,
-                                   shadow=p3.DirectionalLightShadow())
-        self.three = p3.Scene(children=[self.root, self.camera, key, fill,
-                                        p3.AmbientLight(color="#ffffff", intensity=0.5)],
+        lights = [p3.DirectionalLight(color=L.color, position=list(L.position), intensity=L.intensity,
+                                      shadow=p3.DirectionalLightShadow())
+                  for L in DEFAULT_LIGHTS.directional]
+        self.three = p3.Scene(children=[self.root, self.camera, *lights,
+                                        p3.AmbientLight(color=DEFAULT_LIGHTS.ambient_color,
+                                                        intensity=DEFAULT_LIGHTS.ambient)],
                               background=None)
-        self.controls = p3.OrbitControls(controlling=self.camera, target=[0, 0, 0])
+        self.controls = p3.OrbitControls(controlling=self.camera, target=list(cam.target))
         self.renderer = p3.Renderer(camera=self.camera, scene=self.three, controls=[self.controls],
                                     width=width, height=height, antialias=True,
-                                    clearColor="#f6f5ef", clearOpacity=1.0)
+                                    clearColor=BACKGROUND, clearOpacity=1.0)
         self.renderer.add_class("creator-viewport")
         self.toon = W.Checkbox(value=toon, description="toon shading", indent=False,
                                layout=W.Layout(width="120px"))
@@ -87,7 +89,7 @@ class Viewport(W.VBox):
     def _material(self, model: Model):
         tex = _texture(model)
         if self.toon.value or model.meta.get("shading") == "toon":
-            return p3.MeshToonMaterial(map=tex, color="#ffffff", shininess=4)
+            return p3.MeshToonMaterial(map=tex, color="#ffffff", shininess=TOON_SHININESS)
         return p3.MeshLambertMaterial(map=tex, color="#ffffff")
 
     def _make_mesh(self, model: Model):
@@ -138,7 +140,7 @@ class Viewport(W.VBox):
 
     def reset_view(self) -> None:
         """Look at the models from the front again."""
-        self.camera.position = [0.0, 0.0, 3.6]
-        self.camera.up = [0, 1, 0]
-        self.controls.target = [0, 0, 0]
+        self.camera.position = list(DEFAULT_CAMERA.position)
+        self.camera.up = list(DEFAULT_CAMERA.up)
+        self.controls.target = list(DEFAULT_CAMERA.target)
         self.controls.exec_three_obj_method("update")
