@@ -27,7 +27,7 @@ from .errors import RenderError
 from .view_setup import (BACKGROUND, DEFAULT_CAMERA, DEFAULT_LIGHTS, TOON_SHININESS, TOON_SPECULAR,
                          Camera, Lights)
 
-__all__ = ["render_models", "show_models", "SHADINGS"]
+__all__ = ["render_models", "show_models", "visible_faces", "SHADINGS"]
 
 #: Shading modes: ``'lambert'`` (smooth diffuse, the viewport's default) and
 #: ``'toon'`` (three.js MeshToonMaterial: two tones per light plus a soft
@@ -227,6 +227,68 @@ def _light(albedo, N, P, eye, lights: Lights, toon: bool):
     return albedo * diffuse + spec
 
 
+def _zbuffer(models, Ws, Hs, camera, aspect, cull):
+    """Nearest face per pixel (global index, -1 for none) and its screen barycentrics l0, l1."""
+    M = camera.view_matrix()
+    f = 1.0 / np.tan(np.radians(camera.fov) / 2)
+    zbuf = np.full(Ws * Hs, -np.inf)
+    face_buf = np.full(Ws * Hs, -1, dtype=np.int64)
+    l0_buf = np.zeros(Ws * Hs)
+    l1_buf = np.zeros(Ws * Hs)
+    prepared, offset = [], 0
+    for mi, m in enumerate(models):
+        V = np.asarray(m.V, dtype=float)
+        F = np.asarray(m.F, dtype=np.int64)
+        if V.ndim != 2 or V.shape[1] != 3 or F.ndim != 2 or F.shape[1] != 3 or \
+                (F.size and (F.min() < 0 or F.max() >= len(V))):
+            raise RenderError(f"model {getattr(m, 'name', mi)!r} is not a triangle mesh "
+                              f"(V {V.shape}, F {F.shape}).", "V must be (n, 3) and F (m, 3) indices into V.")
+        w, xy = _project(V, M, f, aspect, Ws, Hs)
+        prepared.append((m, V, F, w, offset))
+        if not len(F):
+            continue
+        tw, txy = w[F], xy[F]
+        ok = (tw > camera.near).all(1) & (tw < camera.far).all(1) & np.isfinite(txy).all((1, 2))
+        area = ((txy[:, 1, 0] - txy[:, 0, 0]) * (txy[:, 2, 1] - txy[:, 0, 1])
+                - (txy[:, 2, 0] - txy[:, 0, 0]) * (txy[:, 1, 1] - txy[:, 0, 1]))
+        # y points down on screen, so a front (counter-clockwise) face has negative area here
+        ok &= (area < -1e-12) if cull else (np.abs(area) > 1e-12)
+        ids = np.flatnonzero(ok)
+        _rasterize(txy[ids], tw[ids], Ws, Hs, zbuf, face_buf, l0_buf, l1_buf, offset + ids)
+        offset += len(F)
+    return face_buf, l0_buf, l1_buf, prepared
+
+
+def visible_faces(models, *, width: int = 480, height: int = 480, camera: Camera | None = None,
+                  cull: bool = True) -> np.ndarray:
+    """Which triangle is seen at each pixel centre (the renderer's z-buffer, one sample per pixel).
+
+    Parameters
+    ----------
+    models : Model, list of Model, or Scene
+    width, height : int
+    camera : Camera, optional
+        Default the viewport's.
+    cull : bool
+        Skip back faces.
+
+    Returns
+    -------
+    (height, width) int64 array
+        Index of the face into the models' faces taken in order (model 0's
+        faces first, then model 1's, ...), -1 where no model is.
+    """
+    models = _as_models(models)
+    width = _int_option(width, "width", 1, _MAX_SIDE)
+    height = _int_option(height, "height", 1, _MAX_SIDE)
+    camera = DEFAULT_CAMERA if camera is None else camera
+    if not isinstance(camera, Camera):
+        raise RenderError(f"camera={camera!r} is not a Camera.",
+                          "Use creator_nb.view_setup.DEFAULT_CAMERA or DEFAULT_CAMERA.orbit(elevation, azimuth).")
+    face_buf = _zbuffer(models, width, height, camera, width / height, cull)[0]
+    return face_buf.reshape(height, width)
+
+
 def render_models(models, *, width: int = 480, height: int = 480, camera: Camera | None = None,
                   shading: str = "lambert", lights: Lights | None = None, background=BACKGROUND,
                   supersample: int = 2, wireframe: bool = False, wireframe_color="#1d2b3a",
@@ -296,38 +358,16 @@ def render_models(models, *, width: int = 480, height: int = 480, camera: Camera
         colormap = matplotlib.colormaps[cmap] if isinstance(cmap, str) else cmap
 
     Ws, Hs = width * s, height * s
+    face_buf, l0_buf, l1_buf, prepared = _zbuffer(models, Ws, Hs, camera, width / height, cull)
     M = camera.view_matrix()
     f = 1.0 / np.tan(np.radians(camera.fov) / 2)
     aspect = width / height
-    zbuf = np.full(Ws * Hs, -np.inf)
-    face_buf = np.full(Ws * Hs, -1, dtype=np.int64)
-    l0_buf = np.zeros(Ws * Hs)
-    l1_buf = np.zeros(Ws * Hs)
-
-    prepared, offset = [], 0
-    for mi, m in enumerate(models):
-        V = np.asarray(m.V, dtype=float)
-        F = np.asarray(m.F, dtype=np.int64)
-        if V.ndim != 2 or V.shape[1] != 3 or F.ndim != 2 or F.shape[1] != 3 or \
-                (F.size and (F.min() < 0 or F.max() >= len(V))):
-            raise RenderError(f"model {getattr(m, 'name', mi)!r} is not a triangle mesh "
-                              f"(V {V.shape}, F {F.shape}).", "V must be (n, 3) and F (m, 3) indices into V.")
-        w, xy = _project(V, M, f, aspect, Ws, Hs)
-        prepared.append((m, V, F, w, offset))
-        if not len(F):
-            continue
-        tw, txy = w[F], xy[F]
-        ok = (tw > camera.near).all(1) & (tw < camera.far).all(1) & np.isfinite(txy).all((1, 2))
-        area = ((txy[:, 1, 0] - txy[:, 0, 0]) * (txy[:, 2, 1] - txy[:, 0, 1])
-                - (txy[:, 2, 0] - txy[:, 0, 0]) * (txy[:, 1, 1] - txy[:, 0, 1]))
-        # y points down on screen, so a front (counter-clockwise) face has negative area here
-        ok &= (area < -1e-12) if cull else (np.abs(area) > 1e-12)
-        ids = np.flatnonzero(ok)
-        _rasterize(txy[ids], tw[ids], Ws, Hs, zbuf, face_buf, l0_buf, l1_buf, offset + ids)
-        offset += len(F)
 
     # deferred shading of the covered pixels
-    rgb = np.zeros((Ws * Hs, 3))
+    # premultiplied RGBA, float32: background first, then the covered pixels
+    bg4 = np.zeros(4) if bg is None else np.concatenate([bg[:3] * bg[3], bg[3:]])
+    rgba = np.empty((Ws * Hs, 4), dtype=np.float32)
+    rgba[:] = bg4
     covered = face_buf >= 0
     for mi, (m, V, F, w, off) in enumerate(prepared):
         sel = np.flatnonzero(covered & (face_buf >= off) & (face_buf < off + len(F)))
@@ -370,14 +410,15 @@ def render_models(models, *, width: int = 480, height: int = 480, camera: Camera
                              np.linalg.norm(T[:, 1] - T[:, 0], axis=1)], axis=1)
             dist = (lam * (area2[:, None] / np.maximum(edge, 1e-12))).min(1)   # pixels to the nearest edge
             col[dist < 0.5 * wireframe_width * s] = wire_rgb
-        rgb[sel] = np.clip(col, 0, 1)
+        rgba[sel, :3] = np.clip(col, 0, 1)
+        rgba[sel, 3] = 1.0
 
-    alpha = covered.astype(float)
-    if bg is not None:
-        rgb[~covered] = bg[:3]
-        alpha[~covered] = bg[3]
-    img = np.concatenate([rgb * alpha[:, None], alpha[:, None]], axis=1).reshape(height, s, width, s, 4)
-    img = img.mean(axis=(1, 3))                                  # box filter, premultiplied
+    img = rgba.reshape(height, s, width, s, 4)
+    acc = np.zeros((height, width, 4), dtype=np.float32)
+    for i in range(s):                                           # box filter
+        for j in range(s):
+            acc += img[:, i, :, j, :]
+    img = acc / (s * s)
     a = img[..., 3:]
     img[..., :3] = np.where(a > 0, img[..., :3] / np.maximum(a, 1e-12), 0.0)
     return np.round(np.clip(img, 0, 1) * 255).astype(np.uint8)

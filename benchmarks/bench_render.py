@@ -1,0 +1,141 @@
+"""Benchmark (prints figures, asserts nothing): the static renderer against references.
+
+For the built-in bear made at ~3k, ~10k and ~50k vertices, seen from the
+viewport's camera turned by (15, -30) degrees, it prints
+
+1. :func:`creator_nb.render.render_models` time at 480 x 480 with supersample
+   1 and 2 (Lambert), and with toon shading and a wireframe;
+2. the "before": matplotlib's per-face rendering
+   (:func:`creator_nb.plotting.plot_model`, one texel per triangle, drawn to an
+   Agg canvas of the same size);
+3. the reference for the z-buffer: Intel Embree through trimesh
+   (``trimesh.ray.ray_pyembree``, needs the ``embreex`` package), one ray per
+   pixel centre from the same camera. It prints the time, the coverage IoU of
+   the two masks and the share of the pixels both cover where the first face
+   hit is the same one (faces differ only where a pixel centre falls on a
+   shared edge, or by depth ties on the silhouette).
+
+Times are medians of ``--repeats`` wall-clock runs; on a shared machine single
+runs vary by up to 2x.
+
+Run::
+
+    python benchmarks/bench_render.py
+    python benchmarks/bench_render.py --sizes 10000 --repeats 5
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+if str(REPO) not in sys.path:
+    sys.path.insert(0, str(REPO))
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+import creator_nb  # noqa: E402
+from creator_nb.examples import example_strokes  # noqa: E402
+from creator_nb.plotting import plot_model  # noqa: E402
+from creator_nb.raster import render_strokes  # noqa: E402
+from creator_nb.render import render_models, visible_faces  # noqa: E402
+from creator_nb.view_setup import DEFAULT_CAMERA  # noqa: E402
+
+SIZE = 480
+
+
+def median_time(fn, repeats):
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def matplotlib_before(model):
+    fig = plt.figure(figsize=(SIZE / 100, SIZE / 100), dpi=100)
+    ax = fig.add_subplot(projection="3d")
+    plot_model(ax, model, view=(15, -30))
+    fig.canvas.draw()
+    plt.close(fig)
+
+
+def pixel_rays(camera, width, height):
+    """Ray origins and unit directions (width*height, 3) through the pixel centres, row by row."""
+    M = camera.view_matrix()
+    R = M[:3, :3]                      # rows: camera x, y, z axes in world coordinates
+    t = np.tan(np.radians(camera.fov) / 2)
+    xs = ((np.arange(width) + 0.5) / width * 2 - 1) * t * (width / height)
+    ys = (1 - (np.arange(height) + 0.5) / height * 2) * t
+    X, Y = np.meshgrid(xs, ys)
+    d_cam = np.stack([X.ravel(), Y.ravel(), -np.ones(X.size)], axis=1)
+    d = d_cam @ R
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    return np.tile(np.asarray(camera.position, float), (len(d), 1)), d
+
+
+def embree_first_faces(model, camera, width, height):
+    from trimesh.ray.ray_pyembree import RayMeshIntersector
+    mesh = model.to_trimesh()
+    origins, dirs = pixel_rays(camera, width, height)
+    faces = RayMeshIntersector(mesh).intersects_first(origins, dirs)
+    return faces.reshape(height, width)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[3000, 10000, 50000])
+    ap.add_argument("--repeats", type=int, default=3)
+    args = ap.parse_args(argv)
+    print(f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
+          f"{os.cpu_count()} cpus, python {platform.python_version()}, numpy {np.__version__}")
+    print(f"load average at start: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    try:
+        import embreex  # noqa: F401
+        have_embree = True
+    except ImportError:
+        have_embree = False
+        print("embreex is not installed: no Embree reference (pip install embreex)")
+    strokes = example_strokes("bear")
+    image = render_strokes(strokes, 600, 450)
+    cam = DEFAULT_CAMERA.orbit(15, -30)
+    print(f"\n{SIZE}x{SIZE} px, camera orbit (15, -30) deg, median of {args.repeats} runs, seconds")
+    head = (f"{'vertices':>8} {'faces':>7} | {'ours ss1':>8} {'ours ss2':>8} {'toon+wire':>9} | "
+            f"{'mpl before':>10} | {'embree':>7} {'IoU':>7} {'same face':>9}")
+    print(head)
+    print("-" * len(head))
+    for n in args.sizes:
+        model = creator_nb.from_strokes(strokes, image=image, target_vertices=n)
+        t1 = median_time(lambda: render_models(model, width=SIZE, height=SIZE, camera=cam, supersample=1),
+                         args.repeats)
+        t2 = median_time(lambda: render_models(model, width=SIZE, height=SIZE, camera=cam, supersample=2),
+                         args.repeats)
+        t3 = median_time(lambda: render_models(model, width=SIZE, height=SIZE, camera=cam, supersample=2,
+                                               shading="toon", wireframe=True), args.repeats)
+        tm = median_time(lambda: matplotlib_before(model), max(1, args.repeats // 2))
+        emb = ""
+        if have_embree:
+            te = median_time(lambda: embree_first_faces(model, cam, SIZE, SIZE), args.repeats)
+            ref = embree_first_faces(model, cam, SIZE, SIZE)
+            ours = visible_faces(model, width=SIZE, height=SIZE, camera=cam)
+            a, b = ours >= 0, ref >= 0
+            iou = (a & b).sum() / (a | b).sum()
+            same = (ours[a & b] == ref[a & b]).mean()
+            emb = f"{te:>7.3f} {iou:>7.4f} {same:>9.4f}"
+        print(f"{len(model.V):>8} {len(model.F):>7} | {t1:>8.3f} {t2:>8.3f} {t3:>9.3f} | {tm:>10.3f} | {emb}")
+    print(f"\nload average at end: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+
+
+if __name__ == "__main__":
+    main()
