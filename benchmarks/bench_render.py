@@ -5,9 +5,9 @@ viewport's camera turned by (15, -30) degrees, it prints
 
 1. :func:`creator_nb.render.render_models` time at 480 x 480 with supersample
    1 and 2 (Lambert), and with toon shading and a wireframe;
-2. the "before": matplotlib's per-face rendering
-   (:func:`creator_nb.plotting.plot_model`, one texel per triangle, drawn to an
-   Agg canvas of the same size);
+2. the "before": matplotlib's per-face rendering (``Poly3DCollection``, one
+   texel per triangle and one Lambert value per face, drawn to an Agg canvas of
+   the same size), as the notebooks drew models before the renderer;
 3. the reference for the z-buffer: Intel Embree through trimesh
    (``trimesh.ray.ray_pyembree``, needs the ``embreex`` package), one ray per
    pixel centre from the same camera. It prints the time, the coverage IoU of
@@ -46,7 +46,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 import creator_nb  # noqa: E402
 from creator_nb.examples import example_strokes  # noqa: E402
-from creator_nb.plotting import plot_model  # noqa: E402
+from creator_nb.algorithms.normals import face_normals  # noqa: E402
 from creator_nb.raster import render_strokes  # noqa: E402
 from creator_nb.render import render_models, visible_faces  # noqa: E402
 from creator_nb.view_setup import DEFAULT_CAMERA  # noqa: E402
@@ -64,9 +64,23 @@ def median_time(fn, repeats):
 
 
 def matplotlib_before(model):
+    """The old per-face picture: each triangle one flat colour (texel at its UV centroid)."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
     fig = plt.figure(figsize=(SIZE / 100, SIZE / 100), dpi=100)
     ax = fig.add_subplot(projection="3d")
-    plot_model(ax, model, view=(15, -30))
+    V, F = np.asarray(model.V), np.asarray(model.F)
+    L = np.array([0.3, 0.4, 1.0]) / np.linalg.norm([0.3, 0.4, 1.0])
+    shade = 0.35 + 0.65 * np.clip(face_normals(V, F) @ L, 0, 1)
+    tex = model.texture
+    uv = model.UV[F].mean(axis=1)
+    x = np.clip((uv[:, 0] * tex.shape[1]).astype(int), 0, tex.shape[1] - 1)
+    y = np.clip(((1 - uv[:, 1]) * tex.shape[0]).astype(int), 0, tex.shape[0] - 1)
+    ax.add_collection3d(Poly3DCollection(V[F], facecolors=np.clip(tex[y, x, :3] / 255 * shade[:, None], 0, 1),
+                                         edgecolors="none"))
+    ax.set_xlim(-1, 1)
+    ax.set_ylim(-1, 1)
+    ax.set_zlim(-1, 1)
+    ax.view_init(elev=15, azim=-30, vertical_axis="y")
     fig.canvas.draw()
     plt.close(fig)
 

@@ -7,8 +7,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from .algorithms.normals import face_normals
-
 __all__ = ["plot_strokes", "plot_loops", "plot_triangulation", "plot_model", "sample_texture"]
 
 
@@ -59,37 +57,31 @@ def sample_texture(model, points_uv):
     return tex[y, x, :3] / 255.0
 
 
-def plot_model(ax, model, view=(20, -30), light=(0.3, 0.4, 1.0), toon=False):
-    """Draw a model on a 3-D axes, textured and lit (Lambert or toon steps).
+def plot_model(ax, model, view=(0.0, 0.0), toon=None, fit=True, **kw):
+    """Draw a model (or several) into a 2-D axes, as the viewport shows it.
+
+    A thin wrapper of :func:`creator_nb.render.show_models` (per-pixel texture,
+    the viewport's camera and lights).
 
     Parameters
     ----------
-    ax : mpl_toolkits.mplot3d.Axes3D
-    model : creator_nb.scene.Model
-    view : (elev, azim) in degrees
-    light : (3,) direction towards the light, world frame
-    toon : bool
-        Quantise the shading into three tones (MagicToon's tone-based shading).
+    ax : matplotlib.axes.Axes
+        A plain 2-D axes.
+    model : Model or list of Model
+    view : (elevation, azimuth) in degrees
+        How far the viewport's camera is turned (:meth:`Camera.orbit`).
+    toon : bool, optional
+        Toon shading (MagicToon's tone-based shading) for every model (True) or
+        none (False); by default as the viewport (``model.meta['shading']``).
+    fit : bool
+        Frame the models (else the viewport's camera distance).
+    **kw
+        Passed to :func:`creator_nb.render.render_models`.
     """
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-    V, F = np.asarray(model.V), np.asarray(model.F)
-    N = face_normals(V, F)
-    L = np.asarray(light, float)
-    L = L / np.linalg.norm(L)
-    lam = np.clip(N @ L, 0, 1)
-    if toon:
-        lam = np.select([lam > 0.7, lam > 0.3], [1.0, 0.7], 0.45)
-    shade = 0.35 + 0.65 * lam
-    uv = model.UV[F].mean(axis=1)
-    col = sample_texture(model, uv) * shade[:, None]
-    pc = Poly3DCollection(V[F], facecolors=np.clip(col, 0, 1), edgecolors="none")
-    ax.add_collection3d(pc)
-    lo, hi = V.min(axis=0), V.max(axis=0)
-    c, r = (lo + hi) / 2, (hi - lo).max() / 2
-    ax.set_xlim(c[0] - r, c[0] + r)
-    ax.set_ylim(c[1] - r, c[1] + r)
-    ax.set_zlim(c[2] - r, c[2] + r)
-    ax.set_box_aspect((1, 1, 1))
-    ax.view_init(elev=view[0], azim=view[1], vertical_axis="y")
-    ax.set_axis_off()
-    return ax
+    from .render import show_models
+    from .view_setup import DEFAULT_CAMERA
+    cam = DEFAULT_CAMERA.orbit(*view)
+    if fit:
+        w, h = kw.get("width", 480), kw.get("height", 480)
+        cam = cam.fit(model, aspect=w / h)
+    return show_models(model, ax=ax, camera=cam, shading=None if toon is None else ("toon" if toon else "lambert"), **kw)

@@ -31,8 +31,8 @@ __all__ = ["render_models", "show_models", "visible_faces", "SHADINGS"]
 
 #: Shading modes: ``'lambert'`` (smooth diffuse, the viewport's default) and
 #: ``'toon'`` (three.js MeshToonMaterial: two tones per light plus a soft
-#: highlight). With ``'lambert'``, a model whose ``meta['shading']`` is ``'toon'``
-#: is still drawn toon, as in the viewport.
+#: highlight). ``shading=None`` shades as the viewport does: toon for models
+#: whose ``meta['shading']`` is ``'toon'`` (MagicToon's regions), else Lambert.
 SHADINGS = ("lambert", "toon")
 
 #: Colour of a model without a texture or vertex colours.
@@ -290,7 +290,7 @@ def visible_faces(models, *, width: int = 480, height: int = 480, camera: Camera
 
 
 def render_models(models, *, width: int = 480, height: int = 480, camera: Camera | None = None,
-                  shading: str = "lambert", lights: Lights | None = None, background=BACKGROUND,
+                  shading: str | None = None, lights: Lights | None = None, background=BACKGROUND,
                   supersample: int = 2, wireframe: bool = False, wireframe_color="#1d2b3a",
                   wireframe_width: float = 1.0, vertex_colors=None, cmap="viridis", vmin=None, vmax=None,
                   cull: bool = True) -> np.ndarray:
@@ -306,9 +306,9 @@ def render_models(models, *, width: int = 480, height: int = 480, camera: Camera
     camera : Camera, optional
         Default: the viewport's (:data:`creator_nb.view_setup.DEFAULT_CAMERA`);
         ``DEFAULT_CAMERA.orbit(elevation, azimuth)`` turns it.
-    shading : {'lambert', 'toon'}
-        ``'toon'`` draws every model toon; with ``'lambert'`` only models whose
-        ``meta['shading']`` is ``'toon'`` are.
+    shading : {None, 'lambert', 'toon'}
+        For every model; None (default) as the viewport: toon where a model's
+        ``meta['shading']`` is ``'toon'``, Lambert elsewhere.
     lights : Lights, optional
         Default: the viewport's; :data:`creator_nb.view_setup.AMBIENT_ONLY`
         shows plain albedo.
@@ -337,7 +337,7 @@ def render_models(models, *, width: int = 480, height: int = 480, camera: Camera
     width = _int_option(width, "width", 1, _MAX_SIDE)
     height = _int_option(height, "height", 1, _MAX_SIDE)
     s = _int_option(supersample, "supersample", 1, 4)
-    if shading not in SHADINGS:
+    if shading is not None and shading not in SHADINGS:
         raise RenderError(f"shading={shading!r} is not a shading mode.", f"Use one of {SHADINGS}.")
     camera = DEFAULT_CAMERA if camera is None else camera
     if not isinstance(camera, Camera):
@@ -398,7 +398,8 @@ def render_models(models, *, width: int = 480, height: int = 480, camera: Camera
             albedo = _bilinear(tex, uv)
         else:
             albedo = np.broadcast_to(_PLAIN, (len(sel), 3))
-        toon = shading == "toon" or (getattr(m, "meta", None) or {}).get("shading") == "toon"
+        toon = shading == "toon" if shading is not None else \
+            (getattr(m, "meta", None) or {}).get("shading") == "toon"
         col = _light(albedo, N, P, np.asarray(camera.position, float), lights, toon)
         if wireframe:
             _, xy = _project(V, M, f, aspect, Ws, Hs)

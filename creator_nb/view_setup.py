@@ -59,6 +59,36 @@ class Camera:
         d = np.array([np.cos(el) * np.sin(az), np.sin(el), np.cos(el) * np.cos(az)])
         return replace(self, position=tuple(t + r * d), up=(0.0, 1.0, 0.0))
 
+    def fit(self, models, margin: float = 1.08, aspect: float = 1.0) -> "Camera":
+        """This camera, moved along its view direction to frame the models' bounding sphere.
+
+        Parameters
+        ----------
+        models : Model, list of Model, Scene, or (n, 3) array of points
+        margin : float
+            Empty space around the models (1 = the sphere touches the frame).
+        aspect : float
+            Width / height of the picture (the narrower side decides).
+        """
+        if hasattr(models, "models") and not hasattr(models, "V"):
+            models = models.models
+        if hasattr(models, "V"):
+            models = [models]
+        if isinstance(models, np.ndarray):
+            P = np.asarray(models, float).reshape(-1, 3)
+        else:
+            P = np.vstack([np.asarray(m.V, float) for m in models] or [np.zeros((1, 3))])
+        lo, hi = P.min(axis=0), P.max(axis=0)
+        centre = (lo + hi) / 2
+        radius = max(float(np.linalg.norm(P - centre, axis=1).max()), 1e-9)
+        half = np.radians(self.fov) / 2
+        half = min(half, np.arctan(np.tan(half) * aspect))
+        dist = margin * radius / np.sin(half)
+        d = np.asarray(self.position, float) - np.asarray(self.target, float)
+        d = d / np.linalg.norm(d)
+        return replace(self, target=tuple(centre), position=tuple(centre + dist * d),
+                       near=max(min(self.near, dist / 100), 1e-4), far=max(self.far, 3 * dist))
+
     def view_matrix(self) -> np.ndarray:
         """(4, 4) world -> camera matrix (camera looks down its -z axis)."""
         p, t = np.asarray(self.position, float), np.asarray(self.target, float)

@@ -171,6 +171,11 @@ def test_wireframe_draws_edges_and_toon_differs(bear):
     assert not ((plain[..., :3] == [255, 0, 255]).all(-1)).any()
     toon = render_models(bear, camera=cam, width=160, height=160, supersample=1, shading="toon")
     assert (toon[..., 3] == plain[..., 3]).all() and (toon != plain).any()
+    # a model that asks for toon (MagicToon's regions) gets it by default, as in the viewport
+    tooned = Model(V=bear.V, F=bear.F, UV=bear.UV, texture=bear.texture, meta={"shading": "toon"})
+    assert (render_models(tooned, camera=cam, width=160, height=160, supersample=1) == toon).all()
+    assert (render_models(tooned, camera=cam, width=160, height=160, supersample=1, shading="lambert")
+            == plain).all()
 
 
 def test_several_models_and_a_scene(bear):
