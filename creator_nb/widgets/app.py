@@ -2,10 +2,10 @@
 from __future__ import annotations
 
 import html
+import logging
 import os
 import tempfile
 import time
-import traceback
 
 import ipywidgets as W
 
@@ -17,6 +17,10 @@ from .sketch_canvas import SketchCanvas
 from .viewport import Viewport
 
 __all__ = ["CreatorApp", "DETAIL_LEVELS"]
+
+#: Unexpected errors (bugs, not bad input) go here with their traceback, for bug reports;
+#: the user sees a friendly status line. A child of the package logger "creator_nb".
+log = logging.getLogger(__name__)
 
 #: The detail menu: label -> approximate vertex count of the model.
 DETAIL_LEVELS = {"coarse (1k)": 1000, "normal (3k)": 3000, "fine (10k)": 10000, "very fine (50k)": 50000}
@@ -140,6 +144,11 @@ class CreatorApp(W.VBox):
         except CreatorError as exc:
             self._set_status("⚠ " + html.escape(exc.user_message()), "error")
             return False
+        except Exception as exc:  # a bug: log it, keep the UI friendly
+            log.exception("Saving the scene to %r failed unexpectedly", str(path))
+            self._set_status(f"⚠ Something went wrong while saving ({html.escape(type(exc).__name__)}). "
+                             "Your work is still here; try another file name.", "error")
+            return False
         self._set_status(f"Saved the scene to {html.escape(str(written))}.", "ok")
         return True
 
@@ -150,6 +159,11 @@ class CreatorApp(W.VBox):
             loaded = Scene.load(path)
         except CreatorError as exc:
             self._set_status("⚠ " + html.escape(exc.user_message()), "error")
+            return False
+        except Exception as exc:  # a bug: log it, keep the UI friendly
+            log.exception("Opening the scene file %r failed unexpectedly", str(path))
+            self._set_status(f"⚠ Something went wrong while opening the file ({html.escape(type(exc).__name__)}). "
+                             "Your drawing is kept.", "error")
             return False
         self.scene.replace_with(loaded)
         self._set_status(f"Opened {html.escape(str(path))}: {len(loaded.strokes)} strokes, "
@@ -196,8 +210,10 @@ class CreatorApp(W.VBox):
             self._set_status("⚠ " + html.escape(exc.user_message()), "error")
             self.sketch.mark(exc.where)   # circle the place the error points at
             return False
-        except Exception as exc:  # never a traceback in the UI; keep it for a bug report
-            self._last_traceback = traceback.format_exc()
+        except Exception as exc:  # never a traceback in the UI; log it for a bug report
+            log.exception("Make 3D failed unexpectedly on %d strokes (detail %r, shape %r, thickness %s)",
+                          len(self.scene.strokes), self.detail.value, self.inflation.value,
+                          self.thickness.value)
             self._set_status("⚠ Something went wrong while making the model "
                              f"({html.escape(type(exc).__name__)}). Your drawing is kept; "
                              "try redrawing the outline.", "error")
