@@ -78,10 +78,36 @@ class CreatorApp(W.VBox):
                            self.example, self.file_name, self.save_button, self.open_upload],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
         right = W.VBox([self.viewport] + ([self.region_picker] if self.region_picker else []))
-        super().__init__([controls, W.HBox([self.inputs, right]),
+        super().__init__([controls, self._panes(self.inputs, right),
                           W.HBox([self.progress, self.status_line], layout=W.Layout(align_items="center"))],
                          **kwargs)
         self.add_class("creator-app")
+
+    # -- layout ----------------------------------------------------------------
+    #: The drawing pane never gets narrower than this (px); below it the panes stack.
+    MIN_SKETCH_WIDTH = 300
+    #: Tab borders and padding around the drawing (px).
+    TAB_CHROME = 34
+
+    def _panes(self, left: W.Widget, right: W.Widget) -> W.Box:
+        """The input tabs and the 3-D view side by side where the cell is wide enough, else stacked.
+
+        The drawing canvas scales down with its pane (ipycanvas maps pointer
+        positions back to canvas pixels, so strokes land where they are drawn);
+        the 3-D view keeps its size and moves under the drawing when both do not
+        fit, so nothing is cut off in a narrow notebook cell or in Voila.
+        """
+        w = self.scene.canvas_width
+        canvas = self.sketch.canvas.layout
+        canvas.width, canvas.height, canvas.max_width = "100%", "auto", f"{w}px"
+        left.layout = W.Layout(flex=f"1 1 {min(w, 2 * self.MIN_SKETCH_WIDTH) - 120}px",
+                               min_width=f"{self.MIN_SKETCH_WIDTH}px", max_width=f"{w + self.TAB_CHROME}px",
+                               margin="0 12px 8px 0")
+        right.layout = W.Layout(flex="0 0 auto", max_width="100%", margin="0 0 8px 0")
+        panes = W.Box([left, right], layout=W.Layout(display="flex", flex_flow="row wrap",
+                                                      align_items="flex-start", width="100%"))
+        panes.add_class("creator-panes")
+        return panes
 
     @classmethod
     def with_example(cls, name: str = "bear", make: bool = False) -> "CreatorApp":
