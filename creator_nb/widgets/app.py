@@ -84,10 +84,14 @@ class CreatorApp(W.VBox):
         self.add_class("creator-app")
 
     # -- layout ----------------------------------------------------------------
-    #: The drawing pane never gets narrower than this (px); below it the panes stack.
+    #: Below this width (px) of the drawing pane, the 3-D view moves under the drawing.
+    SIDE_BY_SIDE_WIDTH = 420
+    #: The drawing pane never gets narrower than this (px).
     MIN_SKETCH_WIDTH = 300
     #: Tab borders and padding around the drawing (px).
     TAB_CHROME = 34
+    #: The drawing's toolbar on one row (px); the pane grows to this where there is room.
+    TOOLBAR_WIDTH = 650
 
     def _panes(self, left: W.Widget, right: W.Widget) -> W.Box:
         """The input tabs and the 3-D view side by side where the cell is wide enough, else stacked.
@@ -100,8 +104,9 @@ class CreatorApp(W.VBox):
         w = self.scene.canvas_width
         canvas = self.sketch.canvas.layout
         canvas.width, canvas.height, canvas.max_width = "100%", "auto", f"{w}px"
-        left.layout = W.Layout(flex=f"1 1 {min(w, 2 * self.MIN_SKETCH_WIDTH) - 120}px",
-                               min_width=f"{self.MIN_SKETCH_WIDTH}px", max_width=f"{w + self.TAB_CHROME}px",
+        left.layout = W.Layout(flex=f"1 1 {min(w + self.TAB_CHROME, self.SIDE_BY_SIDE_WIDTH)}px",
+                               min_width=f"{self.MIN_SKETCH_WIDTH}px",
+                               max_width=f"{max(w, self.TOOLBAR_WIDTH) + self.TAB_CHROME}px",
                                margin="0 12px 8px 0")
         right.layout = W.Layout(flex="0 0 auto", max_width="100%", margin="0 0 8px 0")
         panes = W.Box([left, right], layout=W.Layout(display="flex", flex_flow="row wrap",
