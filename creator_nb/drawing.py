@@ -1,12 +1,19 @@
 """MagicToon's model creator: a photo of a paper drawing -> one textured model per region.
 
-Sec. 4.1 (segmentation), 4.2 (mesh generation) and the Merge of 4.3 of
-magictoon_paper.txt. The steps:
+Sec. 4.1 (segmentation), 4.2 (mesh generation) and the Merge of 4.3 of Feng et al.,
+"MagicToon: A 2D-to-3D Creative Cartoon Modeling System with Mobile AR". The steps:
 
 1. :func:`creator_nb.io.image.load_drawing`: any image input, EXIF upright, 600 px high.
-2. :func:`creator_nb.algorithms.segment.segment`: the maps of Fig. 3 a-d.
-3. per region: :func:`creator_nb.algorithms.regions.region_loops` (outer boundary only by
-   default), enlarged by 1.08 about its centroid, then the foundation's
+2. segmentation, by one of :data:`METHODS`:
+
+   * ``"character"`` (default): :func:`creator_nb.algorithms.character_regions.segment_character`,
+     the whole character as a person sees it (every enclosed area, the lines, open strokes
+     such as stick limbs as parts of their own, attached to the body), MagicToon's regions
+     inside it;
+   * ``"magictoon"``: :func:`creator_nb.algorithms.segment.segment`, the paper's pipeline
+     (the maps of Fig. 3 a-d; regions stop at the outline, meshes enlarged by 1.08).
+3. per region: :func:`creator_nb.algorithms.regions.piece_loops` (outer boundaries only by
+   default), enlarged about its centroid (paper: 1.08), then the foundation's
    :func:`creator_nb.modeling.model_from_loops` (conforming CDT with an area-dependent
    maximum-area constraint, circular inflation with a local radius, Laplacian smoothing,
    the drawing as front and back texture), all regions in one shared :class:`Frame`.
@@ -21,23 +28,71 @@ import warnings
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from PIL import Image, ImageDraw
+from skimage.draw import polygon as _polygon
 
+from .algorithms import character_regions as _character
 from .algorithms import regions as _regions
 from .algorithms import segment as _segment
+from .algorithms.masks import label_map as _label_map
+from .algorithms.merge import merge_regions as _merge_regions
 from .errors import CreatorError, ModelingError, SegmentationError
 from .io.image import DrawingImage, load_drawing
 from .modeling import Frame, model_from_loops
 
-__all__ = ["DrawingResult", "from_drawing", "merge", "max_area_for_region", "synthetic_drawing", "TABLE2_STEPS"]
+__all__ = ["DrawingResult", "from_drawing", "merge", "max_area_for_region", "synthetic_drawing", "TABLE2_STEPS",
+           "METHODS"]
 
 #: The columns of the paper's Table 2.
 TABLE2_STEPS = ("segmentation", "triangulation", "inflation", "total")
 
-_SEGMENT_OPTIONS = ("mode", "block_size", "sat_offset", "dark_offset", "dark_margin",
-                    "outlier_saturation", "close_size", "open_size", "dilate_size", "min_area",
-                    "max_width_iterations", "close_regions", "min_outline_fraction", "bridge",
-                    "width_method", "cover_outline")
+#: Segmentation methods of :func:`from_drawing`.
+METHODS = ("character", "magictoon")
+
+#: MagicToon's segmentation options (both methods) and their checks: (kind, low, high).
+_SEGMENT_OPTIONS = {
+    "mode": ("choice", _segment.MODES), "block_size": ("int", 3, 1001), "sat_offset": ("float", 0, 1),
+    "dark_offset": ("float", 0, 1), "dark_margin": ("float", 0, 1), "outlier_saturation": ("float", 0, 1),
+    "close_size": ("int", 0, 51), "open_size": ("int", 0, 51), "dilate_size": ("int", 0, 51),
+    "min_area": ("int", 1, 100000), "max_width_iterations": ("int", 1, 100), "close_regions": ("bool",),
+    "min_outline_fraction": ("float", 0, 1), "bridge": ("ints", 0, 20),
+    "width_method": ("choice", ("distance", "thinning")), "cover_outline": ("bool",),
+}
+#: Options of the ``"character"`` method only.
+_CHARACTER_OPTIONS = {"part_min_area": ("int", 1, 100000), "contrast": ("float", 0.5, 128)}
+
+
+def _check_option(name, value, rule):
+    """The option's value, checked; a CreatorError naming the argument otherwise."""
+    kind = rule[0]
+
+    def bad(what):
+        return CreatorError(f"from_drawing: {name}={value!r} is not valid: {what}.",
+                            hint=f"Give {name} as {what}.")
+
+    if kind == "choice":
+        if not isinstance(value, str) or value not in rule[1]:
+            raise bad(f"one of {list(rule[1])}")
+        return value
+    if kind == "bool":
+        if not isinstance(value, (bool, np.bool_)):
+            raise bad("True or False")
+        return bool(value)
+    lo, hi = rule[1], rule[2]
+    if kind == "ints":   # one radius or a sequence of radii
+        vals = [value] if np.isscalar(value) and not isinstance(value, str) else value
+        if isinstance(vals, (str, bytes, dict)) or not hasattr(vals, "__iter__"):
+            raise bad(f"an integer from {lo} to {hi} or a list of them")
+        out = [_check_option(name, v, ("int", lo, hi)) for v in vals]
+        if not out:
+            raise bad(f"an integer from {lo} to {hi} or a list of them")
+        return out[0] if np.isscalar(value) else tuple(out)
+    if isinstance(value, (bool, np.bool_, str)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise bad(f"a number from {lo} to {hi}")
+    if kind == "int" and float(value) != int(value):
+        raise bad(f"an integer from {lo} to {hi}")
+    if not (np.isfinite(float(value)) and lo <= float(value) <= hi):
+        raise bad(f"a number from {lo} to {hi}")
+    return int(value) if kind == "int" else float(value)
 
 
 def max_area_for_region(area, density=3.0, minimum=2.0):
@@ -64,8 +119,8 @@ class DrawingResult:
     foreground : (H0, W0) bool
         The pixels the models cover together (their enlarged outer boundaries, minus holes
         when holes are on), in the input image's upright pixel frame.
-    loops : list of (k, 2) float
-        Each model's outer loop (working pixels, after enlargement).
+    loops : list of list of (k, 2) float
+        Each model's outer loops, one per piece (working pixels, after enlargement).
     holes : list of list of (j, 2) float
         Each model's hole loops (empty unless ``holes=True``).
     image : DrawingImage
@@ -81,6 +136,9 @@ class DrawingResult:
         Fig. 3 e-h of the last merge.
     warnings : list of str
     options : dict
+    kinds : list of str
+        Per model, ``"region"`` (an enclosed area and its outline) or ``"part"`` (an open
+        stroke or an unoutlined fill, attached to the region it touches).
     """
 
     models: list
@@ -95,11 +153,12 @@ class DrawingResult:
     merge_maps: object = None
     warnings: list = field(default_factory=list)
     options: dict = field(default_factory=dict)
+    kinds: list = field(default_factory=list)
 
     @property
     def labels(self):
-        """(H, W) int32 region map of ``masks`` (label i + 1 for model i)."""
-        return _segment.label_map(self.masks, self.image.shape)
+        """(H, W) int32 region map of ``masks`` (label i + 1 for model i; smaller masks on top)."""
+        return _label_map(self.masks, self.image.shape)
 
     @property
     def maps(self):
@@ -138,63 +197,75 @@ def _fail(exc: _segment.SegmentationFailure, image: DrawingImage):
     return SegmentationError(msg, hint=exc.hint, where=where)
 
 
-def _build_models(masks, rgb, opts, frame=None, name="drawing", start=0, clock=None, boxes=None):
-    """Loops and models for masks (``boxes``: their tight bounding boxes when known).
+def _build_models(masks, rgb, opts, frame=None, name="drawing", start=0, kinds=None):
+    """Loops and models for masks; every piece of a mask goes into its model.
 
-    Returns (kept masks, loops, holes, models, frame, timings in s).
+    ``kinds[i] == "part"`` (an open stroke) is modelled with the local-radius circular
+    inflation and not enlarged. Returns (kept indices, loops, holes, models, frame, timings in s).
     """
     t = {"boundaries": 0.0, "triangulate": 0.0, "inflate": 0.0, "smooth": 0.0, "texture": 0.0}
     t0 = time.perf_counter()
-    loops, holes = [], []
-    keep = []
+    loops, holes, keep = [], [], []
     for i, m in enumerate(masks):
-        box = boxes[i] if boxes is not None and i < len(boxes) else None
-        outer, hl = _regions.region_loops(m, holes=opts["holes"], min_hole_area=opts["min_area"], box=box)
-        if outer is None or len(outer) < 8 or abs(_regions.loop_area(outer)) < 4:
+        part = kinds is not None and i < len(kinds) and kinds[i] == _character.PART
+        outers, hl = _regions.piece_loops(m, holes=opts["holes"], min_area=opts["min_area"],
+                                          min_hole_area=opts["min_area"])
+        outers = [L for L in outers if len(L) >= 8 and abs(_regions.loop_area(L)) >= 4]
+        if not outers:
             continue
-        loops.append(_regions.enlarge_loop(outer, opts["enlarge"]))
+        f = 1.0 if part else opts["enlarge"]
+        if len(outers) == 1:
+            outers = [_regions.enlarge_loop(outers[0], f)]
+        else:   # pieces that do not touch: each about its own centroid, so they keep their places
+            outers = [_regions.enlarge_loop(L, f) for L in outers]
+        loops.append(outers)
         holes.append(hl)
         keep.append(i)
     t["boundaries"] = time.perf_counter() - t0
     if frame is None and loops:
-        frame = Frame.fit(np.vstack(loops))
+        frame = Frame.fit(np.vstack([L for Ls in loops for L in Ls]))
     h, w = rgb.shape[:2]
     models = []
-    for j, (i, L, hl) in enumerate(zip(keep, loops, holes)):
-        area = abs(_regions.loop_area(L))
-        lo = np.floor(L.min(axis=0)).astype(int) - 2
-        hi = np.ceil(L.max(axis=0)).astype(int) + 3
+    for j, (i, Ls, hl) in enumerate(zip(keep, loops, holes)):
+        part = kinds is not None and i < len(kinds) and kinds[i] == _character.PART
+        area = sum(abs(_regions.loop_area(L)) for L in Ls)
+        P = np.vstack(Ls)
+        lo = np.floor(P.min(axis=0)).astype(int) - 2
+        hi = np.ceil(P.max(axis=0)).astype(int) + 3
         rect = (max(lo[0], 0), max(lo[1], 0), min(hi[0], w), min(hi[1], h))
+        region = start + j + 1
         try:
             model = model_from_loops(
-                [L], rgb, holes=hl, name=f"{name}-region{start + j + 1}",
+                Ls, rgb, holes=hl, name=f"{name}-region{region}",
                 max_area=max_area_for_region(area, opts["density"]),
-                inflation=opts["inflation"], thickness=opts["thickness"],
+                inflation="circular" if part else opts["inflation"], thickness=opts["thickness"],
                 smooth_iterations=opts["smooth_iterations"], frame=frame, texture_rect=rect)
         except CreatorError as exc:
-            raise ModelingError(f"Region {start + j + 1} could not be meshed: {exc.message}",
+            raise ModelingError(f"Region {region} could not be meshed: {exc.message}",
                                 hint=exc.hint or "Merge it with a neighbour or redraw its outline.",
-                                where=tuple(L.mean(axis=0))) from None
+                                where=tuple(P.mean(axis=0))) from None
         for k, v in model.meta.get("timings", {}).items():
             t[k] = t.get(k, 0.0) + v
         meta = dict(model.meta)
-        meta.update({"source": "drawing", "region": start + j + 1, "shading": "toon",
-                     "region_area_px": float(masks[i].sum()), "enlarge": opts["enlarge"]})
+        meta.update({"source": "drawing", "region": region, "shading": "toon",
+                     "kind": _character.PART if part else _character.REGION,
+                     "region_area_px": float(masks[i].sum()), "enlarge": 1.0 if part else opts["enlarge"]})
         model.meta = meta
         models.append(model)
-    return [masks[i] for i in keep], loops, holes, models, frame, t
+    return keep, loops, holes, models, frame, t
 
 
 def _foreground(loops, holes, image: DrawingImage):
-    """(H0, W0) bool: the loops filled (holes cleared) in the input's pixel frame (PIL scanline fill)."""
+    """(H0, W0) bool: the loops filled (holes cleared) in the input's pixel frame (pixel centres inside)."""
     w0, h0 = image.input_size
-    canvas = Image.new("1", (int(w0), int(h0)), 0)
-    draw = ImageDraw.Draw(canvas)
-    for group, value in ((loops, 1), ([h for hl in holes for h in hl], 0)):
+    out = np.zeros((int(h0), int(w0)), bool)
+    outers = [L for Ls in loops for L in Ls]
+    for group, value in ((outers, True), ([h for hl in holes for h in hl], False)):
         for L in group:
             P = (np.asarray(L, float) + 0.5) / image.scale - 0.5  # pixel centres stay centres
-            draw.polygon([tuple(p) for p in P.tolist()], fill=value)
-    return np.asarray(canvas, dtype=bool)
+            rr, cc = _polygon(P[:, 1], P[:, 0], shape=out.shape)
+            out[rr, cc] = value
+    return out
 
 
 def _timings_ms(seg_s, t, load_s):
@@ -210,7 +281,45 @@ def _timings_ms(seg_s, t, load_s):
     return ms
 
 
-def from_drawing(image, *, holes=False, enlarge=1.08, density=3.0, inflation="circular",
+def _check_args(method, holes, enlarge, density, inflation, thickness, smooth_iterations, height,
+                name, progress, segment_options):
+    """The checked pipeline options; a CreatorError naming the argument otherwise."""
+    if not isinstance(method, str) or method not in METHODS:
+        raise CreatorError(f"from_drawing: method={method!r} is not valid.", hint=f"Use one of {list(METHODS)}.")
+    allowed = dict(_SEGMENT_OPTIONS, **(_CHARACTER_OPTIONS if method == "character" else {}))
+    bad = set(segment_options) - set(allowed)
+    if bad:
+        raise CreatorError(f"Unknown option(s) {sorted(bad)} for from_drawing (method={method!r}).",
+                           hint=f"Segmentation options are {sorted(allowed)}.")
+    seg = {k: _check_option(k, v, allowed[k]) for k, v in segment_options.items()}
+    if enlarge is None:
+        enlarge = 1.08 if method == "magictoon" else 1.0
+    opts = dict(
+        holes=_check_option("holes", holes, ("bool",)),
+        enlarge=_check_option("enlarge", enlarge, ("float", 1.0, 1.5)),
+        density=_check_option("density", density, ("float", 0.1, 20.0)),
+        inflation=_check_option("inflation", inflation, ("choice", ("circular", "circular-global", "linear"))),
+        thickness=_check_option("thickness", thickness, ("float", 0.05, 10.0)),
+        smooth_iterations=_check_option("smooth_iterations", smooth_iterations, ("int", 0, 100)),
+        height=_check_option("height", height, ("int", 64, 4000)),
+        name=name if isinstance(name, str) else None)
+    if opts["name"] is None:
+        raise CreatorError(f"from_drawing: name={name!r} is not valid.", hint="Give the models' name as text.")
+    if progress is not None and not callable(progress):
+        raise CreatorError("from_drawing: progress must be a function progress(fraction, step).",
+                           hint="Pass a callable or None.")
+    return opts, seg
+
+
+def _too_many_specks(masks, shape):
+    """True when the regions look like noise: dozens of regions, nearly all speck-sized."""
+    if len(masks) < 25:
+        return False
+    areas = np.array([int(m.sum()) for m in masks])
+    return bool(np.median(areas) < 2e-4 * shape[0] * shape[1] and areas.max() < 0.02 * shape[0] * shape[1])
+
+
+def from_drawing(image, *, method="character", holes=False, enlarge=None, density=3.0, inflation="circular",
                  thickness=1.0, smooth_iterations=6, height=600, name="drawing",
                  progress=None, **segment_options) -> DrawingResult:
     """Textured 3D models of a paper drawing's regions (MagicToon Sec. 4.1-4.2).
@@ -218,17 +327,24 @@ def from_drawing(image, *, holes=False, enlarge=1.08, density=3.0, inflation="ci
     Parameters
     ----------
     image : path, bytes, (H, W[, 3|4]) array, PIL image or FileUpload widget/value
-        A photo of the drawing (PNG, JPEG, ...; EXIF orientation honoured).
+        A photo of the drawing (PNG, JPEG, ...; EXIF orientation honoured; uint8, uint16 or
+        float arrays in [0, 1]).
+    method : {"character", "magictoon"}
+        ``"character"`` (default): the whole character as a person sees it: every enclosed
+        region with its outline, and open strokes (stick limbs, hair, antennae) as thin parts
+        of their own, attached to the region they touch. ``"magictoon"``: the paper's pipeline
+        (regions stop at the outline; Fig. 3).
     holes : bool
         Keep regions' holes (default: outer boundaries only, as the paper).
-    enlarge : float
-        Scale each region's boundary about its centroid (paper: 1.08) to close the gaps
-        that outline removal leaves between neighbouring regions.
+    enlarge : float, optional
+        Scale each region's boundary about its centroid (paper: 1.08, the default of
+        ``"magictoon"``, closing the gaps outline removal leaves; ``"character"``: 1.0, since
+        its regions already cover the outline).
     density : float
         Mesh density: the maximum-area constraint is ``sqrt(region area) / density`` px^2.
     inflation : {"circular", "circular-global", "linear"}
         Circular mapping (Eq. 1-2) with a local radius, the paper's global-radius version,
-        or the linear distance of Fig. 5b.
+        or the linear distance of Fig. 5b. Parts (open strokes) always use the local radius.
     thickness : float
         Multiplies the inflation height.
     smooth_iterations : int
@@ -239,8 +355,10 @@ def from_drawing(image, *, holes=False, enlarge=1.08, density=3.0, inflation="ci
         Models are named ``f"{name}-region{i}"``.
     progress : callable(fraction, step), optional
     **segment_options
-        Passed to :func:`creator_nb.algorithms.segment.segment` (``mode="auto" |
-        "saturation" | "darkness"``, ``min_area=50``, ``bridge=(0, 2, 4, 6)``, ...).
+        MagicToon's segmentation options, passed to :func:`creator_nb.algorithms.segment.segment`
+        (``mode="auto" | "saturation" | "darkness"``, ``min_area=50``, ``bridge=(0, 2, 4, 6)``,
+        ...); with ``method="character"`` also ``part_min_area`` and ``contrast`` (see
+        :func:`creator_nb.algorithms.character_regions.segment_character`).
 
     Returns
     -------
@@ -248,44 +366,50 @@ def from_drawing(image, *, holes=False, enlarge=1.08, density=3.0, inflation="ci
 
     Raises
     ------
+    CreatorError
+        An option is not valid (the message names it).
     ImageError
         The input is not a usable image.
     SegmentationError
-        Blank page, too little contrast, or no closed outline (``where`` points at the gap,
-        in the input's pixels).
+        Blank page, no drawing, noise, too little contrast, or (``"magictoon"``) no closed
+        outline (``where`` points at the gap, in the input's pixels).
     """
-    bad = set(segment_options) - set(_SEGMENT_OPTIONS)
-    if bad:
-        raise CreatorError(f"Unknown option(s) {sorted(bad)} for from_drawing.",
-                           hint=f"Segmentation options are {list(_SEGMENT_OPTIONS)}.")
-    if not (1.0 <= float(enlarge) <= 1.5):
-        raise CreatorError(f"enlarge={enlarge} is out of range.", hint="Use a factor between 1 and 1.5 (paper: 1.08).")
+    opts, seg_opts = _check_args(method, holes, enlarge, density, inflation, thickness, smooth_iterations,
+                                 height, name, progress, segment_options)
     t0 = time.perf_counter()
-    img = load_drawing(image, height=height)
+    img = load_drawing(image, height=opts["height"])
     t1 = time.perf_counter()
     if progress:
         progress(0.1, "load")
     try:
-        seg = _segment.segment(img.rgb, **segment_options)
+        if method == "character":
+            paper = {k: v for k, v in seg_opts.items() if k not in _CHARACTER_OPTIONS}
+            extra = {k: v for k, v in seg_opts.items() if k in _CHARACTER_OPTIONS}
+            seg = _character.segment_character(img.rgb, **extra, **paper)
+        else:
+            seg = _segment.segment(img.rgb, **seg_opts)
     except _segment.SegmentationFailure as exc:
         raise _fail(exc, img) from None
+    if _too_many_specks(seg.masks, img.rgb.shape[:2]):
+        raise SegmentationError(
+            f"The picture looks like noise or texture ({len(seg.masks)} speck-sized regions), not a drawing.",
+            hint="Photograph a drawing on plain paper, filling most of the picture, in even light.")
     t2 = time.perf_counter()
     if progress:
         progress(0.3, "segmentation")
     notes = []
-    if seg.bridge:
+    if seg.bridge and method == "magictoon":
         pts = ", ".join(f"({x / img.scale:.0f}, {y / img.scale:.0f})" for x, y in seg.gaps[:3])
         notes.append(f"The outline has gaps (up to {2 * seg.bridge} px at 600 px high)"
                      + (f" near {pts}" if pts else "") + "; they were bridged. "
                      "Close them on paper for cleaner regions.")
-    if seg.mode == "darkness" and segment_options.get("mode", "auto") == "auto":
+    if seg.mode == "darkness" and seg_opts.get("mode", "auto") == "auto":
         notes.append("The saturation route found no closed outline; darkness contrast was used "
                      "(pencil or plain ink).")
-    opts = dict(holes=bool(holes), enlarge=float(enlarge), density=float(density), inflation=inflation,
-                thickness=float(thickness), smooth_iterations=int(smooth_iterations),
-                min_area=int(seg.params["min_area"]), name=name)
-    masks, loops, hole_loops, models, frame, t = _build_models(seg.masks, img.rgb, opts, name=name,
-                                                               boxes=seg.boxes or None)
+    opts["min_area"] = int(seg.params.get("min_area", 50))
+    kinds = list(seg.kinds) if seg.kinds else [_character.REGION] * len(seg.masks)
+    keep, loops, hole_loops, models, frame, t = _build_models(seg.masks, img.rgb, opts, name=opts["name"],
+                                                              kinds=kinds)
     if not models:
         raise SegmentationError("No region is large enough to make a model.",
                                 hint="Draw bigger closed shapes, or photograph the drawing closer.")
@@ -297,17 +421,50 @@ def from_drawing(image, *, holes=False, enlarge=1.08, density=3.0, inflation="ci
     timings = _timings_ms(t2 - t1, t, t1 - t0)
     if progress:
         progress(1.0, "done")
-    return DrawingResult(models=models, masks=masks, foreground=fg, loops=loops, holes=hole_loops,
-                         image=img, segmentation=seg, frame=frame, timings=timings,
-                         warnings=notes, options={**opts, **segment_options})
+    return DrawingResult(models=models, masks=[seg.masks[i] for i in keep], foreground=fg, loops=loops,
+                         holes=hole_loops, image=img, segmentation=seg, frame=frame, timings=timings,
+                         warnings=notes, options={**opts, **seg_opts, "method": method},
+                         kinds=[kinds[i] for i in keep])
+
+
+def _with_region(model, region):
+    """``model`` itself when it already has region number ``region``, else a copy that has it."""
+    if model.meta.get("region") == region:
+        return model
+    kw = {k: getattr(model, k) for k in model.trait_names()
+          if not k.startswith("_") and getattr(model, k) is not None}
+    kw["meta"] = {**model.meta, "region": region}
+    return type(model)(**kw)
+
+
+def _region_ids(regions, n):
+    """Checked, distinct 1-based region numbers; a CreatorError naming ``regions`` otherwise."""
+    if isinstance(regions, (str, bytes, dict)) or not hasattr(regions, "__iter__"):
+        raise CreatorError(f"merge: regions={regions!r} is not a list of region numbers.",
+                           hint=f"Give region numbers from 1 to {n}, e.g. merge(result, [1, 2]).")
+    ids = []
+    for r in regions:
+        if isinstance(r, (bool, np.bool_)) or not isinstance(r, (int, np.integer, float, np.floating)) \
+                or not float(r).is_integer():
+            raise CreatorError(f"merge: regions contains {r!r}, which is not a region number.",
+                               hint=f"Give region numbers from 1 to {n}.")
+        r = int(r)
+        if not 1 <= r <= n:
+            raise SegmentationError(f"There is no region {r}.", hint=f"Regions are numbered 1 to {n}.")
+        if r not in ids:
+            ids.append(r)
+    return ids
 
 
 def merge(result: DrawingResult, regions=None, *, path=None) -> DrawingResult:
     """Merge regions into one region and one model (MagicToon Sec. 4.3, Fig. 3 e-h).
 
+    Regions that do not touch become one model with several pieces.
+
     Parameters
     ----------
     result : DrawingResult
+        Left unchanged (its models, masks and region numbers).
     regions : sequence of int, optional
         1-based region numbers (``result.labels`` values; model ``i`` is region ``i + 1``).
     path : (k, 2) float array, optional
@@ -317,66 +474,74 @@ def merge(result: DrawingResult, regions=None, *, path=None) -> DrawingResult:
     -------
     DrawingResult
         A new result: the merged model replaces the first merged region's model, the other
-        models are reused unchanged (same frame), ``merge_maps`` holds Fig. 3 e-h.
+        models are reused (renumbered copies where their number changes; same frame),
+        ``merge_maps`` holds Fig. 3 e-h.
 
     Raises
     ------
+    CreatorError
+        ``regions`` or ``path`` is not valid.
     SegmentationError
         Fewer than two regions selected.
     """
+    if not isinstance(result, DrawingResult):
+        raise CreatorError(f"merge: result must be what from_drawing returned, not {type(result).__name__}.",
+                           hint="Call merge(from_drawing(photo), [1, 2]).")
     if (regions is None) == (path is None):
         raise CreatorError("Give either the regions to merge or a drag path.",
                            hint="For example merge(result, [1, 2]) or merge(result, path=[(x0, y0), (x1, y1)]).")
     n = len(result.models)
     if path is not None:
-        ids = _regions.regions_on_path(result.labels, path)
+        try:
+            P = np.asarray(path, dtype=float).reshape(-1, 2)
+        except (TypeError, ValueError):
+            raise CreatorError("merge: path must be a list of (x, y) points.",
+                               hint="For example path=[(10, 20), (200, 240)].") from None
+        if not np.all(np.isfinite(P)):
+            raise CreatorError("merge: path contains NaN or infinite points.", hint="Give finite (x, y) points.")
+        ids = _regions.regions_on_path(result.labels, P)
     else:
-        ids = []
-        for r in regions:
-            r = int(r)
-            if not 1 <= r <= n:
-                raise SegmentationError(f"There is no region {r}.", hint=f"Regions are numbered 1 to {n}.")
-            if r not in ids:
-                ids.append(r)
+        ids = _region_ids(regions, n)
     if len(ids) < 2:
         where = None
-        if path is not None and len(np.asarray(path).reshape(-1, 2)):
-            where = tuple(result.image.to_input(np.asarray(path, float).reshape(-1, 2)[:1])[0])
+        if path is not None and len(P):
+            where = tuple(result.image.to_input(P[:1])[0])
         raise SegmentationError("Select at least two regions to merge.",
                                 hint="Drag across two or more regions of the drawing.", where=where)
     seg = result.segmentation
     t0 = time.perf_counter()
-    mm = _segment.merge_regions([result.masks[i - 1] for i in ids], seg.outline, seg.width)
+    mm = _merge_regions([result.masks[i - 1] for i in ids], seg.outline, seg.width)
     t1 = time.perf_counter()
     opts = dict(result.options)
+    opts.setdefault("min_area", 50)
+    first = min(ids) - 1
     _, loops, hl, models, _, t = _build_models([mm.region], result.image.rgb, opts,
                                                frame=result.frame, name=opts.get("name", "drawing"),
-                                               start=min(ids) - 1)
+                                               start=first)
     if not models:
         raise SegmentationError("The merged region could not be traced.", hint="Try merging other regions.")
-    first = min(ids) - 1
     drop = {i - 1 for i in ids}
-    new_models, new_masks, new_loops, new_holes = [], [], [], []
+    kinds = result.kinds or [_character.REGION] * n
+    new_models, new_masks, new_loops, new_holes, new_kinds = [], [], [], [], []
     for i in range(n):
         if i == first:
             new_models.append(models[0])
             new_masks.append(mm.region)
             new_loops.append(loops[0])
             new_holes.append(hl[0])
+            new_kinds.append(_character.REGION)
         elif i not in drop:
             new_models.append(result.models[i])
             new_masks.append(result.masks[i])
             new_loops.append(result.loops[i])
             new_holes.append(result.holes[i])
-    for k, m in enumerate(new_models):  # renumber so model k is region k + 1
-        meta = dict(m.meta)
-        meta["region"] = k + 1
-        m.meta = meta
+            new_kinds.append(kinds[i])
+    new_models = [_with_region(m, k + 1) for k, m in enumerate(new_models)]   # model k is region k + 1
     fg = _foreground(new_loops, new_holes, result.image)
     timings = dict(result.timings)
     timings["merge"] = 1000 * (t1 - t0) + 1000 * sum(t.values())
     return replace(result, models=new_models, masks=new_masks, loops=new_loops, holes=new_holes,
-                   foreground=fg, merge_maps=mm, timings=timings)
+                   foreground=fg, merge_maps=mm, timings=timings, kinds=new_kinds)
 
 
 def synthetic_drawing(seed=0, *, style="colour", size=(600, 520), line=7, gap=0, noise=6.0):

@@ -2,6 +2,7 @@
 
 * :func:`region_loops` traces a region mask's extreme outer boundary (and, optionally, its
   holes) with ``skimage.measure.find_contours``, in pixel coordinates (x right, y down).
+* :func:`piece_loops` traces every piece of a mask (a merged region whose parts do not touch).
 * :func:`enlarge_loop` scales a loop about its area centroid (the paper's 1.08 against gaps).
 * :func:`regions_on_path` lists the regions a drag path crosses, in the order it meets them.
 
@@ -13,10 +14,10 @@ import numpy as np
 from scipy import ndimage as ndi
 from skimage.measure import find_contours
 
-from .segment import _bbox
-from .segment import fill_holes as _fill_holes
+from .masks import bbox as _bbox
+from .masks import fill_holes as _fill_holes
 
-__all__ = ["region_loops", "loop_area", "enlarge_loop", "regions_on_path"]
+__all__ = ["region_loops", "piece_loops", "loop_area", "enlarge_loop", "regions_on_path"]
 
 
 def loop_area(L):
@@ -91,6 +92,47 @@ def region_loops(mask, holes=False, min_hole_area=50, box=None):
                 if L is not None and len(L) >= 4:
                     hole_loops.append(L + shift + np.array([sl[1].start, sl[0].start], float))
     return outer, hole_loops
+
+
+def piece_loops(mask, holes=False, min_area=50, min_hole_area=50):
+    """Outer boundary (and optionally holes) of every piece of a mask of at least ``min_area`` px.
+
+    Parameters
+    ----------
+    mask : (H, W) bool
+    holes : bool
+    min_area, min_hole_area : int
+        Smaller pieces (8-connected) and holes are left out; the largest piece is always kept.
+
+    Returns
+    -------
+    outers : list of (k, 2) float arrays
+        Pixels (x right, y down), largest piece first; empty for an empty mask.
+    hole_loops : list of (j, 2) float arrays
+    """
+    mask = np.asarray(mask, bool)
+    box = _bbox(mask)
+    if box is None:
+        return [], []
+    lab, n = ndi.label(mask[box], structure=np.ones((3, 3), bool))
+    sizes = np.bincount(lab.ravel())
+    sizes[0] = 0
+    order = [int(i) for i in np.argsort(-sizes) if sizes[i] > 0]
+    objects = ndi.find_objects(lab)
+    outers, hole_loops = [], []
+    for rank, i in enumerate(order):
+        if rank and sizes[i] < min_area:
+            break
+        sl = objects[i - 1]
+        sub = np.zeros(mask.shape, bool)
+        sub[box][sl] = (lab[sl] == i)
+        full_box = (slice(box[0].start + sl[0].start, box[0].start + sl[0].stop),
+                    slice(box[1].start + sl[1].start, box[1].start + sl[1].stop))
+        outer, hl = region_loops(sub, holes=holes, min_hole_area=min_hole_area, box=full_box)
+        if outer is not None:
+            outers.append(outer)
+            hole_loops += hl
+    return outers, hole_loops
 
 
 def enlarge_loop(L, factor, center=None):

@@ -1,0 +1,193 @@
+"""The character's silhouette in a photo of a paper drawing: every enclosed area, the lines, open strokes.
+
+:func:`animated_drawings_mask` is the segmentation of Smith et al., "A Method for Animating
+Children's Drawings of the Human Figure" (AnimatedDrawings, ACM TOG 2023), redone with
+scikit-image: an adaptive mean threshold of the darkest colour channel, a morphological
+closing and a dilation (3x3, two iterations each), a fill from the picture's border, and the
+largest component. It is the reference the benchmark compares against.
+
+:func:`ink_map` and :func:`character_mask` are the same idea made robust for the default
+pipeline: the threshold works on a slightly smoothed darkest channel with a contrast floor
+scaled to the paper's noise (pencil, blue ball pen, crayon, marker all darken the darkest
+channel), the dilation that bridges gaps is taken back after the fill (so lines keep their
+width and stick limbs stay thin), and separate parts near the main one (a halo, a detached
+hand) are kept. A page with no drawing, pure noise, or a blurred photo raises
+:class:`~creator_nb.algorithms.masks.SegmentationFailure`.
+
+Pure numpy / scipy.ndimage / scikit-image.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage as ndi
+from skimage.filters import threshold_local
+from skimage.morphology import closing, dilation, erosion, footprint_rectangle
+
+from .masks import SegmentationFailure, close, dilate, erode, fill_holes
+
+__all__ = ["darkest_channel", "animated_drawings_mask", "ink_map", "character_mask", "NOT_A_DRAWING"]
+
+#: Failure hint shared by the "no drawing here" cases.
+NOT_A_DRAWING = ("Photograph a drawing on plain paper, filling most of the picture, in even light; "
+                 "draw with a pencil or pen that shows clearly.")
+
+
+def darkest_channel(rgb):
+    """(H, W) uint8: the minimum over R, G, B (dark for any ink colour, bright for paper)."""
+    rgb = np.asarray(rgb)
+    if rgb.ndim != 3 or rgb.shape[2] < 3 or min(rgb.shape[:2]) < 8:
+        raise SegmentationFailure(f"Segmentation needs an (H, W, 3) RGB picture, got shape {rgb.shape}.",
+                                  hint="Load the picture with creator_nb.io.image.load_drawing first.")
+    return rgb[..., :3].min(axis=2)
+
+
+def _square(radius):
+    return footprint_rectangle((2 * radius + 1, 2 * radius + 1))
+
+
+def _largest(mask):
+    lab, n = ndi.label(mask, structure=np.ones((3, 3), bool))
+    if n == 0:
+        return mask.copy()
+    sizes = np.bincount(lab.ravel())
+    sizes[0] = 0
+    return lab == int(np.argmax(sizes))
+
+
+def animated_drawings_mask(rgb, *, block_size=115, offset=8, close_radius=2, dilate_radius=2):
+    """AnimatedDrawings' character mask, redone with scikit-image.
+
+    Parameters
+    ----------
+    rgb : (H, W, 3) uint8
+        The drawing (AnimatedDrawings runs it on the character's bounding-box crop).
+    block_size : int
+        Adaptive-threshold window (odd), px.
+    offset : float
+        A pixel is ink when its darkest channel is at least ``offset`` levels below the window mean.
+    close_radius, dilate_radius : int
+        Square radii of the closing and the dilation (3x3 applied twice = radius 2).
+
+    Returns
+    -------
+    (H, W) bool
+        The largest border-unreachable component (empty when there is no ink).
+    """
+    g = darkest_channel(rgb).astype(np.float64)
+    t = threshold_local(g, block_size, method="mean", offset=offset, mode="nearest")
+    ink = g <= t
+    ink = closing(ink, _square(close_radius))
+    ink = dilation(ink, _square(dilate_radius))
+    return fill_holes(_largest(fill_holes(ink)))
+
+
+def ink_map(rgb, *, block_size=None, contrast=None, smooth=1.0):
+    """Pixels darker than the paper around them: the drawn lines and fills.
+
+    Parameters
+    ----------
+    rgb : (H, W, 3) uint8
+    block_size : int, optional
+        Adaptive-threshold window (default: a twentieth of the picture height, odd, as
+        MagicToon's; small enough that soft shadows and uneven light stay below the contrast).
+    contrast : float, optional
+        Levels (0-255) below the local mean that count as ink (default: 8, raised on noisy
+        paper to four times the noise level of the darkest channel).
+    smooth : float
+        Gaussian sigma (px) applied before the threshold (paper grain, JPEG blocks).
+
+    Returns
+    -------
+    ink : (H, W) bool
+    contrast : float
+        The contrast threshold used.
+    """
+    g = darkest_channel(rgb).astype(np.float32)
+    h = g.shape[0]
+    if block_size is None:
+        block_size = max(15, int(h / 20) | 1)
+    block_size = int(block_size) | 1
+    gs = ndi.gaussian_filter(g, smooth) if smooth > 0 else g
+    if contrast is None:
+        # the paper's noise: median absolute difference between neighbours on the smoothed channel
+        noise = float(np.median(np.abs(np.diff(gs[::2], axis=1)))) * 1.4826 / np.sqrt(2)
+        contrast = max(8.0, 4.0 * noise)
+    mean = ndi.uniform_filter(gs, block_size, mode="nearest")
+    return gs <= mean - contrast, float(contrast)
+
+
+def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radius=1,
+                   min_fraction=0.002, keep_near=0.25, keep_fraction=0.02):
+    """The character as a person sees it: enclosed areas, the lines and open strokes.
+
+    Parameters
+    ----------
+    rgb : (H, W, 3) uint8
+        The drawing at the working height (600 px).
+    block_size, contrast : optional
+        See :func:`ink_map`.
+    bridge : int
+        Gaps in the outline up to about ``2 * bridge`` px are closed for the fill; the
+        bridge is taken back afterwards, so lines keep their drawn width.
+    close_radius : int
+        Radius of the closing that joins broken pencil grain before anything else.
+    min_fraction : float
+        A drawing smaller than this fraction of the picture is not a drawing.
+    keep_near, keep_fraction : float
+        Besides the largest part, keep parts within ``keep_near`` x the picture height of it
+        and of at least ``keep_fraction`` of its area (a halo above a head, a detached hand).
+
+    Returns
+    -------
+    mask : (H, W) bool
+    ink : (H, W) bool
+        The ink map after the small closing (the lines, inside ``mask``).
+
+    Raises
+    ------
+    SegmentationFailure
+        Blank page, no drawing, pure noise, a blurred photo.
+    """
+    ink, contrast = ink_map(rgb, block_size=block_size, contrast=contrast)
+    h, w = ink.shape
+    n_px = h * w
+    if ink.sum() < 0.5 * min_fraction * n_px:
+        raise SegmentationFailure(
+            "No drawing was found: the page looks blank or the lines are too faint.",
+            hint="Draw with a darker pencil or a pen, press harder, and photograph the drawing in even light.")
+    ink = close(ink, close_radius)
+    # drop specks (paper grain, JPEG noise) before bridging so they cannot join up
+    lab, n = ndi.label(ink, structure=np.ones((3, 3), bool))
+    sizes = np.bincount(lab.ravel())
+    sizes[0] = 0
+    speck = max(12, int(2e-5 * n_px))
+    keep = sizes >= speck
+    keep[0] = False
+    n_kept = int(keep.sum())
+    ink = keep[lab]
+    if n_kept > 400 and sizes[keep].max() < 0.02 * n_px:
+        raise SegmentationFailure(
+            f"The picture looks like noise or texture ({n_kept} separate specks), not a drawing.",
+            hint=NOT_A_DRAWING)
+    p = bridge + 1
+    # bridge the gaps, fill, take the bridge back (what the dilation added outside the enclosed areas)
+    solid = erode(fill_holes(dilate(np.pad(ink, p), bridge)), bridge)[p:-p, p:-p] | ink
+    lab, n = ndi.label(solid, structure=np.ones((3, 3), bool))
+    if n == 0:
+        raise SegmentationFailure("No drawing was found.", hint=NOT_A_DRAWING)
+    sizes = np.bincount(lab.ravel())
+    sizes[0] = 0
+    main = int(np.argmax(sizes))
+    if sizes[main] < min_fraction * n_px:
+        raise SegmentationFailure(
+            f"The largest drawn part covers only {100 * sizes[main] / n_px:.2f} % of the picture.",
+            hint="Photograph the drawing closer, so it fills most of the picture. " + NOT_A_DRAWING)
+    # every part near the main one and not a speck: the main part's distance map, per part
+    dist = ndi.distance_transform_edt(lab != main)
+    ok = np.zeros(n + 1, bool)
+    ok[1:] = np.asarray(ndi.minimum(dist, lab, np.arange(1, n + 1))) <= keep_near * h
+    ok &= sizes >= keep_fraction * sizes[main]
+    ok[0] = False
+    ok[main] = True
+    mask = ok[lab]
+    return mask, ink & mask

@@ -1,0 +1,1 @@
+"""Test sets made by the project (procedural, fixed seeds), for tests, benchmarks and notebooks."""
