@@ -28,9 +28,10 @@ import warnings
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from skimage.draw import polygon as _polygon
+from PIL import Image, ImageDraw
 
 from .algorithms import character_regions as _character
+from .algorithms import foreground as _fgmod
 from .algorithms import regions as _regions
 from .algorithms import segment as _segment
 from .algorithms.masks import label_map as _label_map
@@ -255,17 +256,30 @@ def _build_models(masks, rgb, opts, frame=None, name="drawing", start=0, kinds=N
     return keep, loops, holes, models, frame, t
 
 
+def _inset(P, d):
+    """A closed (k, 2) loop moved ``d`` px inwards along its vertex normals (holes: outwards)."""
+    T = np.roll(P, -1, axis=0) - np.roll(P, 1, axis=0)
+    N = np.column_stack([T[:, 1], -T[:, 0]]) / np.maximum(np.linalg.norm(T, axis=1), 1e-9)[:, None]
+    side = 1.0 if _regions.loop_area(P) > 0 else -1.0   # normals point out of a positive (y-up) loop
+    return P - side * d * N
+
+
 def _foreground(loops, holes, image: DrawingImage):
-    """(H0, W0) bool: the loops filled (holes cleared) in the input's pixel frame (pixel centres inside)."""
+    """(H0, W0) bool: the loops filled (holes cleared) in the input's pixel frame.
+
+    PIL's scanline fill also sets the pixels the boundary crosses, about half a pixel more on
+    every side than "pixel centre inside"; the loops are moved in by that half pixel first, so
+    a 3-px stroke stays 3 px wide.
+    """
     w0, h0 = image.input_size
-    out = np.zeros((int(h0), int(w0)), bool)
+    canvas = Image.new("1", (int(w0), int(h0)), 0)
+    draw = ImageDraw.Draw(canvas)
     outers = [L for Ls in loops for L in Ls]
-    for group, value in ((outers, True), ([h for hl in holes for h in hl], False)):
+    for group, value, d in ((outers, 1, 0.5), ([h for hl in holes for h in hl], 0, -0.5)):
         for L in group:
-            P = (np.asarray(L, float) + 0.5) / image.scale - 0.5  # pixel centres stay centres
-            rr, cc = _polygon(P[:, 1], P[:, 0], shape=out.shape)
-            out[rr, cc] = value
-    return out
+            P = _inset((np.asarray(L, float) + 0.5) / image.scale - 0.5, d)  # pixel centres stay centres
+            draw.polygon([tuple(p) for p in P.tolist()], fill=value)
+    return np.asarray(canvas, dtype=bool)
 
 
 def _timings_ms(seg_s, t, load_s):
@@ -382,6 +396,7 @@ def from_drawing(image, *, method="character", holes=False, enlarge=None, densit
     if progress:
         progress(0.1, "load")
     try:
+        _fgmod.check_sharp(img.rgb)
         if method == "character":
             paper = {k: v for k, v in seg_opts.items() if k not in _CHARACTER_OPTIONS}
             extra = {k: v for k, v in seg_opts.items() if k in _CHARACTER_OPTIONS}

@@ -25,7 +25,12 @@ from skimage.morphology import closing, dilation, erosion, footprint_rectangle
 
 from .masks import SegmentationFailure, close, dilate, erode, fill_holes
 
-__all__ = ["darkest_channel", "animated_drawings_mask", "ink_map", "character_mask", "NOT_A_DRAWING"]
+__all__ = ["darkest_channel", "animated_drawings_mask", "ink_map", "character_mask", "blur_ratio",
+           "check_sharp", "NOT_A_DRAWING", "BLUR_LIMIT"]
+
+#: :func:`blur_ratio` above this means a blurred photo (about a 4-5 px blur at 600 px high;
+#: sharp photos of pencil, pen, marker and crayon measure 0.3-0.6).
+BLUR_LIMIT = 0.86
 
 #: Failure hint shared by the "no drawing here" cases.
 NOT_A_DRAWING = ("Photograph a drawing on plain paper, filling most of the picture, in even light; "
@@ -39,6 +44,29 @@ def darkest_channel(rgb):
         raise SegmentationFailure(f"Segmentation needs an (H, W, 3) RGB picture, got shape {rgb.shape}.",
                                   hint="Load the picture with creator_nb.io.image.load_drawing first.")
     return rgb[..., :3].min(axis=2)
+
+
+def blur_ratio(rgb):
+    """How blurred the strongest edges are: peak gradient at a 2.5-px scale over that at 1 px.
+
+    A step edge blurred by ``s`` px gives ``sqrt(s^2 + 1) / sqrt(s^2 + 6.25)``: 0.4 sharp,
+    near 1 for a strong blur (the 99.5th percentiles of ``gaussian_gradient_magnitude`` of
+    the darkest channel).
+    """
+    g = darkest_channel(rgb).astype(np.float32)
+    a = np.percentile(ndi.gaussian_gradient_magnitude(g, 1.0), 99.5)
+    b = np.percentile(ndi.gaussian_gradient_magnitude(g, 2.5), 99.5)
+    return float(b / max(a, 1e-3))
+
+
+def check_sharp(rgb, limit=BLUR_LIMIT):
+    """Raise SegmentationFailure when the photo is blurred (:func:`blur_ratio` above ``limit``)."""
+    r = blur_ratio(rgb)
+    if r > limit:
+        raise SegmentationFailure(
+            f"The photo is too blurred to find the lines (edge blur ratio {r:.2f}, sharp photos are below {limit}).",
+            hint="Hold the camera steady, let it focus on the paper (tap the screen), and take the photo again.")
+    return r
 
 
 def _square(radius):
@@ -164,11 +192,12 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
     keep = sizes >= speck
     keep[0] = False
     n_kept = int(keep.sum())
-    ink = keep[lab]
-    if n_kept > 400 and sizes[keep].max() < 0.02 * n_px:
+    in_specks = int(sizes[~keep].sum())
+    if (n > 400 and in_specks > 0.5 * sizes.sum()) or (n_kept > 400 and sizes[keep].max() < 0.02 * n_px):
         raise SegmentationFailure(
-            f"The picture looks like noise or texture ({n_kept} separate specks), not a drawing.",
+            f"The picture looks like noise or texture ({n} separate specks), not a drawing.",
             hint=NOT_A_DRAWING)
+    ink = keep[lab]
     p = bridge + 1
     # bridge the gaps, fill, take the bridge back (what the dilation added outside the enclosed areas)
     solid = erode(fill_holes(dilate(np.pad(ink, p), bridge)), bridge)[p:-p, p:-p] | ink
@@ -190,4 +219,9 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
     ok[0] = False
     ok[main] = True
     mask = ok[lab]
+    border = np.unique(np.concatenate([lab[0], lab[-1], lab[:, 0], lab[:, -1]]))
+    if int(ok[border].sum()) >= 3:
+        raise SegmentationFailure(
+            f"{int(ok[border].sum())} separate patterns run off the picture's edges: this looks like a "
+            "texture or a photo of something other than a drawing on paper.", hint=NOT_A_DRAWING)
     return mask, ink & mask
