@@ -89,7 +89,8 @@ class Viewport(W.VBox):
     def _material(self, model: Model):
         tex = _texture(model)
         if self.toon.value or model.meta.get("shading") == "toon":
-            return p3.MeshToonMaterial(map=tex, color="#ffffff", shininess=TOON_SHININESS)
+            # pythreejs syncs `defines` over three's own, which drops TOON: the material would be plain Phong
+            return p3.MeshToonMaterial(map=tex, color="#ffffff", shininess=TOON_SHININESS, defines={"TOON": ""})
         return p3.MeshLambertMaterial(map=tex, color="#ffffff")
 
     def _make_mesh(self, model: Model):
