@@ -40,6 +40,8 @@ _PLAIN = np.array([0.75, 0.75, 0.75])
 #: Candidate pixels handled per batch (bounds the memory of one batch to ~100 MB).
 _BATCH = 1 << 20
 _MAX_SIDE = 8192
+#: Samples (width x height x supersample^2) one picture may take: about 50 bytes each.
+_MAX_SAMPLES = 1 << 24
 
 
 def _rgba(color, name: str) -> np.ndarray | None:
@@ -237,8 +239,15 @@ def _zbuffer(models, Ws, Hs, camera, aspect, cull):
     l1_buf = np.zeros(Ws * Hs)
     prepared, offset = [], 0
     for mi, m in enumerate(models):
-        V = np.asarray(m.V, dtype=float)
-        F = np.asarray(m.F, dtype=np.int64)
+        if m.V is None or m.F is None or not len(m.V) or not len(m.F):   # nothing to draw
+            prepared.append((m, np.zeros((0, 3)), np.zeros((0, 3), np.int64), np.zeros(0), offset))
+            continue
+        try:
+            V = np.asarray(m.V, dtype=float)
+            F = np.asarray(m.F, dtype=np.int64)
+        except (TypeError, ValueError):
+            raise RenderError(f"model {getattr(m, 'name', mi)!r} has non-numeric V or F.",
+                              "V must be (n, 3) numbers and F (m, 3) indices into V.") from None
         if V.ndim != 2 or V.shape[1] != 3 or F.ndim != 2 or F.shape[1] != 3 or \
                 (F.size and (F.min() < 0 or F.max() >= len(V))):
             raise RenderError(f"model {getattr(m, 'name', mi)!r} is not a triangle mesh "
@@ -337,6 +346,10 @@ def render_models(models, *, width: int = 480, height: int = 480, camera: Camera
     width = _int_option(width, "width", 1, _MAX_SIDE)
     height = _int_option(height, "height", 1, _MAX_SIDE)
     s = _int_option(supersample, "supersample", 1, 4)
+    if width * height * s * s > _MAX_SAMPLES:
+        raise RenderError(f"a {width} x {height} picture with supersample={s} needs "
+                          f"{width * height * s * s / 1e6:.0f} million samples (at most {_MAX_SAMPLES / 1e6:.0f}).",
+                          "Lower supersample or the picture size.")
     if shading is not None and shading not in SHADINGS:
         raise RenderError(f"shading={shading!r} is not a shading mode.", f"Use one of {SHADINGS}.")
     camera = DEFAULT_CAMERA if camera is None else camera

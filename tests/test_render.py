@@ -1,6 +1,8 @@
 """The static renderer: texture lookup, exact colours, z-order, silhouettes."""
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
@@ -213,6 +215,24 @@ def test_bad_options_are_creator_errors(kw):
     with pytest.raises(RenderError) as e:
         render_models(quad(), **kw)
     assert e.value.hint
+
+
+def test_a_picture_too_big_for_memory_is_refused_before_allocating():
+    with pytest.raises(RenderError, match="million samples"):
+        render_models(quad(), width=8000, height=8000, supersample=4)
+
+
+def test_empty_and_non_finite_models_draw_nothing():
+    empty = Model(name="empty")
+    img = render_models([empty, quad()], width=40, height=40, lights=AMBIENT_ONLY, supersample=1)
+    assert (img == render_models(quad(), width=40, height=40, lights=AMBIENT_ONLY, supersample=1)).all()
+    # a duck-typed mesh (a Model refuses NaN): the triangles touching the NaN vertex are skipped
+    q = quad()
+    V = q.V.copy()
+    V[0] = np.nan
+    nan = SimpleNamespace(V=V, F=q.F, UV=q.UV, texture=q.texture, meta={})
+    img = render_models(nan, width=40, height=40, background=None, supersample=1)
+    assert (img[..., 3] == 0).all()
 
 
 def test_not_models_is_a_creator_error():
