@@ -84,4 +84,5 @@ def plot_model(ax, model, view=(0.0, 0.0), toon=None, fit=True, **kw):
     if fit:
         w, h = kw.get("width", 480), kw.get("height", 480)
         cam = cam.fit(model, aspect=w / h)
-    return show_models(model, ax=ax, camera=cam, shading=None if toon is None else ("toon" if toon else "lambert"), **kw)
+    shading = None if toon is None else ("toon" if toon else "lambert")
+    return show_models(model, ax=ax, camera=cam, shading=shading, **kw)

@@ -20,6 +20,7 @@ from typing import Any, Iterator
 
 import numpy as np
 import pytest
+import requests
 
 from .conftest import NOTEBOOKS_DIR, REPO_ROOT, NotebookRun, draw_stroke, new_page, open_notebook, wait_until
 
@@ -134,18 +135,21 @@ def voila_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in (str(REPO_ROOT), os.environ.get("PYTHONPATH", "")) if p),
+    path = os.pathsep.join(p for p in (str(REPO_ROOT), os.environ.get("PYTHONPATH", "")) if p)
+    env = dict(os.environ, PYTHONPATH=path,
                MPLBACKEND="Agg", JUPYTER_RUNTIME_DIR=str(tmp_path_factory.mktemp("voila-runtime")))
     work = tmp_path_factory.mktemp("voila-root")
     (work / NOTEBOOK).write_bytes((NOTEBOOKS_DIR / NOTEBOOK).read_bytes())
     log = open(work / "voila.log", "wb")  # noqa: SIM115 - closed below
     proc = subprocess.Popen([sys.executable, "-m", "voila", NOTEBOOK, f"--port={port}", "--Voila.ip=127.0.0.1",
                              "--no-browser"], cwd=work, stdout=log, stderr=subprocess.STDOUT, env=env)
+    def answering() -> bool:
+        if proc.poll() is not None:
+            raise RuntimeError(f"voila exited with {proc.returncode}; see {work / 'voila.log'}")
+        return requests.get(f"http://127.0.0.1:{port}/api", timeout=2).status_code < 500
+
     try:
-        import requests
-        wait_until(lambda: requests.get(f"http://127.0.0.1:{port}/api", timeout=2).status_code < 500
-                   if proc.poll() is None else (_ for _ in ()).throw(RuntimeError("voila exited")),
-                   60, 0.5, "voila to answer")
+        wait_until(answering, 60, 0.5, "voila to answer")
         yield f"http://127.0.0.1:{port}/"
     finally:
         proc.terminate()
