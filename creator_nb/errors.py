@@ -24,6 +24,7 @@ __all__ = [
     "SegmentationError",
     "StudyDataError",
     "InvalidModelError",
+    "RenderError",
 ]
 
 
