@@ -89,10 +89,10 @@ def _check_option(name, value, rule):
         return out[0] if np.isscalar(value) else tuple(out)
     if isinstance(value, (bool, np.bool_, str)) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise bad(f"a number from {lo} to {hi}")
-    if kind == "int" and float(value) != int(value):
-        raise bad(f"an integer from {lo} to {hi}")
     if not (np.isfinite(float(value)) and lo <= float(value) <= hi):
         raise bad(f"a number from {lo} to {hi}")
+    if kind == "int" and float(value) != int(value):
+        raise bad(f"an integer from {lo} to {hi}")
     return int(value) if kind == "int" else float(value)
 
 
@@ -330,7 +330,7 @@ def _too_many_specks(masks, shape):
     if len(masks) < 25:
         return False
     areas = np.array([int(m.sum()) for m in masks])
-    return bool(np.median(areas) < 2e-4 * shape[0] * shape[1] and areas.max() < 0.02 * shape[0] * shape[1])
+    return bool(np.median(areas) < 1e-3 * shape[0] * shape[1] and areas.max() < 0.02 * shape[0] * shape[1])
 
 
 def from_drawing(image, *, method="character", holes=False, enlarge=None, density=3.0, inflation="circular",

@@ -1,4 +1,5 @@
 """from_drawing / merge: synthetic drawings, the AnimatedDrawings children's drawings, bad input."""
+import os
 import warnings
 from pathlib import Path
 
@@ -7,10 +8,12 @@ import pytest
 from PIL import Image
 from scipy import ndimage as ndi
 
+from creator_nb.algorithms.character_regions import line_width
 from creator_nb.drawing import from_drawing, merge, synthetic_drawing
 from creator_nb.errors import CreatorError, ImageError, SegmentationError
+from creator_nb.testsets import paper_photos
 
-DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "drawings"
+DATA = Path(os.environ.get("CREATOR_NB_SHARED_DATA", Path(__file__).resolve().parents[1] / ".." / "shared" / "data")) / "drawings"
 
 
 def _iou(a, b):
@@ -44,7 +47,11 @@ def test_foreground_is_in_the_input_frame():
     rgb, truth = synthetic_drawing(0, size=(300, 260))
     r = from_drawing(rgb)
     assert r.image.rgb.shape[0] == 600 and r.foreground.shape == (300, 260)
-    assert _iou(r.foreground, ndi.binary_fill_holes(ndi.binary_closing(truth > 0, np.ones((5, 5))))) > 0.85
+    # the character as a person sees it: the regions and the 7-px outline around them
+    silhouette = ndi.binary_fill_holes(ndi.binary_dilation(truth > 0, np.ones((9, 9))))
+    assert _iou(r.foreground, silhouette) > 0.9
+    paper = from_drawing(rgb, method="magictoon")    # regions stop at the outline, enlarged by 1.08
+    assert _iou(paper.foreground, ndi.binary_fill_holes(ndi.binary_closing(truth > 0, np.ones((5, 5))))) > 0.85
 
 
 def test_merge_by_drag_path(colour):
@@ -60,22 +67,77 @@ def test_merge_by_drag_path(colour):
     assert merged[r.masks[body - 1]].all() and merged[r.masks[belly - 1]].all()
     assert m.merge_maps is not None and set("efgh") <= {k[0] for k in m.maps}
     assert m.models[min(body, belly) - 1].to_trimesh().is_watertight
-    assert len(r.models) == row_count(r)            # the original result is unchanged
     with pytest.raises(SegmentationError):
         merge(r, path=[(w * 0.25, h * 0.55)])
     with pytest.raises(SegmentationError):
         merge(r, [1, 99])
 
 
-def row_count(r):
-    return r.table1()["regions"]
+def test_merge_leaves_the_input_result_unchanged(colour):
+    rgb, truth, r = colour
+    labels, masks = r.labels.copy(), [m.copy() for m in r.masks]
+    models, regions = list(r.models), [m.meta["region"] for m in r.models]
+    V = [m.V.copy() for m in r.models]
+    m = merge(r, [1, 2])
+    assert len(m.models) == len(r.models) - 1
+    assert (r.labels == labels).all()
+    assert all((a == b).all() for a, b in zip(r.masks, masks)) and len(r.masks) == len(masks)
+    assert r.models == models and [x.meta["region"] for x in r.models] == regions
+    assert all((x.V == v).all() for x, v in zip(r.models, V))
+    assert [x.meta["region"] for x in m.models] == list(range(1, len(m.models) + 1))
+
+
+def test_merging_regions_that_do_not_touch_keeps_both_pieces(colour):
+    rgb, truth, r = colour
+    lab = r.labels
+    h, w = lab.shape
+    ears = lab[int(h * 0.10), int(w * 0.29)], lab[int(h * 0.10), int(w * 0.71)]
+    assert ears[0] and ears[1] and ears[0] != ears[1]
+    m = merge(r, list(ears))
+    merged = m.models[min(ears) - 1]
+    tm = merged.to_trimesh()
+    assert tm.is_watertight and len(tm.split(only_watertight=False)) == 2   # one model, two pieces
+    both = r.masks[ears[0] - 1] | r.masks[ears[1] - 1]
+    assert m.masks[min(ears) - 1][both].all()
+    assert _iou(m.foreground, r.foreground) > 0.99       # nothing dropped
+
+
+@pytest.mark.parametrize("regions", [["a"], [1.5, 2], "12", 3, [True, 2], [None]])
+def test_merge_rejects_bad_region_lists(colour, regions):
+    with pytest.raises(CreatorError, match="regions"):
+        merge(colour[2], regions)
+
+
+@pytest.mark.parametrize("option", [dict(bridge="abc"), dict(bridge=[1, "x"]), dict(min_area=-5),
+                                    dict(min_area=float("nan")), dict(mode="fancy"), dict(method="other"),
+                                    dict(enlarge=3), dict(thickness=0), dict(density=0), dict(holes="yes"),
+                                    dict(height="600"), dict(inflation="cubic"), dict(close_regions=2),
+                                    dict(smooth_iterations=-1), dict(progress=5)])
+def test_bad_options_name_the_argument(option):
+    rgb, _ = synthetic_drawing(0, size=(120, 100))
+    with pytest.raises(CreatorError) as e:
+        from_drawing(rgb, **option)
+    assert next(iter(option)) in str(e.value)
+
+
+@pytest.mark.parametrize("convert", [lambda a: a.astype(np.float64) / 255.0, lambda a: a.astype(np.float32),
+                                     lambda a: a.astype(np.uint16) * 257])
+def test_float_and_16_bit_arrays_give_the_same_picture(convert):
+    rgb, _ = synthetic_drawing(0)
+    a = from_drawing(rgb)
+    b = from_drawing(convert(rgb))
+    assert np.abs(a.image.rgb.astype(int) - b.image.rgb.astype(int)).max() <= 1
+    assert len(a.models) == len(b.models)
+    tex = b.models[0].texture
+    assert tex[..., :3].mean() > 60                    # not a black texture
+    assert _iou(a.foreground, b.foreground) > 0.98
 
 
 def test_pencil_drawing_uses_darkness():
     rgb, _ = synthetic_drawing(2, style="pencil", noise=0.0)   # no saturation contrast at all
     with warnings.catch_warnings(record=True) as w:
         warnings.simplefilter("always")
-        r = from_drawing(rgb)
+        r = from_drawing(rgb, method="magictoon")
     assert r.segmentation.mode == "darkness" and len(r.models) >= 5
     assert any("darkness" in str(x.message) for x in w)
 
@@ -95,13 +157,81 @@ def test_bad_inputs_fail_clearly(tmp_path):
     rad = np.hypot(xx - 300, yy - 300)
     ring[(rad < 200) & (rad > 192) & ~((abs(yy - 300) < 20) & (xx > 450))] = 20
     with pytest.raises(SegmentationError, match="not closed near") as e:
-        from_drawing(ring)
+        from_drawing(ring, method="magictoon")
     assert abs(e.value.where[0] - 496) < 30
     (tmp_path / "x.png").write_bytes(b"\x89PNG\r\n\x1a\n garbage")
     with pytest.raises(ImageError):
         from_drawing(tmp_path / "x.png")
     with pytest.raises(CreatorError):
         from_drawing(blank, no_such_option=1)
+    open_ring = from_drawing(ring)                  # the default sees a C-shaped stroke: one part
+    assert open_ring.kinds == ["part"] and open_ring.models[0].to_trimesh().is_watertight
+
+
+def _blur(rgb, sigma):
+    return np.clip(ndi.gaussian_filter(rgb.astype(float), (sigma, sigma, 0)), 0, 255).astype(np.uint8)
+
+
+@pytest.mark.parametrize("method", ["character", "magictoon"])
+def test_noise_texture_and_blur_say_so(method):
+    rng = np.random.default_rng(1)
+    noise = rng.integers(0, 256, (600, 800, 3)).astype(np.uint8)
+    with pytest.raises(SegmentationError, match="noise") as e:
+        from_drawing(noise, method=method)
+    assert e.value.hint
+    blurred = _blur(paper_photos.photo("ballpen-lines", 0).rgb, 8)
+    with pytest.raises(SegmentationError, match="blurred") as e:
+        from_drawing(blurred, method=method)
+    assert "focus" in e.value.hint
+
+
+def test_a_photo_of_no_drawing_says_so():
+    rng = np.random.default_rng(2)
+    x = np.linspace(0, 60, 800)
+    wood = np.clip(150 + 40 * np.sin(x)[None, :, None] + rng.normal(0, 8, (600, 800, 3)), 0, 255).astype(np.uint8)
+    with pytest.raises(SegmentationError, match="texture") as e:
+        from_drawing(wood)
+    assert e.value.hint
+    smooth = np.clip(128 + 60 * ndi.gaussian_filter(rng.standard_normal((600, 800)), 3), 0, 255).astype(np.uint8)
+    with pytest.raises(SegmentationError, match="noise or texture"):
+        from_drawing(smooth)
+
+
+# Foreground IoU floors per kind of paper photo (measured on this machine for seed 0:
+# stick limbs 0.97, stick figure 0.89, ball pen 0.96, felt pen 0.97, marker 0.99, crayon in
+# pencil 0.98, crayon only 0.98, gaps 0.97). The floors sit about 0.03 below.
+FLOORS = {"pencil-stick-limbs": 0.93, "pencil-stick-figure": 0.85, "ballpen-lines": 0.93,
+          "feltpen-antennae": 0.93, "marker-colour": 0.95, "crayon-in-pencil": 0.95, "crayon-only": 0.95,
+          "pencil-gaps": 0.93}
+
+
+@pytest.mark.parametrize("kind", sorted(paper_photos.KINDS))
+def test_foreground_covers_the_whole_character(kind):
+    p = paper_photos.photo(kind, 0)
+    r = from_drawing(p.jpeg)
+    assert r.foreground.shape == p.mask.shape
+    assert _iou(r.foreground, p.mask) >= FLOORS[kind]
+    for m in r.models:
+        assert m.to_trimesh().is_watertight
+
+
+def test_stick_limbs_are_parts_attached_to_the_body():
+    p = paper_photos.photo("pencil-stick-limbs", 1)
+    r = from_drawing(p.jpeg)
+    parts = [i for i, k in enumerate(r.kinds) if k == "part"]
+    regions = [i for i, k in enumerate(r.kinds) if k == "region"]
+    assert len(parts) >= 4                                    # two arms, two legs (and maybe hair)
+    body = np.zeros(r.image.shape, bool)
+    for i in regions:
+        body |= r.masks[i]
+    for i in parts:
+        assert (r.masks[i] & body).any()                      # touches / overlaps the body
+        m = r.models[i]
+        assert m.meta["kind"] == "part" and m.to_trimesh().is_watertight
+        # round: the height of the thin part is about its half width (local-radius inflation)
+        width = line_width(r.masks[i])                        # the stroke's own width, px
+        depth = np.ptp(m.V[:, 2]) * m.meta["px_per_unit"]
+        assert 0.4 * width < depth < 2.5 * width
 
 
 def _char(name):
@@ -111,18 +241,21 @@ def _char(name):
     return folder / "texture.png", np.asarray(Image.open(folder / "mask.png")) > 127
 
 
-# Measured (2-core machine, this commit): paper defaults char1 0.670, char6 0.921;
-# cover_outline=True, enlarge=1.0: char1 0.956, char6 0.967. The paper's regions stop at the
-# ink line (char1's marker lines are ~12 px wide, so its IoU is low); thresholds sit ~0.03 below.
+# Measured (2-core machine, this commit): default ("character") char1 0.949, char6 0.958;
+# paper defaults char1 0.659, char6 0.919; paper with cover_outline=True, enlarge=1.0: char1 0.95,
+# char6 0.96. The paper's regions stop at the ink line (char1's marker lines are ~12 px wide, so
+# its IoU is low); the masks include a 2-px dilation of the lines. Thresholds sit ~0.03 below.
 @pytest.mark.data
-@pytest.mark.parametrize("name,paper,cover", [("char1", 0.64, 0.93), ("char6", 0.89, 0.94)])
-def test_children_drawings_iou(name, paper, cover):
+@pytest.mark.parametrize("name,new,paper,cover", [("char1", 0.92, 0.62, 0.92), ("char6", 0.92, 0.88, 0.92)])
+def test_children_drawings_iou(name, new, paper, cover):
     path, mask = _char(name)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        r = from_drawing(path)
-        c = from_drawing(path, cover_outline=True, enlarge=1.0)
-    assert r.foreground.shape == mask.shape
+        n = from_drawing(path)
+        r = from_drawing(path, method="magictoon")
+        c = from_drawing(path, method="magictoon", cover_outline=True, enlarge=1.0)
+    assert n.foreground.shape == mask.shape
+    assert _iou(n.foreground, mask) > new
     assert _iou(r.foreground, mask) > paper
     assert _iou(c.foreground, mask) > cover
 
@@ -137,6 +270,7 @@ def test_garlic_photo_gives_a_centred_model():
         r = from_drawing(p)
     fg = r.foreground
     assert fg.shape == (4032, 3024)
+    assert r.kinds.count("part") >= 4                  # its stick arms and legs are models too
     frac = fg.mean()
     assert 0.03 < frac < 0.4
     ys, xs = np.nonzero(fg)
