@@ -6,7 +6,7 @@ are kept inside it, plus the areas the ink encloses that the paper's saturation 
 missed. Then:
 
 * outline pixels join the region they bound (``skimage.segmentation.expand_labels`` within
-  the silhouette, up to 1.5 line widths);
+  the silhouette, up to two line widths and two pixels);
 * what is left, open strokes (stick arms and legs, hair, antennae) and unoutlined fills,
   becomes parts of its own, each grown by one line width into the silhouette so that it
   overlaps the region it touches: its model is attached to the body;
@@ -80,7 +80,7 @@ def split_character(foreground, ink, regions, *, min_area=50, part_min_area=None
     ink = np.asarray(ink, bool) & fg
     shape = fg.shape
     w = line_width(ink)
-    reach = int(np.ceil(1.5 * w)) + 1
+    reach = int(np.ceil(2 * w)) + 2
     if part_min_area is None:
         part_min_area = max(30, int(10 * w * w))
     min_area = max(int(min_area), int(region_fraction * fg.size))

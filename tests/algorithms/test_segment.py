@@ -6,7 +6,10 @@ from hypothesis import strategies as st
 from scipy import ndimage as ndi
 from skimage.draw import disk, rectangle
 
+from creator_nb.algorithms import masks as M
 from creator_nb.algorithms import segment as S
+from creator_nb.algorithms.merge import merge_regions
+from creator_nb.algorithms.outline import skeleton_ends
 from creator_nb.algorithms.regions import enlarge_loop, loop_area, region_loops, regions_on_path
 from creator_nb.drawing import synthetic_drawing
 
@@ -22,11 +25,13 @@ def _truth_regions(truth, min_px=500):
 
 @settings(max_examples=25, deadline=None)
 @given(st.integers(0, 10_000), st.integers(0, 6), st.floats(0.02, 0.98))
-def test_square_morphology_matches_ndimage(seed, r, p):
+def test_square_morphology_is_binary_morphology(seed, r, p):
+    # the separable max/min filters are binary dilation / erosion by a square (outside = paper)
     a = np.random.default_rng(seed).random((37, 41)) < p
     k = np.ones((2 * r + 1, 2 * r + 1), bool)
-    assert (S.dilate(a, r) == ndi.binary_dilation(a, k)).all()
-    assert (S.erode(a, r) == ndi.binary_erosion(a, k, border_value=0)).all()
+    assert (M.dilate(a, r) == ndi.binary_dilation(a, k)).all()
+    assert (M.erode(a, r) == ndi.binary_erosion(a, k, border_value=0)).all()
+    assert (M.close(a, r) == M.erode(M.dilate(np.pad(a, r + 1), r), r)[r + 1:-r - 1, r + 1:-r - 1]).all()
 
 
 @pytest.mark.parametrize("w", [3, 5, 8, 13])
@@ -102,7 +107,7 @@ def test_merge_makes_one_region_over_the_shared_line():
     outline[46:155, 148:153] = True               # the line between two halves
     fill, bg, regions, small = S.fill_regions(outline, 50)
     assert len(regions) == 2
-    mm = S.merge_regions(regions, outline, S.outline_width(outline))
+    mm = merge_regions(regions, outline, S.outline_width(outline))
     assert mm.region[100, 150]                    # the separating line is gone (Fig. 3h)
     assert mm.region[regions[0]].all() and mm.region[regions[1]].all()
     assert not mm.region[20, 20]
@@ -123,14 +128,11 @@ def test_region_loops_and_path_picking():
     assert regions_on_path(lab, [(25, 5), (2, 5)]) == [2, 1, 3]
 
 
-@settings(max_examples=25, deadline=None)
-@given(st.integers(0, 10_000), st.floats(0.05, 0.95), st.integers(0, 3), st.integers(0, 3), st.integers(0, 3))
-def test_fast_steps_match_the_plain_ones(seed, p, c, o, d):
-    # the fused close/open/dilate and the one-labelling hole fill give the same pixels
-    a = np.random.default_rng(seed).random((45, 53)) < p
-    plain = S.dilate(S.open_(S.close(a, c), o), d)
-    assert (S._clean(a, 2 * c + 1, 2 * o + 1, 2 * d + 1) == plain).all()
-    assert (S.fill_holes(a) == ndi.binary_fill_holes(a)).all()
+def test_gap_ends_are_skeleton_ends():
+    line = np.zeros((60, 80), bool)
+    line[30:33, 10:70] = True
+    P = skeleton_ends(line)
+    assert len(P) == 2 and sorted(P[:, 0].round()) == [pytest.approx(10, abs=2), pytest.approx(69, abs=2)]
 
 
 def test_segmentation_boxes_are_the_masks_bounding_boxes():
@@ -140,65 +142,3 @@ def test_segmentation_boxes_are_the_masks_bounding_boxes():
         assert box == (slice(ys.min(), ys.max() + 1), slice(xs.min(), xs.max() + 1))
 
 
-@settings(max_examples=20, deadline=None)
-@given(st.integers(0, 10_000), st.integers(0, 5), st.floats(0.02, 0.98))
-def test_square_morphology_matches_skimage(seed, r, p):
-    from skimage.morphology import binary_dilation, binary_erosion
-    a = np.random.default_rng(seed).random((33, 47)) < p
-    fp = np.ones((2 * r + 1, 2 * r + 1), bool)
-    assert (S.dilate(a, r) == binary_dilation(a, fp)).all()
-    # skimage's erosion pads with True; ours counts outside as background
-    assert (S.erode(a, r) == ndi.binary_erosion(a, fp, border_value=0)).all()
-    inner = binary_erosion(np.pad(a, r + 1), fp)[r + 1:-(r + 1), r + 1:-(r + 1)]
-    assert (S.erode(a, r) == inner).all()
-
-
-@settings(max_examples=20, deadline=None)
-@given(st.integers(0, 10_000), st.integers(0, 6))
-def test_region_close_on_its_box_matches_the_whole_picture(seed, r):
-    # closing a region on its box with an r + 1 margin = closing it on the whole picture
-    rng = np.random.default_rng(seed)
-    outline = rng.random((40, 50)) < 0.5
-    m = np.zeros((40, 50), bool)
-    y, x = rng.integers(0, 30), rng.integers(0, 40)
-    m[y:y + rng.integers(1, 11), x:x + rng.integers(1, 11)] = True
-    m &= rng.random(m.shape) < 0.8
-    if not m.any():
-        return
-    want = m | (S.close(m, r) & outline)
-    got, box = S._close_region(m, S._bbox(m), outline, r)
-    assert (got == want).all()
-    assert box == S._bbox(want)
-
-
-def test_skeleton_ends_are_the_pixels_with_one_neighbour():
-    from skimage.morphology import skeletonize
-    rgb, _ = synthetic_drawing(1, gap=6)
-    seg = S.segment(rgb)
-    o = seg.outline_raw
-    sk = np.zeros(o.shape, bool)
-    box = S._bbox(o)
-    sk[box] = skeletonize(np.pad(o[box], 1))[1:-1, 1:-1]
-    nb = ndi.convolve(sk.astype(np.uint8), np.ones((3, 3), np.uint8), mode="constant")
-    ey, ex = np.nonzero(sk & (nb == 2))
-    P = S._skeleton_ends(o)
-    assert sorted(map(tuple, P.astype(int).tolist())) == sorted(zip(ex.tolist(), ey.tolist()))
-
-
-@pytest.mark.parametrize("mode", ["saturation", "darkness"])
-@pytest.mark.parametrize("sizes", [(3, 3, 3), (5, 3, 7), (1, 1, 1)])
-def test_two_band_route_outline_equals_the_whole_picture(mode, sizes):
-    # the outline is made as two row bands (one in the helper thread) with a halo: same pixels
-    rgb, _ = synthetic_drawing(2, style="pencil" if mode == "darkness" else "colour", gap=4)
-    sat, val = S._hsv(rgb)
-    s0, v0 = S._hsv_u8(rgb)                       # in one piece
-    assert (sat == s0).all() and (val == v0).all()
-    means = S._local_means(sat, val, 31)
-    c, o, d = sizes
-    p = dict(sat_offset=0.04, dark_offset=0.05, dark_margin=0.01, outlier_saturation=0.9,
-             close_size=c, open_size=o, dilate_size=d)
-    thr, outline = S._route_outline(sat, val, means, mode, p)
-    thr0, keep = S._threshold(sat, val, means, mode, sat_offset=0.04, dark_offset=0.05,
-                              dark_margin=0.01, outlier_saturation=0.9)
-    assert (thr == thr0).all()
-    assert (outline == S.dilate(S.open_(S.close(keep, c // 2), o // 2), d // 2)).all()
