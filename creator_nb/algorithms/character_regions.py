@@ -10,7 +10,8 @@ missed. Then:
 * what is left, open strokes (stick arms and legs, hair, antennae) and unoutlined fills,
   becomes parts of its own, each grown by one line width into the silhouette so that it
   overlaps the region it touches: its model is attached to the body;
-* crumbs smaller than ``part_min_area`` go to the nearest region.
+* crumbs smaller than ``part_min_area`` go to the nearest region;
+* neighbours with no visible line between them (a crayon fill cut up by its grain) are joined.
 
 Pure numpy / scipy.ndimage / scikit-image.
 """
@@ -25,7 +26,7 @@ from .foreground import character_mask
 from .masks import SegmentationFailure, bbox, dilate, grow_box, label_map
 from .segment import Segmentation, segment
 
-__all__ = ["line_width", "split_character", "segment_character", "REGION", "PART"]
+__all__ = ["line_width", "split_character", "merge_same_colour", "segment_character", "REGION", "PART"]
 
 REGION, PART = "region", "part"
 _CROSS = ndi.generate_binary_structure(2, 1)
@@ -48,7 +49,8 @@ def line_width(ink):
     return float(max(2.0 * np.median(d) - 1.0, 1.0))
 
 
-def split_character(foreground, ink, regions, *, min_area=50, part_min_area=None, region_fraction=0.002):
+def split_character(foreground, ink, regions, *, min_area=50, part_min_area=None, region_fraction=0.002,
+                    rgb=None, colour_tolerance=12.0):
     """Cut a character silhouette into regions (with their outlines) and parts (open strokes).
 
     Parameters
@@ -66,6 +68,9 @@ def split_character(foreground, ink, regions, *, min_area=50, part_min_area=None
         and pupils make dozens of specks in MagicToon's saturation map).
     part_min_area : int, optional
         Smallest part, px (default: ten squared line widths, at least 30).
+    rgb : (H, W, 3) uint8, optional
+        The picture: neighbours with no visible line between them are joined
+        (:func:`merge_same_colour`, ``colour_tolerance``); not done without it.
 
     Returns
     -------
@@ -122,16 +127,113 @@ def split_character(foreground, ink, regions, *, min_area=50, part_min_area=None
     # crumbs go to the nearest region or part
     if (fg & (L == 0)).any() and L.max() > 0:
         L = np.where(fg, expand_labels(L, distance=max(shape)), 0)
+    if rgb is not None and L.max() > 1:
+        L, n_reg, n_parts = merge_same_colour(L, rgb, ink, n_reg, colour_tolerance)
+    else:
+        n_parts = len(parts)
     masks = [L == i + 1 for i in range(n_reg)]
     grow = max(int(np.ceil(w)), 2)
-    for k in range(len(parts)):
+    for k in range(n_parts):
         own = L == n_reg + k + 1
         if n_reg:   # overlap the body it touches
             sl = grow_box(bbox(own), grow + 1, shape)
             own[sl] = dilate(own[sl], grow) & fg[sl]
         masks.append(own)
-    kinds = [REGION] * n_reg + [PART] * len(parts)
+    kinds = [REGION] * n_reg + [PART] * n_parts
     return masks, kinds, w
+
+
+def merge_same_colour(L, rgb, ink, n_regions, tolerance=12.0, line_depth=6.0):
+    """Join neighbouring labels with no visible line between them (one crayon fill cut by its grain).
+
+    Two labels that touch merge when their mean colours are alike (CIELAB distance below
+    ``tolerance``, taken off the ink where they have any) and the picture where they meet is
+    not darker than both (L*, 3x3 minimum) by ``line_depth`` or 2.5 times their own spread of
+    L*, whichever is more: a drawn line between them, or a different fill, keeps them apart.
+
+    Parameters
+    ----------
+    L : (H, W) int
+        Labels ``1..n_regions`` (regions), then parts; 0 = none.
+    rgb : (H, W, 3) uint8
+    ink : (H, W) bool
+    n_regions : int
+    tolerance : float
+        CIELAB distance (about 2.3 is "just noticeable").
+    line_depth : float
+        How much darker (L*, 0-100) the meeting must be to count as a drawn line.
+
+    Returns
+    -------
+    L : (H, W) int32
+        Relabelled: regions first (a merge with a region is a region), each group by decreasing area.
+    n_regions, n_parts : int
+    """
+    from skimage.color import rgb2lab
+    n = int(L.max())
+    lab = rgb2lab(np.asarray(rgb)[..., :3]).reshape(-1, 3)
+    flat = L.ravel()
+    off = ~np.asarray(ink, bool).ravel()
+    cnt = np.bincount(flat, minlength=n + 1).astype(float)
+    cnt_off = np.bincount(flat, weights=off, minlength=n + 1)
+    mean = np.zeros((n + 1, 3))
+    use_off = cnt_off > 0.2 * cnt
+    for c in range(3):
+        all_ = np.bincount(flat, weights=lab[:, c], minlength=n + 1)
+        some = np.bincount(flat, weights=lab[:, c] * off, minlength=n + 1)
+        mean[:, c] = np.where(use_off, some / np.maximum(cnt_off, 1), all_ / np.maximum(cnt, 1))
+    # how much each label's lightness varies by itself at a small scale (crayon grain, paper
+    # texture; not the slow change of light and shadow)
+    L0 = lab[:, 0].reshape(L.shape)
+    grain = (L0 - ndi.uniform_filter(L0, 9)).ravel() ** 2
+    sq = np.where(use_off, np.bincount(flat, weights=grain * off, minlength=n + 1) / np.maximum(cnt_off, 1),
+                  np.bincount(flat, weights=grain, minlength=n + 1) / np.maximum(cnt, 1))
+    spread = np.sqrt(sq)
+    # where two labels meet (4-neighbours): how dark the picture gets there (3x3 minimum of L*)
+    dark = ndi.minimum_filter(lab[:, 0].reshape(L.shape), size=3).ravel()
+    idx = np.arange(L.size).reshape(L.shape)
+    pa, pb = [], []
+    for a, b in ((idx[:, :-1], idx[:, 1:]), (idx[:-1], idx[1:])):
+        a, b = a.ravel(), b.ravel()
+        ok = (flat[a] > 0) & (flat[b] > 0) & (flat[a] != flat[b])
+        pa.append(a[ok])
+        pb.append(b[ok])
+    a, b = np.concatenate(pa), np.concatenate(pb)
+    parent = np.arange(n + 1)
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    if len(a):
+        lo, hi = np.minimum(flat[a], flat[b]), np.maximum(flat[a], flat[b])
+        keys, inv = np.unique(lo.astype(np.int64) * (n + 1) + hi, return_inverse=True)
+        k = len(keys)
+        m = np.bincount(inv, minlength=k).astype(float)
+        line = np.bincount(inv, weights=0.5 * (dark[a] + dark[b]), minlength=k) / m
+        i, j = keys // (n + 1), keys % (n + 1)
+        same = np.linalg.norm(mean[i] - mean[j], axis=1) < tolerance
+        depth = np.maximum(line_depth, 2.5 * np.maximum(spread[i], spread[j]))
+        no_line = line > np.minimum(mean[i, 0], mean[j, 0]) - depth
+        ok = np.flatnonzero(same & no_line & (m >= 3))
+        # regions with regions first; then parts join a group, but never bridge two regions
+        for q in sorted(ok, key=lambda q: (j[q] > n_regions, -m[q])):
+            ri, rj = find(int(i[q])), find(int(j[q]))
+            if ri == rj or (j[q] > n_regions and ri <= n_regions and rj <= n_regions):
+                continue
+            parent[max(ri, rj)] = min(ri, rj)   # the smaller number: a region wins over a part
+    roots = np.array([find(v) for v in range(n + 1)])
+    merged = roots[L]
+    ids = [int(v) for v in np.unique(merged) if v > 0]
+    area = np.bincount(merged.ravel(), minlength=n + 1)
+    regs = sorted((v for v in ids if v <= n_regions), key=lambda v: -area[v])
+    parts = sorted((v for v in ids if v > n_regions), key=lambda v: -area[v])
+    lut = np.zeros(n + 1, np.int32)
+    for k, v in enumerate(regs + parts, start=1):
+        lut[v] = k
+    return lut[merged], len(regs), len(parts)
 
 
 def segment_character(rgb, *, min_area=50, part_min_area=None, region_fraction=0.002, block_size=None,
@@ -171,7 +273,7 @@ def segment_character(rgb, *, min_area=50, part_min_area=None, region_fraction=0
         paper = None
     masks, kinds, w = split_character(fg, ink, paper.masks if paper is not None else [],
                                       min_area=min_area, part_min_area=part_min_area,
-                                      region_fraction=region_fraction)
+                                      region_fraction=region_fraction, rgb=rgb)
     if not masks:
         raise SegmentationFailure("No part of the drawing is large enough to make a model.",
                                   hint="Draw bigger shapes, or photograph the drawing closer.")
