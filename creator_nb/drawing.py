@@ -25,9 +25,9 @@ from __future__ import annotations
 
 import time
 import warnings
-from dataclasses import dataclass, field, replace
 
 import numpy as np
+from traitlets import Any, Dict, Float, Instance, Int, List, Unicode
 from PIL import Image, ImageDraw
 
 from .algorithms import character_regions as _character
@@ -39,6 +39,9 @@ from .algorithms.merge import merge_regions as _merge_regions
 from .errors import CreatorError, ModelingError, SegmentationError
 from .io.image import DrawingImage, load_drawing
 from .modeling import Frame, model_from_loops
+from .scene import Model
+from .stored import Stored
+from .traits import Array
 
 __all__ = ["DrawingResult", "from_drawing", "merge", "max_area_for_region", "synthetic_drawing", "TABLE2_STEPS",
            "METHODS"]
@@ -107,9 +110,9 @@ def max_area_for_region(area, density=3.0, minimum=2.0):
     return max(float(minimum), float(np.sqrt(max(area, 1.0))) / float(density))
 
 
-@dataclass
-class DrawingResult:
-    """What :func:`from_drawing` made.
+class DrawingResult(Stored):
+    """What :func:`from_drawing` made; scene files store it (``Scene.drawing``), so a reopened
+    photo scene can still merge.
 
     Attributes
     ----------
@@ -127,14 +130,15 @@ class DrawingResult:
     image : DrawingImage
         The working picture and its mapping to the input frame.
     segmentation : Segmentation
-        Every segmentation map (Fig. 3 a-d), the outline width, the route used.
+        Every segmentation map (Fig. 3 a-d), the outline width, the route used (after a scene
+        file is opened: the outline, its width and the regions; the other maps are remade).
     frame : Frame
         Pixel-to-world map shared by all models.
     timings : dict
         Milliseconds: ``load``, ``segmentation``, ``boundaries``, ``triangulation``,
         ``inflation`` (inflation + smoothing), ``texture``, ``total`` (all but ``load``).
     merge_maps : MergeMaps or None
-        Fig. 3 e-h of the last merge.
+        Fig. 3 e-h of the last merge (not stored).
     warnings : list of str
     options : dict
     kinds : list of str
@@ -142,19 +146,70 @@ class DrawingResult:
         stroke or an unoutlined fill, attached to the region it touches).
     """
 
-    models: list
-    masks: list
-    foreground: np.ndarray
-    loops: list
-    holes: list
-    image: DrawingImage
-    segmentation: object
-    frame: Frame
-    timings: dict
-    merge_maps: object = None
-    warnings: list = field(default_factory=list)
-    options: dict = field(default_factory=dict)
-    kinds: list = field(default_factory=list)
+    models = List(Instance(Model), help="One closed, textured model per region.").tag(stored=True)
+    masks = List(help="Each model's region mask, (H, W) bool at the working resolution.").tag(stored=True)
+    foreground = Any(None, help="(H0, W0) bool: the pixels the models cover, input frame.").tag(stored=True)
+    loops = List(help="Each model's outer loops (working pixels).").tag(stored=True)
+    holes = List(help="Each model's hole loops (working pixels).").tag(stored=True)
+    picture = Array(dtype=np.uint8, shape=(None, None, 3), help="The working picture, (H, W, 3) uint8.").tag(stored=True)
+    input_size = List(help="(width, height) of the input photo, upright.").tag(stored=True)
+    scale = Float(1.0, help="Working pixels per input pixel.").tag(stored=True)
+    source = Unicode("", help="Where the photo came from.").tag(stored=True)
+    outline = Any(None, help="(H, W) bool outline map the merge uses.").tag(stored=True)
+    width = Int(1, help="Outline width, px (the merge's erosion kernel).").tag(stored=True)
+    mode = Unicode("", help="The segmentation route used.").tag(stored=True)
+    origin_px = List(help="The world frame's origin in working pixels.").tag(stored=True)
+    px_per_unit = Float(1.0, help="Working pixels per world unit.").tag(stored=True)
+    timings = Dict(help="Milliseconds per step.").tag(stored=True)
+    warnings = List(help="Notes for the user (bridged gaps, the route used).").tag(stored=True)
+    options = Dict(help="The options used.").tag(stored=True)
+    kinds = List(help='Per model, "region" or "part".').tag(stored=True)
+    merge_maps = Any(None, help="Fig. 3 e-h of the last merge (not stored).")
+
+    def __init__(self, *, image=None, segmentation=None, frame=None, **traits):
+        if image is not None:
+            traits.update(picture=image.rgb, input_size=[int(v) for v in image.input_size],
+                          scale=float(image.scale), source=str(image.source))
+        if segmentation is not None:
+            traits.update(outline=np.asarray(segmentation.outline, bool), width=int(segmentation.width),
+                          mode=str(segmentation.mode))
+        if frame is not None:
+            traits.update(origin_px=[float(v) for v in frame.origin_px], px_per_unit=float(frame.px_per_unit))
+        super().__init__(**traits)
+        self._segmentation = segmentation
+
+    @property
+    def image(self) -> DrawingImage:
+        """The working picture and its mapping to the input frame."""
+        return DrawingImage(rgb=self.picture, input_size=tuple(self.input_size), scale=self.scale,
+                            source=self.source)
+
+    @property
+    def frame(self) -> Frame:
+        """Pixel-to-world map shared by all models."""
+        return Frame(tuple(self.origin_px), self.px_per_unit)
+
+    @property
+    def segmentation(self):
+        """The Segmentation (remade from the stored outline and masks after a file is opened)."""
+        if getattr(self, "_segmentation", None) is None:
+            from .algorithms.outline import hsv_channels
+            sat, val = hsv_channels(self.picture)
+            outline = np.zeros(self.picture.shape[:2], bool) if self.outline is None else np.asarray(self.outline, bool)
+            lab = self.labels
+            self._segmentation = _segment.Segmentation(
+                saturation=sat, value=val, threshold=outline, outline_raw=outline, outline=outline,
+                fill=lab, background=lab == 0, masks=list(self.masks), width=int(self.width), mode=self.mode,
+                kinds=list(self.kinds))
+        return self._segmentation
+
+    def replaced(self, **changes) -> "DrawingResult":
+        """A new result with ``changes`` (trait values) and everything else shared with this one."""
+        state = {name: getattr(self, name) for name in self.trait_names() if not name.startswith("_")}
+        state.update(changes)
+        out = DrawingResult(**state)
+        out._segmentation = self._segmentation
+        return out
 
     @property
     def labels(self):
@@ -555,8 +610,8 @@ def merge(result: DrawingResult, regions=None, *, path=None) -> DrawingResult:
     fg = _foreground(new_loops, new_holes, result.image)
     timings = dict(result.timings)
     timings["merge"] = 1000 * (t1 - t0) + 1000 * sum(t.values())
-    return replace(result, models=new_models, masks=new_masks, loops=new_loops, holes=new_holes,
-                   foreground=fg, merge_maps=mm, timings=timings, kinds=new_kinds)
+    return result.replaced(models=new_models, masks=new_masks, loops=new_loops, holes=new_holes,
+                           foreground=fg, merge_maps=mm, timings=timings, kinds=new_kinds)
 
 
 def synthetic_drawing(seed=0, *, style="colour", size=(600, 520), line=7, gap=0, noise=6.0):

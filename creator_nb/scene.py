@@ -200,7 +200,7 @@ class Scene(Stored):
     drawing = Instance(object, allow_none=True,
                        help="The photographed drawing behind the current models (a "
                             "creator_nb.drawing.DrawingResult: regions, masks, maps), for merging; "
-                            "not written to scene files yet.")
+                            "stored in scene files.").tag(stored=True)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

@@ -275,3 +275,24 @@ def test_garlic_photo_gives_a_centred_model():
     assert 0.03 < frac < 0.4
     ys, xs = np.nonzero(fg)
     assert 0.3 < xs.mean() / fg.shape[1] < 0.7 and 0.3 < ys.mean() / fg.shape[0] < 0.7
+
+
+def test_a_reopened_photo_scene_can_merge(colour, tmp_path):
+    from creator_nb.io.scene_file import load_scene, save_scene
+    from creator_nb.scene import Scene
+    rgb, truth, r = colour
+    scene = Scene()
+    scene.set_models(list(r.models))
+    scene.drawing = r
+    save_scene(scene, tmp_path / "photo.zip")
+    back = load_scene(tmp_path / "photo.zip").drawing
+    assert type(back).__name__ == "DrawingResult" and back is not r
+    assert (back.labels == r.labels).all() and (back.foreground == r.foreground).all()
+    assert back.kinds == r.kinds and back.options == r.options and back.image.scale == r.image.scale
+    assert [m.name for m in back.models] == [m.name for m in r.models]
+    assert all((a.V == b.V).all() and (a.texture == b.texture).all() for a, b in zip(back.models, r.models))
+    merged, expected = merge(back, [1, 2]), merge(r, [1, 2])
+    assert len(merged.models) == len(expected.models)
+    assert all((a == b).all() for a, b in zip(merged.masks, expected.masks))
+    assert np.allclose(merged.models[0].V, expected.models[0].V)
+    assert merged.maps["c_outline"].shape == rgb.shape[:2]

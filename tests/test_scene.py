@@ -103,8 +103,9 @@ def test_a_rejected_geometry_leaves_the_model_as_it_was():
 
 
 def test_stored_traits_are_declared_once():
-    assert {"strokes", "models", "selection", "current_time", "fps", "clips", "instances"} <= set(Scene.stored_traits())
-    assert "busy" not in Scene.stored_traits() and "drawing" not in Scene.stored_traits()
+    assert {"strokes", "models", "selection", "current_time", "fps", "clips", "instances",
+            "drawing"} <= set(Scene.stored_traits())           # drawing: the photo segmentation, for merging
+    assert "busy" not in Scene.stored_traits()
     assert Model.stored_traits()["texture"] == "png"
 
 
