@@ -82,19 +82,29 @@ def split_character(foreground, ink, regions, *, min_area=50, part_min_area=None
         The line width used.
     """
     fg = np.asarray(foreground, bool)
-    ink = np.asarray(ink, bool) & fg
+    full = fg.shape
+    box = bbox(fg)
+    if box is None:
+        return [], [], 1.0
+    min_area = max(int(min_area), int(region_fraction * fg.size))
+    # everything below runs on the character's box
+    box = grow_box(box, 2, full)
+    kept = []
+    for m in regions:
+        m = np.asarray(m, bool)
+        inside = m[box] & fg[box]
+        a = int(inside.sum())
+        if a >= min_area and a >= 0.5 * int(m.sum()):
+            kept.append(inside)
+    fg = fg[box]
+    ink = np.asarray(ink, bool)[box] & fg
+    if rgb is not None:
+        rgb = np.asarray(rgb)[box]
     shape = fg.shape
     w = line_width(ink)
     reach = int(np.ceil(2 * w)) + 2
     if part_min_area is None:
         part_min_area = max(30, int(10 * w * w))
-    min_area = max(int(min_area), int(region_fraction * fg.size))
-    kept = []
-    for m in regions:
-        inside = m & fg
-        a = int(inside.sum())
-        if a >= min_area and a >= 0.5 * int(m.sum()):
-            kept.append(inside)
     # areas the ink encloses that no region holds (the saturation route missed them)
     taken = label_map(kept, shape) > 0
     lab, n = ndi.label(fg & ~dilate(ink, 1), structure=_CROSS)
@@ -140,7 +150,12 @@ def split_character(foreground, ink, regions, *, min_area=50, part_min_area=None
             own[sl] = dilate(own[sl], grow) & fg[sl]
         masks.append(own)
     kinds = [REGION] * n_reg + [PART] * n_parts
-    return masks, kinds, w
+    out = []
+    for m in masks:
+        f = np.zeros(full, bool)
+        f[box] = m
+        out.append(f)
+    return out, kinds, w
 
 
 def merge_same_colour(L, rgb, ink, n_regions, tolerance=12.0, line_depth=6.0):
@@ -171,7 +186,7 @@ def merge_same_colour(L, rgb, ink, n_regions, tolerance=12.0, line_depth=6.0):
     """
     from skimage.color import rgb2lab
     n = int(L.max())
-    lab = rgb2lab(np.asarray(rgb)[..., :3]).reshape(-1, 3)
+    lab = rgb2lab(np.asarray(rgb)[..., :3].astype(np.float32) / np.float32(255)).reshape(-1, 3)
     flat = L.ravel()
     off = ~np.asarray(ink, bool).ravel()
     cnt = np.bincount(flat, minlength=n + 1).astype(float)
@@ -249,7 +264,8 @@ def segment_character(rgb, *, min_area=50, part_min_area=None, region_fraction=0
     block_size, contrast, bridge
         See :func:`.foreground.character_mask`.
     **paper_options
-        Passed to :func:`.segment.segment` (MagicToon's regions; ``bridge`` defaults to 0).
+        Passed to :func:`.segment.segment` (MagicToon's regions; ``bridge`` defaults to 0 and
+        ``mode`` to ``"saturation"``, the paper's route).
 
     Returns
     -------
@@ -267,6 +283,8 @@ def segment_character(rgb, *, min_area=50, part_min_area=None, region_fraction=0
     # gaps are the silhouette's business here: the paper's regions are found without bridging
     # unless asked (areas behind a gap come in as enclosed areas of the ink)
     paper_options.setdefault("bridge", 0)
+    # and on the saturation route only: areas a pencil or ink line encloses come in from the ink
+    paper_options.setdefault("mode", "saturation")
     try:
         paper = segment(rgb, min_area=min_area, **paper_options)
     except SegmentationFailure:

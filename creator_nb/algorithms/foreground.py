@@ -211,10 +211,13 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
         raise SegmentationFailure(
             f"The largest drawn part covers only {100 * sizes[main] / n_px:.2f} % of the picture.",
             hint="Photograph the drawing closer, so it fills most of the picture. " + NOT_A_DRAWING)
-    # every part near the main one and not a speck: the main part's distance map, per part
-    dist = ndi.distance_transform_edt(lab != main)
+    # every part near the main one (its box within keep_near x h of the main box) and not a speck
+    boxes = ndi.find_objects(lab)
+    mb, d = boxes[main - 1], keep_near * h
     ok = np.zeros(n + 1, bool)
-    ok[1:] = np.asarray(ndi.minimum(dist, lab, np.arange(1, n + 1))) <= keep_near * h
+    for i, b in enumerate(boxes, start=1):
+        ok[i] = (b[0].start < mb[0].stop + d and b[0].stop > mb[0].start - d
+                 and b[1].start < mb[1].stop + d and b[1].stop > mb[1].start - d)
     ok &= sizes >= keep_fraction * sizes[main]
     ok[0] = False
     ok[main] = True
