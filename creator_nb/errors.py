@@ -25,6 +25,7 @@ __all__ = [
     "StudyDataError",
     "InvalidModelError",
     "OptionError",
+    "RenderError",
 ]
 
 
@@ -119,3 +120,5 @@ class OptionError(ModelingError):
     def __init__(self, message: str, hint: str = "", where=None, argument: str = ""):
         super().__init__(message, hint, where)
         self.argument = argument
+class RenderError(CreatorError):
+    """A static picture of models cannot be made with the options given."""
