@@ -21,6 +21,8 @@ __all__ = [
     "ImageError",
     "SegmentationError",
     "StudyDataError",
+    "RigError",
+    "RigWarning",
 ]
 
 
@@ -95,3 +97,11 @@ class SegmentationError(CreatorError):
 
 class StudyDataError(CreatorError):
     """Questionnaire data is invalid (names the rows and columns at fault)."""
+
+
+class RigError(CreatorError):
+    """A skeleton, pose or set of template joints is not usable (cycle, no root, zero-length bone...)."""
+
+
+class RigWarning(UserWarning):
+    """Rigging went ahead but something deserves a look (a joint outside the model, an unreached island)."""
