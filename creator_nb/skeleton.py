@@ -92,7 +92,8 @@ def check_rig(J, P, names=None, kinds=None):
                 _raise(f"Joint {i}'s kind is {kd!r}.", f"Use one of {', '.join(JOINT_KINDS)}.")
     bad = np.flatnonzero((P < -1) | (P >= k))
     if bad.size:
-        _raise(f"Joint {bad[0]}'s parent {P[bad[0]]} is not a joint index (0..{k - 1} or -1).")
+        _raise(f"Joint {bad[0]}'s parent {P[bad[0]]} is not a joint index.",
+               f"Use 0..{k - 1} for a parent joint, or -1 for the root.")
     roots = np.flatnonzero(P < 0)
     label = (lambda j: repr(names[j])) if names is not None else (lambda j: f"joint {j}")
     if roots.size == 0:
