@@ -53,11 +53,10 @@ def test_fk_matrices_equal_quaternions_and_parents_any_order():
     R2, t2 = forward_kinematics(J, P, Rotation.from_quat(q).as_matrix(), [1, 2, 3])
     np.testing.assert_allclose(R1, R2, atol=1e-12)
     np.testing.assert_allclose(t1, t2, atol=1e-12)
-    # a joint's posed position is its parent's transform applied to it
+    # a joint's rest position moves with its parent's transform (it is the pivot of its own rotation)
     for j, p in enumerate(P):
         if p >= 0:
-            np.testing.assert_allclose(R[j] @ J[j] + t[j] if (R := R1) is not None and (t := t1) is not None else 0,
-                                       R1[p] @ J[j] + t1[p], atol=1e-12)
+            np.testing.assert_allclose(R1[j] @ J[j] + t1[j], R1[p] @ J[j] + t1[p], atol=1e-12)
 
 
 @settings(max_examples=25, deadline=None)
