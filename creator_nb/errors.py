@@ -7,6 +7,8 @@ user interface can point at the problem instead of showing a traceback.
 """
 from __future__ import annotations
 
+from traitlets import TraitError
+
 __all__ = [
     "CreatorError",
     "SketchError",
@@ -21,6 +23,7 @@ __all__ = [
     "ImageError",
     "SegmentationError",
     "StudyDataError",
+    "InvalidModelError",
     "RigError",
     "RigWarning",
 ]
@@ -99,8 +102,19 @@ class StudyDataError(CreatorError):
     """Questionnaire data is invalid (names the rows and columns at fault)."""
 
 
-class RigError(CreatorError):
-    """A skeleton, pose or set of template joints is not usable (cycle, no root, zero-length bone...)."""
+class InvalidModelError(CreatorError, TraitError):
+    """A model's arrays do not fit together (F indexes a missing vertex, UV or W rows differ from V).
+
+    Also a :class:`traitlets.TraitError`, so ``hold_trait_notifications`` rolls
+    the rejected assignment back and the model stays as it was.
+    """
+
+
+class RigError(CreatorError, TraitError):
+    """A skeleton, pose or set of template joints is not usable (cycle, no root, zero-length bone...).
+
+    Also a :class:`traitlets.TraitError`, so a rejected assignment rolls back.
+    """
 
 
 class RigWarning(UserWarning):
