@@ -12,12 +12,14 @@ from __future__ import annotations
 
 from .errors import CreatorError
 from .modeling import Frame, from_strokes, model_from_loops
+from .rigging import human_skeleton
 from .scene import Model, Scene, Stroke
 
 __version__ = "0.1.0"
 
 __all__ = ["CreatorError", "DrawingResult", "Frame", "Model", "Scene", "Stroke", "from_drawing",
            "from_strokes", "merge_regions", "model_from_loops", "__version__"]
+__all__ += ["human_skeleton"]
 
 
 def __getattr__(name):

@@ -1,0 +1,194 @@
+"""MagicToon's human template: 18 joints from 9, elbows and knees on the medial axis."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import given, settings, strategies as st
+from scipy import ndimage
+
+from creator_nb import human_skeleton
+from creator_nb.algorithms.human_template import JOINTS, PARENTS, PLACED, RULES, template_joints
+from creator_nb.errors import RigError, RigWarning
+from creator_nb.skeleton import Skeleton
+
+
+def thick_polyline(mask, pts, radius):
+    """Draw a thick polyline into a bool mask (in place)."""
+    h, w = mask.shape
+    yy, xx = np.mgrid[0:h, 0:w]
+    for a, b in zip(pts[:-1], pts[1:]):
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        ab = b - a
+        t = np.clip(((xx - a[0]) * ab[0] + (yy - a[1]) * ab[1]) / (ab @ ab), 0, 1)
+        d = np.hypot(xx - (a[0] + t * ab[0]), yy - (a[1] + t * ab[1]))
+        mask |= d <= radius
+
+
+def figure(elbow_angle=90.0, knee_bend=40.0, seed=0):
+    """A stick figure facing the viewer (its left on the image's right) with bent limbs.
+
+    Returns the mask, the nine placed joints and the true elbows and knees (pixels).
+    """
+    rng = np.random.default_rng(seed)
+    mask = np.zeros((600, 500), bool)
+    pelvis, neck, head = np.array([250, 340.0]), np.array([250, 160.0]), np.array([250, 110.0])
+    thick_polyline(mask, [pelvis, neck], 45)
+    yy, xx = np.mgrid[0:600, 0:500]
+    mask |= np.hypot(xx - head[0], yy - head[1]) < 45
+    truth, placed = {}, {"head": head, "neck": neck, "pelvis": pelvis}
+    for side, sx in (("left", 1), ("right", -1)):
+        sh = np.array([250 + sx * 55, 185.0])
+        # upper arm goes out and down; the forearm turns by elbow_angle
+        a0 = np.deg2rad(20 + rng.uniform(-5, 5))
+        up = np.array([sx * np.cos(a0), np.sin(a0)])
+        el = sh + 100 * up
+        a1 = a0 - sx * 0 + np.deg2rad(elbow_angle) * (-1)
+        fore = np.array([sx * np.cos(a1), np.sin(a1)])
+        ha = el + 95 * fore
+        thick_polyline(mask, [sh, el, ha], 14)
+        hip = np.array([250 + sx * 30, 350.0])
+        kn = hip + 110 * np.array([sx * np.sin(np.deg2rad(knee_bend)), np.cos(np.deg2rad(knee_bend))])
+        ft = kn + 110 * np.array([-sx * np.sin(np.deg2rad(knee_bend * 0.3)), 1.0]) / np.hypot(np.sin(np.deg2rad(knee_bend * 0.3)), 1)
+        thick_polyline(mask, [hip, kn, ft], 18)
+        placed.update({f"{side}_shoulder": sh, f"{side}_hand": ha, f"{side}_foot": ft})
+        truth.update({f"{side}_elbow": el, f"{side}_knee": kn})
+    return mask, placed, truth
+
+
+def height(mask):
+    ys = np.flatnonzero(mask.any(axis=1))
+    return ys.max() - ys.min()
+
+
+def test_eighteen_joints_in_template_order():
+    mask, placed, _ = figure()
+    s = human_skeleton(placed)
+    assert isinstance(s, Skeleton) and s.k == 18 and len(s.bones()) == 17
+    assert s.names == list(JOINTS)
+    for n in ("left_elbow", "right_elbow", "left_knee", "right_knee", "left_hip", "right_hip"):
+        assert n in s.names
+    for n in PLACED:  # placed joints stay where they were put
+        np.testing.assert_array_equal(s.J[s.index(n), :2], placed[n])
+    assert (s.J[:, 2] == 0).all()
+    assert s.names[s.root] == "pelvis"
+
+
+def test_the_formula_is_applied_recursively():
+    mask, placed, _ = figure()
+    pts = {k: np.append(v, 0.0) for k, v in placed.items()}
+    J = template_joints(pts)
+    ix = {n: i for i, n in enumerate(JOINTS)}
+    # knee depends on the hip, itself inferred: J = Js + r1 (Je - Js) + r2 |Je - Js| D
+    s, e, r1, r2, _ = RULES["left_knee"]
+    np.testing.assert_allclose(J[ix["left_knee"]], J[ix[s]] + r1 * (J[ix[e]] - J[ix[s]]))
+    torso = np.linalg.norm(pts["neck"] - pts["pelvis"])
+    left = J[ix["left_hip"]] - pts["pelvis"]
+    assert np.isclose(np.linalg.norm(left), RULES["left_hip"][3] * torso)
+    assert left[0] > 0  # the character's left is the image's right when it faces us
+
+
+@settings(max_examples=6, deadline=None)
+@given(angle=st.floats(60, 110), seed=st.integers(0, 100))
+def test_a_bent_arm_gets_its_elbow_on_the_bend(angle, seed):
+    mask, placed, truth = figure(elbow_angle=angle, seed=seed)
+    H = height(mask)
+    plain = human_skeleton(placed)
+    snapped = human_skeleton(placed, mask=mask)
+    for side in ("left", "right"):
+        n = f"{side}_elbow"
+        err = np.linalg.norm(snapped.J[snapped.index(n), :2] - truth[n]) / H
+        err_plain = np.linalg.norm(plain.J[plain.index(n), :2] - truth[n]) / H
+        assert err < 0.025, (n, err)
+        assert err < err_plain
+
+
+def test_knees_and_hips_go_onto_the_legs():
+    mask, placed, truth = figure(knee_bend=45)
+    H = height(mask)
+    s = human_skeleton(placed, mask=mask)
+    for side in ("left", "right"):
+        kn = s.J[s.index(f"{side}_knee"), :2]
+        assert np.linalg.norm(kn - truth[f"{side}_knee"]) / H < 0.035
+        hip = s.J[s.index(f"{side}_hip"), :2].round().astype(int)
+        assert mask[hip[1], hip[0]]
+
+
+def test_joints_may_lie_outside_the_shape():
+    mask, placed, _ = figure()
+    placed = dict(placed, left_foot=np.array([480.0, 590.0]))  # off the drawing's leg
+    s = human_skeleton(placed, mask=mask)
+    np.testing.assert_array_equal(s.J[s.index("left_foot"), :2], [480, 590])
+
+
+def test_eight_of_nine_joints_names_the_missing_one():
+    _, placed, _ = figure()
+    del placed["right_hand"]
+    with pytest.raises(RigError, match="right_hand is not placed") as info:
+        human_skeleton(placed)
+    assert "8 of 9" in str(info.value)
+
+
+@pytest.mark.parametrize("bad, words", [
+    ({"left_sholder": (1, 2)}, "Unknown template joint 'left_sholder'"),
+    ({"head": (1, 2, 3)}, "coordinates"),
+    ({"head": (np.nan, 2)}, "finite"),
+    ({"head": "top"}, "point"),
+])
+def test_bad_placements(bad, words):
+    _, placed, _ = figure()
+    placed = dict(placed, **bad)
+    with pytest.raises(RigError, match=words):
+        human_skeleton(placed)
+
+
+def test_coincident_joints_are_refused():
+    _, placed, _ = figure()
+    placed["left_hand"] = placed["left_shoulder"]
+    with pytest.raises(RigError, match="zero length"):
+        human_skeleton(placed)
+
+
+def test_swapped_sides_warn():
+    _, placed, _ = figure()
+    swapped = dict(placed)
+    for a in ("shoulder", "hand", "foot"):
+        swapped[f"left_{a}"], swapped[f"right_{a}"] = placed[f"right_{a}"], placed[f"left_{a}"]
+    with pytest.warns(RigWarning, match="own left"):
+        human_skeleton(swapped)
+
+
+def test_model_points_with_a_model():
+    """(x, y, z) joints on a model: snapped joints sit on the bend and inside the model's depth."""
+    import creator_nb
+    mask, placed, truth = figure(elbow_angle=90)
+    from skimage import measure
+    loop = max(measure.find_contours(mask.astype(float), 0.5), key=len)[:, ::-1]
+    model = creator_nb.from_strokes([loop[::4]], target_vertices=2500)
+    frame = creator_nb.Frame(tuple(model.meta["origin_px"]), float(model.meta["px_per_unit"]))
+    to3 = {k: frame.to_world(np.array([[v[0], v[1], 0.0]]))[0] for k, v in placed.items()}
+    s = human_skeleton(to3, model=model)
+    el = s.J[s.index("left_elbow")]
+    true_el = frame.to_world(np.array([[*truth["left_elbow"], 0.0]]))[0]
+    H = np.ptp(model.V[:, 1])
+    assert np.linalg.norm(el[:2] - true_el[:2]) / H < 0.04
+    assert model.V[:, 2].min() < el[2] < model.V[:, 2].max()
+
+
+def test_char1_annotations(shared_data, capsys):
+    """Inferred elbows/knees/hips against AnimatedDrawings' annotated joints (% of figure height)."""
+    from skimage.io import imread
+    cfg = yaml.safe_load((shared_data / "drawings" / "char1" / "char_cfg.yaml").read_text())
+    loc = {j["name"]: np.array(j["loc"], float) for j in cfg["skeleton"]}
+    mask = imread(shared_data / "drawings" / "char1" / "mask.png") > 0
+    placed = dict(head=loc["neck"] + 0.5 * (loc["neck"] - loc["torso"]), neck=loc["neck"], pelvis=loc["hip"],
+                  **{f"{s}_{a}": loc[f"{s}_{a}"] for s in ("left", "right") for a in ("shoulder", "hand", "foot")})
+    H = height(mask)
+    names = ["left_elbow", "right_elbow", "left_knee", "right_knee", "left_hip", "right_hip"]
+    for m in (None, mask):
+        s = human_skeleton(placed, mask=m)
+        err = {n: np.linalg.norm(s.J[s.index(n), :2] - loc[n]) / H * 100 for n in names}
+        with capsys.disabled():
+            print(f"\nchar1 {'with' if m is not None else 'without'} mask, error in % of figure height: "
+                  + ", ".join(f"{n} {e:.1f}" for n, e in err.items()))
+        assert max(err.values()) < 5.0
