@@ -1,0 +1,143 @@
+"""Rigging pipelines: sphere chains to skeletons, rig_model on models."""
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+import trimesh
+
+import creator_nb
+from creator_nb.algorithms.skinning import forward_kinematics, lbs
+from creator_nb.algorithms.sqem import SphereMesh
+from creator_nb.errors import RigError, RigWarning
+from creator_nb.examples import example_strokes
+from creator_nb.rigging import auto_spheres, chains_to_skeleton, human_skeleton, rig_model, skeleton_to_world
+from creator_nb.scene import Model
+from creator_nb.skeleton import Skeleton
+
+
+def spheres(n=8):
+    c = np.column_stack([np.arange(n, dtype=float), np.sin(np.arange(n)), np.zeros(n)])
+    return SphereMesh(centers=c, radii=np.full(n, 0.2), edges=np.zeros((0, 2), np.int64),
+                      vertex_sphere=np.zeros(0, np.int64))
+
+
+def test_chains_become_a_tree_rooted_at_the_first_sphere():
+    sm = spheres()
+    s = chains_to_skeleton(sm, [[0, 1, 2, 3], [1, 4, 5], [7, 6, 2]])  # the last one read backwards
+    assert s.names == ["sphere0", "sphere1", "sphere2", "sphere3", "sphere4", "sphere5", "sphere6", "sphere7"]
+    parent = {s.names[j]: (s.names[p] if p >= 0 else None) for j, p in enumerate(s.P)}
+    assert parent == {"sphere0": None, "sphere1": "sphere0", "sphere2": "sphere1", "sphere3": "sphere2",
+                      "sphere4": "sphere1", "sphere5": "sphere4", "sphere6": "sphere2", "sphere7": "sphere6"}
+    np.testing.assert_array_equal(s.J, sm.centers[[0, 1, 2, 3, 4, 5, 6, 7]])
+    assert s.kinds[0] == "root"
+
+
+def test_chains_with_another_root():
+    s = chains_to_skeleton(spheres(), [[0, 1, 2, 3], [1, 4]], root=2)
+    assert s.names[s.root] == "sphere2"
+    parent = {s.names[j]: (s.names[p] if p >= 0 else None) for j, p in enumerate(s.P)}
+    assert parent["sphere1"] == "sphere2" and parent["sphere0"] == "sphere1" and parent["sphere4"] == "sphere1"
+
+
+@pytest.mark.parametrize("chains, words", [
+    ([], "No bones"),
+    ([[3]], "No bones"),
+    ([[0, 1], [4, 5]], "does not touch"),
+    ([[0, 1, 2], [4, 1, 5]], "middle"),
+    ([[0, 1, 2], [2, 3, 0]], "loop"),
+    ([[0, 1, 1]], "twice"),
+    ([[0, 99]], "only 8 spheres"),
+])
+def test_bad_chains(chains, words):
+    with pytest.raises(RigError, match=words):
+        chains_to_skeleton(spheres(), chains)
+
+
+@pytest.fixture(scope="module")
+def bear():
+    return creator_nb.from_strokes(example_strokes("bear"))
+
+
+def test_auto_rig_on_the_bear(bear):
+    sm = auto_spheres(bear, 12)
+    assert len(sm) == 12
+    # a chain along the sphere-mesh edges from the lowest to the highest sphere
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import shortest_path
+    A = sp.coo_matrix((np.ones(len(sm.edges)), tuple(sm.edges.T)), shape=(12, 12))
+    lo, hi = int(np.argmin(sm.centers[:, 1])), int(np.argmax(sm.centers[:, 1]))
+    _, pred = shortest_path(A, directed=False, indices=lo, return_predecessors=True)
+    chain, x = [hi], hi
+    while x != lo:
+        x = pred[x]
+        chain.append(int(x))
+    s = chains_to_skeleton(sm, [chain[::-1]])
+    msgs = rig_model(bear, s)
+    assert bear.skeleton is s and bear.pose.is_identity()
+    assert bear.W.shape == (bear.n_vertices, s.k) and np.allclose(bear.W.sum(axis=1), 1)
+    assert isinstance(msgs, list)
+
+
+def test_rig_model_human_template_outside_allowed(bear):
+    lo, hi = bear.V.min(axis=0), bear.V.max(axis=0)
+    c = (lo + hi) / 2
+    H = hi[1] - lo[1]
+    placed = {"head": c + [0, 0.4 * H, 0], "neck": c + [0, 0.25 * H, 0], "pelvis": c - [0, 0.1 * H, 0],
+              "left_shoulder": c + [0.2, 0.2 * H, 0], "right_shoulder": c + [-0.2, 0.2 * H, 0],
+              "left_hand": c + [0.9, 0.1 * H, 0], "right_hand": c + [-0.9, 0.1 * H, 0],  # outside
+              "left_foot": c + [0.25, -0.6 * H, 0], "right_foot": c + [-0.25, -0.6 * H, 0]}
+    s = human_skeleton(placed)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RigWarning)
+        rig_model(bear, s)
+    assert bear.W.shape == (bear.n_vertices, 18)
+    # posing moves the model: raise the left arm
+    from scipy.spatial.transform import Rotation
+    q = np.tile([0, 0, 0, 1.0], (18, 1))
+    q[s.index("left_shoulder")] = Rotation.from_euler("z", 60, degrees=True).as_quat()
+    R, t = forward_kinematics(s.J, s.P, q)
+    U = lbs(bear.V, bear.W, R, t)
+    moved = np.linalg.norm(U - bear.V, axis=1) > 0.05 * H
+    assert moved.any() and (bear.V[moved, 0] > c[0]).mean() > 0.95  # only the left side (image right)
+
+
+def test_rig_model_warns_about_joints_outside(bear):
+    J = np.array([[0, -0.3, 0], [0, 0.3, 0], [3.0, 0.3, 0]])  # the last joint is well outside
+    with pytest.warns(RigWarning, match="outside the model: 'joint2'"):
+        msgs = rig_model(bear, Skeleton(J, np.array([-1, 0, 1])))
+    assert any("outside" in m for m in msgs)
+
+
+def test_rig_model_refuses_bad_input_and_keeps_the_model(bear):
+    rig_model(bear, Skeleton(np.array([[0, -0.3, 0], [0, 0.3, 0.0]]), np.array([-1, 0])))
+    W_before, sk_before = bear.W, bear.skeleton
+    with pytest.raises(RigError, match="cycle"):
+        rig_model(bear, (np.array([[0, 0, 0], [0, 1, 0], [1, 1, 0.0]]), np.array([-1, 2, 1])))
+    with pytest.raises(RigError, match="another frame"):
+        rig_model(bear, Skeleton(np.array([[300, 200, 0], [300, 100, 0.0]]), np.array([-1, 0])))
+    assert bear.W is W_before and bear.skeleton is sk_before
+    with pytest.raises(RigError, match="no mesh"):
+        rig_model(Model(), Skeleton(np.array([[0, 0, 0], [0, 1, 0.0]]), np.array([-1, 0])))
+
+
+def test_rig_model_on_islands_and_degenerate_triangles():
+    a = trimesh.creation.capsule(height=2.0, radius=0.3, count=[16, 16])
+    b = trimesh.creation.icosphere(subdivisions=2, radius=0.2)
+    V = np.vstack([a.vertices, b.vertices + [2.0, 0, 0]])
+    F = np.vstack([a.faces, b.faces + len(a.vertices), [[0, 0, 1]]])  # plus a degenerate triangle
+    m = Model(V=V, F=F)
+    s = Skeleton(np.array([[0, 0, -1.0], [0, 0, 0], [0, 0, 1.0]]), np.array([-1, 0, 1]))
+    with pytest.warns(RigWarning, match="island 1"):
+        rig_model(m, s)
+    assert np.isfinite(m.W).all() and np.allclose(m.W.sum(axis=1), 1)
+
+
+def test_skeleton_to_world_uses_the_model_frame(bear):
+    J_px = np.array([[300.0, 250, 0], [300, 150, 0]])
+    s = skeleton_to_world(Skeleton(J_px, np.array([-1, 0])), bear)
+    frame = creator_nb.Frame(tuple(bear.meta["origin_px"]), float(bear.meta["px_per_unit"]))
+    np.testing.assert_allclose(frame.to_pixels(s.J), J_px[:, :2])
+    with pytest.raises(RigError, match="pixel frame"):
+        skeleton_to_world(s, Model())
