@@ -32,7 +32,7 @@ import scipy.sparse.linalg as spla
 
 from ..errors import RigError, RigWarning
 
-__all__ = ["bone_heat", "bone_segments", "point_segment_distances", "mesh_islands", "keep_top_k",
+__all__ = ["bone_heat", "point_heat", "bone_segments", "point_segment_distances", "mesh_islands", "keep_top_k",
            "HEAT_CONSTANT"]
 
 #: Baran and Popovic's heat constant c.
@@ -212,7 +212,37 @@ def bone_heat(V, F, J, P, *, visibility=False, top_k=None, heat=HEAT_CONSTANT,
     if len(A) == 0:
         raise RigError("The skeleton has no bones, so there is nothing to weight the model with.",
                        "Give it at least two joints linked by a parent.")
-    diag = float(np.linalg.norm(np.ptp(np.vstack([V, J]), axis=0))) or 1.0
+    return _heat_weights(V, F, A, B, owner, k, visibility=visibility, top_k=top_k, heat=heat,
+                         laplacian=laplacian, names=names)
+
+
+def point_heat(V, F, C, *, top_k=None, heat=HEAT_CONSTANT, laplacian="cotan"):
+    """Heat weights for point handles (each handle a bone of length zero).
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+    F : (m, 3) int64
+    C : (h, 3) float64
+        Handle positions.
+
+    Returns
+    -------
+    W : (n, h) float64
+        Rows >= 0 summing to one.
+    """
+    V = np.asarray(V, dtype=float)
+    F = np.asarray(F, dtype=np.int64)
+    C = np.asarray(C, dtype=float).reshape(-1, 3)
+    if len(C) == 0:
+        raise RigError("There are no handles to weight the model with.")
+    return _heat_weights(V, F, C, C, np.arange(len(C)), len(C), top_k=top_k, heat=heat, laplacian=laplacian)
+
+
+def _heat_weights(V, F, A, B, owner, k, *, visibility=False, top_k=None, heat=HEAT_CONSTANT,
+                  laplacian="cotan", names=None):
+    n = len(V)
+    diag = float(np.linalg.norm(np.ptp(np.vstack([V, A, B]), axis=0))) or 1.0
 
     # drop zero-area triangles: their cotangents are undefined
     if len(F):
@@ -305,3 +335,4 @@ def _islands_holding_bones(V, F, labels, count, A, B, D):
             wn = igl.fast_winding_number(V, Fi, samples)
             reached[i] = bool((np.abs(wn) > 0.5).any())
     return reached
+

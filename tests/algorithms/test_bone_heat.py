@@ -158,3 +158,12 @@ def test_agrees_with_bounded_biharmonic_weights_on_a_small_mesh():
     Wh = bone_heat(V, F, J, P)
     agree = (Wb.argmax(axis=1) == Wh.argmax(axis=1)).mean()
     assert agree >= 0.85
+
+
+def test_point_handles():
+    from creator_nb.algorithms.bone_heat import point_heat
+    V, F = capsule(16)
+    C = np.array([[0, 0, -1.5], [0, 0, 1.5]])
+    W = point_heat(V, F, C)
+    assert W.shape == (len(V), 2) and (W >= 0).all() and np.allclose(W.sum(axis=1), 1)
+    assert (W.argmax(axis=1) == (V[:, 2] > 0)).mean() > 0.95
