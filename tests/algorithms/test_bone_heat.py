@@ -140,7 +140,7 @@ def bbw_weights(V, F, J, P, samples=10):
     import igl
     tetgen = pytest.importorskip("igl.copyleft.tetgen")
     A, B, owner = bone_segments(J, P)
-    t = np.linspace(0, 1, samples)
+    t = np.linspace(0, 1, samples + 2)[1:-1]  # the ends are J itself (A + 1 (B - A) is not B to the bit)
     S = np.unique(np.vstack([(A[:, None] + t[None, :, None] * (B - A)[:, None]).reshape(-1, 3), J]), axis=0)
     TV, TT = tetgen.tetrahedralize(np.vstack([V, S]), F, flags="pq2YQ")[:2]
     BE = np.column_stack([P[P >= 0], np.flatnonzero(P >= 0)])
