@@ -119,3 +119,7 @@ class RigError(CreatorError, TraitError):
 
 class RigWarning(UserWarning):
     """Rigging went ahead but something deserves a look (a joint outside the model, an unreached island)."""
+
+
+class RenderError(CreatorError):
+    """A static picture of models cannot be made with the options given."""
