@@ -42,8 +42,10 @@ def chains_to_skeleton(sphere_mesh, chains, root=None, names=None):
 
     Sphere centres become joints. Within a chain each sphere is the child of
     the one before it. Every chain after the first must share a sphere with
-    the chains before it (it branches there); a chain that touches the
-    skeleton only at its last sphere is read backwards.
+    the chains before it: it branches there, outwards in both directions, and
+    may retrace bones that already exist (dragging again from the root along
+    an arm and on into a hand is fine); linking two joined spheres another way
+    would make a loop and is refused.
 
     Parameters
     ----------
@@ -81,27 +83,29 @@ def chains_to_skeleton(sphere_mesh, chains, root=None, names=None):
         order.append(x)
         parent.append(p)
 
+    def linked(a, b):
+        return parent[joint_of[b]] == joint_of[a] or parent[joint_of[a]] == joint_of[b]
+
     for ci, c in enumerate(chains):
         if len(c) < 2:
             continue
-        if order:
-            touching = [x for x in c if x in joint_of]
-            if not touching:
-                raise RigError(f"Chain {ci + 1} does not touch the skeleton made so far.",
-                               "Start it on a sphere that is already in an earlier chain.")
-            if c[0] not in joint_of and c[-1] in joint_of:
-                c = c[::-1]
-            if c[0] not in joint_of:
-                raise RigError(f"Chain {ci + 1} joins the skeleton in its middle, not at an end.",
-                               "Start (or end) the chain on the sphere it branches from.")
-            inner = [x for x in c[1:] if x in joint_of]
-            if inner:
-                raise RigError(f"Chain {ci + 1} comes back to sphere {inner[0]}, which would make a loop.",
-                               "Stop the chain before it reaches a sphere already in the skeleton.")
-        else:
+        if not order:
             add(c[0], -1)
-        for a, b in zip(c[:-1], c[1:]):
-            add(b, joint_of[a])
+        touching = [i for i, x in enumerate(c) if x in joint_of]
+        if not touching:
+            raise RigError(f"Chain {ci + 1} does not touch the skeleton made so far.",
+                           "Start it on a sphere that is already in an earlier chain.")
+        i0 = touching[0]
+        # walk outwards from where the chain meets the skeleton, both ways
+        for walk in (c[i0:], c[i0::-1]):
+            for a, b in zip(walk[:-1], walk[1:]):
+                if b in joint_of:
+                    if not linked(a, b):
+                        raise RigError(f"Chain {ci + 1} links spheres {a} and {b}, which are already joined "
+                                       "another way: that would make a loop.",
+                                       "Stop the chain before it reaches a sphere already in the skeleton.")
+                else:
+                    add(b, joint_of[a])
     P = np.asarray(parent, dtype=np.int64)
     if root is not None and int(root) != order[0]:
         if int(root) not in joint_of:

@@ -34,6 +34,13 @@ def test_chains_become_a_tree_rooted_at_the_first_sphere():
     assert s.kinds[0] == "root"
 
 
+def test_chains_may_retrace_bones_and_branch_from_their_middle():
+    s = chains_to_skeleton(spheres(), [[0, 1, 2], [0, 1, 3], [4, 2, 5]])
+    parent = {s.names[j]: (s.names[p] if p >= 0 else None) for j, p in enumerate(s.P)}
+    assert parent == {"sphere0": None, "sphere1": "sphere0", "sphere2": "sphere1", "sphere3": "sphere1",
+                      "sphere5": "sphere2", "sphere4": "sphere2"}
+
+
 def test_chains_with_another_root():
     s = chains_to_skeleton(spheres(), [[0, 1, 2, 3], [1, 4]], root=2)
     assert s.names[s.root] == "sphere2"
@@ -45,8 +52,8 @@ def test_chains_with_another_root():
     ([], "No bones"),
     ([[3]], "No bones"),
     ([[0, 1], [4, 5]], "does not touch"),
-    ([[0, 1, 2], [4, 1, 5]], "middle"),
     ([[0, 1, 2], [2, 3, 0]], "loop"),
+    ([[0, 1, 2], [0, 2]], "loop"),
     ([[0, 1, 1]], "twice"),
     ([[0, 99]], "only 8 spheres"),
 ])
