@@ -54,13 +54,14 @@ def machine():
             f"solver {'CHOLMOD' if bh._cholesky is not None else 'scipy splu (COLAMD)'}")
 
 
-def median_time(f, repeat=7):
+def best_time(f, repeat=9):
+    """Best of ``repeat`` runs: on a shared, loaded machine the minimum is the least disturbed figure."""
     ts = []
     for _ in range(repeat):
         t = time.perf_counter()
         f()
         ts.append(time.perf_counter() - t)
-    return float(np.median(ts))
+    return float(np.min(ts))
 
 
 # ------------------------------------------------------------------ bbw reference
@@ -202,33 +203,33 @@ def heat_row(name, V, F, J, P, limit, run_bbw=True, W_ref=None, ref_name=""):
 def print_heat(rows):
     print("\nBone heat (creator_nb, one factorisation, all joints) vs igl.bbw (tetgen + bbw, same bones)")
     print(f"{'mesh':<12}{'verts':>8}{'joints':>7}{'heat s':>9}{'bbw s':>10}{'speed-up':>10}"
-          f"{'argmax=bbw':>12}{'argmax=shipped':>16}  note")
+          f"{'argmax=bbw':>12}  {'argmax=shipped':<30}note")
     for r in rows:
         bbw = f"{r['bbw_s']:.2f}" if r["bbw_s"] else "-"
         sp_ = f"{r['speedup']:.0f}x" if r["speedup"] else "-"
         ab = f"{100 * r['agree_bbw']:.1f} %" if r["agree_bbw"] is not None else "-"
-        ar = f"{100 * r['agree_ref']:.1f} % {r['ref']}" if r["agree_ref"] is not None else "-"
-        print(f"{r['mesh']:<12}{r['n']:>8}{r['k']:>7}{r['heat_s']:>9.3f}{bbw:>10}{sp_:>10}{ab:>12}{ar:>16}  {r['note']}")
+        ar = f"{100 * r['agree_ref']:.1f} % ({r['ref']})" if r["agree_ref"] is not None else "-"
+        print(f"{r['mesh']:<12}{r['n']:>8}{r['k']:>7}{r['heat_s']:>9.3f}{bbw:>10}{sp_:>10}{ab:>12}  {ar:<30}{r['note']}")
 
 
 def skinning_rows(cases):
     import igl
 
-    print("\nSkinning per frame (ms, median of 7): forward kinematics + blend; weights top-4 / all joints")
+    print("\nSkinning per frame (ms, best of 9): forward kinematics + blend; weights top-4 / all joints")
     print(f"{'mesh':<12}{'verts':>8}{'joints':>7}{'FK':>8}{'LBS top4':>10}{'LBS all':>9}{'DQS top4':>10}"
           f"{'DQS all':>9}{'igl lbs_matrix product':>24}")
     for name, V, W, J, P in cases:
         q = random_pose(len(J))
         W4 = bh.keep_top_k(W, 4)
-        t_fk = median_time(lambda: forward_kinematics(J, P, q))
+        t_fk = best_time(lambda: forward_kinematics(J, P, q))
         R, t = forward_kinematics(J, P, q)
-        t_l4 = median_time(lambda: lbs(V, W4, R, t))
-        t_la = median_time(lambda: lbs(V, W, R, t))
-        t_d4 = median_time(lambda: dqs(V, W4, R, t))
-        t_da = median_time(lambda: dqs(V, W, R, t))
+        t_l4 = best_time(lambda: lbs(V, W4, R, t))
+        t_la = best_time(lambda: lbs(V, W, R, t))
+        t_d4 = best_time(lambda: dqs(V, W4, R, t))
+        t_da = best_time(lambda: dqs(V, W, R, t))
         M = igl.lbs_matrix(V, W)
         T = np.vstack([np.hstack([R[j], t[j][:, None]]).T for j in range(len(J))])
-        t_igl = median_time(lambda: M @ T)
+        t_igl = best_time(lambda: M @ T)
         print(f"{name:<12}{len(V):>8}{len(J):>7}{1e3 * t_fk:>8.2f}{1e3 * t_l4:>10.2f}{1e3 * t_la:>9.2f}"
               f"{1e3 * t_d4:>10.2f}{1e3 * t_da:>9.2f}{1e3 * t_igl:>24.2f}")
 
