@@ -100,7 +100,7 @@ def show_rig(model, skeleton=None, pose=None, *, method="lbs", joint=None, ax=No
     kw = {}
     if joint is not None:
         j = skeleton.index(joint) if isinstance(joint, str) else int(joint)
-        kw = dict(vertex_colors=np.asarray(model.W)[:, j], cmap="magma", vmin=0.0, vmax=1.0)
+        kw = dict(vertex_colors=np.asarray(model.W)[:, j], cmap="viridis", vmin=0.0, vmax=1.0)
     img = render_models([shown], width=width, height=height, camera=camera, **kw)
     if ax is None:
         _, ax = plt.subplots(figsize=(width / 90, height / 90))
