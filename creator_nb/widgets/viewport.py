@@ -75,12 +75,19 @@ class Viewport(W.VBox):
         self.reset_button = W.Button(description="reset view", icon="crosshairs",
                                      layout=W.Layout(width="110px"))
         self.info = W.HTML("")
+        # orbit: the mouse turns the view; edit: it drags handles (joints), see widgets/drag.py.
+        # Hidden until something in the view can be dragged.
+        self.mode = W.ToggleButtons(options=[("orbit", "orbit"), ("edit", "edit")], value="orbit",
+                                    tooltips=["Drag to turn the view", "Drag joints and handles"],
+                                    style={"button_width": "52px"}, layout=W.Layout(display="none"))
+        self.mode.add_class("creator-viewport-mode")
+        self.mode.observe(lambda c: setattr(self.controls, "enableRotate", c["new"] == "orbit"), "value")
         self.toon.observe(lambda c: self._restyle(), "value")
         self.reset_button.on_click(lambda _: self.reset_view())
         self._meshes: dict[int, tuple] = {}  # id(model) -> (model, mesh, observer)
         self.scene.observe(self._on_models, ["models", "selection"])
         self._on_models()
-        bar = W.HBox([self.toon, self.reset_button, self.info], layout=W.Layout(align_items="center"))
+        bar = W.HBox([self.toon, self.reset_button, self.mode, self.info], layout=W.Layout(align_items="center"))
         super().__init__([bar, self.renderer], **kwargs)
 
     # -- scene -> three.js ------------------------------------------------------

@@ -1,0 +1,253 @@
+"""DragController: drag small handle objects in a Viewport with the mouse.
+
+pythreejs has no DragControls, so a drag is built from three
+:class:`pythreejs.Picker` s (the pattern measured on three r97):
+
+* a ``mousedown`` Picker over the handles says which handle was grabbed;
+* a ``mousemove`` Picker over an invisible plane through the grabbed handle,
+  facing the camera, gives the points the handle is dragged to;
+* a ``mouseup`` Picker over that plane and an invisible backdrop sphere around
+  the scene ends the drag wherever the button is released.
+
+The plane exists (``visible``) only during a drag, so moving the mouse at
+other times sends nothing. Orbiting and dragging would fight over the same
+mouse button, so the viewport has an explicit *orbit / edit* mode (its
+``mode`` toggle): in edit mode the orbit controls do not rotate
+(``enableRotate``; toggling ``enabled`` mid-drag loses three's mouse-up) and
+handles can be dragged; in orbit mode presses on handles are ignored.
+
+The browser only sets the Pickers' ``point`` / ``object`` traits; every such
+change goes through :meth:`DragController.handle`, so tests drive a drag with
+``controller.handle({"type": "press", "object": handle, "point": (x, y, z)})``
+or with ``picker.set_state({...})`` exactly as a browser would.
+"""
+from __future__ import annotations
+
+from typing import Callable, Hashable, Mapping
+
+import numpy as np
+import pythreejs as p3
+from scipy.spatial.transform import Rotation
+
+__all__ = ["DragController", "SENTINEL", "handle_material"]
+
+#: A picker point no real pick produces: written into a picker before the next
+#: event so that an event at the very same point still counts as a change.
+SENTINEL = (1e30, 1e30, 1e30)
+
+#: Half the side of the drag plane and the backdrop's radius (world units; models are ~2).
+_REACH = 200.0
+
+#: Draw handles after everything else and through the model.
+HANDLE_RENDER_ORDER = 1000
+
+
+def handle_material(color="#ff7a00", opacity=0.95, basic_type=p3.MeshBasicMaterial, **kw):
+    """A material for handles that are always visible (no depth test, drawn last)."""
+    return basic_type(color=color, depthTest=False, depthWrite=False, transparent=True,
+                      opacity=opacity, **kw)
+
+
+def _same(a, b) -> bool:
+    return a is not None and b is not None and np.allclose(np.asarray(a, float), np.asarray(b, float))
+
+
+class DragController:
+    """Drag ``handles`` in ``viewport``; report the dragged points to callbacks.
+
+    Parameters
+    ----------
+    viewport : creator_nb.widgets.viewport.Viewport
+    handles : mapping key -> pythreejs.Object3D, or sequence of Object3D
+        The grabbable objects (keys default to their indices). They must be
+        descendants of ``root``.
+    on_drag : callable(key, point)
+        Called for every point the handle is dragged to (``point`` (3,) float64).
+    on_release : callable(key, point), optional
+        Called once when the drag ends, with the last point (None when the
+        mouse never moved).
+    on_press : callable(key, point) -> bool, optional
+        Called when a handle is grabbed in edit mode; returning False refuses
+        the drag (e.g. a fixed joint). Presses in orbit mode only select
+        (see ``on_select``).
+    on_select : callable(key), optional
+        Called on every press on a handle (either mode), e.g. to highlight it.
+    root : pythreejs.Object3D, optional
+        The object whose descendants the press picker tests. By default the
+        handles are put into a new Group added to the viewport's scene.
+    position_of : callable(key) -> (3,), optional
+        World position of a handle (the drag plane goes through it); by
+        default the point where the handle was grabbed.
+    """
+
+    def __init__(self, viewport, handles, on_drag: Callable, on_release: Callable | None = None, *,
+                 on_press: Callable | None = None, on_select: Callable | None = None,
+                 root=None, position_of: Callable | None = None):
+        self.viewport = viewport
+        self.on_drag, self.on_release = on_drag, on_release
+        self.on_press, self.on_select = on_press, on_select
+        self.position_of = position_of
+        self._handles: dict[Hashable, object] = {}
+        self._key_of: dict[int, Hashable] = {}
+        self.active: Hashable | None = None   # key of the handle being dragged
+        self.last_point: np.ndarray | None = None
+        self.n_moves = 0
+        self._quiet = False
+        if root is None:
+            root = p3.Group()
+            viewport.three.children = tuple(viewport.three.children) + (root,)
+            self._own_root = True
+        else:
+            self._own_root = False
+        self.root = root
+        self.plane = p3.Mesh(p3.PlaneBufferGeometry(width=2 * _REACH, height=2 * _REACH),
+                             p3.MeshBasicMaterial(visible=False, side="DoubleSide"), visible=False)
+        self.backdrop = p3.Mesh(p3.SphereBufferGeometry(radius=_REACH, widthSegments=16, heightSegments=8),
+                                p3.MeshBasicMaterial(visible=False, side="BackSide"))
+        self.surface = p3.Group(children=[self.plane, self.backdrop])
+        viewport.three.children = tuple(viewport.three.children) + (self.surface,)
+        self.press_picker = p3.Picker(controlling=root, event="mousedown", all=False,
+                                      lineThreshold=0.0, pointThreshold=0.0)
+        self.move_picker = p3.Picker(controlling=self.plane, event="mousemove", all=False)
+        self.up_picker = p3.Picker(controlling=self.surface, event="mouseup", all=False)
+        self.press_picker.observe(lambda c: self._picked("press", self.press_picker), "point")
+        self.move_picker.observe(lambda c: self._picked("move", self.move_picker), "point")
+        self.up_picker.observe(lambda c: self._picked("release", self.up_picker), "point")
+        viewport.renderer.controls = list(viewport.renderer.controls) + [
+            self.press_picker, self.move_picker, self.up_picker]
+        self.set_handles(handles)
+        mode = getattr(viewport, "mode", None)
+        if mode is not None:
+            mode.layout.display = None   # the viewport shows its orbit/edit toggle once it can edit
+
+    # -- handles -------------------------------------------------------------------
+    def set_handles(self, handles) -> None:
+        """Replace the grabbable handles (a mapping key -> object or a sequence)."""
+        if not isinstance(handles, Mapping):
+            handles = dict(enumerate(handles))
+        self._handles = dict(handles)
+        self._key_of = {id(obj): key for key, obj in self._handles.items()}
+        if self._own_root:
+            self.root.children = tuple(self._handles.values())
+        if self.active is not None and self.active not in self._handles:
+            self._end(None)
+
+    @property
+    def handles(self) -> dict:
+        return dict(self._handles)
+
+    def key_of(self, obj):
+        """The key of a handle object (None when ``obj`` is not a handle)."""
+        return None if obj is None else self._key_of.get(id(obj))
+
+    @property
+    def editing(self) -> bool:
+        """True in the viewport's edit mode (or when the viewport has no mode toggle)."""
+        mode = getattr(self.viewport, "mode", None)
+        return True if mode is None else mode.value == "edit"
+
+    # -- events ----------------------------------------------------------------------
+    def _picked(self, kind: str, picker) -> None:
+        if self._quiet:
+            return
+        point = tuple(picker.point)
+        if _same(point, SENTINEL):
+            return
+        self.handle({"type": kind, "point": point, "object": picker.object})
+
+    def handle(self, event: dict) -> None:
+        """Route one pointer event: ``{"type": "press"|"move"|"release", "point": (3,), "object": obj}``.
+
+        ``object`` is the picked pythreejs object (None when nothing was hit).
+        """
+        kind, obj = event.get("type"), event.get("object")
+        point = event.get("point")
+        point = None if point is None else np.asarray(point, dtype=float).reshape(3)
+        if kind == "press":
+            self._press(obj, point)
+        elif kind == "move":
+            if self.active is not None and obj is not None and point is not None:
+                self.last_point = point
+                self.n_moves += 1
+                self.on_drag(self.active, point)
+        elif kind == "release":
+            if self.active is not None:
+                on_plane = obj is self.plane and point is not None
+                if on_plane and not _same(point, self.last_point):
+                    self.last_point = point
+                    self.on_drag(self.active, point)
+                self._end(self.last_point)
+        else:
+            raise ValueError(f"unknown drag event type {kind!r}")
+
+    def _press(self, obj, point) -> None:
+        if self.active is not None:      # a release the browser never sent: end that drag first
+            self._end(self.last_point)
+        key = self.key_of(obj)
+        if key is None or point is None:
+            return
+        self._reset(self.press_picker)   # so a second press at the same pixel registers
+        if self.on_select is not None:
+            self.on_select(key)
+        if not self.editing:
+            return
+        if self.on_press is not None and self.on_press(key, point) is False:
+            return
+        self.active, self.last_point, self.n_moves = key, None, 0
+        through = point if self.position_of is None else np.asarray(self.position_of(key), float)
+        self._place_plane(through)
+        self._reset(self.move_picker)
+        self._reset(self.up_picker)
+
+    def _end(self, point) -> None:
+        key, self.active = self.active, None
+        with self.plane.hold_sync():
+            self.plane.visible = False
+        if key is not None and self.on_release is not None:
+            self.on_release(key, point)
+
+    def cancel(self) -> None:
+        """End a drag without a release callback."""
+        self.active = None
+        self.plane.visible = False
+
+    def _reset(self, picker) -> None:
+        self._quiet = True
+        try:
+            picker.point = SENTINEL
+        finally:
+            self._quiet = False
+
+    def _place_plane(self, through) -> None:
+        """Put the drag plane through ``through``, facing the camera."""
+        cam = self.viewport.camera
+        q = np.asarray(cam.quaternion, dtype=float)
+        if not np.any(q[:3]) and q[3] == 1.0:
+            # a camera the browser never turned: face its position from the target
+            target = np.asarray(getattr(self.viewport.controls, "target", (0, 0, 0)), float)
+            d = np.asarray(cam.position, float) - target
+            q = _facing(d)
+        with self.plane.hold_sync():
+            self.plane.position = tuple(float(v) for v in through)
+            self.plane.quaternion = tuple(float(v) for v in q)
+            self.plane.visible = True
+
+    def close(self) -> None:
+        """Remove the pickers and the drag surface from the viewport."""
+        ours = {id(self.press_picker), id(self.move_picker), id(self.up_picker)}
+        vp = self.viewport
+        vp.renderer.controls = [c for c in vp.renderer.controls if id(c) not in ours]
+        drop = {id(self.surface)} | ({id(self.root)} if self._own_root else set())
+        vp.three.children = tuple(c for c in vp.three.children if id(c) not in drop)
+
+
+def _facing(d) -> np.ndarray:
+    """Quaternion turning +z (a PlaneGeometry's normal) to direction ``d``."""
+    d = np.asarray(d, float)
+    n = np.linalg.norm(d)
+    if n == 0:
+        return np.array([0.0, 0.0, 0.0, 1.0])
+    z = np.array([0.0, 0.0, 1.0])
+    rot, _ = Rotation.align_vectors([d / n], [z])
+    return rot.as_quat()
+
