@@ -16,7 +16,8 @@ import numpy as np
 import traitlets
 from traitlets import Bool, Dict, Float, HasTraits, Instance, Int, List, Unicode
 
-from .errors import InvalidStrokeError
+from .errors import InvalidStrokeError, RigError
+from .skeleton import Pose, Skeleton
 from .traits import Array
 
 __all__ = ["Stroke", "Model", "Scene", "TOOLS"]
@@ -24,6 +25,10 @@ __all__ = ["Stroke", "Model", "Scene", "TOOLS"]
 #: Stroke tools. ``pen`` draws an outline (and colour); ``fill`` colours the
 #: enclosed area under its single point, like a paint bucket.
 TOOLS = ("pen", "fill")
+
+class _PoseError(RigError, traitlets.TraitError):
+    """A pose that does not fit the model's skeleton (a TraitError too, so the old pose stays)."""
+
 
 _COLOR = re.compile(r"^#[0-9a-fA-F]{6}$")
 
@@ -100,6 +105,8 @@ class Model(HasTraits):
     texture = Array(dtype=np.uint8, shape=(None, None, 4), help="Texture image, (h, w, 4) uint8 RGBA, top row first.")
     W = Array(dtype=np.float64, shape=(None, None), help="Skinning weights, (n, k) float64 rows summing to one (filled by rigging).")
     meta = Dict(help="Provenance and frame: px_per_unit, origin_px, the options used, step timings.")
+    skeleton = Instance(Skeleton, allow_none=True, help="The rig in the rest pose (set by rigging), or None.")
+    pose = Instance(Pose, allow_none=True, help="The skeleton's current pose (local joint rotations, root translation).")
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -131,6 +138,92 @@ class Model(HasTraits):
         """The mesh as a :class:`trimesh.Trimesh` (no processing, same vertex order)."""
         import trimesh
         return trimesh.Trimesh(vertices=np.array(self.V), faces=np.array(self.F), process=False)
+
+    # -- rig: pose, skinning, pose undo -----------------------------------------
+    @traitlets.validate("pose")
+    def _valid_pose(self, proposal):
+        pose = proposal["value"]
+        if pose is not None and self.skeleton is not None and pose.k != self.skeleton.k:
+            raise _PoseError(
+                f"The pose has {pose.k} rotations but the skeleton has {self.skeleton.k} joints.",
+                "Make the pose with Pose.identity(model.skeleton).")
+        return pose
+
+    @property
+    def is_rigged(self) -> bool:
+        """True when the model has a skeleton and one weight column per joint."""
+        return (self.skeleton is not None and self.skeleton.k > 0 and self.W is not None
+                and self.W.shape == (self.n_vertices, self.skeleton.k))
+
+    def posed_vertices(self, method: str = "lbs") -> np.ndarray:
+        """The vertices deformed by the current pose.
+
+        Parameters
+        ----------
+        method : {'lbs', 'dqs'}
+            Linear blend skinning or dual-quaternion skinning (Kavan et al.).
+
+        Returns
+        -------
+        U : (n, 3) float64
+            ``V`` itself (a copy) when the model is not rigged or is at rest.
+        """
+        from .algorithms.skinning import dqs, forward_kinematics, lbs
+        if method not in ("lbs", "dqs"):
+            raise ValueError(f"method must be 'lbs' or 'dqs', not {method!r}")
+        if not self.is_rigged or self.pose is None or self.pose.rotations is None:
+            return np.array(self.V)
+        R, t = forward_kinematics(self.skeleton.J, self.skeleton.P, self.pose.rotations,
+                                  self.pose.root_translation)
+        return (lbs if method == "lbs" else dqs)(self.V, self.W, R, t)
+
+    def _pose_history(self):
+        if not hasattr(self, "_pose_undo"):
+            self._pose_undo, self._pose_redo = [], []
+        return self._pose_undo, self._pose_redo
+
+    def set_pose(self, pose, undoable: bool = True) -> None:
+        """Assign a pose; undoable by :meth:`undo_pose` unless ``undoable`` is False.
+
+        A drag assigns poses with ``undoable=False`` while the mouse moves and
+        records the pose it started from once (:meth:`record_pose`).
+        """
+        before = self.pose
+        self.pose = pose
+        if undoable:
+            self.record_pose(before)
+
+    def record_pose(self, before) -> None:
+        """Put ``before`` (a pose the model had) on the pose undo stack."""
+        undo, redo = self._pose_history()
+        undo.append(None if before is None else before.copy())
+        redo.clear()
+
+    @property
+    def can_undo_pose(self) -> bool:
+        return bool(self._pose_history()[0])
+
+    @property
+    def can_redo_pose(self) -> bool:
+        return bool(self._pose_history()[1])
+
+    def undo_pose(self) -> bool:
+        """Go back to the pose before the last pose change. False when there is none."""
+        undo, redo = self._pose_history()
+        if not undo:
+            return False
+        redo.append(None if self.pose is None else self.pose.copy())
+        self.pose = undo.pop()
+        return True
+
+    def redo_pose(self) -> bool:
+        """Redo the last undone pose change. False when there is none."""
+        undo, redo = self._pose_history()
+        if not redo:
+            return False
+        undo.append(None if self.pose is None else self.pose.copy())
+        self.pose = redo.pop()
+        return True
 
     def __repr__(self):
         return f"<Model {self.name!r}: {self.n_vertices} vertices, {self.n_faces} triangles>"

@@ -110,6 +110,8 @@ class DragController:
                                       lineThreshold=0.0, pointThreshold=0.0)
         self.move_picker = p3.Picker(controlling=self.plane, event="mousemove", all=False)
         self.up_picker = p3.Picker(controlling=self.surface, event="mouseup", all=False)
+        for picker in (self.press_picker, self.move_picker, self.up_picker):
+            picker.point = SENTINEL   # so even a first pick at the origin is a change
         self.press_picker.observe(lambda c: self._picked("press", self.press_picker), "point")
         self.move_picker.observe(lambda c: self._picked("move", self.move_picker), "point")
         self.up_picker.observe(lambda c: self._picked("release", self.up_picker), "point")

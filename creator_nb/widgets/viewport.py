@@ -17,6 +17,9 @@ from ..scene import Model, Scene
 
 __all__ = ["Viewport", "model_geometry"]
 
+#: Model traits whose change redraws the model.
+_WATCHED = ["V", "F", "UV", "texture", "skeleton", "W"]
+
 
 def model_geometry(model: Model) -> p3.BufferGeometry:
     """A pythreejs BufferGeometry with position, normal, uv and index of a model."""
@@ -85,6 +88,8 @@ class Viewport(W.VBox):
         self.toon.observe(lambda c: self._restyle(), "value")
         self.reset_button.on_click(lambda _: self.reset_view())
         self._meshes: dict[int, tuple] = {}  # id(model) -> (model, mesh, observer)
+        from .rig_view import RigView
+        self.rig = RigView(self)   # rigged models: skinned meshes with draggable joints
         self.scene.observe(self._on_models, ["models", "selection"])
         self._on_models()
         bar = W.HBox([self.toon, self.reset_button, self.mode, self.info], layout=W.Layout(align_items="center"))
@@ -97,17 +102,33 @@ class Viewport(W.VBox):
             return p3.MeshToonMaterial(map=tex, color="#ffffff", shininess=4)
         return p3.MeshLambertMaterial(map=tex, color="#ffffff")
 
-    def _make_mesh(self, model: Model):
+    def _new_mesh(self, model: Model):
+        if self.rig.wants(model):
+            return self.rig.build(model)
         mesh = p3.Mesh(geometry=model_geometry(model), material=self._material(model))
         mesh.name = model.name
+        return mesh
 
-        def on_change(change, model=model, mesh=mesh):
-            self._update_mesh(model, mesh, change["name"])
+    def _make_mesh(self, model: Model):
+        mesh = self._new_mesh(model)
 
-        model.observe(on_change, ["V", "F", "UV", "texture"])
+        def on_change(change, model=model):
+            self._update_mesh(model, self._meshes[id(model)][1], change["name"])
+
+        model.observe(on_change, _WATCHED)
         return mesh, on_change
 
+    def _rebuild(self, model: Model) -> None:
+        """A new three.js object for ``model`` (it was rigged, or its rig or topology changed)."""
+        self.rig.forget(model)
+        entry = self._meshes[id(model)]
+        self._meshes[id(model)] = (model, self._new_mesh(model), entry[2])
+        self.root.children = tuple(self._meshes[id(m)][1] for m in self.scene.models if id(m) in self._meshes)
+
     def _update_mesh(self, model: Model, mesh, what: str) -> None:
+        if what in ("skeleton", "W") or (isinstance(mesh, p3.SkinnedMesh) and what != "V"):
+            self._rebuild(model)
+            return
         geo = mesh.geometry
         if what == "V" and len(model.V) == len(geo.attributes["position"].array):
             V = np.asarray(model.V)
@@ -124,7 +145,8 @@ class Viewport(W.VBox):
         for key in list(self._meshes):
             if key not in alive:
                 model, mesh, obs = self._meshes.pop(key)
-                model.unobserve(obs, ["V", "F", "UV", "texture"])
+                model.unobserve(obs, _WATCHED)
+                self.rig.forget(model)
         for m in models:
             if id(m) not in self._meshes:
                 mesh, obs = self._make_mesh(m)
@@ -136,7 +158,8 @@ class Viewport(W.VBox):
 
     def _restyle(self) -> None:
         for model, mesh, _ in self._meshes.values():
-            mesh.material = self._material(model)
+            if not isinstance(mesh, p3.SkinnedMesh):
+                mesh.material = self._material(model)
 
     def mesh_of(self, model: Model):
         """The pythreejs Mesh showing ``model`` (None when it is not shown)."""

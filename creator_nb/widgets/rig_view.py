@@ -1,0 +1,421 @@
+"""RigView: rigged models in the Viewport as skinned meshes, with draggable joints.
+
+A model with a skeleton and weights is drawn as a pythreejs ``SkinnedMesh``:
+the bones are built in the rest pose (bind pose), each vertex carries its four
+strongest joints (``skinIndex`` / ``skinWeight``), and a pose reaches the
+browser as bone quaternions only, one small message per bone that changed:
+the GPU skins the vertices ("send bones, not vertices").
+
+Joints are small spheres parented to their bones and bones are line segments
+parented to the bone they hang from, so both follow the pose in the browser
+with no extra messages; they are drawn without depth test after everything
+else, so they show through the model. In the viewport's *edit* mode a joint is
+dragged with the mouse (:class:`~creator_nb.widgets.drag.DragController`);
+the drag becomes a pose by CREATOR's joint kinds (:func:`creator_nb.posing.drag_joint`),
+and one drag is one undoable pose change (:meth:`creator_nb.scene.Model.undo_pose`).
+
+Display modes: the texture, the selected bone's weights as per-vertex colours
+(MagicToon, Fig. 8: blue = no influence, red = full), a wireframe, or the
+normals (as colours, ``0.5 n + 0.5`` of the posed normals, refreshed when a
+drag ends). All of them keep ``skinning=True`` (a material cannot be switched to
+skinning later in three r97, so each mode makes a new material).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import ipywidgets as W
+import numpy as np
+import pythreejs as p3
+
+from ..algorithms.normals import vertex_normals
+from ..posing import drag_joint, joint_positions
+from ..scene import Model
+from ..skeleton import Pose
+from .drag import HANDLE_RENDER_ORDER, DragController, handle_material
+
+__all__ = ["RigView", "skinned_geometry", "top_weights", "weight_colors", "DISPLAY_MODES"]
+
+#: What the rigged meshes show.
+DISPLAY_MODES = ("texture", "weights", "wireframe", "normals")
+
+#: Influences per vertex on the GPU path (three.js skins with four).
+GPU_INFLUENCES = 4
+
+_JOINT = "#ff7a00"
+_JOINT_SELECTED = "#00a2ff"
+_JOINT_FIXED = "#7a7a7a"
+_BONE = "#ffd400"
+
+
+def top_weights(W_, k: int = GPU_INFLUENCES):
+    """The ``k`` largest weights of each row, renormalised, and their joint indices.
+
+    Parameters
+    ----------
+    W_ : (n, j) float64
+        Skinning weights.
+
+    Returns
+    -------
+    index : (n, k) float32
+        Joint indices (float, as three.js reads ``skinIndex``); padded with 0.
+    weight : (n, k) float32
+        Rows summing to 1 (a row without weight goes wholly to joint 0).
+    """
+    Wd = np.asarray(W_, dtype=float)
+    n, j = Wd.shape
+    kk = min(k, j)
+    idx = np.argsort(-Wd, axis=1, kind="stable")[:, :kk]
+    w = np.take_along_axis(Wd, idx, axis=1)
+    s = w.sum(axis=1, keepdims=True)
+    empty = s[:, 0] <= 0
+    w = np.where(s > 0, w / np.where(s > 0, s, 1.0), 0.0)
+    w[empty, 0] = 1.0
+    index = np.zeros((n, k), np.float32)
+    weight = np.zeros((n, k), np.float32)
+    index[:, :kk] = idx
+    weight[:, :kk] = w
+    return index, weight
+
+
+def weight_colors(w) -> np.ndarray:
+    """Per-vertex colours of one joint's weights: blue (0) through green to red (1).
+
+    Returns
+    -------
+    C : (n, 3) float32 in [0, 1]
+    """
+    from matplotlib import colormaps
+    return np.asarray(colormaps["jet"](np.clip(np.asarray(w, float), 0, 1))[:, :3], np.float32)
+
+
+def skinned_geometry(model: Model) -> p3.BufferGeometry:
+    """BufferGeometry of a rigged model: position, normal, uv, color, skinIndex, skinWeight."""
+    V = np.asarray(model.V)
+    index, weight = top_weights(model.W)
+    UV = model.UV if model.UV is not None else np.zeros((len(V), 2))
+    return p3.BufferGeometry(
+        index=p3.BufferAttribute(np.ascontiguousarray(model.F, dtype=np.uint32).ravel(), normalized=False),
+        attributes={
+            "position": p3.BufferAttribute(V.astype(np.float32), normalized=False),
+            "normal": p3.BufferAttribute(vertex_normals(V, model.F).astype(np.float32), normalized=False),
+            "uv": p3.BufferAttribute(np.asarray(UV, dtype=np.float32), normalized=False),
+            "color": p3.BufferAttribute(np.ones((len(V), 3), np.float32), normalized=False),
+            "skinIndex": p3.BufferAttribute(index, normalized=False),
+            "skinWeight": p3.BufferAttribute(weight, normalized=False),
+        })
+
+
+@dataclass
+class _Rig:
+    model: Model
+    mesh: p3.SkinnedMesh
+    bones: list
+    handles: list
+    controller: DragController
+    observers: list = field(default_factory=list)
+    start: Pose | None = None     # the pose a drag started from
+    pose_obj: Pose | None = None  # the Pose instance whose traits are observed
+
+
+class RigView:
+    """Skinned meshes and draggable joints for the rigged models of a Viewport.
+
+    The :class:`~creator_nb.widgets.viewport.Viewport` asks :meth:`build` for
+    the three.js object of every model that :meth:`wants` (one with a skeleton
+    and matching weights) and calls :meth:`forget` when the model goes.
+
+    Parameters
+    ----------
+    viewport : creator_nb.widgets.viewport.Viewport
+    """
+
+    def __init__(self, viewport):
+        self.viewport = viewport
+        self._rigs: dict[int, _Rig] = {}
+        self.selected: tuple[int, int] | None = None   # (id(model), joint)
+        self.display = W.Dropdown(options=list(DISPLAY_MODES), value="texture", description="show",
+                                  layout=W.Layout(width="190px"))
+        self.move_root = W.Checkbox(value=False, indent=False, description="dragging the root moves the model",
+                                    tooltip="CREATOR keeps the root fixed; tick to translate the whole model")
+        self.undo_button = W.Button(description="undo pose", icon="undo", layout=W.Layout(width="110px"))
+        self.redo_button = W.Button(description="redo pose", icon="repeat", layout=W.Layout(width="110px"))
+        self.rest_button = W.Button(description="rest pose", icon="male", layout=W.Layout(width="110px"))
+        self.info = W.HTML("")
+        self.display.observe(lambda c: self.restyle(), "value")
+        self.undo_button.on_click(lambda _: self.undo())
+        self.redo_button.on_click(lambda _: self.redo())
+        self.rest_button.on_click(lambda _: self.rest_pose())
+        self.bar = W.HBox([self.display, self.undo_button, self.redo_button, self.rest_button,
+                           self.move_root, self.info], layout=W.Layout(flex_flow="row wrap", align_items="center"))
+
+    # -- the contract for the animation helper ------------------------------------
+    def wants(self, model: Model) -> bool:
+        """Whether ``model`` is drawn as a skinned mesh."""
+        return bool(model.is_rigged)
+
+    def mesh_of(self, model: Model):
+        """The SkinnedMesh showing ``model`` (None when it is not rigged or not shown)."""
+        rig = self._rigs.get(id(model))
+        return None if rig is None else rig.mesh
+
+    def bones_of(self, model: Model) -> list:
+        """The model's p3.Bone objects in the skeleton's joint order (names = joint names)."""
+        rig = self._rigs.get(id(model))
+        return [] if rig is None else list(rig.bones)
+
+    def handles_of(self, model: Model) -> list:
+        """The joint spheres, in joint order."""
+        rig = self._rigs.get(id(model))
+        return [] if rig is None else list(rig.handles)
+
+    def controller_of(self, model: Model):
+        rig = self._rigs.get(id(model))
+        return None if rig is None else rig.controller
+
+    @property
+    def models(self) -> list:
+        return [r.model for r in self._rigs.values()]
+
+    # -- building ---------------------------------------------------------------------
+    def build(self, model: Model) -> p3.SkinnedMesh:
+        """The three.js object of a rigged model (bones bound in the rest pose, then posed)."""
+        self.forget(model)
+        sk = model.skeleton
+        J, P = np.asarray(sk.J), np.asarray(sk.P)
+        size = float(np.ptp(np.asarray(model.V), axis=0).max()) or 1.0
+        radius = 0.022 * size
+        bones = []
+        for j, name in enumerate(sk.names):
+            pos = J[j] if P[j] < 0 else J[j] - J[P[j]]
+            bones.append(p3.Bone(name=name, position=tuple(float(v) for v in pos)))
+        handles = []
+        sphere = p3.SphereBufferGeometry(radius=radius, widthSegments=12, heightSegments=8)
+        for j, bone in enumerate(bones):
+            kids = np.flatnonzero(P == j)
+            color = _JOINT_FIXED if P[j] < 0 and not self.move_root.value else _JOINT
+            h = p3.Mesh(sphere, handle_material(color), name=f"joint:{sk.names[j]}")
+            h.renderOrder = HANDLE_RENDER_ORDER + 1
+            handles.append(h)
+            children = [h]
+            if kids.size:
+                seg = np.zeros((2 * kids.size, 3), np.float32)
+                seg[1::2] = J[kids] - J[j]
+                line = p3.LineSegments(
+                    p3.BufferGeometry(attributes={"position": p3.BufferAttribute(seg, normalized=False)}),
+                    p3.LineBasicMaterial(color=_BONE, depthTest=False, depthWrite=False, transparent=True,
+                                         linewidth=2), name=f"bones:{sk.names[j]}")
+                line.renderOrder = HANDLE_RENDER_ORDER
+                children.append(line)
+            bone.children = tuple(children) + tuple(bones[c] for c in kids)
+        root = bones[sk.root]
+        mesh = p3.SkinnedMesh(skinned_geometry(model), self._material(model), children=[root],
+                              frustumCulled=False, name=model.name)
+        mesh.skeleton = p3.Skeleton(bones=bones)   # binds with the bones at rest
+        controller = DragController(
+            self.viewport, handles, root=root,
+            on_drag=lambda j, p, m=model: self._on_drag(m, j, p),
+            on_release=lambda j, p, m=model: self._on_release(m, j, p),
+            on_press=lambda j, p, m=model: self._on_press(m, j, p),
+            on_select=lambda j, m=model: self.select(m, j),
+            position_of=lambda j, m=model: joint_positions(m.skeleton, m.pose)[j])
+        rig = _Rig(model, mesh, bones, handles, controller)
+        self._rigs[id(model)] = rig
+
+        def on_pose(change, rig=rig):
+            self._watch_pose(rig)
+            self.sync(rig.model)
+
+        model.observe(on_pose, "pose")
+        rig.observers.append((model, on_pose, "pose"))
+        self._watch_pose(rig)
+        self.sync(model)
+        self._show_buttons()
+        return mesh
+
+    def forget(self, model: Model) -> None:
+        """Drop what :meth:`build` made for ``model`` (observers, pickers)."""
+        rig = self._rigs.pop(id(model), None)
+        if rig is None:
+            return
+        for obj, fn, name in rig.observers:
+            obj.unobserve(fn, name)
+        rig.controller.close()
+        if self.selected and self.selected[0] == id(model):
+            self.selected = None
+
+    def _watch_pose(self, rig: _Rig) -> None:
+        """Follow in-place changes of the model's Pose object too (an animation may set its traits)."""
+        pose = rig.model.pose
+        if pose is rig.pose_obj:
+            return
+        rig.observers = [o for o in rig.observers if o[0] is not rig.pose_obj]
+        if rig.pose_obj is not None:
+            rig.pose_obj.unobserve(rig._pose_fn, ["rotations", "root_translation"])
+        rig.pose_obj = pose
+        if pose is not None:
+            rig._pose_fn = lambda change, m=rig.model: self.sync(m)
+            pose.observe(rig._pose_fn, ["rotations", "root_translation"])
+            rig.observers.append((pose, rig._pose_fn, ["rotations", "root_translation"]))
+
+    # -- pose -> bones --------------------------------------------------------------
+    def sync(self, model: Model) -> int:
+        """Set the bones' quaternions (and the root's position) from ``model.pose``.
+
+        Returns the number of bones whose values changed (each is one message).
+        """
+        rig = self._rigs.get(id(model))
+        if rig is None:
+            return 0
+        sk, pose = model.skeleton, model.pose
+        k = sk.k
+        q = np.tile([0.0, 0.0, 0.0, 1.0], (k, 1)) if pose is None or pose.rotations is None \
+            else np.asarray(pose.rotations)
+        tr = np.zeros(3) if pose is None else np.asarray(pose.root_translation)
+        changed = 0
+        for j, bone in enumerate(rig.bones):
+            quat = tuple(float(v) for v in q[j])
+            if tuple(bone.quaternion) != quat:
+                bone.quaternion = quat
+                changed += 1
+        r = sk.root
+        pos = tuple(float(v) for v in np.asarray(sk.J[r]) + tr)
+        if tuple(rig.bones[r].position) != pos:
+            rig.bones[r].position = pos
+            changed += 1
+        return changed
+
+    # -- dragging -------------------------------------------------------------------
+    def _on_press(self, model, j, point):
+        rig = self._rigs[id(model)]
+        if model.skeleton.P[j] < 0 and not self.move_root.value:
+            self._say(f"The root joint {model.skeleton.names[j]!r} is fixed (CREATOR); tick "
+                      "'dragging the root moves the model' to move the whole model.")
+            return False
+        rig.start = model.pose
+        return True
+
+    def _on_drag(self, model, j, point):
+        new = drag_joint(model.skeleton, model.pose, j, point, move_root=self.move_root.value)
+        model.set_pose(new, undoable=False)
+
+    def _on_release(self, model, j, point):
+        rig = self._rigs.get(id(model))
+        if rig is None:
+            return
+        if rig.start is not model.pose:
+            model.record_pose(rig.start if rig.start is not None else Pose.identity(model.skeleton))
+        rig.start = None
+        self._show_buttons()
+        if self.display.value == "normals":
+            self.restyle()   # normal colours of the new pose
+
+    def drag(self, model: Model, joint, path) -> None:
+        """Drag ``joint`` (index or name) of ``model`` through the points ``path`` (m, 3), as the mouse would."""
+        j = model.skeleton.index(joint) if isinstance(joint, str) else int(joint)
+        ctl = self.controller_of(model)
+        X = joint_positions(model.skeleton, model.pose)
+        mode = getattr(self.viewport, "mode", None)
+        old = None if mode is None else mode.value
+        if mode is not None:
+            mode.value = "edit"
+        try:
+            ctl.handle({"type": "press", "object": ctl.handles[j], "point": X[j]})
+            for p in np.asarray(path, float).reshape(-1, 3):
+                ctl.handle({"type": "move", "object": ctl.plane, "point": p})
+            ctl.handle({"type": "release", "object": ctl.backdrop, "point": (0, 0, -200)})
+        finally:
+            if mode is not None:
+                mode.value = old
+
+    # -- selection and display ---------------------------------------------------------
+    def select(self, model: Model, joint: int | None) -> None:
+        """Highlight ``joint`` of ``model`` (its bone's weights show in the weights mode)."""
+        self.selected = None if joint is None else (id(model), int(joint))
+        for rig in self._rigs.values():
+            fixed = not self.move_root.value
+            for j, h in enumerate(rig.handles):
+                sel = self.selected == (id(rig.model), j)
+                color = _JOINT_SELECTED if sel else (
+                    _JOINT_FIXED if rig.model.skeleton.P[j] < 0 and fixed else _JOINT)
+                if h.material.color != color:
+                    h.material = handle_material(color)
+        if joint is not None:
+            sk = model.skeleton
+            self._say(f"Joint {sk.names[joint]!r} ({'root' if sk.P[joint] < 0 else sk.kinds[joint]}).")
+        if self.display.value == "weights":
+            self.restyle()
+
+    def weight_column(self, model: Model) -> int | None:
+        """The weight column shown for the selected joint: its own frame, or its parent's for a leaf."""
+        if self.selected is None or self.selected[0] != id(model):
+            return None
+        j = self.selected[1]
+        P = model.skeleton.P
+        return j if (P == j).any() or P[j] < 0 else int(P[j])
+
+    def _material(self, model: Model):
+        mode = self.display.value
+        if mode == "normals":
+            # three's MeshNormalMaterial cannot skin in pythreejs: normals as vertex colours instead
+            return p3.MeshBasicMaterial(color="#ffffff", vertexColors="VertexColors", skinning=True)
+        if mode == "wireframe":
+            return p3.MeshBasicMaterial(color="#303030", wireframe=True, skinning=True)
+        if mode == "weights":
+            return p3.MeshLambertMaterial(color="#ffffff", vertexColors="VertexColors", skinning=True)
+        if model.texture is not None:
+            img = np.ascontiguousarray(np.flipud(model.texture), dtype=np.uint8)
+            tex = p3.DataTexture(data=img, format="RGBAFormat", type="UnsignedByteType",
+                                 magFilter="LinearFilter", minFilter="LinearFilter")
+            return p3.MeshLambertMaterial(map=tex, color="#ffffff", skinning=True)
+        return p3.MeshLambertMaterial(color="#d8c8a8", skinning=True)
+
+    def restyle(self) -> None:
+        """Apply the display mode to every rigged mesh."""
+        for rig in self._rigs.values():
+            if self.display.value == "weights":
+                col = self.weight_column(rig.model)
+                w = np.zeros(rig.model.n_vertices) if col is None else np.asarray(rig.model.W)[:, col]
+                rig.mesh.geometry.attributes["color"].array = weight_colors(w)
+            elif self.display.value == "normals":
+                N = vertex_normals(rig.model.posed_vertices(), rig.model.F)
+                rig.mesh.geometry.attributes["color"].array = (0.5 * N + 0.5).astype(np.float32)
+            rig.mesh.material = self._material(rig.model)
+
+    # -- undo ----------------------------------------------------------------------------
+    def _target(self):
+        m = self.viewport.scene.selected
+        if m is not None and id(m) in self._rigs:
+            return m
+        return next(iter(self._rigs.values())).model if self._rigs else None
+
+    def undo(self) -> bool:
+        """Undo the last pose change of the selected rigged model."""
+        m = self._target()
+        ok = bool(m is not None and m.undo_pose())
+        self._show_buttons()
+        return ok
+
+    def redo(self) -> bool:
+        m = self._target()
+        ok = bool(m is not None and m.redo_pose())
+        self._show_buttons()
+        return ok
+
+    def rest_pose(self) -> None:
+        """Back to the rest pose (undoable)."""
+        m = self._target()
+        if m is not None:
+            m.set_pose(Pose.identity(m.skeleton))
+            self._show_buttons()
+
+    def _show_buttons(self) -> None:
+        m = self._target()
+        self.undo_button.disabled = not (m is not None and m.can_undo_pose)
+        self.redo_button.disabled = not (m is not None and m.can_redo_pose)
+        self.rest_button.disabled = m is None
+
+    def _say(self, text: str) -> None:
+        import html
+        self.info.value = f"<span class='creator-rig-info'>{html.escape(text)}</span>"
