@@ -7,6 +7,8 @@ user interface can point at the problem instead of showing a traceback.
 """
 from __future__ import annotations
 
+from traitlets import TraitError
+
 __all__ = [
     "CreatorError",
     "SketchError",
@@ -23,6 +25,7 @@ __all__ = [
     "StudyDataError",
     "RigError",
     "RigWarning",
+    "InvalidModelError",
 ]
 
 
@@ -105,3 +108,11 @@ class RigError(CreatorError):
 
 class RigWarning(UserWarning):
     """Rigging went ahead but something deserves a look (a joint outside the model, an unreached island)."""
+
+
+class InvalidModelError(CreatorError, TraitError):
+    """A model's arrays do not fit together (F indexes a missing vertex, UV or W rows differ from V).
+
+    Also a :class:`traitlets.TraitError`, so ``hold_trait_notifications`` rolls
+    the rejected assignment back and the model stays as it was.
+    """

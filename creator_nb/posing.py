@@ -29,7 +29,9 @@ __all__ = ["joint_positions", "aim_bone", "drag_joint", "DEFAULT_CHAIN"]
 
 #: How many bones a child joint's drag may bend (CCD), at most.
 DEFAULT_CHAIN = 3
-_CCD_ITERATIONS = 8
+_CCD_ITERATIONS = 60
+#: CCD stops once the joint is this close to the target (a fraction of the skeleton's size).
+_CCD_TOLERANCE = 1e-4
 
 
 def _pose_arrays(skeleton: Skeleton, pose: Pose | None):
@@ -103,12 +105,12 @@ def aim_bone(skeleton: Skeleton, pose: Pose | None, joint: int, target) -> Pose:
 
 def _chain(skeleton: Skeleton, joint: int, length: int) -> list[int]:
     """Ancestors of ``joint`` that a drag may turn: its parent, then up to ``length`` in all,
-    stopping before a branching joint (turning it would swing its other children too) or the root."""
+    stopping before a branching joint (turning it would swing its other children too)."""
     P = skeleton.P
     n_children = np.bincount(P[P >= 0], minlength=len(P))
     chain, j = [], int(P[joint])
     while j >= 0 and len(chain) < length:
-        if chain and (n_children[j] > 1 or P[j] < 0):
+        if chain and n_children[j] > 1:
             break  # the joint's own parent always turns; higher up only unbranched joints
         chain.append(j)
         j = int(P[j])
@@ -152,10 +154,13 @@ def drag_joint(skeleton: Skeleton, pose: Pose | None, joint: int, target, *,
         return aim_bone(skeleton, Pose(rotations=q, root_translation=tr), joint, target)
     ancestors = _chain(skeleton, joint, max(1, int(chain)))
     current = Pose(rotations=q, root_translation=tr)
+    tol = _CCD_TOLERANCE * max(float(np.ptp(skeleton.J, axis=0).max()), 1e-300)
     for _ in range(_CCD_ITERATIONS if len(ancestors) > 1 else 1):
         for a in ancestors:  # from the joint's parent upwards
             X = joint_positions(skeleton, current)
             turn = _turn(X[joint] - X[a], target - X[a])
             current = Pose(rotations=_apply_world_turn(skeleton, current.rotations, tr, a, turn),
                            root_translation=tr)
+        if np.linalg.norm(joint_positions(skeleton, current)[joint] - target) < tol:
+            break
     return current
