@@ -23,9 +23,9 @@ __all__ = [
     "ImageError",
     "SegmentationError",
     "StudyDataError",
+    "InvalidModelError",
     "RigError",
     "RigWarning",
-    "InvalidModelError",
 ]
 
 
@@ -102,17 +102,20 @@ class StudyDataError(CreatorError):
     """Questionnaire data is invalid (names the rows and columns at fault)."""
 
 
-class RigError(CreatorError):
-    """A skeleton, pose or set of template joints is not usable (cycle, no root, zero-length bone...)."""
-
-
-class RigWarning(UserWarning):
-    """Rigging went ahead but something deserves a look (a joint outside the model, an unreached island)."""
-
-
 class InvalidModelError(CreatorError, TraitError):
     """A model's arrays do not fit together (F indexes a missing vertex, UV or W rows differ from V).
 
     Also a :class:`traitlets.TraitError`, so ``hold_trait_notifications`` rolls
     the rejected assignment back and the model stays as it was.
     """
+
+
+class RigError(CreatorError, TraitError):
+    """A skeleton, pose or set of template joints is not usable (cycle, no root, zero-length bone...).
+
+    Also a :class:`traitlets.TraitError`, so a rejected assignment rolls back.
+    """
+
+
+class RigWarning(UserWarning):
+    """Rigging went ahead but something deserves a look (a joint outside the model, an unreached island)."""

@@ -27,10 +27,6 @@ __all__ = ["Stroke", "Model", "Scene", "TOOLS"]
 #: enclosed area under its single point, like a paint bucket.
 TOOLS = ("pen", "fill")
 
-class _PoseError(RigError, traitlets.TraitError):
-    """A pose that does not fit the model's skeleton (a TraitError too, so the old pose stays)."""
-
-
 _COLOR = re.compile(r"^#[0-9a-fA-F]{6}$")
 
 
@@ -167,7 +163,7 @@ class Model(Stored):
     def _valid_pose(self, proposal):
         pose = proposal["value"]
         if pose is not None and self.skeleton is not None and pose.k != self.skeleton.k:
-            raise _PoseError(
+            raise RigError(
                 f"The pose has {pose.k} rotations but the skeleton has {self.skeleton.k} joints.",
                 "Make the pose with Pose.identity(model.skeleton).")
         return pose
