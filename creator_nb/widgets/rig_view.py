@@ -6,7 +6,7 @@ strongest joints (``skinIndex`` / ``skinWeight``), and a pose reaches the
 browser as bone quaternions only, one small message per bone that changed:
 the GPU skins the vertices ("send bones, not vertices").
 
-Joints are small spheres parented to their bones and bones are line segments
+Joints are small spheres parented to their bones and bones are thin rods
 parented to the bone they hang from, so both follow the pose in the browser
 with no extra messages; they are drawn without depth test after everything
 else, so they show through the model. In the viewport's *edit* mode a joint is
@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import ipywidgets as W
 import numpy as np
 import pythreejs as p3
+from scipy.spatial.transform import Rotation
 
 from ..algorithms.normals import vertex_normals
 from ..posing import drag_joint, joint_positions
@@ -198,16 +199,8 @@ class RigView:
             h = p3.Mesh(sphere, handle_material(color), name=f"joint:{sk.names[j]}")
             h.renderOrder = HANDLE_RENDER_ORDER + 1
             handles.append(h)
-            children = [h]
-            if kids.size:
-                seg = np.zeros((2 * kids.size, 3), np.float32)
-                seg[1::2] = J[kids] - J[j]
-                line = p3.LineSegments(
-                    p3.BufferGeometry(attributes={"position": p3.BufferAttribute(seg, normalized=False)}),
-                    p3.LineBasicMaterial(color=_BONE, depthTest=False, depthWrite=False, transparent=True,
-                                         linewidth=2), name=f"bones:{sk.names[j]}")
-                line.renderOrder = HANDLE_RENDER_ORDER
-                children.append(line)
+            children = [h] + [self._bone_shape(J[c] - J[j], radius, f"bone:{sk.names[j]}-{sk.names[c]}")
+                              for c in kids]
             bone.children = tuple(children) + tuple(bones[c] for c in kids)
         root = bones[sk.root]
         mesh = p3.SkinnedMesh(skinned_geometry(model), self._material(model), children=[root],
@@ -233,6 +226,26 @@ class RigView:
         self.sync(model)
         self._show_buttons()
         return mesh
+
+    @staticmethod
+    def _bone_shape(offset, radius, name):
+        """A thin tapered rod from the joint to a child at ``offset`` (in the joint's frame).
+
+        Only its back faces count (``side='BackSide'``): a ray meets them after it
+        entered the joint spheres at the rod's ends, so the press picker finds the
+        joint, not the rod. (Lines would not do: three r97 picks lines within one
+        world unit whatever the picker's ``lineThreshold``.)
+        """
+        offset = np.asarray(offset, float)
+        length = float(np.linalg.norm(offset))
+        turn = Rotation.align_vectors([offset / length], [[0.0, 1.0, 0.0]])[0]
+        rod = p3.Mesh(p3.CylinderBufferGeometry(radiusTop=0.25 * radius, radiusBottom=0.55 * radius,
+                                                height=length, radialSegments=6),
+                      handle_material(_BONE, opacity=0.9, side="BackSide"), name=name,
+                      position=tuple(float(v) for v in offset / 2),
+                      quaternion=tuple(float(v) for v in turn.as_quat()))
+        rod.renderOrder = HANDLE_RENDER_ORDER
+        return rod
 
     def forget(self, model: Model) -> None:
         """Drop what :meth:`build` made for ``model`` (observers, pickers)."""

@@ -1,0 +1,137 @@
+"""End-to-end: drag a joint of a rigged model in headless Chromium; the model's pixels move.
+
+What only a browser proves: the SkinnedMesh is bound and skinned on the GPU (three r97),
+the joint spheres are pickable through the model, a real mouse drag in the viewport's edit
+mode reaches the kernel as a pose (``model.pose`` and the bones' quaternions), and the
+bone quaternions that come back move the drawn mesh; undo moves it back.
+"""
+from __future__ import annotations
+
+import contextlib
+from pathlib import Path
+from typing import Any, Iterator
+
+import numpy as np
+import pytest
+
+from .conftest import NotebookRun, changed_fraction, new_page, open_notebook, screenshot, wait_until
+
+pytestmark = pytest.mark.e2e
+
+NOTEBOOK = "app.ipynb"
+
+#: Kernel code: rig the app's model with a vertical three-joint chain and bone-heat weights,
+#: and project world points to the viewport's normalised device coordinates.
+RIG_SETUP = """
+import numpy as _np
+from scipy.spatial.transform import Rotation as _Rot
+from creator_nb.algorithms.bone_heat import bone_heat as _bone_heat
+from creator_nb.skeleton import Skeleton as _Sk, Pose as _Pose
+from creator_nb.posing import joint_positions as _jp
+_m = app.scene.models[0]
+_lo, _hi = _m.V.min(0), _m.V.max(0)
+_c, _h = (_lo + _hi) / 2, (_hi - _lo)[1]
+_J = _np.array([[_c[0], _lo[1] + 0.25 * _h, 0.0], [_c[0], _c[1], 0.0], [_c[0], _hi[1] - 0.2 * _h, 0.0]])
+_sk = _Sk(_J, [-1, 0, 1], names=["base", "middle", "top"])
+_W = _bone_heat(_m.V, _m.F, _sk.J, _sk.P)
+with _m.hold_trait_notifications():
+    _m.skeleton, _m.W, _m.pose = _sk, _W, _Pose.identity(_sk)
+
+def _ndc(p):
+    c = app.viewport.camera
+    R = _Rot.from_quat(c.quaternion).as_matrix()
+    q = R.T @ (_np.asarray(p, float) - _np.asarray(c.position, float))
+    t = _np.tan(_np.radians(c.fov / 2))
+    return [float(q[0] / (-q[2] * t * c.aspect)), float(q[1] / (-q[2] * t))]
+
+def _joint_ndc(j):
+    return _ndc(_jp(_m.skeleton, _m.pose)[j])
+"""
+
+
+@pytest.fixture(scope="module")
+def rig_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
+    """The app notebook run in a page, its model rigged from the kernel."""
+    context, page, errors = new_page(browser)
+    run = None
+    try:
+        run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
+        page.wait_for_selector(".creator-viewport canvas", state="visible", timeout=60_000)
+        run.kernel.run(RIG_SETUP)
+        wait_until(lambda: run.kernel.eval("type(app.viewport.mesh_of(_m)).__name__ == 'SkinnedMesh'"),
+                   30, 0.2, "the skinned mesh")
+        page.locator(".creator-viewport canvas").first.scroll_into_view_if_needed()
+        yield run
+    finally:
+        if run is not None:
+            run.close()
+        with contextlib.suppress(Exception):
+            context.close()
+
+
+def _page_xy(box: dict, ndc) -> tuple[float, float]:
+    return box["x"] + (ndc[0] + 1) / 2 * box["width"], box["y"] + (1 - ndc[1]) / 2 * box["height"]
+
+
+def test_drag_a_joint_and_the_model_moves(rig_run: NotebookRun, screenshot_dir: Path) -> None:
+    page, kernel = rig_run.page, rig_run.kernel
+    canvas = ".creator-viewport canvas"
+    page.wait_for_timeout(1500)   # the skinned mesh, bones and joint spheres reach the browser
+    before = screenshot(page, canvas, screenshot_dir / "rig-before.png")
+    assert before.reshape(-1, 3).std(axis=0).max() > 5, "the viewport is blank"
+
+    # edit mode through the viewport's own toggle
+    toggle = page.locator(".creator-viewport-mode").first
+    toggle.wait_for(state="visible", timeout=20_000)
+    toggle.get_by_text("edit", exact=True).click()
+    wait_until(lambda: kernel.eval("app.viewport.mode.value == 'edit'"), 20, 0.2, "edit mode")
+
+    box = page.locator(canvas).first.bounding_box()
+    x0, y0 = _page_xy(box, kernel.eval("_joint_ndc(2)"))
+    page.mouse.move(x0, y0)
+    page.mouse.down()
+    # the kernel hears the press and raises the drag plane before the moves count
+    wait_until(lambda: kernel.eval("app.viewport.rig.controller_of(_m).active == 2"), 20, 0.1,
+               "the press on the top joint")
+    page.wait_for_timeout(400)
+    dx = 0.3 * box["width"]
+    for i in range(1, 16):
+        page.mouse.move(x0 + dx * i / 15, y0 + 0.05 * box["height"] * i / 15)
+        page.wait_for_timeout(40)
+    page.mouse.up()
+    wait_until(lambda: kernel.eval("app.viewport.rig.controller_of(_m).active is None"), 20, 0.1,
+               "the release")
+    # the pose reached the kernel, and the bones carry it
+    assert not kernel.eval("_m.pose.is_identity()")
+    moves = kernel.eval("app.viewport.rig.controller_of(_m).n_moves")
+    assert moves >= 3, f"only {moves} drag moves reached the kernel"
+    q_pose = np.asarray(kernel.eval("_m.pose.rotations.tolist()"))
+    q_bones = np.asarray(kernel.eval("[list(b.quaternion) for b in app.viewport.rig.bones_of(_m)]"))
+    np.testing.assert_allclose(q_bones, q_pose, atol=1e-12)
+    # the top joint went right on the screen, towards the mouse
+    x1, _ = _page_xy(box, kernel.eval("_joint_ndc(2)"))
+    assert x1 - x0 > 0.3 * dx, f"the joint moved {x1 - x0:.0f} px for a {dx:.0f} px drag"
+    assert kernel.eval("_m.can_undo_pose")
+
+    shots = {}
+
+    def moved() -> bool:
+        shots["after"] = screenshot(page, canvas, screenshot_dir / "rig-after.png")
+        return changed_fraction(before, shots["after"]) > 0.01
+
+    wait_until(moved, 30, 0.3, "the posed model to be drawn")
+    frac = changed_fraction(before, shots["after"])
+    print(f"\nscreenshots in {screenshot_dir}; {moves} moves; {frac:.1%} of the viewport changed")
+
+    # undo goes back to the rest pose in the kernel and on the screen
+    kernel.run("app.viewport.mode.value = 'orbit'; app.viewport.rig.undo()")
+    assert kernel.eval("_m.pose.is_identity()")
+
+    def back() -> bool:
+        shots["undo"] = screenshot(page, canvas, screenshot_dir / "rig-undo.png")
+        return changed_fraction(before, shots["undo"]) < 0.25 * frac
+
+    wait_until(back, 30, 0.3, "the rest pose to be drawn again")
+    rig_run.errors.check()
+    tracebacks = kernel.errors()
+    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
