@@ -70,6 +70,7 @@ class CreatorApp(W.VBox):
         self.inputs.set_title(0, "Sketch")
         self.region_picker = None
         self._add_photo_tab()
+        self._add_rig_tab()
         controls = W.HBox([self.make_button, self.detail, self.inflation, self.thickness, self.holes,
                            self.example, self.file_name, self.save_button, self.open_upload],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
@@ -108,6 +109,19 @@ class CreatorApp(W.VBox):
             self.region_picker.layout.display = "flex" if change["new"] == 1 else "none"
 
         self.inputs.observe(on_tab, "selected_index")
+
+    # -- rig step (after Make 3D / From photo) ---------------------------------
+    def _add_rig_tab(self) -> None:
+        from .rig_panel import RigPanel
+        self.rig_panel = RigPanel(self.scene, self.viewport, photo=self.photo, say=self._set_status,
+                                  progress=self._on_rig_progress)
+        self.inputs.children = tuple(self.inputs.children) + (self.rig_panel,)
+        self.inputs.set_title(len(self.inputs.children) - 1, "Rig")
+
+    def _on_rig_progress(self, fraction, step) -> None:
+        self.progress.layout.visibility = "hidden" if fraction is None else "visible"
+        if fraction is not None:
+            self._on_progress(fraction, step)
 
     # -- status -------------------------------------------------------------
     @property

@@ -1,0 +1,311 @@
+"""RigPanel: the app's Rig step (after Make 3D or From photo): make a skeleton, weights, then pose.
+
+Two ways to a skeleton, as the papers have them:
+
+* **human template** (MagicToon, Sec. 4.4): place nine joints (head, neck,
+  pelvis, shoulders, hands, feet) by clicking the model in the viewport
+  (edit mode) or the photo in the From-photo tab; the other nine joints are
+  inferred (:func:`creator_nb.human_skeleton`);
+* **auto-rig** (CREATOR, Deformation 1): simplify the model into a number of
+  spheres (sphere meshes), link spheres into chains in the viewport
+  (:class:`~creator_nb.widgets.sphere_linker.SphereLinker`).
+
+*Rig* computes bone-heat weights (:func:`creator_nb.rigging.rig_model`) and the
+joints become draggable in the viewport's edit mode (:class:`~creator_nb.widgets.rig_view.RigView`).
+Bad input (8 of 9 joints, joints far off, islands) is a
+:class:`~creator_nb.errors.CreatorError` shown in the status line; nothing is lost.
+
+Handlers take plain values (:meth:`place`, :meth:`on_model_click`,
+:meth:`on_photo_click`), so tests call them without a browser.
+"""
+from __future__ import annotations
+
+import html
+import time
+import warnings
+
+import ipywidgets as W
+import numpy as np
+import pythreejs as p3
+
+from ..errors import CreatorError, RigError, RigWarning
+from ..rigging import PLACED_JOINTS, auto_spheres, chains_to_skeleton, human_skeleton, rig_model, skeleton_to_world
+from .drag import HANDLE_RENDER_ORDER, SENTINEL, handle_material
+from .sphere_linker import SphereLinker
+
+__all__ = ["RigPanel"]
+
+_PLACED = "#d6006f"
+
+
+def _say_default(text, kind="info"):
+    pass
+
+
+class RigPanel(W.VBox):
+    """The Rig step.
+
+    Parameters
+    ----------
+    scene : creator_nb.scene.Scene
+        The selected model (or the only one) is rigged.
+    viewport : creator_nb.widgets.viewport.Viewport
+    photo : creator_nb.widgets.photo_panel.PhotoPanel, optional
+        Joints can then be placed on the photo too.
+    say : callable(text, kind), optional
+        Where messages go (the app's status line); kinds ``info ok warn error``.
+    progress : callable(fraction, step), optional
+    """
+
+    def __init__(self, scene, viewport, photo=None, say=None, progress=None):
+        self.scene, self.viewport, self.photo = scene, viewport, photo
+        self._say_fn = say or _say_default
+        self._progress_fn = progress
+        self.placed: dict[str, tuple] = {}     # joint name -> (x, y, z) model point or (x, y) photo pixel
+        self.placed_on: str | None = None      # "model" or "photo"
+        self.last_message = ""
+        self.last_kind = "info"
+        self.warnings: list[str] = []
+        self.method = W.ToggleButtons(options=[("human template (MagicToon)", "template"),
+                                               ("auto-rig with spheres (CREATOR)", "spheres")],
+                                      value="template", style={"button_width": "220px"})
+        # template
+        self.prompt = W.HTML()
+        self.undo_joint = W.Button(description="undo joint", icon="undo", layout=W.Layout(width="110px"))
+        self.clear_joints = W.Button(description="clear joints", icon="times", layout=W.Layout(width="120px"))
+        self.undo_joint.on_click(lambda _: self.unplace())
+        self.clear_joints.on_click(lambda _: self.clear_placed())
+        self.template_box = W.VBox([self.prompt, W.HBox([self.undo_joint, self.clear_joints])])
+        # spheres
+        self.n_spheres = W.IntSlider(value=12, min=3, max=60, description="spheres",
+                                     layout=W.Layout(width="300px"))
+        self.spheres_button = W.Button(description="Make spheres", icon="circle-o")
+        self.spheres_button.on_click(lambda _: self.make_spheres())
+        self.linker = SphereLinker(viewport)
+        self.spheres_box = W.VBox([W.HBox([self.n_spheres, self.spheres_button]), self.linker],
+                                  layout=W.Layout(display="none"))
+        # rig
+        self.rig_button = W.Button(description="Rig", icon="male", button_style="primary",
+                                   tooltip="Compute the weights and make the joints draggable")
+        self.rig_button.add_class("creator-rig")
+        self.rig_button.on_click(lambda _: self.rig())
+        self.method.observe(self._on_method, "value")
+        # markers of placed joints, and a picker that places them on the model
+        self.markers = p3.Group()
+        viewport.three.children = tuple(viewport.three.children) + (self.markers,)
+        self.place_picker = p3.Picker(controlling=viewport.root, event="click", all=False)
+        self.place_picker.point = SENTINEL
+        self.place_picker.observe(self._on_place_pick, "point")
+        viewport.renderer.controls = list(viewport.renderer.controls) + [self.place_picker]
+        if photo is not None:
+            photo.canvas.on_mouse_down(self.on_photo_click)
+        super().__init__([self.method, self.template_box, self.spheres_box,
+                          W.HBox([self.rig_button]), viewport.rig.bar])
+        self.add_class("creator-rig-panel")
+        self._prompt()
+
+    # -- messages -------------------------------------------------------------------------
+    def _say(self, text, kind="info"):
+        self.last_message, self.last_kind = text, kind
+        self._say_fn(text, kind)
+
+    def _error(self, exc: CreatorError):
+        self._say("⚠ " + html.escape(exc.user_message()), "error")
+
+    @property
+    def model(self):
+        """The model the panel rigs: the selected one, else the only one."""
+        m = self.scene.selected
+        if m is None and len(self.scene.models) == 1:
+            m = self.scene.models[0]
+        return m
+
+    def _need_model(self):
+        m = self.model
+        if m is None:
+            raise RigError("There is no model to rig yet." if not self.scene.models else
+                           "Several models: select the one to rig.",
+                           "Make a 3-D model first (Sketch or From photo)." if not self.scene.models
+                           else "Click it in the 3-D view (From photo: merge the regions into one).")
+        return m
+
+    def _on_method(self, change=None):
+        spheres = self.method.value == "spheres"
+        self.template_box.layout.display = "none" if spheres else None
+        self.spheres_box.layout.display = None if spheres else "none"
+        self._prompt()
+
+    # -- the human template ---------------------------------------------------------------
+    @property
+    def next_joint(self):
+        """The next template joint to place (None when all nine are)."""
+        return next((n for n in PLACED_JOINTS if n not in self.placed), None)
+
+    def _prompt(self):
+        if self.method.value != "template":
+            return
+        n = self.next_joint
+        if n is None:
+            self.prompt.value = "All nine joints are placed: press <b>Rig</b>."
+        else:
+            where = "the model (in <b>edit</b> mode)" + (" or the photo" if self.photo is not None else "")
+            self.prompt.value = (f"Joint {len(self.placed) + 1} of 9: click {where} where the "
+                                 f"<b>{n.replace('_', ' ')}</b> is (the character's own left and right).")
+
+    def place(self, name, point, on="model") -> None:
+        """Place template joint ``name`` at ``point`` ((x, y, z) model point or (x, y) photo pixel)."""
+        if name not in PLACED_JOINTS:
+            raise RigError(f"{name!r} is not one of the nine template joints.",
+                           f"Place {', '.join(PLACED_JOINTS)}.")
+        if self.placed and self.placed_on != on:
+            raise RigError(f"The joints so far are on the {self.placed_on}; this one is on the {on}.",
+                           f"Place all nine on the {self.placed_on}, or clear the joints.")
+        self.placed_on = on
+        self.placed[name] = tuple(float(v) for v in point)
+        self._show_markers()
+        self._prompt()
+
+    def unplace(self) -> None:
+        """Take back the last placed joint."""
+        if self.placed:
+            self.placed.pop(list(self.placed)[-1])
+        if not self.placed:
+            self.placed_on = None
+        self._show_markers()
+        self._prompt()
+
+    def clear_placed(self) -> None:
+        self.placed, self.placed_on = {}, None
+        self._show_markers()
+        self._prompt()
+
+    def on_model_click(self, point) -> None:
+        """A click on the model's surface at ``point``: place the next joint half-way through the model."""
+        if self.method.value != "template" or self.next_joint is None:
+            return
+        m = self.model
+        if m is None:
+            return
+        p = np.asarray(point, float)
+        V = np.asarray(m.V)
+        size = float(np.ptp(V, axis=0).max()) or 1.0
+        for r in (0.02, 0.05, 0.1):
+            near = np.linalg.norm(V[:, :2] - p[:2], axis=1) < r * size
+            if near.any():
+                p = np.array([p[0], p[1], 0.5 * (V[near, 2].min() + V[near, 2].max())])
+                break
+        try:
+            self.place(self.next_joint, p, on="model")
+        except CreatorError as exc:
+            self._error(exc)
+
+    def _on_place_pick(self, change):
+        pt = tuple(self.place_picker.point)
+        if pt == SENTINEL or self.place_picker.object is None:
+            return
+        if getattr(self.viewport, "mode", None) is not None and self.viewport.mode.value != "edit":
+            return   # in orbit mode a click turns the view
+        self.on_model_click(pt)
+
+    def on_photo_click(self, x, y) -> None:
+        """A press on the photo canvas at canvas pixel ``(x, y)``: place the next joint there."""
+        if self.method.value != "template" or self.next_joint is None or self.photo is None:
+            return
+        if self.photo.result is None:
+            return
+        s = self.photo._view_scale()
+        try:
+            self.place(self.next_joint, (x / s, y / s), on="photo")
+        except CreatorError as exc:
+            self._error(exc)
+
+    def _show_markers(self):
+        if self.placed_on != "model":
+            self.markers.children = ()
+            return
+        m = self.model
+        size = float(np.ptp(np.asarray(m.V), axis=0).max()) if m is not None else 1.0
+        geo = p3.SphereBufferGeometry(radius=0.02 * size, widthSegments=10, heightSegments=6)
+        marks = []
+        for name, p in self.placed.items():
+            mk = p3.Mesh(geo, handle_material(_PLACED), position=p, name=f"placed:{name}")
+            mk.renderOrder = HANDLE_RENDER_ORDER
+            marks.append(mk)
+        self.markers.children = tuple(marks)
+
+    def template_skeleton(self):
+        """The 18-joint skeleton from the placed joints, in the model's world frame."""
+        m = self._need_model()
+        if self.placed_on == "photo":
+            # photo pixels are the drawing's working pixels: its region masks and frame use them
+            result = self.photo.result if self.photo is not None else None
+            if result is None:
+                raise RigError("The photo's regions are gone (a new photo or sketch?).",
+                               "Clear the joints and place them again.")
+            mask = np.any(np.stack([np.asarray(k, bool) for k in result.masks]), axis=0) \
+                if result.masks else None
+            sk = human_skeleton(self.placed, mask=mask)
+            return skeleton_to_world(sk, result.frame)
+        return human_skeleton(self.placed, model=m)
+
+    # -- CREATOR's spheres -------------------------------------------------------------
+    def make_spheres(self):
+        """Simplify the model into ``n_spheres`` spheres and show them for linking."""
+        try:
+            m = self._need_model()
+            self._progress(0.05, "spheres")
+            t0 = time.perf_counter()
+            sm = auto_spheres(m, self.n_spheres.value, progress=lambda f: self._progress(f, "spheres"))
+        except CreatorError as exc:
+            self._error(exc)
+            return None
+        finally:
+            self._progress(None, "")
+        self.linker.set_spheres(sm)
+        self.viewport.mode.value = "edit"
+        self._say(f"{len(sm)} spheres in {1000 * (time.perf_counter() - t0):.0f} ms. Drag across them "
+                  "(or click them in order) to link chains, then press <b>Rig</b>.", "ok")
+        return sm
+
+    # -- rigging ---------------------------------------------------------------------------
+    def skeleton(self):
+        """The skeleton the current method gives (RigError saying what is missing)."""
+        if self.method.value == "template":
+            return self.template_skeleton()
+        if self.linker.spheres is None:
+            raise RigError("There are no spheres yet.", "Press Make spheres first.")
+        if not self.linker.chains or max(len(c) for c in self.linker.chains) < 2:
+            raise RigError("No bones yet: link at least two spheres.",
+                           "In edit mode, drag from one sphere across the next ones.")
+        return chains_to_skeleton(self.linker.spheres, self.linker.chains)
+
+    def rig(self) -> bool:
+        """Make the skeleton, compute the weights, attach them; True on success."""
+        t0 = time.perf_counter()
+        self.warnings = []
+        try:
+            m = self._need_model()
+            sk = self.skeleton()
+            self._progress(0.2, "weights")
+            self._say("Computing the weights (bone heat)…")
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RigWarning)   # rig_model returns them
+                self.warnings = list(rig_model(m, sk) or [])
+        except CreatorError as exc:
+            self._error(exc)
+            return False
+        finally:
+            self._progress(None, "")
+        self.markers.children = ()
+        if self.method.value == "spheres":
+            self.linker.set_spheres(None)
+        self.viewport.mode.value = "edit"
+        note = (" Note: " + html.escape(" ".join(self.warnings))) if self.warnings else ""
+        self._say(f"Rigged {html.escape(m.name)}: {sk.k} joints, weights in "
+                  f"{1000 * (time.perf_counter() - t0):.0f} ms. Drag the joints in the 3-D view "
+                  f"(edit mode); <b>orbit</b> turns the view.{note}", "warn" if self.warnings else "ok")
+        return True
+
+    def _progress(self, fraction, step):
+        if self._progress_fn is not None:
+            self._progress_fn(fraction, step)

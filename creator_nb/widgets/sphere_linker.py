@@ -1,0 +1,182 @@
+"""SphereLinker: link sphere-mesh spheres into chains in the viewport (CREATOR's auto-rig).
+
+CREATOR simplifies the model into a few spheres (sphere meshes, Thiery et al.,
+"Sphere-Meshes: shape approximation using spherical quadric error metrics")
+and "the user needs to drag across the connected bones generated with sphere
+approximation and the system will automatically generate the bone structure".
+Here the spheres are drawn over the model (no depth test); in the viewport's
+edit mode the user either drags across spheres (every sphere the pointer
+passes joins the chain) or clicks them one after the other. *New chain*
+starts a branch, which must start on a sphere already linked.
+:func:`creator_nb.rigging.chains_to_skeleton` makes the skeleton.
+
+Events go through a :class:`~creator_nb.widgets.drag.DragController`, so tests
+drive it with ``linker.controller.handle({...})``.
+"""
+from __future__ import annotations
+
+import html
+
+import ipywidgets as W
+import numpy as np
+import pythreejs as p3
+
+from .drag import HANDLE_RENDER_ORDER, DragController, handle_material
+
+__all__ = ["SphereLinker"]
+
+_SPHERE = "#3a7bd5"
+_LINKED = "#e8490f"
+_LINK = "#ffd400"
+
+
+class SphereLinker(W.VBox):
+    """Show a :class:`~creator_nb.algorithms.sqem.SphereMesh` in a viewport; link its spheres into chains.
+
+    Parameters
+    ----------
+    viewport : creator_nb.widgets.viewport.Viewport
+    """
+
+    def __init__(self, viewport):
+        self.viewport = viewport
+        self.spheres = None          # the SphereMesh
+        self.chains: list[list[int]] = []
+        self._new_chain = True
+        self.meshes: list = []
+        self.links = p3.Group()
+        viewport.three.children = tuple(viewport.three.children) + (self.links,)
+        self.controller = DragController(viewport, [], on_drag=self._on_drag, on_press=self._on_press)
+        self.new_chain_button = W.Button(description="new chain", icon="code-fork",
+                                         tooltip="The next sphere you press starts a branch")
+        self.undo_button = W.Button(description="unlink last", icon="undo")
+        self.clear_button = W.Button(description="clear links", icon="times")
+        self.status = W.HTML("")
+        self.new_chain_button.on_click(lambda _: self.new_chain())
+        self.undo_button.on_click(lambda _: self.unlink_last())
+        self.clear_button.on_click(lambda _: self.clear())
+        super().__init__([W.HBox([self.new_chain_button, self.undo_button, self.clear_button]), self.status])
+        self._show()
+
+    # -- spheres ---------------------------------------------------------------------
+    def set_spheres(self, sphere_mesh) -> None:
+        """Show ``sphere_mesh``'s spheres (and forget the chains)."""
+        self.spheres = sphere_mesh
+        self.chains, self._new_chain = [], True
+        self.meshes = []
+        if sphere_mesh is not None:
+            for i, (c, r) in enumerate(zip(sphere_mesh.centers, sphere_mesh.radii)):
+                m = p3.Mesh(p3.SphereBufferGeometry(radius=float(max(r, 1e-3)), widthSegments=16,
+                                                    heightSegments=10),
+                            handle_material(_SPHERE, opacity=0.35, basic_type=p3.MeshLambertMaterial),
+                            position=tuple(float(v) for v in c), name=f"sphere:{i}")
+                m.renderOrder = HANDLE_RENDER_ORDER - 10
+                self.meshes.append(m)
+        self.controller.set_handles(self.meshes)
+        self._show()
+
+    def close_view(self) -> None:
+        """Remove the spheres, links and pickers from the viewport."""
+        self.set_spheres(None)
+        self.controller.close()
+        vp = self.viewport
+        vp.three.children = tuple(c for c in vp.three.children if c is not self.links)
+
+    # -- linking -----------------------------------------------------------------------
+    def new_chain(self) -> None:
+        """The next sphere pressed starts a new chain."""
+        self._new_chain = True
+        self._show()
+
+    def link(self, i: int) -> bool:
+        """Append sphere ``i`` to the current chain (or start one). False when nothing changed."""
+        i = int(i)
+        if self._new_chain or not self.chains:
+            self.chains.append([i])
+            self._new_chain = False
+        elif self.chains[-1][-1] == i or i in self.chains[-1]:
+            return False
+        else:
+            self.chains[-1].append(i)
+        self._show()
+        return True
+
+    def unlink_last(self) -> None:
+        if self.chains:
+            self.chains[-1].pop()
+            if not self.chains[-1]:
+                self.chains.pop()
+                self._new_chain = True
+        self._show()
+
+    def clear(self) -> None:
+        self.chains, self._new_chain = [], True
+        self._show()
+
+    def _on_press(self, key, point) -> bool:
+        self.link(key)
+        return True
+
+    def sphere_under(self, point):
+        """The sphere a drag point lies over, seen from the camera (None if none).
+
+        Of overlapping spheres, the one whose centre the ray passes closest to
+        (relative to its radius).
+        """
+        if self.spheres is None:
+            return None
+        cam = np.asarray(self.viewport.camera.position, float)
+        d = np.asarray(point, float) - cam
+        d /= np.linalg.norm(d) or 1.0
+        rel = self.spheres.centers - cam
+        dist = np.linalg.norm(np.cross(rel, d), axis=1)
+        along = rel @ d
+        r = np.maximum(self.spheres.radii, 1e-3)
+        hit = np.flatnonzero((dist <= r) & (along > 0))
+        # overlapping spheres: the one pointed at most centrally
+        return None if hit.size == 0 else int(hit[np.argmin(dist[hit] / r[hit])])
+
+    def _on_drag(self, key, point) -> None:
+        i = self.sphere_under(point)
+        if i is not None:
+            self.link(i)
+
+    # -- view ------------------------------------------------------------------------
+    def _show(self) -> None:
+        linked = {i for ch in self.chains for i in ch}
+        for i, m in enumerate(self.meshes):
+            color = _LINKED if i in linked else _SPHERE
+            if m.material.color != color:
+                m.material = handle_material(color, opacity=0.45 if i in linked else 0.35,
+                                             basic_type=p3.MeshLambertMaterial)
+        rods = []
+        if self.spheres is not None:
+            C = self.spheres.centers
+            size = float(np.ptp(C, axis=0).max()) if len(C) > 1 else 1.0
+            for ch in self.chains:
+                for a, b in zip(ch[:-1], ch[1:]):
+                    rods.append(_rod(C[a], C[b], 0.012 * size))
+        self.links.children = tuple(rods)
+        if self.spheres is None:
+            text = "Make the spheres first."
+        elif not self.chains:
+            text = ("In <b>edit</b> mode, drag across spheres (or click them in order) to link them into "
+                    "a chain; <b>new chain</b> starts a branch at a linked sphere.")
+        else:
+            text = "Chains: " + "; ".join(" → ".join(map(str, ch)) for ch in self.chains) + \
+                   (" (next press starts a new chain)" if self._new_chain else "")
+        self.status.value = text if "<b>" in text else html.escape(text)
+
+
+def _rod(a, b, radius):
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    from scipy.spatial.transform import Rotation
+    d = b - a
+    length = float(np.linalg.norm(d)) or 1e-6
+    turn = Rotation.align_vectors([d / length], [[0.0, 1.0, 0.0]])[0]
+    rod = p3.Mesh(p3.CylinderBufferGeometry(radiusTop=radius, radiusBottom=radius, height=length,
+                                            radialSegments=6),
+                  handle_material(_LINK), position=tuple(float(v) for v in (a + b) / 2),
+                  quaternion=tuple(float(v) for v in turn.as_quat()))
+    rod.renderOrder = HANDLE_RENDER_ORDER
+    return rod
