@@ -152,15 +152,54 @@ def drag_joint(skeleton: Skeleton, pose: Pose | None, joint: int, target, *,
         return Pose(rotations=q, root_translation=tr)
     if kind != "child":
         return aim_bone(skeleton, Pose(rotations=q, root_translation=tr), joint, target)
-    ancestors = _chain(skeleton, joint, max(1, int(chain)))
-    current = Pose(rotations=q, root_translation=tr)
-    tol = _CCD_TOLERANCE * max(float(np.ptp(skeleton.J, axis=0).max()), 1e-300)
+    return Pose(rotations=_ccd(skeleton, q, tr, joint, target, _chain(skeleton, joint, max(1, int(chain)))),
+                root_translation=tr)
+
+
+def _rodrigues(d, e):
+    """(3, 3) matrix of the smallest rotation taking direction ``d`` to ``e``."""
+    dx, dy, dz = d / (np.sqrt(d @ d) or 1.0)
+    ex, ey, ez = e / (np.sqrt(e @ e) or 1.0)
+    vx, vy, vz = dy * ez - dz * ey, dz * ex - dx * ez, dx * ey - dy * ex   # d x e (np.cross is slow on 3-vectors)
+    s = (vx * vx + vy * vy + vz * vz) ** 0.5
+    if s < 1e-12:
+        return np.eye(3)
+    c = dx * ex + dy * ey + dz * ez
+    K = np.array([[0.0, -vz, vy], [vz, 0.0, -vx], [-vy, vx, 0.0]]) / s
+    return np.eye(3) + s * K + (1 - c) * (K @ K)
+
+
+def _ccd(skeleton, q, tr, joint, target, ancestors):
+    """Cyclic coordinate descent on world positions and frames (numpy, no per-step kinematics).
+
+    Turning ancestor ``a`` by a world rotation ``Q`` about its position turns the
+    positions and world frames of its whole subtree; the local rotations are read
+    back once at the end: ``Rl[a] = Rw[parent(a)]^T Rw[a]``.
+    """
+    J, P = skeleton.J, skeleton.P
+    R, t = forward_kinematics(J, P, q, tr)
+    X = np.einsum("kij,kj->ki", R, J) + t
+    Rw = R.copy()
+    subtree = {}
+    for a in ancestors:
+        inside = np.zeros(len(P), bool)
+        inside[a] = True
+        for j in skeleton.order():   # parents before children
+            if P[j] >= 0 and inside[P[j]]:
+                inside[j] = True
+        subtree[a] = inside
+    tol = _CCD_TOLERANCE * max(float(np.ptp(J, axis=0).max()), 1e-300)
     for _ in range(_CCD_ITERATIONS if len(ancestors) > 1 else 1):
         for a in ancestors:  # from the joint's parent upwards
-            X = joint_positions(skeleton, current)
-            turn = _turn(X[joint] - X[a], target - X[a])
-            current = Pose(rotations=_apply_world_turn(skeleton, current.rotations, tr, a, turn),
-                           root_translation=tr)
-        if np.linalg.norm(joint_positions(skeleton, current)[joint] - target) < tol:
+            Q = _rodrigues(X[joint] - X[a], target - X[a])
+            sub = subtree[a]
+            X[sub] = X[a] + (X[sub] - X[a]) @ Q.T
+            Rw[sub] = Q @ Rw[sub]
+        if np.linalg.norm(X[joint] - target) < tol:
             break
-    return current
+    q = q.copy()
+    for a in ancestors:
+        p = P[a]
+        local = Rw[a] if p < 0 else Rw[p].T @ Rw[a]
+        q[a] = Rotation.from_matrix(local).as_quat()
+    return q

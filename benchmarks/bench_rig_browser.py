@@ -1,0 +1,262 @@
+"""Benchmark (prints figures, asserts nothing): posing reaches the browser as bones, not vertices.
+
+A tube of ~10k and ~50k vertices with a three-joint chain (distance-based weights; the
+weights do not matter for the transport) is shown in the app's viewport, in a real
+JupyterLab in headless Chromium (the e2e harness of ``tests/e2e/conftest.py``, as
+``benchmarks/bench_browser.py`` uses it), two ways:
+
+* **bones**: rigged, drawn as a pythreejs ``SkinnedMesh``; a pose change sends the
+  changed bones' quaternions (:class:`creator_nb.widgets.rig_view.RigView`);
+* **vertices** (the reference): a plain mesh; each pose is skinned in numpy (LBS) and the
+  positions and normals are streamed (the viewport replaces both arrays in place, as it
+  does for any change of ``model.V``).
+
+For each it measures
+
+1. *burst*: the kernel makes ``--updates`` drag steps of the top joint as fast as it can
+   (:func:`creator_nb.posing.drag_joint`, then the pose or the vertices); a WebGL hook in
+   the page timestamps every draw of the model; updates/s = updates / (time from the first
+   send to the last draw);
+2. *mouse drag*: Playwright drags the top joint with the mouse for ``--drag-seconds`` in
+   the viewport's edit mode; it reports the drag steps that reached the kernel per second
+   and the lag from the last mouse move to the model's last draw in the page.
+
+Run::
+
+    python benchmarks/bench_rig_browser.py                 # 10k and 50k vertices
+    python benchmarks/bench_rig_browser.py --sizes 10000 --updates 100
+"""
+from __future__ import annotations
+
+import argparse
+import contextlib
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from benchmarks.bench_browser import DRAW_HOOK  # noqa: E402
+from tests.e2e.conftest import (  # noqa: E402
+    NOTEBOOKS_DIR,
+    LabServer,
+    find_chromium,
+    launch_chromium,
+    new_page,
+    open_notebook,
+    wait_until,
+)
+
+KERNEL_SETUP = """
+import time as _bt
+import numpy as _np
+import pythreejs as _p3
+from scipy.spatial.transform import Rotation as _Rot
+from tests.widgets.rig_fixtures import tube as _tube, chain_skeleton as _chain, distance_weights as _dw
+from creator_nb.scene import Model as _Model
+from creator_nb.skeleton import Pose as _Pose
+from creator_nb.posing import drag_joint as _drag, joint_positions as _jp
+from creator_nb.algorithms.skinning import forward_kinematics as _fk, lbs as _lbs
+from creator_nb.widgets.drag import DragController as _DC, handle_material as _hm
+_bench = {}
+
+def _bench_setup(n, rigged):
+    old = _bench.get('ctl')
+    if old is not None:
+        old.close()
+        _bench['ctl'] = None
+    app.scene.set_models([])
+    around = 64
+    V, F, UV = _tube(around, max(2, round(n / around)), radius=0.2, height=2.0)
+    sk = _chain(2.0)
+    W = _dw(V, sk)
+    tex = _np.full((16, 16, 4), 255, _np.uint8); tex[..., 0] = 90
+    m = _Model(name='bench', V=V, F=F, UV=UV, texture=tex)
+    if rigged:
+        with m.hold_trait_notifications():
+            m.skeleton, m.W, m.pose = sk, W, _Pose.identity(sk)
+    _bench.update(m=m, V0=V.copy(), sk=sk, W=W, pose=_Pose.identity(sk), rigged=rigged)
+    app.scene.set_models([m])
+    if not rigged:   # the reference: a handle of our own, vertices streamed on every step
+        h = _p3.Mesh(_p3.SphereBufferGeometry(radius=0.044), _hm('#ff7a00'),
+                     position=tuple(float(v) for v in sk.J[2]))
+        h.renderOrder = 1001
+        def on_drag(j, p):
+            _bench['pose'] = _drag(sk, _bench['pose'], 2, p)
+            X = _jp(sk, _bench['pose'])
+            h.position = tuple(float(v) for v in X[2])
+            _bench_stream()
+        ctl = _DC(app.viewport, [h], on_drag=on_drag,
+                  position_of=lambda j: _jp(sk, _bench['pose'])[2])
+        _bench['ctl'] = ctl
+    else:
+        _bench['ctl'] = None
+    return {'nv': int(len(V)), 'nf': int(len(F))}
+
+def _bench_stream():
+    R, t = _fk(_bench['sk'].J, _bench['sk'].P, _bench['pose'].rotations, _bench['pose'].root_translation)
+    _bench['m'].V = _lbs(_bench['V0'], _bench['W'], R, t)
+
+def _bench_controller():
+    return _bench['ctl'] if _bench['ctl'] is not None else app.viewport.rig.controller_of(_bench['m'])
+
+def _bench_burst(count):
+    m, sk = _bench['m'], _bench['sk']
+    ang = _np.linspace(0.05, 1.2, count)
+    targets = _np.stack([_np.sin(ang), -1.0 + 2.0 * _np.cos(ang), _np.zeros(count)], axis=1)
+    t0 = _bt.time()
+    for p in targets:
+        if _bench['rigged']:
+            m.set_pose(_drag(sk, m.pose, 2, p), undoable=False)
+        else:
+            _bench['pose'] = _drag(sk, _bench['pose'], 2, p)
+            _bench_stream()
+    t1 = _bt.time()
+    return [t0, t1]
+
+def _bench_rest():
+    if _bench['rigged']:
+        _bench['m'].pose = _Pose.identity(_bench['sk'])
+    else:
+        _bench['pose'] = _Pose.identity(_bench['sk'])
+        _bench_stream()
+
+def _bench_ndc(p):
+    c = app.viewport.camera
+    R = _Rot.from_quat(c.quaternion).as_matrix()
+    q = R.T @ (_np.asarray(p, float) - _np.asarray(c.position, float))
+    t = _np.tan(_np.radians(c.fov / 2))
+    return [float(q[0] / (-q[2] * t * c.aspect)), float(q[1] / (-q[2] * t))]
+
+def _bench_top_ndc():
+    pose = _bench['m'].pose if _bench['rigged'] else _bench['pose']
+    return _bench_ndc(_jp(_bench['sk'], pose)[2])
+"""
+
+
+def _draws(page, since_ms: float) -> list[float]:
+    return page.evaluate("(t) => window.__draws.filter(d => d[0] >= t).map(d => d[0])", since_ms)
+
+
+def _wait_quiet(page, quiet: float = 1.5, timeout: float = 120) -> float:
+    """Wait until no model draw for ``quiet`` s; return the epoch time (s) of the last draw."""
+    t_end = time.monotonic() + timeout
+    last_n, last_change = -1, time.monotonic()
+    while time.monotonic() < t_end:
+        n = page.evaluate("() => window.__draws.length")
+        if n != last_n:
+            last_n, last_change = n, time.monotonic()
+        elif time.monotonic() - last_change > quiet:
+            break
+        time.sleep(0.1)
+    d = page.evaluate("() => window.__draws.length ? window.__draws[window.__draws.length - 1][0] : 0")
+    return d / 1000
+
+
+def _box(page):
+    return page.locator(".creator-viewport canvas").first.bounding_box()
+
+
+def _xy(box, ndc):
+    return box["x"] + (ndc[0] + 1) / 2 * box["width"], box["y"] + (1 - ndc[1]) / 2 * box["height"]
+
+
+def measure(run, page, n: int, rigged: bool, updates: int, drag_seconds: float) -> dict:
+    k = run.kernel
+    info = k.eval(f"_bench_setup({n}, {rigged})", timeout=300)
+    page.wait_for_timeout(2500)   # the model reaches the browser
+    page.evaluate("(m) => { window.__drawMin = m; window.__draws = []; }", 0.8 * 3 * info["nf"])
+    # 1. burst
+    t0, t1 = k.eval(f"_bench_burst({updates})", timeout=600)
+    last = _wait_quiet(page)
+    n_draws = len(_draws(page, t0 * 1000))
+    burst = updates / (last - t0) if last > t0 else float("nan")
+    kernel_rate = updates / (t1 - t0)
+    k.run("_bench_rest()")
+    _wait_quiet(page, 1.0)
+    # 2. mouse drag in edit mode
+    k.run("app.viewport.mode.value = 'edit'")
+    page.wait_for_timeout(300)
+    box = _box(page)
+    x0, y0 = _xy(box, k.eval("_bench_top_ndc()"))
+    page.mouse.move(x0, y0)
+    page.mouse.down()
+    wait_until(lambda: k.eval("_bench_controller().active is not None"), 30, 0.05, "the press")
+    page.wait_for_timeout(200)
+    k.run("_bench_controller().n_moves = 0")
+    page.evaluate("() => { window.__draws = []; }")
+    start = time.time()
+    steps = 0
+    while time.time() - start < drag_seconds:
+        f = (time.time() - start) / drag_seconds
+        page.mouse.move(x0 + 0.35 * box["width"] * f, y0 + 0.25 * box["height"] * f * f)
+        page.wait_for_timeout(16)
+        steps += 1
+    dt = time.time() - start
+    t_last_move = time.time()
+    page.mouse.up()
+    wait_until(lambda: k.eval("_bench_controller().active is None"), 60, 0.05, "the release")
+    moves = k.eval("_bench_controller().n_moves")
+    lag = _wait_quiet(page) - t_last_move
+    k.run("app.viewport.mode.value = 'orbit'")
+    per_update = 16 * 5 if rigged else 4 * 3 * 2 * info["nv"]   # quaternion + position msg vs positions+normals
+    return {"nv": info["nv"], "burst": burst, "kernel": kernel_rate, "draws": n_draws,
+            "moves_s": moves / dt, "lag": lag, "mouse_s": steps / dt, "bytes": per_update}
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--sizes", default="10000,50000")
+    ap.add_argument("--updates", type=int, default=60, help="drag steps per burst")
+    ap.add_argument("--drag-seconds", type=float, default=4.0)
+    a = ap.parse_args(argv)
+    chromium = find_chromium()
+    if not chromium:
+        sys.exit("chromium not found: run scripts/ensure_chromium.sh")
+    rows = []
+    with LabServer(notebooks=NOTEBOOKS_DIR) as server, launch_chromium(chromium) as browser:
+        context, page, errors = new_page(browser, init_scripts=(DRAW_HOOK,))
+        run = open_notebook(page, server, "app.ipynb", errors, timeout=180)
+        try:
+            page.wait_for_selector(".creator-viewport canvas", state="visible", timeout=60_000)
+            page.locator(".creator-viewport canvas").first.scroll_into_view_if_needed()
+            run.kernel.run(KERNEL_SETUP)
+            la = " ".join(f"{x:.1f}" for x in os.getloadavg())
+            print(f"# {platform.platform()}; {os.cpu_count()} cores; load average {la}; chromium {chromium}",
+                  flush=True)
+            for n in [int(s) for s in a.sizes.split(",")]:
+                for rigged in (True, False):
+                    r = measure(run, page, n, rigged, a.updates, a.drag_seconds)
+                    r["how"] = "bones" if rigged else "vertices"
+                    rows.append(r)
+                    print(f"# {r['nv']} vertices, {r['how']}: done", flush=True)
+        finally:
+            run.close()
+            with contextlib.suppress(Exception):
+                context.close()
+    la = " ".join(f"{x:.1f}" for x in os.getloadavg())
+    print(f"\nPose updates reaching the browser (load average at the end {la})")
+    print(f"{'V':>7} {'sent as':>9} {'bytes/upd':>10} {'kernel/s':>9} {'burst upd/s':>12} {'draws':>6}"
+          f" {'mouse ev/s':>10} {'drag steps/s':>13} {'lag (ms)':>9}")
+    for r in rows:
+        print(f"{r['nv']:>7} {r['how']:>9} {r['bytes']:>10,} {r['kernel']:>9.0f} {r['burst']:>12.1f} {r['draws']:>6}"
+              f" {r['mouse_s']:>10.0f} {r['moves_s']:>13.1f} {1000 * r['lag']:>9.0f}")
+    print("\nkernel/s: drag steps the kernel computes and sends per second (burst)."
+          "\nburst upd/s: steps / (first send -> last draw of the model in the page)."
+          "\ndraws: the model's WebGL draws in the page during the burst (several updates share a frame)."
+          "\ndrag steps/s: mouse drag steps that reached the kernel per second (the widget protocol"
+          " coalesces moves while one is in flight); lag: last mouse move -> last draw of the model.")
+    for n in sorted({r["nv"] for r in rows}):
+        b = next(r for r in rows if r["nv"] == n and r["how"] == "bones")
+        v = next(r for r in rows if r["nv"] == n and r["how"] == "vertices")
+        print(f"{n} vertices: bones/vertices burst {b['burst'] / v['burst']:.1f}x,"
+              f" drag steps {b['moves_s'] / max(v['moves_s'], 1e-9):.1f}x, lag {1000 * b['lag']:.0f} vs {1000 * v['lag']:.0f} ms")
+    if errors.page_errors:
+        print("\npage errors:", *errors.page_errors, sep="\n  ")
+
+
+if __name__ == "__main__":
+    main()
