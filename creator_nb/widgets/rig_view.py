@@ -135,6 +135,13 @@ class RigView:
     def __init__(self, viewport):
         self.viewport = viewport
         self._rigs: dict[int, _Rig] = {}
+        # A page that connects later (reload, Voila) builds the bones from their current,
+        # posed state and would bind there; re-bind at rest whenever a new view appears.
+        self._views = 0
+        renderer = getattr(viewport, "renderer", None)
+        if renderer is not None:
+            renderer._view_count = 0
+            renderer.observe(self._on_view_count, "_view_count")
         self.selected: tuple[int, int] | None = None   # (id(model), joint)
         self.display = W.Dropdown(options=list(DISPLAY_MODES), value="texture", description="show",
                                   layout=W.Layout(width="190px"))
@@ -271,6 +278,30 @@ class RigView:
             rig._pose_fn = lambda change, m=rig.model: self.sync(m)
             pose.observe(rig._pose_fn, ["rotations", "root_translation"])
             rig.observers.append((pose, rig._pose_fn, ["rotations", "root_translation"]))
+
+    def _on_view_count(self, change):
+        new = change["new"] or 0
+        if new > self._views and any(r.model.pose is not None and not r.model.pose.is_identity()
+                                     for r in self._rigs.values()):
+            self.rebind()
+        self._views = new
+
+    def rebind(self, model: Model | None = None) -> None:
+        """Bind the skinned mesh(es) again in the rest pose, then pose them.
+
+        three.js binds a SkinnedMesh to the bones' pose at the moment its skeleton
+        is assigned; a page connecting after the model was posed gets posed bones
+        first. This puts the bones at rest, assigns a new Skeleton (a re-bind), and
+        sends the pose again, in that order.
+        """
+        rigs = self._rigs.values() if model is None else [self._rigs[id(model)]]
+        for rig in rigs:
+            sk = rig.model.skeleton
+            for j, bone in enumerate(rig.bones):
+                bone.quaternion = (0.0, 0.0, 0.0, 1.0)
+            rig.bones[sk.root].position = tuple(float(v) for v in sk.J[sk.root])
+            rig.mesh.skeleton = p3.Skeleton(bones=rig.bones)
+            self.sync(rig.model)
 
     # -- pose -> bones --------------------------------------------------------------
     def sync(self, model: Model) -> int:

@@ -105,9 +105,10 @@ def test_drag_a_joint_and_the_model_moves(rig_run: NotebookRun, screenshot_dir: 
     assert not kernel.eval("_m.pose.is_identity()")
     moves = kernel.eval("app.viewport.rig.controller_of(_m).n_moves")
     assert moves >= 3, f"only {moves} drag moves reached the kernel"
-    q_pose = np.asarray(kernel.eval("_m.pose.rotations.tolist()"))
-    q_bones = np.asarray(kernel.eval("[list(b.quaternion) for b in app.viewport.rig.bones_of(_m)]"))
-    np.testing.assert_allclose(q_bones, q_pose, atol=1e-12)
+    # (the browser echoes every bone update back; older echoes may still be on their way)
+    wait_until(lambda: kernel.eval(
+        "bool(_np.allclose([list(b.quaternion) for b in app.viewport.rig.bones_of(_m)], _m.pose.rotations,"
+        " atol=1e-9))"), 20, 0.2, "the bones to carry the pose")
     # the top joint went right on the screen, towards the mouse
     x1, _ = _page_xy(box, kernel.eval("_joint_ndc(2)"))
     assert x1 - x0 > 0.3 * dx, f"the joint moved {x1 - x0:.0f} px for a {dx:.0f} px drag"
@@ -122,6 +123,12 @@ def test_drag_a_joint_and_the_model_moves(rig_run: NotebookRun, screenshot_dir: 
     wait_until(moved, 30, 0.3, "the posed model to be drawn")
     frac = changed_fraction(before, shots["after"])
     print(f"\nscreenshots in {screenshot_dir}; {moves} moves; {frac:.1%} of the viewport changed")
+
+    # a re-bind (what a page connecting later gets) binds at rest and poses again: same picture
+    kernel.run("app.viewport.rig.rebind()")
+    page.wait_for_timeout(1500)
+    rebound = screenshot(page, canvas, screenshot_dir / "rig-rebound.png")
+    assert changed_fraction(shots["after"], rebound) < 0.1 * frac, "the re-bound mesh is drawn differently"
 
     # undo goes back to the rest pose in the kernel and on the screen
     kernel.run("app.viewport.mode.value = 'orbit'; app.viewport.rig.undo()")

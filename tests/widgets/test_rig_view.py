@@ -189,3 +189,20 @@ def test_removing_the_model_removes_its_pickers(view):
     assert ctl.press_picker in vp.renderer.controls
     vp.scene.set_models([])
     assert ctl.press_picker not in vp.renderer.controls and vp.rig.mesh_of(model) is None
+
+
+def test_a_page_connecting_later_rebinds_at_rest(view):
+    vp, model = view
+    model.pose = Pose.identity(model.skeleton).with_rotation(1, Rotation.from_euler("x", 30, degrees=True))
+    mesh = vp.mesh_of(model)
+    old = mesh.skeleton
+    sent = []
+    bones = vp.rig.bones_of(model)
+    bones[1].observe(lambda c: sent.append(tuple(c["new"])), "quaternion")
+    vp.renderer._view_count = 1   # as the browser reports a new view
+    assert mesh.skeleton is not old and list(mesh.skeleton.bones) == bones
+    # the bone went to rest (for the bind) and back to the pose, in that order
+    assert sent[0] == (0, 0, 0, 1)
+    np.testing.assert_allclose(sent[-1], model.pose.rotations[1])
+    vp.renderer._view_count = 1   # no new view: nothing happens
+    assert len(sent) == 2
