@@ -145,3 +145,45 @@ def test_no_model_is_an_error():
     app = CreatorApp()
     assert not app.rig_panel.rig()
     assert "no model" in app.status.lower()
+
+
+def test_template_joints_placed_on_the_photo():
+    from creator_nb.drawing import synthetic_drawing
+
+    app = CreatorApp()
+    img = synthetic_drawing(0)
+    app.photo.load(img[0] if isinstance(img, tuple) else img)
+    models = app.scene.models
+    app.scene.selection = int(np.argmax([m.n_vertices for m in models]))
+    panel = app.rig_panel
+    r = app.photo.result
+    ys, xs = np.nonzero(np.any(np.stack(r.masks), axis=0))
+    c, h = np.array([xs.mean(), (ys.min() + ys.max()) / 2]), np.array([np.ptp(xs), np.ptp(ys)]) / 2
+    s = app.photo._view_scale()
+    for name in PLACED_JOINTS:
+        fx, fy = BEAR_CLICKS[name]
+        x, y = c[0] + 0.8 * fx * h[0], c[1] - 0.8 * fy * h[1]   # pixels: y down
+        app.photo.canvas._handle_frontend_event(None, {"event": "mouse_down", "x": x * s, "y": y * s}, [])
+        app.photo.canvas._handle_frontend_event(None, {"event": "mouse_up", "x": x * s, "y": y * s}, [])
+    assert panel.placed_on == "photo" and panel.next_joint is None
+    assert len(app.scene.models) == len(models)   # the clicks merged no regions
+    # a click on the model after one on the photo would mix frames: refused with a message
+    panel.clear_placed()
+    fx, fy = BEAR_CLICKS["head"]
+    panel.on_photo_click((c[0] + 0.8 * fx * h[0]) * s, (c[1] - 0.8 * fy * h[1]) * s)
+    panel.on_model_click(app.scene.selected.V[0])
+    assert list(panel.placed) == ["head"] and panel.last_kind == "error" and "photo" in app.status
+    panel.clear_placed()
+    for name in PLACED_JOINTS:
+        fx, fy = BEAR_CLICKS[name]
+        panel.on_photo_click((c[0] + 0.8 * fx * h[0]) * s, (c[1] - 0.8 * fy * h[1]) * s)
+    panel.method.value = "template"
+    model = app.scene.selected
+    assert panel.rig(), app.status
+    assert model.is_rigged and model.skeleton.k == 18
+    # the skeleton is in the model's world frame (near it, not in pixels)
+    lo, hi = model.V.min(0), model.V.max(0)
+    size = float((hi - lo).max())
+    assert np.all(model.skeleton.J[:, :2] > lo[:2] - 2 * size) and np.all(model.skeleton.J[:, :2] < hi[:2] + 2 * size)
+    head, pelvis = model.skeleton.J[model.skeleton.index("head")], model.skeleton.J[model.skeleton.index("pelvis")]
+    assert head[1] > pelvis[1]   # image y down became world y up
