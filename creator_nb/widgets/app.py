@@ -117,6 +117,15 @@ class CreatorApp(W.VBox):
                                   progress=self._on_rig_progress)
         self.inputs.children = tuple(self.inputs.children) + (self.rig_panel,)
         self.inputs.set_title(len(self.inputs.children) - 1, "Rig")
+        rig_tab = len(self.inputs.children) - 1
+
+        def on_tab(change):
+            if change["new"] == rig_tab:
+                self.rig_panel.start_placing()
+            else:   # on the Sketch tab clicks on the model must not place joints
+                self.rig_panel.placing.value = self.rig_panel.placing.value and change["new"] == 1
+
+        self.inputs.observe(on_tab, "selected_index")
 
     def _on_rig_progress(self, fraction, step) -> None:
         self.progress.layout.visibility = "hidden" if fraction is None else "visible"

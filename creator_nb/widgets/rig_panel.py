@@ -71,11 +71,15 @@ class RigPanel(W.VBox):
                                       value="template", style={"button_width": "220px"})
         # template
         self.prompt = W.HTML()
+        self.placing = W.ToggleButton(value=False, description="place joints", icon="map-marker",
+                                      tooltip="While on, clicks on the model (edit mode) or the photo place joints",
+                                      layout=W.Layout(width="130px"))
+        self.placing.observe(self._on_placing, "value")
         self.undo_joint = W.Button(description="undo joint", icon="undo", layout=W.Layout(width="110px"))
         self.clear_joints = W.Button(description="clear joints", icon="times", layout=W.Layout(width="120px"))
         self.undo_joint.on_click(lambda _: self.unplace())
         self.clear_joints.on_click(lambda _: self.clear_placed())
-        self.template_box = W.VBox([self.prompt, W.HBox([self.undo_joint, self.clear_joints])])
+        self.template_box = W.VBox([self.prompt, W.HBox([self.placing, self.undo_joint, self.clear_joints])])
         # spheres
         self.n_spheres = W.IntSlider(value=12, min=3, max=60, description="spheres",
                                      layout=W.Layout(width="300px"))
@@ -147,10 +151,24 @@ class RigPanel(W.VBox):
         n = self.next_joint
         if n is None:
             self.prompt.value = "All nine joints are placed: press <b>Rig</b>."
+        elif not self.placing.value:
+            self.prompt.value = (f"{len(self.placed)} of 9 joints placed. Press <b>place joints</b> to place "
+                                 f"the {n.replace('_', ' ')}" + (" and the rest." if len(self.placed) < 8 else "."))
         else:
             where = "the model (in <b>edit</b> mode)" + (" or the photo" if self.photo is not None else "")
             self.prompt.value = (f"Joint {len(self.placed) + 1} of 9: click {where} where the "
                                  f"<b>{n.replace('_', ' ')}</b> is (the character's own left and right).")
+
+    def _on_placing(self, change):
+        if change["new"]:
+            self.viewport.mode.value = "edit"   # clicks place joints instead of turning the view
+        self._prompt()
+
+    def start_placing(self) -> None:
+        """Turn placing on if template joints are missing (the app does this when the Rig tab opens)."""
+        if self.method.value == "template" and self.next_joint is not None and self.model is not None \
+                and not self.model.is_rigged:
+            self.placing.value = True
 
     def place(self, name, point, on="model") -> None:
         """Place template joint ``name`` at ``point`` ((x, y, z) model point or (x, y) photo pixel)."""
@@ -162,6 +180,8 @@ class RigPanel(W.VBox):
                            f"Place all nine on the {self.placed_on}, or clear the joints.")
         self.placed_on = on
         self.placed[name] = tuple(float(v) for v in point)
+        if self.next_joint is None:
+            self.placing.value = False
         self._show_markers()
         self._prompt()
 
@@ -181,7 +201,7 @@ class RigPanel(W.VBox):
 
     def on_model_click(self, point) -> None:
         """A click on the model's surface at ``point``: place the next joint half-way through the model."""
-        if self.method.value != "template" or self.next_joint is None:
+        if self.method.value != "template" or self.next_joint is None or not self.placing.value:
             return
         m = self.model
         if m is None:
@@ -209,7 +229,8 @@ class RigPanel(W.VBox):
 
     def on_photo_click(self, x, y) -> None:
         """A press on the photo canvas at canvas pixel ``(x, y)``: place the next joint there."""
-        if self.method.value != "template" or self.next_joint is None or self.photo is None:
+        if self.method.value != "template" or self.next_joint is None or self.photo is None \
+                or not self.placing.value:
             return
         if self.photo.result is None:
             return

@@ -32,6 +32,7 @@ def app(bear_app):
         m.skeleton, m.pose, m.W = None, None, None
     bear_app.rig_panel.clear_placed()
     bear_app.rig_panel.method.value = "template"
+    bear_app.rig_panel.placing.value = True   # (this turns edit mode on)
     bear_app.viewport.mode.value = "orbit"
     return bear_app
 
@@ -156,6 +157,10 @@ def test_template_joints_placed_on_the_photo():
     models = app.scene.models
     app.scene.selection = int(np.argmax([m.n_vertices for m in models]))
     panel = app.rig_panel
+    app.inputs.selected_index = 2   # the Rig tab turns placing on
+    assert panel.placing.value and app.viewport.mode.value == "edit"
+    app.inputs.selected_index = 1   # the photo tab, to click on the photo
+    assert panel.placing.value
     r = app.photo.result
     ys, xs = np.nonzero(np.any(np.stack(r.masks), axis=0))
     c, h = np.array([xs.mean(), (ys.min() + ys.max()) / 2]), np.array([np.ptp(xs), np.ptp(ys)]) / 2
@@ -168,12 +173,15 @@ def test_template_joints_placed_on_the_photo():
     assert panel.placed_on == "photo" and panel.next_joint is None
     assert len(app.scene.models) == len(models)   # the clicks merged no regions
     # a click on the model after one on the photo would mix frames: refused with a message
+    assert not panel.placing.value   # all nine placed: placing ends
     panel.clear_placed()
+    panel.placing.value = True
     fx, fy = BEAR_CLICKS["head"]
     panel.on_photo_click((c[0] + 0.8 * fx * h[0]) * s, (c[1] - 0.8 * fy * h[1]) * s)
     panel.on_model_click(app.scene.selected.V[0])
     assert list(panel.placed) == ["head"] and panel.last_kind == "error" and "photo" in app.status
     panel.clear_placed()
+    panel.placing.value = True
     for name in PLACED_JOINTS:
         fx, fy = BEAR_CLICKS[name]
         panel.on_photo_click((c[0] + 0.8 * fx * h[0]) * s, (c[1] - 0.8 * fy * h[1]) * s)
@@ -187,3 +195,38 @@ def test_template_joints_placed_on_the_photo():
     assert np.all(model.skeleton.J[:, :2] > lo[:2] - 2 * size) and np.all(model.skeleton.J[:, :2] < hi[:2] + 2 * size)
     head, pelvis = model.skeleton.J[model.skeleton.index("head")], model.skeleton.J[model.skeleton.index("pelvis")]
     assert head[1] > pelvis[1]   # image y down became world y up
+
+
+def test_clicks_place_joints_only_while_placing(app):
+    panel, model = app.rig_panel, app.scene.models[0]
+    panel.placing.value = False
+    panel.on_model_click(_click_point(model, "head"))
+    assert panel.placed == {} and "place joints" in panel.prompt.value
+    app.inputs.selected_index = 2
+    assert panel.placing.value
+    app.inputs.selected_index = 0   # back to the sketch: clicks turn the view again
+    assert not panel.placing.value
+
+
+def test_an_island_no_bone_reaches_is_rigged_with_a_warning_in_the_status_line():
+    from creator_nb.scene import Model
+
+    from .rig_fixtures import tube
+
+    V, F, UV = tube(12, 15)
+    V2 = np.vstack([V, V + [1.5, 0, 0]])
+    F2 = np.vstack([F, F + len(V)])
+    app = CreatorApp()
+    app.scene.add_model(Model(name="two", V=V2, F=F2, UV=np.vstack([UV, UV]),
+                              texture=np.full((4, 4, 4), 200, np.uint8)))
+    panel = app.rig_panel
+    panel.method.value = "spheres"
+    panel.n_spheres.value = 6
+    sm = panel.make_spheres()
+    left = [int(i) for i in np.flatnonzero(sm.centers[:, 0] < 0.75)]
+    left.sort(key=lambda i: -sm.centers[i, 1])
+    for i in left[:3]:
+        panel.linker.link(i)
+    assert panel.rig(), app.status
+    assert panel.last_kind == "warn" and "island" in app.status.lower()
+    assert app.scene.models[0].is_rigged
