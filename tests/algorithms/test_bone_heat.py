@@ -140,7 +140,7 @@ def bbw_weights(V, F, J, P, samples=10):
     import igl
     tetgen = pytest.importorskip("igl.copyleft.tetgen")
     A, B, owner = bone_segments(J, P)
-    t = np.linspace(0, 1, samples)
+    t = np.linspace(0, 1, samples + 2)[1:-1]  # the ends are J itself (A + 1 (B - A) is not B to the bit)
     S = np.unique(np.vstack([(A[:, None] + t[None, :, None] * (B - A)[:, None]).reshape(-1, 3), J]), axis=0)
     TV, TT = tetgen.tetrahedralize(np.vstack([V, S]), F, flags="pq2YQ")[:2]
     BE = np.column_stack([P[P >= 0], np.flatnonzero(P >= 0)])
@@ -158,3 +158,12 @@ def test_agrees_with_bounded_biharmonic_weights_on_a_small_mesh():
     Wh = bone_heat(V, F, J, P)
     agree = (Wb.argmax(axis=1) == Wh.argmax(axis=1)).mean()
     assert agree >= 0.85
+
+
+def test_point_handles():
+    from creator_nb.algorithms.bone_heat import point_heat
+    V, F = capsule(16)
+    C = np.array([[0, 0, -1.5], [0, 0, 1.5]])
+    W = point_heat(V, F, C)
+    assert W.shape == (len(V), 2) and (W >= 0).all() and np.allclose(W.sum(axis=1), 1)
+    assert (W.argmax(axis=1) == (V[:, 2] > 0)).mean() > 0.95
