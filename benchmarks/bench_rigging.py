@@ -12,7 +12,7 @@ Prints, for each mesh (spot, the libigl arm, the armadillo and a procedural
 
 bbw runs in a child process with a time limit; past it the row says
 "skipped: > N s". One run, no repetition of the slow steps (the fast ones take
-the median of several). Reproduce: ``python benchmarks/bench_rigging.py``
+the best of several). Reproduce: ``python benchmarks/bench_rigging.py``
 (``--quick``: spot and arm only, 50k model without bbw).
 """
 from __future__ import annotations
