@@ -166,7 +166,7 @@ def tube_50k(n_target=50_000, joints=18):
     cap0 = np.column_stack([np.full(per, s), (j[0] + 1) % per, j[0]])
     last = (rings - 1) * per
     cap1 = np.column_stack([np.full(per, e), last + j[0], last + (j[0] + 1) % per])
-    F = np.vstack([F, cap0, cap1]).astype(np.int64)
+    F = np.vstack([F, cap0, cap1])[:, ::-1].astype(np.int64)  # counter-clockwise seen from outside
     idx = np.linspace(5, rings - 6, joints).astype(int)
     return V, F, axis[idx], np.arange(joints) - 1
 
