@@ -167,3 +167,18 @@ def test_point_handles():
     W = point_heat(V, F, C)
     assert W.shape == (len(V), 2) and (W >= 0).all() and np.allclose(W.sum(axis=1), 1)
     assert (W.argmax(axis=1) == (V[:, 2] > 0)).mean() > 0.95
+
+
+@settings(max_examples=10, deadline=None)
+@given(seed=st.integers(0, 10_000), k=st.integers(2, 7), spread=st.floats(0.1, 3.0))
+def test_any_skeleton_gives_a_partition_of_unity(seed, k, spread):
+    """Random trees of random joints, inside or far outside the model."""
+    rng = np.random.default_rng(seed)
+    V, F = capsule(12)
+    J = rng.normal(size=(k, 3)) * spread
+    P = np.array([-1] + [int(rng.integers(0, j)) for j in range(1, k)])
+    W = bone_heat(V, F, J, P, top_k=int(rng.integers(1, 5)))
+    assert np.isfinite(W).all() and (W >= 0).all()
+    np.testing.assert_allclose(W.sum(axis=1), 1.0, atol=1e-12)
+    leaves = np.setdiff1d(np.arange(k), P)
+    assert (W[:, leaves] == 0).all()
