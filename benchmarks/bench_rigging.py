@@ -44,13 +44,14 @@ def shared_data():
 
 
 def machine():
-    import igl
+    from importlib.metadata import version
+
     import scipy
 
     load = os.getloadavg()
     return (f"{platform.node()} | {platform.processor() or platform.machine()} | {os.cpu_count()} cores | "
             f"load {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} | python {platform.python_version()} | "
-            f"numpy {np.__version__} scipy {scipy.__version__} libigl {getattr(igl, '__version__', '?')} | "
+            f"numpy {np.__version__} scipy {scipy.__version__} libigl {version('libigl')} | "
             f"solver {'CHOLMOD' if bh._cholesky is not None else 'scipy splu (COLAMD)'}")
 
 
