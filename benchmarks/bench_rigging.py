@@ -17,15 +17,21 @@ the best of several). Reproduce: ``python benchmarks/bench_rigging.py``
 """
 from __future__ import annotations
 
-import argparse
-import multiprocessing as mp
 import os
-import platform
-import sys
-import time
-from pathlib import Path
 
-import numpy as np
+# One BLAS thread: on a shared 2-core machine a second OpenBLAS thread waits for a core at
+# every small matrix product, which made LBS/DQS 10-50x slower than their arithmetic.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import argparse  # noqa: E402
+import multiprocessing as mp  # noqa: E402
+import platform  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
@@ -52,7 +58,8 @@ def machine():
     return (f"{platform.node()} | {platform.processor() or platform.machine()} | {os.cpu_count()} cores | "
             f"load {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} | python {platform.python_version()} | "
             f"numpy {np.__version__} scipy {scipy.__version__} libigl {version('libigl')} | "
-            f"solver {'CHOLMOD' if bh._cholesky is not None else 'scipy splu (COLAMD)'}")
+            f"solver {'CHOLMOD' if bh._cholesky is not None else 'scipy splu (COLAMD)'} | "
+            f"BLAS threads {os.environ.get('OPENBLAS_NUM_THREADS')}")
 
 
 def best_time(f, repeat=9):
@@ -187,9 +194,8 @@ def agreement(Wa, Wb):
 
 
 def heat_row(name, V, F, J, P, limit, run_bbw=True, W_ref=None, ref_name=""):
-    t = time.perf_counter()
     W = bh.bone_heat(V, F, J, P)
-    t_heat = time.perf_counter() - t
+    t_heat = best_time(lambda: bh.bone_heat(V, F, J, P), repeat=3)
     if run_bbw:
         t_bbw, Wb, note = bbw_with_limit(limit, V, F, J, P)
     else:
@@ -202,7 +208,8 @@ def heat_row(name, V, F, J, P, limit, run_bbw=True, W_ref=None, ref_name=""):
 
 
 def print_heat(rows):
-    print("\nBone heat (creator_nb, one factorisation, all joints) vs igl.bbw (tetgen + bbw, same bones)")
+    print("\nBone heat (creator_nb, one factorisation, all joints; best of 3) vs igl.bbw "
+          "(tetgen + bbw with libigl's tutorial setting max_iter=8, same bones; one run)")
     print(f"{'mesh':<12}{'verts':>8}{'joints':>7}{'heat s':>9}{'bbw s':>10}{'speed-up':>10}"
           f"{'argmax=bbw':>12}  {'argmax=shipped':<30}note")
     for r in rows:
@@ -271,9 +278,8 @@ def main(argv=None):
             V, F = igl.read_triangle_mesh(str(meshes / "armadillo.obj"))[:2]
             Wd = read_dmat(meshes / "armadillo-weights.dmat")
             handles = Wd.argmax(axis=0)
-            t = time.perf_counter()
             Wp = bh.point_heat(V, F, V[handles])
-            t_heat = time.perf_counter() - t
+            t_heat = best_time(lambda: bh.point_heat(V, F, V[handles]), repeat=3)
             t_bbw, Wb, note = None, None, "bbw not run on the handles (time budget)"
             rows.append({"mesh": "armadillo*", "n": len(V), "k": len(handles), "heat_s": t_heat,
                          "bbw_s": t_bbw, "note": note + " (*5 point handles of the shipped weights)",
