@@ -5,10 +5,9 @@ import numpy as np
 import pytest
 import yaml
 from hypothesis import given, settings, strategies as st
-from scipy import ndimage
 
 from creator_nb import human_skeleton
-from creator_nb.algorithms.human_template import JOINTS, PARENTS, PLACED, RULES, template_joints
+from creator_nb.algorithms.human_template import JOINTS, PLACED, RULES, template_joints
 from creator_nb.errors import RigError, RigWarning
 from creator_nb.skeleton import Skeleton
 
