@@ -26,6 +26,8 @@ __all__ = [
     "InvalidModelError",
     "OptionError",
     "RenderError",
+    "RigError",
+    "RigWarning",
 ]
 
 
@@ -120,5 +122,16 @@ class OptionError(ModelingError):
     def __init__(self, message: str, hint: str = "", where=None, argument: str = ""):
         super().__init__(message, hint, where)
         self.argument = argument
+class RigError(CreatorError, TraitError):
+    """A skeleton, pose or set of template joints is not usable (cycle, no root, zero-length bone...).
+
+    Also a :class:`traitlets.TraitError`, so a rejected assignment rolls back.
+    """
+
+
+class RigWarning(UserWarning):
+    """Rigging went ahead but something deserves a look (a joint outside the model, an unreached island)."""
+
+
 class RenderError(CreatorError):
     """A static picture of models cannot be made with the options given."""

@@ -16,7 +16,8 @@ import numpy as np
 import traitlets
 from traitlets import Bool, Dict, Float, Instance, Int, List, Unicode
 
-from .errors import InvalidModelError, InvalidStrokeError
+from .errors import InvalidModelError, InvalidStrokeError, RigError
+from .skeleton import Pose, Skeleton
 from .stored import Stored, register_value
 from .traits import Array
 
@@ -116,6 +117,8 @@ class Model(Stored):
     texture = Array(dtype=np.uint8, shape=(None, None, 4), help="Texture image, (h, w, 4) uint8 RGBA, top row first.").tag(stored="png")
     W = Array(dtype=np.float64, shape=(None, None), help="Skinning weights, (n, k) float64 rows summing to one (filled by rigging).").tag(stored=True)
     meta = Dict(help="Provenance and frame: px_per_unit, origin_px, the options used, step timings.").tag(stored=True)
+    skeleton = Instance(Skeleton, allow_none=True, help="The rig in the rest pose (set by rigging), or None.").tag(stored=True)
+    pose = Instance(Pose, allow_none=True, help="The skeleton's current pose (local joint rotations, root translation).").tag(stored=True)
 
     @traitlets.validate("V", "F", "UV", "W")
     def _valid_geometry(self, proposal):
@@ -157,6 +160,92 @@ class Model(Stored):
         """The mesh as a :class:`trimesh.Trimesh` (no processing, same vertex order)."""
         import trimesh
         return trimesh.Trimesh(vertices=np.array(self.V), faces=np.array(self.F), process=False)
+
+    # -- rig: pose, skinning, pose undo -----------------------------------------
+    @traitlets.validate("pose")
+    def _valid_pose(self, proposal):
+        pose = proposal["value"]
+        if pose is not None and self.skeleton is not None and pose.k != self.skeleton.k:
+            raise RigError(
+                f"The pose has {pose.k} rotations but the skeleton has {self.skeleton.k} joints.",
+                "Make the pose with Pose.identity(model.skeleton).")
+        return pose
+
+    @property
+    def is_rigged(self) -> bool:
+        """True when the model has a skeleton and one weight column per joint."""
+        return (self.skeleton is not None and self.skeleton.k > 0 and self.W is not None
+                and self.W.shape == (self.n_vertices, self.skeleton.k))
+
+    def posed_vertices(self, method: str = "lbs") -> np.ndarray:
+        """The vertices deformed by the current pose.
+
+        Parameters
+        ----------
+        method : {'lbs', 'dqs'}
+            Linear blend skinning or dual-quaternion skinning (Kavan et al.).
+
+        Returns
+        -------
+        U : (n, 3) float64
+            ``V`` itself (a copy) when the model is not rigged or is at rest.
+        """
+        from .algorithms.skinning import dqs, forward_kinematics, lbs
+        if method not in ("lbs", "dqs"):
+            raise ValueError(f"method must be 'lbs' or 'dqs', not {method!r}")
+        if not self.is_rigged or self.pose is None or self.pose.rotations is None:
+            return np.array(self.V)
+        R, t = forward_kinematics(self.skeleton.J, self.skeleton.P, self.pose.rotations,
+                                  self.pose.root_translation)
+        return (lbs if method == "lbs" else dqs)(self.V, self.W, R, t)
+
+    def _pose_history(self):
+        if not hasattr(self, "_pose_undo"):
+            self._pose_undo, self._pose_redo = [], []
+        return self._pose_undo, self._pose_redo
+
+    def set_pose(self, pose, undoable: bool = True) -> None:
+        """Assign a pose; undoable by :meth:`undo_pose` unless ``undoable`` is False.
+
+        A drag assigns poses with ``undoable=False`` while the mouse moves and
+        records the pose it started from once (:meth:`record_pose`).
+        """
+        before = self.pose
+        self.pose = pose
+        if undoable:
+            self.record_pose(before)
+
+    def record_pose(self, before) -> None:
+        """Put ``before`` (a pose the model had) on the pose undo stack."""
+        undo, redo = self._pose_history()
+        undo.append(None if before is None else before.copy())
+        redo.clear()
+
+    @property
+    def can_undo_pose(self) -> bool:
+        return bool(self._pose_history()[0])
+
+    @property
+    def can_redo_pose(self) -> bool:
+        return bool(self._pose_history()[1])
+
+    def undo_pose(self) -> bool:
+        """Go back to the pose before the last pose change. False when there is none."""
+        undo, redo = self._pose_history()
+        if not undo:
+            return False
+        redo.append(None if self.pose is None else self.pose.copy())
+        self.pose = undo.pop()
+        return True
+
+    def redo_pose(self) -> bool:
+        """Redo the last undone pose change. False when there is none."""
+        undo, redo = self._pose_history()
+        if not redo:
+            return False
+        undo.append(None if self.pose is None else self.pose.copy())
+        self.pose = redo.pop()
+        return True
 
     def __repr__(self):
         return f"<Model {self.name!r}: {self.n_vertices} vertices, {self.n_faces} triangles>"
