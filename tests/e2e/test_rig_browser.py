@@ -142,3 +142,67 @@ def test_drag_a_joint_and_the_model_moves(rig_run: NotebookRun, screenshot_dir: 
     rig_run.errors.check()
     tracebacks = kernel.errors()
     assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+
+
+#: Where a person clicks on the bear for the nine template joints (fractions of its half-extent).
+BEAR_CLICKS = {
+    "head": (0.0, 0.75), "neck": (0.0, 0.35), "pelvis": (0.0, -0.35),
+    "left_shoulder": (0.4, 0.2), "right_shoulder": (-0.4, 0.2),
+    "left_hand": (0.8, -0.1), "right_hand": (-0.8, -0.1),
+    "left_foot": (0.45, -0.85), "right_foot": (-0.45, -0.85),
+}
+
+
+def test_rig_step_in_the_browser(rig_run: NotebookRun, screenshot_dir: Path) -> None:
+    """The Rig tab: click the nine template joints on the model, press Rig, drag a hand."""
+    page, kernel = rig_run.page, rig_run.kernel
+    canvas = ".creator-viewport canvas"
+    kernel.run("with _m.hold_trait_notifications():\n    _m.skeleton, _m.pose, _m.W = None, None, None\n"
+               "app.viewport.mode.value = 'orbit'")
+    wait_until(lambda: kernel.eval("type(app.viewport.mesh_of(_m)).__name__ == 'Mesh'"), 20, 0.2, "unrigged")
+    page.get_by_text("Rig", exact=True).first.click()
+    wait_until(lambda: kernel.eval("app.rig_panel.placing.value and app.viewport.mode.value == 'edit'"),
+               20, 0.2, "placing in edit mode")
+    page.wait_for_timeout(800)
+    box = page.locator(canvas).first.bounding_box()
+    for name, (fx, fy) in BEAR_CLICKS.items():
+        ndc = kernel.eval(f"_ndc([(_lo[0] + _hi[0]) / 2 + {fx} * (_hi[0] - _lo[0]) / 2, "
+                          f"(_lo[1] + _hi[1]) / 2 + {fy} * (_hi[1] - _lo[1]) / 2, (_lo[2] + _hi[2]) / 2])")  # mid-plane: the ray meets the front inside the outline
+        page.mouse.click(*_page_xy(box, ndc))
+        wait_until(lambda name=name: kernel.eval(f"{name!r} in app.rig_panel.placed"), 20, 0.1, f"{name} placed")
+    page.wait_for_timeout(500)
+    screenshot(page, canvas, screenshot_dir / "rig-step-placed.png")
+    page.locator(".creator-rig").first.click()
+    wait_until(lambda: kernel.eval("_m.is_rigged and type(app.viewport.mesh_of(_m)).__name__ == 'SkinnedMesh'"),
+               120, 0.3, "the model to be rigged")
+    assert kernel.eval("_m.skeleton.k") == 18
+    status = kernel.eval("app.status")
+    assert "Rigged" in status, status
+    page.wait_for_timeout(1500)
+    before = screenshot(page, canvas, screenshot_dir / "rig-step-rigged.png")
+    j = kernel.eval("_m.skeleton.index('left_hand')")
+    x0, y0 = _page_xy(box, kernel.eval(f"_joint_ndc({j})"))
+    page.mouse.move(x0, y0)
+    page.mouse.down()
+    wait_until(lambda: kernel.eval(f"app.viewport.rig.controller_of(_m).active == {j}"), 20, 0.1, "the press")
+    page.wait_for_timeout(300)
+    for i in range(1, 11):
+        page.mouse.move(x0 - 0.02 * box["width"] * i, y0 - 0.035 * box["height"] * i)
+        page.wait_for_timeout(40)
+    page.mouse.up()
+    wait_until(lambda: kernel.eval("app.viewport.rig.controller_of(_m).active is None"), 20, 0.1, "the release")
+    assert not kernel.eval("_m.pose.is_identity()")
+    # the shoulder stayed where it was; the hand went up towards the mouse
+    x1, y1 = _page_xy(box, kernel.eval(f"_joint_ndc({j})"))
+    assert y0 - y1 > 0.1 * box["height"], f"the hand moved up {y0 - y1:.0f} px"
+    wait_until(lambda: changed_fraction(before, screenshot(page, canvas, screenshot_dir / "rig-step-posed.png"))
+               > 0.005, 30, 0.3, "the posed arm to be drawn")
+    posed = screenshot(page, canvas)
+    # the weights of the dragged hand's bone as colours (MagicToon Fig. 8), still posed
+    kernel.run("app.viewport.rig.display.value = 'weights'")
+    wait_until(lambda: changed_fraction(posed, screenshot(page, canvas, screenshot_dir / "rig-step-weights.png"))
+               > 0.05, 30, 0.3, "the weights colours")
+    kernel.run("app.viewport.rig.display.value = 'texture'")
+    rig_run.errors.check()
+    tracebacks = kernel.errors()
+    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
