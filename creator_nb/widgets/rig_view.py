@@ -412,6 +412,9 @@ class RigView:
             img = np.ascontiguousarray(np.flipud(model.texture), dtype=np.uint8)
             tex = p3.DataTexture(data=img, format="RGBAFormat", type="UnsignedByteType",
                                  magFilter="LinearFilter", minFilter="LinearFilter")
+            toon = getattr(getattr(self.viewport, "toon", None), "value", False) or model.meta.get("shading") == "toon"
+            if toon:
+                return p3.MeshToonMaterial(map=tex, color="#ffffff", shininess=4, skinning=True)
             return p3.MeshLambertMaterial(map=tex, color="#ffffff", skinning=True)
         return p3.MeshLambertMaterial(color="#d8c8a8", skinning=True)
 

@@ -162,6 +162,7 @@ class Viewport(W.VBox):
         for model, mesh, _ in self._meshes.values():
             if not isinstance(mesh, p3.SkinnedMesh):
                 mesh.material = self._material(model)
+        self.rig.restyle()
 
     def mesh_of(self, model: Model):
         """The pythreejs Mesh showing ``model`` (None when it is not shown)."""

@@ -11,7 +11,6 @@ import contextlib
 from pathlib import Path
 from typing import Any, Iterator
 
-import numpy as np
 import pytest
 
 from .conftest import NotebookRun, changed_fraction, new_page, open_notebook, screenshot, wait_until

@@ -206,3 +206,12 @@ def test_a_page_connecting_later_rebinds_at_rest(view):
     np.testing.assert_allclose(sent[-1], model.pose.rotations[1])
     vp.renderer._view_count = 1   # no new view: nothing happens
     assert len(sent) == 2
+
+
+def test_toon_shading_keeps_skinning(view):
+    vp, model = view
+    vp.toon.value = True
+    mesh = vp.mesh_of(model)
+    assert isinstance(mesh.material, p3.MeshToonMaterial) and mesh.material.skinning
+    vp.toon.value = False
+    assert isinstance(mesh.material, p3.MeshLambertMaterial) and mesh.material.skinning
