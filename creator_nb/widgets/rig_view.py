@@ -337,6 +337,13 @@ class RigView:
             self._say(f"The root joint {model.skeleton.names[j]!r} is fixed (CREATOR); tick "
                       "'dragging the root moves the model' to move the whole model.")
             return False
+        P = model.skeleton.P
+        p = int(P[j])
+        if p >= 0 and P[p] < 0 and np.count_nonzero(P == p) > 1 and not self.move_root.value:
+            names = model.skeleton.names
+            self._say(f"{names[j]!r} hangs from the fixed root {names[p]!r}: turning it would turn the whole "
+                      "model. Drag a joint further out, or tick 'dragging the root moves the model'.")
+            return False
         rig.start = model.pose
         return True
 

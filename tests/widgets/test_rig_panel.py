@@ -82,6 +82,13 @@ def test_template_joints_clicked_on_the_model_then_rig_then_drag(app):
     bones = app.viewport.rig.bones_of(model)
     np.testing.assert_allclose([b.quaternion for b in bones], model.pose.rotations, atol=1e-12)
     assert model.can_undo_pose
+    # a hip hangs from the fixed root (the pelvis, with three children): not dragged
+    hip = model.skeleton.index("left_hip")
+    before = model.pose.rotations.copy()
+    ctl.handle({"type": "press", "object": ctl.handles[hip], "point": X2[hip]})
+    assert ctl.active is None and "fixed root" in app.viewport.rig.info.value
+    ctl.handle({"type": "move", "object": ctl.plane, "point": X2[hip] + 0.3})
+    np.testing.assert_array_equal(model.pose.rotations, before)
 
 
 def test_clicks_in_orbit_mode_do_not_place(app):
