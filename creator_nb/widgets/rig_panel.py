@@ -68,7 +68,7 @@ class RigPanel(W.VBox):
         self.warnings: list[str] = []
         self.method = W.ToggleButtons(options=[("human template (MagicToon)", "template"),
                                                ("auto-rig with spheres (CREATOR)", "spheres")],
-                                      value="template", style={"button_width": "220px"})
+                                      value="template", style={"button_width": "250px"})
         # template
         self.prompt = W.HTML()
         self.placing = W.ToggleButton(value=False, description="place joints", icon="map-marker",
