@@ -4,7 +4,10 @@ A view of :class:`creator_nb.scene.Scene`. Normals are computed in numpy and
 sent with the geometry (three's ``computeVertexNormals`` is lost when it runs
 before a page connects). When a model's vertices change (deformation,
 animation) the position and normal arrays are replaced in place; a new
-geometry is built only when the topology changes.
+geometry is built only when the topology changes. Rigged models (a skeleton and
+weights) are drawn by :class:`~creator_nb.widgets.rig_view.RigView` (``viewport.rig``)
+as skinned meshes posed by bone quaternions, with joints dragged in the *edit* mode of
+the ``mode`` toggle.
 """
 from __future__ import annotations
 
