@@ -12,7 +12,7 @@ Prints, for each mesh (spot, the libigl arm, the armadillo and a procedural
 
 bbw runs in a child process with a time limit; past it the row says
 "skipped: > N s". One run, no repetition of the slow steps (the fast ones take
-the median of several). Reproduce: ``python benchmarks/bench_rigging.py``
+the best of several). Reproduce: ``python benchmarks/bench_rigging.py``
 (``--quick``: spot and arm only, 50k model without bbw).
 """
 from __future__ import annotations
@@ -44,13 +44,14 @@ def shared_data():
 
 
 def machine():
-    import igl
+    from importlib.metadata import version
+
     import scipy
 
     load = os.getloadavg()
     return (f"{platform.node()} | {platform.processor() or platform.machine()} | {os.cpu_count()} cores | "
             f"load {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} | python {platform.python_version()} | "
-            f"numpy {np.__version__} scipy {scipy.__version__} libigl {getattr(igl, '__version__', '?')} | "
+            f"numpy {np.__version__} scipy {scipy.__version__} libigl {version('libigl')} | "
             f"solver {'CHOLMOD' if bh._cholesky is not None else 'scipy splu (COLAMD)'}")
 
 
@@ -166,7 +167,7 @@ def tube_50k(n_target=50_000, joints=18):
     cap0 = np.column_stack([np.full(per, s), (j[0] + 1) % per, j[0]])
     last = (rings - 1) * per
     cap1 = np.column_stack([np.full(per, e), last + j[0], last + (j[0] + 1) % per])
-    F = np.vstack([F, cap0, cap1]).astype(np.int64)
+    F = np.vstack([F, cap0, cap1])[:, ::-1].astype(np.int64)  # counter-clockwise seen from outside
     idx = np.linspace(5, rings - 6, joints).astype(int)
     return V, F, axis[idx], np.arange(joints) - 1
 
