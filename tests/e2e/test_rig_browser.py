@@ -8,6 +8,7 @@ bone quaternions that come back move the drawn mesh; undo moves it back.
 from __future__ import annotations
 
 import contextlib
+import time
 from pathlib import Path
 from typing import Any, Iterator
 
@@ -72,6 +73,24 @@ def _page_xy(box: dict, ndc) -> tuple[float, float]:
     return box["x"] + (ndc[0] + 1) / 2 * box["width"], box["y"] + (1 - ndc[1]) / 2 * box["height"]
 
 
+def _until_moves_arrive(page: Any, kernel: Any, x: float, y: float, timeout: float = 20) -> None:
+    """Nudge the mouse by a pixel until the kernel hears a drag move.
+
+    The drag plane appears in the page only after the press went to the kernel and the
+    plane's update came back; on a loaded machine that takes a while, and moves before it
+    hit nothing.
+    """
+    t_end = time.monotonic() + timeout
+    i = 0
+    while time.monotonic() < t_end:
+        i += 1
+        page.mouse.move(x + (i % 2), y)
+        page.wait_for_timeout(100)
+        if kernel.eval("app.viewport.rig.controller_of(_m).n_moves") > 0:
+            return
+    raise TimeoutError("no drag move reached the kernel")
+
+
 def test_drag_a_joint_and_the_model_moves(rig_run: NotebookRun, screenshot_dir: Path) -> None:
     page, kernel = rig_run.page, rig_run.kernel
     canvas = ".creator-viewport canvas"
@@ -92,7 +111,7 @@ def test_drag_a_joint_and_the_model_moves(rig_run: NotebookRun, screenshot_dir: 
     # the kernel hears the press and raises the drag plane before the moves count
     wait_until(lambda: kernel.eval("app.viewport.rig.controller_of(_m).active == 2"), 20, 0.1,
                "the press on the top joint")
-    page.wait_for_timeout(400)
+    _until_moves_arrive(page, kernel, x0, y0)
     dx = 0.3 * box["width"]
     for i in range(1, 16):
         page.mouse.move(x0 + dx * i / 15, y0 + 0.05 * box["height"] * i / 15)
@@ -184,7 +203,7 @@ def test_rig_step_in_the_browser(rig_run: NotebookRun, screenshot_dir: Path) -> 
     page.mouse.move(x0, y0)
     page.mouse.down()
     wait_until(lambda: kernel.eval(f"app.viewport.rig.controller_of(_m).active == {j}"), 20, 0.1, "the press")
-    page.wait_for_timeout(300)
+    _until_moves_arrive(page, kernel, x0, y0)
     for i in range(1, 11):
         page.mouse.move(x0 - 0.02 * box["width"] * i, y0 - 0.035 * box["height"] * i)
         page.wait_for_timeout(40)
