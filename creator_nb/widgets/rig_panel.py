@@ -103,6 +103,7 @@ class RigPanel(W.VBox):
         viewport.renderer.controls = list(viewport.renderer.controls) + [self.place_picker]
         if photo is not None:
             photo.canvas.on_mouse_down(self.on_photo_click)
+        viewport.rig.on_message = self._say   # "the root is fixed" and the like reach the status line
         super().__init__([self.method, self.template_box, self.spheres_box,
                           W.HBox([self.rig_button]), viewport.rig.bar])
         self.add_class("creator-rig-panel")

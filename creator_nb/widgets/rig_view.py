@@ -151,7 +151,10 @@ class RigView:
         self.redo_button = W.Button(description="redo pose", icon="repeat", layout=W.Layout(width="110px"))
         self.rest_button = W.Button(description="rest pose", icon="male", layout=W.Layout(width="110px"))
         self.info = W.HTML("")
+        #: Also called with every message (text, kind), e.g. the app's status line.
+        self.on_message = None
         self.display.observe(lambda c: self.restyle(), "value")
+        self.move_root.observe(lambda c: self._recolor(), "value")
         self.undo_button.on_click(lambda _: self.undo())
         self.redo_button.on_click(lambda _: self.redo())
         self.rest_button.on_click(lambda _: self.rest_pose())
@@ -335,14 +338,14 @@ class RigView:
         rig = self._rigs[id(model)]
         if model.skeleton.P[j] < 0 and not self.move_root.value:
             self._say(f"The root joint {model.skeleton.names[j]!r} is fixed (CREATOR); tick "
-                      "'dragging the root moves the model' to move the whole model.")
+                      "'dragging the root moves the model' to move the whole model.", "warn")
             return False
         P = model.skeleton.P
         p = int(P[j])
         if p >= 0 and P[p] < 0 and np.count_nonzero(P == p) > 1 and not self.move_root.value:
             names = model.skeleton.names
             self._say(f"{names[j]!r} hangs from the fixed root {names[p]!r}: turning it would turn the whole "
-                      "model. Drag a joint further out, or tick 'dragging the root moves the model'.")
+                      "model. Drag a joint further out, or tick 'dragging the root moves the model'.", "warn")
             return False
         rig.start = model.pose
         return True
@@ -384,6 +387,15 @@ class RigView:
     def select(self, model: Model, joint: int | None) -> None:
         """Highlight ``joint`` of ``model`` (its bone's weights show in the weights mode)."""
         self.selected = None if joint is None else (id(model), int(joint))
+        self._recolor()
+        if joint is not None:
+            sk = model.skeleton
+            self._say(f"Joint {sk.names[joint]!r} ({'root' if sk.P[joint] < 0 else sk.kinds[joint]}).")
+        if self.display.value == "weights":
+            self.restyle()
+
+    def _recolor(self) -> None:
+        """Joint colours: selected, fixed root, or draggable."""
         for rig in self._rigs.values():
             fixed = not self.move_root.value
             for j, h in enumerate(rig.handles):
@@ -392,11 +404,6 @@ class RigView:
                     _JOINT_FIXED if rig.model.skeleton.P[j] < 0 and fixed else _JOINT)
                 if h.material.color != color:
                     h.material = handle_material(color)
-        if joint is not None:
-            sk = model.skeleton
-            self._say(f"Joint {sk.names[joint]!r} ({'root' if sk.P[joint] < 0 else sk.kinds[joint]}).")
-        if self.display.value == "weights":
-            self.restyle()
 
     def weight_column(self, model: Model) -> int | None:
         """The weight column shown for the selected joint: its own frame, or its parent's for a leaf."""
@@ -470,6 +477,8 @@ class RigView:
         self.redo_button.disabled = not (m is not None and m.can_redo_pose)
         self.rest_button.disabled = m is None
 
-    def _say(self, text: str) -> None:
+    def _say(self, text: str, kind: str = "info") -> None:
         import html
         self.info.value = f"<span class='creator-rig-info'>{html.escape(text)}</span>"
+        if self.on_message is not None:
+            self.on_message(html.escape(text), kind)

@@ -86,7 +86,7 @@ def test_template_joints_clicked_on_the_model_then_rig_then_drag(app):
     hip = model.skeleton.index("left_hip")
     before = model.pose.rotations.copy()
     ctl.handle({"type": "press", "object": ctl.handles[hip], "point": X2[hip]})
-    assert ctl.active is None and "fixed root" in app.viewport.rig.info.value
+    assert ctl.active is None and "fixed root" in app.viewport.rig.info.value and "fixed root" in app.status
     ctl.handle({"type": "move", "object": ctl.plane, "point": X2[hip] + 0.3})
     np.testing.assert_array_equal(model.pose.rotations, before)
 

@@ -139,7 +139,10 @@ def test_root_is_fixed_unless_asked(view):
     vp.mode.value = "edit"
     _drag(vp, model, 0, [np.array([0.5, -1, 0])])
     assert model.pose.is_identity() and "fixed" in vp.rig.info.value
+    vp.rig.select(model, None)
+    assert vp.rig.handles_of(model)[0].material.color == "#7a7a7a"   # the fixed root is grey
     vp.rig.move_root.value = True
+    assert vp.rig.handles_of(model)[0].material.color != "#7a7a7a"
     _drag(vp, model, 0, [np.array([0.5, -1, 0])])
     np.testing.assert_allclose(model.pose.root_translation, [0.5, 0, 0])
     np.testing.assert_allclose(vp.rig.bones_of(model)[0].position, [0.5, -1, 0])
