@@ -139,7 +139,10 @@ def test_root_is_fixed_unless_asked(view):
     vp.mode.value = "edit"
     _drag(vp, model, 0, [np.array([0.5, -1, 0])])
     assert model.pose.is_identity() and "fixed" in vp.rig.info.value
+    vp.rig.select(model, None)
+    assert vp.rig.handles_of(model)[0].material.color == "#7a7a7a"   # the fixed root is grey
     vp.rig.move_root.value = True
+    assert vp.rig.handles_of(model)[0].material.color != "#7a7a7a"
     _drag(vp, model, 0, [np.array([0.5, -1, 0])])
     np.testing.assert_allclose(model.pose.root_translation, [0.5, 0, 0])
     np.testing.assert_allclose(vp.rig.bones_of(model)[0].position, [0.5, -1, 0])
@@ -206,3 +209,12 @@ def test_a_page_connecting_later_rebinds_at_rest(view):
     np.testing.assert_allclose(sent[-1], model.pose.rotations[1])
     vp.renderer._view_count = 1   # no new view: nothing happens
     assert len(sent) == 2
+
+
+def test_toon_shading_keeps_skinning(view):
+    vp, model = view
+    vp.toon.value = True
+    mesh = vp.mesh_of(model)
+    assert isinstance(mesh.material, p3.MeshToonMaterial) and mesh.material.skinning
+    vp.toon.value = False
+    assert isinstance(mesh.material, p3.MeshLambertMaterial) and mesh.material.skinning
