@@ -21,6 +21,9 @@ __all__ = [
     "ImageError",
     "SegmentationError",
     "StudyDataError",
+    "AnimationError",
+    "MotionFileError",
+    "ExportError",
 ]
 
 
@@ -95,3 +98,15 @@ class SegmentationError(CreatorError):
 
 class StudyDataError(CreatorError):
     """Questionnaire data is invalid (names the rows and columns at fault)."""
+
+
+class AnimationError(CreatorError):
+    """A clip, key, motion or motion path is not usable (no keys, a path with a loop...)."""
+
+
+class MotionFileError(AnimationError):
+    """A motion file (BVH, CSV trajectory, retarget config) cannot be read; names the line."""
+
+
+class ExportError(CreatorError):
+    """A scene cannot be exported (unwritable place, nothing to export)."""
