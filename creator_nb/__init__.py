@@ -26,4 +26,13 @@ def __getattr__(name):
         from . import drawing
         return {"from_drawing": drawing.from_drawing, "merge_regions": drawing.merge,
                 "DrawingResult": drawing.DrawingResult}[name]
+    if name in _ANIMATION:
+        import importlib
+        module, attr = _ANIMATION[name]
+        return getattr(importlib.import_module(module, __name__), attr)
     raise AttributeError(f"module 'creator_nb' has no attribute {name!r}")
+
+
+# animation (motions, BVH, clips, export) is imported on first use
+_ANIMATION = {"read_bvh": (".io.bvh", "read_bvh"), "Motion": (".motion", "Motion")}
+__all__ += list(_ANIMATION)
