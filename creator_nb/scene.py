@@ -191,7 +191,8 @@ class Scene(Stored):
     pen_color = Unicode("#222222", help="Current pen colour, '#rrggbb'.").tag(stored=True)
     pen_width = Float(4.0, help="Current pen width in canvas pixels.").tag(stored=True)
     # Room for later capabilities (animation, AR); empty until they are used.
-    clips = List(Dict(), help="Animation clips: keyframes per model (animation).").tag(stored=True)
+    clips = List(traitlets.Union([Instance("creator_nb.animation.Clip"), Dict()]),
+                 help="Animation clips (creator_nb.animation.Clip; plain dicts from older files).").tag(stored=True)
     current_time = Float(0.0, help="Current animation time in seconds; every view follows it "
                                    "(frame = round(current_time * fps)).").tag(stored=True)
     fps = Float(24.0, help="Animation frame rate in frames per second (CREATOR uses 24).").tag(stored=True)
