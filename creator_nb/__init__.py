@@ -34,5 +34,7 @@ def __getattr__(name):
 
 
 # animation (motions, BVH, clips, export) is imported on first use
-_ANIMATION = {"read_bvh": (".io.bvh", "read_bvh"), "Motion": (".motion", "Motion")}
+_ANIMATION = {"read_bvh": (".io.bvh", "read_bvh"), "Motion": (".motion", "Motion"),
+              "Clip": (".animation", "Clip"), "retarget": (".retarget", "retarget"),
+              "builtin_motion": (".motions", "builtin_motion")}
 __all__ += list(_ANIMATION)
