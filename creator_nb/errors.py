@@ -113,8 +113,11 @@ class InvalidModelError(CreatorError, TraitError):
     """
 
 
-class RigError(CreatorError):
-    """A skeleton, pose or set of template joints is not usable (cycle, no root, zero-length bone...)."""
+class RigError(CreatorError, TraitError):
+    """A skeleton, pose or set of template joints is not usable (cycle, no root, zero-length bone...).
+
+    Also a :class:`traitlets.TraitError`, so a rejected assignment rolls back.
+    """
 
 
 class RigWarning(UserWarning):

@@ -20,10 +20,7 @@ import traitlets
 from .errors import RigError
 from .traits import Array
 
-try:  # the scene-file base class; plain HasTraits until it exists
-    from .stored import Stored as _Base
-except ImportError:  # pragma: no cover - depends on the integration state
-    _Base = traitlets.HasTraits
+from .stored import Stored
 
 __all__ = ["Skeleton", "Pose", "JOINT_KINDS", "check_rig"]
 
@@ -34,12 +31,8 @@ JOINT_KINDS = ("root", "parent", "child")
 ZERO_BONE = 1e-9
 
 
-class _RigTraitError(RigError, traitlets.TraitError):
-    """A RigError that traitlets also recognises, so held assignments roll back."""
-
-
 def _raise(message, hint=""):
-    raise _RigTraitError(message, hint)
+    raise RigError(message, hint)  # also a TraitError: held assignments roll back
 
 
 def default_kinds(P):
@@ -136,7 +129,7 @@ def check_rig(J, P, names=None, kinds=None):
                "Move one of the two joints, or merge them into one joint.")
 
 
-class Skeleton(_Base):
+class Skeleton(Stored):
     """A tree of joints in the model's rest pose (see the module docstring).
 
     Parameters
@@ -275,7 +268,7 @@ def _unit_quaternions(q, name="rotations"):
     return q / n
 
 
-class Pose(_Base):
+class Pose(Stored):
     """One local rotation per joint and the root's translation.
 
     Parameters
