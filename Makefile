@@ -6,6 +6,7 @@ PORT ?= 8888
 
 install:
 	$(PYTHON) -m pip install --quiet -e ".[test]"
+	if command -v npm >/dev/null; then npm ci --no-audit --no-fund --silent; fi
 
 install-app:
 	$(PYTHON) -m pip install --quiet -e ".[app]"
