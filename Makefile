@@ -23,6 +23,7 @@ voila: install-app
 ## Every test: unit, property, widget, notebooks (nbval) and the browser end-to-end tests.
 test: install
 	bash scripts/ensure_chromium.sh
+	bash scripts/ensure_node.sh
 	$(PYTHON) -m pytest --nbval-lax -p no:cacheprovider --junitxml=artifacts/test-results.xml
 
 ## Without the browser tests.
