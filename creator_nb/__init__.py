@@ -38,5 +38,6 @@ def __getattr__(name):
 # animation (motions, BVH, clips, export) is imported on first use
 _ANIMATION = {"read_bvh": (".io.bvh", "read_bvh"), "Motion": (".motion", "Motion"),
               "Clip": (".animation", "Clip"), "retarget": (".retarget", "retarget"),
-              "builtin_motion": (".motions", "builtin_motion")}
+              "builtin_motion": (".motions", "builtin_motion"),
+              "animate_drawing": (".animate", "animate_drawing"), "export_glb": (".io.gltf", "export_glb")}
 __all__ += list(_ANIMATION)

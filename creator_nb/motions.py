@@ -20,39 +20,24 @@ from .errors import AnimationError
 from .retarget import TARGET_ALIASES
 from .skeleton import Skeleton
 
-__all__ = ["MOTIONS", "builtin_motion", "default_human", "HUMAN_NAMES"]
+__all__ = ["MOTIONS", "builtin_motion", "default_human"]
 
-#: Joint names of :func:`default_human` (the human template's names).
-HUMAN_NAMES = ["pelvis", "spine", "chest", "neck", "head",
-               "left_shoulder", "left_elbow", "left_hand",
-               "right_shoulder", "right_elbow", "right_hand",
-               "left_hip", "left_knee", "left_foot",
-               "right_hip", "right_knee", "right_foot"]
+#: Where :func:`default_human` places the template's nine joints (a 2-unit figure, feet at y=0).
+_PLACED = {"head": (0, 1.85, 0), "neck": (0, 1.62, 0), "pelvis": (0, 1.0, 0),
+           "left_shoulder": (0.22, 1.55, 0), "right_shoulder": (-0.22, 1.55, 0),
+           "left_hand": (0.46, 1.02, 0), "right_hand": (-0.46, 1.02, 0),
+           "left_foot": (0.16, 0.04, 0), "right_foot": (-0.16, 0.04, 0)}
 
 
 def default_human(height=2.0) -> Skeleton:
-    """A standing human skeleton with the template's joint names, ``height`` tall, feet at y=0.
+    """MagicToon's human template standing ``height`` tall, feet at y=0.
 
-    Arms hang slightly away from the body; the character faces +z, its left at +x.
+    Built by :func:`creator_nb.human_skeleton` from nine placed joints; arms
+    hang slightly away from the body; the character faces +z, its left at +x.
     """
-    h = height / 2.0
-    pts = {
-        "pelvis": (0, 1.0, 0), "spine": (0, 1.2, 0), "chest": (0, 1.42, 0), "neck": (0, 1.62, 0),
-        "head": (0, 1.85, 0),
-        "left_shoulder": (0.22, 1.55, 0), "left_elbow": (0.36, 1.28, 0), "left_hand": (0.46, 1.02, 0),
-        "right_shoulder": (-0.22, 1.55, 0), "right_elbow": (-0.36, 1.28, 0),
-        "right_hand": (-0.46, 1.02, 0),
-        "left_hip": (0.12, 0.95, 0), "left_knee": (0.13, 0.5, 0), "left_foot": (0.14, 0.04, 0),
-        "right_hip": (-0.12, 0.95, 0), "right_knee": (-0.13, 0.5, 0), "right_foot": (-0.14, 0.04, 0),
-    }
-    parent = {"pelvis": None, "spine": "pelvis", "chest": "spine", "neck": "chest", "head": "neck",
-              "left_shoulder": "chest", "left_elbow": "left_shoulder", "left_hand": "left_elbow",
-              "right_shoulder": "chest", "right_elbow": "right_shoulder", "right_hand": "right_elbow",
-              "left_hip": "pelvis", "left_knee": "left_hip", "left_foot": "left_knee",
-              "right_hip": "pelvis", "right_knee": "right_hip", "right_foot": "right_knee"}
-    J = np.array([pts[n] for n in HUMAN_NAMES], float) * h
-    P = np.array([-1 if parent[n] is None else HUMAN_NAMES.index(parent[n]) for n in HUMAN_NAMES])
-    return Skeleton(J, P, list(HUMAN_NAMES))
+    from .rigging import human_skeleton
+    placed = {k: tuple(np.asarray(v, float) * height / 2.0) for k, v in _PLACED.items()}
+    return human_skeleton(placed)
 
 
 def _canon(name):

@@ -21,6 +21,7 @@ Skeletons are in world axes: y up, the character facing +z (its left at +x).
 """
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -59,7 +60,7 @@ FAMILIES = {
 
 #: Target joint names that mean a canonical joint (AnimatedDrawings' char_cfg names and common variants).
 TARGET_ALIASES = {
-    "hip": "pelvis", "hips": "pelvis", "root": None, "torso": "chest", "spine1": "chest",
+    "hip": "pelvis", "hips": "pelvis", "root": "pelvis", "torso": "chest", "spine1": "chest",
     "spine2": "chest", "upper_spine": "chest", "lower_spine": "spine", "waist": "spine",
     "left_wrist": "left_hand", "right_wrist": "right_hand",
     "left_ankle": "left_foot", "right_ankle": "right_foot",
@@ -212,7 +213,9 @@ def _align(r, d, w=None):
     for i in range(f):
         rr = r[i] / np.linalg.norm(r[i], axis=1, keepdims=True)
         dd = d[i] / np.linalg.norm(d[i], axis=1, keepdims=True)
-        rot, _ = Rotation.align_vectors(dd, rr)
+        with warnings.catch_warnings():   # collinear bones leave a twist free: any solution is fine
+            warnings.simplefilter("ignore", UserWarning)
+            rot, _ = Rotation.align_vectors(dd, rr)
         out[i] = rot.as_matrix()
     return out
 
