@@ -20,7 +20,7 @@ from .errors import AnimationError
 from .retarget import TARGET_ALIASES
 from .skeleton import Skeleton
 
-__all__ = ["MOTIONS", "builtin_motion", "default_human"]
+__all__ = ["MOTIONS", "builtin_motion", "default_human", "stick_figure"]
 
 #: Where :func:`default_human` places the template's nine joints (a 2-unit figure, feet at y=0).
 _PLACED = {"head": (0, 1.85, 0), "neck": (0, 1.62, 0), "pelvis": (0, 1.0, 0),
@@ -168,3 +168,74 @@ def builtin_motion(name, skeleton=None, fps=24.0, duration=None) -> Clip:
     clip = Clip(name=name, fps=fps, loop=loop, duration=dur)
     clip.set_keys(t, q, root_t, list(skel.names))
     return clip
+
+
+def stick_figure(height=2.0, detail=8, name="figure"):
+    """A rigged model to try motions on: a tube around every bone of :func:`default_human`.
+
+    Parameters
+    ----------
+    height : float
+    detail : int
+        Sections around and along each tube; the vertex count grows as
+        ``17 * detail**2`` roughly (8 -> ~1k, 24 -> ~10k, 54 -> ~50k).
+    name : str
+
+    Returns
+    -------
+    Model
+        With ``skeleton``, weights ``W`` (a smooth falloff from each vertex's
+        bone to its neighbours, carried by the bone's parent joint) and the
+        rest pose.
+    """
+    from .scene import Model
+    from .skeleton import Pose
+
+    skel = default_human(height)
+    J = skel.J
+    bones = skel.bones()
+    r = 0.045 * height
+    rings = around = max(int(detail), 3)
+    Vs, Fs, off = [], [], 0
+    ang = np.linspace(0, 2 * np.pi, around, endpoint=False)
+    j = np.arange(around)
+    for p, c in bones:
+        a, b = J[p], J[c]
+        axis = (b - a) / np.linalg.norm(b - a)
+        helper = np.array([0, 0, 1.0]) if abs(axis[2]) < 0.9 else np.array([1.0, 0, 0])
+        u = np.cross(axis, helper)
+        u /= np.linalg.norm(u)
+        v = np.cross(axis, u)
+        s = np.linspace(0, 1, rings)
+        ring = r * (np.cos(ang)[:, None] * u + np.sin(ang)[:, None] * v)
+        pts = (a + s[:, None, None] * (b - a) + ring[None]).reshape(-1, 3)
+        i = np.arange(rings - 1)[:, None] * around
+        q00, q01 = i + j[None], i + (j[None] + 1) % around
+        q10, q11 = q00 + around, q01 + around
+        quads = np.stack([q00, q10, q11, q01], -1).reshape(-1, 4)
+        tri = np.concatenate([quads[:, [0, 2, 1]], quads[:, [0, 3, 2]]])
+        c0, c1 = len(pts), len(pts) + 1
+        pts = np.vstack([pts, a, b])
+        last = (rings - 1) * around
+        fan0 = np.column_stack([np.full(around, c0), (j + 1) % around, j])
+        fan1 = np.column_stack([np.full(around, c1), last + j, last + (j + 1) % around])
+        Vs.append(pts)
+        Fs.append(np.vstack([tri, fan0, fan1]) + off)
+        off += len(pts)
+    V, F = np.vstack(Vs), np.vstack(Fs).astype(np.int64)
+    # weights: a Gaussian of the distance to every bone segment, carried by the bone's parent joint
+    a, b = J[bones[:, 0]], J[bones[:, 1]]
+    ab = b - a
+    t = np.clip(np.einsum("nbk,bk->nb", V[:, None] - a[None], ab) / np.einsum("bk,bk->b", ab, ab), 0, 1)
+    d = np.linalg.norm(V[:, None] - (a[None] + t[..., None] * ab[None]), axis=2)
+    wb = np.exp(-(d / (1.5 * r)) ** 2) + 1e-12
+    W = np.zeros((len(V), skel.k))
+    np.add.at(W.T, bones[:, 0], wb.T)
+    W /= W.sum(axis=1, keepdims=True)
+    m = Model(name=name)
+    UV = (V[:, :2] - V[:, :2].min(0)) / np.ptp(V[:, :2], axis=0)
+    m.set_geometry(V, F, UV, W)
+    with m.hold_trait_notifications():
+        m.skeleton = skel
+        m.pose = Pose.identity(skel)
+    return m

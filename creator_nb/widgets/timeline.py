@@ -1,0 +1,533 @@
+"""Timeline: play, pause, loop, scrub and key the scene's animation clips.
+
+The timeline follows ``scene.current_time`` (seconds) and sets it, so two
+timelines on one scene, and every view, stay in step. CREATOR's keyframe UI
+(Zhou et al., *CREATOR*, Fig. 7: six key positions at 24 fps) is the row of
+key markers with *set key* / *delete key*; more keys are allowed.
+
+Playing runs in the browser: each animated model's three.js object gets an
+``AnimationMixer`` with the clip as keyframe tracks (one quaternion track per
+bone, the root's position, the whole model's position/rotation/scale), so it
+keeps playing at display rate while the kernel is busy. Scrubbing sets the
+actions' ``time`` (one number per model and frame, with ``timeScale = 0``)
+instead of sending vertices or bones. Without a viewport, or while the user
+edits a pose, the kernel samples the clip and sets ``model.pose``.
+
+All front-end events go through :meth:`Timeline.handle` with a payload, so
+tests drive the widget without a browser.
+"""
+from __future__ import annotations
+
+import time as _time
+
+import ipywidgets as W
+import numpy as np
+import pythreejs as p3
+
+from ..animation import Clip
+from ..errors import AnimationError, CreatorError
+
+__all__ = ["Timeline", "KEYING_LENGTH"]
+
+#: Seconds the slider spans while keying a clip that has no duration yet:
+#: CREATOR's six key slots half a second apart.
+KEYING_LENGTH = 2.5
+
+_EVENTS = ("play", "pause", "toggle", "scrub", "loop", "fps", "clip", "set_key", "delete_key",
+           "record", "step")
+
+
+class Timeline(W.VBox):
+    """Transport and keyframe controls bound to a scene.
+
+    Parameters
+    ----------
+    scene : Scene
+    viewport : creator_nb.widgets.viewport.Viewport, optional
+        Where to play in the browser (its rigged models' SkinnedMeshes).
+    """
+
+    def __init__(self, scene, viewport=None, **kwargs):
+        self.scene = scene
+        self.viewport = viewport
+        self.clip_index = 0
+        self.playing = False
+        self._play_started = None          # (wall clock, scene time) when play began
+        self._actions = {}                 # id(model) -> (mixer, action, clip identity, mesh)
+        self._setting = False              # we are writing scene/model traits
+        self._editing = False              # the user changed a pose: the kernel drives bones
+        self._recording = False
+        self.messages = 0                  # widget messages sent for the animation (benchmarks)
+        self.play_button = W.ToggleButton(value=False, description="play", icon="play",
+                                          layout=W.Layout(width="90px"), tooltip="Play / pause")
+        self.play_button.add_class("creator-timeline-play")
+        self.loop = W.Checkbox(value=True, description="loop", indent=False, layout=W.Layout(width="70px"))
+        self.slider = W.FloatSlider(value=0.0, min=0.0, max=1.0, step=1 / 24, readout=False,
+                                    continuous_update=True, layout=W.Layout(width="320px"))
+        self.slider.add_class("creator-timeline-slider")
+        self.fps = W.BoundedIntText(value=int(round(scene.fps)), min=1, max=240, description="fps",
+                                    layout=W.Layout(width="130px"))
+        self.clip_menu = W.Dropdown(options=[], description="clip", layout=W.Layout(width="200px"))
+        self.set_key_button = W.Button(description="set key", icon="key", layout=W.Layout(width="95px"),
+                                       tooltip="Key the current pose at the current time")
+        self.delete_key_button = W.Button(description="delete key", icon="trash",
+                                          layout=W.Layout(width="105px"),
+                                          tooltip="Delete the key at the current time")
+        self.record_button = W.ToggleButton(value=False, description="record", icon="circle",
+                                            layout=W.Layout(width="90px"),
+                                            tooltip="While on, every joint drag becomes a key at the current time")
+        self.time_label = W.HTML()
+        self.markers = W.HTML()
+        self.status = W.HTML()
+        self.play_button.observe(lambda c: self.handle({"type": "play" if c["new"] else "pause"}), "value")
+        self.loop.observe(lambda c: self._setting or self.handle({"type": "loop", "value": c["new"]}),
+                          "value")
+        self.slider.observe(lambda c: self._setting or self.handle({"type": "scrub", "value": c["new"]}),
+                            "value")
+        self.fps.observe(lambda c: self.handle({"type": "fps", "value": c["new"]}), "value")
+        self.clip_menu.observe(lambda c: self._setting or c["new"] is None
+                               or self.handle({"type": "clip", "value": c["new"]}), "value")
+        self.set_key_button.on_click(lambda _: self.handle({"type": "set_key"}))
+        self.delete_key_button.on_click(lambda _: self.handle({"type": "delete_key"}))
+        self.record_button.observe(lambda c: self.handle({"type": "record", "value": c["new"]}), "value")
+        scene.observe(self._on_time, "current_time")
+        scene.observe(self._on_fps, "fps")
+        scene.observe(self._on_clips, "clips")
+        self._watched_models = []
+        self._on_clips()
+        bar = W.HBox([self.play_button, self.loop, self.slider, self.time_label],
+                     layout=W.Layout(align_items="center"))
+        keys = W.HBox([self.clip_menu, self.set_key_button, self.delete_key_button, self.record_button,
+                       self.fps], layout=W.Layout(flex_flow="row wrap", align_items="center"))
+        super().__init__([bar, self.markers, keys, self.status], **kwargs)
+        self.add_class("creator-timeline")
+
+    # ------------------------------------------------------------ state
+    @property
+    def clip(self) -> Clip | None:
+        clips = [c for c in self.scene.clips if isinstance(c, Clip)]
+        if not clips:
+            return None
+        return clips[min(self.clip_index, len(clips) - 1)]
+
+    @property
+    def length(self) -> float:
+        """Seconds the slider spans: the clip's duration, or room after the last key for more keys."""
+        clip = self.clip
+        if clip is None:
+            return KEYING_LENGTH
+        if clip.duration > 0:
+            return float(clip.duration)
+        return max(KEYING_LENGTH, clip.end_time + 0.5)
+
+    def targets(self, clip=None):
+        """The scene's models the clip animates (its target, or every model with its joints)."""
+        clip = clip or self.clip
+        if clip is None:
+            return []
+        out = []
+        for m in self.scene.models:
+            if clip.target and clip.target != m.name:
+                continue
+            if clip.n_keys and (m.skeleton is None or list(m.skeleton.names) != list(clip.joint_names)):
+                continue
+            out.append(m)
+        return out
+
+    def _say(self, text, kind="info"):
+        color = {"info": "#555", "error": "#b00020"}[kind]
+        self.status.value = f"<span style='color:{color}'>{text}</span>" if text else ""
+
+    # ------------------------------------------------------------ events
+    def handle(self, event: dict):
+        """Route one front-end event: ``{"type": ..., "value": ...}``.
+
+        Types: ``play``, ``pause``, ``toggle``, ``scrub`` (value: seconds),
+        ``step`` (value: frames), ``loop`` (bool), ``fps`` (int), ``clip``
+        (index), ``set_key``, ``delete_key``, ``record`` (bool).
+        """
+        kind = event.get("type")
+        if kind not in _EVENTS:
+            raise ValueError(f"unknown timeline event {kind!r}")
+        try:
+            if kind == "toggle":
+                return self.handle({"type": "pause" if self.playing else "play"})
+            if kind == "play":
+                return self.play()
+            if kind == "pause":
+                return self.pause()
+            if kind == "scrub":
+                self.seek(float(event["value"]))
+            elif kind == "step":
+                self.seek(self.scene.current_time + int(event.get("value", 1)) / self.scene.fps)
+            elif kind == "loop":
+                if self.clip is not None:
+                    self.clip.loop = bool(event["value"])
+                    self._refresh_actions(loop_only=True)
+            elif kind == "fps":
+                self.scene.fps = float(event["value"])
+            elif kind == "clip":
+                self.clip_index = int(event["value"])
+                self._reset_actions()
+                self._refresh()
+                self.apply(self.scene.current_time)
+            elif kind == "set_key":
+                self.set_key()
+            elif kind == "delete_key":
+                self.delete_key()
+            elif kind == "record":
+                self._recording = bool(event["value"])
+                if self.record_button.value != self._recording:
+                    self.record_button.value = self._recording
+                if self._recording:
+                    self._stop_browser()
+                    self._say("Recording: drag joints; each drag becomes a key at the current time.")
+                else:
+                    self._say("")
+        except CreatorError as exc:
+            self._say(exc.user_message(), "error")
+        return None
+
+    # ------------------------------------------------------------ time
+    def seek(self, t: float) -> None:
+        """Go to time ``t`` (seconds, clamped to the clip)."""
+        if self.playing:
+            self.pause()
+        t = float(np.clip(t, 0.0, self.length))
+        self.scene.current_time = t          # every timeline and view follows (see _on_time)
+
+    def _on_time(self, change=None):
+        t = self.scene.current_time
+        if abs(self.slider.value - t) > 1e-9:
+            self._setting = True
+            try:
+                self.slider.value = min(t, self.slider.max)
+            finally:
+                self._setting = False
+        self._label()
+        if not self.playing:
+            self.apply(t)
+
+    def apply(self, t: float) -> None:
+        """Show time ``t``: in the browser (action.time) or by setting the models' poses."""
+        clip = self.clip
+        if clip is None or clip.is_empty:
+            return
+        if self._browser_ready() and not self._editing and not self._recording:
+            for mixer, action, _, _ in self._actions.values():
+                if action.timeScale != 0:
+                    action.timeScale = 0
+                    self.messages += 1
+                action.time = float(clip.local_time(t)) if clip.loop else float(min(t, clip.end_time))
+                self.messages += 1
+            return
+        self._setting = True
+        try:
+            for m in self.targets(clip):
+                if clip.n_keys:
+                    m.pose = clip.sample(t)
+                if len(clip.model_times) and self.viewport is not None:
+                    mesh = self.viewport.mesh_of(m)
+                    if mesh is not None:
+                        pos, rot, sc = clip.sample_transform(t)
+                        mesh.position = tuple(map(float, pos))
+                        mesh.quaternion = tuple(map(float, rot))
+                        mesh.scale = tuple(map(float, sc))
+        finally:
+            self._setting = False
+
+    def play(self) -> None:
+        """Start playing from the current time (in the browser when there is a viewport)."""
+        clip = self.clip
+        if clip is None or clip.is_empty:
+            self._say("There is no clip with keys to play.", "error")
+            self._set_button(False)
+            return
+        if self.playing:
+            return
+        self.playing = True
+        self._set_button(True)
+        self._editing = False
+        self._play_started = (_time.monotonic(), self.scene.current_time)
+        if self._build_actions():
+            for mixer, action, _, _ in self._actions.values():
+                action.time = float(clip.local_time(self.scene.current_time))
+                action.timeScale = 1.0
+                action.paused = False
+                action.play()
+                self.messages += 4
+            self._say("Playing in the browser.")
+        else:
+            self._say("Playing (no viewport: the kernel shows frames when you scrub).")
+
+    def pause(self) -> None:
+        """Stop playing; the scene's time becomes where playback got to."""
+        if not self.playing:
+            return
+        self.playing = False
+        self._set_button(False)
+        clip = self.clip
+        t = self.scene.current_time
+        if self._play_started is not None and clip is not None:
+            wall0, t0 = self._play_started
+            t = t0 + (_time.monotonic() - wall0)
+            t = float(clip.local_time(t)) if clip.loop else float(min(t, clip.end_time))
+        self._play_started = None
+        for mixer, action, _, _ in self._actions.values():
+            action.timeScale = 0.0
+            self.messages += 1
+        self._say("")
+        self.scene.current_time = float(np.clip(t, 0.0, max(clip.end_time if clip else 0.0, 0.0)))
+        self.apply(self.scene.current_time)
+
+    def _set_button(self, on):
+        if self.play_button.value != on:
+            self.play_button.value = on
+        self.play_button.description = "pause" if on else "play"
+        self.play_button.icon = "pause" if on else "play"
+
+    # ------------------------------------------------------------ keys
+    def _key_model(self):
+        models = self.targets()
+        if models:
+            return models[0]
+        sel = self.scene.models[self.scene.selection] if 0 <= self.scene.selection < len(self.scene.models) else None
+        return sel
+
+    def set_key(self) -> int:
+        """Key the current pose of the clip's (first) model at the current time.
+
+        Makes a clip for the selected rigged model when the scene has none.
+        """
+        clip = self.clip
+        if clip is None:
+            m = self._key_model()
+            if m is None or m.skeleton is None:
+                raise AnimationError("there is no rigged model to key.", "Rig a model first.")
+            clip = Clip(name=f"{m.name} keys", target=m.name, joint_names=list(m.skeleton.names),
+                        fps=self.scene.fps)
+            self.scene.clips = list(self.scene.clips) + [clip]
+            self.clip_index = len([c for c in self.scene.clips if isinstance(c, Clip)]) - 1
+        m = self._key_model()
+        if m is None or m.pose is None:
+            raise AnimationError("the model has no pose to key.", "Rig the model first.")
+        pose = self._current_pose(m, clip)
+        i = clip.set_key(self.scene.current_time, pose)
+        self._after_edit()
+        self._say(f"Key {i + 1} set at {clip.times[i]:.2f} s.")
+        return i
+
+    def _current_pose(self, m, clip):
+        """The model's pose as the user sees it (the clip's when the browser plays it)."""
+        if self._browser_ready() and not self._editing and clip.n_keys:
+            return clip.sample(self.scene.current_time)
+        return m.pose
+
+    def delete_key(self) -> None:
+        """Delete the bone key nearest the current time (within half a frame)."""
+        clip = self.clip
+        if clip is None or not clip.n_keys:
+            raise AnimationError("there is no key to delete.")
+        i = int(np.argmin(np.abs(clip.times - self.scene.current_time)))
+        if abs(clip.times[i] - self.scene.current_time) > 0.5 / clip.fps:
+            raise AnimationError(f"there is no key at {self.scene.current_time:.2f} s.",
+                                 "Move the slider onto a key marker first.")
+        clip.delete_key(i)
+        self._after_edit()
+        self._say(f"Key deleted; {clip.n_keys} left.")
+
+    def _after_edit(self):
+        self._editing = False
+        self._reset_actions()
+        self._refresh()
+
+    def _on_pose(self, change):
+        if self._setting:
+            return
+        # the user moved a joint: the kernel drives the bones until the next play or scrub
+        self._stop_browser()
+        self._editing = True
+        if self._recording and self.clip is not None:
+            try:
+                self.clip.set_key(self.scene.current_time, change["new"])
+                self._after_edit()
+                self._editing = True
+            except CreatorError as exc:
+                self._say(exc.user_message(), "error")
+
+    # ------------------------------------------------------------ browser playback
+    def _browser_ready(self) -> bool:
+        return bool(self._actions)
+
+    def _tracks(self, model, clip, mesh):
+        tracks = []
+        times, rots, roots = clip.times, clip.rotations, clip.root_translation
+        if clip.n_keys and clip.interpolation != "linear":
+            b = clip.bake()
+            times, rots, roots = b["times"], b["rotations"], b["root_translation"]
+        if clip.n_keys and isinstance(mesh, p3.SkinnedMesh):
+            sk = model.skeleton
+            bones = self.viewport.rig.bones_of(model)
+            t32 = np.asarray(times, np.float32)
+            for j, bone in enumerate(bones):
+                tracks.append(p3.QuaternionKeyframeTrack(
+                    name=f"{bone.name}.quaternion", times=t32,
+                    values=np.asarray(rots[:, j], np.float32).reshape(-1)))
+            root = bones[sk.root]
+            tracks.append(p3.VectorKeyframeTrack(
+                name=f"{root.name}.position", times=t32,
+                values=(np.asarray(sk.J[sk.root])[None] + roots).astype(np.float32).reshape(-1)))
+        if len(clip.model_times):
+            mt = np.asarray(clip.model_times, np.float32)
+            tracks.append(p3.VectorKeyframeTrack(name=".position", times=mt,
+                                                 values=clip.model_position.astype(np.float32).reshape(-1)))
+            tracks.append(p3.QuaternionKeyframeTrack(name=".quaternion", times=mt,
+                                                     values=clip.model_rotation.astype(np.float32).reshape(-1)))
+            tracks.append(p3.VectorKeyframeTrack(name=".scale", times=mt,
+                                                 values=clip.model_scale.astype(np.float32).reshape(-1)))
+        return tracks
+
+    def _build_actions(self) -> bool:
+        """Mixers and actions for the clip's models in the viewport (reused until the clip changes)."""
+        if self.viewport is None:
+            return False
+        clip = self.clip
+        if clip is None:
+            return False
+        alive = {}
+        for m in self.targets(clip):
+            mesh = self.viewport.mesh_of(m)
+            if mesh is None:
+                continue
+            old = self._actions.get(id(m))
+            if old is not None and old[2] == (id(clip), clip.n_keys, id(mesh)):
+                alive[id(m)] = old
+                continue
+            tracks = self._tracks(m, clip, mesh)
+            if not tracks:
+                continue
+            aclip = p3.AnimationClip(name=clip.name, duration=float(clip.end_time), tracks=tracks)
+            mixer = p3.AnimationMixer(rootObject=mesh)
+            action = p3.AnimationAction(mixer=mixer, clip=aclip, localRoot=mesh,
+                                        loop="LoopRepeat" if clip.loop else "LoopOnce",
+                                        clampWhenFinished=True, timeScale=0.0)
+            alive[id(m)] = (mixer, action, (id(clip), clip.n_keys, id(mesh)), mesh)
+        for key, (mixer, action, _, _) in self._actions.items():
+            if key not in alive:
+                action.stop()
+        self._actions = alive
+        return bool(alive)
+
+    def _refresh_actions(self, loop_only=False):
+        clip = self.clip
+        for mixer, action, _, _ in self._actions.values():
+            action.loop = "LoopRepeat" if clip.loop else "LoopOnce"
+
+    def _stop_browser(self):
+        if self.playing:
+            self.playing = False
+            self._set_button(False)
+        for mixer, action, _, _ in self._actions.values():
+            action.stop()
+            self.messages += 1
+        self._actions = {}
+
+    def _reset_actions(self):
+        was = bool(self._actions)
+        self._stop_browser()
+        if was:
+            self._build_actions()
+            for mixer, action, _, _ in self._actions.values():
+                action.play()
+            self.apply(self.scene.current_time)
+
+    def scrub_ready(self) -> bool:
+        """Prepare browser-side scrubbing (actions playing with timeScale 0); True when available."""
+        if not self._build_actions():
+            return False
+        for mixer, action, _, _ in self._actions.values():
+            action.timeScale = 0.0
+            action.play()
+        self._editing = False
+        self.apply(self.scene.current_time)
+        return True
+
+    # ------------------------------------------------------------ display
+    def _on_fps(self, change=None):
+        fps = int(round(self.scene.fps))
+        if self.fps.value != fps:
+            self.fps.value = fps
+        self.slider.step = 1.0 / self.scene.fps
+        self._label()
+
+    def _on_clips(self, change=None):
+        clips = [c for c in self.scene.clips if isinstance(c, Clip)]
+        for c in getattr(self, "_watched_clips", []):
+            c.unobserve(self._on_clip_edit, ["times", "model_times", "duration", "loop"])
+        self._watched_clips = clips
+        for c in clips:
+            c.observe(self._on_clip_edit, ["times", "model_times", "duration", "loop"])
+        for m in self._watched_models:
+            m.unobserve(self._on_pose, "pose")
+        self._watched_models = list(self.scene.models)
+        for m in self._watched_models:
+            m.observe(self._on_pose, "pose")
+        self.clip_index = min(self.clip_index, max(len(clips) - 1, 0))
+        opts = [(f"{c.name} ({c.end_time:.1f} s)", i) for i, c in enumerate(clips)]
+        self._setting = True
+        try:
+            self.clip_menu.options = opts
+            self.clip_menu.value = self.clip_index if clips else None
+        finally:
+            self._setting = False
+        self._refresh()
+
+    def _on_clip_edit(self, change=None):
+        self._refresh()
+
+    def _refresh(self):
+        clip = self.clip
+        self._setting = True
+        try:
+            self.slider.max = self.length
+            self.slider.step = 1.0 / self.scene.fps
+            self.slider.value = min(self.scene.current_time, self.slider.max)
+            if clip is not None and self.loop.value != clip.loop:
+                self.loop.value = clip.loop
+        finally:
+            self._setting = False
+        self._label()
+        self.markers.value = self._markers_svg()
+
+    def _label(self):
+        clip = self.clip
+        end = clip.end_time if clip is not None else 0.0
+        t = self.scene.current_time
+        self.time_label.value = (f"<span class='creator-timeline-time'>{t:.2f} s / {end:.2f} s &nbsp; "
+                                 f"frame {self.scene.current_frame}</span>")
+
+    def key_times(self) -> np.ndarray:
+        """Times of the markers shown (bone and whole-model keys of the current clip)."""
+        clip = self.clip
+        return np.zeros(0) if clip is None else clip.key_times()
+
+    def _markers_svg(self, width=320, height=18):
+        clip = self.clip
+        if clip is None:
+            return "<span style='color:#888'>no clip yet: pose the model and press <b>set key</b></span>"
+        end = self.length
+        slots = "".join(f"<line x1='{x:.1f}' y1='12' x2='{x:.1f}' y2='18' stroke='#bbb'/>"
+                        for x in clip.slot_times() / end * (width - 8) + 4)
+        marks = "".join(f"<polygon class='creator-key' points='{x:.1f},1 {x + 4:.1f},8 {x:.1f},15 {x - 4:.1f},8' "
+                        f"fill='#ff7a00'/>" for x in self.key_times() / end * (width - 8) + 4)
+        return (f"<svg width='{width}' height='{height}' class='creator-timeline-keys'>"
+                f"<line x1='4' y1='8' x2='{width - 4}' y2='8' stroke='#ccc'/>{slots}{marks}</svg>")
+
+    def close(self):
+        self._stop_browser()
+        self.scene.unobserve(self._on_time, "current_time")
+        self.scene.unobserve(self._on_fps, "fps")
+        self.scene.unobserve(self._on_clips, "clips")
+        for m in self._watched_models:
+            m.unobserve(self._on_pose, "pose")
+        super().close()
