@@ -134,3 +134,7 @@ class MotionFileError(AnimationError):
 
 class ExportError(CreatorError):
     """A scene cannot be exported (unwritable place, nothing to export)."""
+
+
+class RenderError(CreatorError):
+    """A static picture of models cannot be made with the options given."""
