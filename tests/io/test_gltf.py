@@ -194,3 +194,22 @@ def test_mesh_formats_of_the_current_pose(suffix, tmp_path):
         assert np.allclose(back.vertices, U, atol=1e-5)
     with pytest.raises(ExportError, match="cannot write"):
         export_mesh(m, tmp_path / "kid.fbx")
+
+
+def test_gif_preview_of_a_clip(tmp_path):
+    from PIL import Image
+    from creator_nb.io.preview import clip_frames, write_gif
+    from creator_nb.motions import stick_figure
+    m = stick_figure(height=1.6)
+    s = Scene()
+    s.models = [m]
+    clip = builtin_motion("wave", m.skeleton)
+    s.clips = [clip]
+    V0 = m.V.copy()
+    frames = clip_frames(s, times=[0.0, 0.25], width=64, height=64)
+    assert len(frames) == 2 and frames[0].shape == (64, 64, 4)
+    assert np.abs(frames[0].astype(int) - frames[1].astype(int)).max() > 0   # the arm waves
+    assert np.array_equal(m.V, V0)                                            # the scene is untouched
+    path = write_gif(s, tmp_path / "wave.gif", fps=4, size=48)
+    with Image.open(path) as im:
+        assert im.is_animated and im.n_frames == int(round(clip.end_time * 4))
