@@ -515,8 +515,9 @@ def path_clip(path, duration=4.0, base=None, smooth=3, allow_loops=False, forwar
     Clip
     """
     from .algorithms import paths
-    P = paths.check_path(path, allow_loops=allow_loops)
-    P = paths.midpoint_smooth(P, smooth)
+    # smoothing first: the hand's jitter makes tiny loops that are not the user's intent
+    P = paths.midpoint_smooth(path, smooth)
+    P = paths.check_path(P, allow_loops=allow_loops)
     if not (np.isfinite(duration) and duration > 0):
         raise AnimationError(f"duration must be a positive number of seconds, got {duration!r}.")
     fps = base.fps if base is not None else 24.0

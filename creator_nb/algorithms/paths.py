@@ -25,6 +25,9 @@ __all__ = ["clean_path", "check_path", "midpoint_smooth", "arc_length", "resampl
 #: Points closer than this fraction of the path's bounding-box diagonal merge.
 _DUPLICATE = 1e-9
 
+#: A crossing enclosing less than this fraction of the path's length is jitter, not a loop.
+LOOP_FRACTION = 0.05
+
 
 def clean_path(P):
     """Validate a path and drop consecutive repeated points.
@@ -67,10 +70,12 @@ def clean_path(P):
     return P
 
 
-def _crossings(Q):
+def _crossings(Q, arc=None, min_loop=0.0):
     """Pairs of non-adjacent segments of a 2-D polyline that cross or touch.
 
-    Returns the first crossing as ``(i, j, point)`` or None.
+    Crossings enclosing less than ``min_loop`` of arc length (``arc``: cumulative
+    arc length per point) are ignored. Returns the first crossing as
+    ``(i, j, u)`` (segment i, segment j, fraction along i) or None.
     """
     a, b = Q[:-1], Q[1:]
     n = len(a)
@@ -89,6 +94,8 @@ def _crossings(Q):
         i = np.arange(s, min(n, s + chunk))[:, None]
         j = np.arange(n)[None, :]
         mask = j > i + 1
+        if arc is not None and min_loop > 0:
+            mask &= (arc[np.minimum(j, n)] - arc[np.minimum(i + 1, n)]) >= min_loop
         ii, jj = np.nonzero(mask)
         ii = ii + s
         if ii.size == 0:
@@ -109,7 +116,7 @@ def _crossings(Q):
     return None
 
 
-def check_path(P, allow_loops=False):
+def check_path(P, allow_loops=False, min_loop=LOOP_FRACTION):
     """Validate a motion path: finite, at least two points, no loops.
 
     Parameters
@@ -117,6 +124,9 @@ def check_path(P, allow_loops=False):
     P : (k, 3) array_like
     allow_loops : bool
         Accept a path that crosses itself (on the ground plane) or closes.
+    min_loop : float
+        Loops shorter than this fraction of the path's length are hand shake,
+        not loops (smoothing removes them); they are accepted.
 
     Returns
     -------
@@ -136,7 +146,7 @@ def check_path(P, allow_loops=False):
         raise AnimationError("the motion path is closed: it ends where it starts.",
                              "Draw an open path, or pass allow_loops=True to go round it.",
                              where=tuple(P[0]))
-    found = _crossings(P[:, [0, 2]])
+    found = _crossings(P[:, [0, 2]], arc_length(P), min_loop * length)
     if found is not None:
         i, j, u = found
         x = P[i] + u * (P[i + 1] - P[i])

@@ -98,6 +98,14 @@ def test_loops_and_crossings_rejected_with_place():
     assert len(check_path(s_curve)) == 40
 
 
+def test_jitter_loops_are_not_loops():
+    # a straight walk with one tiny zig-zag that crosses itself (hand shake)
+    P = np.array([[0, 0, 0], [1, 0, 0], [1.02, 0, 0.02], [0.99, 0, 0.02], [1.01, 0, -0.01], [3, 0, 0]], float)
+    assert len(check_path(P)) == 6
+    with pytest.raises(AnimationError, match="crosses itself"):
+        check_path(P, min_loop=0.0)
+
+
 def test_non_finite_and_bad_shape():
     with pytest.raises(AnimationError, match="finite"):
         check_path([[0, 0, 0], [np.nan, 0, 0]])
