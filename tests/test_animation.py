@@ -128,7 +128,7 @@ def test_path_clip_follows_path_facing_tangent_and_keeps_motion():
     # the base motion plays while the model follows the path
     assert c.n_keys > base.n_keys
     assert np.isclose(angle_z(c.sample(1.0)), 90) and np.isclose(angle_z(c.sample(3.0)), 90)
-    u = np.linspace(0.3, 2 * np.pi - 0.3, 80)                 # a figure eight crossing at the origin
+    u = np.linspace(-0.8, np.pi + 0.8, 80)                    # a figure eight crossing at the origin
     eight = np.column_stack([2 * np.sin(u), np.zeros_like(u), 2 * np.sin(u) * np.cos(u)])
     with pytest.raises(AnimationError, match="crosses itself"):
         path_clip(eight)
