@@ -66,6 +66,10 @@ class Clip(Stored):
         Whole-model key times.
     model_position, model_scale : (q, 3) float64
     model_rotation : (q, 4) float64
+        The whole model turns and scales about ``pivot`` and is then moved
+        by the position: ``x -> R (S (x - pivot)) + pivot + position``.
+    pivot : (3,) float64
+        The point the whole model turns and scales about (its centre).
     fps : float
         Frames per second (24, as CREATOR).
     duration : float
@@ -86,6 +90,7 @@ class Clip(Stored):
     model_position = Array(np.zeros((0, 3)), dtype=np.float64, shape=(None, 3)).tag(stored=True)
     model_rotation = Array(np.zeros((0, 4)), dtype=np.float64, shape=(None, 4)).tag(stored=True)
     model_scale = Array(np.zeros((0, 3)), dtype=np.float64, shape=(None, 3)).tag(stored=True)
+    pivot = Array(np.zeros(3), dtype=np.float64, shape=(3,)).tag(stored=True)
     fps = Float(24.0).tag(stored=True)
     duration = Float(0.0).tag(stored=True)
     loop = Bool(True).tag(stored=True)
@@ -242,6 +247,28 @@ class Clip(Stored):
         return (interpolate.sample_keys(self.model_times, self.model_position, lt, self.interpolation),
                 interpolate.sample_keys(self.model_times, self.model_rotation, lt, self._rot_kind()),
                 interpolate.sample_keys(self.model_times, self.model_scale, lt, self.interpolation))
+
+    def transform_points(self, V, t):
+        """Points ``V (n, 3)`` moved by the whole-model transform at time ``t``."""
+        V = np.asarray(V, dtype=float)
+        if not len(self.model_times):
+            return V.copy()
+        from scipy.spatial.transform import Rotation
+        pos, rot, sc = self.sample_transform(t)
+        return Rotation.from_quat(rot).apply((V - self.pivot) * sc) + self.pivot + pos
+
+    def node_transform(self, t):
+        """The whole-model transform as a node's TRS about the origin (three.js, glTF).
+
+        Returns
+        -------
+        position : (3,) ``pivot + position - R (S pivot)``
+        rotation : (4,)
+        scale : (3,)
+        """
+        from scipy.spatial.transform import Rotation
+        pos, rot, sc = self.sample_transform(t)
+        return self.pivot + pos - Rotation.from_quat(rot).apply(self.pivot * sc), rot, sc
 
     def bake(self):
         """Every frame's pose, computed once and cached until a key changes.
@@ -468,12 +495,21 @@ class Recorder:
 
 def two_endpoint_clip(end_position=(1.0, 0.0, 0.0), end_rotation=(0, 0, 0, 1), end_scale=1.0,
                       duration=2.0, start_position=(0, 0, 0), start_rotation=(0, 0, 0, 1),
-                      start_scale=1.0, name="two endpoints", target="", loop=True, fps=24.0) -> Clip:
+                      start_scale=1.0, name="two endpoints", target="", loop=True, fps=24.0,
+                      model=None, pivot=None) -> Clip:
     """MagicToon's default animation: interpolate position, rotation and scale between two ends.
 
     The end point is a dummy copy of the model placed at an offset; the user
     moves, rotates and scales it (Feng et al., MagicToon Fig. 6d). Update the
     end later with ``clip.set_transform_key(clip.end_time, ...)``.
+
+    Parameters
+    ----------
+    end_position, end_rotation, end_scale
+        The dummy end copy's offset, rotation (quaternion) and scale.
+    model : Model, optional
+        The model animated: sets ``target`` and turns and scales it about its
+        bounding-box centre (``pivot``).
 
     Returns
     -------
@@ -482,7 +518,13 @@ def two_endpoint_clip(end_position=(1.0, 0.0, 0.0), end_rotation=(0, 0, 0, 1), e
     """
     if not (np.isfinite(duration) and duration > 0):
         raise AnimationError(f"duration must be a positive number of seconds, got {duration!r}.")
-    c = Clip(name=name, target=target, loop=loop, fps=fps, duration=float(duration))
+    if model is not None:
+        target = target or model.name
+        if pivot is None and model.V is not None and len(model.V):
+            V = np.asarray(model.V, float)
+            pivot = 0.5 * (V.min(axis=0) + V.max(axis=0))
+    c = Clip(name=name, target=target, loop=loop, fps=fps, duration=float(duration),
+             pivot=np.zeros(3) if pivot is None else np.asarray(pivot, float))
     c.set_transform_key(0.0, start_position, start_rotation, start_scale)
     c.set_transform_key(duration, end_position, end_rotation, end_scale, snap=False)
     return c

@@ -168,6 +168,20 @@ def _key_arrays(clip):
             b.get("rotation", clip.model_rotation), b.get("scale", clip.model_scale))
 
 
+def _node_translation(clip, position, rotation, scale, node_pivot):
+    """Translation keys of a pivot node at ``node_pivot`` that reproduce the clip's transform.
+
+    ``x -> R S (x - c) + c + p`` for the clip's pivot ``c`` equals
+    ``T(a) R S T(-node_pivot)`` with ``a = c + p - R S (c - node_pivot)``
+    (exactly ``c + p`` when the pivots agree).
+    """
+    if not len(position):
+        return position
+    c = np.asarray(clip.pivot, float)
+    d = (c - node_pivot)[None] * scale
+    return c + position - Rotation.from_quat(rotation).apply(d)
+
+
 def glb_bytes(scene, clips=None, morph=None) -> bytes:
     """The GLB file for a scene (see :func:`export_glb`), as bytes."""
     models = list(getattr(scene, "models", [scene]))
@@ -210,6 +224,8 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
         b.g.meshes.append(mesh)
         mesh_index = len(b.g.meshes) - 1
         my_clips = _clips_for(model, clips)
+        # the whole model turns and scales about its clip's pivot: a node at the pivot, the model under it
+        pivot = next((np.asarray(c.pivot, float) for c in my_clips if len(c.model_times)), np.zeros(3))
         rigged = model.skeleton is not None and model.W is not None and model.skeleton.k \
             and model.W.shape == (len(V), model.skeleton.k)
         if rigged:
@@ -228,7 +244,12 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
                 kids = [joint_nodes[c] for c in np.flatnonzero(P == j)]
                 if kids:
                     b.g.nodes[joint_nodes[j]].children = kids
-            b.g.nodes[armature].children = [joint_nodes[skel.root]]
+            if np.any(pivot != 0):
+                offset = b.node(name=f"{model.name} pivot", translation=[float(-x) for x in pivot],
+                                children=[joint_nodes[skel.root]])
+                b.g.nodes[armature].children = [offset]
+            else:
+                b.g.nodes[armature].children = [joint_nodes[skel.root]]
             ibm = np.tile(np.eye(4), (skel.k, 1, 1))
             ibm[:, :3, 3] = -J                 # rest joints are unrotated: inverse bind = T(-J)
             ibm_acc = b.accessor(np.transpose(ibm, (0, 2, 1)).reshape(-1, 16).astype(np.float32),
@@ -244,12 +265,16 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
                         channel(clip, joint_nodes[j], "rotation", times, rots[:, j])
                     channel(clip, joint_nodes[skel.root], "translation", times,
                             J[skel.root][None] + roots)
-                channel(clip, armature, "translation", mt, mp)
+                channel(clip, armature, "translation", mt, _node_translation(clip, mp, mr, ms, pivot))
                 channel(clip, armature, "rotation", mt, mr)
                 channel(clip, armature, "scale", mt, ms)
         else:
             mesh_node = b.node(name=model.name, mesh=mesh_index)
-            b.g.scenes[0].nodes.append(mesh_node)
+            moved = mesh_node
+            if np.any(pivot != 0):
+                b.g.nodes[mesh_node].translation = [float(-x) for x in pivot]
+                moved = b.node(name=f"{model.name} pivot", children=[mesh_node])
+            b.g.scenes[0].nodes.append(moved)
             frames = morph.get(model.name)
             if frames is not None:
                 times, U = np.asarray(frames[0], float), np.asarray(frames[1], float)
@@ -273,9 +298,9 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
                                                    samplers=samplers, channels=chans))
             for clip in my_clips:
                 _, _, _, mt, mp, mr, ms = _key_arrays(clip)
-                channel(clip, mesh_node, "translation", mt, mp)
-                channel(clip, mesh_node, "rotation", mt, mr)
-                channel(clip, mesh_node, "scale", mt, ms)
+                channel(clip, moved, "translation", mt, _node_translation(clip, mp, mr, ms, pivot))
+                channel(clip, moved, "rotation", mt, mr)
+                channel(clip, moved, "scale", mt, ms)
     for name, (samplers, channels, clip) in anims.items():
         b.g.animations.append(gl.Animation(name=name, samplers=samplers, channels=channels,
                                            extras={"loop": bool(clip.loop), "fps": float(clip.fps)}))

@@ -10,7 +10,6 @@ import io
 
 import numpy as np
 from PIL import Image
-from scipy.spatial.transform import Rotation
 
 from ..errors import ExportError
 from .atomic import write_atomic
@@ -30,9 +29,7 @@ def posed_copy(model, clip, t):
         R, tr = forward_kinematics(model.skeleton.J, model.skeleton.P, pose.rotations,
                                    pose.root_translation)
         V = lbs(V, model.W, R, tr)
-    if len(clip.model_times):
-        pos, rot, sc = clip.sample_transform(t)
-        V = Rotation.from_quat(rot).apply(V * sc) + pos
+    V = clip.transform_points(V, t)
     out = Model(name=model.name, meta=dict(model.meta))
     out.set_geometry(V, np.asarray(model.F), None if model.UV is None else np.asarray(model.UV))
     if model.texture is not None:

@@ -229,7 +229,7 @@ class Timeline(W.VBox):
                 if len(clip.model_times) and self.viewport is not None:
                     mesh = self.viewport.mesh_of(m)
                     if mesh is not None:
-                        pos, rot, sc = clip.sample_transform(t)
+                        pos, rot, sc = clip.node_transform(t)
                         mesh.position = tuple(map(float, pos))
                         mesh.quaternion = tuple(map(float, rot))
                         mesh.scale = tuple(map(float, sc))
@@ -378,13 +378,15 @@ class Timeline(W.VBox):
                 name=f"{root.name}.position", times=t32,
                 values=(np.asarray(sk.J[sk.root])[None] + roots).astype(np.float32).reshape(-1)))
         if len(clip.model_times):
-            mt = np.asarray(clip.model_times, np.float32)
-            tracks.append(p3.VectorKeyframeTrack(name=".position", times=mt,
-                                                 values=clip.model_position.astype(np.float32).reshape(-1)))
-            tracks.append(p3.QuaternionKeyframeTrack(name=".quaternion", times=mt,
-                                                     values=clip.model_rotation.astype(np.float32).reshape(-1)))
-            tracks.append(p3.VectorKeyframeTrack(name=".scale", times=mt,
-                                                 values=clip.model_scale.astype(np.float32).reshape(-1)))
+            # the mesh's own TRS about its origin: sampled per frame so the pivot stays exact
+            mt = np.arange(clip.n_frames) / clip.fps
+            trs = [clip.node_transform(t) for t in mt]
+            mt = mt.astype(np.float32)
+            for name, i, track in ((".position", 0, p3.VectorKeyframeTrack),
+                                   (".quaternion", 1, p3.QuaternionKeyframeTrack),
+                                   (".scale", 2, p3.VectorKeyframeTrack)):
+                vals = np.array([x[i] for x in trs], np.float32).reshape(-1)
+                tracks.append(track(name=name, times=mt, values=vals))
         return tracks
 
     def _build_actions(self) -> bool:

@@ -126,15 +126,21 @@ def test_two_endpoint_animation_of_an_unrigged_model(tmp_path):
     s = Scene()
     s.models = [m]
     end_rot = Rotation.from_euler("y", 90, degrees=True).as_quat()
-    c = two_endpoint_clip([2, 1, 0], end_rot, 1.5, duration=2.0, target="cloud")
+    m.set_geometry(m.V + [3, 0, 0], m.F)                        # away from the origin
+    c = two_endpoint_clip([2, 1, 0], end_rot, 1.5, duration=2.0, model=m)
+    assert np.allclose(c.pivot, [3, 0, 0]) and c.target == "cloud"
     s.clips = [c]
     path = export_glb(s, tmp_path / "cloud.glb")
     assert validate(path)["errors"] == 0
     doc = read_glb(path)
     for t in (0.0, 0.5, 1.0, 2.0):
         pos, rot, sc = c.sample_transform(min(t, 2.0 - 1e-9))
-        expect = Rotation.from_quat(rot).apply(m.V * sc) + pos
+        expect = Rotation.from_quat(rot).apply((m.V - c.pivot) * sc) + c.pivot + pos
         assert np.allclose(pose_glb(doc, c.name, t), expect, atol=1e-5)
+        assert np.allclose(c.transform_points(m.V, min(t, 2.0 - 1e-9)), expect)
+    # the model turns and grows about its own centre: the centre only moves by the offset
+    centre = pose_glb(doc, c.name, 1.0).mean(axis=0)
+    assert np.allclose(centre, m.V.mean(axis=0) + [1, 0.5, 0], atol=1e-5)
 
 
 def test_morph_target_fallback(tmp_path):

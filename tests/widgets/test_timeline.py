@@ -131,11 +131,15 @@ def test_two_endpoint_clip_plays_on_the_mesh_transform():
                    np.asarray(box.vertices)[:, :2] + 0.5)
     m.texture = np.full((4, 4, 4), 255, np.uint8)
     s.models = [m]
-    s.clips = [two_endpoint_clip([2, 0, 0], duration=2.0, target="cloud")]
+    s.clips = [two_endpoint_clip([2, 0, 0], Rotation.from_euler("z", 90, degrees=True).as_quat(),
+                                 duration=2.0, model=m)]
     vp = Viewport(s)
     t = Timeline(s, vp)
     t.handle({"type": "scrub", "value": 1.0})
-    assert np.allclose(vp.mesh_of(m).position, [1, 0, 0])
+    mesh = vp.mesh_of(m)
+    R = Rotation.from_quat(mesh.quaternion).as_matrix() * np.asarray(mesh.scale)[None]
+    shown = m.V @ R.T + np.asarray(mesh.position)
+    assert np.allclose(shown, s.clips[0].transform_points(m.V, 1.0))
     t.handle({"type": "play"})
     (mixer, action, _, mesh), = t._actions.values()
     assert {tr.name for tr in action.clip.tracks} == {".position", ".quaternion", ".scale"}
