@@ -210,12 +210,13 @@ def bench_browser(seconds, repeats):
             run.close()
             with contextlib.suppress(Exception):
                 context.close()
-    print(f"{'vertices':>9} | {'mixer fps':>9} | {'streamed fps':>12} {'kernel sends/s':>14} | "
-          f"{'scrub latency':>13} {'(max)':>7}")
+    print(f"{'vertices':>9} | {'mixer fps':>9} | {'streamed draws/s':>16} {'kernel sends/s':>14} "
+          f"{'streamed fps':>12} | {'scrub latency':>13} {'(max)':>7}")
     for nv, mf, sf, ks, lm, lx, _ in rows:
-        print(f"{nv:>9} | {mf:9.1f} | {sf:12.1f} {ks:14.1f} | {lm:11.0f}ms {lx:5.0f}ms")
-    print("(mixer: frames drawn per second while the timeline plays in the browser; streamed: frames drawn per "
-          "second while the kernel skins and sends positions and normals; scrub: one action.time per model)")
+        print(f"{nv:>9} | {mf:9.1f} | {sf:16.1f} {ks:14.1f} {min(sf, ks):12.1f} | {lm:11.0f}ms {lx:5.0f}ms")
+    print("(mixer fps: frames drawn per second while the timeline plays in the browser, each a new pose, the "
+          "kernel idle; streamed: the kernel skins each frame and sends positions and normals: new poses per "
+          "second are at most the sends; scrub: one action.time per model, kernel -> next draw)")
 
 
 def main(argv=None):
