@@ -219,3 +219,33 @@ def test_gif_preview_of_a_clip(tmp_path):
     path = write_gif(s, tmp_path / "wave.gif", fps=4, size=48)
     with Image.open(path) as im:
         assert im.is_animated and im.n_frames == int(round(clip.end_time * 4))
+
+
+def test_three_js_poses_the_glb_as_numpy_skinning_does(tmp_path):
+    """three.js (GLTFLoader, AnimationMixer, CPU skinning under node) against numpy LBS."""
+    from creator_nb.io.gltf import INFLUENCES
+    from creator_nb.motions import stick_figure
+    node = shutil.which("node")
+    if node is None:
+        pytest.skip("node is not installed, so three.js cannot pose the file")
+    if not (REPO / "node_modules" / "three").is_dir():
+        pytest.fail("the npm package three is missing: run `make install` (npm ci)")
+    m = stick_figure()
+    # the file keeps the four strongest influences per vertex (the GPU path): compare with those
+    idx = np.argsort(-m.W, axis=1)[:, :INFLUENCES]
+    W4 = np.zeros_like(m.W)
+    np.put_along_axis(W4, idx, np.take_along_axis(m.W, idx, 1), 1)
+    W4 /= W4.sum(axis=1, keepdims=True)
+    m.W = W4
+    s = Scene()
+    s.models = [m]
+    clip = builtin_motion("run", m.skeleton)
+    clip.target = m.name
+    s.clips = [clip]
+    path = export_glb(s, tmp_path / "run.glb")
+    for t in (0.0, 0.2, 0.45):
+        r = subprocess.run([node, str(REPO / "scripts" / "pose_glb_three.mjs"), str(path), "run", str(t)],
+                           capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0, r.stderr
+        U = np.array(json.loads(r.stdout)["vertices"])
+        assert np.abs(U - numpy_pose(m, clip, t)).max() < 1e-5 * np.ptp(m.V, axis=0).max()
