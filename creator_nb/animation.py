@@ -531,7 +531,7 @@ def two_endpoint_clip(end_position=(1.0, 0.0, 0.0), end_rotation=(0, 0, 0, 1), e
 
 
 def path_clip(path, duration=4.0, base=None, smooth=3, allow_loops=False, forward=(0, 0, 1),
-              n_keys=None, name="motion path", target="") -> Clip:
+              n_keys=None, name="motion path", target="", times=None) -> Clip:
     """A clip that moves a model along a motion path at constant speed, facing along it.
 
     CREATOR's motion path: the drawn path is smoothed by mid-point smoothing,
@@ -551,12 +551,27 @@ def path_clip(path, duration=4.0, base=None, smooth=3, allow_loops=False, forwar
         Mid-point smoothing passes.
     n_keys : int, optional
         Whole-model keys along the path (default: one per frame, at most 240).
+    times : (k,) array_like, optional
+        When each point of ``path`` was recorded (a CSV trajectory): the model
+        keeps that timing (how far along the path it is at each time) instead
+        of constant speed, and ``duration`` is the recording's.
 
     Returns
     -------
     Clip
     """
     from .algorithms import paths
+    recorded = None
+    if times is not None:
+        raw = np.asarray(path, dtype=float)
+        times = np.asarray(times, dtype=float).reshape(-1)
+        if len(times) != len(raw) or np.any(np.diff(times) <= 0) or not np.all(np.isfinite(times)):
+            raise AnimationError("a recorded path needs one increasing time per point.")
+        s_raw = paths.arc_length(raw)
+        if s_raw[-1] <= 0:
+            raise AnimationError("the motion path is a single point: the model would not move.")
+        recorded = (times - times[0], s_raw / s_raw[-1])
+        duration = float(times[-1] - times[0])
     # smoothing first: the hand's jitter makes tiny loops that are not the user's intent
     P = paths.midpoint_smooth(path, smooth)
     P = paths.check_path(P, allow_loops=allow_loops)
@@ -564,12 +579,15 @@ def path_clip(path, duration=4.0, base=None, smooth=3, allow_loops=False, forwar
         raise AnimationError(f"duration must be a positive number of seconds, got {duration!r}.")
     fps = base.fps if base is not None else 24.0
     n = n_keys or int(min(240, max(2, round(duration * fps) + 1)))
-    u = np.linspace(0.0, 1.0, n)
+    if recorded is None:
+        u = np.linspace(0.0, 1.0, n)
+    else:  # the fraction of the path reached at each key time, as recorded
+        u = np.interp(np.linspace(0.0, duration, n), *recorded)
     pos = paths.point_at(P, u)
     rot = paths.facing_quaternions(paths.tangent_at(P, u), forward=forward)
     c = Clip(name=name, target=target, fps=fps, duration=float(duration), loop=False)
     with c.hold_trait_notifications():
-        c.model_times = u * duration
+        c.model_times = np.linspace(0.0, duration, n)
         c.model_position = pos
         c.model_rotation = rot
         c.model_scale = np.ones((n, 3))
