@@ -205,8 +205,9 @@ class Clip(Stored):
         end = self.end_time
         if end <= 0:
             return np.zeros_like(t)
-        if self.loop:
-            return np.mod(t, end)
+        if self.loop:   # the end itself shows the last key; just after it, the clip starts again
+            m = np.mod(t, end)
+            return np.where((t > 0) & (m == 0), end, m)
         return np.clip(t, 0.0, end)
 
     def _require_keys(self):

@@ -78,10 +78,12 @@ class CreatorApp(W.VBox):
         controls = W.HBox([self.make_button, self.detail, self.inflation, self.thickness, self.holes,
                            self.example, self.file_name, self.save_button, self.open_upload],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
+        from .animate_panel import AnimatePanel
         from .timeline import Timeline
         self.timeline = Timeline(self.scene, self.viewport)   # animation: play, scrub, keys
+        self.animate_panel = AnimatePanel(self.scene, self.viewport, self.timeline)  # two endpoints, paths
         right = W.VBox([self.viewport] + ([self.region_picker] if self.region_picker else [])
-                       + [self.timeline])
+                       + [self.timeline, self.animate_panel])
         super().__init__([controls, self._panes(self.inputs, right),
                           W.HBox([self.progress, self.status_line], layout=W.Layout(align_items="center"))],
                          **kwargs)

@@ -1,0 +1,89 @@
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from creator_nb.motions import builtin_motion, stick_figure
+from creator_nb.scene import Scene
+from creator_nb.widgets.animate_panel import AnimatePanel
+from creator_nb.widgets.timeline import Timeline
+from creator_nb.widgets.viewport import Viewport
+
+
+@pytest.fixture
+def setup():
+    s = Scene()
+    m = stick_figure(height=1.6)
+    s.models = [m]
+    s.selection = 0
+    run = builtin_motion("run", m.skeleton)
+    run.target = m.name
+    s.clips = [run]
+    vp = Viewport(s)
+    tl = Timeline(s, vp)
+    return s, m, vp, tl, AnimatePanel(s, vp, tl)
+
+
+def test_animate_places_an_end_copy_the_user_moves(setup):
+    s, m, vp, tl, panel = setup
+    panel.handle({"type": "animate"})
+    clip = panel.clip
+    assert clip in s.clips and tl.clip is clip and panel.ghost is not None
+    assert np.allclose(clip.pivot, 0.5 * (m.V.min(0) + m.V.max(0)))
+    # the ghost shows the end point: the model's centre moved by the offset
+    assert np.allclose(np.asarray(panel.ghost.position), clip.node_transform(clip.end_time)[0])
+    panel.turn.value = 90
+    panel.grow.value = 2.0
+    end = clip.transform_points(m.V, clip.end_time)
+    centre = clip.transform_points(clip.pivot[None], clip.end_time)[0]
+    assert np.allclose(centre, clip.pivot + [panel.dx.value, 0, 0], atol=1e-9)
+    assert np.isclose(np.ptp(end[:, 1]), 2 * np.ptp(m.V[:, 1]))
+    # dragging the copy: its centre goes to the dropped point
+    target = clip.pivot + [0.3, 0.4, 0.0]
+    panel.handle({"type": "drag_end", "point": target})
+    assert np.allclose(clip.transform_points(clip.pivot[None], clip.end_time)[0], target)
+    assert np.isclose(panel.dy.value, 0.4)
+    # and through the ghost's drag controller, as the browser's pickers would
+    ctl = panel.ghost_drag
+    vp.mode.value = "edit"
+    ctl.handle({"type": "press", "object": panel.ghost, "point": tuple(target)})
+    ctl.handle({"type": "move", "object": ctl.plane, "point": tuple(target + [0.1, 0, 0])})
+    ctl.handle({"type": "release", "object": ctl.plane, "point": tuple(target + [0.1, 0, 0])})
+    assert np.allclose(clip.transform_points(clip.pivot[None], clip.end_time)[0], target + [0.1, 0, 0])
+
+
+def test_draw_a_path_on_the_ground_and_run_along_it(setup):
+    s, m, vp, tl, panel = setup
+    panel.handle({"type": "path_mode", "value": True})
+    assert panel.ground.visible and vp.mode.value == "edit"
+    ground = panel.ground.position[1]
+    assert np.isclose(ground, m.V[:, 1].min())
+    xs = np.linspace(-1.5, 1.5, 30)
+    pts = [(x, ground, 0.4 * np.sin(2 * x) + 0.01 * (-1) ** i) for i, x in enumerate(xs)]
+    panel.handle({"type": "down", "point": pts[0]})
+    for p in pts[1:-1]:
+        panel.handle({"type": "move", "point": p})
+    panel.handle({"type": "up", "point": pts[-1]})
+    clip = s.clips[-1]
+    assert clip.name.endswith("along a path") and tl.clip is clip
+    assert clip.n_keys > 0                                 # the run plays along the path
+    V0 = clip.transform_points(m.V, 0.0)
+    assert np.isclose(V0[:, 1].min(), m.V[:, 1].min())   # stays on the ground
+    c_end = clip.transform_points(m.V, clip.end_time - 1e-9).mean(0)
+    assert np.allclose(c_end[[0, 2]], [1.5, 0.4 * np.sin(3)], atol=0.05)
+    assert "Path:" in panel.status.value
+
+
+def test_a_path_with_a_loop_is_refused(setup):
+    s, m, vp, tl, panel = setup
+    n = len(s.clips)
+    panel.handle({"type": "path_mode", "value": True})
+    u = np.linspace(-0.8, np.pi + 0.8, 60)
+    pts = np.column_stack([np.sin(u), np.zeros_like(u), np.sin(u) * np.cos(u)])
+    panel.handle({"type": "down", "point": pts[0]})
+    for p in pts[1:]:
+        panel.handle({"type": "move", "point": p})
+    panel.handle({"type": "up", "point": pts[-1]})
+    assert len(s.clips) == n and "crosses itself" in panel.status.value
+    panel.handle({"type": "down", "point": (0, 0, 0)})
+    panel.handle({"type": "up", "point": (0, 0, 0)})
+    assert len(s.clips) == n and "single point" in panel.status.value
