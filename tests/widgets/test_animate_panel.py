@@ -1,6 +1,5 @@
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 
 from creator_nb.motions import builtin_motion, stick_figure
 from creator_nb.scene import Scene
