@@ -285,6 +285,9 @@ def read_bvh(path) -> Motion:
 def write_bvh(motion: Motion, path, order="ZYX", precision=6):
     """Write a motion as BVH, atomically.
 
+    BVH nests joints, so the file lists them depth-first from the root (the
+    motion's own order when it is already depth-first, as read from BVH).
+
     Parameters
     ----------
     motion : Motion

@@ -152,3 +152,24 @@ def test_write_bvh_unwritable_leaves_nothing(tmp_path):
     with pytest.raises(CreatorError):
         write_bvh(m, target, order="XXY")
     assert target.read_text() == "old"
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(2, 9), st.integers(1, 6), st.sampled_from(["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]),
+       st.integers(0, 10_000))
+def test_any_hierarchy_and_order_round_trips(tmp_path_factory, k, n, order, seed):
+    rng = np.random.default_rng(seed)
+    parents = [-1] + [int(rng.integers(0, j)) for j in range(1, k)]     # parents before children
+    offsets = rng.normal(size=(k, 3))
+    rots = Rotation.random(n * k, random_state=seed).as_quat().reshape(n, k, 4)
+    m = Motion([f"j{i}" for i in range(k)], parents, offsets, 1 / 30, rots, rng.normal(size=(n, 3)))
+    back = read_bvh(write_bvh(m, tmp_path_factory.mktemp("bvh") / "m.bvh", order=order, precision=9))
+    # a BVH file nests joints depth-first: the same joints, maybe in another order
+    assert sorted(back.names) == sorted(m.names) and back.n_frames == n
+    idx = [back.index(name) for name in m.names]
+    assert [back.names[back.parents[i]] if back.parents[i] >= 0 else None for i in idx] == \
+        [m.names[p] if p >= 0 else None for p in parents]
+    assert np.allclose(back.world_positions()[:, idx], m.world_positions(), atol=1e-6)
