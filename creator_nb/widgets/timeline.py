@@ -34,7 +34,7 @@ __all__ = ["Timeline", "KEYING_LENGTH"]
 KEYING_LENGTH = 2.5
 
 _EVENTS = ("play", "pause", "toggle", "scrub", "loop", "fps", "clip", "set_key", "delete_key",
-           "record", "step")
+           "record", "step", "slot", "key_step")
 
 
 class Timeline(W.VBox):
@@ -76,6 +76,12 @@ class Timeline(W.VBox):
         self.record_button = W.ToggleButton(value=False, description="record", icon="circle",
                                             layout=W.Layout(width="90px"),
                                             tooltip="While on, every joint drag becomes a key at the current time")
+        # CREATOR's key positions: one button per slot; a filled dot marks a slot with a key
+        self.slots = W.ToggleButtons(options=[], value=None, style={"button_width": "34px"},
+                                     tooltips=[], layout=W.Layout(width="auto"))
+        self.slots.add_class("creator-timeline-slots")
+        self.slots.observe(lambda c: self._setting or c["new"] is None
+                           or self.handle({"type": "slot", "value": c["new"]}), "value")
         self.time_label = W.HTML()
         self.markers = W.HTML()
         self.status = W.HTML()
@@ -99,7 +105,8 @@ class Timeline(W.VBox):
                      layout=W.Layout(align_items="center"))
         keys = W.HBox([self.clip_menu, self.set_key_button, self.delete_key_button, self.record_button,
                        self.fps], layout=W.Layout(flex_flow="row wrap", align_items="center"))
-        super().__init__([bar, self.markers, keys, self.status], **kwargs)
+        super().__init__([bar, W.HBox([self.slots, self.markers], layout=W.Layout(align_items="center")),
+                          keys, self.status], **kwargs)
         self.add_class("creator-timeline")
 
     # ------------------------------------------------------------ state
@@ -112,13 +119,17 @@ class Timeline(W.VBox):
 
     @property
     def length(self) -> float:
-        """Seconds the slider spans: the clip's duration, or room after the last key for more keys."""
+        """Seconds the slider spans: the clip's duration, else CREATOR's keying span (or the last key).
+
+        The span stays put while keys are added, so the key slots do not move;
+        set ``clip.duration`` for a longer clip.
+        """
         clip = self.clip
         if clip is None:
             return KEYING_LENGTH
         if clip.duration > 0:
             return float(clip.duration)
-        return max(KEYING_LENGTH, clip.end_time + 0.5)
+        return max(KEYING_LENGTH, clip.end_time)
 
     def targets(self, clip=None):
         """The scene's models the clip animates (its target, or every model with its joints)."""
@@ -143,8 +154,10 @@ class Timeline(W.VBox):
         """Route one front-end event: ``{"type": ..., "value": ...}``.
 
         Types: ``play``, ``pause``, ``toggle``, ``scrub`` (value: seconds),
-        ``step`` (value: frames), ``loop`` (bool), ``fps`` (int), ``clip``
-        (index), ``set_key``, ``delete_key``, ``record`` (bool).
+        ``step`` (value: frames), ``slot`` (value: key slot index),
+        ``key_step`` (value: +1 / -1, to the next / previous key), ``loop``
+        (bool), ``fps`` (int), ``clip`` (index), ``set_key``, ``delete_key``,
+        ``record`` (bool).
         """
         kind = event.get("type")
         if kind not in _EVENTS:
@@ -160,6 +173,14 @@ class Timeline(W.VBox):
                 self.seek(float(event["value"]))
             elif kind == "step":
                 self.seek(self.scene.current_time + int(event.get("value", 1)) / self.scene.fps)
+            elif kind == "slot":
+                self.seek(float(self.slot_times()[int(event["value"])]))
+            elif kind == "key_step":
+                keys = self.key_times()
+                t, d = self.scene.current_time, int(event.get("value", 1))
+                ahead = keys[keys > t + 1e-9] if d > 0 else keys[keys < t - 1e-9]
+                if ahead.size:
+                    self.seek(float(ahead[0] if d > 0 else ahead[-1]))
             elif kind == "loop":
                 if self.clip is not None:
                     self.clip.loop = bool(event["value"])
@@ -205,6 +226,7 @@ class Timeline(W.VBox):
             finally:
                 self._setting = False
         self._label()
+        self._refresh_slots()
         if not self.playing:
             self.apply(t)
 
@@ -500,6 +522,22 @@ class Timeline(W.VBox):
             self._setting = False
         self._label()
         self.markers.value = self._markers_svg()
+        self._refresh_slots()
+
+    def _refresh_slots(self):
+        times, keys = self.slot_times(), self.key_times()
+        half = 0.5 / self.scene.fps
+        filled = [bool(np.any(np.abs(keys - t) <= half)) for t in times]
+        opts = [(("\u25cf " if f else "") + str(i + 1), i) for i, f in enumerate(filled)]
+        here = [i for i, t in enumerate(times) if abs(t - self.scene.current_time) <= half]
+        self._setting = True
+        try:
+            if list(self.slots.options) != opts:
+                self.slots.options = opts
+                self.slots.tooltips = [f"key slot {i + 1}: {t:.2f} s" for i, t in enumerate(times)]
+            self.slots.value = here[0] if here else None
+        finally:
+            self._setting = False
 
     def _label(self):
         clip = self.clip
@@ -507,6 +545,12 @@ class Timeline(W.VBox):
         t = self.scene.current_time
         self.time_label.value = (f"<span class='creator-timeline-time'>{t:.2f} s / {end:.2f} s &nbsp; "
                                  f"frame {self.scene.current_frame}</span>")
+
+    def slot_times(self) -> np.ndarray:
+        """Times of CREATOR's key slots (six by default), spread over the slider, on the frame grid."""
+        clip = self.clip
+        n = clip.slots if clip is not None else 6
+        return np.round(np.linspace(0.0, self.length, n) * self.scene.fps) / self.scene.fps
 
     def key_times(self) -> np.ndarray:
         """Times of the markers shown (bone and whole-model keys of the current clip)."""

@@ -154,3 +154,30 @@ def test_play_without_keys_says_so():
     assert not t.playing and "no clip" in t.status.value
     with pytest.raises(ValueError):
         t.handle({"type": "dance"})
+
+
+def test_creator_key_slots():
+    s = Scene()
+    m = stick_figure()
+    s.models = [m]
+    s.selection = 0
+    t = Timeline(s)
+    assert len(t.slots.options) == 6
+    times = t.slot_times()
+    assert times[0] == 0 and np.isclose(times[-1], t.length)
+    t.handle({"type": "slot", "value": 2})
+    assert np.isclose(s.current_time, times[2]) and t.slots.value == 2
+    t.handle({"type": "set_key"})
+    t.handle({"type": "slot", "value": 4})
+    t.handle({"type": "set_key"})
+    labels = [label for label, _ in t.slots.options]
+    assert labels[2].startswith("\u25cf") and labels[4].startswith("\u25cf") and not labels[0].startswith("\u25cf")
+    t.handle({"type": "slot", "value": 0})
+    t.handle({"type": "key_step", "value": 1})
+    assert np.isclose(s.current_time, times[2])
+    t.handle({"type": "key_step", "value": 1})
+    assert np.isclose(s.current_time, s.clips[0].times[-1])
+    t.handle({"type": "key_step", "value": -1})
+    assert np.isclose(s.current_time, times[2])
+    t.slots.value = 5                                     # the user presses slot 6
+    assert np.isclose(s.current_time, t.slot_times()[5])
