@@ -77,7 +77,7 @@ class Timeline(W.VBox):
                                             layout=W.Layout(width="90px"),
                                             tooltip="While on, every joint drag becomes a key at the current time")
         # CREATOR's key positions: one button per slot; a filled dot marks a slot with a key
-        self.slots = W.ToggleButtons(options=[], value=None, style={"button_width": "34px"},
+        self.slots = W.ToggleButtons(options=[], value=None, style={"button_width": "50px"},
                                      tooltips=[], layout=W.Layout(width="auto"))
         self.slots.add_class("creator-timeline-slots")
         self.slots.observe(lambda c: self._setting or c["new"] is None
