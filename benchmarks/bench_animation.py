@@ -56,13 +56,13 @@ def _median_time(fn, repeats):
     return statistics.median(ts), out
 
 
-def bench_kernel(repeats):
+def bench_kernel(repeats, details=None):
     print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"load average {' '.join(f'{x:.1f}' for x in os.getloadavg())}; python {platform.python_version()}")
     print(f"{'vertices':>9} {'clip':>5} {'keys':>5} | {'GLB export':>10} {'GLB size':>9} | "
           f"{'trimesh GLB':>11} {'size':>8} | {'LBS/frame':>9} {'bake 1st':>8} {'bake again':>10}")
     tmp = Path(tempfile.mkdtemp())
-    for n, detail in DETAILS.items():
+    for n, detail in (details or DETAILS).items():
         m = stick_figure(detail=detail)
         for name in ("run", "jump"):
             clip = builtin_motion(name, m.skeleton)
