@@ -99,6 +99,7 @@ class Timeline(W.VBox):
         scene.observe(self._on_time, "current_time")
         scene.observe(self._on_fps, "fps")
         scene.observe(self._on_clips, "clips")
+        scene.observe(self._on_models, "models")
         self._watched_models = []
         self._on_clips()
         bar = W.HBox([self.play_button, self.loop, self.slider, self.time_label],
@@ -379,7 +380,15 @@ class Timeline(W.VBox):
 
     # ------------------------------------------------------------ browser playback
     def _browser_ready(self) -> bool:
-        return bool(self._actions)
+        """Whether the browser plays the clip: actions exist and still drive the shown meshes."""
+        if not self._actions:
+            return False
+        shown = {id(m): self.viewport.mesh_of(m) for m in self.targets()} if self.viewport else {}
+        if any(shown.get(key) is not entry[3] for key, entry in self._actions.items()):
+            # a model was rebuilt (re-rigged, new topology) or removed: start again on the new meshes
+            self._stop_browser()
+            return False
+        return True
 
     def _tracks(self, model, clip, mesh):
         tracks = []
@@ -506,6 +515,10 @@ class Timeline(W.VBox):
             self._setting = False
         self._refresh()
 
+    def _on_models(self, change=None):
+        self._stop_browser()
+        self._on_clips()
+
     def _on_clip_edit(self, change=None):
         self._refresh()
 
@@ -574,6 +587,7 @@ class Timeline(W.VBox):
         self.scene.unobserve(self._on_time, "current_time")
         self.scene.unobserve(self._on_fps, "fps")
         self.scene.unobserve(self._on_clips, "clips")
+        self.scene.unobserve(self._on_models, "models")
         for m in self._watched_models:
             m.unobserve(self._on_pose, "pose")
         super().close()

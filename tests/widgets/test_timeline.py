@@ -181,3 +181,19 @@ def test_creator_key_slots():
     assert np.isclose(s.current_time, times[2])
     t.slots.value = 5                                     # the user presses slot 6
     assert np.isclose(s.current_time, t.slot_times()[5])
+
+
+def test_rebuilt_or_new_models_are_followed(scene):
+    vp = Viewport(scene)
+    t = Timeline(scene, vp)
+    m, clip = scene.models[0], scene.clips[0]
+    t.handle({"type": "play"})
+    t.handle({"type": "pause"})
+    assert t._actions
+    m.W = m.W.copy()                         # re-weighting rebuilds the SkinnedMesh in the viewport
+    t.handle({"type": "scrub", "value": 0.4})
+    assert not t._actions and np.allclose(m.pose.rotations, clip.sample(0.4).rotations)
+    other = stick_figure(name="other")
+    scene.models = [m, other]                # a model added later is followed too
+    other.set_pose(clip.sample(0.1), undoable=False)
+    assert t._editing
