@@ -6,6 +6,7 @@ PORT ?= 8888
 
 install:
 	$(PYTHON) -m pip install --quiet -e ".[test]"
+	if command -v npm >/dev/null; then npm ci --no-audit --no-fund --silent; fi
 
 install-app:
 	$(PYTHON) -m pip install --quiet -e ".[app]"
@@ -22,6 +23,7 @@ voila: install-app
 ## Every test: unit, property, widget, notebooks (nbval) and the browser end-to-end tests.
 test: install
 	bash scripts/ensure_chromium.sh
+	bash scripts/ensure_node.sh
 	$(PYTHON) -m pytest --nbval-lax -p no:cacheprovider --junitxml=artifacts/test-results.xml
 
 ## Without the browser tests.

@@ -28,6 +28,9 @@ __all__ = [
     "RenderError",
     "RigError",
     "RigWarning",
+    "AnimationError",
+    "MotionFileError",
+    "ExportError",
 ]
 
 
@@ -131,6 +134,18 @@ class RigError(CreatorError, TraitError):
 
 class RigWarning(UserWarning):
     """Rigging went ahead but something deserves a look (a joint outside the model, an unreached island)."""
+
+
+class AnimationError(CreatorError):
+    """A clip, key, motion or motion path is not usable (no keys, a path with a loop...)."""
+
+
+class MotionFileError(AnimationError):
+    """A motion file (BVH, CSV trajectory, retarget config) cannot be read; names the line."""
+
+
+class ExportError(CreatorError):
+    """A scene cannot be exported (unwritable place, nothing to export)."""
 
 
 class RenderError(CreatorError):
