@@ -6,6 +6,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import settings
+
+# CI runs every property test on the same examples (a red CI then always means the code, never
+# the draw); a developer's run explores new ones. HYPOTHESIS_PROFILE=ci reproduces CI's choice.
+settings.register_profile("ci", derandomize=True, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "default"))
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED_DATA = Path(os.environ.get("CREATOR_NB_SHARED_DATA", REPO / ".." / "shared" / "data")).resolve()

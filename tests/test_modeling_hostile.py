@@ -9,7 +9,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from shapely.geometry import Polygon
 from shapely.ops import unary_union
 
-from creator_nb.errors import CreatorError, ImageError, InvalidStrokeError, OptionError
+from creator_nb.errors import CreatorError, ImageError, InvalidStrokeError, OpenStrokeError, OptionError
 from creator_nb.modeling import LIMITS, MAX_TEXTURE, Frame, from_strokes, model_from_loops
 from creator_nb.scene import Stroke
 from tests.conftest import circle
@@ -201,5 +201,9 @@ def test_junk_options_give_an_option_error_or_a_closed_model(options):
         m = from_strokes([circle(n=60)], **options)
     except OptionError as err:
         assert err.argument in options
+        return
+    except OpenStrokeError:
+        # the circle's samples stop 10 px short of closing: without a closing tolerance it is open
+        assert options.get("close_tolerance", 1) < 0.1
         return
     check_closed_manifold(m)
