@@ -21,6 +21,7 @@ __all__ = [
     "ImageError",
     "SegmentationError",
     "StudyDataError",
+    "PhotoARError",
 ]
 
 
@@ -95,3 +96,8 @@ class SegmentationError(CreatorError):
 
 class StudyDataError(CreatorError):
     """Questionnaire data is invalid (names the rows and columns at fault)."""
+
+
+class PhotoARError(CreatorError):
+    """A photo cannot be used to place models in it: no depth, no plane, bad clicks, a
+    depth map of another size, or a placement behind the camera or off the plane."""
