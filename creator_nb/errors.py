@@ -112,3 +112,5 @@ class InvalidModelError(CreatorError, TraitError):
 class PhotoARError(CreatorError):
     """A photo cannot be used to place models in it: no depth, no plane, bad clicks, a
     depth map of another size, or a placement behind the camera or off the plane."""
+class RenderError(CreatorError):
+    """A static picture of models cannot be made with the options given."""

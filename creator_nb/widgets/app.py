@@ -2,10 +2,10 @@
 from __future__ import annotations
 
 import html
+import logging
 import os
 import tempfile
 import time
-import traceback
 
 import ipywidgets as W
 
@@ -17,6 +17,10 @@ from .sketch_canvas import SketchCanvas
 from .viewport import Viewport
 
 __all__ = ["CreatorApp", "DETAIL_LEVELS"]
+
+#: Unexpected errors (bugs, not bad input) go here with their traceback, for bug reports;
+#: the user sees a friendly status line. A child of the package logger "creator_nb".
+log = logging.getLogger(__name__)
 
 #: The detail menu: label -> approximate vertex count of the model.
 DETAIL_LEVELS = {"coarse (1k)": 1000, "normal (3k)": 3000, "fine (10k)": 10000, "very fine (50k)": 50000}
@@ -74,10 +78,41 @@ class CreatorApp(W.VBox):
                            self.example, self.file_name, self.save_button, self.open_upload],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
         right = W.VBox([self.viewport] + ([self.region_picker] if self.region_picker else []))
-        super().__init__([controls, W.HBox([self.inputs, right]),
+        super().__init__([controls, self._panes(self.inputs, right),
                           W.HBox([self.progress, self.status_line], layout=W.Layout(align_items="center"))],
                          **kwargs)
         self.add_class("creator-app")
+
+    # -- layout ----------------------------------------------------------------
+    #: Below this width (px) of the drawing pane, the 3-D view moves under the drawing.
+    SIDE_BY_SIDE_WIDTH = 420
+    #: The drawing pane never gets narrower than this (px).
+    MIN_SKETCH_WIDTH = 300
+    #: Tab borders and padding around the drawing (px).
+    TAB_CHROME = 34
+    #: The drawing's toolbar on one row (px); the pane grows to this where there is room.
+    TOOLBAR_WIDTH = 650
+
+    def _panes(self, left: W.Widget, right: W.Widget) -> W.Box:
+        """The input tabs and the 3-D view side by side where the cell is wide enough, else stacked.
+
+        The drawing canvas scales down with its pane (ipycanvas maps pointer
+        positions back to canvas pixels, so strokes land where they are drawn);
+        the 3-D view keeps its size and moves under the drawing when both do not
+        fit, so nothing is cut off in a narrow notebook cell or in Voila.
+        """
+        w = self.scene.canvas_width
+        canvas = self.sketch.canvas.layout
+        canvas.width, canvas.height, canvas.max_width = "100%", "auto", f"{w}px"
+        left.layout = W.Layout(flex=f"1 1 {min(w + self.TAB_CHROME, self.SIDE_BY_SIDE_WIDTH)}px",
+                               min_width=f"{self.MIN_SKETCH_WIDTH}px",
+                               max_width=f"{max(w, self.TOOLBAR_WIDTH) + self.TAB_CHROME}px",
+                               margin="0 12px 8px 0")
+        right.layout = W.Layout(flex="0 0 auto", max_width="100%", margin="0 0 8px 0")
+        panes = W.Box([left, right], layout=W.Layout(display="flex", flex_flow="row wrap",
+                                                      align_items="flex-start", width="100%"))
+        panes.add_class("creator-panes")
+        return panes
 
     @classmethod
     def with_example(cls, name: str = "bear", make: bool = False) -> "CreatorApp":
@@ -140,6 +175,11 @@ class CreatorApp(W.VBox):
         except CreatorError as exc:
             self._set_status("⚠ " + html.escape(exc.user_message()), "error")
             return False
+        except Exception as exc:  # a bug: log it, keep the UI friendly
+            log.exception("Saving the scene to %r failed unexpectedly", str(path))
+            self._set_status(f"⚠ Something went wrong while saving ({html.escape(type(exc).__name__)}). "
+                             "Your work is still here; try another file name.", "error")
+            return False
         self._set_status(f"Saved the scene to {html.escape(str(written))}.", "ok")
         return True
 
@@ -150,6 +190,11 @@ class CreatorApp(W.VBox):
             loaded = Scene.load(path)
         except CreatorError as exc:
             self._set_status("⚠ " + html.escape(exc.user_message()), "error")
+            return False
+        except Exception as exc:  # a bug: log it, keep the UI friendly
+            log.exception("Opening the scene file %r failed unexpectedly", str(path))
+            self._set_status(f"⚠ Something went wrong while opening the file ({html.escape(type(exc).__name__)}). "
+                             "Your drawing is kept.", "error")
             return False
         self.scene.replace_with(loaded)
         self._set_status(f"Opened {html.escape(str(path))}: {len(loaded.strokes)} strokes, "
@@ -196,8 +241,10 @@ class CreatorApp(W.VBox):
             self._set_status("⚠ " + html.escape(exc.user_message()), "error")
             self.sketch.mark(exc.where)   # circle the place the error points at
             return False
-        except Exception as exc:  # never a traceback in the UI; keep it for a bug report
-            self._last_traceback = traceback.format_exc()
+        except Exception as exc:  # never a traceback in the UI; log it for a bug report
+            log.exception("Make 3D failed unexpectedly on %d strokes (detail %r, shape %r, thickness %s)",
+                          len(self.scene.strokes), self.detail.value, self.inflation.value,
+                          self.thickness.value)
             self._set_status("⚠ Something went wrong while making the model "
                              f"({html.escape(type(exc).__name__)}). Your drawing is kept; "
                              "try redrawing the outline.", "error")
