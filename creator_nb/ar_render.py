@@ -1,0 +1,175 @@
+"""Pictures of models placed in a photo: the photo, contact shadows, the models, real occluders.
+
+A still of what the AR view shows (for notebooks, figures and the PNG export), composited in
+numpy: the models are drawn by :func:`creator_nb.render.render_models` with the photo's camera
+(position and orientation from the plane's pose, vertical field of view from ``fy``), the
+photo is darkened under each model by a soft contact shadow, and, where the photo has depth,
+the depth-only mesh of :func:`creator_nb.algorithms.occluder.depth_mesh` hides the parts of the
+models behind real objects (CREATOR, Fig. 9 bottom).
+
+Limits: the renderer's camera has a centred principal point and square pixels, as three.js
+r97's; photos whose intrinsics differ by more than half a pixel are refused with a hint (crop
+or resample them), rather than drawn misaligned.
+"""
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from .algorithms import camera as cam
+from .algorithms.occluder import depth_mesh, shadow_factor
+from .errors import PhotoARError
+
+__all__ = ["photo_camera", "instance_models", "compose", "plane_overlay", "SHADOW_STRENGTH"]
+
+#: Darkening at the centre of a contact shadow.
+SHADOW_STRENGTH = 0.55
+#: Footprint half-size multiplier of the shadow disc.
+SHADOW_SPREAD = 1.6
+
+
+def photo_camera(plane):
+    """The :class:`creator_nb.view_setup.Camera` of an :class:`~creator_nb.placement.ARPlane`'s photo."""
+    from .view_setup import Camera
+
+    w, h = plane.size
+    c = cam.three_camera(plane.K, w, h)
+    if not c["exact"] or abs(plane.K[0, 0] - plane.K[1, 1]) > 1e-6 * plane.K[0, 0]:
+        raise PhotoARError(
+            f"The photo's principal point is {np.round(c['offset_px'], 1).tolist()} px off its centre "
+            "(or its pixels are not square); pictures would be misaligned.",
+            hint="Crop the photo so that the principal point is at its centre.")
+    T = plane.camera_pose
+    pos = T[:3, 3]
+    return Camera(position=tuple(pos), target=tuple(pos - T[:3, 2]), up=tuple(T[:3, 1]),
+                  fov=c["fov"], near=0.01, far=1000.0)
+
+
+def instance_models(ar, models):
+    """One light model-like object per placement, in world coordinates (the renderer's input).
+
+    Copies share their model's faces, UVs and texture arrays (not duplicated)."""
+    out = []
+    for i, p in enumerate(ar.placements):
+        if not 0 <= p.model < len(models):
+            raise PhotoARError(f"Placed model {i} refers to model {p.model}, but the scene has {len(models)}.",
+                               hint="Remove that placement or add the model back.")
+        m = models[p.model]
+        out.append(SimpleNamespace(V=p.world_vertices(m.V), F=m.F, UV=m.UV, texture=m.texture,
+                                   meta=dict(getattr(m, "meta", None) or {}), name=getattr(m, "name", "")))
+    return out
+
+
+def _plane_hits(plane):
+    """World points ``(H, W, 3)`` where each pixel's ray meets the plane (NaN above the horizon)
+    and their depths ``(H, W)``."""
+    w, h = plane.size
+    R = cam.pixel_rays(plane.K, w, h)  # z = -1: t is the depth
+    T = plane.camera_pose
+    d = R @ T[:3, :3].T
+    o = T[:3, 3]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = -o[1] / d[..., 1]
+    t[~(t > 0)] = np.nan
+    return o + t[..., None] * d, t
+
+
+def plane_overlay(plane, rgb=None, *, spacing=None, color=(0.35, 0.85, 1.0), opacity=0.55):
+    """The photo with the plane's supporting rectangle drawn as a grid (MagicToon's grid plane).
+
+    ``spacing`` defaults to a tenth of the rectangle's longer side. Returns ``(H, W, 3)`` uint8."""
+    img = (plane.photo[..., :3] if rgb is None else rgb).astype(np.float64) / 255.0
+    X, t = _plane_hits(plane)
+    c = plane.corners
+    e1, e2 = c[1] - c[0], c[3] - c[0]
+    L1, L2 = np.linalg.norm(e1), np.linalg.norm(e2)
+    spacing = spacing or max(L1, L2) / 10
+    rel = np.nan_to_num(X - c[0])
+    s1, s2 = rel @ (e1 / L1), rel @ (e2 / L2)
+    inside = np.isfinite(t) & (s1 >= 0) & (s1 <= L1) & (s2 >= 0) & (s2 <= L2)
+    if plane.depth is not None:  # real things in front of the plane hide it
+        inside &= ~((plane.depth > 0) & (plane.depth < np.nan_to_num(t, nan=np.inf) * 0.97))
+    # half a line width in metres: about one pixel's footprint
+    foot = np.nan_to_num(t) / plane.K[0, 0] * 1.2
+    on = (np.minimum(np.abs((s1 + spacing / 2) % spacing - spacing / 2),
+                     np.abs((s2 + spacing / 2) % spacing - spacing / 2)) < foot) | \
+         (np.minimum.reduce([s1, L1 - s1, s2, L2 - s2]) < 2 * foot)
+    a = np.where(inside, 0.12, 0.0) + np.where(inside & on, opacity, 0.0)
+    out = img * (1 - a[..., None]) + np.asarray(color) * a[..., None]
+    return np.round(np.clip(out, 0, 1) * 255).astype(np.uint8)
+
+
+def compose(ar, models, *, occlusion=True, shadows=True, grid=False, supersample=2, step=2,
+            background=None, occluder_margin=0.0):
+    """The photo with the placed models, as the AR view shows it.
+
+    Parameters
+    ----------
+    ar : ARScene
+    models : list of Model
+        ``scene.models`` (placements refer to them by index).
+    occlusion : bool
+        Hide model parts behind real objects (needs the photo's depth map; ignored without).
+    shadows : bool
+        Soft contact shadows under the models.
+    grid : bool
+        Draw the plane as a grid.
+    supersample, step : int
+        Renderer supersampling; occluder grid spacing in pixels.
+    background : (H, W, 3) uint8, optional
+        Draw over this instead of the photo.
+    occluder_margin : float
+        Metres the occluder is pushed back along the view rays (0: exact depth).
+
+    Returns
+    -------
+    (H, W, 3) uint8
+    """
+    from .render import render_models
+    from .view_setup import AMBIENT_ONLY
+
+    plane = ar._need_plane()
+    w, h = plane.size
+    camera = photo_camera(plane)
+    img = (plane.photo[..., :3] if background is None else background).astype(np.float64) / 255.0
+    if grid:
+        img = plane_overlay(plane, np.round(img * 255).astype(np.uint8)).astype(np.float64) / 255.0
+    inst = instance_models(ar, models)
+    if not inst:
+        return np.round(img * 255).astype(np.uint8)
+    if shadows:
+        X, t = _plane_hits(plane)
+        centres, radii = [], []
+        for m in inst:
+            lo, hi = m.V[:, [0, 2]].min(axis=0), m.V[:, [0, 2]].max(axis=0)
+            centres.append((lo + hi) / 2)
+            radii.append(np.maximum((hi - lo) / 2 * SHADOW_SPREAD, 1e-3))
+        ok = np.isfinite(t)
+        if plane.depth is not None:
+            ok &= ~((plane.depth > 0) & (plane.depth < np.nan_to_num(t, nan=np.inf) * 0.97))
+        light = np.ones((h, w))
+        light[ok] = shadow_factor(X[ok][:, [0, 2]], centres, radii, strength=SHADOW_STRENGTH, softness=0.5)
+        img = img * light[..., None]
+    rgba = render_models(inst, width=w, height=h, camera=camera, background=None, supersample=supersample).astype(np.float64) / 255.0
+    alpha = rgba[..., 3]
+    if occlusion and plane.depth is not None and alpha.any():
+        # depth-only mesh near the models' pixels, in the world, drawn black; the models white
+        ys, xs = np.nonzero(alpha > 0)
+        pad = 4 * step
+        box = np.zeros((h, w), bool)
+        box[max(ys.min() - pad, 0):ys.max() + pad + 1, max(xs.min() - pad, 0):xs.max() + pad + 1] = True
+        far = max(float(np.max(-plane.to_camera(m.V)[:, 2])) for m in inst)
+        Vc, Fo = depth_mesh(np.where(box, plane.depth, 0.0), plane.K, step=step, max_depth=far)
+        if len(Fo):
+            if occluder_margin:
+                Vc = Vc * (1 + occluder_margin / np.maximum(np.linalg.norm(Vc, axis=1, keepdims=True), 1e-9))
+            Vw = Vc @ plane.camera_pose[:3, :3].T + plane.camera_pose[:3, 3]
+            occ = SimpleNamespace(V=Vw, F=Fo, UV=None, texture=None, meta={})
+            colors = [np.ones((len(m.V), 3)) for m in inst] + [np.zeros((len(Vw), 3))]
+            vis = render_models(inst + [occ], width=w, height=h, camera=camera, background=None,
+                                supersample=supersample, lights=AMBIENT_ONLY, vertex_colors=colors,
+                                cull=False).astype(np.float64) / 255.0
+            alpha = alpha * vis[..., 0]
+    out = img * (1 - alpha[..., None]) + rgba[..., :3] * alpha[..., None]
+    return np.round(np.clip(out, 0, 1) * 255).astype(np.uint8)
