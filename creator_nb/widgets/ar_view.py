@@ -1,0 +1,300 @@
+"""The AR view: the scene's models standing in a photo (pythreejs), placed by clicking on its plane.
+
+A view of ``scene.ar`` (:class:`creator_nb.placement.ARScene`):
+
+* the photo on a camera-facing plane (a child of the camera at distance ``D``, sized
+  ``D W / fx`` by ``D H / fy``, shifted for the principal point, no depth test, drawn first);
+  three r97's ``Scene.background`` takes only a colour;
+* the camera from the intrinsics (vertical fov from ``fy``, aspect ``(W/H)(fy/fx)``) at the
+  photo's pose; no orbiting: the photo fixes the view;
+* the plane as a grid; a depth-only mesh of the depth map (``colorWrite`` off, drawn before the
+  models) that hides the parts of models behind real objects; a soft contact-shadow disc under
+  each model (a white-multiplied texture, no shadow map needed);
+* one mesh per placement sharing its model's geometry and material: copies are instances;
+* a click on the photo places the selected model where the pixel's ray meets the plane (moves it
+  if it is placed), a double click places a copy (MagicToon, Fig. 6c); the sliders turn and scale
+  the selected placement about the plane's normal.
+
+Browser events reach :meth:`ARView.handle_event` as one payload (``{"type": "click" | "dblclick",
+"pixel": (u, v)}``), so tests drive the view without a browser.
+"""
+from __future__ import annotations
+
+import ipywidgets as W
+import numpy as np
+import pythreejs as p3
+
+from ..algorithms import camera as cam
+from ..algorithms.occluder import depth_mesh, shadow_disc
+from ..errors import CreatorError, PhotoARError
+from ..placement import ARScene, model_base
+from ..scene import Scene
+from .viewport import model_geometry, _texture
+
+__all__ = ["ARView", "PHOTO_DISTANCE"]
+
+#: Distance of the photo plane from the camera, as a fraction of the far plane.
+PHOTO_DISTANCE = 0.9
+
+
+class ARView(W.VBox):
+    """Models placed in the scene's AR photo.
+
+    Parameters
+    ----------
+    scene : Scene
+        Its ``ar`` holds the photo, plane and placements (set one with :meth:`set_ar`).
+    width : int
+        Pixels; the height follows the photo's aspect.
+    occlusion, shadows, grid : bool
+        Initial state of the toggles.
+    """
+
+    def __init__(self, scene: Scene | None = None, width: int = 560, *, occlusion=True, shadows=True,
+                 grid=True, **kwargs):
+        self.scene = scene if scene is not None else Scene()
+        self.width = int(width)
+        self.status = W.HTML("")
+        self.occlusion = W.ToggleButton(value=occlusion, description="Occlusion", tooltip="Hide model parts behind real objects")
+        self.shadows = W.ToggleButton(value=shadows, description="Shadows")
+        self.grid = W.ToggleButton(value=grid, description="Grid")
+        self.yaw = W.FloatSlider(value=0.0, min=-180, max=180, step=5, description="Turn", continuous_update=False)
+        self.size = W.FloatLogSlider(value=1.0, base=2, min=-3, max=3, step=0.1, description="Size", continuous_update=False)
+        self.remove = W.Button(description="Remove", tooltip="Remove the selected placed model")
+        self.camera = p3.PerspectiveCamera(position=[0, 1, 0], fov=50, aspect=4 / 3, near=0.01, far=100.0)
+        self.root = p3.Group()
+        self.three = p3.Scene(children=[self.root, self.camera, p3.AmbientLight(intensity=0.6),
+                                        p3.DirectionalLight(position=[1, 3, 2], intensity=0.6)],
+                              background="#202020")
+        self.renderer = p3.Renderer(camera=self.camera, scene=self.three, controls=[], width=self.width,
+                                    height=int(self.width * 3 / 4), antialias=True)
+        self.renderer.add_class("creator-ar-view")
+        self._photo = None
+        self._pickers = []
+        self._geometries = {}  # id(model) -> (geometry, material): shared by its instances
+        self._syncing = False
+        for t in (self.occlusion, self.shadows, self.grid):
+            t.observe(lambda ch: self._rebuild(), "value")
+        self.yaw.observe(self._on_yaw, "value")
+        self.size.observe(self._on_size, "value")
+        self.remove.on_click(lambda b: self._remove_selected())
+        bar = W.HBox([self.occlusion, self.shadows, self.grid, self.remove])
+        super().__init__([bar, W.HBox([self.yaw, self.size]), self.renderer, self.status], **kwargs)
+        self.scene.observe(self._on_ar, "ar")
+        self._on_ar()
+
+    # -- scene binding --------------------------------------------------------
+    @property
+    def ar(self) -> ARScene | None:
+        return self.scene.ar
+
+    def set_ar(self, ar: ARScene) -> None:
+        """Show another photo/plane (and its placements)."""
+        self.scene.ar = ar
+
+    def _on_ar(self, change=None):
+        if change is not None and change["old"] is not None:
+            change["old"].unobserve(self._on_placements, "placements")
+            change["old"].unobserve(self._on_selected, "selected")
+        if self.ar is not None:
+            self.ar.observe(self._on_placements, "placements")
+            self.ar.observe(self._on_selected, "selected")
+        self._setup_photo()
+        self._rebuild()
+
+    def _on_placements(self, change=None):
+        self._rebuild()
+
+    def _on_selected(self, change=None):
+        p = self._selected()
+        if p is None:
+            return
+        self._syncing = True
+        try:
+            self.yaw.value = float(np.degrees(p.yaw))
+            base = self.ar.default_scale(self._model_of(p).V)
+            self.size.value = float(np.clip(p.scale / base, 2 ** -3, 2 ** 3))
+        finally:
+            self._syncing = False
+
+    # -- the photo, camera and pickers ------------------------------------------
+    def _setup_photo(self):
+        plane = self.ar.plane if self.ar is not None else None
+        if plane is None:
+            self.camera.children = ()
+            self._photo = None
+            self.status.value = "Load a photo and find its plane to place models in it."
+            return
+        w, h = plane.size
+        c = cam.three_camera(plane.K, w, h, near=0.01, far=max(50.0, 20 * plane.camera_pose[1, 3]))
+        height = int(round(self.width * h / w))
+        self.renderer.height = height
+        pos, quat = cam.pose_to_position_quaternion(plane.camera_pose)
+        self.camera.fov, self.camera.aspect, self.camera.near, self.camera.far = c["fov"], c["aspect"], c["near"], c["far"]
+        self.camera.position, self.camera.quaternion = tuple(pos), tuple(quat)
+        D = PHOTO_DISTANCE * c["far"]
+        sx, sy = D * w / plane.K[0, 0], D * h / plane.K[1, 1]
+        tex = p3.DataTexture(data=np.ascontiguousarray(np.flipud(plane.photo)), format="RGBAFormat",
+                             type="UnsignedByteType", magFilter="LinearFilter", minFilter="LinearFilter",
+                             generateMipmaps=False)
+        photo = p3.Mesh(p3.PlaneBufferGeometry(width=sx, height=sy),
+                        p3.MeshBasicMaterial(map=tex, depthTest=False, depthWrite=False),
+                        position=[c["photo_shift"][0] * sx / 2, c["photo_shift"][1] * sy / 2, -D])
+        photo.renderOrder = -2
+        self._photo = photo
+        self.camera.children = (photo,)
+        self._photo_size = (sx, sy, c["photo_shift"])
+        # clicks on the photo plane give its uv, hence the pixel
+        self._pickers = [p3.Picker(controlling=photo, event=ev) for ev in ("click", "dblclick")]
+        for pk, ev in zip(self._pickers, ("click", "dblclick")):
+            pk.observe(lambda ch, ev=ev, pk=pk: self._on_pick(ev, pk), "uv")
+        self.renderer.controls = list(self._pickers)
+        if not c["exact"]:
+            self.status.value = (f"The photo's principal point is {np.round(c['offset_px'], 1).tolist()} px off centre: "
+                                 "the photo is shifted to match, leaving a thin border.")
+        else:
+            self.status.value = "Click on the plane to place the selected model; double-click for a copy."
+
+    def _on_pick(self, kind, picker):
+        uv = picker.uv
+        if uv is None or len(uv) < 2 or self.ar is None:
+            return
+        w, h = self.ar.plane.size
+        self.handle_event({"type": kind, "pixel": (uv[0] * w - 0.5, (1.0 - uv[1]) * h - 0.5)})
+
+    # -- events (one entry point; tests call it directly) -------------------------
+    def handle_event(self, event: dict):
+        """Handle ``{"type": "click" | "dblclick", "pixel": (u, v)}`` in photo pixels.
+
+        Returns the placement made or moved, or None when the event was refused (the status
+        line says why; nothing changes)."""
+        try:
+            if self.ar is None or self.ar.plane is None:
+                raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
+            model = self.scene.selected
+            if model is None:
+                raise PhotoARError("No model is selected.", hint="Make or select a model, then click on the plane.")
+            kind = event.get("type")
+            if kind not in ("click", "dblclick"):
+                return None
+            p = self.ar.click(event["pixel"], self.scene.selection, model.V, copy=(kind == "dblclick"))
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>"
+            return None
+        n = sum(q.model == self.scene.selection for q in self.ar.placements)
+        self.status.value = f"{model.name}: {n} placed" + (" (copy added)" if event.get("type") == "dblclick" else "")
+        return p
+
+    def _selected(self):
+        if self.ar is None or not 0 <= self.ar.selected < len(self.ar.placements):
+            return None
+        return self.ar.placements[self.ar.selected]
+
+    def _model_of(self, p):
+        return self.scene.models[p.model]
+
+    def _on_yaw(self, change):
+        p = self._selected()
+        if p is None or self._syncing:
+            return
+        self._apply(yaw=np.radians(change["new"]))
+
+    def _on_size(self, change):
+        p = self._selected()
+        if p is None or self._syncing:
+            return
+        self._apply(scale=self.ar.default_scale(self._model_of(p).V) * change["new"])
+
+    def _apply(self, **kw):
+        p = self._selected()
+        try:
+            self.ar.update(self.ar.selected, self._model_of(p).V, **kw)
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>"
+
+    def _remove_selected(self):
+        if self._selected() is not None:
+            self.ar.remove(self.ar.selected)
+
+    # -- the 3-D content ------------------------------------------------------------
+    def _shared(self, model):
+        key = id(model)
+        if key not in self._geometries:
+            mat = (p3.MeshLambertMaterial(map=_texture(model), side="DoubleSide")
+                   if model.texture is not None and model.UV is not None else p3.MeshLambertMaterial(color="#c8c8c8"))
+            self._geometries[key] = (model_geometry(model), mat)
+        return self._geometries[key]
+
+    def instance_meshes(self):
+        """The pythreejs meshes of the placements, in order (shared geometry per model)."""
+        return [c for c in self.root.children if getattr(c, "name", "").startswith("placement")]
+
+    def _rebuild(self):
+        ar = self.ar
+        if ar is None or ar.plane is None:
+            self.root.children = ()
+            return
+        plane = ar.plane
+        children = []
+        if self.grid.value:
+            children.append(self._grid_lines(plane))
+        if self.occlusion.value and plane.depth is not None:
+            children.append(self._occluder(plane))
+        disc = None
+        for i, p in enumerate(ar.placements):
+            if not 0 <= p.model < len(self.scene.models):
+                continue
+            model = self.scene.models[p.model]
+            geom, mat = self._shared(model)
+            M = p.matrix(model.V)
+            mesh = p3.Mesh(geom, mat, name=f"placement {i}", position=tuple(M[:3, 3]),
+                           quaternion=tuple(p.quaternion()), scale=(p.scale,) * 3)
+            children.append(mesh)
+            if self.shadows.value:
+                if disc is None:
+                    disc = p3.DataTexture(data=_shadow_rgba(), format="RGBAFormat", type="UnsignedByteType",
+                                          magFilter="LinearFilter", minFilter="LinearFilter")
+                Vw = p.world_vertices(model.V)
+                lo, hi = Vw[:, [0, 2]].min(axis=0), Vw[:, [0, 2]].max(axis=0)
+                r = np.maximum((hi - lo) / 2 * 1.6, 1e-3)
+                sh = p3.Mesh(p3.PlaneBufferGeometry(width=2 * r[0], height=2 * r[1]),
+                             p3.MeshBasicMaterial(map=disc, transparent=True, depthWrite=False, opacity=0.6),
+                             name=f"shadow {i}", position=((lo[0] + hi[0]) / 2, 0.002, (lo[1] + hi[1]) / 2),
+                             quaternion=(-np.sqrt(0.5), 0.0, 0.0, np.sqrt(0.5)))
+                children.append(sh)
+        self.root.children = tuple(children)
+
+    def _grid_lines(self, plane):
+        c = plane.grid
+        e1, e2 = c[1] - c[0], c[3] - c[0]
+        n1 = max(2, int(round(np.linalg.norm(e1) / (np.linalg.norm(plane.corners[1] - plane.corners[0]) / 6))))
+        n2 = max(2, int(round(np.linalg.norm(e2) / (np.linalg.norm(plane.corners[3] - plane.corners[0]) / 6))))
+        seg = []
+        for k in np.linspace(0, 1, n1 + 1):
+            seg += [c[0] + k * e1, c[0] + k * e1 + e2]
+        for k in np.linspace(0, 1, n2 + 1):
+            seg += [c[0] + k * e2, c[0] + k * e2 + e1]
+        P = np.asarray(seg, np.float32) + np.float32([0, 0.001, 0])
+        return p3.LineSegments(p3.BufferGeometry(attributes={"position": p3.BufferAttribute(P, normalized=False)}),
+                               p3.LineBasicMaterial(color="#5ad8ff", transparent=True, opacity=0.6), name="grid")
+
+    def _occluder(self, plane):
+        depth = np.asarray(plane.depth, np.float64)
+        # leave the plane itself out (it would fight with the shadows)
+        w, h = plane.size
+        R = cam.pixel_rays(plane.K, w, h) @ plane.camera_pose[:3, :3].T
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_plane = -plane.camera_pose[1, 3] / R[..., 1]
+        on_plane = np.isfinite(t_plane) & (t_plane > 0) & (np.abs(depth - t_plane) < 0.03 * t_plane)
+        Vc, F = depth_mesh(depth, plane.K, step=2, exclude=on_plane)
+        Vw = (Vc @ plane.camera_pose[:3, :3].T + plane.camera_pose[:3, 3]).astype(np.float32)
+        geom = p3.BufferGeometry(index=p3.BufferAttribute(F.astype(np.uint32).ravel(), normalized=False),
+                                 attributes={"position": p3.BufferAttribute(Vw, normalized=False)})
+        mesh = p3.Mesh(geom, p3.MeshBasicMaterial(colorWrite=False, side="DoubleSide"), name="occluder")
+        mesh.renderOrder = -1
+        return mesh
+
+
+def _shadow_rgba():
+    """The contact-shadow texture as dark RGBA (alpha carries the fall-off)."""
+    return np.ascontiguousarray(shadow_disc(64))

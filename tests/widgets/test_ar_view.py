@@ -1,0 +1,96 @@
+"""The AR view without a browser: fake clicks, instances sharing geometry, refusals shown."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from creator_nb.algorithms import camera as cam
+from creator_nb.algorithms.plane import PlaneFit
+from creator_nb.io.rgbd import ARPhoto
+from creator_nb.placement import ARPlane, ARScene
+from creator_nb.scene import Model, Scene
+from creator_nb.widgets.ar_view import ARView
+
+W, H = 320, 240
+K = cam.intrinsic_matrix(300.0, 300.0, (W - 1) / 2, (H - 1) / 2)
+
+
+def make_scene(depth=True):
+    T = cam.look_at_pose([0, 1.5, 0], [0, 1.5 - np.tan(np.radians(15)), -1.0])
+    Ti = np.linalg.inv(T)
+    corners = np.array([[-2, 0, -5], [2, 0, -5], [2, 0, -1], [-2, 0, -1]], float)
+    cc = (np.column_stack([corners, np.ones(4)]) @ Ti.T)[:, :3]
+    fit = PlaneFit(normal=T[:3, :3].T @ [0, 1, 0], offset=1.5, point=cc.mean(axis=0), corners=cc, area=16, source="clicks")
+    d = np.full((H, W), 3.0) if depth else None
+    photo = ARPhoto(rgb=np.full((H, W, 3), 100, np.uint8), K=K, depth=d)
+    import trimesh
+
+    m = trimesh.creation.box(extents=(1, 2, 1))
+    V = np.asarray(m.vertices)
+    model = Model(V=V, F=np.asarray(m.faces), UV=np.zeros((len(V), 2)), texture=np.full((2, 2, 4), 200, np.uint8))
+    sc = Scene()
+    sc.add_model(model)
+    sc.ar = ARScene(plane=ARPlane.from_fit(photo, fit))
+    return sc
+
+
+def test_click_then_double_click_places_instances_sharing_geometry():
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    p = view.handle_event({"type": "click", "pixel": (160, 200)})
+    assert p is not None and len(sc.ar.placements) == 1
+    for u in (80, 240):
+        view.handle_event({"type": "dblclick", "pixel": (u, 190)})
+    meshes = view.instance_meshes()
+    assert len(meshes) == 3
+    assert meshes[0].geometry is meshes[1].geometry is meshes[2].geometry  # copies are instances
+    assert meshes[0].material is meshes[2].material
+    # the mesh transform puts the model's base where the placement says
+    M = sc.ar.placements[1].matrix(sc.models[0].V)
+    assert np.allclose(meshes[1].position, M[:3, 3])
+    names = [c.name for c in view.root.children]
+    assert "grid" in names and "occluder" in names and sum(n.startswith("shadow") for n in names) == 3
+
+
+def test_picker_uv_becomes_a_pixel():
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    view._pickers[0].uv = [0.5, 1.0 - (200 + 0.5) / H]
+    p = sc.ar.placements[0]
+    uv, _ = sc.ar.plane.project(p.position[None])
+    assert np.allclose(uv[0], [(0.5 * W) - 0.5, 200], atol=1e-6)
+
+
+def test_camera_and_photo_plane_from_the_intrinsics():
+    sc = make_scene(depth=False)
+    view = ARView(sc, width=320)
+    assert view.camera.fov == pytest.approx(np.degrees(2 * np.arctan(H / 600)))
+    assert view.camera.aspect == pytest.approx(W / H)
+    photo = view.camera.children[0]
+    D = -photo.position[2]
+    assert photo.geometry.width == pytest.approx(D * W / 300) and photo.geometry.height == pytest.approx(D * H / 300)
+    assert photo.material.depthTest is False and photo.renderOrder == -2
+    assert "occluder" not in [c.name for c in view.root.children]  # no depth, no occluder
+
+
+def test_refused_clicks_change_nothing_and_say_why():
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    assert view.handle_event({"type": "click", "pixel": (160, 3)}) is None  # the sky
+    assert "horizon" in view.status.value and not sc.ar.placements
+    sc.selection = -1
+    assert view.handle_event({"type": "click", "pixel": (160, 200)}) is None
+    assert "No model" in view.status.value
+
+
+def test_turn_and_size_sliders_act_on_the_selected_placement():
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    view.handle_event({"type": "click", "pixel": (160, 200)})
+    s0 = sc.ar.placements[0].scale
+    view.yaw.value = 90
+    view.size.value = 2.0
+    p = sc.ar.placements[0]
+    assert p.yaw == pytest.approx(np.pi / 2) and p.scale == pytest.approx(2 * s0)
+    view.remove.click()
+    assert not sc.ar.placements and not view.instance_meshes()
