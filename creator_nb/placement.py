@@ -33,8 +33,9 @@ from .traits import Array
 __all__ = ["ARPlane", "Placement", "ARScene", "plane_from_photo", "model_base", "GRID_MARGIN"]
 
 #: A plane found from clicks or a sheet extends this many times its rectangle (MagicToon's
-#: virtual grid plane is larger than the card); a depth plane extends 10% beyond its inliers.
-GRID_MARGIN = {"clicks": 3.0, "sheet": 3.0, "depth": 1.1}
+#: virtual grid plane is larger than the card); a depth plane extends 50% beyond its inliers
+#: (the floor goes on under the furniture).
+GRID_MARGIN = {"clicks": 3.0, "sheet": 3.0, "depth": 1.5}
 #: Nearest distance (metres) of a placed model's base to the camera's plane.
 NEAR = 0.02
 
@@ -93,9 +94,10 @@ class ARPlane(Stored):
         grid = c + GRID_MARGIN.get(fit.source, 1.0) * (corners - c)
         rgba = np.dstack([photo.rgb, np.full(photo.rgb.shape[:2], 255, np.uint8)])
         if fit.source == "sheet":
-            height = 0.8 * float(max(np.linalg.norm(corners[1] - corners[0]), np.linalg.norm(corners[3] - corners[0])))
+            height = 0.6 * float(max(np.linalg.norm(corners[1] - corners[0]), np.linalg.norm(corners[3] - corners[0])))
         else:
             height = 0.25 * float(fit.offset)
+        height = min(height, 0.5 * float(fit.offset))  # never up to the camera
         info = {k: (float(v) if isinstance(v, (np.floating, float)) else int(v) if isinstance(v, (np.integer, int)) else v)
                 for k, v in fit.info.items() if isinstance(v, (str, int, float, np.floating, np.integer))}
         return cls(photo=rgba, depth=None if photo.depth is None else photo.depth.astype(np.float32), K=photo.K,
@@ -187,6 +189,9 @@ class Placement(Stored):
                      help="Where the model's base stands, world metres (y = 0: on the plane).").tag(stored=True)
     yaw = Float(0.0, help="Rotation about the plane's normal, radians (counter-clockwise from above).").tag(stored=True)
     scale = Float(1.0, help="World metres per model unit.").tag(stored=True)
+    base = Array(dtype=np.float64, shape=(3,), allow_none=True,
+                 help="The model point standing at position (model units); None: the model's own "
+                      "lowest point (model_base). Pieces of one drawing share their group's base.").tag(stored=True)
 
     @traitlets.validate("scale")
     def _valid_scale(self, proposal):
@@ -215,7 +220,7 @@ class Placement(Stored):
 
         M = np.eye(4)
         M[:3, :3] = Rotation.from_rotvec([0.0, self.yaw, 0.0]).as_matrix() * self.scale
-        M[:3, 3] = self.position - M[:3, :3] @ model_base(V)
+        M[:3, 3] = self.position - M[:3, :3] @ (model_base(V) if self.base is None else self.base)
         return M
 
     def world_vertices(self, V) -> np.ndarray:
@@ -248,7 +253,8 @@ class ARScene(Stored):
             raise PhotoARError("The model would stand off the plane.", hint="Place it inside the grid.")
         Xc = plane.to_camera(p.world_vertices(V))
         if np.all(-Xc[:, 2] < NEAR) or -plane.to_camera(p.position)[0, 2] < NEAR:
-            raise PhotoARError("The model would be behind the camera.", hint="Place it in front of the camera, on the grid.")
+            raise PhotoARError("The model would be behind the camera (or touch it).",
+                               hint="Place it in front of the camera, on the grid, or make it smaller.")
 
     def default_scale(self, V) -> float:
         """Scale giving a model of vertices ``V`` the plane's :attr:`ARPlane.model_height`."""
@@ -265,13 +271,28 @@ class ARScene(Stored):
             self.selected = len(self.placements) - 1
         return p
 
+    def add_group(self, model_indices, Vs, position, *, yaw=0.0, scale=None) -> list:
+        """Place several models as one (the pieces of a drawing): they share a base, the lowest
+        point and footprint centre of all of them, and move together only when updated together."""
+        Vall = np.concatenate([np.asarray(V, float) for V in Vs])
+        base = model_base(Vall)
+        scale = self.default_scale(Vall) if scale is None else float(scale)
+        group = [Placement(model=int(i), position=np.asarray(position, float), yaw=float(yaw), scale=scale, base=base)
+                 for i in model_indices]
+        for p, V in zip(group, Vs):
+            self._check(p, V)
+        self.placements = self.placements + group
+        self.selected = len(self.placements) - 1
+        return group
+
     def update(self, index, V, *, position=None, yaw=None, scale=None) -> Placement:
         """Move / rotate / scale placement ``index``; a refused change leaves it as it was."""
         if not 0 <= index < len(self.placements):
             raise PhotoARError(f"There is no placed model {index}.", hint="Select a placed model first.")
         p = self.placements[index]
         trial = Placement(model=p.model, position=p.position if position is None else np.asarray(position, float),
-                          yaw=p.yaw if yaw is None else float(yaw), scale=p.scale if scale is None else float(scale))
+                          yaw=p.yaw if yaw is None else float(yaw), scale=p.scale if scale is None else float(scale),
+                          base=p.base)
         self._check(trial, V)
         with p.hold_trait_notifications():
             p.position, p.yaw, p.scale = trial.position, trial.yaw, trial.scale

@@ -147,3 +147,14 @@ def test_placement_matrix_rotates_about_the_normal():
     assert np.allclose(M[:3, :3] @ [1, 0, 0], [0, 0, -2])  # x turns to -z, counter-clockwise from above
     assert np.allclose(np.linalg.det(M[:3, :3]), 8.0)
     assert np.allclose(p.quaternion(), [0, np.sin(np.pi / 4), 0, np.cos(np.pi / 4)])
+
+
+def test_pieces_of_a_drawing_stand_together(ar):
+    ars, _ = ar
+    a, b = box_model(), box_model()
+    b.V = b.V + [0.0, 1.5, 0.0]  # a piece floating above the other, as a head above a body
+    group = ars.add_group([0, 1], [a.V, b.V], ars.plane.hit((160, 200)))
+    Va, Vb = group[0].world_vertices(a.V), group[1].world_vertices(b.V)
+    assert Va[:, 1].min() == pytest.approx(0.0, abs=1e-12)
+    assert Vb[:, 1].min() == pytest.approx(1.5 * group[0].scale)  # still above the body
+    assert ars.update(1, b.V, yaw=0.3).base is not None
