@@ -20,6 +20,8 @@ Browser events reach :meth:`ARView.handle_event` as one payload (``{"type": "cli
 """
 from __future__ import annotations
 
+import time
+
 import ipywidgets as W
 import numpy as np
 import pythreejs as p3
@@ -35,6 +37,8 @@ __all__ = ["ARView", "PHOTO_DISTANCE"]
 
 #: Distance of the photo plane from the camera, as a fraction of the far plane.
 PHOTO_DISTANCE = 0.9
+#: Seconds within which a click followed by a double click counts as one double click.
+DOUBLE_CLICK_S = 0.8
 
 
 class ARView(W.VBox):
@@ -73,6 +77,7 @@ class ARView(W.VBox):
         self._pickers = []
         self._geometries = {}  # id(model) -> (geometry, material): shared by its instances
         self._syncing = False
+        self._undo_click = None  # (placement, position, time) before the first click of a double click
         for t in (self.occlusion, self.shadows, self.grid):
             t.observe(lambda ch: self._rebuild(), "value")
         self.yaw.observe(self._on_yaw, "value")
@@ -164,7 +169,10 @@ class ARView(W.VBox):
 
     # -- events (one entry point; tests call it directly) -------------------------
     def handle_event(self, event: dict):
-        """Handle ``{"type": "click" | "dblclick", "pixel": (u, v)}`` in photo pixels.
+        """Handle ``{"type": "click" | "dblclick", "pixel": (u, v)}`` in photo pixels (an optional
+        ``"time"`` in seconds stands in for the clock). A browser's double click arrives as two
+        clicks and a double click: the clicks' move of the selected model is undone, then a copy
+        is placed.
 
         Returns the placement made or moved, or None when the event was refused (the status
         line says why; nothing changes)."""
@@ -177,6 +185,17 @@ class ARView(W.VBox):
             kind = event.get("type")
             if kind not in ("click", "dblclick"):
                 return None
+            now = time.monotonic() if event.get("time") is None else float(event["time"])
+            if kind == "dblclick" and self._undo_click is not None and now - self._undo_click[2] < DOUBLE_CLICK_S:
+                # a browser sends two clicks before the double click: put back what they moved
+                i, pos, _ = self._undo_click
+                if 0 <= i < len(self.ar.placements):
+                    self.ar.update(i, self.scene.models[self.ar.placements[i].model].V, position=pos)
+                self._undo_click = None
+            elif kind == "click" and (self._undo_click is None or now - self._undo_click[2] >= DOUBLE_CLICK_S):
+                sel = self.ar.selected
+                self._undo_click = ((sel, self.ar.placements[sel].position.copy(), now)
+                                    if 0 <= sel < len(self.ar.placements) else None)
             p = self.ar.click(event["pixel"], self.scene.selection, model.V, copy=(kind == "dblclick"))
         except CreatorError as exc:
             self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>"

@@ -94,3 +94,16 @@ def test_turn_and_size_sliders_act_on_the_selected_placement():
     assert p.yaw == pytest.approx(np.pi / 2) and p.scale == pytest.approx(2 * s0)
     view.remove.click()
     assert not sc.ar.placements and not view.instance_meshes()
+
+
+def test_a_browser_double_click_copies_without_moving_the_original():
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    view.handle_event({"type": "click", "pixel": (160, 200), "time": 0.0})
+    first = sc.ar.placements[0].position.copy()
+    # what a browser sends for a double click elsewhere: click, click, dblclick
+    for kind, t in (("click", 5.0), ("click", 5.1), ("dblclick", 5.1)):
+        view.handle_event({"type": kind, "pixel": (90, 190), "time": t})
+    assert len(sc.ar.placements) == 2
+    assert np.allclose(sc.ar.placements[0].position, first)
+    assert np.allclose(sc.ar.placements[1].position, sc.ar.plane.hit((90, 190)))
