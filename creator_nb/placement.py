@@ -294,10 +294,8 @@ class ARScene(Stored):
                           yaw=p.yaw if yaw is None else float(yaw), scale=p.scale if scale is None else float(scale),
                           base=p.base)
         self._check(trial, V)
-        with p.hold_trait_notifications():
+        with p.hold_trait_notifications():  # observers of the placement's traits redraw
             p.position, p.yaw, p.scale = trial.position, trial.yaw, trial.scale
-        # a new list so observers of the list redraw
-        self.placements = list(self.placements)
         return p
 
     def click(self, uv, model_index, V, *, copy=False) -> Placement:

@@ -2,9 +2,10 @@
 
 A view of ``scene.ar`` (:class:`creator_nb.placement.ARScene`):
 
-* the photo on a camera-facing plane (a child of the camera at distance ``D``, sized
-  ``D W / fx`` by ``D H / fy``, shifted for the principal point, no depth test, drawn first);
-  three r97's ``Scene.background`` takes only a colour;
+* the photo on a camera-facing plane at distance ``D`` in front of the camera, sized
+  ``D W / fx`` by ``D H / fy``, shifted for the principal point, with no depth test or write;
+  the models are drawn in three's transparent pass so they always come after it and after
+  the depth-only occluder (three r97's ``Scene.background`` takes only a colour);
 * the camera from the intrinsics (vertical fov from ``fy``, aspect ``(W/H)(fy/fx)``) at the
   photo's pose; no orbiting: the photo fixes the view;
 * the plane as a grid; a depth-only mesh of the depth map (``colorWrite`` off, drawn before the
@@ -67,9 +68,10 @@ class ARView(W.VBox):
         self.remove = W.Button(description="Remove", tooltip="Remove the selected placed model")
         self.camera = p3.PerspectiveCamera(position=[0, 1, 0], fov=50, aspect=4 / 3, near=0.01, far=100.0)
         self.root = p3.Group()
-        self.three = p3.Scene(children=[self.root, self.camera, p3.AmbientLight(intensity=0.6),
-                                        p3.DirectionalLight(position=[1, 3, 2], intensity=0.6)],
-                              background="#202020")
+        # an explicit shadow object: without one three r97 logs "t.on is not a function"
+        self._lights = (p3.AmbientLight(intensity=0.6),
+                        p3.DirectionalLight(position=[1, 3, 2], intensity=0.6, shadow=p3.DirectionalLightShadow()))
+        self.three = p3.Scene(children=[self.root, self.camera, *self._lights], background="#202020")
         self.renderer = p3.Renderer(camera=self.camera, scene=self.three, controls=[], width=self.width,
                                     height=int(self.width * 3 / 4), antialias=True)
         self.renderer.add_class("creator-ar-view")
@@ -126,7 +128,7 @@ class ARView(W.VBox):
     def _setup_photo(self):
         plane = self.ar.plane if self.ar is not None else None
         if plane is None:
-            self.camera.children = ()
+            self.three.children = (self.root, self.camera, *self._lights)
             self._photo = None
             self.status.value = "Load a photo and find its plane to place models in it."
             return
@@ -142,12 +144,16 @@ class ARView(W.VBox):
         tex = p3.DataTexture(data=np.ascontiguousarray(np.flipud(plane.photo)), format="RGBAFormat",
                              type="UnsignedByteType", magFilter="LinearFilter", minFilter="LinearFilter",
                              generateMipmaps=False)
+        # the photo faces the camera at distance D (in the world: the camera never moves); it
+        # neither tests nor writes depth, and the models are drawn in three's transparent pass,
+        # after every opaque object, so the photo never covers them whatever the draw order
+        local = np.array([c["photo_shift"][0] * sx / 2, c["photo_shift"][1] * sy / 2, -D])
         photo = p3.Mesh(p3.PlaneBufferGeometry(width=sx, height=sy),
                         p3.MeshBasicMaterial(map=tex, depthTest=False, depthWrite=False),
-                        position=[c["photo_shift"][0] * sx / 2, c["photo_shift"][1] * sy / 2, -D])
-        photo.renderOrder = -2
+                        position=tuple(pos + plane.camera_pose[:3, :3] @ local), quaternion=tuple(quat),
+                        name="photo", renderOrder=-2, frustumCulled=False)
         self._photo = photo
-        self.camera.children = (photo,)
+        self.three.children = (photo, self.root, self.camera, *self._lights)
         self._photo_size = (sx, sy, c["photo_shift"])
         # clicks on the photo plane give its uv, hence the pixel
         self._pickers = [p3.Picker(controlling=photo, event=ev) for ev in ("click", "dblclick")]
@@ -239,8 +245,10 @@ class ARView(W.VBox):
     def _shared(self, model):
         key = id(model)
         if key not in self._geometries:
-            mat = (p3.MeshLambertMaterial(map=_texture(model), side="DoubleSide")
-                   if model.texture is not None and model.UV is not None else p3.MeshLambertMaterial(color="#c8c8c8"))
+            # transparent (at full opacity): drawn after the photo and the depth-only occluder
+            mat = (p3.MeshLambertMaterial(map=_texture(model), side="DoubleSide", transparent=True)
+                   if model.texture is not None and model.UV is not None
+                   else p3.MeshLambertMaterial(color="#c8c8c8", transparent=True))
             self._geometries[key] = (model_geometry(model), mat)
         return self._geometries[key]
 
@@ -248,8 +256,20 @@ class ARView(W.VBox):
         """The pythreejs meshes of the placements, in order (shared geometry per model)."""
         return [c for c in self.root.children if getattr(c, "name", "").startswith("placement")]
 
+    def _watch(self, placements):
+        """Redraw when a placement moves, turns or is scaled (the list itself stays the same)."""
+        for p in getattr(self, "_watched", ()):
+            p.unobserve(self._on_placement_change, names=["position", "yaw", "scale", "base", "model"])
+        self._watched = list(placements)
+        for p in self._watched:
+            p.observe(self._on_placement_change, names=["position", "yaw", "scale", "base", "model"])
+
+    def _on_placement_change(self, change=None):
+        self._rebuild()
+
     def _rebuild(self):
         ar = self.ar
+        self._watch(ar.placements if ar is not None else ())
         if ar is None or ar.plane is None:
             self.root.children = ()
             return

@@ -66,8 +66,8 @@ def test_camera_and_photo_plane_from_the_intrinsics():
     view = ARView(sc, width=320)
     assert view.camera.fov == pytest.approx(np.degrees(2 * np.arctan(H / 600)))
     assert view.camera.aspect == pytest.approx(W / H)
-    photo = view.camera.children[0]
-    D = -photo.position[2]
+    photo = view._photo
+    D = np.linalg.norm(np.subtract(photo.position, view.camera.position))
     assert photo.geometry.width == pytest.approx(D * W / 300) and photo.geometry.height == pytest.approx(D * H / 300)
     assert photo.material.depthTest is False and photo.renderOrder == -2
     assert "occluder" not in [c.name for c in view.root.children]  # no depth, no occluder
@@ -92,6 +92,11 @@ def test_turn_and_size_sliders_act_on_the_selected_placement():
     view.size.value = 2.0
     p = sc.ar.placements[0]
     assert p.yaw == pytest.approx(np.pi / 2) and p.scale == pytest.approx(2 * s0)
+    mesh = view.instance_meshes()[0]
+    assert mesh.scale[0] == pytest.approx(2 * s0) and np.allclose(mesh.quaternion, p.quaternion())
+    # moving it (from code, not a click) moves its mesh too
+    sc.ar.update(0, sc.models[0].V, position=sc.ar.plane.hit((100, 210)))
+    assert np.allclose(view.instance_meshes()[0].position, p.matrix(sc.models[0].V)[:3, 3])
     view.remove.click()
     assert not sc.ar.placements and not view.instance_meshes()
 

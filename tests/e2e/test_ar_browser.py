@@ -1,0 +1,101 @@
+"""End-to-end: the AR view in a real JupyterLab with headless Chromium (software WebGL).
+
+What only a browser proves: a click on the photo reaches the kernel through a pythreejs Picker and
+places the model where the pixel's ray meets the plane (and WebGL draws it there); the depth-only
+occluder mesh really hides, in the pixels, a model standing behind the synthetic room's wall, and
+the model shows again when occlusion is turned off. Uses ``notebooks/ar_view.ipynb``.
+"""
+from __future__ import annotations
+
+import contextlib
+from pathlib import Path
+from typing import Any, Iterator
+
+import numpy as np
+import pytest
+
+from .conftest import NotebookRun, new_page, open_notebook, screenshot, wait_until
+
+pytestmark = pytest.mark.e2e
+
+NOTEBOOK = "ar_view.ipynb"
+CANVAS = ".creator-ar-view canvas"
+
+
+@pytest.fixture(scope="module")
+def ar_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
+    context, page, errors = new_page(browser)
+    run = None
+    try:
+        run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
+        page.wait_for_selector(CANVAS, state="visible", timeout=60_000)
+        page.locator(CANVAS).first.scroll_into_view_if_needed()
+        yield run
+    finally:
+        if run is not None:
+            run.close()
+        with contextlib.suppress(Exception):
+            context.close()
+
+
+def red_mask(img: np.ndarray) -> np.ndarray:
+    r, g, b = (img[..., i].astype(int) for i in range(3))
+    return (r > 90) & (r > 2 * g + 20) & (r > 2 * b + 20)
+
+
+def shot(run: NotebookRun, path: Path | None = None) -> np.ndarray:
+    return screenshot(run.page, CANVAS, path)
+
+
+def wait_red(run: NotebookRun, more_than: int | None = None, less_than: int | None = None,
+             timeout: float = 45) -> np.ndarray:
+    def ok():
+        img = shot(run)
+        n = int(red_mask(img).sum())
+        good = (more_than is None or n > more_than) and (less_than is None or n < less_than)
+        return (img,) if good else None
+    return wait_until(ok, timeout, 0.5, f"red pixels in ({more_than}, {less_than})")[0]
+
+
+def test_click_places_the_model_where_the_ray_meets_the_plane(ar_run: NotebookRun, screenshot_dir: Path) -> None:
+    run = ar_run
+    assert run.kernel.eval("len(scene.ar.placements)") == 0
+    w, h = run.kernel.eval("scene.ar.plane.size")
+    box = run.page.locator(CANVAS).first.bounding_box()
+    assert abs(box["width"] - w) < 1.5, "the view is drawn at the photo's size"
+    u, v = 240, 280  # photo pixel centre (u, v) is CSS pixel (u + 0.5, v + 0.5) on the canvas
+    run.page.locator(CANVAS).first.click(position={"x": u + 0.5 * box["width"] / w, "y": v + 0.5 * box["height"] / h})
+    wait_until(lambda: run.kernel.eval("len(scene.ar.placements)") == 1, 30, 0.2, "a placement")
+    err = run.kernel.eval(f"float(np.linalg.norm(scene.ar.placements[0].position - scene.ar.plane.hit(({u}, {v}))))")
+    dist = run.kernel.eval(f"float(np.linalg.norm(scene.ar.plane.camera_pose[:3, 3] - scene.ar.plane.hit(({u}, {v}))))")
+    # within about a pixel's footprint on the floor at that distance
+    assert err < 1.5 * dist / run.kernel.eval("float(scene.ar.plane.K[0, 0])") / np.cos(np.radians(55)) + 1e-3
+    img = wait_red(run, more_than=100)
+    shot(run, screenshot_dir / "ar_placed.png")
+    ys, xs = np.nonzero(red_mask(img))
+    # WebGL draws the cube where the kernel's camera model projects it
+    uv = np.array(run.kernel.eval("scene.ar.plane.project(scene.ar.placements[0].world_vertices("
+                                  "scene.models[0].V))[0].tolist()"))
+    sx, sy = img.shape[1] / w, img.shape[0] / h
+    assert abs(xs.min() / sx - uv[:, 0].min()) < 3 and abs(xs.max() / sx - uv[:, 0].max()) < 3
+    assert abs(ys.min() / sy - uv[:, 1].min()) < 3 and abs(ys.max() / sy - uv[:, 1].max()) < 3
+
+
+def test_a_model_behind_the_depth_wall_is_hidden(ar_run: NotebookRun, screenshot_dir: Path) -> None:
+    run = ar_run
+    if run.kernel.eval("len(scene.ar.placements)") == 0:
+        run.kernel.run("scene.ar.click((240, 280), 0, scene.models[0].V)")
+    # in the open the cube shows
+    n_open = int(red_mask(wait_red(run, more_than=100)).sum())
+    # behind the wall (the floor beyond it, straight ahead)
+    run.kernel.run("scene.ar.update(0, scene.models[0].V, position=scene.ar.plane.hit((240, 169)))")
+    hidden = wait_red(run, less_than=max(10, n_open // 20))
+    shot(run, screenshot_dir / "ar_hidden.png")
+    n_hidden = int(red_mask(hidden).sum())
+    run.kernel.run("view.occlusion.value = False")
+    shown = wait_red(run, more_than=max(30, 10 * n_hidden))
+    shot(run, screenshot_dir / "ar_no_occlusion.png")
+    assert int(red_mask(shown).sum()) > 10 * max(n_hidden, 3)
+    run.kernel.run("view.occlusion.value = True")
+    wait_red(run, less_than=max(10, n_open // 20))
+    assert not run.kernel.errors()
