@@ -30,7 +30,7 @@ import pythreejs as p3
 from ..algorithms import camera as cam
 from ..algorithms.occluder import depth_mesh, shadow_disc
 from ..errors import CreatorError, PhotoARError
-from ..placement import ARScene, model_base
+from ..placement import ARPlane, ARScene, model_base
 from ..scene import Scene
 from .viewport import model_geometry, _texture
 
@@ -80,6 +80,7 @@ class ARView(W.VBox):
         self._geometries = {}  # id(model) -> (geometry, material): shared by its instances
         self._syncing = False
         self._undo_click = None  # (placement, position, time) before the first click of a double click
+        self._corners = None  # collecting four corner clicks: {"photo", "clicks", "options"}
         for t in (self.occlusion, self.shadows, self.grid):
             t.observe(lambda ch: self._rebuild(), "value")
         self.yaw.observe(self._on_yaw, "value")
@@ -97,7 +98,52 @@ class ARView(W.VBox):
 
     def set_ar(self, ar: ARScene) -> None:
         """Show another photo/plane (and its placements)."""
+        self._corners = None
         self.scene.ar = ar
+
+    def load_photo(self, photo, **plane_options) -> bool:
+        """Show an :class:`~creator_nb.io.rgbd.ARPhoto` and find its plane (depth, else a sheet of
+        paper). When neither works the photo is shown and the next four clicks on it are taken
+        as the corners of a rectangle on the floor. Returns True when a plane was found."""
+        from ..algorithms.plane import DEFAULT_CAMERA_HEIGHT, PlaneFit
+        from ..placement import plane_from_photo
+
+        try:
+            fit = plane_from_photo(photo, **plane_options)
+        except CreatorError as exc:
+            # show the photo from a stand-in plane (level camera above a floor) and ask for clicks
+            n = np.array([0.0, 1.0, 0.0])
+            stand_in = PlaneFit(normal=n, offset=DEFAULT_CAMERA_HEIGHT, point=np.array([0, -DEFAULT_CAMERA_HEIGHT, -3.0]),
+                                corners=np.array([[-1, -1.5, -4], [1, -1.5, -4], [1, -1.5, -2], [-1, -1.5, -2]], float),
+                                area=4.0, source="clicks")
+            self.set_ar(ARScene(plane=ARPlane.from_fit(photo, stand_in)))
+            self._corners = {"photo": photo, "clicks": [], "options": plane_options}
+            self.status.value = (f"<span style='color:#b60'>{exc.message}</span> Click the four corners of a "
+                                 "rectangle on the floor or table, in order around it.")
+            return False
+        self.set_ar(ARScene(plane=ARPlane.from_fit(photo, fit)))
+        return True
+
+    def _corner_click(self, uv):
+        """Collect a corner click; the fourth one makes the plane (or says why not)."""
+        from ..algorithms.plane import plane_from_quad
+
+        state = self._corners
+        state["clicks"].append(tuple(float(x) for x in uv))
+        k = len(state["clicks"])
+        if k < 4:
+            self.status.value = f"Corner {k} of 4. Click the next corner of the rectangle."
+            return None
+        clicks, state["clicks"] = state["clicks"], []
+        try:
+            opts = {k_: v for k_, v in state["options"].items() if k_ in ("known_length", "camera_height")}
+            fit = plane_from_quad(clicks, state["photo"].K, **opts)
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span> Click the four corners again."
+            return None
+        self.set_ar(ARScene(plane=ARPlane.from_fit(state["photo"], fit)))
+        self.status.value = "Plane set from the four corners. Click on it to place the selected model."
+        return None
 
     def _on_ar(self, change=None):
         if change is not None and change["old"] is not None:
@@ -182,7 +228,11 @@ class ARView(W.VBox):
 
         Returns the placement made or moved, or None when the event was refused (the status
         line says why; nothing changes)."""
+        if self._corners is not None and event.get("type") == "click":
+            return self._corner_click(event["pixel"])
         try:
+            if self._corners is not None:
+                return None  # a double click while collecting corners: its clicks were counted
             if self.ar is None or self.ar.plane is None:
                 raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
             model = self.scene.selected

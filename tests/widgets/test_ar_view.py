@@ -112,3 +112,23 @@ def test_a_browser_double_click_copies_without_moving_the_original():
     assert len(sc.ar.placements) == 2
     assert np.allclose(sc.ar.placements[0].position, first)
     assert np.allclose(sc.ar.placements[1].position, sc.ar.plane.hit((90, 190)))
+
+
+def test_a_photo_without_depth_or_sheet_asks_for_four_corners():
+    rng = np.random.default_rng(0)
+    photo = ARPhoto(rgb=rng.uniform(0, 80, (H, W, 3)).astype(np.uint8), K=K)
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    assert view.load_photo(photo) is False
+    assert "four corners" in view.status.value
+    for uv in ([100, 150], [220, 150], [260, 220]):
+        view.handle_event({"type": "click", "pixel": uv})
+    assert "Corner 3 of 4" in view.status.value
+    # a criss-cross fourth click is refused and the clicks start again
+    view.handle_event({"type": "click", "pixel": [200, 140]})
+    assert "convex" in view.status.value and view._corners is not None
+    for uv in ([100, 150], [220, 150], [260, 220], [60, 220]):
+        view.handle_event({"type": "click", "pixel": uv})
+    assert view._corners is None and sc.ar.plane.source == "clicks"
+    assert sc.ar.plane.camera_pose[1, 3] == pytest.approx(1.5)  # the assumed camera height
+    assert view.handle_event({"type": "click", "pixel": (160, 200)}) is not None
