@@ -74,6 +74,7 @@ class CreatorApp(W.VBox):
         self.inputs.set_title(0, "Sketch")
         self.region_picker = None
         self._add_photo_tab()
+        self._add_ar_tab()
         controls = W.HBox([self.make_button, self.detail, self.inflation, self.thickness, self.holes,
                            self.example, self.file_name, self.save_button, self.open_upload],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
@@ -143,6 +144,13 @@ class CreatorApp(W.VBox):
             self.region_picker.layout.display = "flex" if change["new"] == 1 else "none"
 
         self.inputs.observe(on_tab, "selected_index")
+
+    def _add_ar_tab(self) -> None:
+        """Models placed in a photo of a real place (CREATOR's AR plane, MagicToon's copies)."""
+        from .ar_view import ARView
+        self.ar_view = ARView(self.scene, width=520, upload=True)
+        self.inputs.children = tuple(self.inputs.children) + (self.ar_view,)
+        self.inputs.set_title(len(self.inputs.children) - 1, "In a photo")
 
     # -- status -------------------------------------------------------------
     @property

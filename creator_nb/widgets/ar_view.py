@@ -56,7 +56,7 @@ class ARView(W.VBox):
     """
 
     def __init__(self, scene: Scene | None = None, width: int = 560, *, occlusion=True, shadows=True,
-                 grid=True, **kwargs):
+                 grid=True, upload=False, **kwargs):
         self.scene = scene if scene is not None else Scene()
         self.width = int(width)
         self.status = W.HTML("")
@@ -87,7 +87,17 @@ class ARView(W.VBox):
         self.size.observe(self._on_size, "value")
         self.remove.on_click(lambda b: self._remove_selected())
         bar = W.HBox([self.occlusion, self.shadows, self.grid, self.remove])
-        super().__init__([bar, W.HBox([self.yaw, self.size]), self.renderer, self.status], **kwargs)
+        rows = [bar, W.HBox([self.yaw, self.size]), self.renderer, self.status]
+        if upload:
+            # a photo, optionally its 16-bit depth map (registered, same size)
+            self.photo_upload = W.FileUpload(accept="image/*", description="Photo")
+            self.depth_upload = W.FileUpload(accept=".png", description="Depth (16-bit)")
+            self.depth_scale = W.Dropdown(options=[("mm (Kinect, ICL)", 1000.0), ("TUM (1/5000 m)", 5000.0)],
+                                          value=1000.0, description="Depth unit", style={"description_width": "initial"})
+            self.open_button = W.Button(description="Open", button_style="primary")
+            self.open_button.on_click(lambda b: self.open_uploads())
+            rows.insert(0, W.HBox([self.photo_upload, self.depth_upload, self.depth_scale, self.open_button]))
+        super().__init__(rows, **kwargs)
         self.scene.observe(self._on_ar, "ar")
         self._on_ar()
 
@@ -123,6 +133,22 @@ class ARView(W.VBox):
             return False
         self.set_ar(ARScene(plane=ARPlane.from_fit(photo, fit)))
         return True
+
+    def open_uploads(self) -> bool:
+        """Read the uploaded photo (and depth map) and show it (see :meth:`load_photo`)."""
+        from ..io.image import _from_upload
+        from ..io.rgbd import load_photo
+
+        try:
+            got = _from_upload(self.photo_upload.value) if self.photo_upload.value else None
+            if got is None:
+                raise PhotoARError("No photo was uploaded.", hint="Choose a photo first.")
+            depth = _from_upload(self.depth_upload.value)[0] if self.depth_upload.value else None
+            photo = load_photo(got[0], depth, depth_scale=self.depth_scale.value, name=got[1])
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>"
+            return False
+        return self.load_photo(photo)
 
     def _corner_click(self, uv):
         """Collect a corner click; the fourth one makes the plane (or says why not)."""

@@ -132,3 +132,37 @@ def test_a_photo_without_depth_or_sheet_asks_for_four_corners():
     assert view._corners is None and sc.ar.plane.source == "clicks"
     assert sc.ar.plane.camera_pose[1, 3] == pytest.approx(1.5)  # the assumed camera height
     assert view.handle_event({"type": "click", "pixel": (160, 200)}) is not None
+
+
+def test_uploads_open_a_photo_with_depth(tmp_path):
+    import datetime
+    import io
+
+    from PIL import Image
+
+    def png(a):
+        b = io.BytesIO()
+        Image.fromarray(a).save(b, format="PNG")
+        return b.getvalue()
+
+    view = ARView(Scene(), width=320, upload=True)
+    assert view.open_uploads() is False and "No photo" in view.status.value
+    # a floor seen from 1.5 m (depth in millimetres), as the depth camera writes it
+    T = cam.look_at_pose([0, 1.5, 0], [0, 1.5 - np.tan(np.radians(25)), -1.0])
+    from creator_nb.io.rgbd import DEFAULT_FOV_X
+
+    # an upload carries no intrinsics: the photo gets the default field of view
+    rays = cam.pixel_rays(cam.intrinsics_from_fov(W, H, DEFAULT_FOV_X), W, H).reshape(-1, 3) @ T[:3, :3].T
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(rays[:, 1] < 0, -1.5 / rays[:, 1], 0)
+    t[t > 8] = 0  # beyond the depth camera's range
+    depth_mm = np.round(t * 1000).astype(np.uint16).reshape(H, W)
+    def upload(name, data):
+        return ({"name": name, "type": "image/png", "size": len(data), "last_modified": datetime.datetime(2024, 1, 1),
+                 "content": memoryview(data)},)
+
+    view.photo_upload.value = upload("room.png", png(np.full((H, W, 3), 120, np.uint8)))
+    view.depth_upload.value = upload("depth.png", png(depth_mm))
+    assert view.open_uploads() is True
+    assert view.scene.ar.plane.source == "depth"
+    assert view.scene.ar.plane.camera_pose[1, 3] == pytest.approx(1.5, rel=0.02)
