@@ -21,7 +21,7 @@ import numpy as np
 
 from ..errors import PhotoARError
 from . import camera as cam
-from .plane import PlaneFit, angle_deg, check_convex_quad, plane_from_quad, _to_gl
+from .plane import PlaneFit, check_convex_quad, plane_from_quad
 
 __all__ = ["SheetDetection", "detect_sheet", "sheet_plane", "PAPER_SIZES"]
 
@@ -99,8 +99,7 @@ def detect_sheet(rgb, *, max_side=1000, min_area_fraction=0.04, min_edge_fractio
     PhotoARError
         No bright region large enough, or fewer than two straight edges.
     """
-    from scipy import ndimage as ndi
-    from skimage import filters, measure, morphology, transform
+    from skimage import filters, transform
 
     g = _gray(rgb)
     H, W = g.shape
@@ -264,12 +263,12 @@ def sheet_plane(det: SheetDetection, K, paper="A4") -> PlaneFit:
     i, j = pair
     Kinv = np.linalg.inv(K)
     vp = np.cross(L[i], L[j])
-    d1 = _to_gl(Kinv @ vp)
+    d1 = cam.CV_TO_GL @ (Kinv @ vp)
     d1 /= np.linalg.norm(d1)
     others = [k for k in range(len(L)) if k not in pair
               and abs(L[k, :2] @ L[i, :2]) < np.cos(np.radians(30))]  # a real adjacent edge
     if others:
-        m3 = _to_gl(K.T @ L[others[0]])  # normal of the plane through the camera and that edge
+        m3 = cam.CV_TO_GL @ (K.T @ L[others[0]])  # normal of the plane through the camera and that edge
         d2 = np.cross(m3, d1)
         assumed = "the third edge is perpendicular to the opposite pair"
     else:

@@ -15,7 +15,6 @@
 from __future__ import annotations
 
 import html
-import io
 import os
 import shutil
 from pathlib import Path

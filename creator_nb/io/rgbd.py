@@ -19,7 +19,6 @@ Everything a user can get wrong raises :class:`~creator_nb.errors.PhotoARError`.
 """
 from __future__ import annotations
 
-import io
 import json
 import os
 from dataclasses import dataclass, field

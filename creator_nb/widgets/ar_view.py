@@ -30,7 +30,7 @@ import pythreejs as p3
 from ..algorithms import camera as cam
 from ..algorithms.occluder import depth_mesh, shadow_disc
 from ..errors import CreatorError, PhotoARError
-from ..placement import ARPlane, ARScene, model_base
+from ..placement import ARPlane, ARScene
 from ..scene import Scene
 from .viewport import model_geometry, _texture
 
@@ -226,7 +226,6 @@ class ARView(W.VBox):
                         name="photo", renderOrder=-2, frustumCulled=False)
         self._photo = photo
         self.three.children = (photo, self.root, self.camera, *self._lights)
-        self._photo_size = (sx, sy, c["photo_shift"])
         # clicks on the photo plane give its uv, hence the pixel
         self._pickers = [p3.Picker(controlling=photo, event=ev) for ev in ("click", "dblclick")]
         for pk, ev in zip(self._pickers, ("click", "dblclick")):
