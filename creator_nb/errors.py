@@ -25,6 +25,13 @@ __all__ = [
     "StudyDataError",
     "InvalidModelError",
     "PhotoARError",
+    "OptionError",
+    "RenderError",
+    "RigError",
+    "RigWarning",
+    "AnimationError",
+    "MotionFileError",
+    "ExportError",
 ]
 
 
@@ -112,5 +119,38 @@ class InvalidModelError(CreatorError, TraitError):
 class PhotoARError(CreatorError):
     """A photo cannot be used to place models in it: no depth, no plane, bad clicks, a
     depth map of another size, or a placement behind the camera or off the plane."""
+class OptionError(ModelingError):
+    """An option of a pipeline function has the wrong type or is out of its range.
+
+    ``argument`` names the option at fault. A :class:`ModelingError`, so code
+    that caught those for a bad option still does.
+    """
+
+    def __init__(self, message: str, hint: str = "", where=None, argument: str = ""):
+        super().__init__(message, hint, where)
+        self.argument = argument
+class RigError(CreatorError, TraitError):
+    """A skeleton, pose or set of template joints is not usable (cycle, no root, zero-length bone...).
+
+    Also a :class:`traitlets.TraitError`, so a rejected assignment rolls back.
+    """
+
+
+class RigWarning(UserWarning):
+    """Rigging went ahead but something deserves a look (a joint outside the model, an unreached island)."""
+
+
+class AnimationError(CreatorError):
+    """A clip, key, motion or motion path is not usable (no keys, a path with a loop...)."""
+
+
+class MotionFileError(AnimationError):
+    """A motion file (BVH, CSV trajectory, retarget config) cannot be read; names the line."""
+
+
+class ExportError(CreatorError):
+    """A scene cannot be exported (unwritable place, nothing to export)."""
+
+
 class RenderError(CreatorError):
     """A static picture of models cannot be made with the options given."""

@@ -16,7 +16,8 @@ import numpy as np
 import traitlets
 from traitlets import Bool, Dict, Float, Instance, Int, List, Unicode
 
-from .errors import InvalidModelError, InvalidStrokeError
+from .errors import InvalidModelError, InvalidStrokeError, RigError
+from .skeleton import Pose, Skeleton
 from .stored import Stored, register_value
 from .traits import Array
 
@@ -60,8 +61,11 @@ class Stroke:
     tool: str = "pen"
 
     def __post_init__(self):
-        pts = np.asarray(self.points, dtype=float) if not isinstance(self.points, np.ndarray) \
-            else self.points.astype(float, copy=True)
+        try:
+            pts = np.array(self.points, dtype=float)
+        except (TypeError, ValueError):
+            raise InvalidStrokeError(f"a stroke's points must be (x, y) numbers, not {type(self.points).__name__} "
+                                     f"{self.points!r:.40}.", "Pass a list of (x, y) pairs in canvas pixels.") from None
         if pts.ndim == 1 and pts.size == 2:
             pts = pts.reshape(1, 2)
         if pts.ndim != 2 or pts.shape[1] != 2:
@@ -73,7 +77,7 @@ class Stroke:
         object.__setattr__(self, "color", _check_color(self.color))
         if self.tool not in TOOLS:
             raise InvalidStrokeError(f"unknown stroke tool {self.tool!r}.", f"Use one of {TOOLS}.")
-        w = float(self.width)
+        w = float(self.width) if isinstance(self.width, (int, float, np.number)) else float("nan")
         if not np.isfinite(w) or w <= 0:
             raise InvalidStrokeError(f"stroke width {self.width!r} must be a positive number.")
         object.__setattr__(self, "width", w)
@@ -113,6 +117,8 @@ class Model(Stored):
     texture = Array(dtype=np.uint8, shape=(None, None, 4), help="Texture image, (h, w, 4) uint8 RGBA, top row first.").tag(stored="png")
     W = Array(dtype=np.float64, shape=(None, None), help="Skinning weights, (n, k) float64 rows summing to one (filled by rigging).").tag(stored=True)
     meta = Dict(help="Provenance and frame: px_per_unit, origin_px, the options used, step timings.").tag(stored=True)
+    skeleton = Instance(Skeleton, allow_none=True, help="The rig in the rest pose (set by rigging), or None.").tag(stored=True)
+    pose = Instance(Pose, allow_none=True, help="The skeleton's current pose (local joint rotations, root translation).").tag(stored=True)
 
     @traitlets.validate("V", "F", "UV", "W")
     def _valid_geometry(self, proposal):
@@ -155,6 +161,92 @@ class Model(Stored):
         import trimesh
         return trimesh.Trimesh(vertices=np.array(self.V), faces=np.array(self.F), process=False)
 
+    # -- rig: pose, skinning, pose undo -----------------------------------------
+    @traitlets.validate("pose")
+    def _valid_pose(self, proposal):
+        pose = proposal["value"]
+        if pose is not None and self.skeleton is not None and pose.k != self.skeleton.k:
+            raise RigError(
+                f"The pose has {pose.k} rotations but the skeleton has {self.skeleton.k} joints.",
+                "Make the pose with Pose.identity(model.skeleton).")
+        return pose
+
+    @property
+    def is_rigged(self) -> bool:
+        """True when the model has a skeleton and one weight column per joint."""
+        return (self.skeleton is not None and self.skeleton.k > 0 and self.W is not None
+                and self.W.shape == (self.n_vertices, self.skeleton.k))
+
+    def posed_vertices(self, method: str = "lbs") -> np.ndarray:
+        """The vertices deformed by the current pose.
+
+        Parameters
+        ----------
+        method : {'lbs', 'dqs'}
+            Linear blend skinning or dual-quaternion skinning (Kavan et al.).
+
+        Returns
+        -------
+        U : (n, 3) float64
+            ``V`` itself (a copy) when the model is not rigged or is at rest.
+        """
+        from .algorithms.skinning import dqs, forward_kinematics, lbs
+        if method not in ("lbs", "dqs"):
+            raise ValueError(f"method must be 'lbs' or 'dqs', not {method!r}")
+        if not self.is_rigged or self.pose is None or self.pose.rotations is None:
+            return np.array(self.V)
+        R, t = forward_kinematics(self.skeleton.J, self.skeleton.P, self.pose.rotations,
+                                  self.pose.root_translation)
+        return (lbs if method == "lbs" else dqs)(self.V, self.W, R, t)
+
+    def _pose_history(self):
+        if not hasattr(self, "_pose_undo"):
+            self._pose_undo, self._pose_redo = [], []
+        return self._pose_undo, self._pose_redo
+
+    def set_pose(self, pose, undoable: bool = True) -> None:
+        """Assign a pose; undoable by :meth:`undo_pose` unless ``undoable`` is False.
+
+        A drag assigns poses with ``undoable=False`` while the mouse moves and
+        records the pose it started from once (:meth:`record_pose`).
+        """
+        before = self.pose
+        self.pose = pose
+        if undoable:
+            self.record_pose(before)
+
+    def record_pose(self, before) -> None:
+        """Put ``before`` (a pose the model had) on the pose undo stack."""
+        undo, redo = self._pose_history()
+        undo.append(None if before is None else before.copy())
+        redo.clear()
+
+    @property
+    def can_undo_pose(self) -> bool:
+        return bool(self._pose_history()[0])
+
+    @property
+    def can_redo_pose(self) -> bool:
+        return bool(self._pose_history()[1])
+
+    def undo_pose(self) -> bool:
+        """Go back to the pose before the last pose change. False when there is none."""
+        undo, redo = self._pose_history()
+        if not undo:
+            return False
+        redo.append(None if self.pose is None else self.pose.copy())
+        self.pose = undo.pop()
+        return True
+
+    def redo_pose(self) -> bool:
+        """Redo the last undone pose change. False when there is none."""
+        undo, redo = self._pose_history()
+        if not redo:
+            return False
+        undo.append(None if self.pose is None else self.pose.copy())
+        self.pose = redo.pop()
+        return True
+
     def __repr__(self):
         return f"<Model {self.name!r}: {self.n_vertices} vertices, {self.n_faces} triangles>"
 
@@ -191,7 +283,8 @@ class Scene(Stored):
     pen_color = Unicode("#222222", help="Current pen colour, '#rrggbb'.").tag(stored=True)
     pen_width = Float(4.0, help="Current pen width in canvas pixels.").tag(stored=True)
     # Room for later capabilities (animation, AR); empty until they are used.
-    clips = List(Dict(), help="Animation clips: keyframes per model (animation).").tag(stored=True)
+    clips = List(traitlets.Union([Instance("creator_nb.animation.Clip"), Dict()]),
+                 help="Animation clips (creator_nb.animation.Clip; plain dicts from older files).").tag(stored=True)
     current_time = Float(0.0, help="Current animation time in seconds; every view follows it "
                                    "(frame = round(current_time * fps)).").tag(stored=True)
     fps = Float(24.0, help="Animation frame rate in frames per second (CREATOR uses 24).").tag(stored=True)
@@ -202,7 +295,7 @@ class Scene(Stored):
     drawing = Instance(object, allow_none=True,
                        help="The photographed drawing behind the current models (a "
                             "creator_nb.drawing.DrawingResult: regions, masks, maps), for merging; "
-                            "not written to scene files yet.")
+                            "stored in scene files.").tag(stored=True)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

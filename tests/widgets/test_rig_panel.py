@@ -1,0 +1,239 @@
+"""RigPanel (the app's Rig step): template joints clicked on the model, spheres linked into chains,
+weights, then dragging; bad input goes to the status line and loses nothing."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from creator_nb.posing import joint_positions
+from creator_nb.rigging import PLACED_JOINTS
+from creator_nb.widgets import CreatorApp
+from creator_nb.widgets.drag import SENTINEL
+
+#: Where a person would click on the bear, in units of its half-extent from its centre
+#: (x to the viewer's right = the character's own left).
+BEAR_CLICKS = {
+    "head": (0.0, 0.75), "neck": (0.0, 0.35), "pelvis": (0.0, -0.35),
+    "left_shoulder": (0.4, 0.2), "right_shoulder": (-0.4, 0.2),
+    "left_hand": (0.8, -0.1), "right_hand": (-0.8, -0.1),
+    "left_foot": (0.45, -0.85), "right_foot": (-0.45, -0.85),
+}
+
+
+@pytest.fixture(scope="module")
+def bear_app():
+    return CreatorApp.with_example("bear", make=True)
+
+
+@pytest.fixture
+def app(bear_app):
+    m = bear_app.scene.models[0]
+    with m.hold_trait_notifications():
+        m.skeleton, m.pose, m.W = None, None, None
+    bear_app.rig_panel.clear_placed()
+    bear_app.rig_panel.method.value = "template"
+    bear_app.rig_panel.placing.value = True   # (this turns edit mode on)
+    bear_app.viewport.mode.value = "orbit"
+    return bear_app
+
+
+def _click_point(model, name):
+    V = model.V
+    c, h = (V.max(0) + V.min(0)) / 2, (V.max(0) - V.min(0)) / 2
+    fx, fy = BEAR_CLICKS[name]
+    return np.array([c[0] + fx * h[0], c[1] + fy * h[1], V[:, 2].max()])
+
+
+def test_the_app_has_a_rig_step(app):
+    titles = [app.inputs.get_title(i) for i in range(len(app.inputs.children))]
+    assert titles[-1] == "Rig" and app.inputs.children[-1] is app.rig_panel
+    assert app.rig_panel.next_joint == "head" and "head" in app.rig_panel.prompt.value
+
+
+def test_template_joints_clicked_on_the_model_then_rig_then_drag(app):
+    panel, model = app.rig_panel, app.scene.models[0]
+    app.viewport.mode.value = "edit"
+    for name in PLACED_JOINTS:
+        # as the browser sends a click on the model: the picker's point and object
+        panel.place_picker.set_state({"point": list(_click_point(model, name)),
+                                      "object": app.viewport.mesh_of(model)})
+    assert list(panel.placed) == list(PLACED_JOINTS) and panel.next_joint is None
+    # each placed joint went half-way through the model, not onto its front surface
+    assert all(abs(p[2]) < 0.5 * model.V[:, 2].max() for p in panel.placed.values())
+    assert len(panel.markers.children) == 9
+    assert panel.rig(), app.status
+    assert model.is_rigged and model.skeleton.k == 18 and model.pose.is_identity()
+    assert "Rigged" in app.status and app.viewport.mode.value == "edit"
+    assert type(app.viewport.mesh_of(model)).__name__ == "SkinnedMesh"
+    np.testing.assert_allclose(model.W.sum(axis=1), 1, atol=1e-9)
+    # drag the left hand down through the rig view's controller
+    j = model.skeleton.index("left_hand")
+    X = joint_positions(model.skeleton, model.pose)
+    ctl = app.viewport.rig.controller_of(model)
+    ctl.handle({"type": "press", "object": ctl.handles[j], "point": X[j]})
+    s = model.skeleton.index("left_shoulder")
+    from scipy.spatial.transform import Rotation
+    target = X[s] + Rotation.from_euler("z", -50, degrees=True).apply(0.9 * (X[j] - X[s]))   # within reach
+    ctl.handle({"type": "move", "object": ctl.plane, "point": target})
+    ctl.handle({"type": "release", "object": ctl.plane, "point": target})
+    X2 = joint_positions(model.skeleton, model.pose)
+    assert np.linalg.norm(X2[j] - target) < 0.05 * np.linalg.norm(X[j] - target)
+    np.testing.assert_allclose(X2[s], X[s])   # the shoulder stays; the elbow bends
+    bones = app.viewport.rig.bones_of(model)
+    np.testing.assert_allclose([b.quaternion for b in bones], model.pose.rotations, atol=1e-12)
+    assert model.can_undo_pose
+    # a hip hangs from the fixed root (the pelvis, with three children): not dragged
+    hip = model.skeleton.index("left_hip")
+    before = model.pose.rotations.copy()
+    ctl.handle({"type": "press", "object": ctl.handles[hip], "point": X2[hip]})
+    assert ctl.active is None and "fixed root" in app.viewport.rig.info.value and "fixed root" in app.status
+    ctl.handle({"type": "move", "object": ctl.plane, "point": X2[hip] + 0.3})
+    np.testing.assert_array_equal(model.pose.rotations, before)
+
+
+def test_clicks_in_orbit_mode_do_not_place(app):
+    panel, model = app.rig_panel, app.scene.models[0]
+    panel.place_picker.set_state({"point": list(_click_point(model, "head")), "object": app.viewport.mesh_of(model)})
+    assert panel.placed == {}
+    assert tuple(panel.place_picker.point) != SENTINEL
+
+
+def test_eight_of_nine_joints_is_an_error_that_loses_nothing(app):
+    panel, model = app.rig_panel, app.scene.models[0]
+    for name in PLACED_JOINTS[:-1]:
+        panel.on_model_click(_click_point(model, name))
+    V = model.V.copy()
+    assert not panel.rig()
+    assert panel.last_kind == "error" and "not placed" in app.status and PLACED_JOINTS[-1] in app.status
+    assert model.skeleton is None and model.W is None
+    np.testing.assert_array_equal(model.V, V)
+    assert len(panel.placed) == 8          # the eight stay; place the last one and rig
+    panel.on_model_click(_click_point(model, PLACED_JOINTS[-1]))
+    assert panel.rig()
+
+
+def test_undo_and_clear_placed_joints(app):
+    panel, model = app.rig_panel, app.scene.models[0]
+    panel.on_model_click(_click_point(model, "head"))
+    panel.on_model_click(_click_point(model, "neck"))
+    panel.unplace()
+    assert list(panel.placed) == ["head"] and panel.next_joint == "neck"
+    panel.clear_placed()
+    assert panel.placed == {} and panel.markers.children == ()
+
+
+def test_auto_rig_spheres_linked_by_dragging_across_them(app):
+    panel, model = app.rig_panel, app.scene.models[0]
+    panel.method.value = "spheres"
+    assert not panel.rig() and "spheres" in app.status.lower()   # no spheres yet
+    panel.n_spheres.value = 8
+    sm = panel.make_spheres()
+    assert sm is not None and len(sm) == 8 and len(panel.linker.meshes) == 8
+    assert app.viewport.mode.value == "edit"
+    assert not panel.rig() and "link" in app.status.lower()      # no bones yet
+    # a vertical chain: the spheres ordered by height, dragged across from the top
+    order = [int(i) for i in np.argsort(-sm.centers[:, 1])[:3]]
+    ctl = panel.linker.controller
+    ctl.handle({"type": "press", "object": panel.linker.meshes[order[0]], "point": sm.centers[order[0]]})
+    cam = np.asarray(app.viewport.camera.position, float)
+    for i in order[1:]:
+        # a point on the drag plane in front of the sphere, on the camera's ray through its centre
+        p = cam + 0.5 * (sm.centers[i] - cam)
+        ctl.handle({"type": "move", "object": ctl.plane, "point": p})
+    ctl.handle({"type": "release", "object": ctl.plane, "point": p})
+    assert panel.linker.chains == [order]
+    assert len(panel.linker.links.children) == 2
+    assert panel.rig(), app.status
+    assert model.is_rigged and model.skeleton.k == 3
+    np.testing.assert_allclose(model.skeleton.J, sm.centers[order])
+    assert panel.linker.meshes == []   # the spheres go once the skeleton is made
+
+
+def test_no_model_is_an_error():
+    app = CreatorApp()
+    assert not app.rig_panel.rig()
+    assert "no model" in app.status.lower()
+
+
+def test_template_joints_placed_on_the_photo():
+    from creator_nb.drawing import synthetic_drawing
+
+    app = CreatorApp()
+    img = synthetic_drawing(0)
+    app.photo.load(img[0] if isinstance(img, tuple) else img)
+    models = app.scene.models
+    app.scene.selection = int(np.argmax([m.n_vertices for m in models]))
+    panel = app.rig_panel
+    app.inputs.selected_index = 2   # the Rig tab turns placing on
+    assert panel.placing.value and app.viewport.mode.value == "edit"
+    app.inputs.selected_index = 1   # the photo tab, to click on the photo
+    assert panel.placing.value
+    r = app.photo.result
+    ys, xs = np.nonzero(np.any(np.stack(r.masks), axis=0))
+    c, h = np.array([xs.mean(), (ys.min() + ys.max()) / 2]), np.array([np.ptp(xs), np.ptp(ys)]) / 2
+    s = app.photo._view_scale()
+    for name in PLACED_JOINTS:
+        fx, fy = BEAR_CLICKS[name]
+        x, y = c[0] + 0.8 * fx * h[0], c[1] - 0.8 * fy * h[1]   # pixels: y down
+        app.photo.canvas._handle_frontend_event(None, {"event": "mouse_down", "x": x * s, "y": y * s}, [])
+        app.photo.canvas._handle_frontend_event(None, {"event": "mouse_up", "x": x * s, "y": y * s}, [])
+    assert panel.placed_on == "photo" and panel.next_joint is None
+    assert len(app.scene.models) == len(models)   # the clicks merged no regions
+    # a click on the model after one on the photo would mix frames: refused with a message
+    assert not panel.placing.value   # all nine placed: placing ends
+    panel.clear_placed()
+    panel.placing.value = True
+    fx, fy = BEAR_CLICKS["head"]
+    panel.on_photo_click((c[0] + 0.8 * fx * h[0]) * s, (c[1] - 0.8 * fy * h[1]) * s)
+    panel.on_model_click(app.scene.selected.V[0])
+    assert list(panel.placed) == ["head"] and panel.last_kind == "error" and "photo" in app.status
+    panel.clear_placed()
+    panel.placing.value = True
+    for name in PLACED_JOINTS:
+        fx, fy = BEAR_CLICKS[name]
+        panel.on_photo_click((c[0] + 0.8 * fx * h[0]) * s, (c[1] - 0.8 * fy * h[1]) * s)
+    panel.method.value = "template"
+    model = app.scene.selected
+    assert panel.rig(), app.status
+    assert model.is_rigged and model.skeleton.k == 18
+    # the skeleton is in the model's world frame (near it, not in pixels)
+    lo, hi = model.V.min(0), model.V.max(0)
+    size = float((hi - lo).max())
+    assert np.all(model.skeleton.J[:, :2] > lo[:2] - 2 * size) and np.all(model.skeleton.J[:, :2] < hi[:2] + 2 * size)
+    head, pelvis = model.skeleton.J[model.skeleton.index("head")], model.skeleton.J[model.skeleton.index("pelvis")]
+    assert head[1] > pelvis[1]   # image y down became world y up
+
+
+def test_clicks_place_joints_only_while_placing(app):
+    panel, model = app.rig_panel, app.scene.models[0]
+    panel.placing.value = False
+    panel.on_model_click(_click_point(model, "head"))
+    assert panel.placed == {} and "place joints" in panel.prompt.value
+    app.inputs.selected_index = 2
+    assert panel.placing.value
+    app.inputs.selected_index = 0   # back to the sketch: clicks turn the view again
+    assert not panel.placing.value
+
+
+def test_an_island_no_bone_reaches_is_rigged_with_a_warning_in_the_status_line():
+    from creator_nb.scene import Model
+
+    from .rig_fixtures import tube
+
+    V, F, UV = tube(12, 15)
+    V2 = np.vstack([V, V + [1.5, 0, 0]])
+    F2 = np.vstack([F, F + len(V)])
+    app = CreatorApp()
+    app.scene.add_model(Model(name="two", V=V2, F=F2, UV=np.vstack([UV, UV]),
+                              texture=np.full((4, 4, 4), 200, np.uint8)))
+    panel = app.rig_panel
+    panel.method.value = "spheres"
+    panel.n_spheres.value = 6
+    sm = panel.make_spheres()
+    left = [int(i) for i in np.flatnonzero(sm.centers[:, 0] < 0.75)]
+    left.sort(key=lambda i: -sm.centers[i, 1])
+    for i in left[:3]:
+        panel.linker.link(i)
+    assert panel.rig(), app.status
+    assert panel.last_kind == "warn" and "island" in app.status.lower()
+    assert app.scene.models[0].is_rigged
