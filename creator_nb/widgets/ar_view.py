@@ -66,6 +66,13 @@ class ARView(W.VBox):
         self.yaw = W.FloatSlider(value=0.0, min=-180, max=180, step=5, description="Turn", continuous_update=False)
         self.size = W.FloatLogSlider(value=1.0, base=2, min=-3, max=3, step=0.1, description="Size", continuous_update=False)
         self.remove = W.Button(description="Remove", tooltip="Remove the selected placed model")
+        self.path_mode = W.ToggleButton(value=False, description="Draw path",
+                                        tooltip="Clicks on the plane draw a motion path for the selected model")
+        self.walk_button = W.Button(description="Walk", tooltip="The selected model walks the drawn path (in the browser)")
+        self.stop_button = W.Button(description="Stop")
+        self.path_pixels = []   # clicked pixels of the path being drawn
+        self.walks = {}         # placement index -> creator_nb.animation.Clip
+        self.actions = {}       # placement index -> pythreejs AnimationAction playing it
         self.camera = p3.PerspectiveCamera(position=[0, 1, 0], fov=50, aspect=4 / 3, near=0.01, far=100.0)
         self.root = p3.Group()
         # an explicit shadow object: without one three r97 logs "t.on is not a function"
@@ -86,7 +93,11 @@ class ARView(W.VBox):
         self.yaw.observe(self._on_yaw, "value")
         self.size.observe(self._on_size, "value")
         self.remove.on_click(lambda b: self._remove_selected())
-        bar = W.HBox([self.occlusion, self.shadows, self.grid, self.remove])
+        self.path_mode.observe(self._on_path_mode, "value")
+        self.walk_button.on_click(lambda b: self.start_walk())
+        self.stop_button.on_click(lambda b: self.stop_walks())
+        bar = W.HBox([self.occlusion, self.shadows, self.grid, self.remove, self.path_mode,
+                      self.walk_button, self.stop_button])
         rows = [bar, W.HBox([self.yaw, self.size]), self.renderer, self.status]
         if upload:
             # a photo, optionally its 16-bit depth map (registered, same size)
@@ -255,6 +266,10 @@ class ARView(W.VBox):
         line says why; nothing changes)."""
         if self._corners is not None and event.get("type") == "click":
             return self._corner_click(event["pixel"])
+        if self.path_mode.value:
+            if event.get("type") == "click":
+                self._path_click(event["pixel"])
+            return None
         try:
             if self._corners is not None:
                 return None  # a double click while collecting corners: its clicks were counted
@@ -284,6 +299,65 @@ class ARView(W.VBox):
         n = sum(q.model == self.scene.selection for q in self.ar.placements)
         self.status.value = f"{model.name}: {n} placed" + (" (copy added)" if event.get("type") == "dblclick" else "")
         return p
+
+    # -- motion paths ----------------------------------------------------------------
+    def _on_path_mode(self, change):
+        if change["new"]:
+            self.path_pixels = []
+            self.status.value = "Click points on the plane for the selected model's path, then press Walk."
+        self._rebuild()
+
+    def _path_click(self, uv):
+        try:
+            self.ar._need_plane().hit(uv)
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>"
+            return
+        self.path_pixels.append(tuple(float(x) for x in uv))
+        self.status.value = f"Path: {len(self.path_pixels)} points. Press Walk when done."
+        self._rebuild()
+
+    def start_walk(self, duration=4.0):
+        """The selected placement walks the drawn path, played in the browser (AnimationMixer)."""
+        from ..ar_walk import walk_clip
+
+        try:
+            if self._selected() is None:
+                raise PhotoARError("No placed model is selected.", hint="Place a model, then draw its path.")
+            clip = walk_clip(self.ar, self.path_pixels, duration=duration)
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>"
+            return None
+        self.walks[self.ar.selected] = clip
+        self.path_mode.value = False
+        self._rebuild()
+        for a in self.actions.values():
+            a.play()
+        self.status.value = f"Walking: {len(self.walks)} model(s) on their paths."
+        return clip
+
+    def stop_walks(self):
+        for a in self.actions.values():
+            a.stop()
+        self.walks, self.actions = {}, {}
+        self._rebuild()
+
+    def _walk_action(self, index, mesh, p, V):
+        """A looping AnimationAction moving ``mesh`` as the walk clip moves placement ``p``."""
+        from ..ar_walk import placement_at
+
+        clip = self.walks[index]
+        times = np.asarray(clip.model_times, dtype=np.float32)
+        pos, quat = [], []
+        for t in times:
+            q = placement_at(p, clip, float(t))
+            pos.append(q.matrix(V)[:3, 3])
+            quat.append(q.quaternion())
+        tracks = [p3.VectorKeyframeTrack(name=".position", times=times, values=np.asarray(pos, np.float32).ravel()),
+                  p3.QuaternionKeyframeTrack(name=".quaternion", times=times, values=np.asarray(quat, np.float32).ravel())]
+        anim = p3.AnimationClip(tracks=tracks, duration=float(times[-1]))
+        mixer = p3.AnimationMixer(rootObject=mesh)
+        return p3.AnimationAction(mixer, anim, mesh, loop="LoopRepeat")
 
     def _selected(self):
         if self.ar is None or not 0 <= self.ar.selected < len(self.ar.placements):
@@ -344,6 +418,9 @@ class ARView(W.VBox):
 
     def _rebuild(self):
         ar = self.ar
+        for a in self.actions.values():  # the meshes they move are about to be replaced
+            a.stop()
+        self.actions = {}
         self._watch(ar.placements if ar is not None else ())
         if ar is None or ar.plane is None:
             self.root.children = ()
@@ -364,6 +441,9 @@ class ARView(W.VBox):
             mesh = p3.Mesh(geom, mat, name=f"placement {i}", position=tuple(M[:3, 3]),
                            quaternion=tuple(p.quaternion()), scale=(p.scale,) * 3)
             children.append(mesh)
+            if i in self.walks:
+                self.actions[i] = self._walk_action(i, mesh, p, model.V)
+                continue  # a walking model's contact shadow would stay behind
             if self.shadows.value:
                 if disc is None:
                     disc = p3.DataTexture(data=_shadow_rgba(), format="RGBAFormat", type="UnsignedByteType",
@@ -376,6 +456,14 @@ class ARView(W.VBox):
                              name=f"shadow {i}", position=((lo[0] + hi[0]) / 2, 0.002, (lo[1] + hi[1]) / 2),
                              quaternion=(-np.sqrt(0.5), 0.0, 0.0, np.sqrt(0.5)))
                 children.append(sh)
+        if self.path_pixels and self.path_mode.value:
+            X = np.array([plane.hit(uv, on_grid=False) for uv in self.path_pixels], np.float32) + np.float32([0, 0.003, 0])
+            if len(X) == 1:
+                X = np.vstack([X, X])
+            seg = np.repeat(X, 2, axis=0)[1:-1]
+            children.append(p3.LineSegments(
+                p3.BufferGeometry(attributes={"position": p3.BufferAttribute(seg, normalized=False)}),
+                p3.LineBasicMaterial(color="#ffcc33"), name="path"))
         self.root.children = tuple(children)
 
     def _grid_lines(self, plane):

@@ -166,3 +166,28 @@ def test_uploads_open_a_photo_with_depth(tmp_path):
     assert view.open_uploads() is True
     assert view.scene.ar.plane.source == "depth"
     assert view.scene.ar.plane.camera_pose[1, 3] == pytest.approx(1.5, rel=0.02)
+
+
+def test_draw_a_path_and_walk_it_in_the_browser():
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    view.handle_event({"type": "click", "pixel": (60, 200)})
+    view.path_mode.value = True
+    for uv in ((60, 200), (160, 190), (260, 200), (160, 3)):  # the last is the sky: refused
+        view.handle_event({"type": "click", "pixel": uv})
+    assert len(view.path_pixels) == 3 and "horizon" in view.status.value
+    assert len(sc.ar.placements) == 1  # path clicks place nothing
+    assert "path" in [c.name for c in view.root.children]
+    clip = view.start_walk(duration=2.0)
+    assert clip is not None and 0 in view.walks and not view.path_mode.value
+    action = view.actions[0]
+    assert action.localRoot is view.instance_meshes()[0] and action.loop == "LoopRepeat"
+    pos_track = action.clip.tracks[0]
+    assert pos_track.name == ".position" and len(pos_track.times) == len(clip.model_times)
+    # the first key puts the mesh where the walk starts: the first path point
+    from creator_nb.ar_walk import placement_at
+
+    start = placement_at(sc.ar.placements[0], clip, 0.0).matrix(sc.models[0].V)[:3, 3]
+    assert np.allclose(np.asarray(pos_track.values[:3]), start, atol=1e-5)
+    view.stop_walks()
+    assert not view.walks and not view.actions
