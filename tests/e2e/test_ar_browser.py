@@ -99,3 +99,25 @@ def test_a_model_behind_the_depth_wall_is_hidden(ar_run: NotebookRun, screenshot
     run.kernel.run("view.occlusion.value = True")
     wait_red(run, less_than=max(10, n_open // 20))
     assert not run.kernel.errors()
+
+
+def test_the_model_walks_its_path_in_the_browser(ar_run: NotebookRun, screenshot_dir: Path) -> None:
+    """The walk plays in the browser (AnimationMixer) while the kernel does nothing."""
+    run = ar_run
+    run.kernel.run("view.occlusion.value = False\n"
+                   "scene.ar.placements = []\n"
+                   "scene.ar.click((120, 300), 0, scene.models[0].V)\n"
+                   "view.path_pixels = [(120, 300), (240, 290), (360, 300)]\n"
+                   "view.start_walk(duration=3.0)")
+    assert run.kernel.eval("len(view.actions)") == 1
+    centres = []
+    for k in range(4):
+        img = wait_red(run, more_than=50)
+        ys, xs = np.nonzero(red_mask(img))
+        centres.append(float(xs.mean()))
+        if k == 0:
+            shot(run, screenshot_dir / "ar_walk.png")
+        run.page.wait_for_timeout(600)
+    # it moves (left to right along the path, looping) without any kernel message
+    assert np.ptp(centres) > 20, centres
+    run.kernel.run("view.stop_walks()\nview.occlusion.value = True")
