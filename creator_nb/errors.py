@@ -24,6 +24,7 @@ __all__ = [
     "SegmentationError",
     "StudyDataError",
     "InvalidModelError",
+    "PhotoARError",
     "OptionError",
     "RenderError",
     "RigError",
@@ -115,6 +116,9 @@ class InvalidModelError(CreatorError, TraitError):
     """
 
 
+class PhotoARError(CreatorError):
+    """A photo cannot be used to place models in it: no depth, no plane, bad clicks, a
+    depth map of another size, or a placement behind the camera or off the plane."""
 class OptionError(ModelingError):
     """An option of a pipeline function has the wrong type or is out of its range.
 

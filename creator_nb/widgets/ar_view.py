@@ -1,0 +1,502 @@
+"""The AR view: the scene's models standing in a photo (pythreejs), placed by clicking on its plane.
+
+A view of ``scene.ar`` (:class:`creator_nb.placement.ARScene`):
+
+* the photo on a camera-facing plane at distance ``D`` in front of the camera, sized
+  ``D W / fx`` by ``D H / fy``, shifted for the principal point, with no depth test or write;
+  the models are drawn in three's transparent pass so they always come after it and after
+  the depth-only occluder (three r97's ``Scene.background`` takes only a colour);
+* the camera from the intrinsics (vertical fov from ``fy``, aspect ``(W/H)(fy/fx)``) at the
+  photo's pose; no orbiting: the photo fixes the view;
+* the plane as a grid; a depth-only mesh of the depth map (``colorWrite`` off, drawn before the
+  models) that hides the parts of models behind real objects; a soft contact-shadow disc under
+  each model (a white-multiplied texture, no shadow map needed);
+* one mesh per placement sharing its model's geometry and material: copies are instances;
+* a click on the photo places the selected model where the pixel's ray meets the plane (moves it
+  if it is placed), a double click places a copy (MagicToon, Fig. 6c); the sliders turn and scale
+  the selected placement about the plane's normal.
+
+Browser events reach :meth:`ARView.handle_event` as one payload (``{"type": "click" | "dblclick",
+"pixel": (u, v)}``), so tests drive the view without a browser.
+"""
+from __future__ import annotations
+
+import time
+
+import ipywidgets as W
+import numpy as np
+import pythreejs as p3
+
+from ..algorithms import camera as cam
+from ..algorithms.occluder import depth_mesh, shadow_disc
+from ..errors import CreatorError, PhotoARError
+from ..placement import ARPlane, ARScene
+from ..scene import Scene
+from .viewport import model_geometry, _texture
+
+__all__ = ["ARView", "PHOTO_DISTANCE"]
+
+#: Distance of the photo plane from the camera, as a fraction of the far plane.
+PHOTO_DISTANCE = 0.9
+#: Seconds within which a click followed by a double click counts as one double click.
+DOUBLE_CLICK_S = 0.8
+
+
+class ARView(W.VBox):
+    """Models placed in the scene's AR photo.
+
+    Parameters
+    ----------
+    scene : Scene
+        Its ``ar`` holds the photo, plane and placements (set one with :meth:`set_ar`).
+    width : int
+        Pixels; the height follows the photo's aspect.
+    occlusion, shadows, grid : bool
+        Initial state of the toggles.
+    """
+
+    def __init__(self, scene: Scene | None = None, width: int = 560, *, occlusion=True, shadows=True,
+                 grid=True, upload=False, **kwargs):
+        self.scene = scene if scene is not None else Scene()
+        self.width = int(width)
+        self.status = W.HTML("")
+        self.occlusion = W.ToggleButton(value=occlusion, description="Occlusion", tooltip="Hide model parts behind real objects")
+        self.shadows = W.ToggleButton(value=shadows, description="Shadows")
+        self.grid = W.ToggleButton(value=grid, description="Grid")
+        self.yaw = W.FloatSlider(value=0.0, min=-180, max=180, step=5, description="Turn", continuous_update=False)
+        self.size = W.FloatLogSlider(value=1.0, base=2, min=-3, max=3, step=0.1, description="Size", continuous_update=False)
+        self.remove = W.Button(description="Remove", tooltip="Remove the selected placed model")
+        self.path_mode = W.ToggleButton(value=False, description="Draw path",
+                                        tooltip="Clicks on the plane draw a motion path for the selected model")
+        self.walk_button = W.Button(description="Walk", tooltip="The selected model walks the drawn path (in the browser)")
+        self.stop_button = W.Button(description="Stop")
+        self.path_pixels = []   # clicked pixels of the path being drawn
+        self.walks = {}         # placement index -> creator_nb.animation.Clip
+        self.actions = {}       # placement index -> pythreejs AnimationAction playing it
+        self.camera = p3.PerspectiveCamera(position=[0, 1, 0], fov=50, aspect=4 / 3, near=0.01, far=100.0)
+        self.root = p3.Group()
+        # an explicit shadow object: without one three r97 logs "t.on is not a function"
+        self._lights = (p3.AmbientLight(intensity=0.6),
+                        p3.DirectionalLight(position=[1, 3, 2], intensity=0.6, shadow=p3.DirectionalLightShadow()))
+        self.three = p3.Scene(children=[self.root, self.camera, *self._lights], background="#202020")
+        self.renderer = p3.Renderer(camera=self.camera, scene=self.three, controls=[], width=self.width,
+                                    height=int(self.width * 3 / 4), antialias=True)
+        self.renderer.add_class("creator-ar-view")
+        self._photo = None
+        self._pickers = []
+        self._geometries = {}  # id(model) -> (geometry, material): shared by its instances
+        self._syncing = False
+        self._undo_click = None  # (placement, position, time) before the first click of a double click
+        self._corners = None  # collecting four corner clicks: {"photo", "clicks", "options"}
+        for t in (self.occlusion, self.shadows, self.grid):
+            t.observe(lambda ch: self._rebuild(), "value")
+        self.yaw.observe(self._on_yaw, "value")
+        self.size.observe(self._on_size, "value")
+        self.remove.on_click(lambda b: self._remove_selected())
+        self.path_mode.observe(self._on_path_mode, "value")
+        self.walk_button.on_click(lambda b: self.start_walk())
+        self.stop_button.on_click(lambda b: self.stop_walks())
+        bar = W.HBox([self.occlusion, self.shadows, self.grid, self.remove, self.path_mode,
+                      self.walk_button, self.stop_button])
+        rows = [bar, W.HBox([self.yaw, self.size]), self.renderer, self.status]
+        if upload:
+            # a photo, optionally its 16-bit depth map (registered, same size)
+            self.photo_upload = W.FileUpload(accept="image/*", description="Photo")
+            self.depth_upload = W.FileUpload(accept=".png", description="Depth (16-bit)")
+            self.depth_scale = W.Dropdown(options=[("mm (Kinect, ICL)", 1000.0), ("TUM (1/5000 m)", 5000.0)],
+                                          value=1000.0, description="Depth unit", style={"description_width": "initial"})
+            self.open_button = W.Button(description="Open", button_style="primary")
+            self.open_button.on_click(lambda b: self.open_uploads())
+            rows.insert(0, W.HBox([self.photo_upload, self.depth_upload, self.depth_scale, self.open_button]))
+        super().__init__(rows, **kwargs)
+        self.scene.observe(self._on_ar, "ar")
+        self._on_ar()
+
+    # -- scene binding --------------------------------------------------------
+    @property
+    def ar(self) -> ARScene | None:
+        return self.scene.ar
+
+    def set_ar(self, ar: ARScene) -> None:
+        """Show another photo/plane (and its placements)."""
+        self._corners = None
+        self.scene.ar = ar
+
+    def load_photo(self, photo, **plane_options) -> bool:
+        """Show an :class:`~creator_nb.io.rgbd.ARPhoto` and find its plane (depth, else a sheet of
+        paper). When neither works the photo is shown and the next four clicks on it are taken
+        as the corners of a rectangle on the floor. Returns True when a plane was found."""
+        from ..algorithms.plane import DEFAULT_CAMERA_HEIGHT, PlaneFit
+        from ..placement import plane_from_photo
+
+        try:
+            fit = plane_from_photo(photo, **plane_options)
+        except CreatorError as exc:
+            # show the photo from a stand-in plane (level camera above a floor) and ask for clicks
+            n = np.array([0.0, 1.0, 0.0])
+            stand_in = PlaneFit(normal=n, offset=DEFAULT_CAMERA_HEIGHT, point=np.array([0, -DEFAULT_CAMERA_HEIGHT, -3.0]),
+                                corners=np.array([[-1, -1.5, -4], [1, -1.5, -4], [1, -1.5, -2], [-1, -1.5, -2]], float),
+                                area=4.0, source="clicks")
+            self.set_ar(ARScene(plane=ARPlane.from_fit(photo, stand_in)))
+            self._corners = {"photo": photo, "clicks": [], "options": plane_options}
+            self.status.value = (f"<span style='color:#b60'>{exc.message}</span> Click the four corners of a "
+                                 "rectangle on the floor or table, in order around it.")
+            return False
+        self.set_ar(ARScene(plane=ARPlane.from_fit(photo, fit)))
+        return True
+
+    def open_uploads(self) -> bool:
+        """Read the uploaded photo (and depth map) and show it (see :meth:`load_photo`)."""
+        from ..io.image import _from_upload
+        from ..io.rgbd import load_photo
+
+        try:
+            got = _from_upload(self.photo_upload.value) if self.photo_upload.value else None
+            if got is None:
+                raise PhotoARError("No photo was uploaded.", hint="Choose a photo first.")
+            depth = _from_upload(self.depth_upload.value)[0] if self.depth_upload.value else None
+            photo = load_photo(got[0], depth, depth_scale=self.depth_scale.value, name=got[1])
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>"
+            return False
+        return self.load_photo(photo)
+
+    def _corner_click(self, uv):
+        """Collect a corner click; the fourth one makes the plane (or says why not)."""
+        from ..algorithms.plane import plane_from_quad
+
+        state = self._corners
+        state["clicks"].append(tuple(float(x) for x in uv))
+        k = len(state["clicks"])
+        if k < 4:
+            self.status.value = f"Corner {k} of 4. Click the next corner of the rectangle."
+            return None
+        clicks, state["clicks"] = state["clicks"], []
+        try:
+            opts = {k_: v for k_, v in state["options"].items() if k_ in ("known_length", "camera_height")}
+            fit = plane_from_quad(clicks, state["photo"].K, **opts)
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span> Click the four corners again."
+            return None
+        self.set_ar(ARScene(plane=ARPlane.from_fit(state["photo"], fit)))
+        self.status.value = "Plane set from the four corners. Click on it to place the selected model."
+        return None
+
+    def _on_ar(self, change=None):
+        if change is not None and change["old"] is not None:
+            change["old"].unobserve(self._on_placements, "placements")
+            change["old"].unobserve(self._on_selected, "selected")
+        if self.ar is not None:
+            self.ar.observe(self._on_placements, "placements")
+            self.ar.observe(self._on_selected, "selected")
+        self._setup_photo()
+        self._rebuild()
+
+    def _on_placements(self, change=None):
+        self._rebuild()
+
+    def _on_selected(self, change=None):
+        p = self._selected()
+        if p is None:
+            return
+        self._syncing = True
+        try:
+            self.yaw.value = float(np.degrees(p.yaw))
+            base = self.ar.default_scale(self._model_of(p).V)
+            self.size.value = float(np.clip(p.scale / base, 2 ** -3, 2 ** 3))
+        finally:
+            self._syncing = False
+
+    # -- the photo, camera and pickers ------------------------------------------
+    def _setup_photo(self):
+        plane = self.ar.plane if self.ar is not None else None
+        if plane is None:
+            self.three.children = (self.root, self.camera, *self._lights)
+            self._photo = None
+            self.status.value = "Load a photo and find its plane to place models in it."
+            return
+        w, h = plane.size
+        c = cam.three_camera(plane.K, w, h, near=0.01, far=max(50.0, 20 * plane.camera_pose[1, 3]))
+        height = int(round(self.width * h / w))
+        self.renderer.height = height
+        pos, quat = cam.pose_to_position_quaternion(plane.camera_pose)
+        self.camera.fov, self.camera.aspect, self.camera.near, self.camera.far = c["fov"], c["aspect"], c["near"], c["far"]
+        self.camera.position, self.camera.quaternion = tuple(pos), tuple(quat)
+        D = PHOTO_DISTANCE * c["far"]
+        sx, sy = D * w / plane.K[0, 0], D * h / plane.K[1, 1]
+        tex = p3.DataTexture(data=np.ascontiguousarray(np.flipud(plane.photo)), format="RGBAFormat",
+                             type="UnsignedByteType", magFilter="LinearFilter", minFilter="LinearFilter",
+                             generateMipmaps=False)
+        # the photo faces the camera at distance D (in the world: the camera never moves); it
+        # neither tests nor writes depth, and the models are drawn in three's transparent pass,
+        # after every opaque object, so the photo never covers them whatever the draw order
+        local = np.array([c["photo_shift"][0] * sx / 2, c["photo_shift"][1] * sy / 2, -D])
+        photo = p3.Mesh(p3.PlaneBufferGeometry(width=sx, height=sy),
+                        p3.MeshBasicMaterial(map=tex, depthTest=False, depthWrite=False),
+                        position=tuple(pos + plane.camera_pose[:3, :3] @ local), quaternion=tuple(quat),
+                        name="photo", renderOrder=-2, frustumCulled=False)
+        self._photo = photo
+        self.three.children = (photo, self.root, self.camera, *self._lights)
+        # clicks on the photo plane give its uv, hence the pixel
+        self._pickers = [p3.Picker(controlling=photo, event=ev) for ev in ("click", "dblclick")]
+        for pk, ev in zip(self._pickers, ("click", "dblclick")):
+            pk.observe(lambda ch, ev=ev, pk=pk: self._on_pick(ev, pk), "uv")
+        self.renderer.controls = list(self._pickers)
+        if not c["exact"]:
+            self.status.value = (f"The photo's principal point is {np.round(c['offset_px'], 1).tolist()} px off centre: "
+                                 "the photo is shifted to match, leaving a thin border.")
+        else:
+            self.status.value = "Click on the plane to place the selected model; double-click for a copy."
+
+    def _on_pick(self, kind, picker):
+        uv = picker.uv
+        if uv is None or len(uv) < 2 or self.ar is None:
+            return
+        w, h = self.ar.plane.size
+        self.handle_event({"type": kind, "pixel": (uv[0] * w - 0.5, (1.0 - uv[1]) * h - 0.5)})
+
+    # -- events (one entry point; tests call it directly) -------------------------
+    def handle_event(self, event: dict):
+        """Handle ``{"type": "click" | "dblclick", "pixel": (u, v)}`` in photo pixels (an optional
+        ``"time"`` in seconds stands in for the clock). A browser's double click arrives as two
+        clicks and a double click: the clicks' move of the selected model is undone, then a copy
+        is placed.
+
+        Returns the placement made or moved, or None when the event was refused (the status
+        line says why; nothing changes)."""
+        if self._corners is not None and event.get("type") == "click":
+            return self._corner_click(event["pixel"])
+        if self.path_mode.value:
+            if event.get("type") == "click":
+                self._path_click(event["pixel"])
+            return None
+        try:
+            if self._corners is not None:
+                return None  # a double click while collecting corners: its clicks were counted
+            if self.ar is None or self.ar.plane is None:
+                raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
+            model = self.scene.selected
+            if model is None:
+                raise PhotoARError("No model is selected.", hint="Make or select a model, then click on the plane.")
+            kind = event.get("type")
+            if kind not in ("click", "dblclick"):
+                return None
+            now = time.monotonic() if event.get("time") is None else float(event["time"])
+            if kind == "dblclick" and self._undo_click is not None and now - self._undo_click[2] < DOUBLE_CLICK_S:
+                # a browser sends two clicks before the double click: put back what they moved
+                i, pos, _ = self._undo_click
+                if 0 <= i < len(self.ar.placements):
+                    self.ar.update(i, self.scene.models[self.ar.placements[i].model].V, position=pos)
+                self._undo_click = None
+            elif kind == "click" and (self._undo_click is None or now - self._undo_click[2] >= DOUBLE_CLICK_S):
+                sel = self.ar.selected
+                self._undo_click = ((sel, self.ar.placements[sel].position.copy(), now)
+                                    if 0 <= sel < len(self.ar.placements) else None)
+            p = self.ar.click(event["pixel"], self.scene.selection, model.V, copy=(kind == "dblclick"))
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>"
+            return None
+        n = sum(q.model == self.scene.selection for q in self.ar.placements)
+        self.status.value = f"{model.name}: {n} placed" + (" (copy added)" if event.get("type") == "dblclick" else "")
+        return p
+
+    # -- motion paths ----------------------------------------------------------------
+    def _on_path_mode(self, change):
+        if change["new"]:
+            self.path_pixels = []
+            self.status.value = "Click points on the plane for the selected model's path, then press Walk."
+        self._rebuild()
+
+    def _path_click(self, uv):
+        try:
+            self.ar._need_plane().hit(uv)
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>"
+            return
+        self.path_pixels.append(tuple(float(x) for x in uv))
+        self.status.value = f"Path: {len(self.path_pixels)} points. Press Walk when done."
+        self._rebuild()
+
+    def start_walk(self, duration=4.0):
+        """The selected placement walks the drawn path, played in the browser (AnimationMixer)."""
+        from ..ar_walk import walk_clip
+
+        try:
+            if self._selected() is None:
+                raise PhotoARError("No placed model is selected.", hint="Place a model, then draw its path.")
+            clip = walk_clip(self.ar, self.path_pixels, duration=duration)
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>"
+            return None
+        self.walks[self.ar.selected] = clip
+        self.path_mode.value = False
+        self._rebuild()
+        for a in self.actions.values():
+            a.play()
+        self.status.value = f"Walking: {len(self.walks)} model(s) on their paths."
+        return clip
+
+    def stop_walks(self):
+        for a in self.actions.values():
+            a.stop()
+        self.walks, self.actions = {}, {}
+        self._rebuild()
+
+    def _walk_action(self, index, mesh, p, V):
+        """A looping AnimationAction moving ``mesh`` as the walk clip moves placement ``p``."""
+        from ..ar_walk import placement_at
+
+        clip = self.walks[index]
+        times = np.asarray(clip.model_times, dtype=np.float32)
+        pos, quat = [], []
+        for t in times:
+            q = placement_at(p, clip, float(t))
+            pos.append(q.matrix(V)[:3, 3])
+            quat.append(q.quaternion())
+        tracks = [p3.VectorKeyframeTrack(name=".position", times=times, values=np.asarray(pos, np.float32).ravel()),
+                  p3.QuaternionKeyframeTrack(name=".quaternion", times=times, values=np.asarray(quat, np.float32).ravel())]
+        anim = p3.AnimationClip(tracks=tracks, duration=float(times[-1]))
+        mixer = p3.AnimationMixer(rootObject=mesh)
+        return p3.AnimationAction(mixer, anim, mesh, loop="LoopRepeat")
+
+    def _selected(self):
+        if self.ar is None or not 0 <= self.ar.selected < len(self.ar.placements):
+            return None
+        return self.ar.placements[self.ar.selected]
+
+    def _model_of(self, p):
+        return self.scene.models[p.model]
+
+    def _on_yaw(self, change):
+        p = self._selected()
+        if p is None or self._syncing:
+            return
+        self._apply(yaw=np.radians(change["new"]))
+
+    def _on_size(self, change):
+        p = self._selected()
+        if p is None or self._syncing:
+            return
+        self._apply(scale=self.ar.default_scale(self._model_of(p).V) * change["new"])
+
+    def _apply(self, **kw):
+        p = self._selected()
+        try:
+            self.ar.update(self.ar.selected, self._model_of(p).V, **kw)
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>"
+
+    def _remove_selected(self):
+        if self._selected() is not None:
+            self.ar.remove(self.ar.selected)
+
+    # -- the 3-D content ------------------------------------------------------------
+    def _shared(self, model):
+        key = id(model)
+        if key not in self._geometries:
+            # transparent (at full opacity): drawn after the photo and the depth-only occluder
+            mat = (p3.MeshLambertMaterial(map=_texture(model), side="DoubleSide", transparent=True)
+                   if model.texture is not None and model.UV is not None
+                   else p3.MeshLambertMaterial(color="#c8c8c8", transparent=True))
+            self._geometries[key] = (model_geometry(model), mat)
+        return self._geometries[key]
+
+    def instance_meshes(self):
+        """The pythreejs meshes of the placements, in order (shared geometry per model)."""
+        return [c for c in self.root.children if getattr(c, "name", "").startswith("placement")]
+
+    def _watch(self, placements):
+        """Redraw when a placement moves, turns or is scaled (the list itself stays the same)."""
+        for p in getattr(self, "_watched", ()):
+            p.unobserve(self._on_placement_change, names=["position", "yaw", "scale", "base", "model"])
+        self._watched = list(placements)
+        for p in self._watched:
+            p.observe(self._on_placement_change, names=["position", "yaw", "scale", "base", "model"])
+
+    def _on_placement_change(self, change=None):
+        self._rebuild()
+
+    def _rebuild(self):
+        ar = self.ar
+        for a in self.actions.values():  # the meshes they move are about to be replaced
+            a.stop()
+        self.actions = {}
+        self._watch(ar.placements if ar is not None else ())
+        if ar is None or ar.plane is None:
+            self.root.children = ()
+            return
+        plane = ar.plane
+        children = []
+        if self.grid.value:
+            children.append(self._grid_lines(plane))
+        if self.occlusion.value and plane.depth is not None:
+            children.append(self._occluder(plane))
+        disc = None
+        for i, p in enumerate(ar.placements):
+            if not 0 <= p.model < len(self.scene.models):
+                continue
+            model = self.scene.models[p.model]
+            geom, mat = self._shared(model)
+            M = p.matrix(model.V)
+            mesh = p3.Mesh(geom, mat, name=f"placement {i}", position=tuple(M[:3, 3]),
+                           quaternion=tuple(p.quaternion()), scale=(p.scale,) * 3)
+            children.append(mesh)
+            if i in self.walks:
+                self.actions[i] = self._walk_action(i, mesh, p, model.V)
+                continue  # a walking model's contact shadow would stay behind
+            if self.shadows.value:
+                if disc is None:
+                    disc = p3.DataTexture(data=_shadow_rgba(), format="RGBAFormat", type="UnsignedByteType",
+                                          magFilter="LinearFilter", minFilter="LinearFilter")
+                Vw = p.world_vertices(model.V)
+                lo, hi = Vw[:, [0, 2]].min(axis=0), Vw[:, [0, 2]].max(axis=0)
+                r = np.maximum((hi - lo) / 2 * 1.6, 1e-3)
+                sh = p3.Mesh(p3.PlaneBufferGeometry(width=2 * r[0], height=2 * r[1]),
+                             p3.MeshBasicMaterial(map=disc, transparent=True, depthWrite=False, opacity=0.6),
+                             name=f"shadow {i}", position=((lo[0] + hi[0]) / 2, 0.002, (lo[1] + hi[1]) / 2),
+                             quaternion=(-np.sqrt(0.5), 0.0, 0.0, np.sqrt(0.5)))
+                children.append(sh)
+        if self.path_pixels and self.path_mode.value:
+            X = np.array([plane.hit(uv, on_grid=False) for uv in self.path_pixels], np.float32) + np.float32([0, 0.003, 0])
+            if len(X) == 1:
+                X = np.vstack([X, X])
+            seg = np.repeat(X, 2, axis=0)[1:-1]
+            children.append(p3.LineSegments(
+                p3.BufferGeometry(attributes={"position": p3.BufferAttribute(seg, normalized=False)}),
+                p3.LineBasicMaterial(color="#ffcc33"), name="path"))
+        self.root.children = tuple(children)
+
+    def _grid_lines(self, plane):
+        c = plane.grid
+        e1, e2 = c[1] - c[0], c[3] - c[0]
+        n1 = max(2, int(round(np.linalg.norm(e1) / (np.linalg.norm(plane.corners[1] - plane.corners[0]) / 6))))
+        n2 = max(2, int(round(np.linalg.norm(e2) / (np.linalg.norm(plane.corners[3] - plane.corners[0]) / 6))))
+        seg = []
+        for k in np.linspace(0, 1, n1 + 1):
+            seg += [c[0] + k * e1, c[0] + k * e1 + e2]
+        for k in np.linspace(0, 1, n2 + 1):
+            seg += [c[0] + k * e2, c[0] + k * e2 + e1]
+        P = np.asarray(seg, np.float32) + np.float32([0, 0.001, 0])
+        return p3.LineSegments(p3.BufferGeometry(attributes={"position": p3.BufferAttribute(P, normalized=False)}),
+                               p3.LineBasicMaterial(color="#5ad8ff", transparent=True, opacity=0.6), name="grid")
+
+    def _occluder(self, plane):
+        depth = np.asarray(plane.depth, np.float64)
+        # leave the plane itself out (it would fight with the shadows)
+        w, h = plane.size
+        R = cam.pixel_rays(plane.K, w, h) @ plane.camera_pose[:3, :3].T
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_plane = -plane.camera_pose[1, 3] / R[..., 1]
+        on_plane = np.isfinite(t_plane) & (t_plane > 0) & (np.abs(depth - t_plane) < 0.03 * t_plane)
+        Vc, F = depth_mesh(depth, plane.K, step=2, exclude=on_plane)
+        Vw = (Vc @ plane.camera_pose[:3, :3].T + plane.camera_pose[:3, 3]).astype(np.float32)
+        geom = p3.BufferGeometry(index=p3.BufferAttribute(F.astype(np.uint32).ravel(), normalized=False),
+                                 attributes={"position": p3.BufferAttribute(Vw, normalized=False)})
+        mesh = p3.Mesh(geom, p3.MeshBasicMaterial(colorWrite=False, side="DoubleSide"), name="occluder")
+        mesh.renderOrder = -1
+        return mesh
+
+
+def _shadow_rgba():
+    """The contact-shadow texture as dark RGBA (alpha carries the fall-off)."""
+    return np.ascontiguousarray(shadow_disc(64))

@@ -1,0 +1,193 @@
+"""The AR view without a browser: fake clicks, instances sharing geometry, refusals shown."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from creator_nb.algorithms import camera as cam
+from creator_nb.algorithms.plane import PlaneFit
+from creator_nb.io.rgbd import ARPhoto
+from creator_nb.placement import ARPlane, ARScene
+from creator_nb.scene import Model, Scene
+from creator_nb.widgets.ar_view import ARView
+
+W, H = 320, 240
+K = cam.intrinsic_matrix(300.0, 300.0, (W - 1) / 2, (H - 1) / 2)
+
+
+def make_scene(depth=True):
+    T = cam.look_at_pose([0, 1.5, 0], [0, 1.5 - np.tan(np.radians(15)), -1.0])
+    Ti = np.linalg.inv(T)
+    corners = np.array([[-2, 0, -5], [2, 0, -5], [2, 0, -1], [-2, 0, -1]], float)
+    cc = (np.column_stack([corners, np.ones(4)]) @ Ti.T)[:, :3]
+    fit = PlaneFit(normal=T[:3, :3].T @ [0, 1, 0], offset=1.5, point=cc.mean(axis=0), corners=cc, area=16, source="clicks")
+    d = np.full((H, W), 3.0) if depth else None
+    photo = ARPhoto(rgb=np.full((H, W, 3), 100, np.uint8), K=K, depth=d)
+    import trimesh
+
+    m = trimesh.creation.box(extents=(1, 2, 1))
+    V = np.asarray(m.vertices)
+    model = Model(V=V, F=np.asarray(m.faces), UV=np.zeros((len(V), 2)), texture=np.full((2, 2, 4), 200, np.uint8))
+    sc = Scene()
+    sc.add_model(model)
+    sc.ar = ARScene(plane=ARPlane.from_fit(photo, fit))
+    return sc
+
+
+def test_click_then_double_click_places_instances_sharing_geometry():
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    p = view.handle_event({"type": "click", "pixel": (160, 200)})
+    assert p is not None and len(sc.ar.placements) == 1
+    for u in (80, 240):
+        view.handle_event({"type": "dblclick", "pixel": (u, 190)})
+    meshes = view.instance_meshes()
+    assert len(meshes) == 3
+    assert meshes[0].geometry is meshes[1].geometry is meshes[2].geometry  # copies are instances
+    assert meshes[0].material is meshes[2].material
+    # the mesh transform puts the model's base where the placement says
+    M = sc.ar.placements[1].matrix(sc.models[0].V)
+    assert np.allclose(meshes[1].position, M[:3, 3])
+    names = [c.name for c in view.root.children]
+    assert "grid" in names and "occluder" in names and sum(n.startswith("shadow") for n in names) == 3
+
+
+def test_picker_uv_becomes_a_pixel():
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    view._pickers[0].uv = [0.5, 1.0 - (200 + 0.5) / H]
+    p = sc.ar.placements[0]
+    uv, _ = sc.ar.plane.project(p.position[None])
+    assert np.allclose(uv[0], [(0.5 * W) - 0.5, 200], atol=1e-6)
+
+
+def test_camera_and_photo_plane_from_the_intrinsics():
+    sc = make_scene(depth=False)
+    view = ARView(sc, width=320)
+    assert view.camera.fov == pytest.approx(np.degrees(2 * np.arctan(H / 600)))
+    assert view.camera.aspect == pytest.approx(W / H)
+    photo = view._photo
+    D = np.linalg.norm(np.subtract(photo.position, view.camera.position))
+    assert photo.geometry.width == pytest.approx(D * W / 300) and photo.geometry.height == pytest.approx(D * H / 300)
+    assert photo.material.depthTest is False and photo.renderOrder == -2
+    assert "occluder" not in [c.name for c in view.root.children]  # no depth, no occluder
+
+
+def test_refused_clicks_change_nothing_and_say_why():
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    assert view.handle_event({"type": "click", "pixel": (160, 3)}) is None  # the sky
+    assert "horizon" in view.status.value and not sc.ar.placements
+    sc.selection = -1
+    assert view.handle_event({"type": "click", "pixel": (160, 200)}) is None
+    assert "No model" in view.status.value
+
+
+def test_turn_and_size_sliders_act_on_the_selected_placement():
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    view.handle_event({"type": "click", "pixel": (160, 200)})
+    s0 = sc.ar.placements[0].scale
+    view.yaw.value = 90
+    view.size.value = 2.0
+    p = sc.ar.placements[0]
+    assert p.yaw == pytest.approx(np.pi / 2) and p.scale == pytest.approx(2 * s0)
+    mesh = view.instance_meshes()[0]
+    assert mesh.scale[0] == pytest.approx(2 * s0) and np.allclose(mesh.quaternion, p.quaternion())
+    # moving it (from code, not a click) moves its mesh too
+    sc.ar.update(0, sc.models[0].V, position=sc.ar.plane.hit((100, 210)))
+    assert np.allclose(view.instance_meshes()[0].position, p.matrix(sc.models[0].V)[:3, 3])
+    view.remove.click()
+    assert not sc.ar.placements and not view.instance_meshes()
+
+
+def test_a_browser_double_click_copies_without_moving_the_original():
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    view.handle_event({"type": "click", "pixel": (160, 200), "time": 0.0})
+    first = sc.ar.placements[0].position.copy()
+    # what a browser sends for a double click elsewhere: click, click, dblclick
+    for kind, t in (("click", 5.0), ("click", 5.1), ("dblclick", 5.1)):
+        view.handle_event({"type": kind, "pixel": (90, 190), "time": t})
+    assert len(sc.ar.placements) == 2
+    assert np.allclose(sc.ar.placements[0].position, first)
+    assert np.allclose(sc.ar.placements[1].position, sc.ar.plane.hit((90, 190)))
+
+
+def test_a_photo_without_depth_or_sheet_asks_for_four_corners():
+    rng = np.random.default_rng(0)
+    photo = ARPhoto(rgb=rng.uniform(0, 80, (H, W, 3)).astype(np.uint8), K=K)
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    assert view.load_photo(photo) is False
+    assert "four corners" in view.status.value
+    for uv in ([100, 150], [220, 150], [260, 220]):
+        view.handle_event({"type": "click", "pixel": uv})
+    assert "Corner 3 of 4" in view.status.value
+    # a criss-cross fourth click is refused and the clicks start again
+    view.handle_event({"type": "click", "pixel": [200, 140]})
+    assert "convex" in view.status.value and view._corners is not None
+    for uv in ([100, 150], [220, 150], [260, 220], [60, 220]):
+        view.handle_event({"type": "click", "pixel": uv})
+    assert view._corners is None and sc.ar.plane.source == "clicks"
+    assert sc.ar.plane.camera_pose[1, 3] == pytest.approx(1.5)  # the assumed camera height
+    assert view.handle_event({"type": "click", "pixel": (160, 200)}) is not None
+
+
+def test_uploads_open_a_photo_with_depth(tmp_path):
+    import datetime
+    import io
+
+    from PIL import Image
+
+    def png(a):
+        b = io.BytesIO()
+        Image.fromarray(a).save(b, format="PNG")
+        return b.getvalue()
+
+    view = ARView(Scene(), width=320, upload=True)
+    assert view.open_uploads() is False and "No photo" in view.status.value
+    # a floor seen from 1.5 m (depth in millimetres), as the depth camera writes it
+    T = cam.look_at_pose([0, 1.5, 0], [0, 1.5 - np.tan(np.radians(25)), -1.0])
+    from creator_nb.io.rgbd import DEFAULT_FOV_X
+
+    # an upload carries no intrinsics: the photo gets the default field of view
+    rays = cam.pixel_rays(cam.intrinsics_from_fov(W, H, DEFAULT_FOV_X), W, H).reshape(-1, 3) @ T[:3, :3].T
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(rays[:, 1] < 0, -1.5 / rays[:, 1], 0)
+    t[t > 8] = 0  # beyond the depth camera's range
+    depth_mm = np.round(t * 1000).astype(np.uint16).reshape(H, W)
+    def upload(name, data):
+        return ({"name": name, "type": "image/png", "size": len(data), "last_modified": datetime.datetime(2024, 1, 1),
+                 "content": memoryview(data)},)
+
+    view.photo_upload.value = upload("room.png", png(np.full((H, W, 3), 120, np.uint8)))
+    view.depth_upload.value = upload("depth.png", png(depth_mm))
+    assert view.open_uploads() is True
+    assert view.scene.ar.plane.source == "depth"
+    assert view.scene.ar.plane.camera_pose[1, 3] == pytest.approx(1.5, rel=0.02)
+
+
+def test_draw_a_path_and_walk_it_in_the_browser():
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    view.handle_event({"type": "click", "pixel": (60, 200)})
+    view.path_mode.value = True
+    for uv in ((60, 200), (160, 190), (260, 200), (160, 3)):  # the last is the sky: refused
+        view.handle_event({"type": "click", "pixel": uv})
+    assert len(view.path_pixels) == 3 and "horizon" in view.status.value
+    assert len(sc.ar.placements) == 1  # path clicks place nothing
+    assert "path" in [c.name for c in view.root.children]
+    clip = view.start_walk(duration=2.0)
+    assert clip is not None and 0 in view.walks and not view.path_mode.value
+    action = view.actions[0]
+    assert action.localRoot is view.instance_meshes()[0] and action.loop == "LoopRepeat"
+    pos_track = action.clip.tracks[0]
+    assert pos_track.name == ".position" and len(pos_track.times) == len(clip.model_times)
+    # the first key puts the mesh where the walk starts: the first path point
+    from creator_nb.ar_walk import placement_at
+
+    start = placement_at(sc.ar.placements[0], clip, 0.0).matrix(sc.models[0].V)[:3, 3]
+    assert np.allclose(np.asarray(pos_track.values[:3]), start, atol=1e-5)
+    view.stop_walks()
+    assert not view.walks and not view.actions
