@@ -24,7 +24,7 @@ import numpy as np
 
 from .algorithms.normals import vertex_normals
 from .errors import RenderError
-from .view_setup import (BACKGROUND, DEFAULT_CAMERA, DEFAULT_LIGHTS, TOON_SHININESS, TOON_SPECULAR,
+from .view_setup import (BACKGROUND, DEFAULT_CAMERA, DEFAULT_LIGHTS, PLAIN_COLOR, TOON_SHININESS, TOON_SPECULAR,
                          Camera, Lights)
 
 __all__ = ["render_models", "show_models", "visible_faces", "SHADINGS"]
@@ -36,7 +36,7 @@ __all__ = ["render_models", "show_models", "visible_faces", "SHADINGS"]
 SHADINGS = ("lambert", "toon")
 
 #: Colour of a model without a texture or vertex colours.
-_PLAIN = np.array([0.75, 0.75, 0.75])
+_PLAIN = np.array([int(PLAIN_COLOR[i:i + 2], 16) / 255.0 for i in (1, 3, 5)])
 #: Candidate pixels handled per batch (bounds the memory of one batch to ~100 MB).
 _BATCH = 1 << 20
 _MAX_SIDE = 8192

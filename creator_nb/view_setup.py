@@ -142,3 +142,5 @@ BACKGROUND = "#f6f5ef"
 #: Toon material: Blinn-Phong shininess and (grey) specular colour (three's default 0x111111).
 TOON_SHININESS = 4.0
 TOON_SPECULAR = 0x11 / 255.0
+#: Colour of a model without a texture (a loaded mesh): the viewport's plain material, the renderer's albedo.
+PLAIN_COLOR = "#bfbfbf"

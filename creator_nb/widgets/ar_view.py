@@ -32,6 +32,7 @@ from ..algorithms.occluder import depth_mesh, shadow_disc
 from ..errors import CreatorError, PhotoARError
 from ..placement import ARPlane, ARScene
 from ..scene import Scene
+from ..view_setup import PLAIN_COLOR
 from .viewport import model_geometry, _texture
 
 __all__ = ["ARView", "PHOTO_DISTANCE"]
@@ -397,7 +398,7 @@ class ARView(W.VBox):
             # transparent (at full opacity): drawn after the photo and the depth-only occluder
             mat = (p3.MeshLambertMaterial(map=_texture(model), side="DoubleSide", transparent=True)
                    if model.texture is not None and model.UV is not None
-                   else p3.MeshLambertMaterial(color="#c8c8c8", transparent=True))
+                   else p3.MeshLambertMaterial(color=PLAIN_COLOR, transparent=True))
             self._geometries[key] = (model_geometry(model), mat)
         return self._geometries[key]
 

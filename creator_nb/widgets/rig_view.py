@@ -33,6 +33,7 @@ from ..algorithms.normals import vertex_normals
 from ..posing import drag_joint, joint_positions
 from ..scene import Model
 from ..skeleton import Pose
+from ..view_setup import PLAIN_COLOR
 from .drag import HANDLE_RENDER_ORDER, DragController, handle_material
 
 __all__ = ["RigView", "skinned_geometry", "top_weights", "weight_colors", "DISPLAY_MODES"]
@@ -430,7 +431,7 @@ class RigView:
             if toon:
                 return p3.MeshToonMaterial(map=tex, color="#ffffff", shininess=4, skinning=True)
             return p3.MeshLambertMaterial(map=tex, color="#ffffff", skinning=True)
-        return p3.MeshLambertMaterial(color="#d8c8a8", skinning=True)
+        return p3.MeshLambertMaterial(color=PLAIN_COLOR, skinning=True)
 
     def restyle(self) -> None:
         """Apply the display mode to every rigged mesh."""

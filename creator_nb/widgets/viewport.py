@@ -17,7 +17,7 @@ import pythreejs as p3
 
 from ..algorithms.normals import vertex_normals
 from ..scene import Model, Scene
-from ..view_setup import BACKGROUND, DEFAULT_CAMERA, DEFAULT_LIGHTS, TOON_SHININESS
+from ..view_setup import BACKGROUND, DEFAULT_CAMERA, DEFAULT_LIGHTS, PLAIN_COLOR, TOON_SHININESS
 
 __all__ = ["Viewport", "model_geometry"]
 
@@ -26,18 +26,32 @@ _WATCHED = ["V", "F", "UV", "texture", "skeleton", "W"]
 
 
 def model_geometry(model: Model) -> p3.BufferGeometry:
-    """A pythreejs BufferGeometry with position, normal, uv and index of a model."""
+    """A pythreejs BufferGeometry with position, normal, index and (when the model has them) uv of a model."""
     V = np.asarray(model.V)
+    attributes = {
+        "position": p3.BufferAttribute(V.astype(np.float32), normalized=False),
+        "normal": p3.BufferAttribute(vertex_normals(V, model.F).astype(np.float32), normalized=False),
+    }
+    if _has_uv(model):
+        attributes["uv"] = p3.BufferAttribute(np.asarray(model.UV, dtype=np.float32), normalized=False)
     return p3.BufferGeometry(
         index=p3.BufferAttribute(np.ascontiguousarray(model.F, dtype=np.uint32).ravel(), normalized=False),
-        attributes={
-            "position": p3.BufferAttribute(V.astype(np.float32), normalized=False),
-            "normal": p3.BufferAttribute(vertex_normals(V, model.F).astype(np.float32), normalized=False),
-            "uv": p3.BufferAttribute(np.asarray(model.UV, dtype=np.float32), normalized=False),
-        })
+        attributes=attributes)
 
 
-def _texture(model: Model) -> p3.DataTexture:
+def _has_uv(model: Model) -> bool:
+    return model.UV is not None and len(model.UV) == len(model.V)
+
+
+def _textured(model: Model) -> bool:
+    """Whether the model can show its texture (an image and a uv per vertex); else a plain material."""
+    return model.texture is not None and np.asarray(model.texture).size > 0 and _has_uv(model)
+
+
+def _texture(model: Model) -> p3.DataTexture | None:
+    """The model's texture for three.js, None for a model without one (a loaded mesh)."""
+    if not _textured(model):
+        return None
     # DataTexture puts data row 0 at v = 0 (the bottom); our images are top row first
     img = np.ascontiguousarray(np.flipud(model.texture), dtype=np.uint8)
     return p3.DataTexture(data=img, format="RGBAFormat", type="UnsignedByteType",
@@ -103,10 +117,12 @@ class Viewport(W.VBox):
     # -- scene -> three.js ------------------------------------------------------
     def _material(self, model: Model):
         tex = _texture(model)
+        # white multiplies the texture; a model without one (a loaded mesh) is plainly coloured
+        look = {"map": tex, "color": "#ffffff"} if tex is not None else {"color": PLAIN_COLOR}
         if self.toon.value or model.meta.get("shading") == "toon":
             # pythreejs syncs `defines` over three's own, which drops TOON: the material would be plain Phong
-            return p3.MeshToonMaterial(map=tex, color="#ffffff", shininess=TOON_SHININESS, defines={"TOON": ""})
-        return p3.MeshLambertMaterial(map=tex, color="#ffffff")
+            return p3.MeshToonMaterial(shininess=TOON_SHININESS, defines={"TOON": ""}, **look)
+        return p3.MeshLambertMaterial(**look)
 
     def _new_mesh(self, model: Model):
         if self.rig.wants(model):
@@ -141,9 +157,13 @@ class Viewport(W.VBox):
             geo.attributes["position"].array = V.astype(np.float32)
             geo.attributes["normal"].array = vertex_normals(V, model.F).astype(np.float32)
         elif what == "texture":
+            if _has_uv(model) != ("uv" in geo.attributes):
+                mesh.geometry = model_geometry(model)
             mesh.material = self._material(model)
         else:
             mesh.geometry = model_geometry(model)
+            if what == "UV":   # uv appeared or went: the texture shows or the plain colour does
+                mesh.material = self._material(model)
 
     def _on_models(self, change=None) -> None:
         models = list(self.scene.models)

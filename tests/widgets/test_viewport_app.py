@@ -149,3 +149,26 @@ def test_save_and_open_through_the_app(tmp_path):
     bad.write_bytes(b"nope")
     assert other.open_scene(bad) is False and "not a creator_nb scene" in other.status
     assert len(other.scene.strokes) == 1
+
+
+@pytest.mark.parametrize("uv", [True, False])
+def test_a_model_without_texture_shows_with_a_plain_material(uv):
+    """A loaded mesh (no texture, maybe no uv) is drawn in the plain colour; a texture added later shows."""
+    from creator_nb.view_setup import PLAIN_COLOR
+    made = creator_nb.from_strokes(example_strokes("fish"))
+    model = creator_nb.Model(V=made.V, F=made.F, UV=made.UV if uv else None, name="loaded")
+    scene = Scene()
+    view = Viewport(scene)
+    scene.add_model(model)
+    mesh = view.mesh_of(model)
+    assert mesh.material.map is None and mesh.material.color == PLAIN_COLOR
+    assert ("uv" in mesh.geometry.attributes) == uv
+    view.toon.value = True      # toon shading of a plain model: still plain, no texture
+    assert isinstance(view.mesh_of(model).material, p3.MeshToonMaterial)
+    assert view.mesh_of(model).material.map is None
+    view.toon.value = False
+    if not uv:
+        model.set_geometry(made.V, made.F, made.UV)
+    model.texture = made.texture
+    mesh = view.mesh_of(model)
+    assert isinstance(mesh.material.map, p3.DataTexture) and "uv" in mesh.geometry.attributes
