@@ -189,7 +189,7 @@ class Timeline(W.VBox):
             elif kind == "fps":
                 self.scene.fps = float(event["value"])
             elif kind == "clip":
-                self.clip_index = int(event["value"])
+                self._select_clip(int(event["value"]))
                 self._reset_actions()
                 self._refresh()
                 self.apply(self.scene.current_time)
@@ -330,7 +330,7 @@ class Timeline(W.VBox):
             clip = Clip(name=f"{m.name} keys", target=m.name, joint_names=list(m.skeleton.names),
                         fps=self.scene.fps)
             self.scene.clips = list(self.scene.clips) + [clip]
-            self.clip_index = len([c for c in self.scene.clips if isinstance(c, Clip)]) - 1
+            self._select_clip(len([c for c in self.scene.clips if isinstance(c, Clip)]) - 1)
         m = self._key_model()
         if m is None or m.pose is None:
             raise AnimationError("the model has no pose to key.", "Rig the model first.")
@@ -514,6 +514,15 @@ class Timeline(W.VBox):
         finally:
             self._setting = False
         self._refresh()
+
+    def _select_clip(self, i: int) -> None:
+        """Make clip ``i`` the one played and keyed; the clip menu shows it."""
+        self.clip_index = i
+        self._setting = True
+        try:
+            self.clip_menu.value = i if self.clip is not None else None
+        finally:
+            self._setting = False
 
     def _on_models(self, change=None):
         self._stop_browser()

@@ -197,3 +197,14 @@ def test_rebuilt_or_new_models_are_followed(scene):
     scene.models = [m, other]                # a model added later is followed too
     other.set_pose(clip.sample(0.1), undoable=False)
     assert t._editing
+
+
+def test_the_clip_menu_shows_the_clip_that_plays(scene):
+    """A clip chosen by code (the new clip Animate makes) is the one the clip menu shows."""
+    t = Timeline(scene)
+    m = scene.models[0]
+    scene.clips = list(scene.clips) + [two_endpoint_clip(end_position=(1.0, 0.0, 0.0), target=m.name)]
+    t.handle({"type": "clip", "value": 1})
+    assert t.clip is scene.clips[1] and t.clip_menu.value == 1
+    t.clip_menu.value = 0                          # the user picks the first one again
+    assert t.clip is scene.clips[0] and t.clip_menu.value == 0
