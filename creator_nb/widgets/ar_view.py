@@ -85,7 +85,7 @@ class ARView(W.VBox):
         self.renderer.add_class("creator-ar-view")
         self._photo = None
         self._pickers = []
-        self._geometries = {}  # id(model) -> (geometry, material): shared by its instances
+        self._geometries = {}  # id(model) -> (model, geometry, material): shared by its instances
         self._syncing = False
         self._undo_click = None  # (placement, position, time) before the first click of a double click
         self._corners = None  # collecting four corner clicks: {"photo", "clicks", "options"}
@@ -111,6 +111,7 @@ class ARView(W.VBox):
             rows.insert(0, W.HBox([self.photo_upload, self.depth_upload, self.depth_scale, self.open_button]))
         super().__init__(rows, **kwargs)
         self.scene.observe(self._on_ar, "ar")
+        self.scene.observe(self._on_models, "models")   # a new model (Make 3D, Open) is drawn in its place
         self._on_ar()
 
     # -- scene binding --------------------------------------------------------
@@ -194,6 +195,11 @@ class ARView(W.VBox):
         self._rebuild()
 
     def _on_placements(self, change=None):
+        self._rebuild()
+
+    def _on_models(self, change=None):
+        alive = {id(m) for m in self.scene.models}
+        self._geometries = {k: v for k, v in self._geometries.items() if k in alive}
         self._rebuild()
 
     def _on_selected(self, change=None):
@@ -394,13 +400,13 @@ class ARView(W.VBox):
     # -- the 3-D content ------------------------------------------------------------
     def _shared(self, model):
         key = id(model)
-        if key not in self._geometries:
+        if key not in self._geometries or self._geometries[key][0] is not model:
             # transparent (at full opacity): drawn after the photo and the depth-only occluder
             mat = (p3.MeshLambertMaterial(map=_texture(model), side="DoubleSide", transparent=True)
                    if model.texture is not None and model.UV is not None
                    else p3.MeshLambertMaterial(color=PLAIN_COLOR, transparent=True))
-            self._geometries[key] = (model_geometry(model), mat)
-        return self._geometries[key]
+            self._geometries[key] = (model, model_geometry(model), mat)
+        return self._geometries[key][1:]
 
     def instance_meshes(self):
         """The pythreejs meshes of the placements, in order (shared geometry per model)."""

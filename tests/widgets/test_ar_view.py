@@ -191,3 +191,20 @@ def test_draw_a_path_and_walk_it_in_the_browser():
     assert np.allclose(np.asarray(pos_track.values[:3]), start, atol=1e-5)
     view.stop_walks()
     assert not view.walks and not view.actions
+
+
+def test_a_new_model_in_the_scene_is_drawn_in_the_photo():
+    """Make 3D again or opening a file replaces the models: the photo shows the new one, not the old."""
+    import trimesh
+
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    view.handle_event({"type": "click", "pixel": (160, 200)})
+    old = view.instance_meshes()[0].geometry
+    m = trimesh.creation.icosphere(subdivisions=1)
+    V = np.asarray(m.vertices)
+    sc.set_models([Model(V=V, F=np.asarray(m.faces), name="ball")])    # no texture: plain
+    mesh = view.instance_meshes()[0]
+    assert mesh.geometry is not old
+    assert len(mesh.geometry.attributes["position"].array) == len(V)
+    assert mesh.material.map is None
