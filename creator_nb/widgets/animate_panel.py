@@ -86,6 +86,19 @@ class AnimatePanel(W.VBox):
         super().__init__([W.HBox([self.animate_button, self.draw_button, self.status],
                                  layout=W.Layout(align_items="center")), self.end_box], **kwargs)
         self.add_class("creator-animate-panel")
+        scene.observe(self._on_scene_change, ["models", "clips"])
+
+    def _on_scene_change(self, change=None):
+        """The end copy goes when its model or its clip does (Make 3D again, Open, a deleted clip)."""
+        if self.clip is None:
+            return
+        if any(m is self.model for m in self.scene.models) and any(c is self.clip for c in self.scene.clips):
+            return
+        self.clip = self.model = None
+        if self.ghost is not None:
+            self.ghost.visible = False
+        self.end_box.layout.display = "none"
+        self._say("")
 
     # ------------------------------------------------------------ helpers
     def _selected(self):
@@ -168,6 +181,7 @@ class AnimatePanel(W.VBox):
                                                                                  "point": p}))
         else:
             self.ghost.geometry = geometry
+            self.ghost.visible = True
         self._place_ghost()
 
     def _place_ghost(self):

@@ -86,3 +86,18 @@ def test_a_path_with_a_loop_is_refused(setup):
     panel.handle({"type": "down", "point": (0, 0, 0)})
     panel.handle({"type": "up", "point": (0, 0, 0)})
     assert len(s.clips) == n and "single point" in panel.status.value
+
+
+def test_the_end_copy_goes_with_its_model(setup):
+    """Make 3D again (or Open) replaces the model: its end copy and sliders go; Animate brings them back."""
+    s, m, vp, tl, panel = setup
+    panel.handle({"type": "animate"})
+    assert panel.ghost.visible and panel.end_box.layout.display == "flex"
+    other = stick_figure(height=1.2)
+    s.set_models([other])
+    assert not panel.ghost.visible and panel.end_box.layout.display == "none" and panel.clip is None
+    panel.handle({"type": "drag_end", "point": (1.0, 0.0, 0.0)})      # a stale drag does nothing
+    panel.handle({"type": "animate"})
+    assert panel.ghost.visible and panel.model is other
+    s.clips = [c for c in s.clips if c is not panel.clip]              # its clip deleted
+    assert not panel.ghost.visible
