@@ -81,8 +81,9 @@ class AnimatePanel(W.VBox):
             picker.point = SENTINEL
             picker.observe(lambda c, k=kind, p=picker: self._picked(k, p), "point")
         viewport.renderer.controls = list(viewport.renderer.controls) + list(self.pickers.values())
-        self.end_box = W.HBox([self.dx, self.dy, self.turn, self.grow], layout=W.Layout(display="none",
-                                                                                        flex_flow="row wrap"))
+        # two sliders a row: the panel stays as narrow as the timeline above it
+        self.end_box = W.HBox([self.dx, self.dy, self.turn, self.grow],
+                              layout=W.Layout(display="none", flex_flow="row wrap", max_width="480px"))
         super().__init__([W.HBox([self.animate_button, self.draw_button, self.status],
                                  layout=W.Layout(align_items="center")), self.end_box], **kwargs)
         self.add_class("creator-animate-panel")

@@ -98,7 +98,7 @@ class ARView(W.VBox):
         self.walk_button.on_click(lambda b: self.start_walk())
         self.stop_button.on_click(lambda b: self.stop_walks())
         bar = W.HBox([self.occlusion, self.shadows, self.grid, self.remove, self.path_mode,
-                      self.walk_button, self.stop_button])
+                      self.walk_button, self.stop_button], layout=W.Layout(flex_flow="row wrap"))
         rows = [bar, W.HBox([self.yaw, self.size]), self.renderer, self.status]
         if upload:
             # a photo, optionally its 16-bit depth map (registered, same size)
@@ -108,7 +108,11 @@ class ARView(W.VBox):
                                           value=1000.0, description="Depth unit", style={"description_width": "initial"})
             self.open_button = W.Button(description="Open", button_style="primary")
             self.open_button.on_click(lambda b: self.open_uploads())
-            rows.insert(0, W.HBox([self.photo_upload, self.depth_upload, self.depth_scale, self.open_button]))
+            rows.insert(0, W.HBox([self.photo_upload, self.depth_upload, self.depth_scale, self.open_button],
+                                  layout=W.Layout(flex_flow="row wrap")))
+        for b in bar.children + (rows[0].children if upload else ()):
+            if isinstance(b, (W.Button, W.ToggleButton, W.FileUpload)):
+                b.layout.width = "auto"   # whole labels in a narrow tab (the bar wraps instead)
         super().__init__(rows, **kwargs)
         self.scene.observe(self._on_ar, "ar")
         self.scene.observe(self._on_models, "models")   # a new model (Make 3D, Open) is drawn in its place

@@ -208,3 +208,11 @@ def test_a_new_model_in_the_scene_is_drawn_in_the_photo():
     assert mesh.geometry is not old
     assert len(mesh.geometry.attributes["position"].array) == len(V)
     assert mesh.material.map is None
+
+
+def test_buttons_keep_their_labels_in_a_narrow_tab():
+    view = ARView(make_scene(), width=320, upload=True)
+    for b in (view.occlusion, view.shadows, view.remove, view.path_mode, view.photo_upload, view.open_button):
+        assert b.layout.width == "auto"
+    rows = [c for c in view.children if isinstance(c, type(view.children[0])) and view.occlusion in c.children]
+    assert rows and rows[0].layout.flex_flow == "row wrap"
