@@ -65,6 +65,10 @@ class CreatorApp(W.VBox):
         self.save_button = W.Button(description="Save", icon="save", layout=W.Layout(width="80px"))
         self.open_upload = W.FileUpload(accept=".zip", multiple=False, description="Open",
                                         layout=W.Layout(width="90px"))
+        self.export_button = W.Button(description="Export GLB", icon="download", layout=W.Layout(width="120px"),
+                                      tooltip="Write the models (with rig and animations) as a .glb file "
+                                              "for Blender, three.js or a phone's AR viewer")
+        self.export_button.on_click(lambda _: self.export_glb())
         self.save_button.on_click(lambda _: self.save_scene())
         self.open_upload.observe(self._on_open, "value")
         self.make_button.on_click(lambda _: self.make_3d())
@@ -77,7 +81,8 @@ class CreatorApp(W.VBox):
         self._add_rig_tab()
         self._add_ar_tab()
         controls = W.HBox([self.make_button, self.detail, self.inflation, self.thickness, self.holes,
-                           self.example, self.file_name, self.save_button, self.open_upload],
+                           self.example, self.file_name, self.save_button, self.open_upload,
+                           self.export_button],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
         from .animate_panel import AnimatePanel
         from .timeline import Timeline
@@ -219,8 +224,50 @@ class CreatorApp(W.VBox):
         self._set_status(f"Saved the scene to {html.escape(str(written))}.", "ok")
         return True
 
-    def open_scene(self, path) -> bool:
-        """Open a scene file into this app (undo brings the previous drawing back)."""
+    #: Exports up to this size also get a download link in the status line (Voila: the file is on the server).
+    DOWNLOAD_LINK_BYTES = 20 << 20
+
+    def export_glb(self, path=None) -> bool:
+        """Write the scene's models, rigs and clips as binary glTF to ``path``.
+
+        The default path is the file name box's, ending in ``.glb``. The status
+        line says where it went and offers the file for download.
+        """
+        import base64
+        from pathlib import Path
+        from ..io.gltf import export_glb
+
+        if path is None:
+            name = self.file_name.value.strip() or "my_sketch.creator.zip"
+            for ext in (".creator.zip", ".zip"):
+                if name.endswith(ext):
+                    name = name[: -len(ext)]
+                    break
+            path = name + ".glb"
+        try:
+            written = Path(export_glb(self.scene, path))
+        except CreatorError as exc:
+            self._set_status("⚠ " + html.escape(exc.user_message()), "error")
+            return False
+        except Exception as exc:  # a bug: log it, keep the UI friendly
+            log.exception("Exporting the scene to %r failed unexpectedly", str(path))
+            self._set_status(f"⚠ Something went wrong while exporting ({html.escape(type(exc).__name__)}). "
+                             "Your work is still here.", "error")
+            return False
+        size = written.stat().st_size
+        link = ""
+        if size <= self.DOWNLOAD_LINK_BYTES:
+            data = base64.b64encode(written.read_bytes()).decode("ascii")
+            link = (f" <a download='{html.escape(written.name)}' href='data:model/gltf-binary;base64,{data}'"
+                    " class='creator-download'>Download it</a>.")
+        self._set_status(f"Exported {html.escape(str(written))} ({size / 1e6:.1f} MB).{link}", "ok")
+        return True
+
+    def open_scene(self, path, name=None) -> bool:
+        """Open a scene file into this app (undo brings the previous drawing back).
+
+        ``name`` is what the status line calls the file (an upload's own name).
+        """
         from ..scene import Scene
         try:
             loaded = Scene.load(path)
@@ -233,7 +280,7 @@ class CreatorApp(W.VBox):
                              "Your drawing is kept.", "error")
             return False
         self.scene.replace_with(loaded)
-        self._set_status(f"Opened {html.escape(str(path))}: {len(loaded.strokes)} strokes, "
+        self._set_status(f"Opened {html.escape(str(name or path))}: {len(loaded.strokes)} strokes, "
                          f"{len(loaded.models)} model(s). Undo brings your previous drawing back.", "ok")
         return True
 
@@ -243,11 +290,12 @@ class CreatorApp(W.VBox):
             return
         item = files[0]
         data = bytes(item["content"]) if isinstance(item, dict) else bytes(item.content)
+        name = item.get("name") if isinstance(item, dict) else getattr(item, "name", None)
         fd, tmp = tempfile.mkstemp(suffix=".creator.zip")
         try:
             with os.fdopen(fd, "wb") as fh:
                 fh.write(data)
-            self.open_scene(tmp)
+            self.open_scene(tmp, name=name)
         finally:
             os.unlink(tmp)
             self.open_upload.value = ()  # so choosing the same file again opens it again

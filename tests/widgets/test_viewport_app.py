@@ -138,7 +138,7 @@ def test_save_and_open_through_the_app(tmp_path):
     other.open_upload.value = ({"name": "fish.creator.zip", "type": "application/zip", "size": path.stat().st_size,
                                 "content": memoryview(path.read_bytes()),
                                 "last_modified": datetime.datetime.now(datetime.timezone.utc)},)
-    assert "Opened" in other.status
+    assert "Opened fish.creator.zip" in other.status     # the user's file name, not a temporary one
     assert other.scene.strokes == app.scene.strokes
     assert np.array_equal(other.scene.models[0].V, app.scene.models[0].V)
     assert other.viewport.mesh_of(other.scene.models[0]) is not None
@@ -172,3 +172,31 @@ def test_a_model_without_texture_shows_with_a_plain_material(uv):
     model.texture = made.texture
     mesh = view.mesh_of(model)
     assert isinstance(mesh.material.map, p3.DataTexture) and "uv" in mesh.geometry.attributes
+
+
+def test_export_glb_writes_the_rig_and_clips_and_offers_a_download(tmp_path, monkeypatch):
+    import base64
+    import re
+
+    import pygltflib
+    from creator_nb.motions import builtin_motion, stick_figure
+    monkeypatch.chdir(tmp_path)
+    empty = CreatorApp()
+    assert empty.export_glb() is False and "no model to export" in empty.status
+    assert not list(tmp_path.iterdir())                 # nothing written
+    scene = Scene()
+    m = stick_figure()
+    scene.set_models([m])
+    clip = builtin_motion("wave", m.skeleton)
+    clip.target = m.name
+    scene.clips = [clip]
+    app = CreatorApp(scene)
+    app.file_name.value = "figure.creator.zip"
+    app.export_button.click()
+    out = tmp_path / "figure.glb"
+    assert out.exists() and "Exported" in app.status, app.status
+    gltf = pygltflib.GLTF2().load(str(out))
+    assert len(gltf.skins) == 1 and len(gltf.skins[0].joints) == m.skeleton.k
+    assert [a.name for a in gltf.animations] == [clip.name]
+    href = re.search(r"href='data:model/gltf-binary;base64,([^']+)'", app.status_line.value)
+    assert href and base64.b64decode(href.group(1)) == out.read_bytes()
