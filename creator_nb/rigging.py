@@ -142,7 +142,8 @@ def _placed_array(placed):
     if missing:
         raise RigError(f"The joint{'s' if len(missing) > 1 else ''} {', '.join(missing)} "
                        f"{'are' if len(missing) > 1 else 'is'} not placed yet ({9 - len(missing)} of 9 placed).",
-                       f"Place {missing[0]} too.")
+                       f"Click the model where the {missing[0].replace('_', ' ')} is"
+                       + (", then the others in turn." if len(missing) > 1 else "."))
     pts = {}
     dim = None
     for n in PLACED_JOINTS:

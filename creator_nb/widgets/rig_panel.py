@@ -156,7 +156,8 @@ class RigPanel(W.VBox):
             self.prompt.value = (f"{len(self.placed)} of 9 joints placed. Press <b>place joints</b> to place "
                                  f"the {n.replace('_', ' ')}" + (" and the rest." if len(self.placed) < 8 else "."))
         else:
-            where = "the model (in <b>edit</b> mode)" + (" or the photo" if self.photo is not None else "")
+            has_photo = self.photo is not None and getattr(self.photo, "result", None) is not None
+            where = "the model (in <b>edit</b> mode)" + (" or the photo" if has_photo else "")
             self.prompt.value = (f"Joint {len(self.placed) + 1} of 9: click {where} where the "
                                  f"<b>{n.replace('_', ' ')}</b> is (the character's own left and right).")
 
@@ -185,6 +186,10 @@ class RigPanel(W.VBox):
             self.placing.value = False
         self._show_markers()
         self._prompt()
+        # the status line follows (an earlier "not placed yet" must not stay there)
+        nxt = self.next_joint
+        self._say(f"Placed the {name.replace('_', ' ')} ({len(self.placed)} of 9)"
+                  + (f"; next: the {nxt.replace('_', ' ')}." if nxt else ": press <b>Rig</b>."), "info")
 
     def unplace(self) -> None:
         """Take back the last placed joint."""

@@ -46,7 +46,7 @@ def _click_point(model, name):
 
 def test_the_app_has_a_rig_step(app):
     titles = [app.inputs.get_title(i) for i in range(len(app.inputs.children))]
-    assert titles[-1] == "Rig" and app.inputs.children[-1] is app.rig_panel
+    assert "Rig" in titles and app.inputs.children[titles.index("Rig")] is app.rig_panel
     assert app.rig_panel.next_joint == "head" and "head" in app.rig_panel.prompt.value
 
 
@@ -109,7 +109,18 @@ def test_eight_of_nine_joints_is_an_error_that_loses_nothing(app):
     np.testing.assert_array_equal(model.V, V)
     assert len(panel.placed) == 8          # the eight stay; place the last one and rig
     panel.on_model_click(_click_point(model, PLACED_JOINTS[-1]))
+    # the status line follows the placing: the error is gone, the next step is named
+    assert "not placed" not in app.status and "9 of 9" in app.status and "Rig" in app.status
     assert panel.rig()
+
+
+def test_rig_before_any_joint_says_where_to_start(app):
+    panel = app.rig_panel
+    assert not panel.rig()
+    assert "0 of 9" in app.status and "where the head is" in app.status
+    assert "or the photo" not in panel.prompt.value        # no photo was opened
+    panel.on_model_click(_click_point(app.scene.models[0], "head"))
+    assert "Placed the head (1 of 9); next: the neck" in app.status
 
 
 def test_undo_and_clear_placed_joints(app):
