@@ -562,8 +562,7 @@ class Timeline(W.VBox):
             self._setting = False
 
     def _label(self):
-        clip = self.clip
-        end = clip.end_time if clip is not None else 0.0
+        end = self.length   # what the slider spans (a clip being keyed: CREATOR's keying span)
         t = self.scene.current_time
         self.time_label.value = (f"<span class='creator-timeline-time'>{t:.2f} s / {end:.2f} s &nbsp; "
                                  f"frame {self.scene.current_frame}</span>")

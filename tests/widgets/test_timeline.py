@@ -208,3 +208,16 @@ def test_the_clip_menu_shows_the_clip_that_plays(scene):
     assert t.clip is scene.clips[1] and t.clip_menu.value == 1
     t.clip_menu.value = 0                          # the user picks the first one again
     assert t.clip is scene.clips[0] and t.clip_menu.value == 0
+
+
+def test_the_time_label_shows_what_the_slider_spans():
+    """While keying (no clip, or one key) the label reads e.g. '1.50 s / 2.50 s', never '1.50 s / 0.00 s'."""
+    from creator_nb.widgets.timeline import KEYING_LENGTH
+    s = Scene()
+    s.models, s.selection = [stick_figure()], 0
+    t = Timeline(s)
+    assert f"0.00 s / {KEYING_LENGTH:.2f} s" in t.time_label.value
+    t.handle({"type": "set_key"})
+    t.handle({"type": "slot", "value": 3})
+    assert f"{s.current_time:.2f} s / {t.length:.2f} s" in t.time_label.value
+    assert np.isclose(t.slider.max, t.length) and t.length > 0
