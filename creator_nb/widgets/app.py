@@ -68,6 +68,7 @@ class CreatorApp(W.VBox):
         self.export_button = W.Button(description="Export GLB", icon="download", layout=W.Layout(width="120px"),
                                       tooltip="Write the models (with rig and animations) as a .glb file "
                                               "for Blender, three.js or a phone's AR viewer")
+        self.export_button.add_class("creator-export")
         self.export_button.on_click(lambda _: self.export_glb())
         self.save_button.on_click(lambda _: self.save_scene())
         self.open_upload.observe(self._on_open, "value")
