@@ -150,7 +150,11 @@ class RigPanel(W.VBox):
         if self.method.value != "template":
             return
         n = self.next_joint
-        if n is None:
+        m = self.model
+        if n is None and m is not None and m.is_rigged and getattr(self, "_rigged_from", None) == self.placed:
+            self.prompt.value = ("Rigged from these nine joints: drag the joints in the 3-D view (<b>edit</b> mode). "
+                                 "<b>clear joints</b> to place them anew.")
+        elif n is None:
             self.prompt.value = "All nine joints are placed: press <b>Rig</b>."
         elif not self.placing.value:
             self.prompt.value = (f"{len(self.placed)} of 9 joints placed. Press <b>place joints</b> to place "
@@ -326,6 +330,8 @@ class RigPanel(W.VBox):
         self.markers.children = ()
         if self.method.value == "spheres":
             self.linker.set_spheres(None)
+        self._rigged_from = dict(self.placed)
+        self._prompt()
         self.viewport.mode.value = "edit"
         note = (" Note: " + html.escape(" ".join(self.warnings))) if self.warnings else ""
         self._say(f"Rigged {html.escape(m.name)}: {sk.k} joints, weights in "
