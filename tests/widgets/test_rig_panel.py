@@ -62,6 +62,7 @@ def test_template_joints_clicked_on_the_model_then_rig_then_drag(app):
     assert all(abs(p[2]) < 0.5 * model.V[:, 2].max() for p in panel.placed.values())
     assert len(panel.markers.children) == 9
     assert panel.rig(), app.status
+    assert "Rigged from these nine joints" in panel.prompt.value      # not "press Rig" any more
     assert model.is_rigged and model.skeleton.k == 18 and model.pose.is_identity()
     assert "Rigged" in app.status and app.viewport.mode.value == "edit"
     assert type(app.viewport.mesh_of(model)).__name__ == "SkinnedMesh"
