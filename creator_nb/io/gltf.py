@@ -190,7 +190,7 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
     morph = morph or {}
     models = [m for m in models if m.V is not None and m.F is not None and len(m.F)]
     if not models:
-        raise ExportError("there is no model to export.", "Make a 3D model first.")
+        raise ExportError("There is no model to export.", "Make a 3D model first.")
     b = _Builder()
     anims = {}   # clip name -> (samplers, channels)
 
@@ -499,7 +499,7 @@ def export_mesh(model, path, posed=True):
         raise ExportError(f"cannot write {path.suffix or 'files without a suffix'}.",
                           "Use a name ending in .obj, .ply, .stl or .glb.")
     if model is None or model.V is None or model.F is None or not len(model.F):
-        raise ExportError("there is no model to export.", "Make a 3D model first.")
+        raise ExportError("There is no model to export.", "Make a 3D model first.")
     V = model.posed_vertices() if posed and hasattr(model, "posed_vertices") else np.asarray(model.V)
     mesh = trimesh.Trimesh(vertices=np.asarray(V), faces=np.asarray(model.F), process=False)
     if kind == "obj" and model.UV is not None:

@@ -150,7 +150,7 @@ class AnimatePanel(W.VBox):
         """Make the two-endpoint clip for the selected model and show its end copy."""
         m = self._selected()
         if m is None or m.V is None:
-            raise AnimationError("there is no model to animate.", "Make a 3D model first.")
+            raise AnimationError("There is no model to animate.", "Make a 3D model first.")
         size = float(np.ptp(np.asarray(m.V), axis=0).max()) or 1.0
         offset = (0.8 * size, 0.0, 0.0)
         self.model = m
@@ -257,7 +257,7 @@ class AnimatePanel(W.VBox):
         """Smooth a drawn path and make the clip that moves the selected model along it."""
         m = self._selected()
         if m is None:
-            raise AnimationError("there is no model to move along the path.", "Make a 3D model first.")
+            raise AnimationError("There is no model to move along the path.", "Make a 3D model first.")
         try:
             smooth = paths.check_path(paths.midpoint_smooth(points, 4))
         except CreatorError:

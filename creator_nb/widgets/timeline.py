@@ -326,14 +326,14 @@ class Timeline(W.VBox):
         if clip is None:
             m = self._key_model()
             if m is None or m.skeleton is None:
-                raise AnimationError("there is no rigged model to key.", "Rig a model first.")
+                raise AnimationError("There is no rigged model to key.", "Rig a model first.")
             clip = Clip(name=f"{m.name} keys", target=m.name, joint_names=list(m.skeleton.names),
                         fps=self.scene.fps)
             self.scene.clips = list(self.scene.clips) + [clip]
             self._select_clip(len([c for c in self.scene.clips if isinstance(c, Clip)]) - 1)
         m = self._key_model()
         if m is None or m.pose is None:
-            raise AnimationError("the model has no pose to key.", "Rig the model first.")
+            raise AnimationError("The model has no pose to key.", "Rig the model first.")
         pose = self._current_pose(m, clip)
         i = clip.set_key(self.scene.current_time, pose)
         self._after_edit()
@@ -350,7 +350,7 @@ class Timeline(W.VBox):
         """Delete the bone key nearest the current time (within half a frame)."""
         clip = self.clip
         if clip is None or not clip.n_keys:
-            raise AnimationError("there is no key to delete.")
+            raise AnimationError("There is no key to delete.")
         i = int(np.argmin(np.abs(clip.times - self.scene.current_time)))
         if abs(clip.times[i] - self.scene.current_time) > 0.5 / clip.fps:
             raise AnimationError(f"there is no key at {self.scene.current_time:.2f} s.",

@@ -221,3 +221,14 @@ def test_the_time_label_shows_what_the_slider_spans():
     t.handle({"type": "slot", "value": 3})
     assert f"{s.current_time:.2f} s / {t.length:.2f} s" in t.time_label.value
     assert np.isclose(t.slider.max, t.length) and t.length > 0
+
+
+def test_refusals_read_as_sentences():
+    """Careless input (key with no rig, delete with no key) is told in a sentence, capital first."""
+    import re
+    s = Scene()
+    t = Timeline(s)
+    for event in ({"type": "set_key"}, {"type": "play"}):
+        t.handle(event)
+        text = re.sub("<[^>]+>", "", t.status.value)
+        assert text and text[0].isupper(), text

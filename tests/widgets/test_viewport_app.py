@@ -182,7 +182,7 @@ def test_export_glb_writes_the_rig_and_clips_and_offers_a_download(tmp_path, mon
     from creator_nb.motions import builtin_motion, stick_figure
     monkeypatch.chdir(tmp_path)
     empty = CreatorApp()
-    assert empty.export_glb() is False and "no model to export" in empty.status
+    assert empty.export_glb() is False and "There is no model to export" in empty.status
     assert not list(tmp_path.iterdir())                 # nothing written
     scene = Scene()
     m = stick_figure()
