@@ -17,10 +17,14 @@ from .scene import Model, Scene, Stroke
 __version__ = "0.1.0"
 
 __all__ = ["CreatorError", "DrawingResult", "Frame", "Model", "Scene", "Stroke", "from_drawing",
-           "from_strokes", "merge_regions", "model_from_loops", "__version__"]
+           "from_strokes", "load_mesh", "repair_mesh", "merge_regions", "model_from_loops", "__version__"]
 
 
 def __getattr__(name):
+    # mesh import (ANIMA) is imported on first use
+    if name in ("load_mesh", "repair_mesh"):
+        from .io import meshes
+        return getattr(meshes, name)
     # the photo pipeline (MagicToon) is imported on first use
     if name in ("from_drawing", "merge_regions", "DrawingResult"):
         from . import drawing

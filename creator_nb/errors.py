@@ -21,6 +21,9 @@ __all__ = [
     "ImageError",
     "SegmentationError",
     "StudyDataError",
+    "MeshFileError",
+    "DeformationError",
+    "PlannerError",
 ]
 
 
@@ -95,3 +98,15 @@ class SegmentationError(CreatorError):
 
 class StudyDataError(CreatorError):
     """Questionnaire data is invalid (names the rows and columns at fault)."""
+
+
+class MeshFileError(CreatorError):
+    """A mesh file cannot be read, or holds no usable triangle mesh (empty, a point cloud)."""
+
+
+class DeformationError(CreatorError):
+    """Handles or a mesh that an as-rigid-as-possible deformation cannot use."""
+
+
+class PlannerError(CreatorError):
+    """A prompt cannot be turned into an animation plan (unknown body part, a bad answer)."""

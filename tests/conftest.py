@@ -1,13 +1,14 @@
 """Shared fixtures: tiny shapes, and the shared third-party data folder."""
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-SHARED_DATA = (REPO / ".." / "shared" / "data").resolve()
+SHARED_DATA = Path(os.environ.get("CREATOR_NB_SHARED_DATA") or (REPO / ".." / "shared" / "data")).resolve()
 
 
 @pytest.fixture

@@ -93,6 +93,10 @@ class Viewport(W.VBox):
     def _make_mesh(self, model: Model):
         mesh = p3.Mesh(geometry=model_geometry(model), material=self._material(model))
         mesh.name = model.name
+        view = model.meta.get("view_transform")   # imported meshes: shown fitted, stored as in the file
+        if view:
+            mesh.scale = [float(view["scale"])] * 3
+            mesh.position = [float(c) for c in view["offset"]]
 
         def on_change(change, model=model, mesh=mesh):
             self._update_mesh(model, mesh, change["name"])
