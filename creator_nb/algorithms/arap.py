@@ -1,0 +1,439 @@
+"""As-rigid-as-possible surface deformation (Sorkine and Alexa 2007, "As-Rigid-As-Possible Surface Modeling").
+
+The spokes energy with cotangent weights ``w_ij`` (the cotangent Laplacian's
+off-diagonal entries),
+
+    E(U) = sum_i sum_{j in N(i)} w_ij || (u_i - u_j) - R_i (v_i - v_j) ||^2,
+
+is minimised over the free vertices ``U`` with the handles ``U[b] = bc`` held
+exactly, by alternating the local step (each ``R_i`` the rotation closest to the
+covariance ``S_i = sum_j w_ij (v_i - v_j)(u_i - u_j)^T``, by SVD) and the global step
+(the sparse system ``L U = b(R)``, Sorkine and Alexa eq. 9, factorised once).
+Both steps lower E, so the energy never rises.
+
+The split follows libigl's ``arap_precomputation`` / ``arap_solve``: :func:`precompute`
+once per mesh and handle set (the factorisation: CHOLMOD through scikit-sparse where
+it is installed, SuperLU from scipy otherwise), :func:`solve` on every drag or frame,
+warm started from the previous result and stopped when the energy stops falling
+(a relative tolerance). ANIMA (Lean and Setiadi, Sec. 2.3.6) offers a linear mode
+(one global solve, rotations fixed to the identity or to those of the initial guess)
+and the iterative mode.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..errors import DeformationError
+from .mesh_check import vertex_islands
+
+__all__ = ["ArapData", "ArapResult", "precompute", "solve", "energy", "vertex_energy", "rotations",
+           "rigid_fit", "RIGID_START", "MODES", "TOL", "MAX_ITER", "cholmod_available"]
+
+#: Solve modes: 'linear' (one global solve) and 'iterative' (local/global until the energy stops falling).
+MODES = ("linear", "iterative")
+#: Default relative tolerance on the energy decrease of one iteration.
+TOL = 1e-4
+#: Default iteration cap.
+MAX_ITER = 100
+#: Without a warm start, begin from the handles' best rigid motion when its residual is
+#: below this fraction of their displacement (else from the rest shape).
+RIGID_START = 0.05
+
+
+def cholmod_available() -> bool:
+    """True when scikit-sparse's CHOLMOD can be imported."""
+    try:
+        import sksparse.cholmod  # noqa: F401
+    except Exception:
+        return False
+    return True
+
+
+@dataclass
+class ArapData:
+    """What :func:`precompute` prepares for a mesh and a handle set (treat as read-only).
+
+    Attributes
+    ----------
+    V : (n, 3) float64
+        Rest positions.
+    F : (m, 3) int64
+    b : (k,) int64
+        Handle vertices.
+    free : (n - k - l,) int64
+        Vertices solved for.
+    loose : (l,) int64
+        Vertices used by no triangle: they keep their rest position (or the initial guess).
+    K : (3n, n) sparse
+        ``K @ U`` is the stack of covariances, component-major (row ``a * n + i`` is ``S_i[a, :]``).
+    B : (n, 3n) sparse
+        ``B @ Rstack`` is the right-hand side ``b(R)`` of the global step.
+    L : (n, n) sparse
+        The positive semi-definite cotangent Laplacian (``-igl.cotmatrix``).
+    rest : float
+        ``sum_ij w_ij |v_i - v_j|^2``, the energy's natural scale.
+    backend : str
+        ``'cholmod'`` or ``'superlu'``.
+    """
+
+    V: np.ndarray
+    F: np.ndarray
+    b: np.ndarray
+    free: np.ndarray
+    loose: np.ndarray
+    K: sp.csr_matrix
+    B: sp.csr_matrix
+    L: sp.csr_matrix
+    L_fb: sp.csr_matrix
+    rest: float
+    backend: str
+    _solve_ff: object = field(repr=False, default=None)
+
+    @property
+    def n(self) -> int:
+        return len(self.V)
+
+
+@dataclass
+class ArapResult:
+    """Diagnostics of one :func:`solve` call.
+
+    Attributes
+    ----------
+    energies : list of float
+        The energy of each iterate (the last is the energy of the returned ``U``).
+    iterations : int
+        Global solves made.
+    converged : bool
+        The relative decrease fell below the tolerance (or the energy reached zero).
+    """
+
+    energies: list
+    iterations: int
+    converged: bool
+
+
+def _as_handles(b, n):
+    try:
+        b = np.asarray(b)
+    except Exception:
+        raise DeformationError("The handles must be a list of vertex indices.") from None
+    if b.dtype.kind == "b" and b.shape == (n,):
+        b = np.flatnonzero(b)
+    if b.size and b.dtype.kind not in "iu":
+        if b.dtype.kind == "f" and np.all(np.isfinite(b)) and np.all(b == np.round(b)):
+            b = b.astype(np.int64)
+        else:
+            raise DeformationError(f"Handle indices must be whole numbers, got {b.dtype} values.",
+                                   "Pass the vertex indices of the handles.")
+    b = b.astype(np.int64).ravel()
+    if not len(b):
+        raise DeformationError("There are no handles: nothing holds the mesh in place.",
+                               "Pick at least one vertex as a handle (one fixed handle anchors the mesh).")
+    bad = b[(b < 0) | (b >= n)]
+    if len(bad):
+        raise DeformationError(f"Handle vertex {int(bad[0])} does not exist (the mesh has {n} vertices).",
+                               "Pick handles on this mesh; indices run from 0 to n - 1.")
+    uniq, counts = np.unique(b, return_counts=True)
+    if (counts > 1).any():
+        dup = int(uniq[counts > 1][0])
+        raise DeformationError(f"Vertex {dup} is used by two handles.",
+                               "Give each vertex to one handle only (merge the handles or pick another vertex).")
+    return b
+
+
+def precompute(V, F, b) -> ArapData:
+    """Prepare ARAP for a mesh and its handle vertices: weights, operators, the factorisation.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+    F : (m, 3) int64
+    b : (k,) int64
+        Handle vertices (each at most once; at least one, fewer than all).
+
+    Returns
+    -------
+    ArapData
+
+    Raises
+    ------
+    DeformationError
+        No handles, handles pinning every vertex, a vertex in two handles, an index
+        out of range, or an island of the mesh with no handle (it would float freely).
+    """
+    import igl
+    V = np.ascontiguousarray(V, dtype=np.float64)
+    F = np.ascontiguousarray(F, dtype=np.int64)
+    if V.ndim != 2 or V.shape[1] != 3 or F.ndim != 2 or F.shape[1] != 3 or not len(F):
+        raise DeformationError(f"ARAP needs V (n, 3) and F (m, 3) triangles; got {V.shape} and {F.shape}.")
+    n = len(V)
+    b = _as_handles(b, n)
+    lab, count = vertex_islands(n, F)
+    loose = np.flatnonzero(lab < 0)
+    movable = n - len(loose)
+    if len(np.setdiff1d(np.flatnonzero(lab >= 0), b)) == 0 or len(b) >= movable and not len(loose):
+        raise DeformationError(f"All {n} vertices are handles: nothing is left to deform.",
+                               "Leave some vertices free (a handle is a few vertices, not the whole mesh).")
+    held = np.zeros(count, bool)
+    held[lab[b][lab[b] >= 0]] = True
+    if not held.all():
+        sizes = np.bincount(lab[lab >= 0], minlength=count)
+        floating = np.flatnonzero(~held)
+        raise DeformationError(
+            f"{len(floating)} of the mesh's {count} islands ha{'s' if len(floating) == 1 else 've'} no handle "
+            f"(sizes {', '.join(str(int(sizes[i])) for i in floating[:5])} vertices): "
+            "they would float freely.",
+            "Put at least one handle on every island, or keep only the largest island "
+            "(repair_mesh(model, keep_largest_island=True)).")
+    # cotangent weights; igl's cotmatrix is negative semi-definite
+    L = (-igl.cotmatrix(V, F)).tocsr()
+    L.eliminate_zeros()
+    W = L.copy()
+    W.setdiag(0)
+    W.eliminate_zeros()
+    Wc = W.tocoo()
+    i, j, w = Wc.row, Wc.col, -Wc.data          # directed spokes i -> j, weight w_ij
+    e = V[i] - V[j]                              # rest spokes
+    Ks, Bs = [], []
+    for a in range(3):
+        # (K_a U)_i = sum_j w_ij e_ij[a] (u_i - u_j)
+        off = sp.coo_matrix((-w * e[:, a], (i, j)), shape=(n, n))
+        diag = np.bincount(i, weights=w * e[:, a], minlength=n)
+        Ks.append((off + sp.diags(diag)).tocsr())
+        # (B_a R[:, :, a])_i = 1/2 sum_j w_ij e_ij[a] (R_i + R_j)[:, a]
+        offb = sp.coo_matrix((0.5 * w * e[:, a], (i, j)), shape=(n, n))
+        Bs.append((offb + sp.diags(0.5 * diag)).tocsr())
+    K = sp.vstack(Ks).tocsr()
+    B = sp.hstack(Bs).tocsr()
+    isb = np.zeros(n, bool)
+    isb[b] = True
+    isb[loose] = True
+    free = np.flatnonzero(~isb)
+    L_ff = L[free][:, free].tocsc()
+    L_fb = L[free][:, b].tocsr()
+    backend, solve_ff = _factor(L_ff)
+    rest = float(np.einsum("ij,ij->", V, L @ V)) * 2.0
+    return ArapData(V=V, F=F, b=b, free=free, loose=loose, K=K, B=B, L=L, L_fb=L_fb,
+                    rest=rest, backend=backend, _solve_ff=solve_ff)
+
+
+def _factor(A):
+    """A solver for the SPD system ``A x = y`` (CHOLMOD where installed, else SuperLU)."""
+    try:
+        from sksparse.cholmod import cholesky
+    except Exception:
+        cholesky = None
+    if cholesky is not None:
+        try:
+            return "cholmod", cholesky(A.tocsc())
+        except Exception:   # not positive definite enough for CHOLMOD: fall through to LU
+            pass
+    from scipy.sparse.linalg import splu
+    try:
+        lu = splu(A.tocsc(), permc_spec="COLAMD")
+    except RuntimeError as exc:
+        raise DeformationError(f"The deformation system is singular ({exc}).",
+                               "Remove degenerate triangles (repair_mesh(model, remove_degenerate=True)) "
+                               "and make sure every island has a handle.") from None
+    return "superlu", lu.solve
+
+
+def _check_bc(data: ArapData, bc):
+    try:
+        bc = np.asarray(bc, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise DeformationError("Handle positions must be numbers, (k, 3).") from None
+    k = len(data.b)
+    if bc.shape != (k, 3):
+        raise DeformationError(f"Handle positions must have shape ({k}, 3) for {k} handle vertices; got {bc.shape}.",
+                               "Give one (x, y, z) per handle vertex, in the order of b.")
+    if not np.isfinite(bc).all():
+        raise DeformationError("Handle positions contain NaN or infinity.", "Give finite coordinates.")
+    return bc
+
+
+def rotations(data: ArapData, U: np.ndarray):
+    """The local step: per-vertex best rotations for ``U``.
+
+    Returns
+    -------
+    Rstack : (3n, 3) float64
+        Component-major: rows ``a * n + i`` hold column ``a`` of ``R_i``.
+    S : (3n, 3) float64
+        The covariances, component-major.
+    """
+    import igl
+    S = np.asarray(data.K @ U)
+    Rt = igl.fit_rotations(S, False)                 # (3, 3n), block i is R_i
+    Rstack = np.concatenate([Rt[:, a::3].T for a in range(3)])
+    return Rstack, S
+
+
+def _energy(data: ArapData, U, Rstack, S) -> float:
+    quad = 2.0 * float(np.einsum("ij,ij->", U, data.L @ U))
+    return quad - 2.0 * float(np.einsum("ij,ij->", Rstack, S)) + data.rest
+
+
+def energy(data: ArapData, U) -> float:
+    """The spokes ARAP energy of ``U`` (rotations fitted to ``U``).
+
+    Parameters
+    ----------
+    data : ArapData
+    U : (n, 3) float64
+
+    Returns
+    -------
+    float
+        Zero (up to rounding) for a rigid motion of the rest shape; in squared world units.
+        The negative cotangent weights of obtuse triangles can make it slightly negative.
+    """
+    U = np.asarray(U, dtype=np.float64)
+    R, S = rotations(data, U)
+    return _energy(data, U, R, S)
+
+
+def vertex_energy(data: ArapData, U) -> np.ndarray:
+    """Each vertex's share of the energy, ``sum_j w_ij |(u_i - u_j) - R_i (v_i - v_j)|^2``.
+
+    Returns
+    -------
+    (n,) float64
+        Sums to :func:`energy` (negative cotangent weights can make a few slightly negative).
+    """
+    U = np.asarray(U, dtype=np.float64)
+    n = data.n
+    R, S = rotations(data, U)
+    d = data.L.diagonal()
+    A = sp.diags(d) - data.L                         # off-diagonal weights w_ij
+    def spoke_sq(X):
+        sq = np.einsum("ij,ij->i", X, X)
+        return d * sq - 2.0 * np.einsum("ij,ij->i", X, A @ X) + A @ sq
+    cross = np.einsum("ij,ij->i", R, S).reshape(3, n).sum(axis=0)
+    return spoke_sq(U) - 2.0 * cross + spoke_sq(data.V)
+
+
+def _global(data: ArapData, Rstack, bc, U):
+    rhs = np.asarray(data.B @ Rstack)
+    out = np.array(U, dtype=np.float64, copy=True)
+    out[data.b] = bc
+    out[data.free] = data._solve_ff(rhs[data.free] - data.L_fb @ bc)
+    return out
+
+
+def _stack(R, n):
+    """One rotation for every vertex, component-major (3n, 3)."""
+    return np.concatenate([np.tile(R[:, a], (n, 1)) for a in range(3)])
+
+
+def rigid_fit(P, Q):
+    """The rigid motion ``x -> R x + t`` taking points ``P`` closest to ``Q`` (Kabsch).
+
+    Parameters
+    ----------
+    P, Q : (k, 3) float64
+
+    Returns
+    -------
+    R : (3, 3) float64
+        A rotation (det +1); the identity for fewer than three points or collinear ones.
+    t : (3,) float64
+    """
+    P = np.asarray(P, dtype=np.float64)
+    Q = np.asarray(Q, dtype=np.float64)
+    cp, cq = P.mean(axis=0), Q.mean(axis=0)
+    R = np.eye(3)
+    if len(P) >= 3:
+        H = (P - cp).T @ (Q - cq)
+        U_, s, Vt = np.linalg.svd(H)
+        if s[1] > 1e-9 * max(s[0], 1e-300):     # not collinear
+            D = np.diag([1.0, 1.0, np.sign(np.linalg.det(Vt.T @ U_.T)) or 1.0])
+            R = Vt.T @ D @ U_.T
+    return R, cq - R @ cp
+
+
+def solve(data: ArapData, bc, initial=None, *, mode: str = "iterative", tol: float = TOL,
+          max_iter: int = MAX_ITER, return_info: bool = False, callback=None):
+    """Deform: the vertex positions ``U`` with ``U[b] = bc`` exactly and the least ARAP energy.
+
+    Parameters
+    ----------
+    data : ArapData
+        From :func:`precompute`.
+    bc : (k, 3) float64
+        Handle positions, in the order of ``data.b``.
+    initial : (n, 3) float64, optional
+        Warm start (e.g. the previous frame's ``U``). Without one the rest shape starts the
+        iterations (as in libigl), moved by the handles' best-fit rigid motion (Kabsch) when
+        the handles move nearly as one body (residual below ``RIGID_START`` of their
+        displacement), so a rigid motion of the handles gives the rigid result at once.
+    mode : {'iterative', 'linear'}
+        ``'linear'``: one global solve, rotations fitted to ``initial`` (without one, every
+        vertex takes the handles' best-fit rotation: Laplacian editing with a rotation).
+        ``'iterative'``: local/global steps until the energy stops falling.
+    tol : float
+        Stop when one iteration lowers the energy by less than ``tol`` times the energy
+        (or the energy is below ``tol * 1e-8`` of the rest scale, i.e. rigid).
+    max_iter : int
+        Cap on global solves.
+    return_info : bool
+        Also return an :class:`ArapResult`.
+    callback : callable, optional
+        ``callback(iteration, energy)`` after each iteration; returning True stops early.
+
+    Returns
+    -------
+    U : (n, 3) float64
+    info : ArapResult, when ``return_info``
+    """
+    if mode not in MODES:
+        raise DeformationError(f"Unknown ARAP mode {mode!r}.", f"Use one of {MODES}.")
+    bc = _check_bc(data, bc)
+    n = data.n
+    if initial is None:
+        R0, t0 = rigid_fit(data.V[data.b], bc)
+        moved = data.V[data.b] @ R0.T + t0
+        disp = np.sqrt(np.mean(np.sum((bc - data.V[data.b]) ** 2, axis=1)))
+        resid = np.sqrt(np.mean(np.sum((bc - moved) ** 2, axis=1)))
+        if resid > RIGID_START * disp:        # the handles do not move as one: start at rest, as libigl
+            R0, t0 = np.eye(3), np.zeros(3)
+        U = data.V @ R0.T + t0
+        U[data.b] = bc
+        if mode == "linear":
+            U = _global(data, _stack(R0, n), bc, U)
+    else:
+        U = np.asarray(initial, dtype=np.float64)
+        if U.shape != (n, 3) or not np.isfinite(U).all():
+            raise DeformationError(f"The initial guess must be a finite ({n}, 3) array; got {U.shape}.",
+                                   "Pass the previous frame's vertices, or None.")
+        U = U.copy()
+        U[data.b] = bc
+        if mode == "linear":
+            U = _global(data, rotations(data, U)[0], bc, U)
+    if mode == "linear":
+        info = ArapResult([energy(data, U)], 1, True)
+        return (U, info) if return_info else U
+    its = 0
+    energies = []
+    floor = 1e-12 * max(data.rest, 1e-300)     # rigid, up to rounding
+    converged = False
+    while True:
+        R, S = rotations(data, U)
+        E = _energy(data, U, R, S)
+        energies.append(E)
+        if callback is not None and callback(its, E):
+            break
+        if abs(E) <= floor or (len(energies) > 1
+                               and energies[-2] - E <= tol * max(abs(energies[-2]), floor)):
+            converged = True
+            break
+        if its >= max_iter:
+            break
+        U = _global(data, R, bc, U)
+        its += 1
+    info = ArapResult(energies, its, converged)
+    return (U, info) if return_info else U

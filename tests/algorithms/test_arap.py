@@ -1,0 +1,191 @@
+"""ARAP (Sorkine and Alexa 2007): rigidity, exact handles, monotone energy, agreement with libigl, bad input."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+from hypothesis import given, settings, strategies as st
+from scipy.spatial.transform import Rotation
+
+from creator_nb.algorithms import arap
+from creator_nb.errors import CreatorError, DeformationError
+
+
+def bar(n_seg=12):
+    """A closed box-shaped bar along x, subdivided: vertex order fixed, 2 units long."""
+    m = trimesh.creation.box(extents=(2.0, 0.4, 0.4))
+    for _ in range(3):
+        m = m.subdivide()
+    return np.asarray(m.vertices, dtype=np.float64), np.asarray(m.faces, dtype=np.int64)
+
+
+@pytest.fixture(scope="module")
+def bar_mesh():
+    return bar()
+
+
+def ends(V, frac=0.05):
+    left = np.flatnonzero(V[:, 0] < V[:, 0].min() + frac)
+    right = np.flatnonzero(V[:, 0] > V[:, 0].max() - frac)
+    return left, right
+
+
+@settings(max_examples=8, deadline=None)
+@given(angles=st.tuples(*[st.floats(-3.0, 3.0)] * 3), shift=st.tuples(*[st.floats(-5, 5)] * 3),
+       mode=st.sampled_from(arap.MODES))
+def test_rigid_motion_of_all_handles_stays_rigid(bar_mesh, angles, shift, mode):
+    V, F = bar_mesh
+    left, right = ends(V)
+    b = np.concatenate([left, right[::3]])
+    data = arap.precompute(V, F, b)
+    R = Rotation.from_euler("xyz", angles).as_matrix()
+    target = V @ R.T + np.asarray(shift)
+    U = arap.solve(data, target[b], mode=mode)
+    np.testing.assert_allclose(U, target, atol=1e-9)
+    assert abs(arap.energy(data, U)) < 1e-9 * data.rest
+
+
+def test_rest_shape_has_zero_energy(bar_mesh):
+    V, F = bar_mesh
+    data = arap.precompute(V, F, ends(V)[0])
+    assert abs(arap.energy(data, V)) < 1e-12 * data.rest
+    np.testing.assert_allclose(arap.vertex_energy(data, V), 0, atol=1e-12 * data.rest)
+
+
+def _bend(V, F):
+    left, right = ends(V)
+    b = np.concatenate([left, right])
+    bc = V[b].copy()
+    bc[len(left):] += [-0.3, 0.6, 0.1]
+    return b, bc
+
+
+def test_handles_met_exactly_and_energy_never_rises(bar_mesh):
+    V, F = bar_mesh
+    b, bc = _bend(V, F)
+    data = arap.precompute(V, F, b)
+    U, info = arap.solve(data, bc, tol=1e-9, max_iter=400, return_info=True)
+    assert np.array_equal(U[b], bc)
+    E = np.asarray(info.energies)
+    assert len(E) > 3 and E[0] > E[-1]
+    assert np.all(np.diff(E) <= 1e-12 * data.rest)
+    assert np.isclose(arap.energy(data, U), E[-1])
+    assert np.isclose(arap.vertex_energy(data, U).sum(), E[-1])
+
+
+def test_tolerance_not_a_fixed_count(bar_mesh):
+    V, F = bar_mesh
+    b, bc = _bend(V, F)
+    data = arap.precompute(V, F, b)
+    _, loose = arap.solve(data, bc, tol=1e-2, return_info=True)
+    _, tight = arap.solve(data, bc, tol=1e-7, max_iter=2000, return_info=True)
+    assert loose.converged and tight.converged
+    assert loose.iterations < tight.iterations
+    assert tight.energies[-1] <= loose.energies[-1]
+
+
+def test_warm_start_needs_fewer_iterations(bar_mesh):
+    V, F = bar_mesh
+    b, bc = _bend(V, F)
+    data = arap.precompute(V, F, b)
+    U1 = arap.solve(data, bc, tol=1e-7, max_iter=2000)
+    bc2 = bc.copy()
+    bc2[-1] += [0.0, 0.01, 0.0]
+    _, cold = arap.solve(data, bc2, tol=1e-6, max_iter=2000, return_info=True)
+    _, warm = arap.solve(data, bc2, initial=U1, tol=1e-6, max_iter=2000, return_info=True)
+    assert warm.iterations < cold.iterations
+
+
+def test_linear_mode_is_one_global_solve(bar_mesh):
+    V, F = bar_mesh
+    b, bc = _bend(V, F)
+    data = arap.precompute(V, F, b)
+    U_lin, info = arap.solve(data, bc, mode="linear", return_info=True)
+    U_it = arap.solve(data, bc, tol=1e-8, max_iter=1000)
+    assert info.iterations == 1 and np.array_equal(U_lin[b], bc)
+    assert arap.energy(data, U_it) < arap.energy(data, U_lin)
+
+
+def test_agrees_with_libigl_after_convergence(bar_mesh):
+    igl = pytest.importorskip("igl")
+    V, F = bar_mesh
+    b, bc = _bend(V, F)
+    data = arap.precompute(V, F, b)
+    U = arap.solve(data, bc, initial=V, tol=1e-12, max_iter=3000)
+    d = igl.ARAPData()
+    d.energy = igl.ARAP_ENERGY_TYPE_SPOKES
+    d.max_iter = 3000
+    igl.arap_precomputation(V, F, 3, b, d)
+    U_igl = igl.arap_solve(bc, d, V.copy())
+    scale = np.linalg.norm(np.ptp(V, axis=0))
+    assert np.abs(U - U_igl).max() < 2e-3 * scale
+    E, E_igl = arap.energy(data, U), arap.energy(data, U_igl)
+    assert abs(E - E_igl) <= 1e-3 * E_igl
+
+
+def test_backend_is_named(bar_mesh):
+    V, F = bar_mesh
+    data = arap.precompute(V, F, ends(V)[0])
+    assert data.backend == ("cholmod" if arap.cholmod_available() else "superlu")
+
+
+def test_inputs_not_mutated(bar_mesh):
+    V, F = bar_mesh
+    V0, F0 = V.copy(), F.copy()
+    b, bc = _bend(V, F)
+    bc0 = bc.copy()
+    data = arap.precompute(V, F, b)
+    init = V.copy()
+    arap.solve(data, bc, initial=init, max_iter=5)
+    assert np.array_equal(V, V0) and np.array_equal(F, F0) and np.array_equal(bc, bc0)
+    assert np.array_equal(init, V0)
+
+
+@pytest.mark.parametrize("case, words", [
+    ("none", "no handles"), ("all", "All"), ("twice", "two handles"), ("range", "does not exist"),
+    ("float", "whole numbers"),
+])
+def test_bad_handles(bar_mesh, case, words):
+    V, F = bar_mesh
+    b = {"none": [], "all": np.arange(len(V)), "twice": [3, 5, 3], "range": [0, len(V)],
+         "float": [0.5, 2]}[case]
+    with pytest.raises(DeformationError, match=words) as info:
+        arap.precompute(V, F, b)
+    assert isinstance(info.value, CreatorError) and info.value.hint
+
+
+def test_island_without_handle_floats(bar_mesh):
+    V, F = bar_mesh
+    V2 = np.vstack([V, V + [5.0, 0, 0]])
+    F2 = np.vstack([F, F + len(V)])
+    with pytest.raises(DeformationError, match="float") as info:
+        arap.precompute(V2, F2, ends(V)[0])
+    assert "1 of the mesh's 2 islands" in str(info.value)
+    # one handle per island is fine
+    data = arap.precompute(V2, F2, np.concatenate([ends(V)[0], ends(V)[0] + len(V)]))
+    assert len(data.free) == len(V2) - 2 * len(ends(V)[0])
+
+
+def test_bad_positions(bar_mesh):
+    V, F = bar_mesh
+    b, bc = _bend(V, F)
+    data = arap.precompute(V, F, b)
+    with pytest.raises(DeformationError, match="shape"):
+        arap.solve(data, bc[:-1])
+    bad = bc.copy()
+    bad[0, 0] = np.nan
+    with pytest.raises(DeformationError, match="NaN"):
+        arap.solve(data, bad)
+    with pytest.raises(DeformationError, match="initial"):
+        arap.solve(data, bc, initial=V[:-1])
+    with pytest.raises(DeformationError, match="mode"):
+        arap.solve(data, bc, mode="fast")
+
+
+def test_rigid_fit_recovers_motion():
+    rng = np.random.default_rng(3)
+    P = rng.normal(size=(10, 3))
+    R = Rotation.from_rotvec([0.4, -1.2, 2.0]).as_matrix()
+    Rf, t = arap.rigid_fit(P, P @ R.T + [1, 2, 3])
+    np.testing.assert_allclose(Rf, R, atol=1e-12)
+    np.testing.assert_allclose(t, [1, 2, 3], atol=1e-12)
