@@ -113,6 +113,8 @@ class Model(Stored):
     texture = Array(dtype=np.uint8, shape=(None, None, 4), help="Texture image, (h, w, 4) uint8 RGBA, top row first.").tag(stored="png")
     W = Array(dtype=np.float64, shape=(None, None), help="Skinning weights, (n, k) float64 rows summing to one (filled by rigging).").tag(stored=True)
     meta = Dict(help="Provenance and frame: px_per_unit, origin_px, the options used, step timings.").tag(stored=True)
+    handles = Instance("creator_nb.handles.Handles", allow_none=True,
+                       help="Labelled control points and their keyframes (ANIMA), or None.").tag(stored=True)
 
     @traitlets.validate("V", "F", "UV", "W")
     def _valid_geometry(self, proposal):
