@@ -35,7 +35,7 @@ __all__ = ["ArapData", "ArapResult", "precompute", "solve", "energy", "vertex_en
 #: Solve modes: 'linear' (one global solve) and 'iterative' (local/global until the energy stops falling).
 MODES = ("linear", "iterative")
 #: Default relative tolerance on the energy decrease of one iteration.
-TOL = 1e-4
+TOL = 1e-3
 #: Default iteration cap.
 MAX_ITER = 100
 #: Without a warm start, begin from the handles' best rigid motion when its residual is
