@@ -405,8 +405,12 @@ class OfflinePlanner:
                 offsets[:, targets] += phase[:, None, None] * np.array([0, -0.05 * H, 0.06 * H])
             elif c.verb == "turn":
                 ang = np.deg2rad(40.0) * (-1.0 if c.side == "right" else 1.0)
-                pivot = req.center if len(targets) > 1 else mid - [0, 0.1 * H, 0]
                 ramp = np.minimum(times / (times[-1] * 0.5), 1.0)
+                if len(targets) == 1:      # one point cannot turn about itself: it leans that way
+                    lean = np.array([0.08 * H * np.sign(ang), 0.0, 0.03 * H])
+                    offsets[:, targets] += ramp[:, None, None] * lean
+                    continue
+                pivot = req.center
                 for k in range(n_keys):
                     a = ang * ramp[k]
                     R = np.array([[np.cos(a), 0, np.sin(a)], [0, 1, 0], [-np.sin(a), 0, np.cos(a)]])
