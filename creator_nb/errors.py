@@ -27,6 +27,8 @@ __all__ = [
     "MeshFileError",
     "DeformationError",
     "PlannerError",
+    "RigError",
+    "RigWarning",
 ]
 
 
@@ -109,6 +111,17 @@ class InvalidModelError(CreatorError, TraitError):
     Also a :class:`traitlets.TraitError`, so ``hold_trait_notifications`` rolls
     the rejected assignment back and the model stays as it was.
     """
+
+
+class RigError(CreatorError, TraitError):
+    """A skeleton, pose or set of template joints is not usable (cycle, no root, zero-length bone...).
+
+    Also a :class:`traitlets.TraitError`, so a rejected assignment rolls back.
+    """
+
+
+class RigWarning(UserWarning):
+    """Rigging went ahead but something deserves a look (a joint outside the model, an unreached island)."""
 
 
 class MeshFileError(CreatorError):

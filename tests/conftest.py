@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-SHARED_DATA = Path(os.environ.get("CREATOR_NB_SHARED_DATA") or (REPO / ".." / "shared" / "data")).resolve()
+SHARED_DATA = Path(os.environ.get("CREATOR_NB_SHARED_DATA", REPO / ".." / "shared" / "data")).resolve()
 
 
 @pytest.fixture
