@@ -134,3 +134,7 @@ class DeformationError(CreatorError):
 
 class PlannerError(CreatorError):
     """A prompt cannot be turned into an animation plan (unknown body part, a bad answer)."""
+
+
+class RenderError(CreatorError):
+    """A static picture of models cannot be made with the options given."""
