@@ -1,0 +1,595 @@
+"""AnimaPanel: open a mesh, pick labelled handles, drag them (live ARAP), keyframes and prompts (ANIMA).
+
+ANIMA (Lean and Setiadi) in the viewport:
+
+* **Open mesh**: a file upload or a path (OBJ, PLY, STL, OFF, GLB), read with
+  :func:`creator_nb.load_mesh`; its report is shown and repairs are offered, never run
+  silently.
+* **Pick**: double-click the mesh (single clicks and drags orbit the view) to pick the
+  vertex nearest the click on the picked triangle; with a brush radius above zero, every
+  vertex within that distance joins. Type a label and *Add handle*.
+* **Drag**: in the viewport's *edit* mode the handles' markers can be dragged
+  (:class:`~creator_nb.widgets.drag.DragController`); each move solves ARAP warm started
+  from the last (:class:`~creator_nb.handles.HandleDeformer`) and the energy is shown.
+* **Keys**: *Set key* stores the handles at the scene's current time; the scene's
+  ``current_time`` (moved by the project's timeline) shows the interpolated frame.
+* **Prompt**: offline or LLM planner, with progress and cancel; the plan becomes keys.
+* **Visual modes**: texture, surface normals, handle influence, wireframe, per-vertex
+  ARAP energy.
+
+Every front-end event goes through one handler (:meth:`AnimaPanel.handle`), so tests
+drive the panel without a browser.
+"""
+from __future__ import annotations
+
+import html
+import threading
+
+import ipywidgets as W
+import numpy as np
+import pythreejs as p3
+
+from ..algorithms.normals import vertex_normals
+from ..errors import CreatorError
+from ..handles import HandleDeformer, Handles
+from ..io.meshes import MESH_FORMATS, load_mesh, mesh_report, repair_mesh, view_transform
+from .drag import SENTINEL, DragController, handle_material
+
+__all__ = ["AnimaPanel", "VISUAL_MODES"]
+
+#: Visual modes (ANIMA Sec. 2.2: "surface normals, vertex weights, or wireframes", plus ARAP energy).
+VISUAL_MODES = ("texture", "normals", "influence", "wireframe", "energy")
+#: Iteration cap per drag event (the next event warm starts from this one).
+LIVE_ITERATIONS = 8
+_MARKER_COLORS = ("#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4", "#42d4f4", "#f032e6", "#9a6324")
+
+
+def _colormap(values, cmap="viridis"):
+    from matplotlib import colormaps
+    v = np.asarray(values, dtype=np.float64)
+    lo, hi = float(np.min(v)), float(np.max(v))
+    t = (v - lo) / (hi - lo) if hi > lo else np.zeros_like(v)
+    return colormaps[cmap](t)[:, :3].astype(np.float32)
+
+
+class AnimaPanel(W.VBox):
+    """The ANIMA tools for one viewport and its scene.
+
+    Parameters
+    ----------
+    viewport : creator_nb.widgets.viewport.Viewport
+    mode : {'iterative', 'linear'}
+        ARAP mode of live drags.
+    """
+
+    def __init__(self, viewport, mode: str = "iterative"):
+        self.viewport = viewport
+        self.scene = viewport.scene
+        self.selection: list[int] = []        # vertices picked for the next handle
+        self.deformer: HandleDeformer | None = None
+        self.U: np.ndarray | None = None      # the vertices shown (deformed)
+        self._cancel = threading.Event()
+        self._quiet = False
+        self._worker: threading.Thread | None = None
+        # -- open ----------------------------------------------------------------
+        self.upload = W.FileUpload(accept=",".join("." + f for f in MESH_FORMATS), multiple=False,
+                                   description="Open mesh", layout=W.Layout(width="130px"))
+        self.path = W.Text(placeholder="or a path: meshes/spot.obj", layout=W.Layout(width="240px"))
+        self.open_button = W.Button(description="Open", icon="folder-open", layout=W.Layout(width="80px"))
+        self.repair_button = W.Button(description="Repair…", icon="wrench", layout=W.Layout(width="90px", display="none"),
+                                      tooltip="Fill holes, drop degenerate triangles, merge duplicate vertices")
+        self.report = W.HTML()
+        # -- pick -----------------------------------------------------------------
+        self.brush = W.FloatSlider(value=0.0, min=0.0, max=0.3, step=0.01, description="brush",
+                                   tooltip="Radius (world units) of the region a pick selects; 0 picks one vertex",
+                                   layout=W.Layout(width="230px"))
+        self.label = W.Text(placeholder="label, e.g. left hand", layout=W.Layout(width="170px"))
+        self.add_button = W.Button(description="Add handle", icon="plus", layout=W.Layout(width="110px"))
+        self.clear_button = W.Button(description="Clear pick", icon="times", layout=W.Layout(width="100px"))
+        self.handle_list = W.Select(options=[], rows=5, layout=W.Layout(width="220px"))
+        self.remove_button = W.Button(description="Remove", icon="trash", layout=W.Layout(width="90px"))
+        self.reset_button = W.Button(description="Rest pose", icon="undo", layout=W.Layout(width="100px"))
+        # -- view -----------------------------------------------------------------
+        self.visual = W.Dropdown(options=list(VISUAL_MODES), value="texture", description="show",
+                                 layout=W.Layout(width="190px"))
+        self.arap_mode = W.Dropdown(options=["iterative", "linear"], value=mode, description="ARAP",
+                                    layout=W.Layout(width="170px"))
+        self.energy = W.HTML("<span class='anima-energy'>energy: –</span>")
+        # -- keys and prompt --------------------------------------------------------
+        self.key_button = W.Button(description="Set key", icon="key", layout=W.Layout(width="90px"),
+                                   tooltip="Store the handles' positions at the scene's current time")
+        self.keys_info = W.HTML()
+        self.prompt = W.Textarea(placeholder="make the model's hands clap while having his left leg move "
+                                             "forward and right leg move backwards",
+                                 layout=W.Layout(width="420px", height="54px"))
+        self.planner = W.Dropdown(options=[("offline", "offline"), ("LLM (OpenAI-compatible)", "llm")],
+                                  value="offline", description="planner", layout=W.Layout(width="260px"))
+        self.fallback = W.Checkbox(value=True, description="fall back to offline", indent=False)
+        self.animate_button = W.Button(description="Animate", icon="magic", button_style="primary",
+                                       layout=W.Layout(width="100px"))
+        self.cancel_button = W.Button(description="Cancel", icon="stop", disabled=True, layout=W.Layout(width="90px"))
+        self.progress = W.FloatProgress(value=0.0, min=0.0, max=1.0, layout=W.Layout(width="160px"))
+        self.status = W.HTML()
+        self.status.add_class("anima-status")
+        # -- three.js: markers of the handles and of the pick -------------------------
+        self.markers = p3.Group()
+        self.pick_marker = p3.Points(p3.BufferGeometry(attributes={
+            "position": p3.BufferAttribute(np.zeros((1, 3), np.float32), normalized=False)}),
+            p3.PointsMaterial(color="#ffd400", size=8, sizeAttenuation=False, depthTest=False), visible=False)
+        self.overlay = p3.Group(children=[self.markers, self.pick_marker])
+        viewport.three.children = tuple(viewport.three.children) + (self.overlay,)
+        self.picker = p3.Picker(controlling=viewport.root, event="dblclick", all=False)
+        viewport.renderer.controls = list(viewport.renderer.controls) + [self.picker]
+        self.picker.observe(self._on_picker, "point")
+        self.drag = DragController(viewport, {}, on_drag=self._on_drag, on_release=self._on_release,
+                                   root=self.markers, position_of=self._marker_world)
+        self._marker_of: dict[str, object] = {}
+        # -- wiring -------------------------------------------------------------------
+        self.upload.observe(lambda c: self.handle({"type": "upload", "value": c["new"]}), "value")
+        self.open_button.on_click(lambda _: self.handle({"type": "open", "path": self.path.value}))
+        self.repair_button.on_click(lambda _: self.repair())
+        self.add_button.on_click(lambda _: self.add_handle())
+        self.clear_button.on_click(lambda _: self.clear_selection())
+        self.remove_button.on_click(lambda _: self.remove_handle())
+        self.reset_button.on_click(lambda _: self.rest_pose())
+        self.key_button.on_click(lambda _: self.set_key())
+        self.animate_button.on_click(lambda _: self.animate(background=True))
+        self.cancel_button.on_click(lambda _: self._cancel.set())
+        self.visual.observe(lambda c: self._show(), "value")
+        self.arap_mode.observe(self._on_arap_mode, "value")
+        self.scene.observe(self._on_models, ["models", "selection"])
+        self.scene.observe(self._on_time, "current_time")
+        self._on_models()
+        row = lambda *c: W.HBox(list(c), layout=W.Layout(flex_flow="row wrap", align_items="center"))
+        super().__init__([
+            row(self.upload, self.path, self.open_button, self.repair_button), self.report,
+            W.HTML("<b>Handles</b>: double-click the mesh to pick, type a label, <i>Add handle</i>; "
+                   "drag the coloured markers in <i>edit</i> mode."),
+            row(self.brush, self.label, self.add_button, self.clear_button),
+            row(self.handle_list, W.VBox([self.remove_button, self.reset_button, self.key_button])),
+            row(self.visual, self.arap_mode, self.energy), self.keys_info,
+            W.HTML("<b>Prompt</b> (ANIMA): the labelled handles and your words become keyframes."),
+            self.prompt, row(self.planner, self.fallback, self.animate_button, self.cancel_button, self.progress),
+            self.status])
+        self.add_class("creator-anima")
+
+    # -- the model ---------------------------------------------------------------------
+    @property
+    def model(self):
+        return self.scene.selected
+
+    @property
+    def handles(self) -> Handles | None:
+        m = self.model
+        return None if m is None else m.handles
+
+    def _set_status(self, text: str, kind: str = "info") -> None:
+        color = {"info": "#333", "ok": "#1b7f3b", "error": "#b00020", "warn": "#8a5a00"}[kind]
+        self.status_text = text
+        self.status.value = f"<span style='color:{color}' data-kind='{kind}'>{html.escape(text)}</span>"
+
+    def _on_models(self, change=None) -> None:
+        m = self.model
+        if self.deformer is not None and (m is None or self.deformer.model is not m):
+            self.deformer.close()
+            self.deformer = None
+        if m is not None and self.deformer is None:
+            self.deformer = HandleDeformer(m, mode=self.arap_mode.value, max_iter=LIVE_ITERATIONS)
+        self.U = None if m is None else np.array(m.V)
+        self.selection = []
+        self._sync_markers()
+        self._show()
+
+    def _on_arap_mode(self, change) -> None:
+        if self.deformer is not None:
+            self.deformer.mode = change["new"]
+
+    # -- one handler for front-end events --------------------------------------------
+    def handle(self, event: dict):
+        """Route a front-end event.
+
+        ``{"type": "upload", "value": FileUpload value}``, ``{"type": "open", "path": str}``,
+        ``{"type": "pick", "object": mesh, "point": (3,), "face": int}``,
+        ``{"type": "drag", "label": str, "point": (3,)}``, ``{"type": "release", "label": str}``.
+        """
+        kind = event.get("type")
+        if kind == "upload":
+            files = event.get("value") or ()
+            if files:
+                self.open_mesh(files[0])
+                self.upload.value = ()
+        elif kind == "open":
+            path = (event.get("path") or "").strip()
+            if not path:
+                self._set_status("Type the path of a mesh file, or use Open mesh.", "warn")
+                return False
+            return self.open_mesh(path)
+        elif kind == "pick":
+            return self.pick(event.get("object"), event.get("point"), event.get("face"))
+        elif kind == "drag":
+            return self.drag_to(event["label"], event["point"])
+        elif kind == "release":
+            self._on_release(event.get("label"), None)
+        else:
+            raise ValueError(f"unknown event {kind!r}")
+
+    # -- open -------------------------------------------------------------------------
+    def open_mesh(self, source) -> bool:
+        """Load a mesh (path or upload item) as the scene's model; report what is wrong with it."""
+        try:
+            model = load_mesh(source)
+        except CreatorError as exc:
+            self._set_status("⚠ " + exc.user_message(), "error")
+            return False
+        self.scene.set_models([model])
+        self._show_report(model)
+        return True
+
+    def _show_report(self, model) -> None:
+        rep = mesh_report(model)
+        probs = rep.problems()
+        self.report.value = (f"<span class='anima-report'>{html.escape(str(rep))}</span>")
+        self.repair_button.layout.display = "flex" if probs else "none"
+        if probs:
+            self._set_status(f"Opened {model.name}: {'; '.join(probs)}. Repair… offers fixes "
+                             "(nothing is changed until you ask).", "warn")
+        else:
+            self._set_status(f"Opened {model.name}: {model.n_vertices:,} vertices, {model.n_faces:,} triangles.", "ok")
+
+    def repair(self, **what) -> bool:
+        """Repair the model (fill holes, drop degenerate triangles, merge duplicates by default)."""
+        m = self.model
+        if m is None:
+            return False
+        what = what or {"fill_holes": True, "remove_degenerate": True, "merge_duplicates": True,
+                        "remove_unreferenced": True}
+        try:
+            fixed, done = repair_mesh(m, **what)
+        except CreatorError as exc:
+            self._set_status("⚠ " + exc.user_message(), "error")
+            return False
+        if m.handles is not None and "vertex_index" in fixed.meta:
+            idx = np.asarray(fixed.meta["vertex_index"])
+            h = Handles()
+            for lab in m.handles.labels:
+                verts = idx[m.handles.vertices(lab)]
+                if (verts >= 0).any():
+                    h.add(lab, verts[verts >= 0], fixed.V)
+            fixed.handles = h
+        elif m.handles is not None:
+            fixed.handles = m.handles
+        self.scene.set_models([fixed])
+        self._show_report(fixed)
+        self._set_status("Repaired: " + "; ".join(done) + ".", "ok")
+        return True
+
+    # -- picking -------------------------------------------------------------------------
+    def _to_model(self, point):
+        s, off = view_transform(self.model)
+        return (np.asarray(point, dtype=np.float64) - off) / s
+
+    def _to_world(self, X):
+        s, off = view_transform(self.model)
+        return np.asarray(X, dtype=np.float64) * s + off
+
+    def _on_picker(self, change) -> None:
+        if self._quiet or np.allclose(change["new"], SENTINEL):
+            return
+        self.handle({"type": "pick", "object": self.picker.object, "point": self.picker.point,
+                     "face": self.picker.faceIndex})
+        self._quiet = True          # so a second pick at the same place still registers
+        try:
+            self.picker.point = SENTINEL
+        finally:
+            self._quiet = False
+
+    def pick(self, obj, point, face) -> int | None:
+        """A pick on the mesh: add the triangle's vertex nearest the point (and the brush region).
+
+        Returns the picked vertex, or None when the pick missed the model.
+        """
+        m = self.model
+        if m is None or point is None or face is None or face < 0:
+            return None
+        if obj is not None and obj is not self.viewport.mesh_of(m):
+            return None
+        if face >= m.n_faces:
+            return None
+        X = self._to_model(point)
+        U = self.U if self.U is not None else m.V
+        tri = m.F[int(face)]
+        v = int(tri[np.argmin(np.linalg.norm(U[tri] - X, axis=1))])
+        region = [v]
+        if self.brush.value > 0:
+            r = self.brush.value / view_transform(m)[0]
+            region = np.flatnonzero(np.linalg.norm(U - U[v], axis=1) <= r).tolist()
+        new = [i for i in region if i not in set(self.selection)]
+        self.selection = self.selection + new
+        self._show_pick()
+        owner = self._owner(v)
+        self._set_status(f"Picked vertex {v}" + (f" and {len(new) - 1} more" if len(new) > 1 else "")
+                         + (f" (it belongs to {owner!r})" if owner else "")
+                         + f"; {len(self.selection)} selected. Type a label and press Add handle.")
+        return v
+
+    def _owner(self, v):
+        h = self.handles
+        if h is None or v not in set(h.b.tolist()):
+            return None
+        return h.labels[int(h.group[np.flatnonzero(h.b == v)[0]])]
+
+    def clear_selection(self) -> None:
+        self.selection = []
+        self._show_pick()
+
+    def _show_pick(self) -> None:
+        m = self.model
+        if m is None or not self.selection:
+            self.pick_marker.visible = False
+            return
+        P = self._to_world((self.U if self.U is not None else m.V)[self.selection]).astype(np.float32)
+        self.pick_marker.geometry = p3.BufferGeometry(attributes={
+            "position": p3.BufferAttribute(P, normalized=False)})
+        self.pick_marker.visible = True
+
+    # -- handles ---------------------------------------------------------------------------
+    def add_handle(self, label: str | None = None) -> bool:
+        """Make the picked vertices a handle named ``label`` (default: the label box)."""
+        m = self.model
+        label = (label if label is not None else self.label.value).strip()
+        if m is None:
+            self._set_status("Open a mesh first.", "warn")
+            return False
+        if not self.selection:
+            self._set_status("Double-click the mesh to pick the handle's vertices first.", "warn")
+            return False
+        h = m.handles if m.handles is not None else Handles()
+        try:
+            h.add(label, self.selection, m.V)
+        except CreatorError as exc:
+            self._set_status("⚠ " + exc.user_message(), "error")
+            return False
+        if m.handles is None:
+            m.handles = h
+        if self.U is not None:          # a handle added on the deformed shape stays where it is shown
+            h.bc = np.concatenate([h.bc[:-len(self.selection)], self.U[h.vertices(label)]])
+        self.selection = []
+        self.label.value = ""
+        self._show_pick()
+        self._sync_markers()
+        self._set_status(f"Added handle {label!r}. Switch the view to edit and drag its marker.", "ok")
+        self._show()
+        return True
+
+    def remove_handle(self, label: str | None = None) -> bool:
+        h = self.handles
+        label = label or self.handle_list.value
+        if h is None or label not in h:
+            return False
+        h.remove(label)
+        self._sync_markers()
+        self._refresh()
+        return True
+
+    def rest_pose(self) -> None:
+        if self.handles is not None:
+            self.handles.reset()
+            self._sync_markers()
+            self._refresh()
+
+    def _marker_world(self, label):
+        return self._to_world(self.handles.centroid(label))
+
+    def _sync_markers(self) -> None:
+        h, m = self.handles, self.model
+        labels = [] if h is None else list(h.labels)
+        self.handle_list.options = labels
+        if m is None:
+            self.drag.set_handles({})
+            self.markers.children = ()
+            return
+        size = 0.045
+        objs = {}
+        for i, lab in enumerate(labels):
+            obj = self._marker_of.get(lab)
+            if obj is None:
+                obj = p3.Mesh(p3.SphereBufferGeometry(radius=size, widthSegments=12, heightSegments=8),
+                              handle_material(color=_MARKER_COLORS[i % len(_MARKER_COLORS)]))
+                obj.renderOrder = 1000
+                obj.name = lab
+            obj.position = tuple(float(c) for c in self._marker_world(lab))
+            objs[lab] = obj
+        self._marker_of = objs
+        self.markers.children = tuple(objs.values())
+        self.drag.set_handles(objs)
+        if labels and self.viewport.mode.layout.display == "none":
+            self.viewport.mode.layout.display = None
+        self.keys_info.value = self._keys_text()
+
+    def _keys_text(self) -> str:
+        h = self.handles
+        if h is None or not len(h.key_times):
+            return "<span class='anima-keys'>no keys yet</span>"
+        return ("<span class='anima-keys'>keys at " + ", ".join(f"{t:.2f}" for t in h.key_times)
+                + " s</span>")
+
+    # -- dragging ---------------------------------------------------------------------------
+    def drag_to(self, label, point) -> np.ndarray | None:
+        """Move handle ``label``'s centroid to the world ``point`` and deform live."""
+        h = self.handles
+        if h is None or label not in h:
+            return None
+        h.move_to(label, self._to_model(point))
+        return self._refresh()
+
+    def _on_drag(self, label, point) -> None:
+        self.drag_to(label, point)
+
+    def _on_release(self, label, point) -> None:
+        if self.deformer is None or self.handles is None:
+            return
+        # a few more iterations once the mouse stops
+        max_iter, self.deformer.max_iter = self.deformer.max_iter, 4 * LIVE_ITERATIONS
+        try:
+            self._refresh()
+        finally:
+            self.deformer.max_iter = max_iter
+
+    def _refresh(self) -> np.ndarray | None:
+        """Solve for the current handle positions and show the result."""
+        m, h = self.model, self.handles
+        if m is None:
+            return None
+        if h is None or not len(h.b):
+            self.U = np.array(m.V)
+        else:
+            try:
+                self.U = self.deformer.solve()
+            except CreatorError as exc:
+                self._set_status("⚠ " + exc.user_message(), "error")
+                return None
+            self.energy.value = (f"<span class='anima-energy'>energy: {self.deformer.last_energy:.4g} "
+                                 f"({self.deformer.last_iterations} it.)</span>")
+        for lab, obj in self._marker_of.items():
+            obj.position = tuple(float(c) for c in self._marker_world(lab))
+        self._show()
+        return self.U
+
+    # -- keys and time ---------------------------------------------------------------------------
+    def set_key(self, time: float | None = None) -> bool:
+        """Store the handles' current positions as a key at ``time`` (default: the scene's current time)."""
+        h = self.handles
+        if h is None or not len(h.b):
+            self._set_status("Add handles before setting keys.", "warn")
+            return False
+        t = self.scene.current_time if time is None else float(time)
+        h.set_key(t)
+        self.keys_info.value = self._keys_text()
+        self._set_status(f"Key set at {t:.2f} s ({len(h.key_times)} keys).", "ok")
+        return True
+
+    def _on_time(self, change) -> None:
+        h = self.handles
+        if h is None or not len(h.key_times) or self.deformer is None:
+            return
+        try:
+            self.U = self.deformer.at_time(change["new"], self.scene.fps)
+        except CreatorError as exc:
+            self._set_status("⚠ " + exc.user_message(), "error")
+            return
+        self._show()
+
+    # -- prompt --------------------------------------------------------------------------------------
+    def _planner(self):
+        from ..planner import LLMPlanner, OfflinePlanner
+        return OfflinePlanner() if self.planner.value == "offline" else LLMPlanner()
+
+    def animate(self, prompt: str | None = None, background: bool = False) -> bool:
+        """Plan from the prompt (offline or LLM), store the keys and compute the frames.
+
+        With ``background=True`` (the button) the work runs in a thread so *Cancel* works.
+        """
+        from ..planner import PlannerCancelled, animate
+        m = self.model
+        prompt = self.prompt.value if prompt is None else prompt
+        if m is None:
+            self._set_status("Open a mesh and label its handles first.", "warn")
+            return False
+        self._cancel.clear()
+        self.animate_button.disabled, self.cancel_button.disabled = True, False
+        self.progress.value = 0.0
+        result = {}
+
+        def progress(fraction, message):
+            self.progress.value = float(fraction)
+            self.progress.description = message[:18]
+
+        def work():
+            try:
+                plan = animate(m, prompt, self._planner(), fallback=self.fallback.value,
+                               progress=progress, cancel=self._cancel)
+                def frame_progress(fraction, message):
+                    progress(fraction, message)
+                    if self._cancel.is_set():
+                        raise PlannerCancelled("Cancelled while computing frames (the keys are kept).",
+                                               "Move the time to compute single frames, or Animate again.")
+
+                frames = self.deformer.frames(self.scene.fps, progress=frame_progress)
+                result["plan"], result["frames"] = plan, frames
+                notes = "; ".join(plan.notes)
+                self._set_status(f"{plan.source} plan: {len(plan.times)} keys, {len(frames)} frames. {notes}",
+                                 "warn" if "failed" in notes else "ok")
+            except CreatorError as exc:
+                self._set_status("⚠ " + exc.user_message(), "error")
+                result["error"] = exc
+            finally:
+                self.animate_button.disabled, self.cancel_button.disabled = False, True
+                self._sync_markers()
+
+        if background:
+            self._worker = threading.Thread(target=work, daemon=True, name="creator-nb-anima")
+            self._worker.start()
+            return True
+        work()
+        if "frames" in result:
+            self.U = result["frames"][0]
+            self._show()
+        return "plan" in result
+
+    # -- display ---------------------------------------------------------------------------------------
+    def influence(self) -> np.ndarray:
+        """Per-vertex influence of the selected handle (harmonic: 1 on it, 0 on the others), (n,)."""
+        h, m = self.handles, self.model
+        if h is None or not len(h.b) or self.deformer is None:
+            return np.zeros(0 if m is None else m.n_vertices)
+        data = self.deformer.data()
+        label = self.handle_list.value or h.labels[0]
+        ind = np.zeros((len(h.b), 1))
+        ind[h.indices(label)] = 1.0
+        w = np.zeros(m.n_vertices)
+        w[data.b] = ind[:, 0]
+        w[data.free] = data._solve_ff(-(data.L_fb @ ind))[:, 0] if len(data.free) else []
+        return np.clip(w, 0.0, 1.0)
+
+    def _show(self) -> None:
+        m = self.model
+        mesh = None if m is None else self.viewport.mesh_of(m)
+        if mesh is None or isinstance(mesh, p3.SkinnedMesh):
+            return
+        U = (self.U if self.U is not None and len(self.U) == m.n_vertices else np.asarray(m.V))
+        mode = self.visual.value
+        colors = None
+        if mode == "influence":
+            colors = _colormap(self.influence(), "magma") if self.handles is not None else None
+        elif mode == "energy" and self.handles is not None and len(self.handles.b):
+            try:
+                colors = _colormap(self.deformer.vertex_energy(U), "inferno")
+            except CreatorError:
+                colors = None
+        geo = mesh.geometry
+        with mesh.hold_sync():
+            if colors is not None:
+                geo = p3.BufferGeometry(index=geo.index, attributes={
+                    **{k: v for k, v in geo.attributes.items() if k != "color"},
+                    "color": p3.BufferAttribute(colors, normalized=False)})
+                mesh.geometry = geo
+            geo.attributes["position"].array = U.astype(np.float32)
+            geo.attributes["normal"].array = vertex_normals(U, m.F).astype(np.float32)
+            mesh.material = self._material(mode, colors is not None)
+
+    def _material(self, mode, vertex_colors):
+        m = self.model
+        if mode == "normals":
+            return p3.MeshNormalMaterial()
+        if vertex_colors:
+            return p3.MeshLambertMaterial(vertexColors="VertexColors", color="#ffffff")
+        mat = self.viewport._material(m)
+        if mode == "wireframe":
+            mat.wireframe = True
+        return mat
+
+    def shown_vertices(self) -> np.ndarray:
+        """The vertex positions the viewport shows for the model (model frame), (n, 3)."""
+        m = self.model
+        mesh = self.viewport.mesh_of(m)
+        return np.asarray(mesh.geometry.attributes["position"].array, dtype=np.float64)
