@@ -70,6 +70,7 @@ class AnimaPanel(W.VBox):
         self.U: np.ndarray | None = None      # the vertices shown (deformed)
         self._cancel = threading.Event()
         self._quiet = False
+        self.active = True                    # picks count (the app clears it while another tab is open)
         self._worker: threading.Thread | None = None
         # -- open ----------------------------------------------------------------
         self.upload = W.FileUpload(accept=",".join("." + f for f in MESH_FORMATS), multiple=False,
@@ -273,7 +274,7 @@ class AnimaPanel(W.VBox):
         return np.asarray(X, dtype=np.float64) * s + off
 
     def _on_picker(self, change) -> None:
-        if self._quiet or np.allclose(change["new"], SENTINEL):
+        if self._quiet or not self.active or np.allclose(change["new"], SENTINEL):
             return
         self.handle({"type": "pick", "object": self.picker.object, "point": self.picker.point,
                      "face": self.picker.faceIndex})

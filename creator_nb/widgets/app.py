@@ -74,6 +74,7 @@ class CreatorApp(W.VBox):
         self.inputs.set_title(0, "Sketch")
         self.region_picker = None
         self._add_photo_tab()
+        self._add_anima_tab()
         controls = W.HBox([self.make_button, self.detail, self.inflation, self.thickness, self.holes,
                            self.example, self.file_name, self.save_button, self.open_upload],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
@@ -143,6 +144,16 @@ class CreatorApp(W.VBox):
             self.region_picker.layout.display = "flex" if change["new"] == 1 else "none"
 
         self.inputs.observe(on_tab, "selected_index")
+
+    # -- imported meshes (ANIMA): handles, ARAP, prompts ----------------------
+    def _add_anima_tab(self) -> None:
+        from .anima_panel import AnimaPanel
+        self.anima = AnimaPanel(self.viewport)
+        self.inputs.children = tuple(self.inputs.children) + (self.anima,)
+        tab = len(self.inputs.children) - 1
+        self.inputs.set_title(tab, "Open mesh")
+        self.anima.active = self.inputs.selected_index == tab   # its picks only while its tab is open
+        self.inputs.observe(lambda c: setattr(self.anima, "active", c["new"] == tab), "selected_index")
 
     # -- status -------------------------------------------------------------
     @property

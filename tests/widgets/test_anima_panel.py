@@ -210,3 +210,19 @@ def test_prompt_animates_the_person():
     assert min(gap) < 0.3 * gap[0]
     assert not panel.animate("wag the tail")
     assert "tail" in panel.status_text and len(h.key_times) == 5     # the keys are kept
+
+
+def test_app_has_an_open_mesh_tab(tmp_path):
+    from creator_nb.widgets.app import CreatorApp
+    app = CreatorApp()
+    titles = [app.inputs.get_title(i) for i in range(len(app.inputs.children))]
+    assert titles[:1] == ["Sketch"] and "Open mesh" in titles
+    tab = titles.index("Open mesh")
+    path, V, F = _bar_file(tmp_path)
+    app.anima.open_mesh(str(path))
+    assert app.scene.selected is app.anima.model
+    _pick(app.anima, 0, V[F[0][0]] * view_transform(app.anima.model)[0] + view_transform(app.anima.model)[1])
+    assert app.anima.selection == []                   # another tab is open: picks are for it
+    app.inputs.selected_index = tab
+    _pick(app.anima, 0, V[F[0][0]] * view_transform(app.anima.model)[0] + view_transform(app.anima.model)[1])
+    assert app.anima.selection == [int(F[0][0])]
