@@ -274,10 +274,11 @@ class AnimaPanel(W.VBox):
         return np.asarray(X, dtype=np.float64) * s + off
 
     def _on_picker(self, change) -> None:
-        if self._quiet or not self.active or np.allclose(change["new"], SENTINEL):
+        if self._quiet or np.allclose(change["new"], SENTINEL):
             return
-        self.handle({"type": "pick", "object": self.picker.object, "point": self.picker.point,
-                     "face": self.picker.faceIndex})
+        if self.active:
+            self.handle({"type": "pick", "object": self.picker.object, "point": self.picker.point,
+                         "face": self.picker.faceIndex})
         self._quiet = True          # so a second pick at the same place still registers
         try:
             self.picker.point = SENTINEL
