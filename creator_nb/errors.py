@@ -29,6 +29,9 @@ __all__ = [
     "PlannerError",
     "RigError",
     "RigWarning",
+    "AnimationError",
+    "MotionFileError",
+    "ExportError",
 ]
 
 
@@ -134,6 +137,18 @@ class DeformationError(CreatorError):
 
 class PlannerError(CreatorError):
     """A prompt cannot be turned into an animation plan (unknown body part, a bad answer)."""
+
+
+class AnimationError(CreatorError):
+    """A clip, key, motion or motion path is not usable (no keys, a path with a loop...)."""
+
+
+class MotionFileError(AnimationError):
+    """A motion file (BVH, CSV trajectory, retarget config) cannot be read; names the line."""
+
+
+class ExportError(CreatorError):
+    """A scene cannot be exported (unwritable place, nothing to export)."""
 
 
 class RenderError(CreatorError):

@@ -75,10 +75,14 @@ class CreatorApp(W.VBox):
         self.region_picker = None
         self._add_photo_tab()
         self._add_anima_tab()
+        self._add_rig_tab()
         controls = W.HBox([self.make_button, self.detail, self.inflation, self.thickness, self.holes,
                            self.example, self.file_name, self.save_button, self.open_upload],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
-        right = W.VBox([self.viewport] + ([self.region_picker] if self.region_picker else []))
+        from .timeline import Timeline
+        self.timeline = Timeline(self.scene, self.viewport)   # animation: play, scrub, keys
+        right = W.VBox([self.viewport] + ([self.region_picker] if self.region_picker else [])
+                       + [self.timeline])
         super().__init__([controls, self._panes(self.inputs, right),
                           W.HBox([self.progress, self.status_line], layout=W.Layout(align_items="center"))],
                          **kwargs)
@@ -154,6 +158,19 @@ class CreatorApp(W.VBox):
         self.inputs.set_title(tab, "Open mesh")
         self.anima.active = self.inputs.selected_index == tab   # its picks only while its tab is open
         self.inputs.observe(lambda c: setattr(self.anima, "active", c["new"] == tab), "selected_index")
+
+    # -- rig step (after Make 3D / From photo) ---------------------------------
+    def _add_rig_tab(self) -> None:
+        from .rig_panel import RigPanel
+        self.rig_panel = RigPanel(self.scene, self.viewport, photo=self.photo, say=self._set_status,
+                                  progress=self._on_rig_progress)
+        self.inputs.children = tuple(self.inputs.children) + (self.rig_panel,)
+        self.inputs.set_title(len(self.inputs.children) - 1, "Rig")
+
+    def _on_rig_progress(self, fraction, step) -> None:
+        self.progress.layout.visibility = "hidden" if fraction is None else "visible"
+        if fraction is not None:
+            self._on_progress(fraction, step)
 
     # -- status -------------------------------------------------------------
     @property
