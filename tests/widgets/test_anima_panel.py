@@ -226,3 +226,18 @@ def test_app_has_an_open_mesh_tab(tmp_path):
     app.inputs.selected_index = tab
     _pick(app.anima, 0, V[F[0][0]] * view_transform(app.anima.model)[0] + view_transform(app.anima.model)[1])
     assert app.anima.selection == [int(F[0][0])]
+
+
+def test_the_project_timeline_scrubs_anima_keys():
+    from creator_nb.widgets.app import CreatorApp
+    app = CreatorApp()
+    model = person_model(target_vertices=900)
+    label_person(model)
+    app.scene.set_models([model])
+    assert app.anima.animate("raise the left hand")
+    h = model.handles
+    app.timeline.handle({"type": "scrub", "value": 0.5})
+    assert app.scene.current_time == pytest.approx(0.5)
+    shown = app.anima.shown_vertices()
+    np.testing.assert_allclose(shown[h.b], h.positions_at(0.5), atol=1e-5)
+    assert np.linalg.norm(shown[h.vertices("left hand")].mean(0) - h.centroid("left hand", rest=True)) > 0.05
