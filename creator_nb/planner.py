@@ -122,6 +122,8 @@ class PlanRequest:
         Centre of the model's bounding box.
     duration : float
         Suggested length of the animation, seconds.
+    extent : (3,) float64, optional
+        The bounding box's sides (default: a cube of ``size``).
     """
 
     labels: list
@@ -130,6 +132,13 @@ class PlanRequest:
     size: float
     center: np.ndarray
     duration: float = 2.0
+    extent: np.ndarray | None = None
+
+    def __post_init__(self):
+        self.positions = np.asarray(self.positions, dtype=np.float64).reshape(-1, 3)
+        self.center = np.asarray(self.center, dtype=np.float64).reshape(3)
+        self.extent = (np.full(3, float(self.size)) if self.extent is None
+                       else np.asarray(self.extent, dtype=np.float64).reshape(3))
 
     @classmethod
     def from_model(cls, model, prompt: str, duration: float = 2.0) -> "PlanRequest":
@@ -141,7 +150,8 @@ class PlanRequest:
         V = np.asarray(model.V)
         lo, hi = V.min(axis=0), V.max(axis=0)
         pos = np.array([h.centroid(lab, rest=True) for lab in h.labels])
-        return cls(list(h.labels), pos, str(prompt), float((hi - lo).max()), 0.5 * (lo + hi), float(duration))
+        return cls(list(h.labels), pos, str(prompt), float((hi - lo).max()), 0.5 * (lo + hi), float(duration),
+                   hi - lo)
 
     def to_json(self) -> dict:
         """The structured prompt of ANIMA Sec. 2.3.9 (labels with coordinates, the user prompt)."""
@@ -149,6 +159,7 @@ class PlanRequest:
                                    for lab, p in zip(self.labels, self.positions)],
                 "prompt": self.prompt, "model_height": round(self.size, 5),
                 "model_center": [round(float(c), 5) for c in self.center],
+                "model_extent": [round(float(c), 5) for c in self.extent],
                 "duration_seconds": self.duration,
                 "frame": "x right, y up, z towards the viewer; the character faces +z, so its left is +x"}
 
@@ -365,12 +376,12 @@ class OfflinePlanner:
                 if len(targets) < 2:
                     raise PlannerError(f"Clapping needs two hands, but only {names} matched.",
                                        "Label both hands ('left hand', 'right hand').")
-                # each hand goes to just beside the midpoint of the hands (a small gap stays)
-                toward = mid - P
-                dist = np.linalg.norm(toward, axis=1, keepdims=True)
-                gap = 0.03 * H
-                step = toward * np.clip((dist - gap) / np.maximum(dist, 1e-12), 0, 1)
-                step[:, 2] += 0.04 * H            # hands come together a little in front
+                # the hands meet in front of the body (clear of its front), a small gap between them
+                meet = mid.copy()
+                meet[2] = max(mid[2], req.center[2] + 0.5 * req.extent[2] + 0.1 * H)
+                side = P - mid
+                side /= np.maximum(np.linalg.norm(side, axis=1, keepdims=True), 1e-12)
+                step = meet + 0.02 * H * side - P
                 offsets[:, targets] += phase[:, None, None] * step[None]
             elif c.verb == "wave":
                 up = np.array([0, 0.3 * H, 0])
