@@ -145,7 +145,7 @@ def _as_handles(b, n):
     return b
 
 
-def precompute(V, F, b) -> ArapData:
+def precompute(V, F, b, backend: str = "auto") -> ArapData:
     """Prepare ARAP for a mesh and its handle vertices: weights, operators, the factorisation.
 
     Parameters
@@ -154,6 +154,8 @@ def precompute(V, F, b) -> ArapData:
     F : (m, 3) int64
     b : (k,) int64
         Handle vertices (each at most once; at least one, fewer than all).
+    backend : {'auto', 'cholmod', 'superlu'}
+        The factorisation: CHOLMOD (scikit-sparse) when installed, else SciPy's SuperLU.
 
     Returns
     -------
@@ -215,18 +217,24 @@ def precompute(V, F, b) -> ArapData:
     free = np.flatnonzero(~isb)
     L_ff = L[free][:, free].tocsc()
     L_fb = L[free][:, b].tocsr()
-    backend, solve_ff = _factor(L_ff)
+    backend, solve_ff = _factor(L_ff, backend)
     rest = float(np.einsum("ij,ij->", V, L @ V)) * 2.0
     return ArapData(V=V, F=F, b=b, free=free, loose=loose, K=K, B=B, L=L, L_fb=L_fb,
                     rest=rest, backend=backend, _solve_ff=solve_ff)
 
 
-def _factor(A):
+def _factor(A, backend="auto"):
     """A solver for the SPD system ``A x = y`` (CHOLMOD where installed, else SuperLU)."""
-    try:
-        from sksparse.cholmod import cholesky
-    except Exception:
-        cholesky = None
+    if backend not in ("auto", "cholmod", "superlu"):
+        raise DeformationError(f"Unknown factorisation backend {backend!r}.", "Use 'auto', 'cholmod' or 'superlu'.")
+    cholesky = None
+    if backend != "superlu":
+        try:
+            from sksparse.cholmod import cholesky
+        except Exception:
+            if backend == "cholmod":
+                raise DeformationError("CHOLMOD was asked for but scikit-sparse is not installed.",
+                                       "pip install scikit-sparse (needs SuiteSparse), or use backend='superlu'.") from None
     if cholesky is not None:
         try:
             return "cholmod", cholesky(A.tocsc())

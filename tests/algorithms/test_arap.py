@@ -189,3 +189,18 @@ def test_rigid_fit_recovers_motion():
     Rf, t = arap.rigid_fit(P, P @ R.T + [1, 2, 3])
     np.testing.assert_allclose(Rf, R, atol=1e-12)
     np.testing.assert_allclose(t, [1, 2, 3], atol=1e-12)
+
+
+def test_both_backends_agree(bar_mesh):
+    V, F = bar_mesh
+    b, bc = _bend(V, F)
+    lu = arap.precompute(V, F, b, backend="superlu")
+    assert lu.backend == "superlu"
+    U_lu = arap.solve(lu, bc, max_iter=20)
+    if not arap.cholmod_available():
+        with pytest.raises(DeformationError, match="scikit-sparse"):
+            arap.precompute(V, F, b, backend="cholmod")
+        return
+    ch = arap.precompute(V, F, b, backend="cholmod")
+    assert ch.backend == "cholmod"
+    np.testing.assert_allclose(arap.solve(ch, bc, max_iter=20), U_lu, atol=1e-9)
