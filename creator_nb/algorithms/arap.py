@@ -1,7 +1,7 @@
 """As-rigid-as-possible surface deformation (Sorkine and Alexa 2007, "As-Rigid-As-Possible Surface Modeling").
 
 The spokes energy with cotangent weights ``w_ij`` (the cotangent Laplacian's
-off-diagonal entries),
+off-diagonal entries; negative ones clamped to zero by default, see :func:`precompute`),
 
     E(U) = sum_i sum_{j in N(i)} w_ij || (u_i - u_j) - R_i (v_i - v_j) ||^2,
 
@@ -30,12 +30,14 @@ from ..errors import DeformationError
 from .mesh_check import vertex_islands
 
 __all__ = ["ArapData", "ArapResult", "precompute", "solve", "energy", "vertex_energy", "rotations",
-           "rigid_fit", "RIGID_START", "MODES", "TOL", "MAX_ITER", "cholmod_available"]
+           "rigid_fit", "RIGID_START", "MODES", "WEIGHTS", "TOL", "MAX_ITER", "cholmod_available"]
 
 #: Solve modes: 'linear' (one global solve) and 'iterative' (local/global until the energy stops falling).
 MODES = ("linear", "iterative")
 #: Default relative tolerance on the energy decrease of one iteration.
 TOL = 1e-3
+#: Spoke weights: libigl's cotangent weights, or with negative weights clamped to zero.
+WEIGHTS = ("cotan", "clamped")
 #: Default iteration cap.
 MAX_ITER = 100
 #: Without a warm start, begin from the handles' best rigid motion when its residual is
@@ -145,7 +147,7 @@ def _as_handles(b, n):
     return b
 
 
-def precompute(V, F, b, backend: str = "auto") -> ArapData:
+def precompute(V, F, b, backend: str = "auto", weights: str = "clamped") -> ArapData:
     """Prepare ARAP for a mesh and its handle vertices: weights, operators, the factorisation.
 
     Parameters
@@ -156,6 +158,12 @@ def precompute(V, F, b, backend: str = "auto") -> ArapData:
         Handle vertices (each at most once; at least one, fewer than all).
     backend : {'auto', 'cholmod', 'superlu'}
         The factorisation: CHOLMOD (scikit-sparse) when installed, else SciPy's SuperLU.
+    weights : {'clamped', 'cotan'}
+        ``'clamped'`` (default): cotangent weights with the negative ones (opposite
+        obtuse angles) set to zero, so the energy is never negative and the rest shape
+        and rigid motions are its minima. ``'cotan'``: the weights as libigl uses them;
+        on meshes with obtuse triangles the energy can then go below zero and the rest
+        shape itself drifts (2 % of the Armadillo's size in 40 iterations with its feet held).
 
     Returns
     -------
@@ -192,13 +200,17 @@ def precompute(V, F, b, backend: str = "auto") -> ArapData:
             "Put at least one handle on every island, or keep only the largest island "
             "(repair_mesh(model, keep_largest_island=True)).")
     # cotangent weights; igl's cotmatrix is negative semi-definite
-    L = (-igl.cotmatrix(V, F)).tocsr()
-    L.eliminate_zeros()
-    W = L.copy()
-    W.setdiag(0)
-    W.eliminate_zeros()
-    Wc = W.tocoo()
-    i, j, w = Wc.row, Wc.col, -Wc.data          # directed spokes i -> j, weight w_ij
+    if weights not in WEIGHTS:
+        raise DeformationError(f"Unknown ARAP weights {weights!r}.", f"Use one of {WEIGHTS}.")
+    C = igl.cotmatrix(V, F).tocsr()
+    C.setdiag(0)
+    C.eliminate_zeros()
+    Wc = C.tocoo()
+    i, j, w = Wc.row, Wc.col, Wc.data           # directed spokes i -> j, weight w_ij
+    if weights == "clamped":
+        w = np.maximum(w, 0.0)
+    A = sp.coo_matrix((w, (i, j)), shape=(n, n)).tocsr()
+    L = (sp.diags(np.asarray(A.sum(axis=1)).ravel()) - A).tocsr()   # positive semi-definite
     e = V[i] - V[j]                              # rest spokes
     Ks, Bs = [], []
     for a in range(3):

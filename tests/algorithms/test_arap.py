@@ -110,7 +110,7 @@ def test_agrees_with_libigl_after_convergence(bar_mesh):
     igl = pytest.importorskip("igl")
     V, F = bar_mesh
     b, bc = _bend(V, F)
-    data = arap.precompute(V, F, b)
+    data = arap.precompute(V, F, b, weights="cotan")   # libigl's weights (this mesh has no negative ones)
     U = arap.solve(data, bc, initial=V, tol=1e-12, max_iter=3000)
     d = igl.ARAPData()
     d.energy = igl.ARAP_ENERGY_TYPE_SPOKES
@@ -204,3 +204,23 @@ def test_both_backends_agree(bar_mesh):
     ch = arap.precompute(V, F, b, backend="cholmod")
     assert ch.backend == "cholmod"
     np.testing.assert_allclose(arap.solve(ch, bc, max_iter=20), U_lu, atol=1e-9)
+
+
+def test_clamped_weights_keep_the_rest_shape_of_an_obtuse_mesh():
+    # a flat fan with very obtuse triangles: negative cotangent weights
+    t = np.linspace(0, 2 * np.pi, 13)[:-1]
+    ring = np.column_stack([np.cos(t), np.sin(t), np.zeros(12)])
+    V = np.vstack([[0, 0, 0.0], ring, 0.25 * ring + [0, 0, 0.3]])
+    F = [[0, 1 + k, 1 + (k + 1) % 12] for k in range(12)]
+    F += [[13 + k, 1 + (k + 1) % 12, 1 + k] for k in range(12)]
+    F += [[13 + k, 13 + (k + 1) % 12, 1 + (k + 1) % 12] for k in range(12)]
+    F = np.asarray(F)
+    b = np.arange(1, 13)
+    for w in arap.WEIGHTS:
+        data = arap.precompute(V, F, b, weights=w)
+        assert data.L.diagonal().min() >= 0
+    clamped = arap.precompute(V, F, b)
+    assert arap.energy(clamped, V) == pytest.approx(0.0, abs=1e-12)
+    np.testing.assert_allclose(arap.solve(clamped, V[b], initial=V), V, atol=1e-12)
+    with pytest.raises(DeformationError, match="weights"):
+        arap.precompute(V, F, b, weights="uniform")
