@@ -186,3 +186,27 @@ def test_upload_item(tmp_path):
     item = {"name": "thing.obj", "content": memoryview((tmp_path / "b.obj").read_bytes())}
     m = load_mesh(item)
     assert m.name == "thing" and m.n_vertices == len(V)
+
+
+def test_glb_texture_and_uv(tmp_path):
+    m = trimesh.creation.box()
+    uv = np.random.default_rng(0).random((len(m.vertices), 2))
+    img = np.zeros((8, 8, 4), np.uint8)
+    img[..., 1] = 200
+    img[..., 3] = 255
+    m.visual = trimesh.visual.TextureVisuals(uv=uv, image=Image.fromarray(img))
+    m.export(tmp_path / "tex.glb")
+    r = load_mesh(tmp_path / "tex.glb")
+    np.testing.assert_allclose(r.V, m.vertices, atol=1e-6)
+    np.testing.assert_allclose(r.UV, uv, atol=1e-6)
+    assert r.texture.shape == (8, 8, 4) and r.texture[0, 0, 1] == 200
+
+
+def test_glb_with_two_meshes_is_one_model(tmp_path):
+    a = trimesh.creation.box()
+    b = trimesh.creation.icosphere(subdivisions=1)
+    b.apply_translation([3, 0, 0])
+    trimesh.Scene([a, b]).export(tmp_path / "two.glb")
+    r = load_mesh(tmp_path / "two.glb")
+    assert r.n_vertices == len(a.vertices) + len(b.vertices)
+    assert mesh_report(r).islands == 2 and any("islands" in w for w in r.meta["warnings"])
