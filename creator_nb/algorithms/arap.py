@@ -34,7 +34,8 @@ __all__ = ["ArapData", "ArapResult", "precompute", "solve", "energy", "vertex_en
 
 #: Solve modes: 'linear' (one global solve) and 'iterative' (local/global until the energy stops falling).
 MODES = ("linear", "iterative")
-#: Default relative tolerance on the energy decrease of one iteration.
+#: Default relative tolerance: stop when an iteration lowers the energy by less than this
+#: fraction of the energy the solve started from.
 TOL = 1e-3
 #: Spoke weights: libigl's cotangent weights, or with negative weights clamped to zero.
 WEIGHTS = ("cotan", "clamped")
@@ -397,7 +398,8 @@ def solve(data: ArapData, bc, initial=None, *, mode: str = "iterative", tol: flo
         ``'iterative'``: local/global steps until the energy stops falling.
     tol : float
         Stop when one iteration lowers the energy by less than ``tol`` times the energy
-        (or the energy is below ``tol * 1e-8`` of the rest scale, i.e. rigid).
+        this solve started from (so the relative test does not stall on tiny energies),
+        or when the energy is zero up to rounding (a rigid motion).
     max_iter : int
         Cap on global solves.
     return_info : bool
@@ -448,7 +450,7 @@ def solve(data: ArapData, bc, initial=None, *, mode: str = "iterative", tol: flo
         if callback is not None and callback(its, E):
             break
         if abs(E) <= floor or (len(energies) > 1
-                               and energies[-2] - E <= tol * max(abs(energies[-2]), floor)):
+                               and energies[-2] - E <= tol * max(abs(energies[0]), floor)):
             converged = True
             break
         if its >= max_iter:
