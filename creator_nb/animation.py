@@ -66,6 +66,10 @@ class Clip(Stored):
         Whole-model key times.
     model_position, model_scale : (q, 3) float64
     model_rotation : (q, 4) float64
+        The whole model turns and scales about ``pivot`` and is then moved
+        by the position: ``x -> R (S (x - pivot)) + pivot + position``.
+    pivot : (3,) float64
+        The point the whole model turns and scales about (its centre).
     fps : float
         Frames per second (24, as CREATOR).
     duration : float
@@ -86,6 +90,7 @@ class Clip(Stored):
     model_position = Array(np.zeros((0, 3)), dtype=np.float64, shape=(None, 3)).tag(stored=True)
     model_rotation = Array(np.zeros((0, 4)), dtype=np.float64, shape=(None, 4)).tag(stored=True)
     model_scale = Array(np.zeros((0, 3)), dtype=np.float64, shape=(None, 3)).tag(stored=True)
+    pivot = Array(np.zeros(3), dtype=np.float64, shape=(3,)).tag(stored=True)
     fps = Float(24.0).tag(stored=True)
     duration = Float(0.0).tag(stored=True)
     loop = Bool(True).tag(stored=True)
@@ -200,8 +205,9 @@ class Clip(Stored):
         end = self.end_time
         if end <= 0:
             return np.zeros_like(t)
-        if self.loop:
-            return np.mod(t, end)
+        if self.loop:   # the end itself shows the last key; just after it, the clip starts again
+            m = np.mod(t, end)
+            return np.where((t > 0) & (m == 0), end, m)
         return np.clip(t, 0.0, end)
 
     def _require_keys(self):
@@ -242,6 +248,28 @@ class Clip(Stored):
         return (interpolate.sample_keys(self.model_times, self.model_position, lt, self.interpolation),
                 interpolate.sample_keys(self.model_times, self.model_rotation, lt, self._rot_kind()),
                 interpolate.sample_keys(self.model_times, self.model_scale, lt, self.interpolation))
+
+    def transform_points(self, V, t):
+        """Points ``V (n, 3)`` moved by the whole-model transform at time ``t``."""
+        V = np.asarray(V, dtype=float)
+        if not len(self.model_times):
+            return V.copy()
+        from scipy.spatial.transform import Rotation
+        pos, rot, sc = self.sample_transform(t)
+        return Rotation.from_quat(rot).apply((V - self.pivot) * sc) + self.pivot + pos
+
+    def node_transform(self, t):
+        """The whole-model transform as a node's TRS about the origin (three.js, glTF).
+
+        Returns
+        -------
+        position : (3,) ``pivot + position - R (S pivot)``
+        rotation : (4,)
+        scale : (3,)
+        """
+        from scipy.spatial.transform import Rotation
+        pos, rot, sc = self.sample_transform(t)
+        return self.pivot + pos - Rotation.from_quat(rot).apply(self.pivot * sc), rot, sc
 
     def bake(self):
         """Every frame's pose, computed once and cached until a key changes.
@@ -468,12 +496,21 @@ class Recorder:
 
 def two_endpoint_clip(end_position=(1.0, 0.0, 0.0), end_rotation=(0, 0, 0, 1), end_scale=1.0,
                       duration=2.0, start_position=(0, 0, 0), start_rotation=(0, 0, 0, 1),
-                      start_scale=1.0, name="two endpoints", target="", loop=True, fps=24.0) -> Clip:
+                      start_scale=1.0, name="two endpoints", target="", loop=True, fps=24.0,
+                      model=None, pivot=None) -> Clip:
     """MagicToon's default animation: interpolate position, rotation and scale between two ends.
 
     The end point is a dummy copy of the model placed at an offset; the user
     moves, rotates and scales it (Feng et al., MagicToon Fig. 6d). Update the
     end later with ``clip.set_transform_key(clip.end_time, ...)``.
+
+    Parameters
+    ----------
+    end_position, end_rotation, end_scale
+        The dummy end copy's offset, rotation (quaternion) and scale.
+    model : Model, optional
+        The model animated: sets ``target`` and turns and scales it about its
+        bounding-box centre (``pivot``).
 
     Returns
     -------
@@ -482,14 +519,20 @@ def two_endpoint_clip(end_position=(1.0, 0.0, 0.0), end_rotation=(0, 0, 0, 1), e
     """
     if not (np.isfinite(duration) and duration > 0):
         raise AnimationError(f"duration must be a positive number of seconds, got {duration!r}.")
-    c = Clip(name=name, target=target, loop=loop, fps=fps, duration=float(duration))
+    if model is not None:
+        target = target or model.name
+        if pivot is None and model.V is not None and len(model.V):
+            V = np.asarray(model.V, float)
+            pivot = 0.5 * (V.min(axis=0) + V.max(axis=0))
+    c = Clip(name=name, target=target, loop=loop, fps=fps, duration=float(duration),
+             pivot=np.zeros(3) if pivot is None else np.asarray(pivot, float))
     c.set_transform_key(0.0, start_position, start_rotation, start_scale)
     c.set_transform_key(duration, end_position, end_rotation, end_scale, snap=False)
     return c
 
 
 def path_clip(path, duration=4.0, base=None, smooth=3, allow_loops=False, forward=(0, 0, 1),
-              n_keys=None, name="motion path", target="") -> Clip:
+              n_keys=None, name="motion path", target="", times=None) -> Clip:
     """A clip that moves a model along a motion path at constant speed, facing along it.
 
     CREATOR's motion path: the drawn path is smoothed by mid-point smoothing,
@@ -509,24 +552,43 @@ def path_clip(path, duration=4.0, base=None, smooth=3, allow_loops=False, forwar
         Mid-point smoothing passes.
     n_keys : int, optional
         Whole-model keys along the path (default: one per frame, at most 240).
+    times : (k,) array_like, optional
+        When each point of ``path`` was recorded (a CSV trajectory): the model
+        keeps that timing (how far along the path it is at each time) instead
+        of constant speed, and ``duration`` is the recording's.
 
     Returns
     -------
     Clip
     """
     from .algorithms import paths
-    P = paths.check_path(path, allow_loops=allow_loops)
-    P = paths.midpoint_smooth(P, smooth)
+    recorded = None
+    if times is not None:
+        raw = np.asarray(path, dtype=float)
+        times = np.asarray(times, dtype=float).reshape(-1)
+        if len(times) != len(raw) or np.any(np.diff(times) <= 0) or not np.all(np.isfinite(times)):
+            raise AnimationError("a recorded path needs one increasing time per point.")
+        s_raw = paths.arc_length(raw)
+        if s_raw[-1] <= 0:
+            raise AnimationError("the motion path is a single point: the model would not move.")
+        recorded = (times - times[0], s_raw / s_raw[-1])
+        duration = float(times[-1] - times[0])
+    # smoothing first: the hand's jitter makes tiny loops that are not the user's intent
+    P = paths.midpoint_smooth(path, smooth)
+    P = paths.check_path(P, allow_loops=allow_loops)
     if not (np.isfinite(duration) and duration > 0):
         raise AnimationError(f"duration must be a positive number of seconds, got {duration!r}.")
     fps = base.fps if base is not None else 24.0
     n = n_keys or int(min(240, max(2, round(duration * fps) + 1)))
-    u = np.linspace(0.0, 1.0, n)
+    if recorded is None:
+        u = np.linspace(0.0, 1.0, n)
+    else:  # the fraction of the path reached at each key time, as recorded
+        u = np.interp(np.linspace(0.0, duration, n), *recorded)
     pos = paths.point_at(P, u)
     rot = paths.facing_quaternions(paths.tangent_at(P, u), forward=forward)
     c = Clip(name=name, target=target, fps=fps, duration=float(duration), loop=False)
     with c.hold_trait_notifications():
-        c.model_times = u * duration
+        c.model_times = np.linspace(0.0, duration, n)
         c.model_position = pos
         c.model_rotation = rot
         c.model_scale = np.ones((n, 3))

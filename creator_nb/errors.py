@@ -24,6 +24,8 @@ __all__ = [
     "SegmentationError",
     "StudyDataError",
     "InvalidModelError",
+    "OptionError",
+    "RenderError",
     "MeshFileError",
     "DeformationError",
     "PlannerError",
@@ -116,6 +118,16 @@ class InvalidModelError(CreatorError, TraitError):
     """
 
 
+class OptionError(ModelingError):
+    """An option of a pipeline function has the wrong type or is out of its range.
+
+    ``argument`` names the option at fault. A :class:`ModelingError`, so code
+    that caught those for a bad option still does.
+    """
+
+    def __init__(self, message: str, hint: str = "", where=None, argument: str = ""):
+        super().__init__(message, hint, where)
+        self.argument = argument
 class RigError(CreatorError, TraitError):
     """A skeleton, pose or set of template joints is not usable (cycle, no root, zero-length bone...).
 

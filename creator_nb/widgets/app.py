@@ -79,10 +79,12 @@ class CreatorApp(W.VBox):
         controls = W.HBox([self.make_button, self.detail, self.inflation, self.thickness, self.holes,
                            self.example, self.file_name, self.save_button, self.open_upload],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
+        from .animate_panel import AnimatePanel
         from .timeline import Timeline
         self.timeline = Timeline(self.scene, self.viewport)   # animation: play, scrub, keys
+        self.animate_panel = AnimatePanel(self.scene, self.viewport, self.timeline)  # two endpoints, paths
         right = W.VBox([self.viewport] + ([self.region_picker] if self.region_picker else [])
-                       + [self.timeline])
+                       + [self.timeline, self.animate_panel])
         super().__init__([controls, self._panes(self.inputs, right),
                           W.HBox([self.progress, self.status_line], layout=W.Layout(align_items="center"))],
                          **kwargs)
@@ -166,6 +168,15 @@ class CreatorApp(W.VBox):
                                   progress=self._on_rig_progress)
         self.inputs.children = tuple(self.inputs.children) + (self.rig_panel,)
         self.inputs.set_title(len(self.inputs.children) - 1, "Rig")
+        rig_tab = len(self.inputs.children) - 1
+
+        def on_tab(change):
+            if change["new"] == rig_tab:
+                self.rig_panel.start_placing()
+            else:   # on the Sketch tab clicks on the model must not place joints
+                self.rig_panel.placing.value = self.rig_panel.placing.value and change["new"] == 1
+
+        self.inputs.observe(on_tab, "selected_index")
 
     def _on_rig_progress(self, fraction, step) -> None:
         self.progress.layout.visibility = "hidden" if fraction is None else "visible"

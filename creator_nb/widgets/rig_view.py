@@ -135,6 +135,13 @@ class RigView:
     def __init__(self, viewport):
         self.viewport = viewport
         self._rigs: dict[int, _Rig] = {}
+        # A page that connects later (reload, Voila) builds the bones from their current,
+        # posed state and would bind there; re-bind at rest whenever a new view appears.
+        self._views = 0
+        renderer = getattr(viewport, "renderer", None)
+        if renderer is not None:
+            renderer._view_count = 0
+            renderer.observe(self._on_view_count, "_view_count")
         self.selected: tuple[int, int] | None = None   # (id(model), joint)
         self.display = W.Dropdown(options=list(DISPLAY_MODES), value="texture", description="show",
                                   layout=W.Layout(width="190px"))
@@ -144,7 +151,10 @@ class RigView:
         self.redo_button = W.Button(description="redo pose", icon="repeat", layout=W.Layout(width="110px"))
         self.rest_button = W.Button(description="rest pose", icon="male", layout=W.Layout(width="110px"))
         self.info = W.HTML("")
+        #: Also called with every message (text, kind), e.g. the app's status line.
+        self.on_message = None
         self.display.observe(lambda c: self.restyle(), "value")
+        self.move_root.observe(lambda c: self._recolor(), "value")
         self.undo_button.on_click(lambda _: self.undo())
         self.redo_button.on_click(lambda _: self.redo())
         self.rest_button.on_click(lambda _: self.rest_pose())
@@ -272,6 +282,30 @@ class RigView:
             pose.observe(rig._pose_fn, ["rotations", "root_translation"])
             rig.observers.append((pose, rig._pose_fn, ["rotations", "root_translation"]))
 
+    def _on_view_count(self, change):
+        new = change["new"] or 0
+        if new > self._views and any(r.model.pose is not None and not r.model.pose.is_identity()
+                                     for r in self._rigs.values()):
+            self.rebind()
+        self._views = new
+
+    def rebind(self, model: Model | None = None) -> None:
+        """Bind the skinned mesh(es) again in the rest pose, then pose them.
+
+        three.js binds a SkinnedMesh to the bones' pose at the moment its skeleton
+        is assigned; a page connecting after the model was posed gets posed bones
+        first. This puts the bones at rest, assigns a new Skeleton (a re-bind), and
+        sends the pose again, in that order.
+        """
+        rigs = self._rigs.values() if model is None else [self._rigs[id(model)]]
+        for rig in rigs:
+            sk = rig.model.skeleton
+            for j, bone in enumerate(rig.bones):
+                bone.quaternion = (0.0, 0.0, 0.0, 1.0)
+            rig.bones[sk.root].position = tuple(float(v) for v in sk.J[sk.root])
+            rig.mesh.skeleton = p3.Skeleton(bones=rig.bones)
+            self.sync(rig.model)
+
     # -- pose -> bones --------------------------------------------------------------
     def sync(self, model: Model) -> int:
         """Set the bones' quaternions (and the root's position) from ``model.pose``.
@@ -304,7 +338,14 @@ class RigView:
         rig = self._rigs[id(model)]
         if model.skeleton.P[j] < 0 and not self.move_root.value:
             self._say(f"The root joint {model.skeleton.names[j]!r} is fixed (CREATOR); tick "
-                      "'dragging the root moves the model' to move the whole model.")
+                      "'dragging the root moves the model' to move the whole model.", "warn")
+            return False
+        P = model.skeleton.P
+        p = int(P[j])
+        if p >= 0 and P[p] < 0 and np.count_nonzero(P == p) > 1 and not self.move_root.value:
+            names = model.skeleton.names
+            self._say(f"{names[j]!r} hangs from the fixed root {names[p]!r}: turning it would turn the whole "
+                      "model. Drag a joint further out, or tick 'dragging the root moves the model'.", "warn")
             return False
         rig.start = model.pose
         return True
@@ -346,6 +387,15 @@ class RigView:
     def select(self, model: Model, joint: int | None) -> None:
         """Highlight ``joint`` of ``model`` (its bone's weights show in the weights mode)."""
         self.selected = None if joint is None else (id(model), int(joint))
+        self._recolor()
+        if joint is not None:
+            sk = model.skeleton
+            self._say(f"Joint {sk.names[joint]!r} ({'root' if sk.P[joint] < 0 else sk.kinds[joint]}).")
+        if self.display.value == "weights":
+            self.restyle()
+
+    def _recolor(self) -> None:
+        """Joint colours: selected, fixed root, or draggable."""
         for rig in self._rigs.values():
             fixed = not self.move_root.value
             for j, h in enumerate(rig.handles):
@@ -354,11 +404,6 @@ class RigView:
                     _JOINT_FIXED if rig.model.skeleton.P[j] < 0 and fixed else _JOINT)
                 if h.material.color != color:
                     h.material = handle_material(color)
-        if joint is not None:
-            sk = model.skeleton
-            self._say(f"Joint {sk.names[joint]!r} ({'root' if sk.P[joint] < 0 else sk.kinds[joint]}).")
-        if self.display.value == "weights":
-            self.restyle()
 
     def weight_column(self, model: Model) -> int | None:
         """The weight column shown for the selected joint: its own frame, or its parent's for a leaf."""
@@ -381,6 +426,9 @@ class RigView:
             img = np.ascontiguousarray(np.flipud(model.texture), dtype=np.uint8)
             tex = p3.DataTexture(data=img, format="RGBAFormat", type="UnsignedByteType",
                                  magFilter="LinearFilter", minFilter="LinearFilter")
+            toon = getattr(getattr(self.viewport, "toon", None), "value", False) or model.meta.get("shading") == "toon"
+            if toon:
+                return p3.MeshToonMaterial(map=tex, color="#ffffff", shininess=4, skinning=True)
             return p3.MeshLambertMaterial(map=tex, color="#ffffff", skinning=True)
         return p3.MeshLambertMaterial(color="#d8c8a8", skinning=True)
 
@@ -429,6 +477,8 @@ class RigView:
         self.redo_button.disabled = not (m is not None and m.can_redo_pose)
         self.rest_button.disabled = m is None
 
-    def _say(self, text: str) -> None:
+    def _say(self, text: str, kind: str = "info") -> None:
         import html
         self.info.value = f"<span class='creator-rig-info'>{html.escape(text)}</span>"
+        if self.on_message is not None:
+            self.on_message(html.escape(text), kind)

@@ -126,15 +126,21 @@ def test_two_endpoint_animation_of_an_unrigged_model(tmp_path):
     s = Scene()
     s.models = [m]
     end_rot = Rotation.from_euler("y", 90, degrees=True).as_quat()
-    c = two_endpoint_clip([2, 1, 0], end_rot, 1.5, duration=2.0, target="cloud")
+    m.set_geometry(m.V + [3, 0, 0], m.F)                        # away from the origin
+    c = two_endpoint_clip([2, 1, 0], end_rot, 1.5, duration=2.0, model=m)
+    assert np.allclose(c.pivot, [3, 0, 0]) and c.target == "cloud"
     s.clips = [c]
     path = export_glb(s, tmp_path / "cloud.glb")
     assert validate(path)["errors"] == 0
     doc = read_glb(path)
     for t in (0.0, 0.5, 1.0, 2.0):
         pos, rot, sc = c.sample_transform(min(t, 2.0 - 1e-9))
-        expect = Rotation.from_quat(rot).apply(m.V * sc) + pos
+        expect = Rotation.from_quat(rot).apply((m.V - c.pivot) * sc) + c.pivot + pos
         assert np.allclose(pose_glb(doc, c.name, t), expect, atol=1e-5)
+        assert np.allclose(c.transform_points(m.V, min(t, 2.0 - 1e-9)), expect)
+    # the model turns and grows about its own centre: the centre only moves by the offset
+    centre = pose_glb(doc, c.name, 1.0).mean(axis=0)
+    assert np.allclose(centre, m.V.mean(axis=0) + [1, 0.5, 0], atol=1e-5)
 
 
 def test_morph_target_fallback(tmp_path):
@@ -194,3 +200,52 @@ def test_mesh_formats_of_the_current_pose(suffix, tmp_path):
         assert np.allclose(back.vertices, U, atol=1e-5)
     with pytest.raises(ExportError, match="cannot write"):
         export_mesh(m, tmp_path / "kid.fbx")
+
+
+def test_gif_preview_of_a_clip(tmp_path):
+    from PIL import Image
+    from creator_nb.io.preview import clip_frames, write_gif
+    from creator_nb.motions import stick_figure
+    m = stick_figure(height=1.6)
+    s = Scene()
+    s.models = [m]
+    clip = builtin_motion("wave", m.skeleton)
+    s.clips = [clip]
+    V0 = m.V.copy()
+    frames = clip_frames(s, times=[0.0, 0.25], width=64, height=64)
+    assert len(frames) == 2 and frames[0].shape == (64, 64, 4)
+    assert np.abs(frames[0].astype(int) - frames[1].astype(int)).max() > 0   # the arm waves
+    assert np.array_equal(m.V, V0)                                            # the scene is untouched
+    path = write_gif(s, tmp_path / "wave.gif", fps=4, size=48)
+    with Image.open(path) as im:
+        assert im.is_animated and im.n_frames == int(round(clip.end_time * 4))
+
+
+def test_three_js_poses_the_glb_as_numpy_skinning_does(tmp_path):
+    """three.js (GLTFLoader, AnimationMixer, CPU skinning under node) against numpy LBS."""
+    from creator_nb.io.gltf import INFLUENCES
+    from creator_nb.motions import stick_figure
+    node = shutil.which("node")
+    if node is None:
+        pytest.skip("node is not installed, so three.js cannot pose the file")
+    if not (REPO / "node_modules" / "three").is_dir():
+        pytest.fail("the npm package three is missing: run `make install` (npm ci)")
+    m = stick_figure()
+    # the file keeps the four strongest influences per vertex (the GPU path): compare with those
+    idx = np.argsort(-m.W, axis=1)[:, :INFLUENCES]
+    W4 = np.zeros_like(m.W)
+    np.put_along_axis(W4, idx, np.take_along_axis(m.W, idx, 1), 1)
+    W4 /= W4.sum(axis=1, keepdims=True)
+    m.W = W4
+    s = Scene()
+    s.models = [m]
+    clip = builtin_motion("run", m.skeleton)
+    clip.target = m.name
+    s.clips = [clip]
+    path = export_glb(s, tmp_path / "run.glb")
+    for t in (0.0, 0.2, 0.45):
+        r = subprocess.run([node, str(REPO / "scripts" / "pose_glb_three.mjs"), str(path), "run", str(t)],
+                           capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0, r.stderr
+        U = np.array(json.loads(r.stdout)["vertices"])
+        assert np.abs(U - numpy_pose(m, clip, t)).max() < 1e-5 * np.ptp(m.V, axis=0).max()

@@ -131,11 +131,15 @@ def test_two_endpoint_clip_plays_on_the_mesh_transform():
                    np.asarray(box.vertices)[:, :2] + 0.5)
     m.texture = np.full((4, 4, 4), 255, np.uint8)
     s.models = [m]
-    s.clips = [two_endpoint_clip([2, 0, 0], duration=2.0, target="cloud")]
+    s.clips = [two_endpoint_clip([2, 0, 0], Rotation.from_euler("z", 90, degrees=True).as_quat(),
+                                 duration=2.0, model=m)]
     vp = Viewport(s)
     t = Timeline(s, vp)
     t.handle({"type": "scrub", "value": 1.0})
-    assert np.allclose(vp.mesh_of(m).position, [1, 0, 0])
+    mesh = vp.mesh_of(m)
+    R = Rotation.from_quat(mesh.quaternion).as_matrix() * np.asarray(mesh.scale)[None]
+    shown = m.V @ R.T + np.asarray(mesh.position)
+    assert np.allclose(shown, s.clips[0].transform_points(m.V, 1.0))
     t.handle({"type": "play"})
     (mixer, action, _, mesh), = t._actions.values()
     assert {tr.name for tr in action.clip.tracks} == {".position", ".quaternion", ".scale"}
@@ -150,3 +154,46 @@ def test_play_without_keys_says_so():
     assert not t.playing and "no clip" in t.status.value
     with pytest.raises(ValueError):
         t.handle({"type": "dance"})
+
+
+def test_creator_key_slots():
+    s = Scene()
+    m = stick_figure()
+    s.models = [m]
+    s.selection = 0
+    t = Timeline(s)
+    assert len(t.slots.options) == 6
+    times = t.slot_times()
+    assert times[0] == 0 and np.isclose(times[-1], t.length)
+    t.handle({"type": "slot", "value": 2})
+    assert np.isclose(s.current_time, times[2]) and t.slots.value == 2
+    t.handle({"type": "set_key"})
+    t.handle({"type": "slot", "value": 4})
+    t.handle({"type": "set_key"})
+    labels = [label for label, _ in t.slots.options]
+    assert labels[2].startswith("\u25cf") and labels[4].startswith("\u25cf") and not labels[0].startswith("\u25cf")
+    t.handle({"type": "slot", "value": 0})
+    t.handle({"type": "key_step", "value": 1})
+    assert np.isclose(s.current_time, times[2])
+    t.handle({"type": "key_step", "value": 1})
+    assert np.isclose(s.current_time, s.clips[0].times[-1])
+    t.handle({"type": "key_step", "value": -1})
+    assert np.isclose(s.current_time, times[2])
+    t.slots.value = 5                                     # the user presses slot 6
+    assert np.isclose(s.current_time, t.slot_times()[5])
+
+
+def test_rebuilt_or_new_models_are_followed(scene):
+    vp = Viewport(scene)
+    t = Timeline(scene, vp)
+    m, clip = scene.models[0], scene.clips[0]
+    t.handle({"type": "play"})
+    t.handle({"type": "pause"})
+    assert t._actions
+    m.W = m.W.copy()                         # re-weighting rebuilds the SkinnedMesh in the viewport
+    t.handle({"type": "scrub", "value": 0.4})
+    assert not t._actions and np.allclose(m.pose.rotations, clip.sample(0.4).rotations)
+    other = stick_figure(name="other")
+    scene.models = [m, other]                # a model added later is followed too
+    other.set_pose(clip.sample(0.1), undoable=False)
+    assert t._editing
