@@ -106,6 +106,10 @@ class AnimaPanel(W.VBox):
         self.planner = W.Dropdown(options=[("offline", "offline"), ("LLM (OpenAI-compatible)", "llm")],
                                   value="offline", description="planner", layout=W.Layout(width="260px"))
         self.fallback = W.Checkbox(value=True, description="fall back to offline", indent=False)
+        self.llm_url = W.Text(placeholder="server: $OPENAI_BASE_URL", layout=W.Layout(width="230px"),
+                              tooltip="Base URL of an OpenAI-compatible server (empty: OPENAI_BASE_URL)")
+        self.llm_model = W.Text(placeholder="model: $CREATOR_NB_LLM_MODEL", layout=W.Layout(width="200px"),
+                                tooltip="Model name (empty: CREATOR_NB_LLM_MODEL, else gpt-4.1)")
         self.animate_button = W.Button(description="Animate", icon="magic", button_style="primary",
                                        layout=W.Layout(width="100px"))
         self.cancel_button = W.Button(description="Cancel", icon="stop", disabled=True, layout=W.Layout(width="90px"))
@@ -150,7 +154,8 @@ class AnimaPanel(W.VBox):
             row(self.handle_list, W.VBox([self.remove_button, self.reset_button, self.key_button])),
             row(self.visual, self.arap_mode, self.energy), self.keys_info,
             W.HTML("<b>Prompt</b> (ANIMA): the labelled handles and your words become keyframes."),
-            self.prompt, row(self.planner, self.fallback, self.animate_button, self.cancel_button, self.progress),
+            self.prompt, row(self.planner, self.llm_url, self.llm_model, self.fallback),
+            row(self.animate_button, self.cancel_button, self.progress),
             self.status])
         self.add_class("creator-anima")
 
@@ -484,7 +489,9 @@ class AnimaPanel(W.VBox):
     # -- prompt --------------------------------------------------------------------------------------
     def _planner(self):
         from ..planner import LLMPlanner, OfflinePlanner
-        return OfflinePlanner() if self.planner.value == "offline" else LLMPlanner()
+        if self.planner.value == "offline":
+            return OfflinePlanner()
+        return LLMPlanner(base_url=self.llm_url.value.strip() or None, model=self.llm_model.value.strip() or None)
 
     def animate(self, prompt: str | None = None, background: bool = False) -> bool:
         """Plan from the prompt (offline or LLM), store the keys and compute the frames.

@@ -241,3 +241,28 @@ def test_the_project_timeline_scrubs_anima_keys():
     shown = app.anima.shown_vertices()
     np.testing.assert_allclose(shown[h.b], h.positions_at(0.5), atol=1e-5)
     assert np.linalg.norm(shown[h.vertices("left hand")].mean(0) - h.centroid("left hand", rest=True)) > 0.05
+
+
+def test_llm_settings_and_fallback_in_the_panel(monkeypatch):
+    import socket
+    for var in ("OPENAI_BASE_URL", "OPENAI_API_KEY", "CREATOR_NB_LLM_MODEL"):
+        monkeypatch.delenv(var, raising=False)
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()                                          # nothing listens there: the server is down
+    scene = Scene()
+    model = person_model(target_vertices=900)
+    label_person(model)
+    scene.add_model(model)
+    panel = AnimaPanel(Viewport(scene))
+    panel.planner.value = "llm"
+    panel.llm_url.value = f"http://127.0.0.1:{port}/v1"
+    panel.llm_model.value = "local-model"
+    planner = panel._planner()
+    assert planner.base_url.endswith(f"{port}/v1") and planner.model == "local-model"
+    assert panel.animate("raise the left hand")         # falls back to the offline planner
+    assert "offline plan" in panel.status_text and "cannot be reached" in panel.status_text
+    panel.fallback.value = False
+    assert not panel.animate("raise the left hand")
+    assert "cannot be reached" in panel.status_text
