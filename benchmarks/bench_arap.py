@@ -137,7 +137,8 @@ def main(argv=None):
                 trace.append((time.perf_counter() - t_start, E))
                 return (E - E_star) <= GAP * abs(E_star)
 
-            arap.solve(data, bc, initial=U_prev, tol=0.0, max_iter=args.trace_iter, callback=cb)
+            # tol < 0: only the callback (E* reached) or the cap stops it
+            arap.solve(data, bc, initial=U_prev, tol=-1.0, max_iter=args.trace_iter, callback=cb)
             # libigl, one iteration per call (ten calls of one equal one call of ten), timed without the energy
             itrace, Ui, t_acc = [], U_prev.copy(), 0.0
             for _ in range(args.trace_iter):
