@@ -75,7 +75,10 @@ class ArapData:
     B : (n, 3n) sparse
         ``B @ Rstack`` is the right-hand side ``b(R)`` of the global step.
     L : (n, n) sparse
-        The positive semi-definite cotangent Laplacian (``-igl.cotmatrix``).
+        The positive semi-definite Laplacian of the spoke weights (``-igl.cotmatrix`` for
+        ``weights='cotan'``).
+    L_fb : sparse
+        Its block coupling the free vertices to the handles.
     rest : float
         ``sum_ij w_ij |v_i - v_j|^2``, the energy's natural scale.
     backend : str
