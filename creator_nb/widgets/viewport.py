@@ -113,6 +113,10 @@ class Viewport(W.VBox):
             return self.rig.build(model)
         mesh = p3.Mesh(geometry=model_geometry(model), material=self._material(model))
         mesh.name = model.name
+        view = model.meta.get("view_transform")   # imported meshes: shown fitted, stored as in the file
+        if view:
+            mesh.scale = [float(view["scale"])] * 3
+            mesh.position = [float(c) for c in view["offset"]]
         return mesh
 
     def _make_mesh(self, model: Model):
