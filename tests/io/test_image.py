@@ -111,17 +111,19 @@ def test_garlic_is_upright_and_600_high():
 def test_8000px_photo_stays_under_1gb(tmp_path):
     path = tmp_path / "big.jpg"
     code = textwrap.dedent(f"""
-        import numpy as np, resource
+        import numpy as np
         from PIL import Image
         rng = np.random.default_rng(0)
         small = (rng.random((600, 800, 3)) * 255).astype(np.uint8)
         Image.fromarray(small).resize((8000, 6000)).save({str(path)!r}, quality=85)
         del small
-        base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
         from creator_nb.io.image import load_drawing
         d = load_drawing({str(path)!r})
         assert d.rgb.shape[0] == 600 and d.input_size == (8000, 6000)
-        print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+        # VmHWM, not ru_maxrss: on Linux a child's ru_maxrss starts at its parent's peak
+        # (here the test runner's), while VmHWM is this process's own since exec
+        hwm = [l for l in open("/proc/self/status") if l.startswith("VmHWM:")][0]
+        print(int(hwm.split()[1]))
     """)
     root = Path(__file__).resolve().parents[2]
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
