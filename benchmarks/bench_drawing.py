@@ -1,9 +1,10 @@
 """MagicToon Tables 1-2 for our inputs, beside the paper's iPad Mini 2 figures.
 
-Run: ``python benchmarks/bench_drawing.py [repeats] [--quick]`` (needs ../shared/data for the real
-drawings; ``--quick`` skips the width comparison and the 8000-px run). Prints the machine's load
+Run: ``python benchmarks/bench_drawing.py [repeats] [--quick]`` (needs ../shared/data, or
+``$CREATOR_NB_SHARED_DATA``, for the real drawings; ``--quick`` skips the width comparison and the 8000-px run). Prints the machine's load
 average: other jobs on a shared machine inflate every figure, so the timings are medians.
-The 5x targets are the paper's best figure per Table 2 column divided by 5 (the issue's target).
+The 5x targets are the paper's best figure per Table 2 column divided by 5. Tables 1-2 use the
+paper's pipeline (``method="magictoon"``); the default pipeline's times follow.
 Also compares the outline-width estimate (one distance transform) against the paper's
 thinning-iteration count, and measures an 8000-px photo's peak RSS in a subprocess.
 """
@@ -22,7 +23,7 @@ from creator_nb.algorithms import segment as S  # noqa: E402
 from creator_nb import magictoon_paper_data as P  # noqa: E402
 from creator_nb.drawing import TABLE2_STEPS, from_drawing, synthetic_drawing  # noqa: E402
 
-DATA = ROOT / ".." / "shared" / "data" / "drawings"
+DATA = Path(os.environ.get("CREATOR_NB_SHARED_DATA", ROOT / ".." / "shared" / "data")) / "drawings"
 
 
 def inputs():
@@ -42,10 +43,13 @@ def main(repeats=7, quick=False):
         c = P.triangles_check()[k]
         print(f"  paper {k:16s} {v['regions']:3d} {v['vertices']:6d} {v['triangles']:7d}  "
               f"(/3 = {c['printed_over_3']:.0f}; 2V-4R = {c['closed_mesh_triangles']})")
-    rows = {}
+    rows, new = {}, {}
     for name, img in inputs():
-        from_drawing(img)                                  # warm-up (imports, caches)
-        runs = [from_drawing(img) for _ in range(repeats)]
+        from_drawing(img, method="magictoon")              # warm-up (imports, caches)
+        runs = [from_drawing(img, method="magictoon") for _ in range(repeats)]
+        default = [from_drawing(img) for _ in range(max(repeats // 2, 1))]
+        new[name] = ({k: float(np.median([r.timings[k] for r in default])) for k in TABLE2_STEPS},
+                     default[0].table1(), default[0].kinds.count("part"))
         t = {k: float(np.median([r.timings[k] for r in runs])) for k in TABLE2_STEPS + ("boundaries", "texture")}
         rows[name] = (runs[0].table1(), t)
         r1 = runs[0].table1()
@@ -62,6 +66,10 @@ def main(repeats=7, quick=False):
               + f"   ({t['boundaries']:.1f}, {t['texture']:.1f})")
     for name, (_, t) in rows.items():
         print("  %-22s" % ("met? " + name) + "".join(f"{'yes' if t[c] <= target[c] else 'no':>14s}" for c in TABLE2_STEPS))
+    print("\nThe default pipeline (method='character': whole character, open strokes as parts), ms")
+    for name, (t, r1, parts) in new.items():
+        print("  %-22s" % ("default " + name) + "".join(f"{t[c]:14.1f}" for c in TABLE2_STEPS)
+              + f"   ({r1['regions']} models, {parts} parts, {r1['vertices']} vertices)")
     la = os.getloadavg()
     print(f"load average after {la[0]:.2f} {la[1]:.2f} {la[2]:.2f}")
     if quick:
@@ -69,7 +77,7 @@ def main(repeats=7, quick=False):
 
     print("\nOutline width: one chessboard distance transform vs the paper's thinning iterations")
     for name, img in inputs():
-        seg = S.segment(from_drawing(img).image.rgb)
+        seg = S.segment(from_drawing(img, method="magictoon").image.rgb)
         t0 = time.perf_counter()
         a = S.outline_width(seg.outline, method="distance")
         t1 = time.perf_counter()

@@ -57,10 +57,10 @@ def run(image):
     """{method: (foreground or None, result or None, seconds)}."""
     out = {}
     for name, method in (("new", "character"), ("paper", "magictoon")):
-        t = time.perf_counter()
+        t = time.process_time()      # CPU time: on a shared machine the wall clock is mostly waiting
         try:
             r = from_drawing(image, method=method)
-            out[name] = (r.foreground, r, time.perf_counter() - t)
+            out[name] = (r.foreground, r, time.process_time() - t)
         except CreatorError as exc:
             out[name] = (None, exc, time.perf_counter() - t)
     t = time.perf_counter()
@@ -94,7 +94,7 @@ def main(argv=None):
         if isinstance(res["new"][1], CreatorError):
             print(f"  {name}: new method failed: {res['new'][1]}")
         else:
-            seg_ms.append(res["new"][1].timings["segmentation"])
+            seg_ms.append((res["new"][1].timings["segmentation"], 1000 * res["new"][2]))
         if row["new"] < worst.get(kind, (2.0, ""))[0]:
             worst[kind] = (row["new"], name)
     print(f"\nForeground IoU on the procedural paper photos (seeds {seeds}) and Quick, Draw! angels")
@@ -133,8 +133,9 @@ def main(argv=None):
                 print(f"  garlic  {m}: {len(r.models)} models ({r.kinds.count('region')} regions, "
                       f"{r.kinds.count('part')} parts), foreground {100 * r.foreground.mean():.1f} % of the photo")
     if seg_ms:
-        print(f"\nnew method, segmentation of the 600-px working picture: median {np.median(seg_ms):.0f} ms, "
-              f"max {max(seg_ms):.0f} ms over {len(seg_ms)} photos")
+        wall, cpu = np.array(seg_ms).T
+        print(f"\nnew method over {len(wall)} photos (600-px working picture): segmentation wall clock median "
+              f"{np.median(wall):.0f} ms (max {wall.max():.0f}); whole from_drawing CPU time median {np.median(cpu):.0f} ms")
     la = os.getloadavg()
     print(f"load average after {la[0]:.2f} {la[1]:.2f} {la[2]:.2f}")
 

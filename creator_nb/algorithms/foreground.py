@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage as ndi
 from skimage.filters import threshold_local
-from skimage.morphology import closing, dilation, erosion, footprint_rectangle
+from skimage.morphology import closing, dilation, footprint_rectangle
 
 from .masks import SegmentationFailure, close, dilate, erode, fill_holes
 
