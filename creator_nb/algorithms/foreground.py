@@ -141,7 +141,8 @@ def ink_map(rgb, *, block_size=None, contrast=None, smooth=1.0):
         noise = float(np.median(np.abs(np.diff(gs[::2], axis=1)))) * 1.4826 / np.sqrt(2)
         contrast = max(8.0, 4.0 * noise)
     mean = ndi.uniform_filter(gs, block_size, mode="nearest")
-    return gs <= mean - contrast, float(contrast)
+    # the smoothed map finds the lines; the pixel itself must be dark too (no halo from the smoothing)
+    return (gs <= mean - contrast) & (g <= mean - 0.5 * contrast), float(contrast)
 
 
 def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radius=1,
