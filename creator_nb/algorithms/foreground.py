@@ -164,7 +164,8 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
         A drawing smaller than this fraction of the picture is not a drawing.
     keep_near, keep_fraction : float
         Besides the largest part, keep parts within ``keep_near`` x the picture height of it
-        and of at least ``keep_fraction`` of its area (a halo above a head, a detached hand).
+        and of at least ``keep_fraction`` of its area (a halo above a head, a detached hand),
+        unless they run off the picture (the table or the paper's edge).
 
     Returns
     -------
@@ -222,10 +223,14 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
     ok &= sizes >= keep_fraction * sizes[main]
     ok[0] = False
     ok[main] = True
-    mask = ok[lab]
     border = np.unique(np.concatenate([lab[0], lab[-1], lab[:, 0], lab[:, -1]]))
+    border = border[border > 0]
     if int(ok[border].sum()) >= 3:
         raise SegmentationFailure(
             f"{int(ok[border].sum())} separate patterns run off the picture's edges: this looks like a "
             "texture or a photo of something other than a drawing on paper.", hint=NOT_A_DRAWING)
+    # besides the main part, what runs off the picture is the table, the paper's edge or a shadow
+    ok[border] = False
+    ok[main] = True
+    mask = ok[lab]
     return mask, ink & mask
