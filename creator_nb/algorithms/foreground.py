@@ -43,7 +43,7 @@ def darkest_channel(rgb):
     if rgb.ndim != 3 or rgb.shape[2] < 3 or min(rgb.shape[:2]) < 8:
         raise SegmentationFailure(f"Segmentation needs an (H, W, 3) RGB picture, got shape {rgb.shape}.",
                                   hint="Load the picture with creator_nb.io.image.load_drawing first.")
-    return rgb[..., :3].min(axis=2)
+    return np.minimum(np.minimum(rgb[..., 0], rgb[..., 1]), rgb[..., 2])
 
 
 def blur_ratio(rgb):

@@ -43,11 +43,11 @@ def hsv_channels(rgb):
         hsv = rgb2hsv(rgb[..., :3])
         return hsv[..., 1], hsv[..., 2]
     # HSV's definition (as skimage.color.rgb2hsv): V = max, S = (max - min) / max
-    mx = rgb[..., :3].max(axis=2)
-    mn = rgb[..., :3].min(axis=2)
-    v = mx / np.float64(255)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.where(mx > 0, (mx - mn) / np.maximum(mx, 1).astype(np.float64), 0.0)
+    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
+    mx = np.maximum(np.maximum(r, g), b)
+    mn = np.minimum(np.minimum(r, g), b)
+    v = mx * np.float32(1 / 255)
+    s = (mx - mn) / np.maximum(mx, 1).astype(np.float32)     # 0 where max is 0 (then max - min is 0)
     return s, v
 
 
