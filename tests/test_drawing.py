@@ -197,12 +197,13 @@ def test_a_photo_of_no_drawing_says_so():
         from_drawing(smooth)
 
 
-# Foreground IoU floors per kind of paper photo (measured on this machine for seed 0:
-# stick limbs 0.97, stick figure 0.89, ball pen 0.96, felt pen 0.97, marker 0.99, crayon in
-# pencil 0.98, crayon only 0.98, gaps 0.97). The floors sit about 0.03 below.
-FLOORS = {"pencil-stick-limbs": 0.93, "pencil-stick-figure": 0.85, "ballpen-lines": 0.93,
-          "feltpen-antennae": 0.93, "marker-colour": 0.95, "crayon-in-pencil": 0.95, "crayon-only": 0.95,
-          "pencil-gaps": 0.93}
+# Foreground IoU floors per kind of paper photo. Measured on this machine (seeds 0-2, min):
+# stick limbs 0.978, stick figure 0.916, ball pen 0.976, felt pen 0.980, marker 0.988, crayon in
+# pencil 0.982, crayon only 0.981, gaps 0.979 (python benchmarks/bench_segmentation.py). The floors
+# sit about 0.03 below.
+FLOORS = {"pencil-stick-limbs": 0.94, "pencil-stick-figure": 0.88, "ballpen-lines": 0.94,
+          "feltpen-antennae": 0.95, "marker-colour": 0.95, "crayon-in-pencil": 0.95, "crayon-only": 0.95,
+          "pencil-gaps": 0.94}
 
 
 @pytest.mark.parametrize("kind", sorted(paper_photos.KINDS))

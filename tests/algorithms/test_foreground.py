@@ -21,14 +21,14 @@ def _working(p):
     return img.rgb, p.mask[rows][:, cols]
 
 
-# measured on this machine (seeds 0 and 1): 0.90-0.99; the baseline's dilated lines make
-# thin drawings its weak spot (stick figure 0.63, stick limbs 0.67-0.88)
+# measured on this machine (seeds 0 and 1, at the working resolution): 0.93-0.99; the baseline's
+# dilated lines make thin drawings its weak spot (stick figure 0.62-0.63, stick limbs 0.67-0.88)
 @pytest.mark.parametrize("kind", sorted(paper_photos.KINDS))
 def test_character_mask_matches_the_exact_mask(kind):
     for seed in (0, 1):
         rgb, truth = _working(paper_photos.photo(kind, seed))
         mask, ink = FG.character_mask(rgb)
-        assert _iou(mask, truth) > 0.86
+        assert _iou(mask, truth) > 0.9
         assert not (ink & ~mask).any()
 
 
