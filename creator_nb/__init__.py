@@ -12,12 +12,14 @@ from __future__ import annotations
 
 from .errors import CreatorError
 from .modeling import Frame, from_strokes, model_from_loops
+from .rigging import human_skeleton
 from .scene import Model, Scene, Stroke
 
 __version__ = "0.1.0"
 
 __all__ = ["CreatorError", "DrawingResult", "Frame", "Model", "Scene", "Stroke", "from_drawing",
            "from_strokes", "merge_regions", "model_from_loops", "__version__"]
+__all__ += ["human_skeleton"]
 
 
 def __getattr__(name):
@@ -26,4 +28,16 @@ def __getattr__(name):
         from . import drawing
         return {"from_drawing": drawing.from_drawing, "merge_regions": drawing.merge,
                 "DrawingResult": drawing.DrawingResult}[name]
+    if name in _ANIMATION:
+        import importlib
+        module, attr = _ANIMATION[name]
+        return getattr(importlib.import_module(module, __name__), attr)
     raise AttributeError(f"module 'creator_nb' has no attribute {name!r}")
+
+
+# animation (motions, BVH, clips, export) is imported on first use
+_ANIMATION = {"read_bvh": (".io.bvh", "read_bvh"), "Motion": (".motion", "Motion"),
+              "Clip": (".animation", "Clip"), "retarget": (".retarget", "retarget"),
+              "builtin_motion": (".motions", "builtin_motion"),
+              "animate_drawing": (".animate", "animate_drawing"), "export_glb": (".io.gltf", "export_glb")}
+__all__ += list(_ANIMATION)

@@ -4,7 +4,10 @@ A view of :class:`creator_nb.scene.Scene`. Normals are computed in numpy and
 sent with the geometry (three's ``computeVertexNormals`` is lost when it runs
 before a page connects). When a model's vertices change (deformation,
 animation) the position and normal arrays are replaced in place; a new
-geometry is built only when the topology changes.
+geometry is built only when the topology changes. Rigged models (a skeleton and
+weights) are drawn by :class:`~creator_nb.widgets.rig_view.RigView` (``viewport.rig``)
+as skinned meshes posed by bone quaternions, with joints dragged in the *edit* mode of
+the ``mode`` toggle.
 """
 from __future__ import annotations
 
@@ -14,8 +17,12 @@ import pythreejs as p3
 
 from ..algorithms.normals import vertex_normals
 from ..scene import Model, Scene
+from ..view_setup import BACKGROUND, DEFAULT_CAMERA, DEFAULT_LIGHTS, TOON_SHININESS
 
 __all__ = ["Viewport", "model_geometry"]
+
+#: Model traits whose change redraws the model.
+_WATCHED = ["V", "F", "UV", "texture", "skeleton", "W"]
 
 
 def model_geometry(model: Model) -> p3.BufferGeometry:
@@ -54,53 +61,80 @@ class Viewport(W.VBox):
     def __init__(self, scene: Scene | None = None, width: int = 420, height: int = 420,
                  toon: bool = False, **kwargs):
         self.scene = scene if scene is not None else Scene()
-        self.camera = p3.PerspectiveCamera(position=[0.0, 0.0, 3.6], up=[0, 1, 0], fov=38,
-                                           aspect=width / height, near=0.01, far=100)
+        cam = DEFAULT_CAMERA
+        self.camera = p3.PerspectiveCamera(position=list(cam.position), up=list(cam.up), fov=cam.fov,
+                                           aspect=width / height, near=cam.near, far=cam.far)
         self.root = p3.Group()
         # an explicit shadow object: without one three r97 logs "t.on is not a function"
-        key = p3.DirectionalLight(color="#ffffff", position=[2.5, 4.0, 6.0], intensity=0.6,
-                                  shadow=p3.DirectionalLightShadow())
-        fill = p3.DirectionalLight(color="#ffffff", position=[-3.0, -1.0, -4.0], intensity=0.25,
-                                   shadow=p3.DirectionalLightShadow())
-        self.three = p3.Scene(children=[self.root, self.camera, key, fill,
-                                        p3.AmbientLight(color="#ffffff", intensity=0.5)],
+        lights = [p3.DirectionalLight(color=L.color, position=list(L.position), intensity=L.intensity,
+                                      shadow=p3.DirectionalLightShadow())
+                  for L in DEFAULT_LIGHTS.directional]
+        self.three = p3.Scene(children=[self.root, self.camera, *lights,
+                                        p3.AmbientLight(color=DEFAULT_LIGHTS.ambient_color,
+                                                        intensity=DEFAULT_LIGHTS.ambient)],
                               background=None)
-        self.controls = p3.OrbitControls(controlling=self.camera, target=[0, 0, 0])
+        self.controls = p3.OrbitControls(controlling=self.camera, target=list(cam.target))
         self.renderer = p3.Renderer(camera=self.camera, scene=self.three, controls=[self.controls],
                                     width=width, height=height, antialias=True,
-                                    clearColor="#f6f5ef", clearOpacity=1.0)
+                                    clearColor=BACKGROUND, clearOpacity=1.0)
         self.renderer.add_class("creator-viewport")
         self.toon = W.Checkbox(value=toon, description="toon shading", indent=False,
                                layout=W.Layout(width="120px"))
         self.reset_button = W.Button(description="reset view", icon="crosshairs",
                                      layout=W.Layout(width="110px"))
         self.info = W.HTML("")
+        # orbit: the mouse turns the view; edit: it drags handles (joints), see widgets/drag.py.
+        # Hidden until something in the view can be dragged.
+        self.mode = W.ToggleButtons(options=[("orbit", "orbit"), ("edit", "edit")], value="orbit",
+                                    tooltips=["Drag to turn the view", "Drag joints and handles"],
+                                    style={"button_width": "52px"}, layout=W.Layout(display="none"))
+        self.mode.add_class("creator-viewport-mode")
+        self.mode.observe(lambda c: setattr(self.controls, "enableRotate", c["new"] == "orbit"), "value")
         self.toon.observe(lambda c: self._restyle(), "value")
         self.reset_button.on_click(lambda _: self.reset_view())
         self._meshes: dict[int, tuple] = {}  # id(model) -> (model, mesh, observer)
+        from .rig_view import RigView
+        self.rig = RigView(self)   # rigged models: skinned meshes with draggable joints
         self.scene.observe(self._on_models, ["models", "selection"])
         self._on_models()
-        bar = W.HBox([self.toon, self.reset_button, self.info], layout=W.Layout(align_items="center"))
+        bar = W.HBox([self.toon, self.reset_button, self.mode, self.info], layout=W.Layout(align_items="center"))
         super().__init__([bar, self.renderer], **kwargs)
 
     # -- scene -> three.js ------------------------------------------------------
     def _material(self, model: Model):
         tex = _texture(model)
         if self.toon.value or model.meta.get("shading") == "toon":
-            return p3.MeshToonMaterial(map=tex, color="#ffffff", shininess=4)
+            # pythreejs syncs `defines` over three's own, which drops TOON: the material would be plain Phong
+            return p3.MeshToonMaterial(map=tex, color="#ffffff", shininess=TOON_SHININESS, defines={"TOON": ""})
         return p3.MeshLambertMaterial(map=tex, color="#ffffff")
 
-    def _make_mesh(self, model: Model):
+    def _new_mesh(self, model: Model):
+        if self.rig.wants(model):
+            return self.rig.build(model)
         mesh = p3.Mesh(geometry=model_geometry(model), material=self._material(model))
         mesh.name = model.name
+        return mesh
 
-        def on_change(change, model=model, mesh=mesh):
-            self._update_mesh(model, mesh, change["name"])
+    def _make_mesh(self, model: Model):
+        mesh = self._new_mesh(model)
 
-        model.observe(on_change, ["V", "F", "UV", "texture"])
+        def on_change(change, model=model):
+            self._update_mesh(model, self._meshes[id(model)][1], change["name"])
+
+        model.observe(on_change, _WATCHED)
         return mesh, on_change
 
+    def _rebuild(self, model: Model) -> None:
+        """A new three.js object for ``model`` (it was rigged, or its rig or topology changed)."""
+        self.rig.forget(model)
+        entry = self._meshes[id(model)]
+        self._meshes[id(model)] = (model, self._new_mesh(model), entry[2])
+        self.root.children = tuple(self._meshes[id(m)][1] for m in self.scene.models if id(m) in self._meshes)
+
     def _update_mesh(self, model: Model, mesh, what: str) -> None:
+        if what in ("skeleton", "W") or (isinstance(mesh, p3.SkinnedMesh) and what != "V"):
+            self._rebuild(model)
+            return
         geo = mesh.geometry
         if what == "V" and len(model.V) == len(geo.attributes["position"].array):
             V = np.asarray(model.V)
@@ -117,7 +151,8 @@ class Viewport(W.VBox):
         for key in list(self._meshes):
             if key not in alive:
                 model, mesh, obs = self._meshes.pop(key)
-                model.unobserve(obs, ["V", "F", "UV", "texture"])
+                model.unobserve(obs, _WATCHED)
+                self.rig.forget(model)
         for m in models:
             if id(m) not in self._meshes:
                 mesh, obs = self._make_mesh(m)
@@ -129,7 +164,9 @@ class Viewport(W.VBox):
 
     def _restyle(self) -> None:
         for model, mesh, _ in self._meshes.values():
-            mesh.material = self._material(model)
+            if not isinstance(mesh, p3.SkinnedMesh):
+                mesh.material = self._material(model)
+        self.rig.restyle()
 
     def mesh_of(self, model: Model):
         """The pythreejs Mesh showing ``model`` (None when it is not shown)."""
@@ -138,7 +175,7 @@ class Viewport(W.VBox):
 
     def reset_view(self) -> None:
         """Look at the models from the front again."""
-        self.camera.position = [0.0, 0.0, 3.6]
-        self.camera.up = [0, 1, 0]
-        self.controls.target = [0, 0, 0]
+        self.camera.position = list(DEFAULT_CAMERA.position)
+        self.camera.up = list(DEFAULT_CAMERA.up)
+        self.controls.target = list(DEFAULT_CAMERA.target)
         self.controls.exec_three_obj_method("update")
