@@ -691,6 +691,6 @@ def synthetic_drawing(seed=0, *, style="colour", size=(600, 520), line=7, gap=0,
     elif style == "ink-colour":
         img[outline] = (95, 55, 170)
     else:
-        raise ValueError(f"unknown style {style!r}")
+        raise CreatorError(f"synthetic_drawing: unknown style {style!r}.", hint='Use "colour", "pencil" or "ink-colour".')
     img += rng.normal(0.0, noise, img.shape)
     return np.clip(img + 0.5, 0, 255).astype(np.uint8), truth

@@ -36,8 +36,9 @@ TOOLS = {
     "marker": dict(colour=(20, 20, 24), width=10.0, opacity=1.0, grain=0.02),
 }
 
-#: Procedural kinds: (tool, fill, limbs) with fill in {None, "crayon"}, limbs "stick" (single
-#: strokes) or "outlined" (closed shapes); ``outline=False`` draws the crayon fill only.
+#: Procedural kinds: ``tool`` (a :data:`TOOLS` key, or None: no lines, the fill only), ``fill``
+#: (None, "crayon" or "felt"), ``limbs`` ("stick": single strokes, "outlined": closed shapes),
+#: ``stick_figure`` (a closed head on a stick body), ``gaps`` (px cut into every outline).
 KINDS = {
     "pencil-stick-limbs": dict(tool="pencil", fill=None, limbs="stick"),
     "pencil-stick-figure": dict(tool="pencil", fill=None, limbs="stick", stick_figure=True),
@@ -196,7 +197,7 @@ def _grain(rng, shape, sigma):
     return g / (g.std() + 1e-9)
 
 
-def _compose(rng, size, ink, inside, tool, fill_kind, fill_colours, regions):
+def _compose(rng, size, ink, tool, fill_kind, fill_colours, regions):
     """Multiply-blend the ink and fill over textured paper, (H, W, 3) float in [0, 255]."""
     H, W = size
     paper = np.array([rng.uniform(236, 250), rng.uniform(232, 246), rng.uniform(220, 238)], np.float32)
@@ -299,7 +300,7 @@ def photo(kind, seed=0, *, size=(600, 800), camera=1.0) -> PaperPhoto:
         for P in shapes:
             regions.append(_draw((H, W), [P], [], 0.0)[1] >= 0.5)
     cols = [_FILL_COLOURS[i % len(_FILL_COLOURS)] for i in rng.permutation(len(regions))] if regions else []
-    img = _compose(rng, (H, W), ink, inside, tool, spec["fill"], cols, regions)
+    img = _compose(rng, (H, W), ink, tool, spec["fill"], cols, regions)
     mask = (ink >= 0.5) | (inside >= 0.5)
     jpeg, rgb, m, meta = _camera(rng, img, mask, camera)
     return PaperPhoto(name=f"{kind}-{seed}", kind=kind, rgb=rgb, mask=m, jpeg=jpeg,
@@ -338,7 +339,7 @@ def quickdraw_photo(strokes, index=0, *, tool="pencil", size=(600, 800), camera=
     solid = ink >= 0.5
     closed = ndi.binary_closing(np.pad(solid, r + 1), disk)[r + 1:-(r + 1), r + 1:-(r + 1)]
     mask = solid | ndi.binary_fill_holes(closed)
-    img = _compose(rng, (H, W), ink, None, tool, None, [], [])
+    img = _compose(rng, (H, W), ink, tool, None, [], [])
     jpeg, rgb, m, meta = _camera(rng, img, mask, camera)
     return PaperPhoto(name=f"quickdraw-{tool}-{index}", kind=f"quickdraw-{tool}", rgb=rgb, mask=m,
                       jpeg=jpeg, meta=dict(index=index, tool=tool, width_px=float(width), **meta))
