@@ -140,15 +140,14 @@ class CreatorApp(W.VBox):
             return
         from .region_picker import RegionPicker
         self.photo = PhotoPanel(self.scene)
-        self.inputs.children = tuple(self.inputs.children) + (self.photo,)
-        self.inputs.set_title(len(self.inputs.children) - 1, "From photo")
+        self._add_tab("From photo", self.photo)
         # merging regions by double-clicking their models (single clicks orbit the view);
         # shown while the photo tab is open
         self.region_picker = RegionPicker(self.viewport, self.photo, event="dblclick")
         self.region_picker.layout.display = "none"
 
         def on_tab(change):
-            self.region_picker.layout.display = "flex" if change["new"] == 1 else "none"
+            self.region_picker.layout.display = "flex" if self._tab_panel(change["new"]) is self.photo else "none"
 
         self.inputs.observe(on_tab, "selected_index")
 
@@ -156,26 +155,24 @@ class CreatorApp(W.VBox):
     def _add_anima_tab(self) -> None:
         from .anima_panel import AnimaPanel
         self.anima = AnimaPanel(self.viewport)
-        self.inputs.children = tuple(self.inputs.children) + (self.anima,)
-        tab = len(self.inputs.children) - 1
-        self.inputs.set_title(tab, "Open mesh")
-        self.anima.active = self.inputs.selected_index == tab   # its picks only while its tab is open
-        self.inputs.observe(lambda c: setattr(self.anima, "active", c["new"] == tab), "selected_index")
+        self._add_tab("Open mesh", self.anima)
+        self.anima.active = self.selected_panel is self.anima   # its picks only while its tab is open
+        self.inputs.observe(lambda c: setattr(self.anima, "active", self._tab_panel(c["new"]) is self.anima),
+                            "selected_index")
 
     # -- rig step (after Make 3D / From photo) ---------------------------------
     def _add_rig_tab(self) -> None:
         from .rig_panel import RigPanel
         self.rig_panel = RigPanel(self.scene, self.viewport, photo=self.photo, say=self._set_status,
                                   progress=self._on_rig_progress)
-        self.inputs.children = tuple(self.inputs.children) + (self.rig_panel,)
-        self.inputs.set_title(len(self.inputs.children) - 1, "Rig")
-        rig_tab = len(self.inputs.children) - 1
+        self._add_tab("Rig", self.rig_panel)
 
         def on_tab(change):
-            if change["new"] == rig_tab:
+            panel = self._tab_panel(change["new"])
+            if panel is self.rig_panel:
                 self.rig_panel.start_placing()
-            else:   # on the Sketch tab clicks on the model must not place joints
-                self.rig_panel.placing.value = self.rig_panel.placing.value and change["new"] == 1
+            else:   # on the Sketch tab clicks on the model must not place joints; on the photo they may
+                self.rig_panel.placing.value = self.rig_panel.placing.value and panel is self.photo
 
         self.inputs.observe(on_tab, "selected_index")
 
@@ -188,8 +185,33 @@ class CreatorApp(W.VBox):
         """Models placed in a photo of a real place (CREATOR's AR plane, MagicToon's copies)."""
         from .ar_view import ARView
         self.ar_view = ARView(self.scene, width=520, upload=True)
-        self.inputs.children = tuple(self.inputs.children) + (self.ar_view,)
-        self.inputs.set_title(len(self.inputs.children) - 1, "In a photo")
+        self._add_tab("In a photo", self.ar_view)
+
+    # -- tabs -----------------------------------------------------------------
+    def _add_tab(self, title: str, panel) -> None:
+        self.inputs.children = tuple(self.inputs.children) + (panel,)
+        self.inputs.set_title(len(self.inputs.children) - 1, title)
+
+    def _tab_panel(self, index):
+        children = self.inputs.children
+        return children[index] if index is not None and 0 <= index < len(children) else None
+
+    @property
+    def tab_titles(self) -> list[str]:
+        """The input tabs' titles, in order."""
+        return [self.inputs.get_title(i) for i in range(len(self.inputs.children))]
+
+    @property
+    def selected_panel(self):
+        """The panel of the open input tab."""
+        return self._tab_panel(self.inputs.selected_index)
+
+    def show_tab(self, title: str) -> None:
+        """Open the input tab called ``title`` (e.g. ``"Rig"``)."""
+        try:
+            self.inputs.selected_index = self.tab_titles.index(title)
+        except ValueError:
+            raise ValueError(f"no tab {title!r}; the tabs are {self.tab_titles}") from None
 
     # -- status -------------------------------------------------------------
     @property

@@ -45,8 +45,11 @@ def _click_point(model, name):
 
 
 def test_the_app_has_a_rig_step(app):
-    titles = [app.inputs.get_title(i) for i in range(len(app.inputs.children))]
-    assert titles[-1] == "Rig" and app.inputs.children[-1] is app.rig_panel
+    titles = app.tab_titles
+    # the rig step comes after the ways of making a model, before placing it in a photo
+    assert titles.index("Rig") > max(titles.index(t) for t in ("Sketch", "From photo", "Open mesh"))
+    app.show_tab("Rig")
+    assert app.selected_panel is app.rig_panel
     assert app.rig_panel.next_joint == "head" and "head" in app.rig_panel.prompt.value
 
 
@@ -164,9 +167,9 @@ def test_template_joints_placed_on_the_photo():
     models = app.scene.models
     app.scene.selection = int(np.argmax([m.n_vertices for m in models]))
     panel = app.rig_panel
-    app.inputs.selected_index = 2   # the Rig tab turns placing on
+    app.show_tab("Rig")             # the Rig tab turns placing on
     assert panel.placing.value and app.viewport.mode.value == "edit"
-    app.inputs.selected_index = 1   # the photo tab, to click on the photo
+    app.show_tab("From photo")      # the photo tab, to click on the photo
     assert panel.placing.value
     r = app.photo.result
     ys, xs = np.nonzero(np.any(np.stack(r.masks), axis=0))
@@ -206,12 +209,13 @@ def test_template_joints_placed_on_the_photo():
 
 def test_clicks_place_joints_only_while_placing(app):
     panel, model = app.rig_panel, app.scene.models[0]
+    app.show_tab("Sketch")
     panel.placing.value = False
     panel.on_model_click(_click_point(model, "head"))
     assert panel.placed == {} and "place joints" in panel.prompt.value
-    app.inputs.selected_index = 2
+    app.show_tab("Rig")
     assert panel.placing.value
-    app.inputs.selected_index = 0   # back to the sketch: clicks turn the view again
+    app.show_tab("Sketch")          # back to the sketch: clicks turn the view again
     assert not panel.placing.value
 
 

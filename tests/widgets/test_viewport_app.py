@@ -100,7 +100,7 @@ def test_app_photo_path_puts_toon_shaded_region_models_in_the_viewport():
         assert isinstance(app.viewport.mesh_of(m).material, p3.MeshToonMaterial)
     # the picker shows with the photo tab only
     assert app.region_picker.layout.display == "none"
-    app.inputs.selected_index = 1
+    app.show_tab("From photo")
     assert app.region_picker.layout.display == "flex"
     # the segmentation lives in the scene, where a second panel sees it too
     from creator_nb.widgets.photo_panel import PhotoPanel
