@@ -55,6 +55,8 @@ class _Writer:
     def __init__(self):
         self.arrays: dict[str, np.ndarray] = {}
         self.images: dict[str, np.ndarray] = {}
+        self.written: dict[int, int] = {}   # id(stored object) -> its number in the file
+        self._keep: list = []               # the objects numbered, so their ids stay theirs
 
     def encode(self, value, where: str, png: bool = False):
         if png and isinstance(value, np.ndarray):
@@ -62,7 +64,13 @@ class _Writer:
             self.images[key] = value
             return {"$": "png", "key": key}
         if isinstance(value, Stored):
-            return {"$": "stored", "class": type(value).__name__, "module": type(value).__module__,
+            # an object held in two places (a model in scene.models and in scene.drawing) is
+            # written once; later places refer to it, and loading gives back one shared object
+            if id(value) in self.written:
+                return {"$": "ref", "id": self.written[id(value)]}
+            self.written[id(value)] = number = len(self.written)
+            self._keep.append(value)
+            return {"$": "stored", "id": number, "class": type(value).__name__, "module": type(value).__module__,
                     "traits": {name: self.encode(getattr(value, name), f"{where}.{name}", tag == "png")
                                for name, tag in type(value).stored_traits().items()}}
         if isinstance(value, np.ndarray):
@@ -186,6 +194,7 @@ class _Reader:
         self.path = path
         self.total = 0
         self.count = 0
+        self.objects: dict[int, Stored] = {}
 
     def _info(self, name: str) -> zipfile.ZipInfo:
         if not isinstance(name, str):
@@ -283,12 +292,20 @@ class _Reader:
                 raise SceneFileError(f"{self.path}: {where} is a {value['name']!r}, which this creator_nb "
                                      "does not know.", "Update creator_nb to open it.")
             return codec[2](self.decode(value["data"], where))
+        if kind == "ref":
+            try:
+                return self.objects[value["id"]]
+            except (KeyError, TypeError):
+                raise SceneFileError(f"{self.path} is damaged: {where} refers to object {value.get('id')!r}, "
+                                     "which comes nowhere before it.", "Open another copy of the scene.") from None
         if kind == "stored":
             cls = _stored_class(value.get("class"), value.get("module"))
             if cls is None:
                 raise SceneFileError(f"{self.path}: {where} is a {value.get('class')!r}, which this "
                                      "creator_nb does not know.", "Update creator_nb to open it.")
             obj = cls()
+            if "id" in value:
+                self.objects[value["id"]] = obj
             traits = value.get("traits", {})
             state = {k: self.decode(v, f"{where}.{k}") for k, v in traits.items()}
             obj.set_stored_state(state)

@@ -216,3 +216,19 @@ def test_save_keeps_mode_and_symlinks_and_leaves_no_temporary(tmp_path, monkeypa
         sc.save(real)
     assert real.read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["link.zip", "new.zip", "real.zip"]
+
+
+def test_an_object_held_twice_is_written_once_and_shared_again(tmp_path):
+    sc = Tagged()
+    m = Marker(position=[0, 0, 1], label="shared")
+    sc.markers = [m, m]
+    sc.pair = (m,)
+    back = Scene.load(sc.save(tmp_path / "twice.zip"))
+    assert back.markers[0] is back.markers[1] is back.pair[0]
+    with zipfile.ZipFile(tmp_path / "twice.zip") as z:
+        assert sum(n.endswith(".npy") for n in z.namelist()) == 1
+    doc, members = manifest(tmp_path / "twice.zip")
+    doc["scene"]["traits"]["markers"][0] = {"$": "ref", "id": 99}
+    write_zip(tmp_path / "twice.zip", {"scene.json": json.dumps(doc), **members})
+    with pytest.raises(SceneFileError, match="refers to object 99"):
+        Scene.load(tmp_path / "twice.zip")
