@@ -5,12 +5,14 @@
 * :func:`glb_bytes` / :func:`export_glb`: the placed models in metres, y up, the plane's frame
   (the plane at ``y = 0``, so an AR viewer's floor placement puts them on the real floor).
   Copies stay instances: one mesh per model, one node per placement referring to it. The
-  material is explicit (base colour texture, metallic 0, roughness 1): trimesh's default one
-  renders dark.
+  material is explicit (base colour texture, metallic 0: the default metallic 1 renders dark).
+  Models walking their motion paths (:mod:`creator_nb.ar_walk`) get a glTF animation ``walk``
+  with translation and rotation channels on their placement nodes, so an AR viewer plays it.
 * :func:`export_model_viewer`: a folder with ``index.html``, the GLB and Google's
   ``model-viewer.min.js`` beside it (the bundle carries three.js; served over HTTP the page
-  works offline, with ``ar`` for phones). The bundle is not shipped here: pass its path or have
-  ``@google/model-viewer`` installed by npm where :func:`find_model_viewer_js` looks.
+  works offline, with ``ar`` for phones). The bundle is the npm package ``@google/model-viewer``
+  (pinned in the repository's ``package.json``, installed by ``npm ci``) or a path you give;
+  :func:`find_model_viewer_js` says where it is looked for.
 """
 from __future__ import annotations
 
@@ -20,12 +22,19 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+import pygltflib as gl
 from PIL import Image
 
 from ..errors import PhotoARError
+from ..placement import model_base
 
-__all__ = ["export_png", "glb_bytes", "export_glb", "export_model_viewer", "find_model_viewer_js"]
+__all__ = ["export_png", "glb_bytes", "export_glb", "export_model_viewer", "find_model_viewer_js", "WALK_ANIMATION"]
 
+#: The name of the glTF animation in which placed models walk their paths.
+WALK_ANIMATION = "walk"
+
+#: The checkout this package runs from (an editable install), where ``npm ci`` puts node_modules.
+_CHECKOUT = Path(__file__).resolve().parents[2]
 _MV_REL = Path("node_modules") / "@google" / "model-viewer" / "dist" / "model-viewer.min.js"
 
 
@@ -39,61 +48,122 @@ def export_png(ar, models, path, **compose_options) -> Path:
     return path
 
 
-def _trimesh_of(model):
-    import trimesh
-    from trimesh.visual.material import PBRMaterial
-    from trimesh.visual.texture import TextureVisuals
-
-    mesh = trimesh.Trimesh(vertices=np.asarray(model.V), faces=np.asarray(model.F), process=False)
-    tex = getattr(model, "texture", None)
-    if tex is not None and model.UV is not None and len(model.UV) == len(model.V):
-        mat = PBRMaterial(baseColorTexture=Image.fromarray(np.asarray(tex, np.uint8), "RGBA"),
-                          metallicFactor=0.0, roughnessFactor=1.0, doubleSided=True)
-        mesh.visual = TextureVisuals(uv=np.asarray(model.UV), material=mat)
+def _walk_keys(clip, fps=24.0):
+    """Key times ``(k,)``, positions on the plane ``(k, 3)`` (``y = 0``) and rotations about the
+    normal ``(k, 4)`` xyzw of a walk clip, as :func:`creator_nb.ar_walk.placement_at` poses the
+    model: the keys themselves for a linear clip, else the clip sampled at ``fps``."""
+    times = np.asarray(clip.model_times, float)
+    if len(times) < 2:
+        raise PhotoARError(f"The walk {clip.name!r} has no path keys to write.",
+                           hint="Draw a path of two or more clicks and press Walk.")
+    if clip.interpolation == "linear":
+        pos, rot = np.asarray(clip.model_position, float), np.asarray(clip.model_rotation, float)
     else:
-        mesh.visual = TextureVisuals(material=PBRMaterial(baseColorFactor=[200, 200, 200, 255],
-                                                          metallicFactor=0.0, roughnessFactor=1.0))
-    return mesh
+        times = np.linspace(times[0], times[-1], max(2, int(np.ceil((times[-1] - times[0]) * fps)) + 1))
+        samples = [clip.sample_transform(t) for t in times]
+        pos, rot = np.array([s[0] for s in samples]), np.array([s[1] for s in samples])
+    pos = pos.copy()
+    pos[:, 1] = 0.0  # the model walks on the plane
+    q = np.zeros((len(rot), 4))
+    q[:, 1], q[:, 3] = rot[:, 1], rot[:, 3]  # the turn about the plane's normal (placement_at's yaw)
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    return times, pos, q
 
 
-def glb_bytes(ar, models) -> bytes:
-    """The placed models as a binary glTF (see the module docstring)."""
-    import trimesh
+def glb_bytes(ar, models, walks=None) -> bytes:
+    """The placed models as a binary glTF (see the module docstring).
+
+    Parameters
+    ----------
+    ar : ARScene
+    models : list of Model
+    walks : dict, optional
+        ``{placement index: Clip}`` (e.g. :func:`creator_nb.ar_walk.walk_clip`, or ``ARView.walks``):
+        those placements walk their paths in one glTF animation named ``walk`` (translation and
+        rotation channels, LINEAR, on the placement's node), posed at every time as
+        :func:`creator_nb.ar_walk.placement_at` poses them in the photo.
+
+    Each placement is a node on the plane (translation = where its base stands, rotation about
+    the normal) with a child node holding the model's shared mesh, scaled and shifted so the
+    model's base is at the parent's origin.
+    """
+    from .gltf import _ELEMENT, _Builder, _material
 
     if not ar.placements:
         raise PhotoARError("No model is placed in the photo.", hint="Click on the plane to place one first.")
-    scene = trimesh.Scene()
-    names = {}
+    walks = dict(walks or {})
+    for i in walks:
+        if not (isinstance(i, (int, np.integer)) and 0 <= i < len(ar.placements)):
+            raise PhotoARError(f"There is no placed model {i} to walk.", hint="Walk a placed model (its index).")
+    b = _Builder()
+    b.g.asset.generator = "creator_nb AR"
+    meshes = {}
+    samplers, channels = [], []
     for i, p in enumerate(ar.placements):
         if not 0 <= p.model < len(models):
             raise PhotoARError(f"Placed model {i} refers to model {p.model}, but the scene has {len(models)}.",
                                hint="Remove that placement or add the model back.")
         m = models[p.model]
-        if p.model not in names:
-            names[p.model] = f"model{p.model}_" + "".join(ch if ch.isalnum() else "_" for ch in getattr(m, "name", "model"))
-            scene.add_geometry(_trimesh_of(m), geom_name=names[p.model], node_name=f"placement{i}",
-                               transform=p.matrix(m.V))
-        else:
-            scene.graph.update(frame_to=f"placement{i}", frame_from=scene.graph.base_frame,
-                               matrix=p.matrix(m.V), geometry=names[p.model])
-    return scene.export(file_type="glb")
+        V = np.asarray(m.V, float)
+        if p.model not in meshes:  # one mesh per model, shared by its copies
+            F = np.asarray(m.F)
+            attrs = _mesh_attributes(b, V, F, m.UV)
+            idx_dtype = np.uint16 if len(V) < 65535 else np.uint32
+            prim = gl.Primitive(attributes=attrs, indices=b.accessor(F.astype(idx_dtype).reshape(-1), "SCALAR", _ELEMENT),
+                                   material=_material(b, m), mode=4)
+            b.g.meshes.append(gl.Mesh(name=getattr(m, "name", "") or f"model{p.model}", primitives=[prim]))
+            meshes[p.model] = len(b.g.meshes) - 1
+        base = model_base(V) if p.base is None else np.asarray(p.base, float)
+        child = b.node(name=f"model {p.model} of placement {i}", mesh=meshes[p.model],
+                       translation=[float(x) for x in -p.scale * base], scale=[float(p.scale)] * 3)
+        node = b.node(name=f"placement{i}", children=[child], translation=[float(x) for x in p.position],
+                      rotation=[float(x) for x in p.quaternion()])
+        b.g.scenes[0].nodes.append(node)
+        if i in walks:
+            times, pos, rot = _walk_keys(walks[i])
+            ti = b.accessor(times.astype(np.float32), "SCALAR", minmax=True)
+            for path, values in (("translation", pos), ("rotation", rot)):
+                samplers.append(gl.AnimationSampler(input=ti, output=b.accessor(values.astype(np.float32),
+                                                                                   f"VEC{values.shape[1]}"),
+                                                       interpolation="LINEAR"))
+                channels.append(gl.AnimationChannel(sampler=len(samplers) - 1,
+                                                       target=gl.AnimationChannelTarget(node=node, path=path)))
+    if channels:
+        b.g.animations.append(gl.Animation(name=WALK_ANIMATION, samplers=samplers, channels=channels))
+    return b.finish()
 
 
-def export_glb(ar, models, path) -> Path:
+def _mesh_attributes(b, V, F, UV):
+    """Positions (with min/max), normals and texture coordinates (V flipped: glTF's origin is the
+    top left) of one mesh, as accessors of builder ``b``."""
+    from .gltf import _ARRAY as target
+    from .gltf import _normals as normals
+
+    attrs = gl.Attributes(POSITION=b.accessor(V.astype(np.float32), "VEC3", target, minmax=True),
+                             NORMAL=b.accessor(normals(V, F), "VEC3", target))
+    if UV is not None and len(UV) == len(V):
+        uv = np.asarray(UV, float).copy()
+        uv[:, 1] = 1.0 - uv[:, 1]
+        attrs.TEXCOORD_0 = b.accessor(uv.astype(np.float32), "VEC2", target)
+    return attrs
+
+
+def export_glb(ar, models, path, walks=None) -> Path:
     """Write :func:`glb_bytes` to ``path``."""
     path = Path(path)
-    path.write_bytes(glb_bytes(ar, models))
+    path.write_bytes(glb_bytes(ar, models, walks))
     return path
 
 
 def find_model_viewer_js(extra=()) -> Path | None:
     """``model-viewer.min.js`` from ``extra`` paths, ``$MODEL_VIEWER_JS``, or an npm install in the
-    current folder, its parents, or the home folder; None when there is none."""
+    current folder or its parents, in the checkout this package runs from (``npm ci`` there), or
+    in the home folder; None when there is none."""
     cands = [Path(p) for p in extra]
     if os.environ.get("MODEL_VIEWER_JS"):
         cands.append(Path(os.environ["MODEL_VIEWER_JS"]))
     here = Path.cwd()
-    cands += [d / _MV_REL for d in (here, *here.parents)] + [Path.home() / _MV_REL]
+    cands += [d / _MV_REL for d in (here, *here.parents)] + [_CHECKOUT / _MV_REL, Path.home() / _MV_REL]
     for c in cands:
         if c.is_file():
             return c
@@ -114,9 +184,9 @@ _PAGE = """<!doctype html>
 </style>
 </head>
 <body>
-<model-viewer src="{glb}" alt="{title}" camera-controls touch-action="pan-y" shadow-intensity="1"
+<model-viewer src="{glb}" alt="{title}" camera-controls touch-action="pan-y" shadow-intensity="1"{anim}
   ar ar-modes="webxr scene-viewer quick-look" ar-placement="floor" poster="{poster}"></model-viewer>
-<p>{title}: {n} placed model(s) in metres. Serve this folder over HTTP (for example
+<p>{title}: {n} placed model(s) in metres{walking}. Serve this folder over HTTP (for example
 <code>python -m http.server</code>) and open it; on a phone, the AR button puts them on your floor.</p>
 </body>
 </html>
@@ -124,7 +194,7 @@ _PAGE = """<!doctype html>
 
 
 def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_viewer_js=None,
-                        poster=True) -> Path:
+                        poster=True, walks=None) -> Path:
     """Write a page that shows the placed models with Google's model-viewer, offline.
 
     Parameters
@@ -136,6 +206,8 @@ def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_v
         with ``poster``, ``poster.png`` (the composited photo view).
     model_viewer_js : path, optional
         The bundle to copy (default: :func:`find_model_viewer_js`).
+    walks : dict, optional
+        ``{placement index: Clip}``: those models walk their paths, looping (see :func:`glb_bytes`).
 
     Raises
     ------
@@ -149,7 +221,7 @@ def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_v
                                 "(node_modules/@google/model-viewer/dist/model-viewer.min.js).")
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    export_glb(ar, models, folder / "scene.glb")
+    export_glb(ar, models, folder / "scene.glb", walks)
     shutil.copyfile(js, folder / "model-viewer.min.js")
     poster_name = ""
     if poster and ar.plane is not None:
@@ -158,6 +230,9 @@ def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_v
             poster_name = "poster.png"
         except PhotoARError:
             poster_name = ""
-    page = _PAGE.format(title=html.escape(title), glb="scene.glb", poster=poster_name, n=len(ar.placements))
+    anim = f' autoplay animation-name="{WALK_ANIMATION}"' if walks else ""
+    walking = f", {len(walks)} of them walking their paths" if walks else ""
+    page = _PAGE.format(title=html.escape(title), glb="scene.glb", poster=poster_name, n=len(ar.placements),
+                        anim=anim, walking=walking)
     (folder / "index.html").write_text(page, encoding="utf-8")
     return folder / "index.html"

@@ -1,6 +1,9 @@
 """Exports of models placed in a photo: GLB with instances, PNG, offline model-viewer page."""
 from __future__ import annotations
 
+import json
+import shutil
+import subprocess
 import sys
 from pathlib import Path
 
@@ -12,8 +15,14 @@ from PIL import Image
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "widgets"))
 from test_ar_view import make_scene  # noqa: E402
 
+from test_gltf import REPO, validate  # noqa: E402
+
+from creator_nb.animation import Clip  # noqa: E402
+from creator_nb.ar_walk import placement_at, walk_clip  # noqa: E402
 from creator_nb.errors import PhotoARError  # noqa: E402
-from creator_nb.io.ar_export import export_model_viewer, export_png, glb_bytes  # noqa: E402
+from creator_nb.io import ar_export  # noqa: E402
+from creator_nb.io.ar_export import WALK_ANIMATION, export_glb, export_model_viewer, export_png, glb_bytes  # noqa: E402
+from creator_nb.io.gltf import pose_glb, read_glb  # noqa: E402
 
 
 @pytest.fixture
@@ -25,31 +34,78 @@ def placed():
     return sc
 
 
-def _node_matrix(n):
-    M = np.eye(4)
-    if n.matrix:
-        return np.array(n.matrix).reshape(4, 4).T
-    from scipy.spatial.transform import Rotation
-
-    if n.rotation:
-        M[:3, :3] = Rotation.from_quat(n.rotation).as_matrix()
-    if n.scale:
-        M[:3, :3] = M[:3, :3] * np.array(n.scale)
-    if n.translation:
-        M[:3, 3] = n.translation
-    return M
-
-
-def test_glb_has_one_mesh_and_a_node_per_placement(placed):
-    g = pygltflib.GLTF2.load_from_bytes(glb_bytes(placed.ar, placed.models))
-    assert len(g.meshes) == 1
-    nodes = [n for n in g.nodes if n.mesh is not None]
-    assert len(nodes) == 3
+def test_glb_has_one_mesh_and_a_node_per_placement(placed, tmp_path):
+    path = export_glb(placed.ar, placed.models, tmp_path / "placed.glb")
+    assert validate(path)["errors"] == 0
+    doc = read_glb(path)
+    g = doc["gltf"]
+    assert len(g.meshes) == 1 and len(doc["meshes"]) == 3  # copies are instances of one mesh
     V = placed.models[0].V
-    for n, p in zip(nodes, placed.ar.placements):
-        assert np.allclose(_node_matrix(n), p.matrix(V), atol=1e-6)
+    for k, p in enumerate(placed.ar.placements):
+        # evaluated by the file's node tree (read_glb / pose_glb), not by the writer's code
+        assert np.allclose(pose_glb(doc, None, 0.0, mesh=k), p.world_vertices(V), atol=1e-5)
     mat = g.materials[0].pbrMetallicRoughness
     assert mat.metallicFactor == 0.0 and mat.baseColorTexture is not None
+    assert not g.animations  # nothing walks
+
+
+@pytest.fixture
+def walking(placed):
+    sc = placed
+    clip = walk_clip(sc.ar, [(90, 210), (160, 190), (230, 205)], duration=2.5)
+    clip2 = walk_clip(sc.ar, [(230, 220), (120, 215)], duration=1.5)
+    return sc, {0: clip, 2: clip2}
+
+
+def test_walks_are_node_animations_that_validate_and_read_back(walking, tmp_path):
+    sc, walks = walking
+    path = export_glb(sc.ar, sc.models, tmp_path / "walk.glb", walks=walks)
+    report = validate(path)
+    assert report["errors"] == 0, report["messages"]
+    doc = read_glb(path)
+    g = doc["gltf"]
+    assert [a.name for a in g.animations] == [WALK_ANIMATION]
+    chans = doc["animations"][WALK_ANIMATION]
+    names = {node: g.nodes[node].name for node, *_ in chans}
+    assert sorted(set(names.values())) == ["placement0", "placement2"]
+    for node, kind, times, values in chans:
+        clip = walks[int(names[node][len("placement"):])]
+        assert np.allclose(times, clip.model_times, atol=1e-6)
+        if kind == "translation":
+            assert np.allclose(values, clip.model_position, atol=1e-6)
+        else:
+            assert kind == "rotation"
+            assert np.allclose(values, clip.model_rotation, atol=1e-6)
+    V = sc.models[0].V
+    for t in (0.0, 0.37, 1.2, 2.5, 3.0):
+        for k, p in enumerate(sc.ar.placements):
+            want = placement_at(p, walks[k], t).world_vertices(V) if k in walks else p.world_vertices(V)
+            assert np.allclose(pose_glb(doc, WALK_ANIMATION, t, mesh=k), want, atol=1e-4), (t, k)
+
+
+def test_three_js_plays_the_walk_as_the_photo_frames_do(walking, tmp_path):
+    node = shutil.which("node")
+    if node is None:
+        pytest.skip("node is not installed, so three.js cannot pose the file")
+    if not (REPO / "node_modules" / "three").is_dir():
+        pytest.fail("the npm package three is missing: run `make install` (npm ci)")
+    sc, walks = walking
+    path = export_glb(sc.ar, sc.models, tmp_path / "walk.glb", walks=walks)
+    p = sc.ar.placements[0]
+    for t in (0.4, 1.9):
+        r = subprocess.run([node, str(REPO / "scripts" / "pose_glb_three.mjs"), str(path), WALK_ANIMATION, str(t), "0"],
+                           capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0, r.stderr
+        U = np.array(json.loads(r.stdout)["vertices"])
+        assert np.abs(U - placement_at(p, walks[0], t).world_vertices(sc.models[0].V)).max() < 1e-4
+
+
+def test_walk_errors(walking):
+    sc, walks = walking
+    with pytest.raises(PhotoARError, match="no placed model 7"):
+        glb_bytes(sc.ar, sc.models, {7: walks[0]})
+    with pytest.raises(PhotoARError, match="no path keys"):
+        glb_bytes(sc.ar, sc.models, {0: Clip(name="empty")})
 
 
 def test_png_of_the_view(placed, tmp_path):
@@ -68,12 +124,35 @@ def test_model_viewer_page_is_self_contained(placed, tmp_path):
     assert "http://" not in text.replace("http.server", "") and "https://" not in text
     for f in ("scene.glb", "model-viewer.min.js", "poster.png"):
         assert (tmp_path / "site" / f).is_file()
+    assert "autoplay" not in text
+
+
+def test_the_page_plays_the_walk(walking, tmp_path):
+    sc, walks = walking
+    js = tmp_path / "model-viewer.min.js"
+    js.write_text("/* stand-in for the bundle */")
+    text = export_model_viewer(sc.ar, sc.models, tmp_path / "site", model_viewer_js=js, walks=walks).read_text()
+    assert f'autoplay animation-name="{WALK_ANIMATION}"' in text
+    assert read_glb(tmp_path / "site" / "scene.glb")["gltf"].animations[0].name == WALK_ANIMATION
+
+
+def test_the_npm_bundle_is_found_and_copied(placed, tmp_path, monkeypatch):
+    """The pinned npm package (package.json, ``npm ci``) is where the export looks for it."""
+    if not (REPO / "node_modules" / "@google" / "model-viewer").is_dir():
+        pytest.fail("the npm package @google/model-viewer is missing: run `make install` (npm ci)")
+    monkeypatch.delenv("MODEL_VIEWER_JS", raising=False)
+    monkeypatch.chdir(tmp_path)
+    found = ar_export.find_model_viewer_js()
+    assert found is not None and found.samefile(REPO / ar_export._MV_REL)
+    export_model_viewer(placed.ar, placed.models, tmp_path / "site")
+    assert (tmp_path / "site" / "model-viewer.min.js").read_bytes() == found.read_bytes()
 
 
 def test_errors(placed, tmp_path, monkeypatch):
     monkeypatch.delenv("MODEL_VIEWER_JS", raising=False)
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("HOME", str(tmp_path))
+    monkeypatch.setattr(ar_export, "_CHECKOUT", tmp_path)
     with pytest.raises(PhotoARError, match="model-viewer"):
         export_model_viewer(placed.ar, placed.models, tmp_path / "site")
     placed.ar.placements = []
