@@ -7,9 +7,15 @@ photo is darkened under each model by a soft contact shadow, and, where the phot
 the depth-only mesh of :func:`creator_nb.algorithms.occluder.depth_mesh` hides the parts of the
 models behind real objects (CREATOR, Fig. 9 bottom).
 
-Limits: the renderer's camera has a centred principal point and square pixels, as three.js
-r97's; photos whose intrinsics differ by more than half a pixel are refused with a hint (crop
-or resample them), rather than drawn misaligned.
+The renderer's camera, like three.js r97's, has a centred principal point and square pixels. A
+photo whose principal point is off its centre or whose pixels are not square (``fx != fy``) is
+drawn exactly all the same: the geometry handed to the renderer is first mapped, in the camera
+frame, by the linear map :func:`image_shear` (``x' = (fx/fy) x + (ox/fy) d``, ``y' = y - (oy/fy) d``
+with ``d = -z`` the depth and ``o`` the principal point's offset from the centre), under which the
+centred camera of focal ``fy`` puts every point on the pixel the photo's intrinsics give it. Depths
+are unchanged, so the z-buffer, the near/far clipping and the perspective-correct texture
+interpolation are those of the true projection; only the shading normals come from the mapped
+mesh (a change of the order of the offset over the focal length).
 """
 from __future__ import annotations
 
@@ -21,7 +27,7 @@ from .algorithms import camera as cam
 from .algorithms.occluder import depth_mesh, shadow_factor
 from .errors import PhotoARError
 
-__all__ = ["photo_camera", "instance_models", "compose", "plane_overlay", "SHADOW_STRENGTH"]
+__all__ = ["photo_camera", "image_shear", "to_render", "instance_models", "compose", "plane_overlay", "SHADOW_STRENGTH"]
 
 #: Darkening at the centre of a contact shadow.
 SHADOW_STRENGTH = 0.55
@@ -30,20 +36,46 @@ SHADOW_SPREAD = 1.6
 
 
 def photo_camera(plane):
-    """The :class:`creator_nb.view_setup.Camera` of an :class:`~creator_nb.placement.ARPlane`'s photo."""
+    """The :class:`creator_nb.view_setup.Camera` of an :class:`~creator_nb.placement.ARPlane`'s photo:
+    its pose, and a centred principal point with square pixels of focal ``fy`` (vertical field of
+    view ``2 atan(H / (2 fy))``). Geometry drawn with it goes through :func:`to_render` first."""
     from .view_setup import Camera
 
     w, h = plane.size
     c = cam.three_camera(plane.K, w, h)
-    if not c["exact"] or abs(plane.K[0, 0] - plane.K[1, 1]) > 1e-6 * plane.K[0, 0]:
-        raise PhotoARError(
-            f"The photo's principal point is {np.round(c['offset_px'], 1).tolist()} px off its centre "
-            "(or its pixels are not square); pictures would be misaligned.",
-            hint="Crop the photo so that the principal point is at its centre.")
     T = plane.camera_pose
     pos = T[:3, 3]
     return Camera(position=tuple(pos), target=tuple(pos - T[:3, 2]), up=tuple(T[:3, 1]),
                   fov=c["fov"], near=0.01, far=1000.0)
+
+
+def image_shear(K, width, height) -> np.ndarray:
+    """The linear map ``(3, 3)`` of the camera frame (OpenGL: x right, y up, looking down -z)
+    under which a centred, square-pixel camera of focal ``K[1, 1]`` projects every point where
+    intrinsics ``K`` project the original one (identity for a centred ``K`` with ``fx = fy``).
+
+    With ``o = (cx - (W-1)/2, cy - (H-1)/2)`` and depth ``d = -z``: ``x' = (fx/fy) x + (ox/fy) d``,
+    ``y' = y - (oy/fy) d``, ``z' = z``.
+    """
+    K = cam.check_intrinsics(K)
+    fx, fy = K[0, 0], K[1, 1]
+    ox, oy = K[0, 2] - (width - 1) / 2.0, K[1, 2] - (height - 1) / 2.0
+    return np.array([[fx / fy, 0.0, -ox / fy],
+                     [0.0, 1.0, oy / fy],
+                     [0.0, 0.0, 1.0]])
+
+
+def to_render(plane, Xw) -> np.ndarray:
+    """World points ``(n, 3)`` as handed to the renderer for the photo of ``plane`` (mapped by
+    :func:`image_shear` in the camera frame; unchanged for a centred, square-pixel photo)."""
+    w, h = plane.size
+    S = image_shear(plane.K, w, h)
+    Xw = np.asarray(Xw, float).reshape(-1, 3)
+    if np.allclose(S, np.eye(3), rtol=0, atol=1e-12):
+        return Xw
+    T = plane.camera_pose
+    A = T[:3, :3] @ S @ T[:3, :3].T  # the same map, in the world: about the camera's centre
+    return (Xw - T[:3, 3]) @ A.T + T[:3, 3]
 
 
 def instance_models(ar, models):
@@ -151,7 +183,8 @@ def compose(ar, models, *, occlusion=True, shadows=True, grid=False, supersample
         light = np.ones((h, w))
         light[ok] = shadow_factor(X[ok][:, [0, 2]], centres, radii, strength=SHADOW_STRENGTH, softness=0.5)
         img = img * light[..., None]
-    rgba = render_models(inst, width=w, height=h, camera=camera, background=None, supersample=supersample).astype(np.float64) / 255.0
+    drawn = [SimpleNamespace(**{**vars(m), "V": to_render(plane, m.V)}) for m in inst]
+    rgba = render_models(drawn, width=w, height=h, camera=camera, background=None, supersample=supersample).astype(np.float64) / 255.0
     alpha = rgba[..., 3]
     if occlusion and plane.depth is not None and alpha.any():
         # depth-only mesh near the models' pixels, in the world, drawn black; the models white
@@ -164,10 +197,10 @@ def compose(ar, models, *, occlusion=True, shadows=True, grid=False, supersample
         if len(Fo):
             if occluder_margin:
                 Vc = Vc * (1 + occluder_margin / np.maximum(np.linalg.norm(Vc, axis=1, keepdims=True), 1e-9))
-            Vw = Vc @ plane.camera_pose[:3, :3].T + plane.camera_pose[:3, 3]
+            Vw = to_render(plane, Vc @ plane.camera_pose[:3, :3].T + plane.camera_pose[:3, 3])
             occ = SimpleNamespace(V=Vw, F=Fo, UV=None, texture=None, meta={})
             colors = [np.ones((len(m.V), 3)) for m in inst] + [np.zeros((len(Vw), 3))]
-            vis = render_models(inst + [occ], width=w, height=h, camera=camera, background=None,
+            vis = render_models(drawn + [occ], width=w, height=h, camera=camera, background=None,
                                 supersample=supersample, lights=AMBIENT_ONLY, vertex_colors=colors,
                                 cull=False).astype(np.float64) / 255.0
             alpha = alpha * vis[..., 0]

@@ -111,3 +111,94 @@ def test_plane_overlay_draws_the_grid_on_the_floor_only():
     wall = ar.plane.depth < 0.97 * room()  # a wall is where the floor would be farther
     assert wall[:10].all() and changed[wall].sum() == 0  # no grid on the wall
     assert changed[~wall].mean() > 0.3
+
+
+# --- photos whose principal point is off centre or whose pixels are not square ----------------
+def _plane_for(Kx, pose):
+    from creator_nb.algorithms.plane import PlaneFit
+
+    Ti = np.linalg.inv(pose)
+    corners = np.array([[-3, 0, -6], [3, 0, -6], [3, 0, -0.5], [-3, 0, -0.5]], float)
+    cc = (np.column_stack([corners, np.ones(4)]) @ Ti.T)[:, :3]
+    fit = PlaneFit(normal=Ti[:3, :3] @ [0, 1, 0], offset=float(pose[1, 3]), point=cc.mean(axis=0), corners=cc,
+                   area=39.0, source="clicks")
+    return ARPlane.from_fit(ARPhoto(rgb=np.full((H, W, 3), 90, np.uint8), K=Kx), fit)
+
+
+def _projected_mask(plane, Vw, F):
+    """Pixels (centres) inside the projection of the mesh's triangles, by the photo's intrinsics."""
+    from skimage.draw import polygon
+
+    uv, _ = plane.project(Vw)
+    mask = np.zeros((H, W), bool)
+    for f in F:
+        rr, cc = polygon(uv[f, 1], uv[f, 0], shape=mask.shape)
+        mask[rr, cc] = True
+    return mask
+
+
+def _drawn(img):
+    """Pixels more than half covered by the model (the photo is flat grey 90)."""
+    return np.abs(img.astype(int) - 90).max(axis=2) > 30
+
+
+def _iou(a, b):
+    return (a & b).sum() / max((a | b).sum(), 1)
+
+
+OFF_CENTRE = [cam.intrinsic_matrix(150.0, 150.0, (W - 1) / 2 + 17.0, (H - 1) / 2 + 11.5),
+              cam.intrinsic_matrix(170.0, 140.0, (W - 1) / 2 - 12.3, (H - 1) / 2 - 8.0),
+              cam.intrinsic_matrix(140.0, 165.0, (W - 1) / 2, (H - 1) / 2)]
+
+
+@pytest.mark.parametrize("Kx", OFF_CENTRE, ids=["shifted", "shifted-nonsquare", "nonsquare"])
+def test_off_centre_and_non_square_photos_are_drawn_where_the_mesh_projects(Kx):
+    pose = cam.look_at_pose([0, HEIGHT, 0], [0, HEIGHT - np.tan(np.radians(PITCH)), -1.0])
+    plane = _plane_for(Kx, pose)
+    plane.model_height = 0.5
+    ar = ARScene(plane=plane)
+    m = cube()
+    ar.click((70, 75), 0, m.V)
+    ar.update(0, m.V, yaw=0.6)
+    seen = _drawn(compose(ar, [m], shadows=False))
+    want = _projected_mask(plane, ar.placements[0].world_vertices(m.V), m.F)
+    assert want.sum() > 200
+    assert _iou(seen, want) > 0.9
+    ys, xs = np.nonzero(seen)
+    wy, wx = np.nonzero(want)
+    for a, b in ((xs.min(), wx.min()), (xs.max(), wx.max()), (ys.min(), wy.min()), (ys.max(), wy.max())):
+        assert abs(int(a) - int(b)) <= 1
+    # the centred camera alone (what the renderer's camera is) would miss by the offset: the test can fail
+    centred = _plane_for(cam.intrinsic_matrix(Kx[1, 1], Kx[1, 1], (W - 1) / 2, (H - 1) / 2), pose)
+    ny, nx = np.nonzero(_projected_mask(centred, ar.placements[0].world_vertices(m.V), m.F))
+    assert max(abs(int(nx.min()) - int(wx.min())), abs(int(nx.max()) - int(wx.max())),
+               abs(int(ny.min()) - int(wy.min())), abs(int(ny.max()) - int(wy.max()))) >= 3
+
+
+def test_occluders_of_an_off_centre_photo_hide_the_right_pixels():
+    Kx = OFF_CENTRE[1]
+    pose = cam.look_at_pose([0, HEIGHT, 0], [0, HEIGHT - np.tan(np.radians(PITCH)), -1.0])
+    plane = _plane_for(Kx, pose)
+    plane.model_height = 0.5
+    ar = ARScene(plane=plane)
+    m = cube()
+    ar.click((80, 80), 0, m.V)
+    Vw = ar.placements[0].world_vertices(m.V)
+    # a wall half way to the model, on its left half only (world x < the model's centre)
+    # (the world is the plane's frame: y up, the camera above the origin's plane)
+    T = plane.camera_pose
+    o = T[:3, 3]
+    n = (ar.placements[0].position - o) * [1, 0, 1]
+    n /= np.linalg.norm(n)
+    mid, side = (ar.placements[0].position + o) / 2, np.cross([0, 1, 0], n)
+    rays = cam.pixel_rays(Kx, W, H).reshape(-1, 3) @ T[:3, :3].T
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(rays[:, 1] < 0, -o[1] / rays[:, 1], np.inf)
+        tw = ((mid - o) @ n) / (rays @ n)
+    wall = (tw > 0) & (((o + tw[:, None] * rays) - mid) @ side < 0) & (tw < t)
+    depth = np.where(wall, tw, np.where(np.isfinite(t), t, 0)).reshape(H, W)
+    plane.depth = depth.astype(np.float32)
+    seen = _drawn(compose(ar, [m], shadows=False))
+    want = _projected_mask(plane, Vw, m.F) & ~wall.reshape(H, W)
+    assert want.sum() > 50 and (_projected_mask(plane, Vw, m.F) & wall.reshape(H, W)).sum() > 50
+    assert _iou(seen, want) > 0.85
