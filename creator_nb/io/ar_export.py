@@ -219,9 +219,10 @@ def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_v
         raise PhotoARError("model-viewer.min.js was not found, so the page could not work offline.",
                            hint="Run `npm install @google/model-viewer` here, or pass model_viewer_js= its path "
                                 "(node_modules/@google/model-viewer/dist/model-viewer.min.js).")
+    data = glb_bytes(ar, models, walks)  # refusals come before anything is written
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    export_glb(ar, models, folder / "scene.glb", walks)
+    (folder / "scene.glb").write_bytes(data)
     shutil.copyfile(js, folder / "model-viewer.min.js")
     poster_name = ""
     if poster and ar.plane is not None:

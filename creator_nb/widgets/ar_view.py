@@ -336,6 +336,25 @@ class ARView(W.VBox):
         self.status.value = f"Walking: {len(self.walks)} model(s) on their paths."
         return clip
 
+    def export_model_viewer(self, folder, **options):
+        """Write the placed models, with the walks playing now, as an AR GLB and an offline
+        model-viewer page (:func:`creator_nb.io.ar_export.export_model_viewer`); returns the page's
+        path, or None with the reason in the status line."""
+        from ..io.ar_export import export_model_viewer
+
+        try:
+            page = export_model_viewer(self._need_ar(), self.scene.models, folder, walks=dict(self.walks), **options)
+        except CreatorError as exc:
+            self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>"
+            return None
+        self.status.value = f"Exported {page.parent}: serve it over HTTP and open index.html."
+        return page
+
+    def _need_ar(self):
+        if self.ar is None:
+            raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
+        return self.ar
+
     def stop_walks(self):
         for a in self.actions.values():
             a.stop()

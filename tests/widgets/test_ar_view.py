@@ -191,3 +191,26 @@ def test_draw_a_path_and_walk_it_in_the_browser():
     assert np.allclose(np.asarray(pos_track.values[:3]), start, atol=1e-5)
     view.stop_walks()
     assert not view.walks and not view.actions
+
+
+def test_export_writes_the_walks_playing_in_the_view(tmp_path):
+    from creator_nb.io.ar_export import WALK_ANIMATION
+    from creator_nb.io.gltf import read_glb
+
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    js = tmp_path / "model-viewer.min.js"
+    js.write_text("/* stand-in for the bundle */")
+    assert view.export_model_viewer(tmp_path / "empty", model_viewer_js=js) is None
+    assert "No model is placed" in view.status.value and not (tmp_path / "empty").exists()  # said, not raised
+    view.handle_event({"type": "click", "pixel": (60, 200)})
+    view.handle_event({"type": "dblclick", "pixel": (200, 200)})
+    view.path_pixels = [(60, 200), (160, 190), (260, 200)]
+    view.ar.selected = 0
+    clip = view.start_walk(duration=2.0)
+    page = view.export_model_viewer(tmp_path / "site", model_viewer_js=js)
+    assert page is not None and "autoplay" in page.read_text()
+    doc = read_glb(tmp_path / "site" / "scene.glb")
+    chans = doc["animations"][WALK_ANIMATION]
+    assert {doc["gltf"].nodes[n].name for n, *_ in chans} == {"placement0"}  # only the walking one
+    assert all(np.allclose(times, clip.model_times, atol=1e-6) for _, _, times, _ in chans)
