@@ -27,6 +27,9 @@ __all__ = [
     "PhotoARError",
     "OptionError",
     "RenderError",
+    "MeshFileError",
+    "DeformationError",
+    "PlannerError",
     "RigError",
     "RigWarning",
     "AnimationError",
@@ -138,6 +141,18 @@ class RigError(CreatorError, TraitError):
 
 class RigWarning(UserWarning):
     """Rigging went ahead but something deserves a look (a joint outside the model, an unreached island)."""
+
+
+class MeshFileError(CreatorError):
+    """A mesh file cannot be read, or holds no usable triangle mesh (empty, a point cloud)."""
+
+
+class DeformationError(CreatorError):
+    """Handles or a mesh that an as-rigid-as-possible deformation cannot use."""
+
+
+class PlannerError(CreatorError):
+    """A prompt cannot be turned into an animation plan (unknown body part, a bad answer)."""
 
 
 class AnimationError(CreatorError):

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage as ndi
 from skimage.filters import threshold_local
-from skimage.morphology import closing, dilation, erosion, footprint_rectangle
+from skimage.morphology import closing, dilation, footprint_rectangle
 
 from .masks import SegmentationFailure, close, dilate, erode, fill_holes
 
@@ -43,7 +43,7 @@ def darkest_channel(rgb):
     if rgb.ndim != 3 or rgb.shape[2] < 3 or min(rgb.shape[:2]) < 8:
         raise SegmentationFailure(f"Segmentation needs an (H, W, 3) RGB picture, got shape {rgb.shape}.",
                                   hint="Load the picture with creator_nb.io.image.load_drawing first.")
-    return rgb[..., :3].min(axis=2)
+    return np.minimum(np.minimum(rgb[..., 0], rgb[..., 1]), rgb[..., 2])
 
 
 def blur_ratio(rgb):
@@ -141,7 +141,8 @@ def ink_map(rgb, *, block_size=None, contrast=None, smooth=1.0):
         noise = float(np.median(np.abs(np.diff(gs[::2], axis=1)))) * 1.4826 / np.sqrt(2)
         contrast = max(8.0, 4.0 * noise)
     mean = ndi.uniform_filter(gs, block_size, mode="nearest")
-    return gs <= mean - contrast, float(contrast)
+    # the smoothed map finds the lines; the pixel itself must be dark too (no halo from the smoothing)
+    return (gs <= mean - contrast) & (g <= mean - 0.5 * contrast), float(contrast)
 
 
 def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radius=1,
@@ -163,7 +164,8 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
         A drawing smaller than this fraction of the picture is not a drawing.
     keep_near, keep_fraction : float
         Besides the largest part, keep parts within ``keep_near`` x the picture height of it
-        and of at least ``keep_fraction`` of its area (a halo above a head, a detached hand).
+        and of at least ``keep_fraction`` of its area (a halo above a head, a detached hand),
+        unless they run off the picture (the table or the paper's edge).
 
     Returns
     -------
@@ -221,10 +223,14 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
     ok &= sizes >= keep_fraction * sizes[main]
     ok[0] = False
     ok[main] = True
-    mask = ok[lab]
     border = np.unique(np.concatenate([lab[0], lab[-1], lab[:, 0], lab[:, -1]]))
+    border = border[border > 0]
     if int(ok[border].sum()) >= 3:
         raise SegmentationFailure(
             f"{int(ok[border].sum())} separate patterns run off the picture's edges: this looks like a "
             "texture or a photo of something other than a drawing on paper.", hint=NOT_A_DRAWING)
+    # besides the main part, what runs off the picture is the table, the paper's edge or a shadow
+    ok[border] = False
+    ok[main] = True
+    mask = ok[lab]
     return mask, ink & mask
