@@ -27,6 +27,7 @@ from PIL import Image
 
 from ..errors import PhotoARError
 from ..placement import model_base
+from .atomic import write_atomic
 
 __all__ = ["export_png", "glb_bytes", "export_glb", "export_model_viewer", "find_model_viewer_js", "WALK_ANIMATION"]
 
@@ -110,7 +111,7 @@ def glb_bytes(ar, models, walks=None) -> bytes:
             attrs = _mesh_attributes(b, V, F, m.UV)
             idx_dtype = np.uint16 if len(V) < 65535 else np.uint32
             prim = gl.Primitive(attributes=attrs, indices=b.accessor(F.astype(idx_dtype).reshape(-1), "SCALAR", _ELEMENT),
-                                   material=_material(b, m), mode=4)
+                                material=_material(b, m), mode=4)
             b.g.meshes.append(gl.Mesh(name=getattr(m, "name", "") or f"model{p.model}", primitives=[prim]))
             meshes[p.model] = len(b.g.meshes) - 1
         base = model_base(V) if p.base is None else np.asarray(p.base, float)
@@ -123,11 +124,10 @@ def glb_bytes(ar, models, walks=None) -> bytes:
             times, pos, rot = _walk_keys(walks[i])
             ti = b.accessor(times.astype(np.float32), "SCALAR", minmax=True)
             for path, values in (("translation", pos), ("rotation", rot)):
-                samplers.append(gl.AnimationSampler(input=ti, output=b.accessor(values.astype(np.float32),
-                                                                                   f"VEC{values.shape[1]}"),
-                                                       interpolation="LINEAR"))
+                out = b.accessor(values.astype(np.float32), f"VEC{values.shape[1]}")
+                samplers.append(gl.AnimationSampler(input=ti, output=out, interpolation="LINEAR"))
                 channels.append(gl.AnimationChannel(sampler=len(samplers) - 1,
-                                                       target=gl.AnimationChannelTarget(node=node, path=path)))
+                                                    target=gl.AnimationChannelTarget(node=node, path=path)))
     if channels:
         b.g.animations.append(gl.Animation(name=WALK_ANIMATION, samplers=samplers, channels=channels))
     return b.finish()
@@ -140,7 +140,7 @@ def _mesh_attributes(b, V, F, UV):
     from .gltf import _normals as normals
 
     attrs = gl.Attributes(POSITION=b.accessor(V.astype(np.float32), "VEC3", target, minmax=True),
-                             NORMAL=b.accessor(normals(V, F), "VEC3", target))
+                          NORMAL=b.accessor(normals(V, F), "VEC3", target))
     if UV is not None and len(UV) == len(V):
         uv = np.asarray(UV, float).copy()
         uv[:, 1] = 1.0 - uv[:, 1]
@@ -149,10 +149,8 @@ def _mesh_attributes(b, V, F, UV):
 
 
 def export_glb(ar, models, path, walks=None) -> Path:
-    """Write :func:`glb_bytes` to ``path``."""
-    path = Path(path)
-    path.write_bytes(glb_bytes(ar, models, walks))
-    return path
+    """Write :func:`glb_bytes` to ``path`` (atomically: a refused export leaves an old file as it was)."""
+    return write_atomic(path, glb_bytes(ar, models, walks), PhotoARError)
 
 
 def find_model_viewer_js(extra=()) -> Path | None:
@@ -222,7 +220,7 @@ def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_v
     data = glb_bytes(ar, models, walks)  # refusals come before anything is written
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    (folder / "scene.glb").write_bytes(data)
+    write_atomic(folder / "scene.glb", data, PhotoARError)
     shutil.copyfile(js, folder / "model-viewer.min.js")
     poster_name = ""
     if poster and ar.plane is not None:

@@ -8,7 +8,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pygltflib
 import pytest
 from PIL import Image
 
