@@ -28,6 +28,7 @@ import argparse
 import contextlib
 import os
 import platform
+import shutil
 import sys
 import tempfile
 import time
@@ -179,6 +180,7 @@ def bench(subdivisions, seconds, timeout):
             run.close()
             with contextlib.suppress(Exception):
                 context.close()
+            shutil.rmtree(site_root, ignore_errors=True)
     cols = ["vertices", "triangles", "mixer occluded", "mixer", "kernel sends/s", "kernel drawn", "model-viewer"]
     print(" | ".join(f"{c:>14}" for c in cols))
     for r in rows:
