@@ -631,6 +631,45 @@ def open_notebook(
     return NotebookRun(page=page, path=path, kernel_id=kernel_id, kernel=probe, errors=errors or PageErrors())
 
 
+@contextlib.contextmanager
+def notebook_session(
+    browser: Any,
+    server: LabServer,
+    path: str,
+    *,
+    visible: tuple[str, ...] = (".creator-viewport canvas",),
+    setup: str | None = None,
+    ready: str | None = None,
+    scroll_to: str | None = None,
+    width: int = 1600,
+    height: int = 1100,
+    timeout: float = 150,
+) -> Iterator[NotebookRun]:
+    """A fresh page with ``path`` opened and run, closed again whatever happens.
+
+    Waits for each selector in ``visible``; then runs ``setup`` in the kernel, waits
+    until the kernel expression ``ready`` is true, and scrolls ``scroll_to`` into view.
+    """
+    context, page, errors = new_page(browser, width=width, height=height)
+    run = None
+    try:
+        run = open_notebook(page, server, path, errors, timeout=timeout)
+        for sel in visible:
+            page.wait_for_selector(sel, state="visible", timeout=60_000)
+        if setup:
+            run.kernel.run(setup)
+        if ready:
+            wait_until(lambda: run.kernel.eval(ready), 60, 0.2, f"the kernel to see {ready}")
+        if scroll_to:
+            page.locator(scroll_to).first.scroll_into_view_if_needed()
+        yield run
+    finally:
+        if run is not None:
+            run.close()
+        with contextlib.suppress(Exception):
+            context.close()
+
+
 # --------------------------------------------------------------------------- drawing
 
 

@@ -8,7 +8,6 @@ the drawn mesh's pixels.
 """
 from __future__ import annotations
 
-import contextlib
 import time
 from pathlib import Path
 from typing import Any, Iterator
@@ -16,7 +15,13 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, changed_fraction, new_page, open_notebook, screenshot, wait_until
+from .conftest import (
+    NotebookRun,
+    changed_fraction,
+    notebook_session,
+    screenshot,
+    wait_until,
+)
 
 pytestmark = pytest.mark.e2e
 
@@ -44,20 +49,9 @@ def _ndc(p):
 
 @pytest.fixture(scope="module")
 def anima_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    context, page, errors = new_page(browser)
-    run = None
-    try:
-        run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
-        page.wait_for_selector(".creator-viewport canvas", state="visible", timeout=60_000)
-        run.kernel.run(SETUP)
-        wait_until(lambda: run.kernel.eval("len(_panel.drag.handles) == 6"), 30, 0.2, "the handle markers")
-        page.locator(".creator-viewport canvas").first.scroll_into_view_if_needed()
+    with notebook_session(browser, lab_server, NOTEBOOK, setup=SETUP, ready="len(_panel.drag.handles) == 6",
+                          scroll_to=".creator-viewport canvas") as run:
         yield run
-    finally:
-        if run is not None:
-            run.close()
-        with contextlib.suppress(Exception):
-            context.close()
 
 
 def _page_xy(box: dict, ndc) -> tuple[float, float]:

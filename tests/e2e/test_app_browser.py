@@ -12,7 +12,6 @@ folder is printed with ``-s``.
 
 from __future__ import annotations
 
-import contextlib
 import html
 from pathlib import Path
 from typing import Any, Iterator
@@ -24,8 +23,7 @@ from .conftest import (
     NotebookRun,
     changed_fraction,
     draw_stroke,
-    new_page,
-    open_notebook,
+    notebook_session,
     screenshot,
     shape_points,
     wait_until,
@@ -62,19 +60,10 @@ def clear_scene(run: NotebookRun) -> None:
 def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
     """``notebooks/app.ipynb`` opened in a page and run; widgets rendered."""
     assert (lab_server.root_dir / NOTEBOOK).exists(), f"{NOTEBOOK} missing from {lab_server.root_dir}"
-    context, page, errors = new_page(browser)
-    run = None
-    try:
-        run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
-        for sel in (".creator-sketch", ".creator-viewport", ".creator-make3d", ".creator-clear"):
-            page.wait_for_selector(sel, state="visible", timeout=60_000)
-        page.locator(".creator-sketch").first.scroll_into_view_if_needed()
+    with notebook_session(browser, lab_server, NOTEBOOK,
+                          visible=(".creator-sketch", ".creator-viewport", ".creator-make3d", ".creator-clear"),
+                          scroll_to=".creator-sketch") as run:
         yield run
-    finally:
-        if run is not None:
-            run.close()
-        with contextlib.suppress(Exception):
-            context.close()
 
 
 @pytest.fixture(autouse=True)

@@ -22,7 +22,15 @@ import numpy as np
 import pytest
 import requests
 
-from .conftest import NOTEBOOKS_DIR, REPO_ROOT, NotebookRun, draw_stroke, new_page, open_notebook, wait_until
+from .conftest import (
+    NOTEBOOKS_DIR,
+    REPO_ROOT,
+    NotebookRun,
+    draw_stroke,
+    new_page,
+    notebook_session,
+    wait_until,
+)
 
 pytestmark = pytest.mark.e2e
 
@@ -77,18 +85,9 @@ def open_file_browser(page: Any) -> None:
 
 @pytest.fixture(scope="module")
 def lab_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    context, page, errors = new_page(browser, width=1400, height=900)
-    run = None
-    try:
-        run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
-        page.wait_for_selector(".creator-viewport canvas", state="visible", timeout=60_000)
-        open_file_browser(page)
+    with notebook_session(browser, lab_server, NOTEBOOK, width=1400, height=900) as run:
+        open_file_browser(run.page)
         yield run
-    finally:
-        if run is not None:
-            run.close()
-        with contextlib.suppress(Exception):
-            context.close()
 
 
 @pytest.mark.parametrize("width", [1400, 1024])

@@ -7,14 +7,13 @@ the model shows again when occlusion is turned off. Uses ``notebooks/ar_view.ipy
 """
 from __future__ import annotations
 
-import contextlib
 from pathlib import Path
 from typing import Any, Iterator
 
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, new_page, open_notebook, screenshot, wait_until
+from .conftest import NotebookRun, notebook_session, screenshot, wait_until
 
 pytestmark = pytest.mark.e2e
 
@@ -24,18 +23,8 @@ CANVAS = ".creator-ar-view canvas"
 
 @pytest.fixture(scope="module")
 def ar_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    context, page, errors = new_page(browser)
-    run = None
-    try:
-        run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
-        page.wait_for_selector(CANVAS, state="visible", timeout=60_000)
-        page.locator(CANVAS).first.scroll_into_view_if_needed()
+    with notebook_session(browser, lab_server, NOTEBOOK, visible=(CANVAS,), scroll_to=CANVAS) as run:
         yield run
-    finally:
-        if run is not None:
-            run.close()
-        with contextlib.suppress(Exception):
-            context.close()
 
 
 def red_mask(img: np.ndarray) -> np.ndarray:

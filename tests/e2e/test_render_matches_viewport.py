@@ -9,7 +9,6 @@ lights per pixel and supersamples, so pixels differ slightly, most along the out
 
 from __future__ import annotations
 
-import contextlib
 from pathlib import Path
 from typing import Any, Iterator
 
@@ -18,7 +17,7 @@ import pytest
 from PIL import Image
 from scipy.ndimage import binary_dilation, binary_erosion
 
-from .conftest import NotebookRun, new_page, open_notebook, wait_until
+from .conftest import NotebookRun, notebook_session
 
 pytestmark = pytest.mark.e2e
 
@@ -28,18 +27,8 @@ BACKGROUND = np.array([246, 245, 239])
 
 @pytest.fixture(scope="module")
 def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    context, page, errors = new_page(browser, width=1600, height=1100)
-    run = None
-    try:
-        run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
-        page.wait_for_selector(".creator-viewport canvas", state="visible", timeout=60_000)
-        wait_until(lambda: run.kernel.eval("len(app.scene.models)") == 1, 60, 0.3, "the bear's model")
+    with notebook_session(browser, lab_server, NOTEBOOK, ready="len(app.scene.models) == 1") as run:
         yield run
-    finally:
-        if run is not None:
-            run.close()
-        with contextlib.suppress(Exception):
-            context.close()
 
 
 @pytest.mark.parametrize("shading", ["lambert", "toon"])

@@ -7,14 +7,19 @@ bone quaternions that come back move the drawn mesh; undo moves it back.
 """
 from __future__ import annotations
 
-import contextlib
 import time
 from pathlib import Path
 from typing import Any, Iterator
 
 import pytest
 
-from .conftest import NotebookRun, changed_fraction, new_page, open_notebook, screenshot, wait_until
+from .conftest import (
+    NotebookRun,
+    changed_fraction,
+    notebook_session,
+    screenshot,
+    wait_until,
+)
 
 pytestmark = pytest.mark.e2e
 
@@ -52,21 +57,10 @@ def _joint_ndc(j):
 @pytest.fixture(scope="module")
 def rig_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
     """The app notebook run in a page, its model rigged from the kernel."""
-    context, page, errors = new_page(browser)
-    run = None
-    try:
-        run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
-        page.wait_for_selector(".creator-viewport canvas", state="visible", timeout=60_000)
-        run.kernel.run(RIG_SETUP)
-        wait_until(lambda: run.kernel.eval("type(app.viewport.mesh_of(_m)).__name__ == 'SkinnedMesh'"),
-                   30, 0.2, "the skinned mesh")
-        page.locator(".creator-viewport canvas").first.scroll_into_view_if_needed()
+    with notebook_session(browser, lab_server, NOTEBOOK, setup=RIG_SETUP,
+                          ready="type(app.viewport.mesh_of(_m)).__name__ == 'SkinnedMesh'",
+                          scroll_to=".creator-viewport canvas") as run:
         yield run
-    finally:
-        if run is not None:
-            run.close()
-        with contextlib.suppress(Exception):
-            context.close()
 
 
 def _page_xy(box: dict, ndc) -> tuple[float, float]:

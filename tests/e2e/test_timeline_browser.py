@@ -6,7 +6,6 @@ while the viewport's pixels keep changing); pausing and scrubbing reach the brow
 """
 from __future__ import annotations
 
-import contextlib
 import time
 from pathlib import Path
 from typing import Any, Iterator
@@ -14,7 +13,13 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, changed_fraction, new_page, open_notebook, screenshot, wait_until
+from .conftest import (
+    NotebookRun,
+    changed_fraction,
+    notebook_session,
+    screenshot,
+    wait_until,
+)
 
 pytestmark = pytest.mark.e2e
 
@@ -36,21 +41,10 @@ app.scene.clips = [_clip]
 @pytest.fixture(scope="module")
 def anim_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
     """The app notebook run in a page, with a rigged figure and a run clip on its timeline."""
-    context, page, errors = new_page(browser)
-    run = None
-    try:
-        run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
-        page.wait_for_selector(".creator-viewport canvas", state="visible", timeout=60_000)
-        run.kernel.run(SETUP)
-        wait_until(lambda: run.kernel.eval("type(app.viewport.mesh_of(_m)).__name__ == 'SkinnedMesh'"),
-                   30, 0.2, "the skinned mesh")
-        page.locator(".creator-timeline-play").first.scroll_into_view_if_needed()
+    with notebook_session(browser, lab_server, NOTEBOOK, setup=SETUP,
+                          ready="type(app.viewport.mesh_of(_m)).__name__ == 'SkinnedMesh'",
+                          scroll_to=".creator-timeline-play") as run:
         yield run
-    finally:
-        if run is not None:
-            run.close()
-        with contextlib.suppress(Exception):
-            context.close()
 
 
 def test_play_runs_in_the_browser_while_the_kernel_sleeps(anim_run: NotebookRun, screenshot_dir: Path) -> None:

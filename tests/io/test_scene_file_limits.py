@@ -10,7 +10,6 @@ import pytest
 import traitlets
 from PIL import Image
 
-import creator_nb
 from creator_nb.errors import SceneFileError
 from creator_nb.io import scene_file
 from creator_nb.scene import Model, Scene

@@ -2,7 +2,6 @@
 import datetime
 import io
 
-import numpy as np
 from PIL import Image
 
 from creator_nb.drawing import synthetic_drawing
