@@ -17,31 +17,25 @@ from .scene import Model, Scene, Stroke
 
 __version__ = "0.1.0"
 
-__all__ = ["CreatorError", "DrawingResult", "Frame", "Model", "Scene", "Stroke", "from_drawing",
-           "from_strokes", "load_mesh", "repair_mesh", "merge_regions", "model_from_loops", "__version__"]
-__all__ += ["human_skeleton"]
+#: Names imported on first use (the photo pipeline, mesh import, animation), so that
+#: ``import creator_nb`` stays quick: name -> (module, attribute).
+_LAZY = {
+    "from_drawing": (".drawing", "from_drawing"), "merge_regions": (".drawing", "merge"),
+    "DrawingResult": (".drawing", "DrawingResult"),
+    "load_mesh": (".io.meshes", "load_mesh"), "repair_mesh": (".io.meshes", "repair_mesh"),
+    "read_bvh": (".io.bvh", "read_bvh"), "Motion": (".motion", "Motion"),
+    "Clip": (".animation", "Clip"), "retarget": (".retarget", "retarget"),
+    "builtin_motion": (".motions", "builtin_motion"),
+    "animate_drawing": (".animate", "animate_drawing"), "export_glb": (".io.gltf", "export_glb"),
+}
+
+__all__ = ["CreatorError", "Frame", "Model", "Scene", "Stroke", "from_strokes", "human_skeleton",
+           "model_from_loops", "__version__", *_LAZY]
 
 
 def __getattr__(name):
-    # mesh import (ANIMA) is imported on first use
-    if name in ("load_mesh", "repair_mesh"):
-        from .io import meshes
-        return getattr(meshes, name)
-    # the photo pipeline (MagicToon) is imported on first use
-    if name in ("from_drawing", "merge_regions", "DrawingResult"):
-        from . import drawing
-        return {"from_drawing": drawing.from_drawing, "merge_regions": drawing.merge,
-                "DrawingResult": drawing.DrawingResult}[name]
-    if name in _ANIMATION:
+    if name in _LAZY:
         import importlib
-        module, attr = _ANIMATION[name]
+        module, attr = _LAZY[name]
         return getattr(importlib.import_module(module, __name__), attr)
     raise AttributeError(f"module 'creator_nb' has no attribute {name!r}")
-
-
-# animation (motions, BVH, clips, export) is imported on first use
-_ANIMATION = {"read_bvh": (".io.bvh", "read_bvh"), "Motion": (".motion", "Motion"),
-              "Clip": (".animation", "Clip"), "retarget": (".retarget", "retarget"),
-              "builtin_motion": (".motions", "builtin_motion"),
-              "animate_drawing": (".animate", "animate_drawing"), "export_glb": (".io.gltf", "export_glb")}
-__all__ += list(_ANIMATION)
