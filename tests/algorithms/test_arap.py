@@ -224,3 +224,77 @@ def test_clamped_weights_keep_the_rest_shape_of_an_obtuse_mesh():
     np.testing.assert_allclose(arap.solve(clamped, V[b], initial=V), V, atol=1e-12)
     with pytest.raises(DeformationError, match="weights"):
         arap.precompute(V, F, b, weights="uniform")
+
+
+def _cylinder():
+    """A closed cylinder along z, 3 units long, bent by its ends: a procedural test mesh."""
+    m = trimesh.creation.cylinder(radius=0.3, height=3.0, sections=24)
+    m = m.subdivide_to_size(0.2)
+    return np.asarray(m.vertices, dtype=np.float64), np.asarray(m.faces, dtype=np.int64)
+
+
+def _first_within(E, E_star, gap=1e-3):
+    hit = np.flatnonzero(np.asarray(E) - E_star <= gap * abs(E_star))
+    return int(hit[0]) if len(hit) else None
+
+
+@pytest.mark.parametrize("mesh", ["bar", "cylinder"])
+def test_anderson_monotone_exact_same_minimum_fewer_iterations(bar_mesh, mesh):
+    if mesh == "bar":
+        V, F = bar_mesh
+        b, bc = _bend(V, F)
+    else:
+        V, F = _cylinder()
+        z = V[:, 2]
+        lo, hi = np.flatnonzero(z < z.min() + 0.05), np.flatnonzero(z > z.max() - 0.05)
+        b = np.concatenate([lo, hi])
+        R = Rotation.from_rotvec([1.2, 0.0, 0.0]).as_matrix()
+        bc = V[b].copy()
+        bc[len(lo):] = (V[hi] - [0, 0, 1.5]) @ R.T + [0, -1.2, 0.6]   # the top bent over by ~70 degrees
+    data = arap.precompute(V, F, b)
+    _, plain = arap.solve(data, bc, tol=-1.0, max_iter=800, accelerate=None, return_info=True)
+    E_star = plain.energies[-1]
+    U, acc = arap.solve(data, bc, tol=1e-10, max_iter=400, return_info=True)
+    E = np.asarray(acc.energies)
+    assert np.array_equal(U[b], bc)                                  # handles met exactly
+    assert np.all(np.diff(E) <= 1e-12 * data.rest)                   # accepted iterates never rise
+    assert np.isclose(arap.energy(data, U), E[-1])
+    assert abs(E[-1] - E_star) <= 1e-4 * abs(E_star)                 # the plain method's minimum
+    k_plain, k_acc = _first_within(plain.energies, E_star), _first_within(E, E_star)
+    assert k_plain is not None and k_acc is not None
+    assert k_acc < 0.6 * k_plain, (k_acc, k_plain)
+
+
+def test_anderson_warm_started_drag(bar_mesh):
+    # a short drag, each frame warm started from the last: acceleration never costs iterations overall
+    V, F = bar_mesh
+    b, bc = _bend(V, F)
+    data = arap.precompute(V, F, b)
+    counts = {}
+    for acc in arap.ACCELERATIONS:
+        U, total = V, 0
+        for s in np.linspace(0.2, 1.0, 5):
+            bcs = V[b] + s * (bc - V[b])
+            U, info = arap.solve(data, bcs, initial=U, tol=1e-4, max_iter=500, accelerate=acc, return_info=True)
+            assert np.array_equal(U[b], bcs) and np.all(np.diff(info.energies) <= 1e-12 * data.rest)
+            total += info.iterations
+        counts[acc] = total
+    assert counts["anderson"] < counts[None]
+
+
+def test_anderson_keeps_rigid_motions_and_rejects_bad_options(bar_mesh):
+    V, F = bar_mesh
+    left, right = ends(V)
+    b = np.concatenate([left, right])
+    data = arap.precompute(V, F, b)
+    R = Rotation.from_rotvec([0.3, 0.2, -0.5]).as_matrix()
+    target = V @ R.T + [1.0, 0.0, 2.0]
+    # started from the rest shape (the handles' rigid fit is skipped with an initial guess)
+    U = arap.solve(data, target[b], initial=V, tol=1e-12, max_iter=400)
+    assert abs(arap.energy(data, U)) < 1e-9 * data.rest
+    np.testing.assert_allclose(U, target, atol=1e-4)
+    _, bc = _bend(V, F)
+    with pytest.raises(DeformationError, match="acceleration"):
+        arap.solve(data, bc, accelerate="nesterov")
+    with pytest.raises(DeformationError, match="window"):
+        arap.solve(data, bc, window=0)
