@@ -479,7 +479,10 @@ def solve(data: ArapData, bc, initial=None, *, mode: str = "iterative", tol: flo
     converged = False
     rejected = 0
     free = data.free
-    dG, dF = [], []                            # Anderson history: differences of images and residuals
+    m = int(window)
+    dG = np.empty((m, 3 * len(free))) if accelerate == "anderson" else None   # Anderson history (rows):
+    dF = np.empty_like(dG) if dG is not None else None                    # differences of images, residuals
+    kept, slot = 0, 0
     g_prev = f_prev = None
     R, S = rotations(data, U)
     E = _energy(data, U, R, S)
@@ -499,20 +502,21 @@ def solve(data: ArapData, bc, initial=None, *, mode: str = "iterative", tol: flo
             g = G[free].ravel()
             f = g - U[free].ravel()
             if g_prev is not None:
-                dG.append(g - g_prev)
-                dF.append(f - f_prev)
-                if len(dG) > window:
-                    del dG[0], dF[0]
+                np.subtract(g, g_prev, out=dG[slot])
+                np.subtract(f, f_prev, out=dF[slot])
+                slot, kept = (slot + 1) % m, min(kept + 1, m)
             g_prev, f_prev = g, f
-            if dG:
-                # theta = argmin |f - dF theta|; x = g - dG theta (Peng et al. eq. 4, in difference form)
-                Fm = np.column_stack(dF)
-                scale = np.linalg.norm(Fm, axis=0)
+            if kept:
+                # theta = argmin |f - dF theta| by its (kept x kept) normal equations, columns scaled
+                # to unit length; x = g - dG theta (Peng et al., the difference form of Anderson's update)
+                Fk = dF[:kept]
+                gram = Fk @ Fk.T
+                scale = np.sqrt(np.diag(gram))
                 scale[scale == 0] = 1.0
-                theta = np.linalg.lstsq(Fm / scale, f, rcond=None)[0] / scale
+                theta = np.linalg.lstsq(gram / np.outer(scale, scale), (Fk @ f) / scale, rcond=1e-10)[0] / scale
                 if np.all(np.isfinite(theta)):
                     Ua = G.copy()
-                    Ua[free] = (g - np.column_stack(dG) @ theta).reshape(-1, 3)
+                    Ua[free] = (g - theta @ dG[:kept]).reshape(-1, 3)
                     Ra, Sa = rotations(data, Ua)
                     Ea = _energy(data, Ua, Ra, Sa)
                     if Ea < E:                    # the safeguard: accept only a lower energy
