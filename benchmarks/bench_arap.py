@@ -29,6 +29,8 @@ Run::
     python benchmarks/bench_arap.py                  # needs ../shared/data/meshes/armadillo.obj
     python benchmarks/bench_arap.py --frames 30 --sampled 3 --mesh path/to/mesh.obj
     python benchmarks/bench_arap.py --backend superlu --no-planner   # what a machine without scikit-sparse gets
+    python benchmarks/bench_arap.py --sampled 0 --no-planner         # per-frame figures only (about a minute)
+    python benchmarks/bench_arap.py --at 14 --no-planner             # E* on frame 14 only
 """
 from __future__ import annotations
 
@@ -80,7 +82,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--mesh", default=str(SHARED / "meshes" / "armadillo.obj"))
     ap.add_argument("--frames", type=int, default=30)
-    ap.add_argument("--sampled", type=int, default=3, help="frames on which E* is computed")
+    ap.add_argument("--sampled", type=int, default=3, help="how many frames (evenly spread) E* is computed on")
+    ap.add_argument("--at", type=int, nargs="*", help="the frames E* is computed on (instead of --sampled)")
     ap.add_argument("--weights", default="cotan", choices=arap.WEIGHTS,
                     help="spoke weights (cotan: the same energy libigl minimises)")
     ap.add_argument("--star-iter", type=int, default=300, help="iterations of the long solve giving E*")
@@ -131,6 +134,7 @@ def main(argv=None):
     print(f"\n2. {args.frames}-frame drag of the right hand (up {0.35:.2f} H, forward 0.10 H); every frame all solvers "
           "start from the previous frame's (Anderson) result")
     sampled = set(np.linspace(0, args.frames - 1, args.sampled).round().astype(int).tolist()) if args.sampled else set()
+    sampled = set(args.at) if args.at is not None else sampled
     U_prev = V.copy()
     rows = []
     for f in range(args.frames):
