@@ -409,7 +409,9 @@ def solve(data: ArapData, bc, initial=None, *, mode: str = "iterative", tol: flo
     bc : (k, 3) float64
         Handle positions, in the order of ``data.b``.
     initial : (n, 3) float64, optional
-        Warm start (e.g. the previous frame's ``U``). Without one the rest shape starts the
+        Warm start (e.g. the previous frame's ``U``); its rotations are those the local
+        step fits to it, so warm starting the positions warm starts the rotations too
+        (with the new handle positions already in place). Without one the rest shape starts the
         iterations (as in libigl), moved by the handles' best-fit rigid motion (Kabsch) when
         the handles move nearly as one body (residual below ``RIGID_START`` of their
         displacement), so a rigid motion of the handles gives the rigid result at once.
