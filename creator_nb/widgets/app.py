@@ -4,6 +4,7 @@ from __future__ import annotations
 import html
 import logging
 import os
+import re
 import tempfile
 import time
 
@@ -227,7 +228,7 @@ class CreatorApp(W.VBox):
 
     def _set_status(self, text: str, kind: str = "info") -> None:
         color = {"info": "#333", "ok": "#1b7f3b", "error": "#b00020", "warn": "#8a5a00"}[kind]
-        self._status_text = text.replace("<b>", "").replace("</b>", "")
+        self._status_text = html.unescape(re.sub(r"<[^>]*>", "", text))   # tags (and a download link's data) out
         self.status_line.value = f"<span style='color:{color}' data-kind='{kind}'>{text}</span>"
 
     def _on_progress(self, fraction: float, step: str) -> None:

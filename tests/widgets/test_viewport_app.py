@@ -200,3 +200,4 @@ def test_export_glb_writes_the_rig_and_clips_and_offers_a_download(tmp_path, mon
     assert [a.name for a in gltf.animations] == [clip.name]
     href = re.search(r"href='data:model/gltf-binary;base64,([^']+)'", app.status_line.value)
     assert href and base64.b64decode(href.group(1)) == out.read_bytes()
+    assert "base64" not in app.status and "Download it" in app.status   # the plain text has no file in it
