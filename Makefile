@@ -18,7 +18,7 @@ app: install-app
 
 ## The same app for a classroom, without code cells (Voila).
 voila: install-app
-	$(PYTHON) -m voila notebooks/app.ipynb --port=$(PORT) --Voila.ip=127.0.0.1 --no-browser
+	$(PYTHON) -m voila notebooks/classroom.ipynb --port=$(PORT) --Voila.ip=127.0.0.1 --no-browser
 
 ## Every test: unit, property, widget, notebooks (nbval) and the browser end-to-end tests.
 test: install

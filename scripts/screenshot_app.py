@@ -26,7 +26,7 @@ def main(out: Path) -> None:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    voila = subprocess.Popen([sys.executable, "-m", "voila", "app.ipynb", f"--port={port}",
+    voila = subprocess.Popen([sys.executable, "-m", "voila", "classroom.ipynb", f"--port={port}",
                               "--Voila.ip=127.0.0.1", "--no-browser"], cwd=REPO / "notebooks",
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:

@@ -35,6 +35,7 @@ from .conftest import (
 pytestmark = pytest.mark.e2e
 
 NOTEBOOK = "app.ipynb"
+VOILA_NOTEBOOK = "classroom.ipynb"   # what `make voila` serves
 TOL = 0.5   # px of rounding in bounding boxes
 
 _JS_BOXES = """
@@ -138,9 +139,9 @@ def voila_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     env = dict(os.environ, PYTHONPATH=path,
                MPLBACKEND="Agg", JUPYTER_RUNTIME_DIR=str(tmp_path_factory.mktemp("voila-runtime")))
     work = tmp_path_factory.mktemp("voila-root")
-    (work / NOTEBOOK).write_bytes((NOTEBOOKS_DIR / NOTEBOOK).read_bytes())
+    (work / VOILA_NOTEBOOK).write_bytes((NOTEBOOKS_DIR / VOILA_NOTEBOOK).read_bytes())
     log = open(work / "voila.log", "wb")  # noqa: SIM115 - closed below
-    proc = subprocess.Popen([sys.executable, "-m", "voila", NOTEBOOK, f"--port={port}", "--Voila.ip=127.0.0.1",
+    proc = subprocess.Popen([sys.executable, "-m", "voila", VOILA_NOTEBOOK, f"--port={port}", "--Voila.ip=127.0.0.1",
                              "--no-browser"], cwd=work, stdout=log, stderr=subprocess.STDOUT, env=env)
     def answering() -> bool:
         if proc.poll() is not None:
