@@ -49,7 +49,11 @@ def test_ransac_recovers_a_synthetic_floor_within_1_degree(pitch, roll, height, 
     fit = ransac_plane(cam.back_project(depth, K), up=up, seed=seed)
     assert angle_deg(fit.normal, n_true) < 1.0
     assert fit.offset == pytest.approx(height, rel=0.02)
-    assert fit.mask.shape == depth.shape and fit.area > 1.0
+    assert fit.mask.shape == depth.shape and fit.area > 0.5
+    # most of the floor the camera sees is found (a steep, low camera sees only about a square metre)
+    P_all = cam.back_project(depth, K)
+    on_floor = (depth > 0) & (np.abs(P_all @ n_true + height) < 0.03)
+    assert (fit.mask & on_floor).sum() >= 0.9 * on_floor.sum()
     # the inliers are on the plane, and the corners too
     P = cam.back_project(depth, K)[fit.mask]
     assert np.median(np.abs(fit.distance(P))) < 0.02
