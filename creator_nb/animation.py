@@ -19,6 +19,8 @@ cache.
 """
 from __future__ import annotations
 
+import uuid
+
 import numpy as np
 import traitlets
 from traitlets import Bool, Float, Int, List, Unicode
@@ -29,7 +31,20 @@ from .skeleton import Pose
 from .stored import Stored
 from .traits import Array
 
-__all__ = ["Clip", "CLIP_INTERPOLATIONS", "two_endpoint_clip", "path_clip"]
+__all__ = ["Clip", "CLIP_INTERPOLATIONS", "two_endpoint_clip", "path_clip", "model_uid"]
+
+
+def model_uid(model) -> str:
+    """The id a clip uses to find its model again: ``model.meta['uid']``, made on first use.
+
+    Names are not enough: Make 3D makes a new model with the old one's name,
+    and a clip made for the old model must not drive the new one. The id lives
+    in the model's stored ``meta``, so it survives a scene file.
+    """
+    uid = model.meta.get("uid")
+    if not uid:
+        uid = model.meta["uid"] = uuid.uuid4().hex   # in place: no redraw for a bookkeeping key
+    return uid
 
 #: Interpolations a clip offers for positions and scales (rotations use slerp,
 #: or a normalised Catmull-Rom on quaternions for ``catmull_rom``).
@@ -54,6 +69,8 @@ class Clip(Stored):
     name : str
     target : str
         Name of the model the clip animates.
+    target_uid : str
+        :func:`model_uid` of that model ('' in older files: then the name decides).
     joint_names : list of k str
         The skeleton's joint names the rotation columns follow.
     times : (m,) float64
@@ -82,6 +99,7 @@ class Clip(Stored):
 
     name = Unicode("clip").tag(stored=True)
     target = Unicode("").tag(stored=True)
+    target_uid = Unicode("").tag(stored=True)
     joint_names = List(Unicode()).tag(stored=True)
     times = Array(np.zeros(0), dtype=np.float64, shape=(None,)).tag(stored=True)
     rotations = Array(np.zeros((0, 0, 4)), dtype=np.float64, shape=(None, None, 4)).tag(stored=True)
@@ -104,6 +122,22 @@ class Clip(Stored):
         self._cache = {}
         super().__init__(**kwargs)
         self.observe(self._invalidate, names=list(self._KEY_TRAITS) + ["duration", "loop"])
+
+    # ------------------------------------------------------------------ target
+    def aim_at(self, model) -> "Clip":
+        """Make this clip animate ``model`` (by name and by :func:`model_uid`)."""
+        self.target, self.target_uid = model.name, model_uid(model)
+        return self
+
+    def drives(self, model) -> bool:
+        """Whether the clip's target is ``model`` (joint names are checked by the player).
+
+        A clip with an id drives only the model with that id, even when
+        another model has the same name; one without a target drives any model.
+        """
+        if self.target_uid:
+            return model.meta.get("uid") == self.target_uid
+        return not self.target or self.target == model.name
 
     # ------------------------------------------------------------------ checks
     def _check(self, **proposed):
@@ -526,6 +560,8 @@ def two_endpoint_clip(end_position=(1.0, 0.0, 0.0), end_rotation=(0, 0, 0, 1), e
             pivot = 0.5 * (V.min(axis=0) + V.max(axis=0))
     c = Clip(name=name, target=target, loop=loop, fps=fps, duration=float(duration),
              pivot=np.zeros(3) if pivot is None else np.asarray(pivot, float))
+    if model is not None and target == model.name:
+        c.target_uid = model_uid(model)
     c.set_transform_key(0.0, start_position, start_rotation, start_scale)
     c.set_transform_key(duration, end_position, end_rotation, end_scale, snap=False)
     return c

@@ -141,7 +141,7 @@ def _clips_for(model, clips):
     for c in clips:
         if not hasattr(c, "joint_names"):
             continue                      # a plain dict from an old file
-        if c.target and c.target != model.name:
+        if not c.drives(model):
             continue
         if c.n_keys and (skel is None or list(c.joint_names) != list(skel.names)):
             if c.target == model.name:

@@ -41,7 +41,7 @@ def _targets(scene, clip):
     models = list(getattr(scene, "models", [scene]))
     out = []
     for m in models:
-        if clip.target and clip.target != m.name:
+        if not clip.drives(m):
             continue
         out.append(m)
     return out

@@ -276,6 +276,7 @@ class AnimatePanel(W.VBox):
         pivot = np.array([c[0], float(points[:, 1].mean()), c[2]])
         clip = path_clip(points - pivot, duration=duration, base=base, smooth=4, target=m.name,
                          name=f"{m.name} along a path")
+        clip.aim_at(m)
         clip.pivot = pivot
         self._add_clip(clip)
         self._say(f"Path: {paths.arc_length(smooth)[-1]:.2f} units, {duration:.1f} s"

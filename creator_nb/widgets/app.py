@@ -372,13 +372,22 @@ class CreatorApp(W.VBox):
             self.make_button.disabled = False
             self.scene.busy = False
             self.progress.layout.visibility = "hidden"
+        # the clips made for the models replaced go with them (a name alone would let them drive the new one)
+        replaced = list(self.scene.models)
+        stale = [c for c in self.scene.clips
+                 if hasattr(c, "drives") and (c.target or c.target_uid) and any(c.drives(m) for m in replaced)]
         with self.scene.hold_trait_notifications():
             self.scene.set_models([model])
             self.scene.drawing = None   # the models come from the sketch now, not from a photo
+            if stale:
+                self.scene.clips = [c for c in self.scene.clips if not any(c is d for d in stale)]
         self.sketch.mark(None)
         ms = (time.perf_counter() - t0) * 1000
         warn = model.meta.get("warnings") or []
         note = f" Note: {html.escape('; '.join(warn))}." if warn else ""
+        if stale:
+            note += (f" Removed {len(stale)} animation clip(s) made for the previous model "
+                     f"({html.escape(', '.join(c.name for c in stale))}).")
         self._set_status(f"Made a model with {model.n_vertices:,} vertices and {model.n_faces:,} "
                          f"triangles in {ms:.0f} ms. Drag in the 3-D view to turn it.{note}",
                          "warn" if warn else "ok")

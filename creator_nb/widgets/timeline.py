@@ -139,7 +139,7 @@ class Timeline(W.VBox):
             return []
         out = []
         for m in self.scene.models:
-            if clip.target and clip.target != m.name:
+            if not clip.drives(m):
                 continue
             if clip.n_keys and (m.skeleton is None or list(m.skeleton.names) != list(clip.joint_names)):
                 continue
@@ -328,7 +328,7 @@ class Timeline(W.VBox):
             if m is None or m.skeleton is None:
                 raise AnimationError("There is no rigged model to key.", "Rig a model first.")
             clip = Clip(name=f"{m.name} keys", target=m.name, joint_names=list(m.skeleton.names),
-                        fps=self.scene.fps)
+                        fps=self.scene.fps).aim_at(m)
             self.scene.clips = list(self.scene.clips) + [clip]
             self._select_clip(len([c for c in self.scene.clips if isinstance(c, Clip)]) - 1)
         m = self._key_model()
