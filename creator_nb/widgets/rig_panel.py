@@ -231,11 +231,25 @@ class RigPanel(W.VBox):
 
     def _on_place_pick(self, change):
         pt = tuple(self.place_picker.point)
-        if pt == SENTINEL or self.place_picker.object is None:
+        if pt == SENTINEL:
             return
         if getattr(self.viewport, "mode", None) is not None and self.viewport.mode.value != "edit":
             return   # in orbit mode a click turns the view
+        if self.place_picker.object is None:   # the browser's picker hit nothing
+            self.on_missed_click()
+            self.place_picker.point = SENTINEL  # so the next miss is a change too
+            return
         self.on_model_click(pt)
+
+    def on_missed_click(self) -> None:
+        """A click in the 3-D view that missed the model while joints are being placed: say so."""
+        if self.method.value != "template" or self.next_joint is None or not self.placing.value \
+                or self.model is None:
+            return
+        has_photo = self.photo is not None and getattr(self.photo, "result", None) is not None
+        n = self.next_joint.replace("_", " ")
+        self._say(f"That click missed the model: click on the model itself where the {n} is"
+                  + (", or on the photo in the <b>From photo</b> tab." if has_photo else "."), "warn")
 
     def on_photo_click(self, x, y) -> None:
         """A press on the photo canvas at canvas pixel ``(x, y)``: place the next joint there."""

@@ -253,3 +253,13 @@ def test_an_island_no_bone_reaches_is_rigged_with_a_warning_in_the_status_line()
     assert panel.rig(), app.status
     assert panel.last_kind == "warn" and "island" in app.status.lower()
     assert app.scene.models[0].is_rigged
+
+
+def test_a_click_that_misses_the_model_says_so(app):
+    panel = app.rig_panel
+    app.viewport.mode.value = "edit"
+    for _ in range(2):   # as the browser sends a miss: the picker's defaults, no object
+        panel.place_picker.set_state({"point": [0.0, 0.0, 0.0], "object": None})
+        assert panel.placed == {}
+        assert "missed the model" in app.status and "head" in app.status
+        app._set_status("")   # a second miss says it again
