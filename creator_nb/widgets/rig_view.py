@@ -160,7 +160,10 @@ class RigView:
         self.redo_button.on_click(lambda _: self.redo())
         self.rest_button.on_click(lambda _: self.rest_pose())
         self.bar = W.HBox([self.display, self.undo_button, self.redo_button, self.rest_button,
-                           self.move_root, self.info], layout=W.Layout(flex_flow="row wrap", align_items="center"))
+                           self.move_root, self.info], layout=W.Layout(flex_flow="row wrap", align_items="center",
+                                                                       display="none"))   # until a model is rigged
+        self._shown_models = list(viewport.scene.models)
+        viewport.scene.observe(self._on_models, "models")
 
     # -- the contract for the animation helper ------------------------------------
     def wants(self, model: Model) -> bool:
@@ -268,6 +271,7 @@ class RigView:
         rig.controller.close()
         if self.selected and self.selected[0] == id(model):
             self.selected = None
+        self._show_buttons()
 
     def _watch_pose(self, rig: _Rig) -> None:
         """Follow in-place changes of the model's Pose object too (an animation may set its traits)."""
@@ -472,7 +476,15 @@ class RigView:
             m.set_pose(Pose.identity(m.skeleton))
             self._show_buttons()
 
+    def _on_models(self, change) -> None:
+        """A model the joint message may be about went (Make 3D, Open): the message goes too."""
+        new = list(change["new"])
+        if any(not any(m is n for n in new) for m in self._shown_models):
+            self.info.value = ""
+        self._shown_models = new
+
     def _show_buttons(self) -> None:
+        self.bar.layout.display = None if self._rigs else "none"   # the bar is for rigged models only
         m = self._target()
         self.undo_button.disabled = not (m is not None and m.can_undo_pose)
         self.redo_button.disabled = not (m is not None and m.can_redo_pose)

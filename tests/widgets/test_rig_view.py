@@ -218,3 +218,23 @@ def test_toon_shading_keeps_skinning(view):
     assert isinstance(mesh.material, p3.MeshToonMaterial) and mesh.material.skinning
     vp.toon.value = False
     assert isinstance(mesh.material, p3.MeshLambertMaterial) and mesh.material.skinning
+
+
+def test_the_rig_bar_shows_only_for_a_rigged_model_and_forgets_old_messages():
+    scene = Scene()
+    plain = scene.add_model(Model(name="tube"))
+    plain.set_geometry(*tube())
+    vp = Viewport(scene, width=200, height=200)
+    assert vp.rig.bar.layout.display == "none"          # nothing rigged yet: no pose buttons
+    rigged = rigged_tube()
+    scene.set_models([rigged])
+    assert vp.rig.bar.layout.display != "none"
+    ctl = vp.rig.controller_of(rigged)
+    X = joint_positions(rigged.skeleton, rigged.pose)
+    vp.mode.value = "edit"
+    ctl.handle({"type": "press", "object": ctl.handles[rigged.skeleton.root], "point": X[rigged.skeleton.root]})
+    assert "root" in vp.rig.info.value                   # the fixed-root message
+    scene.set_models([rigged_tube()])                    # Make 3D / Open replaces the model
+    assert vp.rig.info.value == "" and vp.rig.bar.layout.display != "none"
+    scene.set_models([])
+    assert vp.rig.bar.layout.display == "none"
