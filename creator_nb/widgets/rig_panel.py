@@ -343,7 +343,7 @@ class RigPanel(W.VBox):
             self._progress(None, "")
         self.markers.children = ()
         if self.method.value == "spheres":
-            self.linker.set_spheres(None)
+            self.linker.set_spheres(None, rigged=True)
         self._rigged_from = dict(self.placed)
         self._prompt()
         self.viewport.mode.value = "edit"

@@ -41,6 +41,7 @@ class SphereLinker(W.VBox):
     def __init__(self, viewport):
         self.viewport = viewport
         self.spheres = None          # the SphereMesh
+        self._rigged = False         # the spheres went because a skeleton was made from them
         self.chains: list[list[int]] = []
         self._new_chain = True
         self.meshes: list = []
@@ -59,9 +60,13 @@ class SphereLinker(W.VBox):
         self._show()
 
     # -- spheres ---------------------------------------------------------------------
-    def set_spheres(self, sphere_mesh) -> None:
-        """Show ``sphere_mesh``'s spheres (and forget the chains)."""
+    def set_spheres(self, sphere_mesh, rigged: bool = False) -> None:
+        """Show ``sphere_mesh``'s spheres (and forget the chains).
+
+        ``rigged``: the spheres go because the skeleton was made from their chains.
+        """
         self.spheres = sphere_mesh
+        self._rigged = bool(rigged) and sphere_mesh is None
         self.chains, self._new_chain = [], True
         self.meshes = []
         if sphere_mesh is not None:
@@ -157,8 +162,11 @@ class SphereLinker(W.VBox):
                 for a, b in zip(ch[:-1], ch[1:]):
                     rods.append(_rod(C[a], C[b], 0.012 * size))
         self.links.children = tuple(rods)
-        if self.spheres is None:
-            text = "Make the spheres first."
+        if self.spheres is None and self._rigged:
+            text = ("Rigged from the linked chains: drag the joints in <b>edit</b> mode. "
+                    "<b>Make spheres</b> again to link new chains.")
+        elif self.spheres is None:
+            text = "Press <b>Make spheres</b> first."
         elif not self.chains:
             text = ("In <b>edit</b> mode, drag across spheres (or click them in order) to link them into "
                     "a chain; <b>new chain</b> starts a branch at a linked sphere.")

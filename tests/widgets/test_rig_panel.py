@@ -162,6 +162,7 @@ def test_auto_rig_spheres_linked_by_dragging_across_them(app):
     assert model.is_rigged and model.skeleton.k == 3
     np.testing.assert_allclose(model.skeleton.J, sm.centers[order])
     assert panel.linker.meshes == []   # the spheres go once the skeleton is made
+    assert "Rigged" in panel.linker.status.value and "first" not in panel.linker.status.value
 
 
 def test_no_model_is_an_error():
