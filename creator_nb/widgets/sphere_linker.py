@@ -119,14 +119,16 @@ class SphereLinker(W.VBox):
         self._show()
 
     def _on_press(self, key, point) -> bool:
-        self.link(key)
+        # the browser reports the front sphere hit; of overlapping ones, link the one aimed at
+        i = self.sphere_under(point)
+        self.link(key if i is None else i)
         return True
 
     def sphere_under(self, point):
-        """The sphere a drag point lies over, seen from the camera (None if none).
+        """The sphere a pointer point lies over, seen from the camera (None if none).
 
-        Of overlapping spheres, the one whose centre the ray passes closest to
-        (relative to its radius).
+        Of overlapping spheres, the one whose centre is nearest the ray from the
+        camera through ``point`` (not the one in front, nor the biggest).
         """
         if self.spheres is None:
             return None
@@ -138,8 +140,7 @@ class SphereLinker(W.VBox):
         along = rel @ d
         r = np.maximum(self.spheres.radii, 1e-3)
         hit = np.flatnonzero((dist <= r) & (along > 0))
-        # overlapping spheres: the one pointed at most centrally
-        return None if hit.size == 0 else int(hit[np.argmin(dist[hit] / r[hit])])
+        return None if hit.size == 0 else int(hit[np.argmin(dist[hit])])
 
     def _on_drag(self, key, point) -> None:
         i = self.sphere_under(point)
