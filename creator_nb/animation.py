@@ -139,6 +139,13 @@ class Clip(Stored):
             return model.meta.get("uid") == self.target_uid
         return not self.target or self.target == model.name
 
+    def animates(self, model) -> bool:
+        """Whether the clip moves ``model``: it drives it and its bone keys fit its skeleton."""
+        if not self.drives(model):
+            return False
+        sk = model.skeleton
+        return not self.n_keys or (sk is not None and list(sk.names) == list(self.joint_names))
+
     # ------------------------------------------------------------------ checks
     def _check(self, **proposed):
         v = {n: proposed.get(n, getattr(self, n)) for n in self._KEY_TRAITS}

@@ -374,8 +374,7 @@ class CreatorApp(W.VBox):
             self.progress.layout.visibility = "hidden"
         # the clips made for the models replaced go with them (a name alone would let them drive the new one)
         replaced = list(self.scene.models)
-        stale = [c for c in self.scene.clips
-                 if hasattr(c, "drives") and (c.target or c.target_uid) and any(c.drives(m) for m in replaced)]
+        stale = [c for c in self.scene.clips if hasattr(c, "animates") and any(c.animates(m) for m in replaced)]
         with self.scene.hold_trait_notifications():
             self.scene.set_models([model])
             self.scene.drawing = None   # the models come from the sketch now, not from a photo

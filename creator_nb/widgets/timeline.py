@@ -139,11 +139,8 @@ class Timeline(W.VBox):
             return []
         out = []
         for m in self.scene.models:
-            if not clip.drives(m):
-                continue
-            if clip.n_keys and (m.skeleton is None or list(m.skeleton.names) != list(clip.joint_names)):
-                continue
-            out.append(m)
+            if clip.animates(m):
+                out.append(m)
         return out
 
     def _say(self, text, kind="info"):

@@ -53,3 +53,18 @@ def test_make_3d_again_removes_the_old_models_clips_and_says_so():
     assert app.scene.models[0] is not first and app.scene.models[0].name == first.name
     assert app.scene.clips == []
     assert "Removed 1 animation clip" in app.status
+
+
+def test_make_3d_again_removes_an_untargeted_clip_that_moved_the_old_model_and_keeps_others():
+    app = CreatorApp()
+    app.scene.set_strokes(example_strokes("bear"))
+    old = stick_figure()                           # a rigged model (as from a photo), clip without target
+    app.scene.set_models([old])
+    moved = builtin_motion("wave", old.skeleton)
+    other = builtin_motion("wave", old.skeleton)
+    other.joint_names = [n + "_x" for n in other.joint_names]   # a skeleton no model here has
+    assert moved.target == "" and moved.animates(old) and not other.animates(old)
+    app.scene.clips = [moved, other]
+    assert app.make_3d()
+    assert app.scene.clips == [other]
+    assert "Removed 1 animation clip" in app.status and moved.name in app.status
