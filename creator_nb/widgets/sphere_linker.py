@@ -41,6 +41,7 @@ class SphereLinker(W.VBox):
     def __init__(self, viewport):
         self.viewport = viewport
         self.spheres = None          # the SphereMesh
+        self._rigged = False         # the spheres went because a skeleton was made from them
         self.chains: list[list[int]] = []
         self._new_chain = True
         self.meshes: list = []
@@ -59,9 +60,13 @@ class SphereLinker(W.VBox):
         self._show()
 
     # -- spheres ---------------------------------------------------------------------
-    def set_spheres(self, sphere_mesh) -> None:
-        """Show ``sphere_mesh``'s spheres (and forget the chains)."""
+    def set_spheres(self, sphere_mesh, rigged: bool = False) -> None:
+        """Show ``sphere_mesh``'s spheres (and forget the chains).
+
+        ``rigged``: the spheres go because the skeleton was made from their chains.
+        """
         self.spheres = sphere_mesh
+        self._rigged = bool(rigged) and sphere_mesh is None
         self.chains, self._new_chain = [], True
         self.meshes = []
         if sphere_mesh is not None:
@@ -114,14 +119,16 @@ class SphereLinker(W.VBox):
         self._show()
 
     def _on_press(self, key, point) -> bool:
-        self.link(key)
+        # the browser reports the front sphere hit; of overlapping ones, link the one aimed at
+        i = self.sphere_under(point)
+        self.link(key if i is None else i)
         return True
 
     def sphere_under(self, point):
-        """The sphere a drag point lies over, seen from the camera (None if none).
+        """The sphere a pointer point lies over, seen from the camera (None if none).
 
-        Of overlapping spheres, the one whose centre the ray passes closest to
-        (relative to its radius).
+        Of overlapping spheres, the one whose centre is nearest the ray from the
+        camera through ``point`` (not the one in front, nor the biggest).
         """
         if self.spheres is None:
             return None
@@ -133,8 +140,7 @@ class SphereLinker(W.VBox):
         along = rel @ d
         r = np.maximum(self.spheres.radii, 1e-3)
         hit = np.flatnonzero((dist <= r) & (along > 0))
-        # overlapping spheres: the one pointed at most centrally
-        return None if hit.size == 0 else int(hit[np.argmin(dist[hit] / r[hit])])
+        return None if hit.size == 0 else int(hit[np.argmin(dist[hit])])
 
     def _on_drag(self, key, point) -> None:
         i = self.sphere_under(point)
@@ -157,8 +163,11 @@ class SphereLinker(W.VBox):
                 for a, b in zip(ch[:-1], ch[1:]):
                     rods.append(_rod(C[a], C[b], 0.012 * size))
         self.links.children = tuple(rods)
-        if self.spheres is None:
-            text = "Make the spheres first."
+        if self.spheres is None and self._rigged:
+            text = ("Rigged from the linked chains: drag the joints in <b>edit</b> mode. "
+                    "<b>Make spheres</b> again to link new chains.")
+        elif self.spheres is None:
+            text = "Press <b>Make spheres</b> first."
         elif not self.chains:
             text = ("In <b>edit</b> mode, drag across spheres (or click them in order) to link them into "
                     "a chain; <b>new chain</b> starts a branch at a linked sphere.")
