@@ -2,7 +2,7 @@
 
     python scripts/screenshot_app.py [docs/app.png]
 
-Starts Voila on notebooks/app.ipynb (which makes the example bear 3D), waits for the
+Starts Voila on notebooks/classroom.ipynb (the app with the example bear made 3D), waits for the
 viewport, saves a PNG of the app, and stops Voila. Needs Debian's chromium
 (scripts/ensure_chromium.sh) and the app extras.
 """
