@@ -148,6 +148,13 @@ def test_drag_a_joint_and_the_model_moves(rig_run: NotebookRun, screenshot_dir: 
     rebound = screenshot(page, canvas, screenshot_dir / "rig-rebound.png")
     assert changed_fraction(shots["after"], rebound) < 0.1 * frac, "the re-bound mesh is drawn differently"
 
+    # a posed model shown afresh (a scene file opened, say) binds at rest and shows the pose
+    kernel.run("app.scene.set_models([])")
+    page.wait_for_timeout(800)
+    kernel.run("app.scene.set_models([_m])")
+    wait_until(lambda: changed_fraction(shots["after"], screenshot(page, canvas, screenshot_dir / "rig-reshown.png"))
+               < 0.1 * frac, 30, 0.3, "the posed model to be shown again as it was")
+
     # undo goes back to the rest pose in the kernel and on the screen
     kernel.run("app.viewport.mode.value = 'orbit'; app.viewport.rig.undo()")
     assert kernel.eval("_m.pose.is_identity()")
