@@ -243,18 +243,29 @@ class CreatorApp(W.VBox):
             self.example.value = "(example)"
 
     # -- files ----------------------------------------------------------------
+    _FAILED = object()
+
+    def _file_step(self, step, what: str, path, keep: str):
+        """Run ``step()``; a CreatorError goes to the status line, anything else is logged as a bug.
+
+        Returns what ``step`` returns, or ``_FAILED`` (the status line then says why).
+        """
+        try:
+            return step()
+        except CreatorError as exc:
+            self._set_status("⚠ " + html.escape(exc.user_message()), "error")
+        except Exception as exc:  # a bug: log it, keep the UI friendly
+            log.exception("%s %r failed unexpectedly", what.capitalize(), str(path))
+            self._set_status(f"⚠ Something went wrong while {what} ({html.escape(type(exc).__name__)}). "
+                             f"{keep}", "error")
+        return self._FAILED
+
     def save_scene(self, path=None) -> bool:
         """Save the scene (drawing and models) to ``path`` (default: the file name box)."""
         path = path or self.file_name.value.strip() or "my_sketch.creator.zip"
-        try:
-            written = self.scene.save(path)
-        except CreatorError as exc:
-            self._set_status("⚠ " + html.escape(exc.user_message()), "error")
-            return False
-        except Exception as exc:  # a bug: log it, keep the UI friendly
-            log.exception("Saving the scene to %r failed unexpectedly", str(path))
-            self._set_status(f"⚠ Something went wrong while saving ({html.escape(type(exc).__name__)}). "
-                             "Your work is still here; try another file name.", "error")
+        written = self._file_step(lambda: self.scene.save(path), "saving", path,
+                                  "Your work is still here; try another file name.")
+        if written is self._FAILED:
             return False
         self._set_status(f"Saved the scene to {html.escape(str(written))}.", "ok")
         return True
@@ -279,15 +290,9 @@ class CreatorApp(W.VBox):
                     name = name[: -len(ext)]
                     break
             path = name + ".glb"
-        try:
-            written = Path(export_glb(self.scene, path))
-        except CreatorError as exc:
-            self._set_status("⚠ " + html.escape(exc.user_message()), "error")
-            return False
-        except Exception as exc:  # a bug: log it, keep the UI friendly
-            log.exception("Exporting the scene to %r failed unexpectedly", str(path))
-            self._set_status(f"⚠ Something went wrong while exporting ({html.escape(type(exc).__name__)}). "
-                             "Your work is still here.", "error")
+        written = self._file_step(lambda: Path(export_glb(self.scene, path)), "exporting", path,
+                                  "Your work is still here.")
+        if written is self._FAILED:
             return False
         size = written.stat().st_size
         link = ""
@@ -304,15 +309,8 @@ class CreatorApp(W.VBox):
         ``name`` is what the status line calls the file (an upload's own name).
         """
         from ..scene import Scene
-        try:
-            loaded = Scene.load(path)
-        except CreatorError as exc:
-            self._set_status("⚠ " + html.escape(exc.user_message()), "error")
-            return False
-        except Exception as exc:  # a bug: log it, keep the UI friendly
-            log.exception("Opening the scene file %r failed unexpectedly", str(path))
-            self._set_status(f"⚠ Something went wrong while opening the file ({html.escape(type(exc).__name__)}). "
-                             "Your drawing is kept.", "error")
+        loaded = self._file_step(lambda: Scene.load(path), "opening the file", path, "Your drawing is kept.")
+        if loaded is self._FAILED:
             return False
         self.scene.replace_with(loaded)
         self._set_status(f"Opened {html.escape(str(name or path))}: {len(loaded.strokes)} strokes, "
