@@ -206,6 +206,8 @@ def bone_heat(V, F, J, P, *, visibility=False, top_k=None, heat=HEAT_CONSTANT,
     n, k = len(V), len(J)
     if n == 0:
         raise RigError("The model has no vertices to weight.")
+    _check_points(V, "V", "vertices")
+    _check_points(J, "J", "joint positions")
     if F.ndim != 2 or F.shape[1] != 3 or (F.size and (F.min() < 0 or F.max() >= n)):
         raise RigError("The triangles F must be (m, 3) indices into V.")
     A, B, owner = bone_segments(J, P)
@@ -236,7 +238,17 @@ def point_heat(V, F, C, *, top_k=None, heat=HEAT_CONSTANT, laplacian="cotan"):
     C = np.asarray(C, dtype=float).reshape(-1, 3)
     if len(C) == 0:
         raise RigError("There are no handles to weight the model with.")
+    _check_points(V, "V", "vertices")
+    _check_points(C, "C", "handle points")
     return _heat_weights(V, F, C, C, np.arange(len(C)), len(C), top_k=top_k, heat=heat, laplacian=laplacian)
+
+
+def _check_points(X, name, what):
+    if X.ndim != 2 or X.shape[1] != 3:
+        raise RigError(f"{name} must be an (n, 3) array of {what}, got shape {X.shape}.")
+    if not np.isfinite(X).all():
+        i = int(np.argwhere(~np.isfinite(X))[0, 0])
+        raise RigError(f"{name} has NaN or infinite {what} (first at row {i}).", "Give finite coordinates.")
 
 
 def _heat_weights(V, F, A, B, owner, k, *, visibility=False, top_k=None, heat=HEAT_CONSTANT,

@@ -66,6 +66,10 @@ def slerp(q0, q1, t):
     """
     q0 = np.asarray(q0, dtype=float)
     q1 = np.asarray(q1, dtype=float)
+    for name, q in (("q0", q0), ("q1", q1)):
+        if q.shape[-1:] != (4,) or not np.isfinite(q).all() or (np.linalg.norm(q, axis=-1) < 1e-12).any():
+            raise AnimationError(f"{name} must hold finite, non-zero quaternions (x, y, z, w); got shape "
+                                 f"{q.shape}.", "Use unit quaternions, e.g. scipy's Rotation.as_quat().")
     t = np.asarray(t, dtype=float)[..., None]
     dot = np.sum(q0 * q1, axis=-1, keepdims=True)
     q1 = np.where(dot < 0, -q1, q1)          # shortest path

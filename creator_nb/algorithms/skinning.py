@@ -19,6 +19,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from ..errors import RigError
+
 __all__ = ["forward_kinematics", "lbs", "dqs", "topological_order"]
 
 
@@ -100,6 +102,21 @@ def _dense(W):
     return W.toarray() if hasattr(W, "toarray") else np.asarray(W, dtype=float)
 
 
+def _skinning_inputs(V, W, R, t):
+    """The arrays of a skinning call, shapes checked (O(1): this runs every frame)."""
+    V, W = np.asarray(V, dtype=float), _dense(W)
+    R, t = np.asarray(R, dtype=float), np.asarray(t, dtype=float)
+    if V.ndim != 2 or V.shape[1] != 3:
+        raise RigError(f"V must be (n, 3) rest vertices, got shape {V.shape}.")
+    if R.ndim != 3 or R.shape[1:] != (3, 3) or t.shape != (len(R), 3):
+        raise RigError(f"R must be (k, 3, 3) and t (k, 3) joint transforms, got {R.shape} and {t.shape}.",
+                       "Use the output of forward_kinematics.")
+    if W.shape != (len(V), len(R)):
+        raise RigError(f"W must be (n, k) = {(len(V), len(R))} weights (a row per vertex, a column per "
+                       f"joint), got {W.shape}.", "Rig the model again after changing its mesh or skeleton.")
+    return V, W, R, t
+
+
 def lbs(V, W, R, t):
     """Linear blend skinning.
 
@@ -118,10 +135,7 @@ def lbs(V, W, R, t):
     U : (n, 3) float64
         Posed vertices; ``V`` exactly when every ``R`` is the identity and ``t = 0``.
     """
-    V = np.asarray(V, dtype=float)
-    W = _dense(W)
-    R = np.asarray(R, dtype=float)
-    t = np.asarray(t, dtype=float)
+    V, W, R, t = _skinning_inputs(V, W, R, t)
     k = len(R)
     A = (W @ (R - np.eye(3)).reshape(k, 9)).reshape(-1, 3, 3)
     return V + np.einsum("nij,nj->ni", A, V) + W @ t
@@ -166,8 +180,7 @@ def dqs(V, W, R, t):
     U : (n, 3) float64
         Posed vertices; ``V`` exactly in the rest pose.
     """
-    V = np.asarray(V, dtype=float)
-    W = _dense(W)
+    V, W, R, t = _skinning_inputs(V, W, R, t)
     qr, qd = dual_quaternions(R, t)
     pivot = np.argmax(W, axis=1)
     signs = np.where(qr @ qr.T >= 0, 1.0, -1.0)[pivot]  # (n, k)

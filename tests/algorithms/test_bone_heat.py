@@ -182,3 +182,16 @@ def test_any_skeleton_gives_a_partition_of_unity(seed, k, spread):
     np.testing.assert_allclose(W.sum(axis=1), 1.0, atol=1e-12)
     leaves = np.setdiff1d(np.arange(k), P)
     assert (W[:, leaves] == 0).all()
+
+
+def test_bone_heat_refuses_nan_points():
+    import pytest as _pytest
+
+    from creator_nb.algorithms.bone_heat import bone_heat
+    from creator_nb.errors import RigError
+    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1.0]])
+    F = np.array([[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]])
+    with _pytest.raises(RigError, match="V has NaN"):
+        bone_heat(np.where(V == 1, np.nan, V), F, [[0, 0, 0], [0, 1, 0]], [-1, 0])
+    with _pytest.raises(RigError, match="J has NaN"):
+        bone_heat(V, F, [[0, 0, 0], [np.inf, 1, 0]], [-1, 0])

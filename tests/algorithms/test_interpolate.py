@@ -114,3 +114,14 @@ def test_bad_kind_and_zero_quaternion():
         sample_keys([0, 1], np.zeros((2, 3)), 0.5, kind="cubic")
     with pytest.raises(AnimationError, match="zero"):
         sample_keys([0, 1], np.zeros((2, 4)), 0.5, kind="slerp")
+
+
+def test_slerp_refuses_nan_and_zero_quaternions():
+    import pytest as _pytest
+
+    from creator_nb.algorithms.interpolate import slerp
+    from creator_nb.errors import AnimationError
+    with _pytest.raises(AnimationError, match="q1"):
+        slerp([0, 0, 0, 1], [np.nan, 0, 0, 1], 0.5)
+    with _pytest.raises(AnimationError, match="q0"):
+        slerp([0, 0, 0, 0], [0, 0, 0, 1], 0.5)

@@ -125,3 +125,17 @@ def test_sparse_weights_accepted():
     V, F, W, R, t = twisted_cylinder(60)
     np.testing.assert_allclose(lbs(V, sp.csr_matrix(W), R, t), lbs(V, W, R, t))
     np.testing.assert_allclose(dqs(V, sp.csr_matrix(W), R, t), dqs(V, W, R, t))
+
+
+def test_skinning_refuses_mismatched_arrays():
+    import pytest as _pytest
+
+    from creator_nb.algorithms.skinning import dqs, lbs
+    from creator_nb.errors import RigError
+    V = np.zeros((5, 3))
+    R, t = np.tile(np.eye(3), (2, 1, 1)), np.zeros((2, 3))
+    for f in (lbs, dqs):
+        with _pytest.raises(RigError, match="W must be"):
+            f(V, np.ones((4, 2)) / 2, R, t)          # a weight row missing
+        with _pytest.raises(RigError, match="R must be"):
+            f(V, np.ones((5, 2)) / 2, R, np.zeros((3, 3)))
