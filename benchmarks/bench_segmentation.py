@@ -62,7 +62,7 @@ def run(image):
             r = from_drawing(image, method=method)
             out[name] = (r.foreground, r, time.process_time() - t)
         except CreatorError as exc:
-            out[name] = (None, exc, time.perf_counter() - t)
+            out[name] = (None, exc, time.process_time() - t)
     t = time.perf_counter()
     out["baseline"] = (baseline(image), None, time.perf_counter() - t)
     return out
