@@ -290,7 +290,6 @@ class Scene(Stored):
     current_time = Float(0.0, help="Current animation time in seconds; every view follows it "
                                    "(frame = round(current_time * fps)).").tag(stored=True)
     fps = Float(24.0, help="Animation frame rate in frames per second (CREATOR uses 24).").tag(stored=True)
-    instances = List(Dict(), help="Placed copies of models with their transforms (MagicToon copy, AR).").tag(stored=True)
     ar = Instance("creator_nb.placement.ARScene", allow_none=True,
                   help="A photo with its plane and the models placed on it (CREATOR's AR plane, MagicToon's copies), or None.").tag(stored=True)
     busy = Bool(False, help="True while a long step (make 3D) runs.")

@@ -103,7 +103,7 @@ def test_a_rejected_geometry_leaves_the_model_as_it_was():
 
 
 def test_stored_traits_are_declared_once():
-    assert {"strokes", "models", "selection", "current_time", "fps", "clips", "instances",
+    assert {"strokes", "models", "selection", "current_time", "fps", "clips", "ar",
             "drawing"} <= set(Scene.stored_traits())           # drawing: the photo segmentation, for merging
     assert "busy" not in Scene.stored_traits()
     assert Model.stored_traits()["texture"] == "png"

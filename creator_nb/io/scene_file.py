@@ -93,7 +93,7 @@ class _Writer:
             if bad:
                 raise SceneFileError(f"{where} has a key {bad[0]!r} that is not a string; "
                                      "scene files store dicts with string keys only.",
-                                     "Use string keys in meta/clips/instances.")
+                                     "Use string keys in meta and clips.")
             items = {k: self.encode(v, f"{where}[{k!r}]") for k, v in value.items()}
             return {"$": "dict", "items": items} if "$" in value else items
         codec = value_codec_for(value)
@@ -102,7 +102,7 @@ class _Writer:
             return {"$": "value", "name": name, "data": self.encode(encode(value), where)}
         raise SceneFileError(f"{where} holds a {type(value).__name__}, which cannot be saved "
                              "in a scene file (it is not JSON, an array or a stored object).",
-                             "Keep only numbers, strings, lists, dicts and arrays in meta/clips/instances.")
+                             "Keep only numbers, strings, lists, dicts and arrays in meta and clips.")
 
 
 def _png(arr: np.ndarray) -> bytes:
@@ -148,7 +148,7 @@ def save_scene(scene: Scene, path) -> Path:
         text = json.dumps(doc, indent=1)
     except (TypeError, ValueError) as exc:
         raise SceneFileError(f"The scene holds something that cannot be saved as JSON ({exc}).",
-                             "Keep only numbers, strings, lists and dicts in meta/clips/instances.") from None
+                             "Keep only numbers, strings, lists and dicts in meta and clips.") from None
     target = Path(os.path.realpath(path)) if path.is_symlink() else path
     parent = target.parent
     if parent.exists() and not parent.is_dir():
@@ -382,8 +382,7 @@ def load_scene(path) -> Scene:
 
 
 # -- format 1 ---------------------------------------------------------------------
-_V1_SCENE_TRAITS = ("canvas_width", "canvas_height", "tool", "pen_color", "pen_width", "clips", "fps",
-                    "instances")
+_V1_SCENE_TRAITS = ("canvas_width", "canvas_height", "tool", "pen_color", "pen_width", "clips", "fps")
 
 
 def _load_v1(z: zipfile.ZipFile, reader: _Reader, doc: dict) -> Scene:

@@ -78,8 +78,8 @@ def test_save_is_atomic_and_keeps_the_old_file_on_failure(tmp_path):
     path = tmp_path / "s.zip"
     sc.save(path)
     before = path.read_bytes()
-    sc.instances = [{"bad": object()}]  # not storable: refused, old file untouched
-    with pytest.raises(SceneFileError, match=r"instances\[0\]\['bad'\].*object"):
+    sc.clips = [{"bad": object()}]  # not storable: refused, old file untouched
+    with pytest.raises(SceneFileError, match=r"clips\[0\]\['bad'\].*object"):
         sc.save(path)
     assert path.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["s.zip"]

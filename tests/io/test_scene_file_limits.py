@@ -165,13 +165,13 @@ def test_new_stored_classes_need_no_file_code(tmp_path):
     sc = Tagged()
     sc.markers = [Marker(position=[1, 2, 3], label="head", note="x")]
     sc.pair = (1, "two", {"$odd key": np.arange(3)})
-    sc.instances = [{"model": 0, "at": np.float32(1.5), "n": np.int64(3)}]
+    sc.clips = [{"model": 0, "at": np.float32(1.5), "n": np.int64(3)}]
     back = Scene.load(sc.save(tmp_path / "m.zip"))
     assert isinstance(back, Tagged)
     assert back.markers[0].label == "head" and back.markers[0].note == "not stored"
     assert np.array_equal(back.markers[0].position, [1, 2, 3])
     assert back.pair[:2] == (1, "two") and np.array_equal(back.pair[2]["$odd key"], np.arange(3))
-    assert back.instances == [{"model": 0, "at": 1.5, "n": 3}]
+    assert back.clips == [{"model": 0, "at": 1.5, "n": 3}]
 
 
 def test_saving_to_awkward_places(tmp_path):
