@@ -27,10 +27,10 @@ import warnings
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.csgraph as csgraph
 import scipy.sparse.linalg as spla
 
 from ..errors import RigError, RigWarning
+from .mesh_check import vertex_islands
 
 __all__ = ["bone_heat", "point_heat", "bone_segments", "point_segment_distances", "mesh_islands", "keep_top_k",
            "HEAT_CONSTANT"]
@@ -89,19 +89,18 @@ def point_segment_distances(X, A, B):
 def mesh_islands(n, F):
     """Connected components of a triangle mesh (isolated vertices are islands too).
 
+    :func:`creator_nb.algorithms.mesh_check.vertex_islands`, with each vertex no
+    triangle uses numbered as an island of its own (it still needs a weight).
+
     Returns
     -------
     count : int
     labels : (n,) int64
     """
-    F = np.asarray(F, dtype=np.int64)
-    if len(F) == 0:
-        return n, np.arange(n)
-    i = np.concatenate([F[:, 0], F[:, 1], F[:, 2]])
-    j = np.concatenate([F[:, 1], F[:, 2], F[:, 0]])
-    A = sp.coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n))
-    count, labels = csgraph.connected_components(A, directed=False)
-    return int(count), labels.astype(np.int64)
+    labels, count = vertex_islands(n, F)
+    alone = labels < 0
+    labels[alone] = count + np.arange(int(alone.sum()))
+    return int(count + alone.sum()), labels
 
 
 def keep_top_k(W, top_k):
