@@ -208,7 +208,7 @@ def main(argv=None):
     to = [r["t_anderson"] for r in rows]
     gaps = [r for r in rows if "E_star" in r]
     if gaps:
-        print(f"\n3. time to within 1e-3 of E* over igl's 10-iteration time on the same frame, frames "
+        print("\n3. time to within 1e-3 of E* over igl's 10-iteration time on the same frame, frames "
               + ", ".join(str(r["frame"]) for r in gaps) + " (target: <= 0.5x):")
         rows3 = [(f"{k}_{s}", f"{w} {'within 1e-3 of E*' if k == 'reach' else 'at 99.9 % of the decrease'}")
                  for k in ("reach", "dec") for s, w in (("anderson", "anderson"), ("None", "plain"), ("igl", "igl"))]
