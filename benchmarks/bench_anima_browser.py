@@ -272,7 +272,7 @@ async ([sel, x0, y0, dx, dy, n, ms]) => {
 
 def measure(run, page, source: str, n: int, moves: int, out_dir: Path, driver: str = "mouse") -> dict:
     """One drag of the hand on mesh ``source``; ``driver``: Playwright's ``mouse`` or ``page`` events at 60 Hz."""
-    from tests.e2e.conftest import wait_until
+    from tests.e2e.conftest import shown, wait_until, wait_visible
     k = run.kernel
     info = k.eval(f"_bench_open({source!r}, {n})", timeout=600)
     page.wait_for_timeout(2500)            # the mesh reaches the browser
@@ -333,12 +333,14 @@ def main(argv=None) -> None:
                          "dispatched in the page every 16 ms")
     a = ap.parse_args(argv)
     from tests.e2e.conftest import (
-        NOTEBOOKS_DIR,
         LabServer,
+        NOTEBOOKS_DIR,
         find_chromium,
         launch_chromium,
         new_page,
         open_notebook,
+        shown,
+        wait_visible,
     )
     chromium = find_chromium()
     if not chromium:
@@ -360,8 +362,8 @@ def main(argv=None) -> None:
         context, page, errors = new_page(browser, init_scripts=(UPLOAD_HOOK,))
         run = open_notebook(page, server, "app.ipynb", errors, timeout=180)
         try:
-            page.wait_for_selector(".creator-viewport canvas", state="visible", timeout=60_000)
-            page.locator(".creator-viewport canvas").first.scroll_into_view_if_needed()
+            wait_visible(page, ".creator-viewport canvas", timeout=60)
+            shown(page, ".creator-viewport canvas").scroll_into_view_if_needed()
             run.kernel.run(KERNEL_SETUP)
             for source, n in sources:
                 for driver in a.drivers.split(","):

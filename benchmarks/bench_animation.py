@@ -156,7 +156,16 @@ def _draws_between(page, t0, t1):
 
 
 def bench_browser(seconds, repeats):
-    from tests.e2e.conftest import LabServer, find_chromium, launch_chromium, new_page, open_notebook, wait_until
+    from tests.e2e.conftest import (
+        LabServer,
+        find_chromium,
+        launch_chromium,
+        new_page,
+        open_notebook,
+        shown,
+        wait_until,
+        wait_visible,
+    )
 
     chromium = find_chromium()
     if not chromium:
@@ -166,8 +175,8 @@ def bench_browser(seconds, repeats):
         context, page, errors = new_page(browser, init_scripts=(DRAW_HOOK,))
         run = open_notebook(page, server, "app.ipynb", errors, timeout=180)
         try:
-            page.wait_for_selector(".creator-viewport canvas", state="visible", timeout=60_000)
-            page.locator(".creator-viewport canvas").first.scroll_into_view_if_needed()
+            wait_visible(page, ".creator-viewport canvas", timeout=60)
+            shown(page, ".creator-viewport canvas").scroll_into_view_if_needed()
             run.kernel.run(KERNEL_SETUP)
             print(f"# browser: chromium {chromium}; load average "
                   f"{' '.join(f'{x:.1f}' for x in os.getloadavg())}", flush=True)

@@ -118,7 +118,16 @@ def _load():
 
 
 def bench(subdivisions, seconds, timeout):
-    from tests.e2e.conftest import LabServer, find_chromium, launch_chromium, new_page, open_notebook, wait_until
+    from tests.e2e.conftest import (
+        LabServer,
+        find_chromium,
+        launch_chromium,
+        new_page,
+        open_notebook,
+        shown,
+        wait_until,
+        wait_visible,
+    )
     from tests.e2e.http_folder import serve_folder
 
     chromium = find_chromium()
@@ -133,8 +142,8 @@ def bench(subdivisions, seconds, timeout):
         run = open_notebook(page, server, "ar_view.ipynb", errors, timeout=timeout)
         try:
             canvas = ".creator-ar-view canvas"
-            page.wait_for_selector(canvas, state="visible", timeout=60_000)
-            page.locator(canvas).first.scroll_into_view_if_needed()
+            wait_visible(page, canvas, timeout=60)
+            shown(page, canvas).scroll_into_view_if_needed()
             print(f"chromium {chromium}, WebGL renderer: {page.evaluate(RENDERER)}", flush=True)
             run.kernel.run(KERNEL_SETUP)
             for sub in subdivisions:

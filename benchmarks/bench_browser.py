@@ -46,8 +46,8 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from tests.e2e.conftest import (  # noqa: E402
-    NOTEBOOKS_DIR,
     LabServer,
+    NOTEBOOKS_DIR,
     changed_fraction,
     draw_stroke,
     find_chromium,
@@ -56,7 +56,9 @@ from tests.e2e.conftest import (  # noqa: E402
     open_notebook,
     screenshot,
     shape_points,
+    shown,
     wait_until,
+    wait_visible,
 )
 
 STEPS = ("image", "contour", "triangulate", "inflate", "smooth", "texture")
@@ -193,11 +195,11 @@ def bench(sizes: list[int], repeats: int, notebooks: Path, size_expr: str | None
         run = open_notebook(page, server, "app.ipynb", errors, timeout=180)
         try:
             for sel in (".creator-sketch", ".creator-viewport", ".creator-clear"):
-                page.wait_for_selector(sel, state="visible", timeout=60_000)
-            page.locator(".creator-sketch").first.scroll_into_view_if_needed()
-            page.locator(".creator-clear").first.click()
+                wait_visible(page, sel, timeout=60)
+            shown(page, ".creator-sketch").scroll_into_view_if_needed()
+            shown(page, ".creator-clear").click()
             wait_until(lambda: run.kernel.eval("len(app.scene.strokes) == 0"), 30, 0.2, "Clear")
-            box = page.locator(".creator-sketch").first.bounding_box()
+            box = shown(page, ".creator-sketch").bounding_box()
             r = 0.4 * min(box["width"], box["height"])
             draw_stroke(page, ".creator-sketch", shape_points(box["width"] / 2, box["height"] / 2, r, 90, star=True))
             wait_until(lambda: run.kernel.eval("len(app.scene.strokes) == 1"), 30, 0.2, "the stroke")
@@ -244,7 +246,7 @@ def bench(sizes: list[int], repeats: int, notebooks: Path, size_expr: str | None
                         _clear_viewport(run, page)
                         run.kernel.drain_iopub()
                         _page_reset(page, draw_min)
-                        page.locator(".creator-make3d").first.click()
+                        shown(page, ".creator-make3d").click()
                         d = _wait_drawn(page, timeout)
                         t_click = d["clicks"][0] / 1000 if d["clicks"] else None
                         if t_click is None:

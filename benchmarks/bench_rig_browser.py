@@ -41,13 +41,15 @@ sys.path.insert(0, str(REPO))
 
 from benchmarks.bench_browser import DRAW_HOOK  # noqa: E402
 from tests.e2e.conftest import (  # noqa: E402
-    NOTEBOOKS_DIR,
     LabServer,
+    NOTEBOOKS_DIR,
     find_chromium,
     launch_chromium,
     new_page,
     open_notebook,
+    shown,
     wait_until,
+    wait_visible,
 )
 
 KERNEL_SETUP = """
@@ -157,7 +159,7 @@ def _wait_quiet(page, quiet: float = 1.5, timeout: float = 120) -> float:
 
 
 def _box(page):
-    return page.locator(".creator-viewport canvas").first.bounding_box()
+    return shown(page, ".creator-viewport canvas").bounding_box()
 
 
 def _xy(box, ndc):
@@ -221,8 +223,8 @@ def main(argv=None) -> None:
         context, page, errors = new_page(browser, init_scripts=(DRAW_HOOK,))
         run = open_notebook(page, server, "app.ipynb", errors, timeout=180)
         try:
-            page.wait_for_selector(".creator-viewport canvas", state="visible", timeout=60_000)
-            page.locator(".creator-viewport canvas").first.scroll_into_view_if_needed()
+            wait_visible(page, ".creator-viewport canvas", timeout=60)
+            shown(page, ".creator-viewport canvas").scroll_into_view_if_needed()
             run.kernel.run(KERNEL_SETUP)
             la = " ".join(f"{x:.1f}" for x in os.getloadavg())
             print(f"# {platform.platform()}; {os.cpu_count()} cores; load average {la}; chromium {chromium}",

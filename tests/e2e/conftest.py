@@ -584,7 +584,11 @@ def open_notebook(
     """
     t0 = time.monotonic()
     left = lambda: max(1.0, timeout - (time.monotonic() - t0))  # noqa: E731
-    page.goto(server.url(f"lab/tree/{path}"), wait_until="domcontentloaded", timeout=left() * 1000)
+    # A workspace of its own: the default one would restore the notebooks earlier tests opened
+    # (hidden tabs, each with its kernel and its own copies of the app's views).
+    workspace = f"e2e-{uuid.uuid4().hex[:12]}"
+    page.goto(server.url(f"lab/workspaces/{workspace}/tree/{path}"), wait_until="domcontentloaded",
+              timeout=left() * 1000)
     def kernel_ready() -> bool:
         # A notebook without kernelspec metadata asks for a kernel: take the default.
         accept = page.locator(".jp-Dialog .jp-mod-accept")
@@ -662,19 +666,38 @@ def notebook_session(
     try:
         run = open_notebook(page, server, path, errors, timeout=timeout)
         for sel in visible:
-            page.wait_for_selector(sel, state="visible", timeout=60_000)
+            wait_visible(page, sel, timeout=60)
         if setup:
             run.kernel.run(setup)
         if ready:
             wait_until(lambda: run.kernel.eval(ready), 60, 0.2, f"the kernel to see {ready}")
         if scroll_to:
-            page.locator(scroll_to).first.scroll_into_view_if_needed()
+            shown(page, scroll_to).scroll_into_view_if_needed()
         yield run
     finally:
         if run is not None:
             run.close()
         with contextlib.suppress(Exception):
             context.close()
+
+
+# --------------------------------------------------------------------------- elements
+
+
+def shown(page: Any, selector: str) -> Any:
+    """The first *visible* element that ``selector`` matches, as a Playwright locator.
+
+    A page can hold several matches: a notebook in a hidden tab, a view in a closed
+    accordion, pythreejs' spare canvas. ``page.locator(sel).first`` would take the first of
+    them in document order, visible or not; this takes the one a person sees.
+    """
+    return page.locator(f"{selector} >> visible=true").first
+
+
+def wait_visible(page: Any, selector: str, timeout: float = 60) -> Any:
+    """Wait (at most ``timeout`` s) until an element matching ``selector`` is visible; return it."""
+    page.wait_for_selector(f"{selector} >> visible=true", state="visible", timeout=timeout * 1000)
+    return shown(page, selector)
 
 
 # --------------------------------------------------------------------------- drawing
@@ -692,7 +715,7 @@ def shape_points(cx: float, cy: float, r: float, n: int = 60, star: bool = False
 
 def draw_stroke(page: Any, selector: str, points: list[tuple[float, float]]) -> None:
     """Press, move through ``points`` (canvas pixel coords) and release on ``selector``."""
-    box = page.locator(selector).first.bounding_box()
+    box = shown(page, selector).bounding_box()
     assert box, f"{selector} has no bounding box"
     x0, y0 = box["x"], box["y"]
     page.mouse.move(x0 + points[0][0], y0 + points[0][1])
@@ -704,7 +727,7 @@ def draw_stroke(page: Any, selector: str, points: list[tuple[float, float]]) -> 
 
 def screenshot(page: Any, selector: str, path: Path | None = None) -> np.ndarray:
     """Screenshot of ``selector``'s region (saved to ``path`` if given) as (h, w, 3) uint8."""
-    png = page.locator(selector).first.screenshot(
+    png = shown(page, selector).screenshot(
         path=str(path) if path else None, animations="disabled"
     )
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))

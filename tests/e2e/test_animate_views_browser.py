@@ -13,7 +13,15 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, wait_until
+from .conftest import (
+    NotebookRun,
+    changed_fraction,
+    notebook_session,
+    screenshot,
+    shown,
+    wait_until,
+    wait_visible,
+)
 
 pytestmark = pytest.mark.e2e
 
@@ -49,7 +57,7 @@ def two_views(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
     with notebook_session(browser, lab_server, NOTEBOOK, setup=SECOND_VIEW,
                           ready="type(_vp2.mesh_of(_m)).__name__ == 'SkinnedMesh'",
                           scroll_to=".creator-second-view") as run:
-        run.page.wait_for_selector(".creator-second-view canvas", state="visible", timeout=60_000)
+        wait_visible(run.page, ".creator-second-view canvas", timeout=60)
         yield run
 
 
@@ -57,11 +65,11 @@ def test_a_second_view_plays_and_pauses_with_the_first(two_views: NotebookRun, s
     page, kernel = two_views.page, two_views.kernel
     first, second = ".creator-panes .creator-viewport canvas", ".creator-second-view canvas"
     page.wait_for_timeout(1200)
-    page.locator(".creator-panes .creator-timeline-play").first.click()
+    shown(page, ".creator-panes .creator-timeline-play").click()
     wait_until(lambda: kernel.eval("app.scene.playing and len(_tl2._actions) == 1"), 20, 0.1,
                "both timelines to play")
     # the second timeline's button says so too
-    button2 = page.locator(".creator-second-view .creator-timeline-play").first
+    button2 = shown(page, ".creator-second-view .creator-timeline-play")
     try:
         wait_until(lambda: "pause" in button2.inner_text(), 20, 0.2, "the second play button to show pause")
     finally:
@@ -71,7 +79,7 @@ def test_a_second_view_plays_and_pauses_with_the_first(two_views: NotebookRun, s
     assert playing[first] >= 0.5 and playing[second] >= 0.5, f"a view does not play: {playing}"
     screenshot(page, second, screenshot_dir / "second-view-playing.png")
     # pause from the second view: both stop
-    page.locator(".creator-second-view .creator-timeline-play").first.click()
+    shown(page, ".creator-second-view .creator-timeline-play").click()
     wait_until(lambda: not kernel.eval("app.scene.playing"), 20, 0.1, "the scene to pause")
     page.wait_for_timeout(800)
     paused = _moving(page, [first, second], rounds=4)
@@ -88,10 +96,10 @@ def test_the_end_copy_is_in_view_and_labelled(two_views: NotebookRun, screenshot
 
     page, kernel = two_views.page, two_views.kernel
     canvas = ".creator-panes .creator-viewport canvas"
-    page.locator(".creator-animate-panel").first.scroll_into_view_if_needed()
+    shown(page, ".creator-animate-panel").scroll_into_view_if_needed()
     page.wait_for_timeout(1200)
     before = screenshot(page, canvas, screenshot_dir / "animate-before.png")
-    page.locator(".creator-animate-panel button", has_text="Animate").first.click()
+    shown(page, ".creator-animate-panel button", has_text="Animate").click()
     wait_until(lambda: kernel.eval("app.animate_panel.clip is not None"), 30, 0.2, "the end copy")
     page.wait_for_timeout(1500)
     after = screenshot(page, canvas, screenshot_dir / "animate-after.png")

@@ -26,6 +26,7 @@ from .conftest import (
     notebook_session,
     screenshot,
     shape_points,
+    shown,
     wait_until,
 )
 
@@ -44,7 +45,7 @@ def kernel_wait(run: NotebookRun, expr: str, timeout: float = 60) -> Any:
 
 def click(page: Any, css_class: str) -> None:
     """Click the app button carrying ``css_class``."""
-    page.locator(f".{css_class}").first.click()
+    shown(page, f".{css_class}").click()
 
 
 def clear_scene(run: NotebookRun) -> None:
@@ -90,7 +91,7 @@ def test_draw_make3d_shows_model(app_run: NotebookRun, screenshot_dir: Path) -> 
 
     sketch_before = screenshot(page, ".creator-sketch", screenshot_dir / "sketch-before.png")
 
-    box = page.locator(".creator-sketch").first.bounding_box()
+    box = shown(page, ".creator-sketch").bounding_box()
     pts = shape_points(box["width"] / 2, box["height"] / 2, 0.35 * min(box["width"], box["height"]), 60, star=True)
     draw_stroke(page, ".creator-sketch", pts)
     kernel_wait(app_run, "len(app.scene.strokes) >= 1", 30)
@@ -132,7 +133,7 @@ def test_draw_make3d_shows_model(app_run: NotebookRun, screenshot_dir: Path) -> 
     # The status line in the page says what the kernel's app.status says.
     norm = lambda t: " ".join(html.unescape(t).split())  # noqa: E731
     wait_until(
-        lambda: norm(page.locator(".creator-status").first.inner_text()) == norm(status),
+        lambda: norm(shown(page, ".creator-status").inner_text()) == norm(status),
         20,
         0.2,
         f"the page's status line to read {status!r}",
@@ -147,7 +148,7 @@ def test_undo_removes_stroke(app_run: NotebookRun) -> None:
     """Undo via the button removes the last stroke from the scene."""
     page = app_run.page
     clear_scene(app_run)
-    box = page.locator(".creator-sketch").first.bounding_box()
+    box = shown(page, ".creator-sketch").bounding_box()
     w, h = box["width"], box["height"]
     draw_stroke(page, ".creator-sketch", shape_points(w * 0.3, h * 0.3, 0.15 * min(w, h), 40))
     draw_stroke(page, ".creator-sketch", shape_points(w * 0.7, h * 0.7, 0.15 * min(w, h), 40))
@@ -189,11 +190,11 @@ def test_photo_regions_merge_by_double_clicking_them_in_the_viewport(app_run: No
         "_img = _img[0] if isinstance(_img, tuple) else _img\n"
         "app.photo.load(_img)\n" + _FRONT_POINT)
     n = kernel_wait(app_run, "len(app.scene.models) if len(app.scene.models) > 1 else 0", 60)
-    page.get_by_text("From photo", exact=True).first.click()
+    page.get_by_text("From photo", exact=True).filter(visible=True).first.click()
     merge = page.get_by_role("button", name="Merge picked")
     merge.wait_for(state="visible", timeout=30_000)
     page.wait_for_timeout(1500)   # the new meshes reach the browser
-    canvas = page.locator(".creator-viewport canvas").first
+    canvas = shown(page, ".creator-viewport canvas")
     box = canvas.bounding_box()
     # the two biggest regions (by vertex count) are the easiest to hit
     order = app_run.kernel.eval("sorted(range(len(app.scene.models)), key=lambda i: -app.scene.models[i].n_vertices)")

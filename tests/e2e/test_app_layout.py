@@ -24,12 +24,14 @@ import requests
 
 from .conftest import (
     NOTEBOOKS_DIR,
-    REPO_ROOT,
     NotebookRun,
+    REPO_ROOT,
     draw_stroke,
     new_page,
     notebook_session,
+    shown,
     wait_until,
+    wait_visible,
 )
 
 pytestmark = pytest.mark.e2e
@@ -81,7 +83,7 @@ def open_file_browser(page: Any) -> None:
         app.commands.execute('filebrowser:activate');
         if (app.shell.leftCollapsed) app.commands.execute('application:toggle-left-area');
     }""")
-    page.wait_for_selector(".jp-FileBrowser", state="visible", timeout=20_000)
+    wait_visible(page, ".jp-FileBrowser", timeout=20)
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +99,7 @@ def test_app_fits_its_cell_with_the_file_browser_open(lab_run: NotebookRun, widt
     page = lab_run.page
     page.set_viewport_size({"width": width, "height": 900})
     page.wait_for_timeout(600)   # lumino relayout
-    page.locator(".creator-app").first.scroll_into_view_if_needed()
+    shown(page, ".creator-app").scroll_into_view_if_needed()
     b = wait_until(lambda: (lambda x: x if x and x["fileBrowser"] and x["viewport"] else None)(boxes(page)),
                    20, 0.2, "the app, its viewport and the file browser")
     page.screenshot(path=str(screenshot_dir / f"lab-{width}.png"))
@@ -115,7 +117,7 @@ def test_stroke_on_a_scaled_canvas_lands_where_it_is_drawn(lab_run: NotebookRun)
     page = lab_run.page
     page.set_viewport_size({"width": 1024, "height": 900})
     page.wait_for_timeout(600)
-    page.locator(".creator-sketch").first.scroll_into_view_if_needed()
+    shown(page, ".creator-sketch").scroll_into_view_if_needed()
     b = boxes(page)
     scale = b["sketchPixels"] / b["sketch"]["width"]      # canvas pixels per page pixel
     lab_run.kernel.run("app.scene.clear_strokes()")
@@ -165,7 +167,7 @@ def test_app_fits_voila_at_1024(browser: Any, voila_url: str, screenshot_dir: Pa
     context, page, errors = new_page(browser, width=1024, height=900)
     try:
         page.goto(voila_url, timeout=120_000)
-        page.wait_for_selector(".creator-viewport canvas", state="visible", timeout=120_000)
+        wait_visible(page, ".creator-viewport canvas", timeout=120)
         time.sleep(1.0)
         page.screenshot(path=str(screenshot_dir / "voila-1024.png"), full_page=True)
         b = boxes(page)

@@ -14,7 +14,15 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, new_page, open_notebook, screenshot, wait_until
+from .conftest import (
+    NotebookRun,
+    new_page,
+    open_notebook,
+    screenshot,
+    shown,
+    wait_until,
+    wait_visible,
+)
 
 pytestmark = pytest.mark.e2e
 
@@ -28,8 +36,8 @@ def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
     run = None
     try:
         run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
-        page.wait_for_selector(VIEW, state="visible", timeout=60_000)
-        page.locator(".creator-app").first.scroll_into_view_if_needed()
+        wait_visible(page, VIEW, timeout=60)
+        shown(page, ".creator-app").scroll_into_view_if_needed()
         yield run
     finally:
         if run is not None:
@@ -72,10 +80,10 @@ def test_export_glb_downloads_the_file(app_run: NotebookRun, tmp_path: Path) -> 
 
     page, kernel = app_run.page, app_run.kernel
     kernel.run("app.make_3d()")
-    page.locator(".creator-export").first.click()
-    page.wait_for_selector(".creator-download", timeout=30_000)
+    shown(page, ".creator-export").click()
+    wait_visible(page, ".creator-download", timeout=30)
     with page.expect_download(timeout=30_000) as dl:
-        page.locator(".creator-download").first.click()
+        shown(page, ".creator-download").click()
     out = tmp_path / dl.value.suggested_filename
     dl.value.save_as(out)
     assert out.suffix == ".glb"
@@ -86,10 +94,10 @@ def test_export_glb_downloads_the_file(app_run: NotebookRun, tmp_path: Path) -> 
 
 def test_the_photo_tab_shows_whole_button_labels(app_run: NotebookRun, screenshot_dir: Path) -> None:
     page = app_run.page
-    page.locator(".creator-app .lm-TabBar-tab").filter(has_text="In a photo").first.click()
-    page.wait_for_selector(".creator-ar-view canvas", state="visible", timeout=30_000)
+    page.locator(".creator-app .lm-TabBar-tab").filter(has_text="In a photo").filter(visible=True).first.click()
+    wait_visible(page, ".creator-ar-view canvas", timeout=30)
     page.wait_for_timeout(500)
-    page.locator(".creator-app").first.screenshot(path=str(screenshot_dir / "photo-tab.png"))
+    shown(page, ".creator-app").screenshot(path=str(screenshot_dir / "photo-tab.png"))
     cut = page.evaluate("""() => {
         const tab = document.querySelector('.creator-ar-view').closest('.widget-vbox');
         return Array.from(tab.querySelectorAll('button'))
