@@ -5,7 +5,7 @@ live. This measures that loop end to end, in a real JupyterLab in headless Chrom
 e2e harness of ``tests/e2e/conftest.py``, as ``benchmarks/bench_rig_browser.py`` uses it):
 
 * the app's *Open mesh* tab gets a mesh (the procedural person of
-  :mod:`creator_nb.anima_examples`, and the Armadillo from the shared data when
+  :mod:`creator_nb.pipelines.anima.examples`, and the Armadillo from the shared data when
   ``$CREATOR_NB_SHARED_DATA`` or ``../shared/data`` has it) and two handles: the feet
   (held) and a hand;
 * Playwright presses the hand's marker in the viewport's edit mode and drags it for
@@ -25,7 +25,7 @@ widget protocol sends the next mouse position once the kernel is idle again), an
 from the last mouse move to the last update drawn.
 
 Reference, in the same run, on the very frames (handle positions) the drag produced:
-the kernel-only rate of :func:`creator_nb.algorithms.arap.solve` with the panel's settings
+the kernel-only rate of :func:`creator_nb.algorithms.deform.arap.solve` with the panel's settings
 (warm started, the same iteration cap and tolerance) and of ``igl.arap_solve`` with its
 default 10 iterations, each on a fresh precomputation.
 
@@ -92,7 +92,7 @@ KERNEL_SETUP = """
 import time as _bt
 import numpy as _np
 from scipy.spatial.transform import Rotation as _Rot
-from creator_nb.anima_examples import person_model as _pm
+from creator_nb.pipelines.anima.examples import person_model as _pm
 _panel = app.anima
 _bench = {}
 
@@ -215,13 +215,13 @@ def browser_rates(events, uploads, draws, t_first_move: float, t_last_move: floa
 def reference_rates(V, F, b, frames, tol: float, max_iter: int, igl_iter: int = 10) -> dict:
     """Kernel-only solves per second on ``frames`` (k handle positions each), warm started frame to frame.
 
-    ``ours``: :func:`creator_nb.algorithms.arap.solve` (iterative, ``tol``, ``max_iter``: the panel's
+    ``ours``: :func:`creator_nb.algorithms.deform.arap.solve` (iterative, ``tol``, ``max_iter``: the panel's
     live settings); ``igl``: ``igl.arap_solve`` with ``igl_iter`` iterations. Precomputation times
     are reported apart (``*_pre_s``).
     """
     import igl
 
-    from creator_nb.algorithms import arap
+    from creator_nb.algorithms.deform import arap
     V = np.ascontiguousarray(V, dtype=np.float64)
     F = np.ascontiguousarray(F, dtype=np.int64)
     b = np.ascontiguousarray(b, dtype=np.int64)

@@ -38,10 +38,10 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from creator_nb.algorithms.skinning import forward_kinematics, lbs  # noqa: E402
+from creator_nb.algorithms.rig.skinning import forward_kinematics, lbs  # noqa: E402
 from creator_nb.io.gltf import export_glb  # noqa: E402
-from creator_nb.motions import builtin_motion, stick_figure  # noqa: E402
-from creator_nb.scene import Scene  # noqa: E402
+from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure  # noqa: E402
+from creator_nb.model.scene import Scene  # noqa: E402
 
 #: detail of stick_figure for ~10k and ~50k vertices
 DETAILS = {10_000: 24, 50_000: 54}
@@ -115,9 +115,9 @@ DRAW_HOOK = """
 KERNEL_SETUP = """
 import time as _bt
 import numpy as _np
-from creator_nb.motions import builtin_motion as _bm, stick_figure as _sf
-from creator_nb.scene import Model as _Model
-from creator_nb.algorithms.skinning import forward_kinematics as _fk, lbs as _lbs
+from creator_nb.pipelines.animate.motions import builtin_motion as _bm, stick_figure as _sf
+from creator_nb.model.scene import Model as _Model
+from creator_nb.algorithms.rig.skinning import forward_kinematics as _fk, lbs as _lbs
 
 def _b_load(detail, rigged=True):
     m = _sf(height=1.6, detail=detail, name="bench")

@@ -8,9 +8,9 @@ the selected model walks a path clicked on the floor and this prints
    in the browser (pythreejs ``AnimationMixer``; the kernel sends nothing), with the depth-only
    occluder mesh on and off;
 2. the reference, **kernel-driven playback**: the kernel computes the walk's pose
-   (:func:`creator_nb.ar_walk.placement_at`) and sends the mesh's position and quaternion every
+   (:func:`creator_nb.pipelines.ar.walk.placement_at`) and sends the mesh's position and quaternion every
    frame; poses sent per second and frames drawn per second (what a slider-driven animation gets);
-3. **model-viewer fps**: the same scene exported by :func:`creator_nb.io.ar_export.export_model_viewer`
+3. **model-viewer fps**: the same scene exported by :func:`creator_nb.pipelines.ar.export.export_model_viewer`
    (the GLB's ``walk`` animation, three.js in Google's model-viewer, WebGL2), served from 127.0.0.1;
 4. the machine, the load average before and after, and Chromium's WebGL renderer.
 
@@ -70,8 +70,8 @@ RENDERER = """() => { const gl = document.createElement('canvas').getContext('we
 KERNEL_SETUP = """
 import time as _bt
 import trimesh as _tm
-from creator_nb.ar_walk import placement_at as _b_at
-from creator_nb.io.ar_export import export_model_viewer as _b_export
+from creator_nb.pipelines.ar.walk import placement_at as _b_at
+from creator_nb.pipelines.ar.export import export_model_viewer as _b_export
 
 _B_PATH = [(120, 300), (240, 290), (360, 300)]
 _B_KEEP = []  # the view caches geometry by model identity: keep replaced models alive

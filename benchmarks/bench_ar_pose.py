@@ -4,7 +4,7 @@ Scrubbing the timeline (kernel side) for a rigged figure placed in a photo: with
 view open, each new time skins the placed model (numpy LBS, as three.js skins) and sends its
 positions and normals; without it, the timeline only poses the model. The reference in the
 same run is the timeline alone, and one LBS of the same mesh with
-:func:`creator_nb.algorithms.skinning.lbs`. Run::
+:func:`creator_nb.algorithms.rig.skinning.lbs`. Run::
 
     python benchmarks/bench_ar_pose.py
 """
@@ -22,13 +22,13 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from creator_nb.algorithms import camera as cam  # noqa: E402
-from creator_nb.algorithms.plane import PlaneFit  # noqa: E402
-from creator_nb.algorithms.skinning import forward_kinematics, lbs  # noqa: E402
+from creator_nb.algorithms.camera import pinhole as cam  # noqa: E402
+from creator_nb.algorithms.camera.plane import PlaneFit  # noqa: E402
+from creator_nb.algorithms.rig.skinning import forward_kinematics, lbs  # noqa: E402
 from creator_nb.io.rgbd import ARPhoto  # noqa: E402
-from creator_nb.motions import builtin_motion, stick_figure  # noqa: E402
-from creator_nb.placement import ARPlane, ARScene  # noqa: E402
-from creator_nb.scene import Scene  # noqa: E402
+from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure  # noqa: E402
+from creator_nb.model.placement import ARPlane, ARScene  # noqa: E402
+from creator_nb.model.scene import Scene  # noqa: E402
 from creator_nb.widgets.ar_view import ARView  # noqa: E402
 from creator_nb.widgets.timeline import Timeline  # noqa: E402
 

@@ -4,10 +4,10 @@
    ``igl.arap_precomputation`` on the same mesh and handles.
 2. A 30-frame drag of the Armadillo's right hand (its feet held), solved frame after frame
    as the app's live drag and keyframe playback do: each frame starts from the secant
-   prediction of the last two results (``creator_nb.algorithms.arap.extrapolate``; the
+   prediction of the last two results (``creator_nb.algorithms.deform.arap.extrapolate``; the
    first frames from the last result). On every frame, from that same start:
    ``igl.arap_solve`` with its default 10 iterations (spokes energy), and
-   ``creator_nb.algorithms.arap.solve`` at its default tolerance (Anderson-accelerated;
+   ``creator_nb.algorithms.deform.arap.solve`` at its default tolerance (Anderson-accelerated;
    ``--plain`` adds plain local/global). The converged energy E* of each frame comes from
    a long solve; printed per frame: the time our solve takes to come within 1e-3 of E*
    (relative), as a multiple of igl's 10-iteration time (the target is <= 0.5x), the
@@ -52,7 +52,7 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
-from creator_nb.algorithms import arap  # noqa: E402
+from creator_nb.algorithms.deform import arap  # noqa: E402
 from creator_nb.io.meshes import load_mesh  # noqa: E402
 
 SHARED = Path(os.environ.get("CREATOR_NB_SHARED_DATA") or REPO / ".." / "shared" / "data")
@@ -90,7 +90,7 @@ def handles(V):
 def local_step(data, V, b, H, feet, repeats: int = 10) -> None:
     """CPU time of one local step on a mid-drag state: igl.fit_rotations (double, single) and ours."""
     import igl
-    from creator_nb.algorithms.rotation_fit import closest_rotations
+    from creator_nb.algorithms.deform.rotation_fit import closest_rotations
     bc = V[b].copy()
     bc[len(feet):] += 0.5 * np.array([0.0, 0.35 * H, 0.10 * H])
     U0 = arap.solve(data, bc, tol=-1.0, max_iter=6)          # two consecutive iterates of a solve
@@ -252,8 +252,8 @@ def main(argv=None):
     if args.no_planner:
         print("machine (end):", machine())
         return
-    from creator_nb.anima_examples import label_person, person_model
-    from creator_nb.planner import plan_animation
+    from creator_nb.pipelines.anima.examples import label_person, person_model
+    from creator_nb.pipelines.anima.planner import plan_animation
     person = person_model(2000)
     label_person(person)
     prompt = "make the model's hands clap while having his left leg move forward and right leg move backwards."

@@ -1,11 +1,11 @@
 """Benchmark (prints figures, asserts nothing): does ARAP's default tolerance land within 1e-3 of E* on other meshes?
 
-The stopping rule of :func:`creator_nb.algorithms.arap.solve` (``TOL``, ``RATE_FLOOR``) was
+The stopping rule of :func:`creator_nb.algorithms.deform.arap.solve` (``TOL``, ``RATE_FLOOR``) was
 set on an Armadillo drag. This runs drags on meshes and motions it was not set on:
 procedural ones (a subdivided box bent by its ends, a cylinder bent over, an icosphere
 pulled out at one pole, a torus twisted, the project's example person raising a hand,
 each at two sizes) and the shared Spot and Armadillo where present. Each drag has
-``--frames`` frames, solved as the app's :class:`creator_nb.handles.HandleDeformer` does
+``--frames`` frames, solved as the app's :class:`creator_nb.model.handles.HandleDeformer` does
 (secant-predicted starts, default tolerance). Each frame's E* comes from a long solve
 that starts at the result. Printed per mesh: where the default solve stopped, as
 ``(E - E*) / |E*|`` (median and worst over the frames), how many frames ended within
@@ -30,7 +30,7 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
-from creator_nb.algorithms import arap  # noqa: E402
+from creator_nb.algorithms.deform import arap  # noqa: E402
 
 SHARED = Path(os.environ.get("CREATOR_NB_SHARED_DATA") or REPO / ".." / "shared" / "data")
 
@@ -43,7 +43,7 @@ def _rot(axis, angle):
 def cases(sizes=(1, 2)):
     """(name, V, F, b, motion) with ``motion(s)`` the handle positions at drag fraction ``s`` in (0, 1]."""
     import trimesh
-    from creator_nb.anima_examples import label_person, person_model
+    from creator_nb.pipelines.anima.examples import label_person, person_model
     for level in sizes:
         box = trimesh.creation.box(extents=(2.0, 0.4, 0.4))
         for _ in range(2 + level):

@@ -2,7 +2,7 @@
 
 For outlines that give ~3k, ~10k and ~50k-vertex models it prints
 
-1. the kernel-side compute of ``creator_nb.modeling.from_strokes`` on the app's strokes,
+1. the kernel-side compute of ``creator_nb.pipelines.sketch.modeling.from_strokes`` on the app's strokes,
    per step (contour, triangulate, inflate, smooth, texture) and in total;
 2. the browser side, in a real JupyterLab in headless Chromium (the e2e harness of
    ``tests/e2e/conftest.py``):
@@ -96,7 +96,7 @@ DRAW_HOOK = """
 
 KERNEL_SETUP = """
 import time as _bt, json as _bj
-from creator_nb.modeling import from_strokes as _b_from_strokes
+from creator_nb.pipelines.sketch.modeling import from_strokes as _b_from_strokes
 _bench = {}
 def _bench_kwargs():
     # the arguments the app's Make 3D passes to from_strokes (as far as it has them)

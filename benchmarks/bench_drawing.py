@@ -19,9 +19,9 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from creator_nb.algorithms import segment as S  # noqa: E402
-from creator_nb import magictoon_paper_data as P  # noqa: E402
-from creator_nb.drawing import TABLE2_STEPS, from_drawing, synthetic_drawing  # noqa: E402
+from creator_nb.algorithms.photo import segment as S  # noqa: E402
+from creator_nb.testsets import magictoon_tables as P  # noqa: E402
+from creator_nb.pipelines.photo.drawing import TABLE2_STEPS, from_drawing, synthetic_drawing  # noqa: E402
 
 DATA = Path(os.environ.get("CREATOR_NB_SHARED_DATA", ROOT / ".." / "shared" / "data")) / "drawings"
 
@@ -88,7 +88,7 @@ def main(repeats=7, quick=False):
     code = (
         "import numpy as np, resource, sys, time, warnings; warnings.simplefilter('ignore');"
         f"sys.path.insert(0, {str(ROOT)!r});"
-        "from PIL import Image; from creator_nb.drawing import synthetic_drawing, from_drawing;"
+        "from PIL import Image; from creator_nb.pipelines.photo.drawing import synthetic_drawing, from_drawing;"
         "rgb = synthetic_drawing(0)[0]; Image.fromarray(rgb).resize((6933, 8000)).save('/tmp/_bench_8000.jpg', quality=90);"
         "del rgb; t = time.perf_counter(); r = from_drawing('/tmp/_bench_8000.jpg');"
         "print(len(r.models), r.foreground.shape, round(1000 * (time.perf_counter() - t)),"

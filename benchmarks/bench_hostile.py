@@ -51,7 +51,7 @@ resource.setrlimit(resource.RLIMIT_AS, (mem, mem))
 resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu + 1))
 import numpy as np
 import creator_nb
-from creator_nb.modeling import from_strokes
+from creator_nb import from_strokes  # the public name: the "before" commit has the old layout
 if sys.argv[1] in ("sus_export", "tlx_camel", "tlx_0_4", "store_not_sqlite"):
     import creator_nb.study  # imported before the clock starts
 def status(key):

@@ -7,7 +7,7 @@ the handles in the kernel. Printed:
 1. the time of one hover move (``PointerWatch.hover_at``: ray from the camera, hits of the
    markers and the gizmo's arrows and squares, the highlight) for the ANIMA panel with
    ``k`` handles, and the share of one core it takes at the throttle's maximum rate;
-2. the ray hits of ``k`` spheres (:func:`creator_nb.algorithms.ray_hits.ray_sphere_hits`)
+2. the ray hits of ``k`` spheres (:func:`creator_nb.algorithms.pick.ray_hits.ray_sphere_hits`)
    against Intel Embree (``trimesh.ray.ray_pyembree``, needs ``embreex``) on the same
    spheres tessellated as three.js draws them (triangles, as the browser's picker tests
    them): time and agreement of the hit distances (they differ by the tessellation's
@@ -36,10 +36,10 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
-from creator_nb.algorithms.ray_hits import ray_sphere_hits
-from creator_nb.anima_examples import label_person, person_model
-from creator_nb.scene import Scene
-from creator_nb.screen_selection import ScreenView
+from creator_nb.algorithms.pick.ray_hits import ray_sphere_hits
+from creator_nb.pipelines.anima.examples import label_person, person_model
+from creator_nb.model.scene import Scene
+from creator_nb.pipelines.anima.selection import ScreenView
 from creator_nb.widgets.anima_panel import MARKER_RADIUS, AnimaPanel
 from creator_nb.widgets.pointer import HOVER_WAIT_MS, PointerWatch
 from creator_nb.widgets.viewport import Viewport

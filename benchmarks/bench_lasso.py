@@ -1,13 +1,13 @@
 """Benchmark (prints figures, asserts nothing): lasso selection against references.
 
-For the example person (:func:`creator_nb.anima_examples.person_model`) at ~2k, ~10k and
+For the example person (:func:`creator_nb.pipelines.anima.examples.person_model`) at ~2k, ~10k and
 ~40k vertices, seen at the app's viewport size (450 x 450) from the viewport's camera
 turned by (15, -30) degrees, a star-shaped lasso over the middle of the view:
 
-1. :func:`creator_nb.screen_selection.lasso_select` time, *visible only* (projection,
-   inside test, the z-buffer of :func:`creator_nb.render.visible_faces` and the depth
+1. :func:`creator_nb.pipelines.anima.selection.lasso_select` time, *visible only* (projection,
+   inside test, the z-buffer of :func:`creator_nb.pictures.render.visible_faces` and the depth
    test) and *through* (projection and inside test only);
-2. the inside test (:func:`creator_nb.algorithms.lasso.in_lasso`, non-zero winding)
+2. the inside test (:func:`creator_nb.algorithms.pick.lasso.in_lasso`, non-zero winding)
    against matplotlib's ``Path.contains_points`` on the same simple polygon: time and
    agreement (the rules agree on a polygon that does not cross itself);
 3. the visibility against Intel Embree (``trimesh.ray.ray_pyembree``, needs ``embreex``):
@@ -39,10 +39,10 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
-from creator_nb.algorithms.lasso import in_lasso
-from creator_nb.anima_examples import person_model
-from creator_nb.screen_selection import ScreenView, lasso_select
-from creator_nb.view_setup import DEFAULT_CAMERA
+from creator_nb.algorithms.pick.lasso import in_lasso
+from creator_nb.pipelines.anima.examples import person_model
+from creator_nb.pipelines.anima.selection import ScreenView, lasso_select
+from creator_nb.pictures.view_setup import DEFAULT_CAMERA
 
 SIZE = 450
 

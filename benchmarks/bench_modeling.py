@@ -10,26 +10,26 @@ star drawings, :func:`creator_nb.from_strokes` with ``target_vertices``) it prin
    uint32 indices and the RGBA texture, as :mod:`creator_nb.widgets.viewport` sends them);
 2. naive references, run in the same process on the same inputs:
 
-   (a) the contour union (:func:`~creator_nb.algorithms.contour.boolean_loops`, and the
-       whole :func:`~creator_nb.algorithms.contour.union_strokes` with its stroke
+   (a) the contour union (:func:`~creator_nb.algorithms.sketch.contour.boolean_loops`, and the
+       whole :func:`~creator_nb.algorithms.sketch.contour.union_strokes` with its stroke
        clean-up) against ``shapely.unary_union`` of the same cleaned stroke polygons,
        with the relative area difference as a correctness check;
-   (b) :func:`~creator_nb.algorithms.inflate.boundary_distance` (libigl's AABB
+   (b) :func:`~creator_nb.algorithms.sketch.inflate.boundary_distance` (libigl's AABB
        ``point_mesh_squared_distance`` on 2-D segments) against brute force over every
        boundary segment (numpy, chunked), with the largest difference;
-   (c) :func:`~creator_nb.algorithms.smooth.hc_smooth` against plain umbrella smoothing
-       (:func:`~creator_nb.algorithms.smooth.uniform_laplacian_smooth`, and libigl's
+   (c) :func:`~creator_nb.algorithms.sketch.smooth.hc_smooth` against plain umbrella smoothing
+       (:func:`~creator_nb.algorithms.sketch.smooth.uniform_laplacian_smooth`, and libigl's
        ``per_vertex_attribute_smoothing`` iterated with the outline held), as time and the
        volume lost against the unsmoothed inflated mesh;
    (d) the local-radius circular height
-       (:func:`~creator_nb.algorithms.inflate.height_field`, ``mode='circular'``)
+       (:func:`~creator_nb.algorithms.sketch.inflate.height_field`, ``mode='circular'``)
        against a loop-free brute force that forms every (vertex, ball) distance;
 3. the peak kernel memory of building the largest model, measured in a fresh
    subprocess as ``ru_maxrss`` after building minus ``ru_maxrss`` after the imports,
    against the 1 GB target.
 
 The intermediate arrays for the references are made with the public algorithm
-functions on the intermediates :mod:`creator_nb.modeling` records (see ``front_stages``).
+functions on the intermediates :mod:`creator_nb.pipelines.sketch.modeling` records (see ``front_stages``).
 Times are medians of wall-clock ``time.perf_counter`` figures; on a shared machine
 single runs vary by up to 2x, so read differences below that as noise.
 
@@ -57,13 +57,13 @@ if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
 import creator_nb  # noqa: E402
-from creator_nb.algorithms import contour as _contour  # noqa: E402
-from creator_nb.algorithms.inflate import boundary_distance, height_field  # noqa: E402
-from creator_nb.algorithms.normals import signed_volume  # noqa: E402
-from creator_nb.algorithms.smooth import hc_smooth, uniform_laplacian_smooth  # noqa: E402
-from creator_nb.algorithms.winding import signed_area  # noqa: E402
-from creator_nb.examples import example_strokes  # noqa: E402
-from creator_nb.modeling import STEPS  # noqa: E402
+from creator_nb.algorithms.sketch import contour as _contour  # noqa: E402
+from creator_nb.algorithms.sketch.inflate import boundary_distance, height_field  # noqa: E402
+from creator_nb.algorithms.mesh.normals import signed_volume  # noqa: E402
+from creator_nb.algorithms.sketch.smooth import hc_smooth, uniform_laplacian_smooth  # noqa: E402
+from creator_nb.algorithms.sketch.winding import signed_area  # noqa: E402
+from creator_nb.pipelines.sketch.examples import example_strokes  # noqa: E402
+from creator_nb.pipelines.sketch.modeling import STEPS  # noqa: E402
 
 #: Columns of the per-step table, in order (the smoke test checks them).
 STEP_COLUMNS = ("shape", "target", "n_V", "n_F") + STEPS + ("total_ms", "send_MB")
@@ -260,7 +260,7 @@ def bench_references(shape: str, target: int, repeats: int, n_vertices: int) -> 
                      "error": error})
 
     pen = pen_strokes(shape)
-    spacing = creator_nb.modeling.contour_spacing(pen, target)
+    spacing = creator_nb.pipelines.sketch.modeling.contour_spacing(pen, target)
     # (a) contour union
     t_us, res = _timeit(lambda: _contour.union_strokes(pen, spacing=spacing), repeats)
     polys = res.polygons
@@ -317,7 +317,7 @@ def hwm_kb():  # this process's own peak RSS (Linux; not inherited across exec)
 
 import numpy, scipy, triangle, igl
 import creator_nb
-from creator_nb.examples import example_strokes
+from creator_nb.pipelines.sketch.examples import example_strokes
 creator_nb.from_strokes(example_strokes('star'), target_vertices=300)   # lazy imports, tiny model
 base, base_hwm = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, hwm_kb()
 m = creator_nb.from_strokes(example_strokes({shape!r}), target_vertices={target})
@@ -377,7 +377,7 @@ def run(sizes=SIZES, shapes=SHAPES, repeats: int = 3, references: bool = True, m
     sizes : sequence of int
         ``target_vertices`` values.
     shapes : sequence of str
-        Example drawings (see :func:`creator_nb.examples.example_strokes`).
+        Example drawings (see :func:`creator_nb.pipelines.sketch.examples.example_strokes`).
     repeats : int
         Runs per figure (medians are printed).
     references : bool

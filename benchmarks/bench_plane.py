@@ -3,7 +3,7 @@
 For the TUM RGB-D and ICL-NUIM frames beside the checkout (or, without them, a synthetic room made
 here with a fixed seed) it prints
 
-1. :func:`creator_nb.algorithms.plane.ransac_plane` (300 local minimal samples scored together on a
+1. :func:`creator_nb.algorithms.camera.plane.ransac_plane` (300 local minimal samples scored together on a
    20k-point subset, connected-component refits, area/extent/flatness checks): median wall time,
    the normal's angle to the ground truth where there is one, the camera's height above the plane;
 2. the reference, ``skimage.measure.ransac`` with a plane model (total least squares fit, point
@@ -32,8 +32,8 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
-from creator_nb.algorithms import camera as cam  # noqa: E402
-from creator_nb.algorithms.plane import angle_deg, fit_plane_lstsq, ransac_plane  # noqa: E402
+from creator_nb.algorithms.camera import pinhole as cam  # noqa: E402
+from creator_nb.algorithms.camera.plane import angle_deg, fit_plane_lstsq, ransac_plane  # noqa: E402
 
 DATA = Path(os.environ.get("CREATOR_NB_SHARED_DATA", REPO / ".." / "shared" / "data")) / "rgbd"
 

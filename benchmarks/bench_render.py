@@ -3,7 +3,7 @@
 For the built-in bear made at ~3k, ~10k and ~50k vertices, seen from the
 viewport's camera turned by (15, -30) degrees, it prints
 
-1. :func:`creator_nb.render.render_models` time at 480 x 480 with supersample
+1. :func:`creator_nb.pictures.render.render_models` time at 480 x 480 with supersample
    1 and 2 (Lambert), and with toon shading and a wireframe;
 2. the "before": matplotlib's per-face rendering (``Poly3DCollection``, one
    texel per triangle and one Lambert value per face, drawn to an Agg canvas of
@@ -52,11 +52,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 import creator_nb  # noqa: E402
-from creator_nb.examples import example_strokes  # noqa: E402
-from creator_nb.algorithms.normals import face_normals  # noqa: E402
-from creator_nb.raster import render_strokes  # noqa: E402
-from creator_nb.render import render_models, visible_faces  # noqa: E402
-from creator_nb.view_setup import DEFAULT_CAMERA  # noqa: E402
+from creator_nb.pipelines.sketch.examples import example_strokes  # noqa: E402
+from creator_nb.algorithms.mesh.normals import face_normals  # noqa: E402
+from creator_nb.pipelines.sketch.raster import render_strokes  # noqa: E402
+from creator_nb.pictures.render import render_models, visible_faces  # noqa: E402
+from creator_nb.pictures.view_setup import DEFAULT_CAMERA  # noqa: E402
 
 SIZE = 480
 
@@ -139,8 +139,8 @@ class GLReference:
 
     def __init__(self, model, camera, width, height, supersample):
         import moderngl
-        from creator_nb.algorithms.normals import vertex_normals
-        from creator_nb.view_setup import BACKGROUND, DEFAULT_LIGHTS
+        from creator_nb.algorithms.mesh.normals import vertex_normals
+        from creator_nb.pictures.view_setup import BACKGROUND, DEFAULT_LIGHTS
         from matplotlib.colors import to_rgb
         self.ctx = moderngl.create_standalone_context(backend="egl")
         self.W, self.H, self.s = width * supersample, height * supersample, supersample

@@ -14,7 +14,7 @@ JupyterLab in headless Chromium (the e2e harness of ``tests/e2e/conftest.py``, a
 For each it measures
 
 1. *burst*: the kernel makes ``--updates`` drag steps of the top joint as fast as it can
-   (:func:`creator_nb.posing.drag_joint`, then the pose or the vertices); a WebGL hook in
+   (:func:`creator_nb.pipelines.rig.posing.drag_joint`, then the pose or the vertices); a WebGL hook in
    the page timestamps every draw of the model; updates/s = updates / (time from the first
    send to the last draw);
 2. *mouse drag*: Playwright drags the top joint with the mouse for ``--drag-seconds`` in
@@ -58,10 +58,10 @@ import numpy as _np
 import pythreejs as _p3
 from scipy.spatial.transform import Rotation as _Rot
 from tests.widgets.rig_fixtures import tube as _tube, chain_skeleton as _chain, distance_weights as _dw
-from creator_nb.scene import Model as _Model
-from creator_nb.skeleton import Pose as _Pose
-from creator_nb.posing import drag_joint as _drag, joint_positions as _jp
-from creator_nb.algorithms.skinning import forward_kinematics as _fk, lbs as _lbs
+from creator_nb.model.scene import Model as _Model
+from creator_nb.model.skeleton import Pose as _Pose
+from creator_nb.pipelines.rig.posing import drag_joint as _drag, joint_positions as _jp
+from creator_nb.algorithms.rig.skinning import forward_kinematics as _fk, lbs as _lbs
 from creator_nb.widgets.drag import DragController as _DC, handle_material as _hm
 _bench = {}
 

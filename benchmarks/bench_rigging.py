@@ -36,9 +36,9 @@ import numpy as np  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from creator_nb.algorithms import bone_heat as bh  # noqa: E402
-from creator_nb.algorithms.skinning import dqs, forward_kinematics, lbs  # noqa: E402
-from creator_nb.algorithms.sqem import sphere_mesh  # noqa: E402
+from creator_nb.algorithms.rig import bone_heat as bh  # noqa: E402
+from creator_nb.algorithms.rig.skinning import dqs, forward_kinematics, lbs  # noqa: E402
+from creator_nb.algorithms.rig.sqem import sphere_mesh  # noqa: E402
 
 
 def shared_data():

@@ -13,7 +13,7 @@ Methods, in the same run on the same pictures:
 
 * ``new``: ``from_drawing(photo).foreground`` (method ``"character"``);
 * ``paper``: ``from_drawing(photo, method="magictoon").foreground``;
-* ``baseline``: :func:`creator_nb.algorithms.foreground.animated_drawings_mask` on the
+* ``baseline``: :func:`creator_nb.algorithms.photo.foreground.animated_drawings_mask` on the
   600-px working picture, scaled back to the photo.
 
 Prints IoU per kind (min / median), per real drawing, the segmentation time of the new
@@ -31,8 +31,8 @@ from PIL import Image
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from creator_nb.algorithms.foreground import animated_drawings_mask  # noqa: E402
-from creator_nb.drawing import from_drawing  # noqa: E402
+from creator_nb.algorithms.photo.foreground import animated_drawings_mask  # noqa: E402
+from creator_nb.pipelines.photo.drawing import from_drawing  # noqa: E402
 from creator_nb.errors import CreatorError  # noqa: E402
 from creator_nb.io.image import load_drawing  # noqa: E402
 from creator_nb.testsets import paper_photos  # noqa: E402

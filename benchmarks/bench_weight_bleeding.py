@@ -1,6 +1,6 @@
 """Weight bleeding benchmark: do an arm's bone-heat weights reach the torso?
 
-For the built-in bear (``creator_nb.examples``, arms drawn overlapping the
+For the built-in bear (``creator_nb.pipelines.sketch.examples``, arms drawn overlapping the
 body) and three procedural characters made here (arms hanging beside the body
 with a gap and joined at the shoulder, arms held out, a boxy robot with arms
 close to its sides), the human template is rigged from nine joints placed
@@ -18,7 +18,7 @@ heat is computed. Printed per character and weighting:
 
 Three weightings: distances in 3-D without the visibility test (what the Rig
 step did before), with it, and with distances in the drawing's plane as well
-(what :func:`creator_nb.rigging.rig_model` now does for models inflated from a
+(what :func:`creator_nb.pipelines.rig.rigging.rig_model` now does for models inflated from a
 drawing).
 
 The torso is known from the shapes the characters are drawn from, not from
@@ -44,13 +44,13 @@ from scipy.spatial.transform import Rotation  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import creator_nb  # noqa: E402
-from creator_nb.algorithms.bone_heat import bone_heat  # noqa: E402
-from creator_nb.algorithms.skinning import forward_kinematics, lbs  # noqa: E402
-from creator_nb.examples import example_strokes  # noqa: E402
-from creator_nb.modeling import Frame  # noqa: E402
+from creator_nb.algorithms.rig.bone_heat import bone_heat  # noqa: E402
+from creator_nb.algorithms.rig.skinning import forward_kinematics, lbs  # noqa: E402
+from creator_nb.pipelines.sketch.examples import example_strokes  # noqa: E402
+from creator_nb.pipelines.sketch.modeling import Frame  # noqa: E402
 from creator_nb.errors import RigWarning  # noqa: E402
-from creator_nb.rigging import DRAWING_DEPTH_AXIS, human_skeleton  # noqa: E402
-from creator_nb.scene import Stroke  # noqa: E402
+from creator_nb.pipelines.rig.rigging import DRAWING_DEPTH_AXIS, human_skeleton  # noqa: E402
+from creator_nb.model.scene import Stroke  # noqa: E402
 
 ARM_BONES = ("left_shoulder", "left_elbow", "right_shoulder", "right_elbow")
 

@@ -10,23 +10,28 @@ animation) as numpy algorithms, one observable scene model and thin widgets.
 """
 from __future__ import annotations
 
-from .errors import CreatorError
-from .modeling import Frame, from_strokes, model_from_loops
-from .rigging import human_skeleton
-from .scene import Model, Scene, Stroke
+from creator_nb import moved as _moved
+from creator_nb.errors import CreatorError
+from creator_nb.pipelines.sketch.modeling import Frame, from_strokes, model_from_loops
+from creator_nb.pipelines.rig.rigging import human_skeleton
+from creator_nb.model.scene import Model, Scene, Stroke
 
 __version__ = "0.1.0"
+
+_moved.install()   # old module paths (creator_nb.animation, ...) still import
 
 #: Names imported on first use (the photo pipeline, mesh import, animation), so that
 #: ``import creator_nb`` stays quick: name -> (module, attribute).
 _LAZY = {
-    "from_drawing": (".drawing", "from_drawing"), "merge_regions": (".drawing", "merge"),
-    "DrawingResult": (".drawing", "DrawingResult"),
+    "from_drawing": (".pipelines.photo.drawing", "from_drawing"),
+    "merge_regions": (".pipelines.photo.drawing", "merge"),
+    "DrawingResult": (".model.drawing", "DrawingResult"),
     "load_mesh": (".io.meshes", "load_mesh"), "repair_mesh": (".io.meshes", "repair_mesh"),
-    "read_bvh": (".io.bvh", "read_bvh"), "Motion": (".motion", "Motion"),
-    "Clip": (".animation", "Clip"), "retarget": (".retarget", "retarget"),
-    "builtin_motion": (".motions", "builtin_motion"),
-    "animate_drawing": (".animate", "animate_drawing"), "export_glb": (".io.gltf", "export_glb"),
+    "read_bvh": (".io.bvh", "read_bvh"), "Motion": (".model.motion", "Motion"),
+    "Clip": (".model.clip", "Clip"), "retarget": (".pipelines.animate.retarget", "retarget"),
+    "builtin_motion": (".pipelines.animate.motions", "builtin_motion"),
+    "animate_drawing": (".pipelines.animate.animate_drawing", "animate_drawing"),
+    "export_glb": (".io.gltf", "export_glb"),
 }
 
 __all__ = ["CreatorError", "Frame", "Model", "Scene", "Stroke", "from_strokes", "human_skeleton",

@@ -37,7 +37,7 @@ def test_char1_with_bvh_and_animated_drawings_config(shared_data):
 
 
 def test_nine_joints_as_a_dict_and_missing_joints():
-    from creator_nb.drawing import synthetic_drawing
+    from creator_nb.pipelines.photo.drawing import synthetic_drawing
     img = synthetic_drawing(seed=1)[0]
     h, w = img.shape[:2]
     placed = {"head": (w * 0.5, h * 0.15), "neck": (w * 0.5, h * 0.3), "pelvis": (w * 0.5, h * 0.6),

@@ -2,10 +2,11 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from creator_nb.animation import Clip, path_clip, two_endpoint_clip
+from creator_nb.model.clip import Clip
+from creator_nb.pipelines.animate.clips import path_clip, two_endpoint_clip
 from creator_nb.errors import AnimationError, CreatorError
-from creator_nb.scene import Scene
-from creator_nb.skeleton import Pose
+from creator_nb.model.scene import Scene
+from creator_nb.model.skeleton import Pose
 
 
 def q(axis, deg, k=3):

@@ -4,14 +4,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from creator_nb.algorithms import camera as cam
-from creator_nb.algorithms.occluder import depth_mesh, shadow_disc
-from creator_nb.algorithms.plane import ransac_plane
-from creator_nb.ar_render import compose, plane_overlay
+from creator_nb.algorithms.camera import pinhole as cam
+from creator_nb.algorithms.camera.occluder import depth_mesh, shadow_disc
+from creator_nb.algorithms.camera.plane import ransac_plane
+from creator_nb.pictures.ar_render import compose, plane_overlay
 from creator_nb.errors import PhotoARError
 from creator_nb.io.rgbd import ARPhoto
-from creator_nb.placement import ARPlane, ARScene
-from creator_nb.scene import Model
+from creator_nb.model.placement import ARPlane, ARScene
+from creator_nb.model.scene import Model
 
 W, H = 160, 120
 K = cam.intrinsic_matrix(150.0, 150.0, (W - 1) / 2, (H - 1) / 2)
@@ -115,7 +115,7 @@ def test_plane_overlay_draws_the_grid_on_the_floor_only():
 
 # --- photos whose principal point is off centre or whose pixels are not square ----------------
 def _plane_for(Kx, pose):
-    from creator_nb.algorithms.plane import PlaneFit
+    from creator_nb.algorithms.camera.plane import PlaneFit
 
     Ti = np.linalg.inv(pose)
     corners = np.array([[-3, 0, -6], [3, 0, -6], [3, 0, -0.5], [-3, 0, -0.5]], float)

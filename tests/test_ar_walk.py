@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from creator_nb.ar_walk import export_gif, placement_at, walk_clip, walk_frames
+from creator_nb.pipelines.ar.walk import export_gif, placement_at, walk_clip, walk_frames
 from creator_nb.errors import PhotoARError
 
 from test_placement import ar, box_model  # noqa: F401  (fixture and helper)

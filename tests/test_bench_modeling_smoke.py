@@ -50,8 +50,8 @@ def test_bench_runs_and_prints_tables(bench):
 def test_references_agree_with_ours(bench):
     """The brute-force references compute the same numbers as the pipeline's functions."""
     import numpy as np
-    from creator_nb.algorithms.contour import union_strokes
-    from creator_nb.algorithms.inflate import boundary_distance, height_field
+    from creator_nb.algorithms.sketch.contour import union_strokes
+    from creator_nb.algorithms.sketch.inflate import boundary_distance, height_field
 
     res = union_strokes(bench.pen_strokes("star"), spacing=2.0)
     st = bench.front_stages(res.outer, 800)

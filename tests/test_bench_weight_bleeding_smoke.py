@@ -19,7 +19,7 @@ def bench():
 
 
 def test_every_character_is_one_shape_with_a_torso_and_a_template_skeleton(bench):
-    from creator_nb.algorithms.bone_heat import bone_heat
+    from creator_nb.algorithms.rig.bone_heat import bone_heat
 
     for name, (strokes, torso_px, placed) in bench.characters().items():
         model, frame, sk = bench.rig_inputs(strokes, placed)

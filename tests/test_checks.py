@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from hypothesis.extra.numpy import arrays
 
-from creator_nb.checks import Range, as_rgba_image, check_flag, check_number, check_points
+from creator_nb.pipelines.checks import Range, as_rgba_image, check_flag, check_number, check_points
 from creator_nb.errors import ImageError, InvalidStrokeError, OptionError
 
 R = Range(1, 10, integer=True)

@@ -4,10 +4,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from creator_nb.animation import two_endpoint_clip
+from creator_nb.pipelines.animate.clips import two_endpoint_clip
 from creator_nb.errors import ClipTargetError
-from creator_nb.motions import builtin_motion, stick_figure
-from creator_nb.scene import Model, Scene
+from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure
+from creator_nb.model.scene import Model, Scene
 from creator_nb.widgets.timeline import Timeline
 
 

@@ -8,8 +8,8 @@ import pytest
 from PIL import Image
 from scipy import ndimage as ndi
 
-from creator_nb.algorithms.character_regions import line_width
-from creator_nb.drawing import from_drawing, merge, synthetic_drawing
+from creator_nb.algorithms.photo.character_regions import line_width
+from creator_nb.pipelines.photo.drawing import from_drawing, merge, synthetic_drawing
 from creator_nb.errors import CreatorError, ImageError, SegmentationError
 from creator_nb.testsets import paper_photos
 
@@ -279,8 +279,8 @@ def test_garlic_photo_gives_a_centred_model():
 
 
 def test_a_reopened_photo_scene_can_merge(colour, tmp_path):
-    from creator_nb.io.scene_file import load_scene, save_scene
-    from creator_nb.scene import Scene
+    from creator_nb.model.archive import load_scene, save_scene
+    from creator_nb.model.scene import Scene
     rgb, truth, r = colour
     scene = Scene()
     scene.set_models(list(r.models))

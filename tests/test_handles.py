@@ -6,8 +6,9 @@ import pytest
 import trimesh
 
 from creator_nb.errors import CreatorError
-from creator_nb.handles import HandleDeformer, HandleError, Handles, lerp_keys
-from creator_nb.scene import Model, Scene
+from creator_nb.pipelines.anima.deformer import HandleDeformer
+from creator_nb.model.handles import HandleError, Handles, lerp_keys
+from creator_nb.model.scene import Model, Scene
 
 
 def bar_model():
@@ -158,7 +159,7 @@ def test_handles_saved_with_the_scene(tmp_path):
 def test_a_steady_drag_is_predicted_and_costs_fewer_iterations():
     # the deformer starts each drag solve from a secant prediction of the last two results;
     # the same drag warm started from the last result only needs more iterations
-    from creator_nb.algorithms import arap
+    from creator_nb.algorithms.deform import arap
     model, h = with_handles()
     right = h.vertices("right end")
     path = [model.V[right] + [0.0, 0.06 * k, 0.02 * k] for k in range(1, 9)]

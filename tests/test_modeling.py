@@ -7,8 +7,8 @@ from shapely.geometry import Point, Polygon
 
 import creator_nb
 from creator_nb.errors import CreatorError, ModelingError, SketchError
-from creator_nb.examples import example_strokes, star
-from creator_nb.modeling import Frame, STEPS, model_from_loops
+from creator_nb.pipelines.sketch.examples import example_strokes, star
+from creator_nb.pipelines.sketch.modeling import Frame, STEPS, model_from_loops
 from tests.conftest import circle
 
 

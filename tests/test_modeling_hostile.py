@@ -10,8 +10,8 @@ from shapely.geometry import Polygon
 from shapely.ops import unary_union
 
 from creator_nb.errors import CreatorError, ImageError, InvalidStrokeError, OpenStrokeError, OptionError
-from creator_nb.modeling import LIMITS, MAX_TEXTURE, Frame, from_strokes, model_from_loops
-from creator_nb.scene import Stroke
+from creator_nb.pipelines.sketch.modeling import LIMITS, MAX_TEXTURE, Frame, from_strokes, model_from_loops
+from creator_nb.model.scene import Stroke
 from tests.conftest import circle
 from tests.test_modeling import check_closed_manifold
 

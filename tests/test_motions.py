@@ -1,10 +1,10 @@
 import numpy as np
 import pytest
 
-from creator_nb.algorithms.skinning import forward_kinematics
+from creator_nb.algorithms.rig.skinning import forward_kinematics
 from creator_nb.errors import AnimationError
-from creator_nb.motions import MOTIONS, builtin_motion, default_human
-from creator_nb.skeleton import Skeleton
+from creator_nb.pipelines.animate.motions import MOTIONS, builtin_motion, default_human
+from creator_nb.model.skeleton import Skeleton
 
 
 def joints_at(skel, clip, t):

@@ -4,12 +4,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from creator_nb.algorithms import camera as cam
-from creator_nb.algorithms.plane import PlaneFit
+from creator_nb.algorithms.camera import pinhole as cam
+from creator_nb.algorithms.camera.plane import PlaneFit
 from creator_nb.errors import PhotoARError
 from creator_nb.io.rgbd import ARPhoto
-from creator_nb.placement import ARPlane, ARScene, Placement, model_base, plane_from_photo
-from creator_nb.scene import Model, Scene
+from creator_nb.model.placement import ARPlane, ARScene, Placement, model_base
+from creator_nb.pipelines.ar.plane import plane_from_photo
+from creator_nb.model.scene import Model, Scene
 
 W, H = 320, 240
 K = cam.intrinsic_matrix(300.0, 300.0, (W - 1) / 2, (H - 1) / 2)

@@ -10,12 +10,20 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 import numpy as np
 import pytest
 
-from creator_nb.anima_examples import label_person, person_model
+from creator_nb.pipelines.anima.examples import label_person, person_model
 from creator_nb.errors import CreatorError, PlannerError
-from creator_nb.handles import Handles
-from creator_nb.planner import (LLMPlanner, OfflinePlanner, PlanRequest, PlannerCancelled, animate,
-                                parse_prompt, plan_animation, read_plan_answer)
-from creator_nb.scene import Model
+from creator_nb.model.handles import Handles
+from creator_nb.pipelines.anima.planner import (
+    LLMPlanner,
+    OfflinePlanner,
+    PlanRequest,
+    PlannerCancelled,
+    animate,
+    parse_prompt,
+    plan_animation,
+    read_plan_answer,
+)
+from creator_nb.model.scene import Model
 
 CLAP = "make the model's hands clap while having his left leg move forward and right leg move backwards."
 
@@ -53,7 +61,7 @@ def test_clap_moves_the_hands_toward_each_other(person):
 
 
 def test_animate_stores_keys_and_frames_follow(person):
-    from creator_nb.handles import HandleDeformer
+    from creator_nb.pipelines.anima.deformer import HandleDeformer
     m = fresh(person)
     plan = animate(m, CLAP)
     h = m.handles

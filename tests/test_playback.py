@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from creator_nb.animation import two_endpoint_clip
-from creator_nb.motions import builtin_motion, stick_figure
-from creator_nb.playback import active_clip, pose_at, shown_vertices
-from creator_nb.scene import Scene
+from creator_nb.pipelines.animate.clips import two_endpoint_clip
+from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure
+from creator_nb.pipelines.animate.playback import active_clip, pose_at, shown_vertices
+from creator_nb.model.scene import Scene
 
 
 def test_only_the_playing_clip_moves_its_own_model():

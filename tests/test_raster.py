@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from creator_nb.examples import example_strokes
-from creator_nb.raster import BACKGROUND, DrawingCache, render_strokes
-from creator_nb.scene import Stroke
+from creator_nb.pipelines.sketch.examples import example_strokes
+from creator_nb.pipelines.sketch.raster import BACKGROUND, DrawingCache, render_strokes
+from creator_nb.model.scene import Stroke
 from tests.conftest import circle
 
 
@@ -49,7 +49,7 @@ def test_repeated_fills_give_the_same_image(monkeypatch):
     ring = Stroke(np.column_stack([32 + 20 * np.cos(t), 32 + 20 * np.sin(t)]))
     fill = Stroke([[32, 32]], color="#ff0000", tool="fill")
     once = render_strokes([ring, fill], 64, 64)
-    import creator_nb.raster as R
+    import creator_nb.pipelines.sketch.raster as R
     calls = []
     real = R.flood
     monkeypatch.setattr(R, "flood", lambda *a, **k: calls.append(1) or real(*a, **k))

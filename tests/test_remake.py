@@ -4,11 +4,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from creator_nb.animation import path_clip
+from creator_nb.pipelines.animate.clips import path_clip
 from creator_nb.errors import RemakeError
-from creator_nb.motions import builtin_motion, stick_figure
-from creator_nb.remake import can_undo_remake, replace_models, undo_remake
-from creator_nb.scene import Model, Scene
+from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure
+from creator_nb.pipelines.remake import can_undo_remake, replace_models, undo_remake
+from creator_nb.model.scene import Model, Scene
 
 
 def test_the_rig_pose_and_clips_follow_the_new_model_and_come_back():
@@ -19,7 +19,7 @@ def test_the_rig_pose_and_clips_follow_the_new_model_and_come_back():
     walk = path_clip([[0, 0], [1, 0], [2, 1]], base=run).aim_at(old)
     s.clips = [run, walk]
     old.pose = run.sample(0.3)
-    from creator_nb.rig_draft import RigDraft
+    from creator_nb.model.rig_draft import RigDraft
     old.rig_draft = RigDraft()
     old.rig_draft.set_placed({"head": (0.0, 1.9, 0.0), "pelvis": (0.0, 1.0, 0.0)}, "model")
     new = stick_figure(detail=5)                  # the same mesh again, unrigged, moved
@@ -49,8 +49,9 @@ def test_undo_is_refused_once_another_model_took_its_place():
 
 
 def test_joints_placed_on_an_unrigged_model_follow_it_and_undo_leaves_them_on_the_old_one():
-    from creator_nb.modeling import from_strokes
-    from creator_nb.rig_draft import RigDraft, mid_depth
+    from creator_nb.pipelines.sketch.modeling import from_strokes
+    from creator_nb.model.rig_draft import RigDraft
+    from creator_nb.pipelines.rig.draft import mid_depth
     square = np.array([[100, 100], [300, 100], [300, 300], [100, 300], [100, 100]], float)
     old = from_strokes([square], target_vertices=800)
     s = Scene()

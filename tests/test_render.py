@@ -11,11 +11,11 @@ from skimage.draw import polygon as fill_polygon
 
 import creator_nb
 from creator_nb.errors import RenderError
-from creator_nb.examples import example_strokes
-from creator_nb.raster import render_strokes
-from creator_nb.render import render_models, show_models
-from creator_nb.scene import Model
-from creator_nb.view_setup import AMBIENT_ONLY, DEFAULT_CAMERA
+from creator_nb.pipelines.sketch.examples import example_strokes
+from creator_nb.pipelines.sketch.raster import render_strokes
+from creator_nb.pictures.render import render_models, show_models
+from creator_nb.model.scene import Model
+from creator_nb.pictures.view_setup import AMBIENT_ONLY, DEFAULT_CAMERA
 
 QUADRANTS = np.array([[[230, 30, 30], [30, 200, 40]],      # top row: red, green
                       [[40, 60, 220], [240, 220, 30]]],    # bottom row: blue, yellow
@@ -181,7 +181,7 @@ def test_wireframe_draws_edges_and_toon_differs(bear):
 
 
 def test_several_models_and_a_scene(bear):
-    from creator_nb.scene import Scene
+    from creator_nb.model.scene import Scene
     left, right = triangle(0.0, (255, 0, 0), x_shift=-0.7), triangle(0.0, (0, 255, 0), x_shift=0.7)
     sc = Scene()
     sc.models = [left, right]

@@ -2,13 +2,13 @@ import numpy as np
 import pytest
 import yaml
 
-from creator_nb.algorithms.skinning import forward_kinematics
+from creator_nb.algorithms.rig.skinning import forward_kinematics
 from creator_nb.errors import AnimationError, MotionFileError
 from creator_nb.io.bvh import read_bvh, write_bvh
-from creator_nb.motion import Motion
-from creator_nb.motions import default_human
-from creator_nb.retarget import bone_map, detect_family, read_retarget_config, retarget
-from creator_nb.skeleton import Skeleton
+from creator_nb.model.motion import Motion
+from creator_nb.pipelines.animate.motions import default_human
+from creator_nb.pipelines.animate.retarget import bone_map, detect_family, read_retarget_config, retarget
+from creator_nb.model.skeleton import Skeleton
 
 CMU_TO_MIXAMO = {"Hips": "Hips", "LeftHip": "LeftUpLeg", "LeftKnee": "LeftLeg", "LeftAnkle": "LeftFoot",
                  "LeftToe": "LeftToeBase", "RightHip": "RightUpLeg", "RightKnee": "RightLeg",

@@ -4,10 +4,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from creator_nb.algorithms.sqem import SphereMesh
+from creator_nb.algorithms.rig.sqem import SphereMesh
 from creator_nb.errors import RigError
-from creator_nb.rig_draft import RigDraft
-from creator_nb.scene import Model, Scene
+from creator_nb.model.rig_draft import RigDraft
+from creator_nb.model.scene import Model, Scene
 
 
 def _spheres(n=5):
@@ -62,23 +62,23 @@ def test_chains_must_name_existing_spheres():
 
 # -- placed joints carried to a model made again (Make 3D, merged regions) ---------------------------
 def _rect(x0, y0, x1, y1):
-    from creator_nb.modeling import from_strokes
+    from creator_nb.pipelines.sketch.modeling import from_strokes
     return from_strokes([np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]], float)],
                         target_vertices=800)
 
 
 def _on_model(model, px):
     """A joint placed on ``model`` at drawing pixel ``px``, as the Rig step places it (mid-depth)."""
-    from creator_nb.modeling import Frame
-    from creator_nb.rig_draft import mid_depth
+    from creator_nb.pipelines.sketch.modeling import Frame
+    from creator_nb.pipelines.rig.draft import mid_depth
     f = Frame(tuple(model.meta["origin_px"]), model.meta["px_per_unit"])
     x, y = f.to_world(np.array([[px[0], px[1], 0.0]]))[0, :2]
     return (x, y, mid_depth(model.V, (x, y)))
 
 
 def test_placed_joints_keep_their_pixel_on_the_new_model_and_those_off_it_are_named():
-    from creator_nb.modeling import Frame
-    from creator_nb.rig_draft import carry_placed, mid_depth
+    from creator_nb.pipelines.sketch.modeling import Frame
+    from creator_nb.pipelines.rig.draft import carry_placed, mid_depth
     old = _rect(100, 100, 300, 300)
     new = _rect(100, 80, 220, 300)            # redrawn narrower and taller: another frame
     pixels = {"head": (160.0, 120.0), "pelvis": (150.0, 250.0), "right_hand": (280.0, 200.0)}
@@ -96,7 +96,7 @@ def test_placed_joints_keep_their_pixel_on_the_new_model_and_those_off_it_are_na
 
 
 def test_joints_on_another_drawing_keep_their_world_place_and_photo_joints_stay_for_the_same_photo():
-    from creator_nb.rig_draft import carry_placed
+    from creator_nb.pipelines.rig.draft import carry_placed
     old, new = _rect(100, 100, 300, 300), _rect(0, 0, 50, 50)   # the same shape, drawn elsewhere
     draft = RigDraft()
     draft.set_placed({"neck": _on_model(old, (200.0, 130.0))}, "model")

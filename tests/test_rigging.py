@@ -8,13 +8,19 @@ import pytest
 import trimesh
 
 import creator_nb
-from creator_nb.algorithms.skinning import forward_kinematics, lbs
-from creator_nb.algorithms.sqem import SphereMesh
+from creator_nb.algorithms.rig.skinning import forward_kinematics, lbs
+from creator_nb.algorithms.rig.sqem import SphereMesh
 from creator_nb.errors import RigError, RigWarning
-from creator_nb.examples import example_strokes
-from creator_nb.rigging import auto_spheres, chains_to_skeleton, human_skeleton, rig_model, skeleton_to_world
-from creator_nb.scene import Model
-from creator_nb.skeleton import Skeleton
+from creator_nb.pipelines.sketch.examples import example_strokes
+from creator_nb.pipelines.rig.rigging import (
+    auto_spheres,
+    chains_to_skeleton,
+    human_skeleton,
+    rig_model,
+    skeleton_to_world,
+)
+from creator_nb.model.scene import Model
+from creator_nb.model.skeleton import Skeleton
 
 
 def spheres(n=8):
@@ -151,7 +157,7 @@ def test_skeleton_to_world_uses_the_model_frame(bear):
 
 
 def _ellipse_stroke(c, r, n=80):
-    from creator_nb.scene import Stroke
+    from creator_nb.model.scene import Stroke
 
     t = np.linspace(0, 2 * np.pi, n + 1)
     return Stroke(np.column_stack([c[0] + r[0] * np.cos(t), c[1] + r[1] * np.sin(t)]), "#333333", 4)
@@ -161,7 +167,7 @@ def _ellipse_stroke(c, r, n=80):
 def arms_beside():
     """A figure whose arms hang beside the body with a gap, joined to it at the shoulders; its torso
     vertices (known from the drawn body, away from the arms) and the template skeleton."""
-    from creator_nb.modeling import Frame
+    from creator_nb.pipelines.sketch.modeling import Frame
 
     shapes = [((300, 280), (70, 110)), ((300, 130), (55, 50)), ((395, 280), (15, 70)), ((205, 280), (15, 70)),
               ((375, 212), (32, 14)), ((225, 212), (32, 14)), ((265, 395), (30, 18)), ((335, 395), (30, 18))]
@@ -251,7 +257,7 @@ def test_a_joint_placed_outside_the_model_is_named_in_a_warning(bear):
 
 def test_the_bears_arm_leaves_its_belly_alone():
     """The built-in bear (arms drawn against the body): posing an arm barely moves the drawn belly."""
-    from creator_nb.modeling import Frame
+    from creator_nb.pipelines.sketch.modeling import Frame
 
     bear = creator_nb.from_strokes(example_strokes("bear"))
     frame = Frame(tuple(bear.meta["origin_px"]), float(bear.meta["px_per_unit"]))
@@ -275,7 +281,7 @@ def test_the_bears_arm_leaves_its_belly_alone():
 
 
 def test_in_plane_distances_are_the_default_for_drawn_models_only(bear):
-    from creator_nb.rigging import drawing_depth_axis
+    from creator_nb.pipelines.rig.rigging import drawing_depth_axis
 
     assert drawing_depth_axis(bear) == (0.0, 0.0, 1.0)
     assert drawing_depth_axis(Model(V=bear.V, F=bear.F)) is None

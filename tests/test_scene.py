@@ -3,7 +3,7 @@ import pytest
 import traitlets
 
 from creator_nb.errors import InvalidStrokeError
-from creator_nb.scene import Model, Scene, Stroke
+from creator_nb.model.scene import Model, Scene, Stroke
 
 
 def test_every_trait_has_help():

@@ -8,9 +8,9 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from creator_nb.errors import RigError
-from creator_nb.posing import drag_joint, joint_positions
-from creator_nb.scene import Scene
-from creator_nb.skeleton import Pose
+from creator_nb.pipelines.rig.posing import drag_joint, joint_positions
+from creator_nb.model.scene import Scene
+from creator_nb.model.skeleton import Pose
 
 from widgets.rig_fixtures import rigged_tube  # tests/ is on sys.path (rootdir conftest)
 

@@ -7,9 +7,9 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from creator_nb.errors import SelectionError
-from creator_nb.scene import Scene
-from creator_nb.screen_selection import ScreenView, lasso_select
-from creator_nb.view_setup import DEFAULT_CAMERA
+from creator_nb.model.scene import Scene
+from creator_nb.pipelines.anima.selection import ScreenView, lasso_select
+from creator_nb.pictures.view_setup import DEFAULT_CAMERA
 from creator_nb.widgets.viewport import Viewport
 
 

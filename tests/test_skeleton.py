@@ -6,7 +6,7 @@ import pytest
 import traitlets
 
 from creator_nb.errors import CreatorError, RigError
-from creator_nb.skeleton import Pose, Skeleton
+from creator_nb.model.skeleton import Pose, Skeleton
 
 
 def chain(k=4):

@@ -9,7 +9,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from ..errors import ExportError
+from creator_nb.errors import ExportError
 
 __all__ = ["write_atomic"]
 

@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ..errors import AnimationError, MotionFileError
-from ..motion import Motion
-from .atomic import write_atomic
+from creator_nb.errors import AnimationError, MotionFileError
+from creator_nb.model.motion import Motion
+from creator_nb.io.atomic import write_atomic
 
 __all__ = ["read_bvh", "parse_bvh", "write_bvh"]
 
@@ -138,7 +138,7 @@ def _parse_joint(tk, joints, parent, is_root):
 
 
 def parse_bvh(text: str, source="BVH") -> Motion:
-    """Parse BVH text into a :class:`~creator_nb.motion.Motion`.
+    """Parse BVH text into a :class:`~creator_nb.model.motion.Motion`.
 
     Parameters
     ----------

@@ -30,10 +30,13 @@ import pygltflib as gl
 from PIL import Image
 from scipy.spatial.transform import Rotation
 
-from ..algorithms.interpolate import sample_keys
-from ..algorithms.skinning import INFLUENCES, strongest_influences  # influences per vertex in the file
-from ..errors import ExportError
-from .atomic import write_atomic
+from creator_nb.algorithms.motion.interpolate import sample_keys
+from creator_nb.algorithms.rig.skinning import (  # influences per vertex in the file
+    INFLUENCES,
+    strongest_influences,
+)
+from creator_nb.errors import ExportError
+from creator_nb.io.atomic import write_atomic
 
 __all__ = ["export_glb", "glb_bytes", "read_glb", "pose_glb", "export_mesh", "still_posed_models",
            "INFLUENCES"]
@@ -104,7 +107,7 @@ def _png(texture) -> bytes:
 
 
 def _normals(V, F):
-    from ..algorithms.normals import vertex_normals
+    from creator_nb.algorithms.mesh.normals import vertex_normals
     N = np.asarray(vertex_normals(V, F), dtype=float)
     n = np.linalg.norm(N, axis=1, keepdims=True)
     N = np.where(n > 1e-12, N / np.where(n > 1e-12, n, 1.0), [0.0, 0.0, 1.0])
@@ -151,7 +154,7 @@ def _still_pose(model, clips):
 
     It is ``model.pose`` when it is not the rest pose and none of ``clips``
     (the model's exported clips) has bone keys: then the model shows that pose
-    in every view (see :func:`creator_nb.playback.pose_at`), and a clip's
+    in every view (see :func:`creator_nb.pipelines.animate.playback.pose_at`), and a clip's
     joint channels would otherwise override it.
     """
     pose = model.pose

@@ -23,15 +23,15 @@ from __future__ import annotations
 import io
 import os
 import warnings
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from PIL import Image, ImageOps, UnidentifiedImageError
 
-from ..errors import ImageError
+from creator_nb.errors import ImageError
+from creator_nb.model.frame import DrawingImage
 
-__all__ = ["DrawingImage", "load_drawing", "read_image_bytes", "to_rgb8", "WORKING_HEIGHT"]
+__all__ = ["load_drawing", "read_image_bytes", "to_rgb8", "WORKING_HEIGHT"]
 
 #: MagicToon scales every drawing to this height (paper, Sec. 4.1).
 WORKING_HEIGHT = 600
@@ -41,37 +41,6 @@ MAX_ASPECT = 4.0
 MAX_INPUT_PIXELS = 120_000_000
 #: Smallest usable input side, in pixels.
 MIN_SIDE = 16
-
-
-@dataclass(frozen=True)
-class DrawingImage:
-    """A drawing resampled to the working height.
-
-    Attributes
-    ----------
-    rgb : (H, W, 3) uint8
-        The picture at the working resolution.
-    input_size : tuple of int
-        ``(width, height)`` of the input in its upright (EXIF-corrected) pixel frame.
-    scale : float
-        Working pixels per input pixel (``H / input_height``, or smaller for very wide inputs).
-    source : str
-        Short description of where the picture came from (file name, "array", "bytes").
-    """
-
-    rgb: np.ndarray
-    input_size: tuple
-    scale: float
-    source: str = ""
-
-    @property
-    def shape(self):
-        """``(H, W)`` of the working picture."""
-        return self.rgb.shape[:2]
-
-    def to_input(self, xy):
-        """Map ``(k, 2)`` working-frame points ``(x, y)`` to the input frame."""
-        return np.asarray(xy, dtype=float) / self.scale
 
 
 def _target_size(w, h, height, max_aspect=MAX_ASPECT):

@@ -21,10 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..algorithms import mesh_repair
-from ..algorithms.mesh_check import DUPLICATE_DISTANCE, MeshReport, check_mesh
-from ..errors import MeshFileError
-from ..scene import Model
+from creator_nb.algorithms.mesh import repair as mesh_repair
+from creator_nb.algorithms.mesh.check import DUPLICATE_DISTANCE, MeshReport, check_mesh
+from creator_nb.errors import MeshFileError
+from creator_nb.model.scene import Model
 
 __all__ = ["load_mesh", "repair_mesh", "mesh_report", "view_transform", "MESH_FORMATS", "VIEW_KEY",
            "VIEW_HEIGHT", "neutral_texture"]
@@ -139,7 +139,7 @@ def _texture_of(mesh):
 
 
 def load_mesh(source, file_type: str | None = None, name: str | None = None) -> Model:
-    """Read a triangle mesh into a :class:`~creator_nb.scene.Model`, vertex order as in the file.
+    """Read a triangle mesh into a :class:`~creator_nb.model.scene.Model`, vertex order as in the file.
 
     Parameters
     ----------

@@ -27,9 +27,9 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageOps
 
-from ..algorithms import camera as cam
-from ..errors import ImageError, PhotoARError
-from .image import read_image_bytes, to_rgb8
+from creator_nb.algorithms.camera import pinhole as cam
+from creator_nb.errors import ImageError, PhotoARError
+from creator_nb.io.image import read_image_bytes, to_rgb8
 
 __all__ = ["ARPhoto", "load_photo", "read_intrinsics", "read_depth", "read_trajectory_log",
            "exif_intrinsics", "KNOWN_CAMERAS", "DEPTH_SCALES", "DEFAULT_FOV_X", "MAX_SIDE"]

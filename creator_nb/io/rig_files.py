@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import RigError
-from ..skeleton import Skeleton
+from creator_nb.errors import RigError
+from creator_nb.model.skeleton import Skeleton
 
 __all__ = ["read_char_cfg", "read_tgf", "write_tgf", "read_dmat", "write_dmat"]
 

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import MotionFileError
-from .atomic import write_atomic
+from creator_nb.errors import MotionFileError
+from creator_nb.io.atomic import write_atomic
 
 __all__ = ["read_trajectory_csv", "write_trajectory_csv"]
 

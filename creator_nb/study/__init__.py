@@ -20,9 +20,15 @@ paper_data   the numbers the papers print
 """
 from __future__ import annotations
 
-from .instruments import MAGICTOON_QUESTIONS, SUS_ITEMS, TLX_DIMENSIONS, ChoiceQuestion, RankingQuestion
-from .io import from_frame, read_csv
-from .scoring import (
+from creator_nb.study.instruments import (
+    MAGICTOON_QUESTIONS,
+    SUS_ITEMS,
+    TLX_DIMENSIONS,
+    ChoiceQuestion,
+    RankingQuestion,
+)
+from creator_nb.study.io import from_frame, read_csv
+from creator_nb.study.scoring import (
     cronbach_alpha,
     first_rank_shares,
     ranking_score_bounds,
@@ -36,8 +42,15 @@ from .scoring import (
     tlx_weights,
     vote_shares,
 )
-from .stats import between_groups, compare_shares, describe, describe_items, holm, within_subjects
-from .store import Response, ResponseStore, pseudonymize
+from creator_nb.study.stats import (
+    between_groups,
+    compare_shares,
+    describe,
+    describe_items,
+    holm,
+    within_subjects,
+)
+from creator_nb.study.store import Response, ResponseStore, pseudonymize
 
 __all__ = [
     "read_csv", "from_frame",
@@ -53,6 +66,6 @@ __all__ = [
 def __getattr__(name):  # widgets and plots import ipywidgets / matplotlib: load them on demand
     lazy = {"TLXForm", "TLXPairsForm", "SUSForm", "PreferenceForm"}
     if name in lazy:
-        from . import widgets
+        from creator_nb.study import widgets
         return getattr(widgets, name)
     raise AttributeError(f"module 'creator_nb.study' has no attribute {name!r}")

@@ -31,8 +31,8 @@ import re
 import numpy as np
 import pandas as pd
 
-from ..errors import StudyDataError
-from .instruments import (
+from creator_nb.errors import StudyDataError
+from creator_nb.study.instruments import (
     LIKERT_AGREE_5,
     SUS_COLUMNS,
     SUS_ITEMS,

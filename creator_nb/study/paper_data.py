@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .instruments import MAGICTOON_SYSTEMS, MAGICTOON_TASKS, TLX_DIMENSIONS
+from creator_nb.study.instruments import MAGICTOON_SYSTEMS, MAGICTOON_TASKS, TLX_DIMENSIONS
 
 __all__ = [
     "CREATOR_STUDY",

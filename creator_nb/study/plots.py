@@ -17,8 +17,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ..errors import StudyDataError
-from .instruments import MAGICTOON_SYSTEMS, SUS_COLUMNS, SUS_ITEMS, TLX_DIMENSIONS, TLX_LABELS
+from creator_nb.errors import StudyDataError
+from creator_nb.study.instruments import MAGICTOON_SYSTEMS, SUS_COLUMNS, SUS_ITEMS, TLX_DIMENSIONS, TLX_LABELS
 
 __all__ = ["plot_tlx_means", "plot_sus_items", "plot_votes", "plot_ranking_scores", "plot_first_rank_shares"]
 

@@ -21,9 +21,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..errors import StudyDataError
-from .instruments import SUS_COLUMNS, TLX_DIMENSIONS, TLX_PAIRS, TLX_SCALES, pair_column
-from .io import from_frame
+from creator_nb.errors import StudyDataError
+from creator_nb.study.instruments import SUS_COLUMNS, TLX_DIMENSIONS, TLX_PAIRS, TLX_SCALES, pair_column
+from creator_nb.study.io import from_frame
 
 __all__ = [
     "sus_contributions",

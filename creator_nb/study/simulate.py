@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .instruments import (
+from creator_nb.study.instruments import (
     CREATOR_TASKS,
     MAGICTOON_QUESTIONS,
     MAGICTOON_SYSTEMS,

@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from ..errors import StudyDataError
+from creator_nb.errors import StudyDataError
 
 __all__ = ["describe", "describe_items", "holm", "within_subjects", "between_groups", "compare_shares"]
 

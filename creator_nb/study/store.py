@@ -28,8 +28,8 @@ from datetime import datetime, timezone
 import numpy as np
 import pandas as pd
 
-from ..errors import StudyDataError
-from .instruments import SUS_COLUMNS, TLX_DIMENSIONS, TLX_PAIRS, pair_column
+from creator_nb.errors import StudyDataError
+from creator_nb.study.instruments import SUS_COLUMNS, TLX_DIMENSIONS, TLX_PAIRS, pair_column
 
 __all__ = ["Response", "ResponseStore", "new_response_id", "pseudonymize", "INSTRUMENTS"]
 

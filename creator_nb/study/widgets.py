@@ -14,8 +14,8 @@ import html
 
 import ipywidgets as w
 
-from ..errors import StudyDataError
-from .instruments import (
+from creator_nb.errors import StudyDataError
+from creator_nb.study.instruments import (
     MAGICTOON_QUESTIONS,
     SUS_COLUMNS,
     SUS_ITEMS,
@@ -28,7 +28,7 @@ from .instruments import (
     RankingQuestion,
     pair_column,
 )
-from .store import Response, ResponseStore, new_response_id
+from creator_nb.study.store import Response, ResponseStore, new_response_id
 
 __all__ = ["TLXForm", "TLXPairsForm", "SUSForm", "PreferenceForm"]
 

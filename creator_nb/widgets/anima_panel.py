@@ -12,7 +12,7 @@ ANIMA (Lean and Setiadi) in the viewport:
   are picked (*through* also the hidden ones). Type a label and *Add handle*.
 * **Drag**: in the viewport's *edit* mode the handles' markers can be dragged
   (:class:`~creator_nb.widgets.drag.DragController`); each move solves ARAP warm started
-  from the last (:class:`~creator_nb.handles.HandleDeformer`) and the energy is shown.
+  from the last (:class:`~creator_nb.model.handles.HandleDeformer`) and the energy is shown.
   The selected handle (in the list, or the marker last clicked) carries a translate
   gizmo (:class:`~creator_nb.widgets.gizmo.TranslateGizmo`): its arrows move the handle
   along one world axis, its squares in one plane, through the same live ARAP path.
@@ -38,13 +38,14 @@ import ipywidgets as W
 import numpy as np
 import pythreejs as p3
 
-from ..algorithms.normals import vertex_normals
-from ..errors import CreatorError
-from ..handles import HandleDeformer, Handles
-from ..io.meshes import MESH_FORMATS, load_mesh, mesh_report, repair_mesh, view_transform
-from .drag import SENTINEL, DragController, handle_material, hover_color
-from .gizmo import TranslateGizmo
-from .lasso_tool import LassoTool
+from creator_nb.algorithms.mesh.normals import vertex_normals
+from creator_nb.errors import CreatorError
+from creator_nb.pipelines.anima.deformer import HandleDeformer
+from creator_nb.model.handles import Handles
+from creator_nb.io.meshes import MESH_FORMATS, load_mesh, mesh_report, repair_mesh, view_transform
+from creator_nb.widgets.drag import SENTINEL, DragController, handle_material, hover_color
+from creator_nb.widgets.gizmo import TranslateGizmo
+from creator_nb.widgets.lasso_tool import LassoTool
 
 __all__ = ["AnimaPanel", "VISUAL_MODES"]
 
@@ -86,7 +87,7 @@ class AnimaPanel(W.VBox):
         self._cancel = threading.Event()
         self._quiet = False
         self.active = True                    # picks count (the app clears it while another tab is open)
-        #: Called with the :class:`~creator_nb.remake.Remake` record when a mesh opened replaces the
+        #: Called with the :class:`~creator_nb.pipelines.remake.Remake` record when a mesh opened replaces the
         #: scene's models (the app keeps it for its undo button); None: nobody listens.
         self.on_replace = None
         self._worker: threading.Thread | None = None
@@ -276,7 +277,7 @@ class AnimaPanel(W.VBox):
             self._set_status("⚠ " + exc.user_message(), "error")
             return False
         # in place of the scene's models as Make 3D does: whole-model clips follow, undoable
-        from ..remake import replace_models
+        from creator_nb.pipelines.remake import replace_models
         record = replace_models(self.scene, model, action="Open mesh", carry_rig=False)
         self._show_report(model)
         said = record.describe()
@@ -320,7 +321,7 @@ class AnimaPanel(W.VBox):
             fixed.handles = h
         elif m.handles is not None:
             fixed.handles = m.handles
-        from ..remake import replace_models
+        from creator_nb.pipelines.remake import replace_models
         record = replace_models(self.scene, fixed, action="Repair", carry_rig=False)   # undoable
         self._show_report(fixed)
         self._set_status("Repaired: " + "; ".join(done) + ". " + record.describe(), "ok")
@@ -600,7 +601,7 @@ class AnimaPanel(W.VBox):
 
     # -- prompt --------------------------------------------------------------------------------------
     def _planner(self):
-        from ..planner import LLMPlanner, OfflinePlanner
+        from creator_nb.pipelines.anima.planner import LLMPlanner, OfflinePlanner
         if self.planner.value == "offline":
             return OfflinePlanner()
         return LLMPlanner(base_url=self.llm_url.value.strip() or None, model=self.llm_model.value.strip() or None)
@@ -610,7 +611,7 @@ class AnimaPanel(W.VBox):
 
         With ``background=True`` (the button) the work runs in a thread so *Cancel* works.
         """
-        from ..planner import PlannerCancelled, animate
+        from creator_nb.pipelines.anima.planner import PlannerCancelled, animate
         m = self.model
         prompt = self.prompt.value if prompt is None else prompt
         if m is None:

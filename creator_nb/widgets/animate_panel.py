@@ -20,10 +20,11 @@ import numpy as np
 import pythreejs as p3
 from scipy.spatial.transform import Rotation
 
-from ..algorithms import paths
-from ..animation import Clip, path_clip, two_endpoint_clip
-from ..errors import AnimationError, CreatorError
-from .drag import SENTINEL, DragController, _same
+from creator_nb.algorithms.motion import paths
+from creator_nb.model.clip import Clip
+from creator_nb.pipelines.animate.clips import path_clip, two_endpoint_clip
+from creator_nb.errors import AnimationError, CreatorError
+from creator_nb.widgets.drag import SENTINEL, DragController, _same
 
 __all__ = ["AnimatePanel"]
 

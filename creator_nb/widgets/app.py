@@ -10,12 +10,12 @@ import time
 
 import ipywidgets as W
 
-from ..errors import CreatorError
-from ..examples import EXAMPLES, example_strokes
-from ..modeling import from_strokes
-from ..scene import Scene
-from .sketch_canvas import SketchCanvas
-from .viewport import Viewport
+from creator_nb.errors import CreatorError
+from creator_nb.pipelines.sketch.examples import EXAMPLES, example_strokes
+from creator_nb.pipelines.sketch.modeling import from_strokes
+from creator_nb.model.scene import Scene
+from creator_nb.widgets.sketch_canvas import SketchCanvas
+from creator_nb.widgets.viewport import Viewport
 
 __all__ = ["CreatorApp", "DETAIL_LEVELS"]
 
@@ -50,7 +50,7 @@ class CreatorApp(W.VBox):
             width="auto", display="none"), tooltip="Bring back the model (rig, clips) before the last Make 3D")
         self.undo_make_button.add_class("creator-undo-make3d")
         self.undo_make_button.on_click(lambda _: self.undo_make_3d())
-        self._remakes = []   # creator_nb.remake.Remake records, the last Make 3D last
+        self._remakes = []   # creator_nb.pipelines.remake.Remake records, the last Make 3D last
         self.detail = W.Dropdown(options=list(DETAIL_LEVELS), value="normal (3k)", description="detail",
                                  layout=W.Layout(width="210px"))
         self.inflation = W.Dropdown(options=[("round (local radius)", "circular"),
@@ -93,8 +93,8 @@ class CreatorApp(W.VBox):
                            self.example, self.file_name, self.save_button, self.open_upload,
                            self.export_button],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
-        from .animate_panel import AnimatePanel
-        from .timeline import Timeline
+        from creator_nb.widgets.animate_panel import AnimatePanel
+        from creator_nb.widgets.timeline import Timeline
         self.timeline = Timeline(self.scene, self.viewport)   # animation: play, scrub, keys
         self.animate_panel = AnimatePanel(self.scene, self.viewport, self.timeline)  # two endpoints, paths
         right = W.VBox([self.viewport] + ([self.region_picker] if self.region_picker else [])
@@ -148,11 +148,11 @@ class CreatorApp(W.VBox):
     # -- photo path (MagicToon), when available ------------------------------
     def _add_photo_tab(self) -> None:
         try:
-            from .photo_panel import PhotoPanel
+            from creator_nb.widgets.photo_panel import PhotoPanel
         except ImportError:
             self.photo = None
             return
-        from .region_picker import RegionPicker
+        from creator_nb.widgets.region_picker import RegionPicker
         self.photo = PhotoPanel(self.scene)
         self.photo.on_replace = self._replaced   # its photos and merges are undone like Make 3D
         self._add_tab("From photo", self.photo)
@@ -168,7 +168,7 @@ class CreatorApp(W.VBox):
 
     # -- imported meshes (ANIMA): handles, ARAP, prompts ----------------------
     def _add_anima_tab(self) -> None:
-        from .anima_panel import AnimaPanel
+        from creator_nb.widgets.anima_panel import AnimaPanel
         self.anima = AnimaPanel(self.viewport)
         self.anima.on_replace = self._replaced   # opening a mesh is undone like Make 3D
         self._add_tab("Open mesh", self.anima)
@@ -178,7 +178,7 @@ class CreatorApp(W.VBox):
 
     # -- rig step (after Make 3D / From photo) ---------------------------------
     def _add_rig_tab(self) -> None:
-        from .rig_panel import RigPanel
+        from creator_nb.widgets.rig_panel import RigPanel
         self.rig_panel = RigPanel(self.scene, self.viewport, photo=self.photo, say=self._set_status,
                                   progress=self._on_rig_progress)
         self._add_tab("Rig", self.rig_panel)
@@ -199,7 +199,7 @@ class CreatorApp(W.VBox):
 
     def _add_ar_tab(self) -> None:
         """Models placed in a photo of a real place (CREATOR's AR plane, MagicToon's copies)."""
-        from .ar_view import ARView
+        from creator_nb.widgets.ar_view import ARView
         self.ar_view = ARView(self.scene, width=520, upload=True)
         self._add_tab("In a photo", self.ar_view)
 
@@ -291,7 +291,7 @@ class CreatorApp(W.VBox):
         """
         import base64
         from pathlib import Path
-        from ..io.gltf import export_glb, still_posed_models
+        from creator_nb.io.gltf import export_glb, still_posed_models
 
         if path is None:
             name = self.file_name.value.strip() or "my_sketch.creator.zip"
@@ -322,7 +322,7 @@ class CreatorApp(W.VBox):
 
         ``name`` is what the status line calls the file (an upload's own name).
         """
-        from ..scene import Scene
+        from creator_nb.model.scene import Scene
         loaded = self._file_step(lambda: Scene.load(path), "opening the file", path, "Your drawing is kept.")
         if loaded is self._FAILED:
             return False
@@ -386,8 +386,8 @@ class CreatorApp(W.VBox):
             self.make_button.disabled = False
             self.scene.busy = False
             self.progress.layout.visibility = "hidden"
-        # the replaced model's rig and clips carry over to the new one (creator_nb.remake); undoable
-        from ..remake import replace_models
+        # the replaced model's rig and clips carry over to the new one (creator_nb.pipelines.remake); undoable
+        from creator_nb.pipelines.remake import replace_models
         record = replace_models(self.scene, model)
         self._remember(record)
         self.sketch.mark(None)
@@ -403,7 +403,7 @@ class CreatorApp(W.VBox):
 
     def _remember(self, record) -> None:
         """Keep a step that replaced the models (Make 3D, From photo, Open mesh) for its undo."""
-        from ..remake import UNDO_DEPTH
+        from creator_nb.pipelines.remake import UNDO_DEPTH
         if record.models:
             self._remakes = (self._remakes + [record])[-UNDO_DEPTH:]
         self._show_undo_make()
@@ -416,7 +416,7 @@ class CreatorApp(W.VBox):
                              "warn" if record.detached or record.joints_dropped else "ok")
 
     def _show_undo_make(self) -> None:
-        from ..remake import can_undo_remake
+        from creator_nb.pipelines.remake import can_undo_remake
         ok = bool(self._remakes) and can_undo_remake(self.scene, self._remakes[-1])
         self.undo_make_button.layout.display = None if ok else "none"
         if ok:
@@ -425,7 +425,7 @@ class CreatorApp(W.VBox):
     def undo_make_3d(self) -> bool:
         """Bring back the models (with their rigs and clips) the last *Make 3D* (or photo, or
         opened mesh) replaced."""
-        from ..remake import undo_remake
+        from creator_nb.pipelines.remake import undo_remake
         if not self._remakes:
             self._set_status("There is no Make 3D to undo (nor a photo or an opened mesh).", "warn")
             return False

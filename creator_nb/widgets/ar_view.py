@@ -1,6 +1,6 @@
 """The AR view: the scene's models standing in a photo (pythreejs), placed by clicking on its plane.
 
-A view of ``scene.ar`` (:class:`creator_nb.placement.ARScene`):
+A view of ``scene.ar`` (:class:`creator_nb.model.placement.ARScene`):
 
 * the photo on a camera-facing plane at distance ``D`` in front of the camera, sized
   ``D W / fx`` by ``D H / fy``, shifted for the principal point, with no depth test or write;
@@ -27,14 +27,14 @@ import ipywidgets as W
 import numpy as np
 import pythreejs as p3
 
-from ..algorithms import camera as cam
-from ..algorithms.normals import vertex_normals
-from ..algorithms.occluder import depth_mesh, shadow_disc
-from ..errors import CreatorError, PhotoARError
-from ..placement import ARPlane, ARScene
-from ..scene import Scene
-from ..view_setup import PLAIN_COLOR
-from .viewport import model_geometry, _texture
+from creator_nb.algorithms.camera import pinhole as cam
+from creator_nb.algorithms.mesh.normals import vertex_normals
+from creator_nb.algorithms.camera.occluder import depth_mesh, shadow_disc
+from creator_nb.errors import CreatorError, PhotoARError
+from creator_nb.model.placement import ARPlane, ARScene
+from creator_nb.model.scene import Scene
+from creator_nb.pictures.view_setup import PLAIN_COLOR
+from creator_nb.widgets.viewport import model_geometry, _texture
 
 __all__ = ["ARView", "PHOTO_DISTANCE"]
 
@@ -73,7 +73,7 @@ class ARView(W.VBox):
         self.walk_button = W.Button(description="Walk", tooltip="The selected model walks the drawn path (in the browser)")
         self.stop_button = W.Button(description="Stop")
         self.path_pixels = []   # clicked pixels of the path being drawn
-        self.walks = {}         # placement index -> creator_nb.animation.Clip
+        self.walks = {}         # placement index -> creator_nb.model.clip.Clip
         self.actions = {}       # placement index -> pythreejs AnimationAction playing it
         self.camera = p3.PerspectiveCamera(position=[0, 1, 0], fov=50, aspect=4 / 3, near=0.01, far=100.0)
         self.root = p3.Group()
@@ -117,7 +117,7 @@ class ARView(W.VBox):
         super().__init__(rows, **kwargs)
         self.scene.observe(self._on_ar, "ar")
         self.scene.observe(self._on_models, "models")   # a new model (Make 3D, Open) is drawn in its place
-        # the models show the pose and motion of the 3-D view at the scene's time (creator_nb.playback)
+        # the models show the pose and motion of the 3-D view at the scene's time (creator_nb.pipelines.animate.playback)
         self._edited = set()     # id(model) whose pose the user changed since the time last moved
         self._posed_models, self._posed_clips = [], []
         self.scene.observe(self._on_time, ["current_time", "clip_index"])
@@ -142,8 +142,8 @@ class ARView(W.VBox):
         """Show an :class:`~creator_nb.io.rgbd.ARPhoto` and find its plane (depth, else a sheet of
         paper). When neither works the photo is shown and the next four clicks on it are taken
         as the corners of a rectangle on the floor. Returns True when a plane was found."""
-        from ..algorithms.plane import DEFAULT_CAMERA_HEIGHT, PlaneFit
-        from ..placement import plane_from_photo
+        from creator_nb.algorithms.camera.plane import DEFAULT_CAMERA_HEIGHT, PlaneFit
+        from creator_nb.pipelines.ar.plane import plane_from_photo
 
         try:
             fit = plane_from_photo(photo, **plane_options)
@@ -163,8 +163,8 @@ class ARView(W.VBox):
 
     def open_uploads(self) -> bool:
         """Read the uploaded photo (and depth map) and show it (see :meth:`load_photo`)."""
-        from ..io.image import _from_upload
-        from ..io.rgbd import load_photo
+        from creator_nb.io.image import _from_upload
+        from creator_nb.io.rgbd import load_photo
 
         try:
             got = _from_upload(self.photo_upload.value) if self.photo_upload.value else None
@@ -179,7 +179,7 @@ class ARView(W.VBox):
 
     def _corner_click(self, uv):
         """Collect a corner click; the fourth one makes the plane (or says why not)."""
-        from ..algorithms.plane import plane_from_quad
+        from creator_nb.algorithms.camera.plane import plane_from_quad
 
         state = self._corners
         state["clicks"].append(tuple(float(x) for x in uv))
@@ -243,7 +243,7 @@ class ARView(W.VBox):
                 self._pose_objs.append((m.pose, fn))
 
     def _on_clips(self, change=None):
-        from ..animation import Clip
+        from creator_nb.model.clip import Clip
         for c in self._posed_clips:
             c.unobserve(self._on_time, self._CLIP_TRAITS)
         self._posed_clips = [c for c in self.scene.clips if isinstance(c, Clip)]
@@ -263,8 +263,14 @@ class ARView(W.VBox):
         return {i: group.children[0] for i, (group, _, _) in self._playing.items()}
 
     def _start_play(self):
-        from ..playback import active_clip, clip_for, play_position, pose_at, vertices_at
-        from .mixer import clip_action, skinned_copy
+        from creator_nb.pipelines.animate.playback import (
+            active_clip,
+            clip_for,
+            play_position,
+            pose_at,
+            vertices_at,
+        )
+        from creator_nb.widgets.mixer import clip_action, skinned_copy
 
         ar = self.ar
         clip = active_clip(self.scene)
@@ -314,7 +320,7 @@ class ARView(W.VBox):
 
     def _on_pose(self, change):
         """The user (or the timeline) posed a model: show that pose."""
-        from ..playback import pose_at
+        from creator_nb.pipelines.animate.playback import pose_at
         model, new = change["owner"], change["new"]
         if not change.get("in_place"):
             self._watch_pose_objects()
@@ -332,7 +338,7 @@ class ARView(W.VBox):
 
     def shown_vertices(self, model) -> np.ndarray:
         """``(n, 3)`` vertices of ``model`` as drawn in the photo: the 3-D view's pose at the scene's time."""
-        from ..playback import shown_vertices
+        from creator_nb.pipelines.animate.playback import shown_vertices
         return shown_vertices(self.scene, model, pose=model.pose if id(model) in self._edited else None)
 
     def _repose(self):
@@ -496,7 +502,7 @@ class ARView(W.VBox):
 
     def start_walk(self, duration=4.0):
         """The selected placement walks the drawn path, played in the browser (AnimationMixer)."""
-        from ..ar_walk import walk_clip
+        from creator_nb.pipelines.ar.walk import walk_clip
 
         try:
             if self._selected() is None:
@@ -515,9 +521,9 @@ class ARView(W.VBox):
 
     def export_model_viewer(self, folder, **options):
         """Write the placed models, with the walks playing now, as an AR GLB and an offline
-        model-viewer page (:func:`creator_nb.io.ar_export.export_model_viewer`); returns the page's
+        model-viewer page (:func:`creator_nb.pipelines.ar.export.export_model_viewer`); returns the page's
         path, or None with the reason in the status line."""
-        from ..io.ar_export import export_model_viewer
+        from creator_nb.pipelines.ar.export import export_model_viewer
 
         page = self._export(lambda: export_model_viewer(self._need_ar(), self.scene.models, folder,
                                                        walks=dict(self.walks), **self._shown_now(), **options))
@@ -527,9 +533,9 @@ class ARView(W.VBox):
 
     def export_glb(self, path):
         """Write the placed models as shown now (posed, the playing clip and the walks as glTF
-        animations) as an AR GLB (:func:`creator_nb.io.ar_export.export_glb`); returns its path, or
+        animations) as an AR GLB (:func:`creator_nb.pipelines.ar.export.export_glb`); returns its path, or
         None with the reason in the status line."""
-        from ..io.ar_export import export_glb
+        from creator_nb.pipelines.ar.export import export_glb
 
         return self._export(lambda: export_glb(self._need_ar(), self.scene.models, path,
                                                walks=dict(self.walks), **self._shown_now()))
@@ -537,26 +543,26 @@ class ARView(W.VBox):
     def _shown_now(self) -> dict:
         """What the photo shows, for the GLB exports: the playing clip, the scene's time, and each
         model's pose (the one being edited, else the clip's at that time or the model's own)."""
-        from ..playback import active_clip, pose_at
+        from creator_nb.pipelines.animate.playback import active_clip, pose_at
         return {"clip": active_clip(self.scene), "time": float(self.scene.current_time),
                 "poses": [m.pose if id(m) in self._edited else pose_at(self.scene, m) for m in self.scene.models]}
 
     def export_png(self, path, **options):
         """Write the photo with the placed models as shown now (their pose at the scene's time) as a
-        PNG (:func:`creator_nb.io.ar_export.export_png`); returns its path, or None with the reason
+        PNG (:func:`creator_nb.pipelines.ar.export.export_png`); returns its path, or None with the reason
         in the status line."""
-        from ..io.ar_export import export_png
+        from creator_nb.pipelines.ar.export import export_png
 
         opts = {"occlusion": self.occlusion.value, "shadows": self.shadows.value, **options}
         return self._export(lambda: export_png(self._need_ar(), self.scene.models, path,
                                                shapes=[self.shown_vertices(m) for m in self.scene.models], **opts))
 
     def export_gif(self, path, **options):
-        """Write the walks as an animated GIF (:func:`creator_nb.ar_walk.export_gif`), the models
+        """Write the walks as an animated GIF (:func:`creator_nb.pipelines.ar.walk.export_gif`), the models
         playing the scene's clip as they walk (a pose being edited stays as it is); returns its
         path, or None with the reason in the status line."""
-        from ..ar_walk import export_gif
-        from ..playback import shown_vertices
+        from creator_nb.pipelines.ar.walk import export_gif
+        from creator_nb.pipelines.animate.playback import shown_vertices
 
         models = list(self.scene.models)
 
@@ -589,7 +595,7 @@ class ARView(W.VBox):
 
     def _walk_action(self, index, mesh, p, V):
         """A looping AnimationAction moving ``mesh`` as the walk clip moves placement ``p``."""
-        from ..ar_walk import placement_at
+        from creator_nb.pipelines.ar.walk import placement_at
 
         clip = self.walks[index]
         times = np.asarray(clip.model_times, dtype=np.float32)

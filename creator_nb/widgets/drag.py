@@ -38,7 +38,7 @@ A drag can be *constrained* (``constrain``): a :class:`DragConstraint` chosen wh
 the handle is grabbed keeps it on a line or a plane (a translate gizmo's arrows and
 squares, :mod:`creator_nb.widgets.gizmo`). The drag plane then contains the axis
 (or is the constraint plane) instead of facing the camera, and every picked point
-is projected (:mod:`creator_nb.algorithms.constrained_drag`) before it is reported.
+is projected (:mod:`creator_nb.algorithms.pick.constrained_drag`) before it is reported.
 """
 from __future__ import annotations
 
@@ -49,8 +49,12 @@ import numpy as np
 import pythreejs as p3
 from scipy.spatial.transform import Rotation
 
-from ..algorithms.constrained_drag import constrained_position, drag_plane_normal, ray_plane_intersection
-from ..algorithms.ray_hits import ray_sphere_hits
+from creator_nb.algorithms.pick.constrained_drag import (
+    constrained_position,
+    drag_plane_normal,
+    ray_plane_intersection,
+)
+from creator_nb.algorithms.pick.ray_hits import ray_sphere_hits
 
 __all__ = ["DragConstraint", "DragController", "END_REASONS", "SENTINEL", "handle_material", "hover_color"]
 
@@ -168,7 +172,7 @@ class DragController:
                  root=None, position_of: Callable | None = None, key_for: Callable | None = None,
                  constrain: Callable | None = None, can_grab: Callable | None = None,
                  on_hover: Callable | None = None, hit_test: Callable | None = None):
-        from .pointer import PointerWatch
+        from creator_nb.widgets.pointer import PointerWatch
         self.viewport = viewport
         self.can_grab, self.on_hover, self.hit_test = can_grab, on_hover, hit_test
         self.hovered: Hashable | None = None   # key of the handle under the pointer (edit mode)

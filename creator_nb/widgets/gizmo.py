@@ -14,7 +14,7 @@ gizmo ... using axis-constrained movement" of Lean and Setiadi, *ANIMA*):
   pointing at the camera is nearer (:meth:`TranslateGizmo.centre_key`, given to the
   owner's controller as its ``key_for``).
 
-The constraint math is :mod:`creator_nb.algorithms.constrained_drag`. The gizmo
+The constraint math is :mod:`creator_nb.algorithms.pick.constrained_drag`. The gizmo
 keeps about the same size on screen (rescaled whenever the browser reports a new
 camera pose, never smaller than ``clearance`` needs so the arrows stay clear of
 the marker), follows the marker it is attached to, hides arrows seen end on and
@@ -35,9 +35,15 @@ from collections.abc import Callable, Hashable
 import numpy as np
 import pythreejs as p3
 
-from ..algorithms.constrained_drag import ray_point_distance, unit
-from ..algorithms.ray_hits import ray_capped_cylinder_hits, ray_rectangle_hits
-from .drag import HANDLE_RENDER_ORDER, DragConstraint, DragController, handle_material, hover_color
+from creator_nb.algorithms.pick.constrained_drag import ray_point_distance, unit
+from creator_nb.algorithms.pick.ray_hits import ray_capped_cylinder_hits, ray_rectangle_hits
+from creator_nb.widgets.drag import (
+    HANDLE_RENDER_ORDER,
+    DragConstraint,
+    DragController,
+    handle_material,
+    hover_color,
+)
 
 __all__ = ["ACTIVE_COLOR", "AXES", "AXIS_COLORS", "PLANES", "TranslateGizmo"]
 

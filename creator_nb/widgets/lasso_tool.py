@@ -3,7 +3,7 @@
 While the *lasso* toggle is on, pressing the left button in the 3-D view and
 dragging draws an outline (a three.js line drawn over everything); releasing
 selects the vertices whose screen projections fall inside it
-(:func:`creator_nb.screen_selection.lasso_select`): by default only those the
+(:func:`creator_nb.pipelines.anima.selection.lasso_select`): by default only those the
 camera sees, with *through* also those hidden behind the mesh. The outline may
 cross itself; the non-zero winding rule decides what is inside, so both lobes of
 a figure of eight count and circling a region twice keeps it.
@@ -55,9 +55,9 @@ import numpy as np
 import pythreejs as p3
 from ipyevents import Event
 
-from ..algorithms.lasso import SELECTION_MODES, combine_selection
-from ..errors import SelectionError
-from ..screen_selection import ScreenView, lasso_select
+from creator_nb.algorithms.pick.lasso import SELECTION_MODES, combine_selection
+from creator_nb.errors import SelectionError
+from creator_nb.pipelines.anima.selection import ScreenView, lasso_select
 
 __all__ = ["LASSO_EVENTS", "LassoTool", "PRESS_EVENTS"]
 

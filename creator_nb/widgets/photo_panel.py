@@ -1,7 +1,7 @@
 """PhotoPanel: MagicToon's "from photo" path (upload, preview, drag to merge, send to the scene).
 
 Thin view: the drawing's state is the scene's: its models and ``scene.drawing``, the
-:class:`~creator_nb.drawing.DrawingResult` behind them (``panel.result`` reads and writes it). Every handler takes plain values, so tests call
+:class:`~creator_nb.pipelines.photo.drawing.DrawingResult` behind them (``panel.result`` reads and writes it). Every handler takes plain values, so tests call
 them directly or feed fake front-end events to the canvas.
 """
 from __future__ import annotations
@@ -12,8 +12,8 @@ import ipywidgets as W
 import numpy as np
 from ipycanvas import Canvas, hold_canvas
 
-from ..drawing import from_drawing, merge
-from ..errors import CreatorError
+from creator_nb.pipelines.photo.drawing import from_drawing, merge
+from creator_nb.errors import CreatorError
 
 __all__ = ["PhotoPanel"]
 
@@ -27,19 +27,19 @@ class PhotoPanel(W.VBox):
 
     Parameters
     ----------
-    scene : creator_nb.scene.Scene
+    scene : creator_nb.model.scene.Scene
         Receives the models (``scene.set_models``) when "Send to scene" is pressed, or at
         once when ``auto_send`` is true.
     auto_send : bool
     **options
-        Passed to :func:`creator_nb.drawing.from_drawing`.
+        Passed to :func:`creator_nb.pipelines.photo.drawing.from_drawing`.
     """
 
     def __init__(self, scene, *, auto_send=True, **options):
         self.scene = scene
         self.options = options
         self.auto_send = auto_send
-        #: Called with the :class:`~creator_nb.remake.Remake` record whenever the panel replaces the
+        #: Called with the :class:`~creator_nb.pipelines.remake.Remake` record whenever the panel replaces the
         #: scene's models (the app keeps it for its undo button); None: nobody listens.
         self.on_replace = None
         self._path = None
@@ -59,7 +59,7 @@ class PhotoPanel(W.VBox):
 
     @property
     def result(self):
-        """The :class:`~creator_nb.drawing.DrawingResult` being edited: ``scene.drawing``."""
+        """The :class:`~creator_nb.pipelines.photo.drawing.DrawingResult` being edited: ``scene.drawing``."""
         return self.scene.drawing
 
     @result.setter
@@ -122,7 +122,7 @@ class PhotoPanel(W.VBox):
         """
         if self.result is None:
             return None
-        from ..animation import model_uid
+        from creator_nb.model.clip import model_uid
         for m in self.result.models:
             model_uid(m)           # the regions the merge renumbers stay the same models (clips, undo)
         try:
@@ -146,9 +146,9 @@ class PhotoPanel(W.VBox):
 
     def _replace(self, result, said):
         """Make ``result`` the scene's drawing and its models the scene's, as Make 3D does
-        (:func:`creator_nb.remake.replace_models`: the replaced model's rig, placed joints and clips
+        (:func:`creator_nb.pipelines.remake.replace_models`: the replaced model's rig, placed joints and clips
         go to the one new model, if there is one); say what was kept or detached."""
-        from ..remake import replace_models
+        from creator_nb.pipelines.remake import replace_models
         record = replace_models(self.scene, list(result.models), drawing=result, action="From photo")
         self._say(f"{said} {record.describe()}".strip())
         if self.on_replace is not None:

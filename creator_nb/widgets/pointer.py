@@ -18,7 +18,7 @@ Pickers lack, from :mod:`ipyevents` listening on the renderer's element:
   about the drag it started (``fresh``);
 * throttled ``mousemove`` in the viewport's *edit* mode: the handle a press would
   grab is found in the kernel by casting the pointer's ray against the handles'
-  shapes (:mod:`creator_nb.algorithms.ray_hits`) and highlighted, so users see what
+  shapes (:mod:`creator_nb.algorithms.pick.ray_hits`) and highlighted, so users see what
   they will grab. At most one message per ``wait_ms`` reaches the kernel while the
   pointer moves over the view in edit mode, none in orbit mode, and a highlight
   changes (one message to the browser) only when the hovered handle does.
@@ -171,7 +171,7 @@ class PointerWatch:
     # -- hover ----------------------------------------------------------------------------
     def ray(self, x: float, y: float):
         """The mouse ray through drawing-buffer pixel ``(x, y)``: origin (3,), unit direction (3,)."""
-        from ..screen_selection import ScreenView
+        from creator_nb.pipelines.anima.selection import ScreenView
         view = ScreenView.of_viewport(self.viewport)
         eye = np.asarray(view.camera.position, dtype=np.float64)
         far = view.unproject(np.array([[x, y]], dtype=np.float64), 1.0)[0]

@@ -4,7 +4,7 @@ The issue's "the user drags across regions (on the image or in the viewport)": o
 that is :class:`~creator_nb.widgets.photo_panel.PhotoPanel`'s drag; here a pythreejs
 :class:`~pythreejs.Picker` on a :class:`~creator_nb.widgets.viewport.Viewport`'s models lets the
 user click models to select them (click again to deselect), and "Merge picked" merges the
-selection through the panel (:meth:`PhotoPanel.merge`, i.e. :func:`creator_nb.drawing.merge`).
+selection through the panel (:meth:`PhotoPanel.merge`, i.e. :func:`creator_nb.pipelines.photo.drawing.merge`).
 
 Thin view: the selection is region numbers of ``panel.result``; the browser only sets the
 picker's ``object`` / ``point`` traits, so a test sets them (or calls ``picker.set_state``) as the

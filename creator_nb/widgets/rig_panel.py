@@ -10,7 +10,7 @@ Two ways to a skeleton, as the papers have them:
   spheres (sphere meshes), link spheres into chains in the viewport
   (:class:`~creator_nb.widgets.sphere_linker.SphereLinker`).
 
-*Rig* computes bone-heat weights (:func:`creator_nb.rigging.rig_model`) and the
+*Rig* computes bone-heat weights (:func:`creator_nb.pipelines.rig.rigging.rig_model`) and the
 joints become draggable in the viewport's edit mode (:class:`~creator_nb.widgets.rig_view.RigView`).
 Bad input (8 of 9 joints, joints far off, islands) is a
 :class:`~creator_nb.errors.CreatorError` shown in the status line; nothing is lost.
@@ -19,7 +19,7 @@ outside are named in a warning there; inferred joints the template puts outside
 otherwise are moved inside (:func:`creator_nb.human_skeleton`).
 
 The joints placed so far and the spheres with their chains are the model's
-(its :class:`~creator_nb.rig_draft.RigDraft`, ``model.rig_draft``): saving and
+(its :class:`~creator_nb.model.rig_draft.RigDraft`, ``model.rig_draft``): saving and
 reopening the scene, switching tabs or models keeps them, and the panel shows
 the selected model's.
 
@@ -36,11 +36,19 @@ import ipywidgets as W
 import numpy as np
 import pythreejs as p3
 
-from ..errors import CreatorError, RigError, RigWarning
-from ..rig_draft import RigDraft, mid_depth
-from ..rigging import PLACED_JOINTS, auto_spheres, chains_to_skeleton, human_skeleton, rig_model, skeleton_to_world
-from .drag import HANDLE_RENDER_ORDER, SENTINEL, handle_material
-from .sphere_linker import SphereLinker
+from creator_nb.errors import CreatorError, RigError, RigWarning
+from creator_nb.model.rig_draft import RigDraft
+from creator_nb.pipelines.rig.draft import mid_depth
+from creator_nb.pipelines.rig.rigging import (
+    PLACED_JOINTS,
+    auto_spheres,
+    chains_to_skeleton,
+    human_skeleton,
+    rig_model,
+    skeleton_to_world,
+)
+from creator_nb.widgets.drag import HANDLE_RENDER_ORDER, SENTINEL, handle_material
+from creator_nb.widgets.sphere_linker import SphereLinker
 
 __all__ = ["RigPanel"]
 
@@ -58,7 +66,7 @@ class RigPanel(W.VBox):
 
     Parameters
     ----------
-    scene : creator_nb.scene.Scene
+    scene : creator_nb.model.scene.Scene
         The selected model (or the only one) is rigged.
     viewport : creator_nb.widgets.viewport.Viewport
     photo : creator_nb.widgets.photo_panel.PhotoPanel, optional
@@ -154,7 +162,7 @@ class RigPanel(W.VBox):
     # -- the model's draft ------------------------------------------------------------------
     @property
     def draft(self):
-        """The model's :class:`~creator_nb.rig_draft.RigDraft` (None before anything was placed)."""
+        """The model's :class:`~creator_nb.model.rig_draft.RigDraft` (None before anything was placed)."""
         m = self.model
         return None if m is None else m.rig_draft
 

@@ -11,8 +11,8 @@ parented to the bone they hang from, so both follow the pose in the browser
 with no extra messages; they are drawn without depth test after everything
 else, so they show through the model. In the viewport's *edit* mode a joint is
 dragged with the mouse (:class:`~creator_nb.widgets.drag.DragController`);
-the drag becomes a pose by CREATOR's joint kinds (:func:`creator_nb.posing.drag_joint`),
-and one drag is one undoable pose change (:meth:`creator_nb.scene.Model.undo_pose`).
+the drag becomes a pose by CREATOR's joint kinds (:func:`creator_nb.pipelines.rig.posing.drag_joint`),
+and one drag is one undoable pose change (:meth:`creator_nb.model.scene.Model.undo_pose`).
 In edit mode the draggable joint under the pointer is lightened; a drag also ends
 (keeping the pose it reached, one undo step) when the pointer leaves the view or is
 seen with no button held (:mod:`creator_nb.widgets.pointer`).
@@ -32,14 +32,14 @@ import numpy as np
 import pythreejs as p3
 from scipy.spatial.transform import Rotation
 
-from ..algorithms.normals import vertex_normals
-from ..algorithms.skinning import INFLUENCES as GPU_INFLUENCES  # three.js skins with four
-from ..algorithms.skinning import strongest_influences
-from ..posing import drag_joint, joint_positions
-from ..scene import Model
-from ..skeleton import Pose
-from ..view_setup import PLAIN_COLOR
-from .drag import HANDLE_RENDER_ORDER, DragController, handle_material, hover_color
+from creator_nb.algorithms.mesh.normals import vertex_normals
+from creator_nb.algorithms.rig.skinning import INFLUENCES as GPU_INFLUENCES  # three.js skins with four
+from creator_nb.algorithms.rig.skinning import strongest_influences
+from creator_nb.pipelines.rig.posing import drag_joint, joint_positions
+from creator_nb.model.scene import Model
+from creator_nb.model.skeleton import Pose
+from creator_nb.pictures.view_setup import PLAIN_COLOR
+from creator_nb.widgets.drag import HANDLE_RENDER_ORDER, DragController, handle_material, hover_color
 
 __all__ = ["RigView", "skinned_geometry", "top_weights", "weight_colors", "DISPLAY_MODES"]
 

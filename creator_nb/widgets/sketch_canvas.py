@@ -1,6 +1,6 @@
 """SketchCanvas: draw on the scene with a pen, a paint bucket and an eraser.
 
-A view of :class:`creator_nb.scene.Scene`: the strokes live in the scene, the
+A view of :class:`creator_nb.model.scene.Scene`: the strokes live in the scene, the
 canvas only shows them. Mouse and touch events from ipycanvas go through one
 handler, :meth:`SketchCanvas.handle_pointer`, so tests (and other front ends)
 can drive it without a browser.
@@ -11,8 +11,8 @@ import ipywidgets as W
 import numpy as np
 from ipycanvas import MultiCanvas, hold_canvas
 
-from ..raster import DrawingCache
-from ..scene import Scene
+from creator_nb.pipelines.sketch.raster import DrawingCache
+from creator_nb.model.scene import Scene
 
 __all__ = ["SketchCanvas"]
 

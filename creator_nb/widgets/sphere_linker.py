@@ -8,11 +8,11 @@ Here the spheres are drawn over the model (no depth test); in the viewport's
 edit mode the user either drags across spheres (every sphere the pointer
 passes joins the chain) or clicks them one after the other. *New chain*
 starts a branch, which must start on a sphere already linked.
-:func:`creator_nb.rigging.chains_to_skeleton` makes the skeleton.
+:func:`creator_nb.pipelines.rig.rigging.chains_to_skeleton` makes the skeleton.
 
 Events go through a :class:`~creator_nb.widgets.drag.DragController`, so tests
 drive it with ``linker.controller.handle({...})``. The spheres and chains live
-in a :class:`~creator_nb.rig_draft.RigDraft` (the model's ``rig_draft``, bound
+in a :class:`~creator_nb.model.rig_draft.RigDraft` (the model's ``rig_draft``, bound
 by the Rig panel), so they are saved with the scene and survive switching models.
 """
 from __future__ import annotations
@@ -23,8 +23,8 @@ import ipywidgets as W
 import numpy as np
 import pythreejs as p3
 
-from ..rig_draft import RigDraft
-from .drag import HANDLE_RENDER_ORDER, DragController, handle_material
+from creator_nb.model.rig_draft import RigDraft
+from creator_nb.widgets.drag import HANDLE_RENDER_ORDER, DragController, handle_material
 
 __all__ = ["SphereLinker"]
 
@@ -34,7 +34,7 @@ _LINK = "#ffd400"
 
 
 class SphereLinker(W.VBox):
-    """Show a :class:`~creator_nb.algorithms.sqem.SphereMesh` in a viewport; link its spheres into chains.
+    """Show a :class:`~creator_nb.algorithms.rig.sqem.SphereMesh` in a viewport; link its spheres into chains.
 
     Parameters
     ----------
@@ -64,7 +64,7 @@ class SphereLinker(W.VBox):
     # -- state: the draft's ------------------------------------------------------------
     @property
     def spheres(self):
-        """The :class:`~creator_nb.algorithms.sqem.SphereMesh` shown (the draft's), or None."""
+        """The :class:`~creator_nb.algorithms.rig.sqem.SphereMesh` shown (the draft's), or None."""
         return self.draft.spheres
 
     @property

@@ -24,9 +24,9 @@ import time as _time
 import ipywidgets as W
 import numpy as np
 
-from ..animation import Clip
-from ..errors import AnimationError, CreatorError
-from .mixer import clip_action
+from creator_nb.model.clip import Clip
+from creator_nb.errors import AnimationError, CreatorError
+from creator_nb.widgets.mixer import clip_action
 
 __all__ = ["Timeline", "KEYING_LENGTH"]
 
@@ -288,7 +288,7 @@ class Timeline(W.VBox):
 
     def play_position(self) -> float:
         """Where playback has got to now (seconds, wrapped or held at the clip's end)."""
-        from ..playback import play_position
+        from creator_nb.pipelines.animate.playback import play_position
         return play_position(self.scene)
 
     def pause(self) -> None:

@@ -1,6 +1,6 @@
 """Viewport: the scene's models in three.js (pythreejs), textured and lit.
 
-A view of :class:`creator_nb.scene.Scene`. Normals are computed in numpy and
+A view of :class:`creator_nb.model.scene.Scene`. Normals are computed in numpy and
 sent with the geometry (three's ``computeVertexNormals`` is lost when it runs
 before a page connects). When a model's vertices change (deformation,
 animation) the position and normal arrays are replaced in place; a new
@@ -15,9 +15,15 @@ import ipywidgets as W
 import numpy as np
 import pythreejs as p3
 
-from ..algorithms.normals import vertex_normals
-from ..scene import Model, Scene
-from ..view_setup import BACKGROUND, DEFAULT_CAMERA, DEFAULT_LIGHTS, PLAIN_COLOR, TOON_SHININESS
+from creator_nb.algorithms.mesh.normals import vertex_normals
+from creator_nb.model.scene import Model, Scene
+from creator_nb.pictures.view_setup import (
+    BACKGROUND,
+    DEFAULT_CAMERA,
+    DEFAULT_LIGHTS,
+    PLAIN_COLOR,
+    TOON_SHININESS,
+)
 
 __all__ = ["Viewport", "model_geometry"]
 
@@ -107,7 +113,7 @@ class Viewport(W.VBox):
         self.toon.observe(lambda c: self._restyle(), "value")
         self.reset_button.on_click(lambda _: self.reset_view())
         self._meshes: dict[int, tuple] = {}  # id(model) -> (model, mesh, observer)
-        from .rig_view import RigView
+        from creator_nb.widgets.rig_view import RigView
         self.rig = RigView(self)   # rigged models: skinned meshes with draggable joints
         self.scene.observe(self._on_models, ["models", "selection"])
         self._on_models()
@@ -199,7 +205,7 @@ class Viewport(W.VBox):
 
     def frame(self, points, margin: float = 1.15) -> None:
         """Turn nothing, but move the camera along its view direction so ``points (k, 3)`` all show."""
-        from ..view_setup import Camera
+        from creator_nb.pictures.view_setup import Camera
         here = Camera(position=tuple(self.camera.position), target=tuple(self.controls.target),
                       up=tuple(self.camera.up), fov=self.camera.fov, near=self.camera.near,
                       far=self.camera.far)

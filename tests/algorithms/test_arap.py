@@ -7,7 +7,7 @@ import trimesh
 from hypothesis import given, settings, strategies as st
 from scipy.spatial.transform import Rotation
 
-from creator_nb.algorithms import arap
+from creator_nb.algorithms.deform import arap
 from creator_nb.errors import CreatorError, DeformationError
 
 

@@ -8,7 +8,7 @@ import pytest
 import trimesh
 from hypothesis import given, settings, strategies as st
 
-from creator_nb.algorithms.bone_heat import bone_heat, bone_segments, keep_top_k, mesh_islands
+from creator_nb.algorithms.rig.bone_heat import bone_heat, bone_segments, keep_top_k, mesh_islands
 from creator_nb.errors import RigError, RigWarning
 
 
@@ -161,7 +161,7 @@ def test_agrees_with_bounded_biharmonic_weights_on_a_small_mesh():
 
 
 def test_point_handles():
-    from creator_nb.algorithms.bone_heat import point_heat
+    from creator_nb.algorithms.rig.bone_heat import point_heat
     V, F = capsule(16)
     C = np.array([[0, 0, -1.5], [0, 0, 1.5]])
     W = point_heat(V, F, C)
@@ -187,7 +187,7 @@ def test_any_skeleton_gives_a_partition_of_unity(seed, k, spread):
 def test_bone_heat_refuses_nan_points():
     import pytest as _pytest
 
-    from creator_nb.algorithms.bone_heat import bone_heat
+    from creator_nb.algorithms.rig.bone_heat import bone_heat
     from creator_nb.errors import RigError
     V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1.0]])
     F = np.array([[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]])

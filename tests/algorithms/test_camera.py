@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from creator_nb.algorithms import camera as cam
+from creator_nb.algorithms.camera import pinhole as cam
 from creator_nb.errors import PhotoARError
 
 K = cam.intrinsic_matrix(525.0, 525.0, 319.5, 239.5)

@@ -5,8 +5,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from skimage.draw import disk, line
 
-from creator_nb.algorithms import character_regions as C
-from creator_nb.algorithms.masks import label_map
+from creator_nb.algorithms.photo import character_regions as C
+from creator_nb.algorithms.photo.masks import label_map
 
 
 def _figure(width=3):

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from creator_nb.algorithms.constrained_drag import (
+from creator_nb.algorithms.pick.constrained_drag import (
     axis_drag_plane_normal,
     constrained_position,
     drag_plane_normal,
@@ -136,6 +136,6 @@ def test_bad_arguments():
 
 
 def test_ray_point_distance():
-    from creator_nb.algorithms.constrained_drag import ray_point_distance
+    from creator_nb.algorithms.pick.constrained_drag import ray_point_distance
     assert ray_point_distance((0, 0, 5), (0, 0, -1), (0.3, 0.4, 0)) == pytest.approx(0.5)
     assert ray_point_distance((0, 0, 5), (0, 0, -2), (0, 0, 9)) == pytest.approx(4.0)   # behind: to the origin

@@ -4,10 +4,16 @@ from hypothesis import given, settings, strategies as st
 from shapely.geometry import Polygon
 from shapely.ops import unary_union
 
-from creator_nb.algorithms.contour import boolean_loops, union_strokes
-from creator_nb.algorithms.winding import signed_area, winding_number
-from creator_nb.errors import (DegenerateStrokeError, DisconnectedShapesError, EmptySketchError,
-                               InvalidStrokeError, OpenStrokeError, SelfCrossingError)
+from creator_nb.algorithms.sketch.contour import boolean_loops, union_strokes
+from creator_nb.algorithms.sketch.winding import signed_area, winding_number
+from creator_nb.errors import (
+    DegenerateStrokeError,
+    DisconnectedShapesError,
+    EmptySketchError,
+    InvalidStrokeError,
+    OpenStrokeError,
+    SelfCrossingError,
+)
 from tests.conftest import circle
 
 
@@ -146,8 +152,8 @@ def test_collinear_and_integer_duplicate_strokes():
 def test_grouped_loops_combine_as_one_region():
     from shapely.geometry import Polygon
 
-    from creator_nb.algorithms.contour import boolean_loops
-    from creator_nb.algorithms.winding import signed_area
+    from creator_nb.algorithms.sketch.contour import boolean_loops
+    from creator_nb.algorithms.sketch.winding import signed_area
     t = np.linspace(0, 2 * np.pi, 200, endpoint=False)
     ring = lambda cx, r: np.column_stack([cx + r * np.cos(t), 200 + r * np.sin(t)])  # noqa: E731
     annulus, _ = boolean_loops([ring(200, 100), ring(200, 50)], [1, -1])
@@ -159,7 +165,7 @@ def test_grouped_loops_combine_as_one_region():
 
 
 def _count_boolean_work(monkeypatch):
-    from creator_nb.algorithms import contour as C
+    from creator_nb.algorithms.sketch import contour as C
     seen = []
     real = C.boolean_loops
 
@@ -174,7 +180,7 @@ def _count_boolean_work(monkeypatch):
 def test_union_work_grows_linearly_with_the_strokes(monkeypatch, layout):
     """Each stroke meets only the loops near it: the points fed to the boolean step stay
     proportional to the strokes' own points, however many strokes came before."""
-    from creator_nb.algorithms.contour import union_strokes
+    from creator_nb.algorithms.sketch.contour import union_strokes
     from tests.conftest import circle
     rng = np.random.default_rng(2)
     work = {}

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 from scipy import ndimage as ndi
 
-from creator_nb.algorithms import foreground as FG
-from creator_nb.algorithms.masks import SegmentationFailure
+from creator_nb.algorithms.photo import foreground as FG
+from creator_nb.algorithms.photo.masks import SegmentationFailure
 from creator_nb.io.image import load_drawing
 from creator_nb.testsets import paper_photos
 

@@ -9,9 +9,9 @@ import yaml
 from hypothesis import given, settings, strategies as st
 
 from creator_nb import human_skeleton
-from creator_nb.algorithms.human_template import JOINTS, PLACED, RULES, pull_inside, template_joints
+from creator_nb.algorithms.rig.human_template import JOINTS, PLACED, RULES, pull_inside, template_joints
 from creator_nb.errors import RigError, RigWarning
-from creator_nb.skeleton import Skeleton
+from creator_nb.model.skeleton import Skeleton
 
 
 def thick_polyline(mask, pts, radius):

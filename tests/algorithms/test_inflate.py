@@ -1,8 +1,13 @@
 import numpy as np
 
-from creator_nb.algorithms.inflate import (boundary_distance, height_field, medial_balls,
-                                           mirror_stitch, split_chords)
-from creator_nb.algorithms.triangulate import boundary_edges, triangulate_loops
+from creator_nb.algorithms.sketch.inflate import (
+    boundary_distance,
+    height_field,
+    medial_balls,
+    mirror_stitch,
+    split_chords,
+)
+from creator_nb.algorithms.sketch.triangulate import boundary_edges, triangulate_loops
 from tests.conftest import circle
 
 

@@ -4,8 +4,13 @@ from hypothesis import given, settings, strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.spatial.transform import Rotation, Slerp
 
-from creator_nb.algorithms.interpolate import (catmull_rom, lerp, normalize_quaternions, sample_keys,
-                                               slerp)
+from creator_nb.algorithms.motion.interpolate import (
+    catmull_rom,
+    lerp,
+    normalize_quaternions,
+    sample_keys,
+    slerp,
+)
 from creator_nb.errors import AnimationError, CreatorError
 
 quats = arrays(np.float64, (4,), elements=st.floats(-1, 1)).filter(lambda q: np.linalg.norm(q) > 0.1)
@@ -119,7 +124,7 @@ def test_bad_kind_and_zero_quaternion():
 def test_slerp_refuses_nan_and_zero_quaternions():
     import pytest as _pytest
 
-    from creator_nb.algorithms.interpolate import slerp
+    from creator_nb.algorithms.motion.interpolate import slerp
     from creator_nb.errors import AnimationError
     with _pytest.raises(AnimationError, match="q1"):
         slerp([0, 0, 0, 1], [np.nan, 0, 0, 1], 0.5)

@@ -12,7 +12,7 @@ from matplotlib.path import Path
 from scipy.ndimage import distance_transform_edt
 from scipy.spatial.transform import Rotation
 
-from creator_nb.algorithms.lasso import (
+from creator_nb.algorithms.pick.lasso import (
     _winding_banded,
     combine_selection,
     in_lasso,
@@ -21,10 +21,10 @@ from creator_nb.algorithms.lasso import (
     unproject,
     visible_points,
 )
-from creator_nb.algorithms.winding import winding_number
+from creator_nb.algorithms.sketch.winding import winding_number
 from creator_nb.errors import SelectionError
-from creator_nb.render import visible_faces
-from creator_nb.view_setup import Camera
+from creator_nb.pictures.render import visible_faces
+from creator_nb.pictures.view_setup import Camera
 
 
 # -- a three.js r97 PerspectiveCamera, written after three's own matrices -------------------------

@@ -3,9 +3,17 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.spatial.transform import Rotation
 
-from creator_nb.algorithms.paths import (arc_length, arc_length_times, check_path, clean_path,
-                                         facing_quaternions, midpoint_smooth, point_at, resample,
-                                         tangent_at)
+from creator_nb.algorithms.motion.paths import (
+    arc_length,
+    arc_length_times,
+    check_path,
+    clean_path,
+    facing_quaternions,
+    midpoint_smooth,
+    point_at,
+    resample,
+    tangent_at,
+)
 from creator_nb.errors import AnimationError
 
 

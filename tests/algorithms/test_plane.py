@@ -6,9 +6,15 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.spatial.transform import Rotation
 
-from creator_nb.algorithms import camera as cam
-from creator_nb.algorithms.plane import (CLICK_HINT, angle_deg, check_convex_quad, plane_from_quad,
-                                         ransac_plane, ray_plane)
+from creator_nb.algorithms.camera import pinhole as cam
+from creator_nb.algorithms.camera.plane import (
+    CLICK_HINT,
+    angle_deg,
+    check_convex_quad,
+    plane_from_quad,
+    ransac_plane,
+    ray_plane,
+)
 from creator_nb.errors import PhotoARError
 
 W, H = 320, 240

@@ -6,11 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from creator_nb.algorithms.ray_hits import (
-    ray_capped_cylinder_hits,
-    ray_rectangle_hits,
-    ray_sphere_hits,
-)
+from creator_nb.algorithms.pick.ray_hits import ray_capped_cylinder_hits, ray_rectangle_hits, ray_sphere_hits
 
 coord = st.floats(-3.0, 3.0, allow_nan=False)
 vec = st.tuples(coord, coord, coord)

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.spatial.transform import Rotation
 
-from creator_nb.algorithms.rotation_fit import closest_rotations, closest_rotations_svd
+from creator_nb.algorithms.deform.rotation_fit import closest_rotations, closest_rotations_svd
 
 
 def soa(M):

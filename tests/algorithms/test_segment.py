@@ -6,12 +6,12 @@ from hypothesis import strategies as st
 from scipy import ndimage as ndi
 from skimage.draw import disk, rectangle
 
-from creator_nb.algorithms import masks as M
-from creator_nb.algorithms import segment as S
-from creator_nb.algorithms.merge import merge_regions
-from creator_nb.algorithms.outline import skeleton_ends
-from creator_nb.algorithms.regions import enlarge_loop, loop_area, region_loops, regions_on_path
-from creator_nb.drawing import synthetic_drawing
+from creator_nb.algorithms.photo import masks as M
+from creator_nb.algorithms.photo import segment as S
+from creator_nb.algorithms.photo.merge import merge_regions
+from creator_nb.algorithms.photo.outline import skeleton_ends
+from creator_nb.algorithms.photo.regions import enlarge_loop, loop_area, region_loops, regions_on_path
+from creator_nb.pipelines.photo.drawing import synthetic_drawing
 
 
 def _iou(a, b):

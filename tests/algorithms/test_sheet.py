@@ -8,9 +8,9 @@ from skimage.draw import line_aa, polygon
 from skimage.filters import gaussian
 from skimage.transform import downscale_local_mean
 
-from creator_nb.algorithms import camera as cam
-from creator_nb.algorithms.plane import angle_deg
-from creator_nb.algorithms.sheet import PAPER_SIZES, detect_sheet, sheet_plane
+from creator_nb.algorithms.camera import pinhole as cam
+from creator_nb.algorithms.camera.plane import angle_deg
+from creator_nb.algorithms.camera.sheet import PAPER_SIZES, detect_sheet, sheet_plane
 from creator_nb.errors import PhotoARError
 
 W, H, SS = 800, 600, 4

@@ -7,7 +7,7 @@ from hypothesis import given, settings, strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.spatial.transform import Rotation
 
-from creator_nb.algorithms.skinning import dqs, forward_kinematics, lbs
+from creator_nb.algorithms.rig.skinning import dqs, forward_kinematics, lbs
 
 
 def random_weights(rng, n, k):
@@ -130,7 +130,7 @@ def test_sparse_weights_accepted():
 def test_skinning_refuses_mismatched_arrays():
     import pytest as _pytest
 
-    from creator_nb.algorithms.skinning import dqs, lbs
+    from creator_nb.algorithms.rig.skinning import dqs, lbs
     from creator_nb.errors import RigError
     V = np.zeros((5, 3))
     R, t = np.tile(np.eye(3), (2, 1, 1)), np.zeros((2, 3))
@@ -142,7 +142,7 @@ def test_skinning_refuses_mismatched_arrays():
 
 
 def test_strongest_influences_keep_the_largest_and_sum_to_one():
-    from creator_nb.algorithms.skinning import strongest_influences
+    from creator_nb.algorithms.rig.skinning import strongest_influences
     rng = np.random.default_rng(5)
     W = rng.random((50, 7)) ** 3
     W[3] = 0.0                                           # no weight at all: wholly joint 0

@@ -2,9 +2,9 @@ import numpy as np
 import pytest
 import trimesh
 
-from creator_nb.algorithms.normals import signed_volume, vertex_normals
-from creator_nb.algorithms.smooth import adjacency, hc_smooth, uniform_laplacian_smooth
-from creator_nb.algorithms.texture import content_box, rect_uv
+from creator_nb.algorithms.mesh.normals import signed_volume, vertex_normals
+from creator_nb.algorithms.sketch.smooth import adjacency, hc_smooth, uniform_laplacian_smooth
+from creator_nb.algorithms.sketch.texture import content_box, rect_uv
 
 
 @pytest.fixture

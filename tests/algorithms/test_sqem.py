@@ -6,7 +6,7 @@ import pytest
 import trimesh
 from hypothesis import given, settings, strategies as st
 
-from creator_nb.algorithms.sqem import barycentric_cell_areas, sphere_mesh, vertex_quadrics
+from creator_nb.algorithms.rig.sqem import barycentric_cell_areas, sphere_mesh, vertex_quadrics
 from creator_nb.errors import RigError, RigWarning
 
 
@@ -61,7 +61,7 @@ def test_a_capsule_gives_spheres_on_its_axis_and_a_chain():
         assert [min(a, b), max(a, b)] in sm.edges.tolist()
     assert set(np.unique(sm.vertex_sphere)) == set(range(4))
     # each sphere replaces a connected patch of the surface (merges follow edges)
-    from creator_nb.algorithms.bone_heat import mesh_islands
+    from creator_nb.algorithms.rig.bone_heat import mesh_islands
     for s in range(4):
         keep = sm.vertex_sphere == s
         E = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])

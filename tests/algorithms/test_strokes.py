@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from creator_nb.algorithms.strokes import dedupe, polyline_length, resample, smooth
+from creator_nb.algorithms.sketch.strokes import dedupe, polyline_length, resample, smooth
 
 
 def test_resample_even_spacing_open():
@@ -44,7 +44,7 @@ def test_smooth_closed_circle_barely_moves():
 
 
 def test_simplify_bounds_points_and_keeps_the_shape():
-    from creator_nb.algorithms.strokes import simplify
+    from creator_nb.algorithms.sketch.strokes import simplify
     t = np.linspace(0, 2 * np.pi, 100_000)
     clean = np.column_stack([300 + 150 * np.cos(t), 300 + 150 * np.sin(t)])
     S = simplify(clean, 0.05, 4096)

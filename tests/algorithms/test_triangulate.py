@@ -1,9 +1,13 @@
 import numpy as np
 import pytest
 
-from creator_nb.algorithms.triangulate import (area_for_target, boundary_edges, edge_length_for_area,
-                                               triangulate_loops)
-from creator_nb.algorithms.winding import signed_area
+from creator_nb.algorithms.sketch.triangulate import (
+    area_for_target,
+    boundary_edges,
+    edge_length_for_area,
+    triangulate_loops,
+)
+from creator_nb.algorithms.sketch.winding import signed_area
 from tests.conftest import circle
 
 
@@ -62,7 +66,7 @@ def test_boundary_edges_of_two_triangles():
 
 
 def test_steiner_budget_bounds_the_work_and_min_angle_is_checked():
-    from creator_nb.algorithms.triangulate import triangulate_loops
+    from creator_nb.algorithms.sketch.triangulate import triangulate_loops
     from creator_nb.errors import ModelingError
     t = np.linspace(0, 2 * np.pi, 64, endpoint=False)
     L = np.column_stack([np.cos(t), np.sin(t)]) * 100

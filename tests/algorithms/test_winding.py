@@ -2,7 +2,7 @@ import numpy as np
 from hypothesis import given, settings, strategies as st
 from matplotlib.path import Path as MplPath
 
-from creator_nb.algorithms.winding import points_inside, signed_area, winding_number
+from creator_nb.algorithms.sketch.winding import points_inside, signed_area, winding_number
 from tests.conftest import circle
 
 

@@ -25,7 +25,7 @@ NOTEBOOK = "app.ipynb"
 SETUP = """
 import numpy as _np
 from scipy.spatial.transform import Rotation as _Rot
-from creator_nb.anima_examples import person_model as _pm, label_person as _lp
+from creator_nb.pipelines.anima.examples import person_model as _pm, label_person as _lp
 _m = _pm(target_vertices=1500)
 _lp(_m)
 app.inputs.selected_index = [app.inputs.get_title(i) for i in range(len(app.inputs.children))].index("Open mesh")

@@ -28,7 +28,7 @@ pytestmark = pytest.mark.e2e
 NOTEBOOK = "app.ipynb"
 
 FIGURE = """
-from creator_nb.motions import builtin_motion as _bm, stick_figure as _sf
+from creator_nb.pipelines.animate.motions import builtin_motion as _bm, stick_figure as _sf
 _m = _sf(height=1.6, detail=10, name="figure")
 _m.V = _m.V - [0.0, 0.8, 0.0]
 _m.skeleton = _m.skeleton.transformed(offset=(0.0, -0.8, 0.0))
@@ -134,7 +134,7 @@ def _moving(page, selectors, rounds=6):
 AR_NOTEBOOK = "ar_view.ipynb"
 AR_CANVAS = ".creator-ar-view canvas"
 AR_SETUP = """
-from creator_nb.motions import builtin_motion as _bm, stick_figure as _sf
+from creator_nb.pipelines.animate.motions import builtin_motion as _bm, stick_figure as _sf
 from creator_nb.widgets.timeline import Timeline as _TL
 _m = _sf(height=1.6, detail=10, name="figure")
 scene.set_models([_m])

@@ -185,7 +185,7 @@ def test_photo_regions_merge_by_double_clicking_them_in_the_viewport(app_run: No
     """The From-photo path in the browser: regions become toon models; double-click two, merge them."""
     page = app_run.page
     app_run.kernel.run(
-        "from creator_nb.drawing import synthetic_drawing\n"
+        "from creator_nb.pipelines.photo.drawing import synthetic_drawing\n"
         "_img = synthetic_drawing(0)\n"
         "_img = _img[0] if isinstance(_img, tuple) else _img\n"
         "app.photo.load(_img)\n" + _FRONT_POINT)

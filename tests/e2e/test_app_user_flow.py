@@ -57,7 +57,7 @@ def test_a_model_without_texture_is_drawn_plain(app_run: NotebookRun, screenshot
                "app.scene.set_models([_Model(V=_made.V, F=_made.F, name='loaded mesh')])")
     wait_until(lambda: kernel.eval("app.viewport.mesh_of(app.scene.models[0]).material.map is None"),
                30, 0.2, "the plain material")
-    from creator_nb.view_setup import BACKGROUND, PLAIN_COLOR
+    from creator_nb.pictures.view_setup import BACKGROUND, PLAIN_COLOR
     bg, plain = _hex(BACKGROUND), _hex(PLAIN_COLOR)
 
     def drawn():

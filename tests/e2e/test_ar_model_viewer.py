@@ -24,8 +24,8 @@ from .test_ar_browser import red_mask
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "widgets"))
 from test_ar_view import make_scene  # noqa: E402
 
-from creator_nb.ar_walk import walk_clip  # noqa: E402
-from creator_nb.io.ar_export import (  # noqa: E402
+from creator_nb.pipelines.ar.walk import walk_clip  # noqa: E402
+from creator_nb.pipelines.ar.export import (  # noqa: E402
     WALK_ANIMATION,
     export_model_viewer,
     find_model_viewer_js,

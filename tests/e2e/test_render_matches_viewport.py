@@ -1,7 +1,7 @@
 """End-to-end: the static renderer draws the model as the live viewport (three.js) does.
 
 The app notebook makes the bear 3D; the browser's WebGL viewport (default camera) is
-screenshotted and compared with :func:`creator_nb.render.render_models` of the same scene
+screenshotted and compared with :func:`creator_nb.pictures.render.render_models` of the same scene
 at the same size, rendered in the kernel: the silhouettes agree and the colours are close.
 (three.js lights Lambert materials per vertex and antialiases by multisampling; the renderer
 lights per pixel and supersamples, so pixels differ slightly, most along the outline.)
@@ -48,7 +48,7 @@ def test_static_render_matches_the_webgl_viewport(app_run: NotebookRun, screensh
     out = screenshot_dir / f"viewport-static-{shading}.png"
     app_run.kernel.run(
         "from PIL import Image as _I\n"
-        "from creator_nb.render import render_models as _r\n"
+        "from creator_nb.pictures.render import render_models as _r\n"
         f"_I.fromarray(_r(app.scene, width={w}, height={h}, supersample=3, shading={shading!r})).save({str(out)!r})\n")
     static = np.asarray(Image.open(out).convert("RGB"))
     assert static.shape == live.shape

@@ -24,9 +24,9 @@ NOTEBOOK = "app.ipynb"
 RIG_SETUP = """
 import numpy as _np
 from scipy.spatial.transform import Rotation as _Rot
-from creator_nb.algorithms.bone_heat import bone_heat as _bone_heat
-from creator_nb.skeleton import Skeleton as _Sk, Pose as _Pose
-from creator_nb.posing import joint_positions as _jp
+from creator_nb.algorithms.rig.bone_heat import bone_heat as _bone_heat
+from creator_nb.model.skeleton import Skeleton as _Sk, Pose as _Pose
+from creator_nb.pipelines.rig.posing import joint_positions as _jp
 _m = app.scene.models[0]
 _lo, _hi = _m.V.min(0), _m.V.max(0)
 _c, _h = (_lo + _hi) / 2, (_hi - _lo)[1]

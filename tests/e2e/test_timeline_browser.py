@@ -20,7 +20,7 @@ pytestmark = pytest.mark.e2e
 NOTEBOOK = "app.ipynb"
 
 SETUP = """
-from creator_nb.motions import builtin_motion as _bm, stick_figure as _sf
+from creator_nb.pipelines.animate.motions import builtin_motion as _bm, stick_figure as _sf
 _m = _sf(height=1.6, detail=10, name="figure")
 _m.V = _m.V - [0.0, 0.8, 0.0]
 _m.skeleton = _m.skeleton.transformed(offset=(0.0, -0.8, 0.0))

@@ -16,11 +16,17 @@ from test_ar_view import make_scene  # noqa: E402
 
 from test_gltf import REPO, validate  # noqa: E402
 
-from creator_nb.animation import Clip  # noqa: E402
-from creator_nb.ar_walk import placement_at, walk_clip  # noqa: E402
+from creator_nb.model.clip import Clip  # noqa: E402
+from creator_nb.pipelines.ar.walk import placement_at, walk_clip  # noqa: E402
 from creator_nb.errors import PhotoARError  # noqa: E402
-from creator_nb.io import ar_export  # noqa: E402
-from creator_nb.io.ar_export import WALK_ANIMATION, export_glb, export_model_viewer, export_png, glb_bytes  # noqa: E402
+from creator_nb.pipelines.ar import export as ar_export  # noqa: E402
+from creator_nb.pipelines.ar.export import (  # noqa: E402
+    WALK_ANIMATION,
+    export_glb,
+    export_model_viewer,
+    export_png,
+    glb_bytes,
+)
 from creator_nb.io.gltf import pose_glb, read_glb  # noqa: E402
 
 

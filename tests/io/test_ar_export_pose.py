@@ -12,13 +12,18 @@ from test_ar_view import make_scene  # noqa: E402
 
 from test_gltf import validate  # noqa: E402
 
-from creator_nb.animation import two_endpoint_clip  # noqa: E402
-from creator_nb.ar_walk import placement_at, walk_clip  # noqa: E402
+from creator_nb.pipelines.animate.clips import two_endpoint_clip  # noqa: E402
+from creator_nb.pipelines.ar.walk import placement_at, walk_clip  # noqa: E402
 from creator_nb.errors import PhotoARError  # noqa: E402
-from creator_nb.io.ar_export import WALK_ANIMATION, clip_animation_name, export_glb, glb_bytes  # noqa: E402
+from creator_nb.pipelines.ar.export import (  # noqa: E402
+    WALK_ANIMATION,
+    clip_animation_name,
+    export_glb,
+    glb_bytes,
+)
 from creator_nb.io.gltf import INFLUENCES, _top_weights, pose_glb, read_glb  # noqa: E402
-from creator_nb.motions import builtin_motion, stick_figure  # noqa: E402
-from creator_nb.playback import shown_vertices, vertices_at  # noqa: E402
+from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure  # noqa: E402
+from creator_nb.pipelines.animate.playback import shown_vertices, vertices_at  # noqa: E402
 
 
 def _four_influences(model):

@@ -5,7 +5,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import creator_nb
-from creator_nb.motion import Motion
+from creator_nb.model.motion import Motion
 from creator_nb.errors import CreatorError, MotionFileError
 from creator_nb.io.bvh import parse_bvh, read_bvh, write_bvh
 

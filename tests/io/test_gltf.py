@@ -8,13 +8,14 @@ import pytest
 import trimesh
 from scipy.spatial.transform import Rotation
 
-from creator_nb.algorithms.skinning import forward_kinematics, lbs
-from creator_nb.animation import Clip, two_endpoint_clip
+from creator_nb.algorithms.rig.skinning import forward_kinematics, lbs
+from creator_nb.model.clip import Clip
+from creator_nb.pipelines.animate.clips import two_endpoint_clip
 from creator_nb.errors import CreatorError, ExportError
 from creator_nb.io.gltf import export_glb, export_mesh, pose_glb, read_glb
-from creator_nb.motions import builtin_motion, default_human
-from creator_nb.scene import Model, Scene
-from creator_nb.skeleton import Pose
+from creator_nb.pipelines.animate.motions import builtin_motion, default_human
+from creator_nb.model.scene import Model, Scene
+from creator_nb.model.skeleton import Pose
 
 REPO = Path(__file__).resolve().parents[2]
 VALIDATOR = REPO / "scripts" / "validate_gltf.js"
@@ -204,8 +205,8 @@ def test_mesh_formats_of_the_current_pose(suffix, tmp_path):
 
 def test_gif_preview_of_a_clip(tmp_path):
     from PIL import Image
-    from creator_nb.io.preview import clip_frames, write_gif
-    from creator_nb.motions import stick_figure
+    from creator_nb.pipelines.animate.preview import clip_frames, write_gif
+    from creator_nb.pipelines.animate.motions import stick_figure
     m = stick_figure(height=1.6)
     s = Scene()
     s.models = [m]
@@ -224,7 +225,7 @@ def test_gif_preview_of_a_clip(tmp_path):
 def test_three_js_poses_the_glb_as_numpy_skinning_does(tmp_path):
     """three.js (GLTFLoader, AnimationMixer, CPU skinning under node) against numpy LBS."""
     from creator_nb.io.gltf import INFLUENCES
-    from creator_nb.motions import stick_figure
+    from creator_nb.pipelines.animate.motions import stick_figure
     node = shutil.which("node")
     if node is None:
         pytest.skip("node is not installed, so three.js cannot pose the file")

@@ -9,18 +9,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from creator_nb.animation import two_endpoint_clip
-from creator_nb.io.gltf import (
-    export_glb,
-    glb_bytes,
-    pose_glb,
-    read_glb,
-    still_posed_models,
-)
-from creator_nb.motions import builtin_motion
-from creator_nb.playback import vertices_at
-from creator_nb.scene import Scene
-from creator_nb.skeleton import Pose
+from creator_nb.pipelines.animate.clips import two_endpoint_clip
+from creator_nb.io.gltf import export_glb, glb_bytes, pose_glb, read_glb, still_posed_models
+from creator_nb.pipelines.animate.motions import builtin_motion
+from creator_nb.pipelines.animate.playback import vertices_at
+from creator_nb.model.scene import Scene
+from creator_nb.model.skeleton import Pose
 from tests.io.test_gltf import REPO, numpy_pose, stick_figure, validate
 
 

@@ -6,7 +6,7 @@ import pytest
 import trimesh
 from PIL import Image
 
-from creator_nb.algorithms.mesh_check import boundary_loops, check_mesh
+from creator_nb.algorithms.mesh.check import boundary_loops, check_mesh
 from creator_nb.errors import CreatorError, MeshFileError
 from creator_nb.io.meshes import VIEW_KEY, load_mesh, mesh_report, repair_mesh, view_transform
 
@@ -140,7 +140,7 @@ def test_repairs_keep_order_and_map_indices():
 
 
 def load_mesh_from_arrays(V, F):
-    from creator_nb.scene import Model
+    from creator_nb.model.scene import Model
     return Model(V=V, F=F, UV=np.zeros((len(V), 2)), texture=np.zeros((2, 2, 4), np.uint8), meta={})
 
 

@@ -8,10 +8,16 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from creator_nb.algorithms import camera as cam
+from creator_nb.algorithms.camera import pinhole as cam
 from creator_nb.errors import PhotoARError
-from creator_nb.io.rgbd import (DEFAULT_FOV_X, KNOWN_CAMERAS, load_photo, read_depth, read_intrinsics,
-                                read_trajectory_log)
+from creator_nb.io.rgbd import (
+    DEFAULT_FOV_X,
+    KNOWN_CAMERAS,
+    load_photo,
+    read_depth,
+    read_intrinsics,
+    read_trajectory_log,
+)
 
 
 def _png(arr):

@@ -7,7 +7,7 @@ import yaml
 
 from creator_nb.errors import RigError
 from creator_nb.io.rig_files import read_char_cfg, read_dmat, read_tgf, write_dmat, write_tgf
-from creator_nb.skeleton import Skeleton
+from creator_nb.model.skeleton import Skeleton
 
 
 def write_cfg(tmp_path, joints, **top):

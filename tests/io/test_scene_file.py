@@ -7,8 +7,8 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 import creator_nb
 from creator_nb.errors import SceneFileError
-from creator_nb.examples import example_strokes
-from creator_nb.scene import Model, Scene, Stroke
+from creator_nb.pipelines.sketch.examples import example_strokes
+from creator_nb.model.scene import Model, Scene, Stroke
 
 
 def same_scene(a: Scene, b: Scene):

@@ -11,10 +11,10 @@ import traitlets
 from PIL import Image
 
 from creator_nb.errors import SceneFileError
-from creator_nb.io import scene_file
-from creator_nb.scene import Model, Scene
-from creator_nb.stored import Stored
-from creator_nb.traits import Array
+from creator_nb.model import archive as scene_file
+from creator_nb.model.scene import Model, Scene
+from creator_nb.model.stored import Stored
+from creator_nb.model.traits import Array
 
 
 def small_scene():

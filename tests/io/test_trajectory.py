@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from creator_nb.animation import path_clip
+from creator_nb.pipelines.animate.clips import path_clip
 from creator_nb.errors import MotionFileError
 from creator_nb.io.trajectory import read_trajectory_csv, write_trajectory_csv
 

@@ -6,7 +6,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from creator_nb.study import describe, describe_items, first_rank_shares, ranking_scores, vote_shares  # noqa: E402
+from creator_nb.study import (  # noqa: E402
+    describe,
+    describe_items,
+    first_rank_shares,
+    ranking_scores,
+    vote_shares,
+)
 from creator_nb.study import paper_data, plots, simulate  # noqa: E402
 from creator_nb.study.instruments import SUS_COLUMNS, TLX_DIMENSIONS  # noqa: E402
 

@@ -6,8 +6,18 @@ from hypothesis import given, settings, strategies as st
 
 from creator_nb.errors import StudyDataError
 from creator_nb.study import (
-    cronbach_alpha, first_rank_shares, ranking_score_bounds, ranking_scores, sus_acceptability,
-    sus_adjective, sus_contributions, sus_grade, sus_scores, tlx_scores, tlx_weights, vote_shares,
+    cronbach_alpha,
+    first_rank_shares,
+    ranking_score_bounds,
+    ranking_scores,
+    sus_acceptability,
+    sus_adjective,
+    sus_contributions,
+    sus_grade,
+    sus_scores,
+    tlx_scores,
+    tlx_weights,
+    vote_shares,
 )
 from creator_nb.study.instruments import TLX_DIMENSIONS, TLX_PAIRS, pair_column
 

@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from creator_nb.scene import Model
-from creator_nb.skeleton import Pose, Skeleton
+from creator_nb.model.scene import Model
+from creator_nb.model.skeleton import Pose, Skeleton
 
 
 def tube(n_around=16, n_along=21, radius=0.2, height=2.0):

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from creator_nb.anima_examples import person_model
-from creator_nb.scene import Scene
+from creator_nb.pipelines.anima.examples import person_model
+from creator_nb.model.scene import Scene
 from creator_nb.widgets.anima_panel import AnimaPanel
 from creator_nb.widgets.viewport import Viewport
 

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from creator_nb.motions import builtin_motion, stick_figure
-from creator_nb.scene import Scene
+from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure
+from creator_nb.model.scene import Scene
 from creator_nb.widgets.animate_panel import AnimatePanel
 from creator_nb.widgets.timeline import Timeline
 from creator_nb.widgets.viewport import Viewport
@@ -105,7 +105,7 @@ def test_the_end_copy_goes_with_its_model(setup):
 
 def _ndc(vp, X):
     """Normalised device coordinates (k, 2) of world points in the viewport's camera."""
-    from creator_nb.view_setup import Camera
+    from creator_nb.pictures.view_setup import Camera
     cam = Camera(position=tuple(vp.camera.position), target=tuple(vp.controls.target),
                  up=tuple(vp.camera.up), fov=vp.camera.fov)
     Xc = np.column_stack([X, np.ones(len(X))]) @ cam.view_matrix().T
@@ -142,7 +142,7 @@ def test_the_end_copy_shows_in_the_view_beside_the_model_and_is_marked_end(heigh
 
 @pytest.mark.parametrize("azimuth", [0.0, 90.0, -135.0])
 def test_the_end_copy_stands_to_the_right_on_the_screen_however_the_view_is_turned(azimuth):
-    from creator_nb.view_setup import DEFAULT_CAMERA
+    from creator_nb.pictures.view_setup import DEFAULT_CAMERA
     s = Scene()
     m = stick_figure(height=1.6)
     s.set_models([m])

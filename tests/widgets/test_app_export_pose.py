@@ -3,9 +3,9 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from creator_nb.io.gltf import INFLUENCES, pose_glb, read_glb
-from creator_nb.motions import builtin_motion, stick_figure
-from creator_nb.scene import Scene
-from creator_nb.skeleton import Pose
+from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure
+from creator_nb.model.scene import Scene
+from creator_nb.model.skeleton import Pose
 from creator_nb.widgets.app import CreatorApp
 
 

@@ -1,7 +1,7 @@
 """The app's panes wrap and its drawing canvas scales (what a browser shows is in tests/e2e)."""
 from __future__ import annotations
 
-from creator_nb.scene import Scene
+from creator_nb.model.scene import Scene
 from creator_nb.widgets import CreatorApp
 
 

@@ -6,7 +6,7 @@ import logging
 import pytest
 
 import creator_nb.widgets.app as app_module
-from creator_nb.examples import example_strokes
+from creator_nb.pipelines.sketch.examples import example_strokes
 from creator_nb.widgets import CreatorApp
 
 
@@ -50,7 +50,7 @@ def test_unexpected_error_in_save_and_open_is_logged(monkeypatch, caplog, tmp_pa
         monkeypatch.setattr(app.scene, "save", boom)
         call = lambda: app.save_scene(str(tmp_path / "x.creator.zip"))  # noqa: E731
     else:
-        import creator_nb.scene as scene_module
+        import creator_nb.model.scene as scene_module
         monkeypatch.setattr(scene_module.Scene, "load", staticmethod(boom))
         call = lambda: app.open_scene(str(tmp_path / "x.creator.zip"))  # noqa: E731
     with caplog.at_level(logging.ERROR, logger="creator_nb"):

@@ -5,11 +5,11 @@ import numpy as np
 import pythreejs as p3
 import pytest
 
-from creator_nb.algorithms import camera as cam
-from creator_nb.algorithms.plane import PlaneFit
+from creator_nb.algorithms.camera import pinhole as cam
+from creator_nb.algorithms.camera.plane import PlaneFit
 from creator_nb.io.rgbd import ARPhoto
-from creator_nb.placement import ARPlane, ARScene
-from creator_nb.scene import Model, Scene
+from creator_nb.model.placement import ARPlane, ARScene
+from creator_nb.model.scene import Model, Scene
 from creator_nb.widgets.ar_view import ARView
 
 W, H = 320, 240
@@ -186,7 +186,7 @@ def test_draw_a_path_and_walk_it_in_the_browser():
     pos_track = action.clip.tracks[0]
     assert pos_track.name == ".position" and len(pos_track.times) == len(clip.model_times)
     # the first key puts the mesh where the walk starts: the first path point
-    from creator_nb.ar_walk import placement_at
+    from creator_nb.pipelines.ar.walk import placement_at
 
     start = placement_at(sc.ar.placements[0], clip, 0.0).matrix(sc.models[0].V)[:3, 3]
     assert np.allclose(np.asarray(pos_track.values[:3]), start, atol=1e-5)
@@ -220,7 +220,7 @@ def test_buttons_keep_their_labels_in_a_narrow_tab():
 
 
 def test_export_writes_the_walks_playing_in_the_view(tmp_path):
-    from creator_nb.io.ar_export import WALK_ANIMATION
+    from creator_nb.pipelines.ar.export import WALK_ANIMATION
     from creator_nb.io.gltf import read_glb
 
     sc = make_scene()
@@ -244,7 +244,7 @@ def test_export_writes_the_walks_playing_in_the_view(tmp_path):
 
 # -- the pose of the 3-D view at the scene's time ------------------------------------------
 def _posed_scene():
-    from creator_nb.motions import stick_figure
+    from creator_nb.pipelines.animate.motions import stick_figure
 
     sc = make_scene(depth=False)
     fig = stick_figure(height=1.0, detail=6)
@@ -259,7 +259,7 @@ def _shown(view):
 
 
 def test_the_photo_shows_a_clip_at_the_scene_time_as_the_3d_view_does():
-    from creator_nb.motions import builtin_motion
+    from creator_nb.pipelines.animate.motions import builtin_motion
     from creator_nb.widgets.timeline import Timeline
 
     sc, fig = _posed_scene()
@@ -278,8 +278,8 @@ def test_the_photo_shows_a_clip_at_the_scene_time_as_the_3d_view_does():
 def test_the_photo_follows_a_pose_edited_by_hand_and_a_whole_model_clip():
     from scipy.spatial.transform import Rotation
 
-    from creator_nb.animation import two_endpoint_clip
-    from creator_nb.skeleton import Pose
+    from creator_nb.pipelines.animate.clips import two_endpoint_clip
+    from creator_nb.model.skeleton import Pose
 
     sc, fig = _posed_scene()
     view = ARView(sc, width=320)
@@ -304,7 +304,7 @@ def test_the_photo_follows_a_pose_edited_by_hand_and_a_whole_model_clip():
 def test_the_png_export_shows_the_pose_the_view_shows(tmp_path):
     from PIL import Image
 
-    from creator_nb.motions import builtin_motion
+    from creator_nb.pipelines.animate.motions import builtin_motion
     from creator_nb.widgets.timeline import Timeline
 
     sc, fig = _posed_scene()
@@ -321,8 +321,8 @@ def test_the_png_export_shows_the_pose_the_view_shows(tmp_path):
 
 
 def test_while_the_scene_plays_the_photo_plays_it_in_the_browser_too():
-    from creator_nb.animation import two_endpoint_clip
-    from creator_nb.motions import builtin_motion
+    from creator_nb.pipelines.animate.clips import two_endpoint_clip
+    from creator_nb.pipelines.animate.motions import builtin_motion
     from creator_nb.widgets.timeline import Timeline
     from creator_nb.widgets.viewport import Viewport
 
@@ -342,7 +342,7 @@ def test_while_the_scene_plays_the_photo_plays_it_in_the_browser_too():
     timeline.handle({"type": "pause"})
     assert view.playing_meshes() == {} and static.visible
     assert group not in view.root.children
-    from creator_nb.algorithms.skinning import forward_kinematics, lbs
+    from creator_nb.algorithms.rig.skinning import forward_kinematics, lbs
     pose = run.sample(sc.current_time)           # the frame the browser paused on
     R, tr = forward_kinematics(fig.skeleton.J, fig.skeleton.P, pose.rotations, pose.root_translation)
     assert sc.current_time > 0 and np.allclose(_shown(view), lbs(fig.V, fig.W, R, tr), atol=1e-5)

@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from creator_nb.animation import two_endpoint_clip
-from creator_nb.examples import example_strokes
-from creator_nb.motions import builtin_motion, stick_figure
-from creator_nb.scene import Scene
+from creator_nb.pipelines.animate.clips import two_endpoint_clip
+from creator_nb.pipelines.sketch.examples import example_strokes
+from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure
+from creator_nb.model.scene import Scene
 from creator_nb.widgets import CreatorApp
 from creator_nb.widgets.timeline import Timeline
 from creator_nb.widgets.viewport import Viewport
@@ -68,8 +68,8 @@ def test_make_3d_again_keeps_a_whole_model_clip_says_so_and_can_be_undone():
 
 
 def test_make_3d_again_keeps_the_rig_and_its_bone_clip():
-    from creator_nb.rigging import rig_model
-    from creator_nb.skeleton import Skeleton
+    from creator_nb.pipelines.rig.rigging import rig_model
+    from creator_nb.model.skeleton import Skeleton
 
     app = CreatorApp()
     app.scene.set_strokes(example_strokes("bear"))
@@ -81,7 +81,7 @@ def test_make_3d_again_keeps_the_rig_and_its_bone_clip():
                               np.array([-1, 0, 1]), names=["hip", "chest", "head"]))
     bend = np.tile([0.0, 0.0, 0.0, 1.0], (3, 1))
     bend[1] = [0.0, 0.0, np.sin(0.4), np.cos(0.4)]
-    from creator_nb.animation import Clip
+    from creator_nb.model.clip import Clip
     clip = Clip(name="bend", joint_names=["hip", "chest", "head"]).aim_at(first)
     clip.set_keys([0.0, 1.0], np.stack([np.tile([0.0, 0.0, 0.0, 1.0], (3, 1)), bend]))
     app.scene.clips = [clip]
@@ -93,7 +93,7 @@ def test_make_3d_again_keeps_the_rig_and_its_bone_clip():
 
 
 def test_make_3d_again_keeps_a_bone_clip_waiting_when_the_rig_cannot_follow(monkeypatch):
-    import creator_nb.rigging as rigging
+    import creator_nb.pipelines.rig.rigging as rigging
     from creator_nb.errors import RigError
 
     app = CreatorApp()

@@ -5,7 +5,7 @@ import numpy as np
 import pythreejs as p3
 import pytest
 
-from creator_nb.scene import Scene
+from creator_nb.model.scene import Scene
 from creator_nb.widgets.drag import SENTINEL, DragController, handle_material
 from creator_nb.widgets.viewport import Viewport
 

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from creator_nb.algorithms.constrained_drag import ray_plane_intersection
+from creator_nb.algorithms.pick.constrained_drag import ray_plane_intersection
 from creator_nb.io.meshes import view_transform
-from creator_nb.scene import Scene
+from creator_nb.model.scene import Scene
 from creator_nb.widgets.anima_panel import AnimaPanel
 from creator_nb.widgets.gizmo import ACTIVE_COLOR, AXIS_COLORS, TranslateGizmo
 from creator_nb.widgets.viewport import Viewport
@@ -216,7 +216,7 @@ def test_an_arrow_in_front_of_the_marker_yields_to_the_free_centre(panel):
 
 
 def test_in_the_app_the_gizmo_shows_only_in_the_open_mesh_tab():
-    from creator_nb.anima_examples import label_person, person_model
+    from creator_nb.pipelines.anima.examples import label_person, person_model
     from creator_nb.widgets.app import CreatorApp
     app = CreatorApp()
     model = person_model(target_vertices=900)

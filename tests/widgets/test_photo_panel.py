@@ -4,8 +4,8 @@ import io
 
 from PIL import Image
 
-from creator_nb.drawing import synthetic_drawing
-from creator_nb.scene import Scene
+from creator_nb.pipelines.photo.drawing import synthetic_drawing
+from creator_nb.model.scene import Scene
 from creator_nb.widgets.photo_panel import PhotoPanel
 
 

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 import pythreejs as p3
 
-from creator_nb.posing import joint_positions
-from creator_nb.scene import Scene
-from creator_nb.screen_selection import ScreenView
+from creator_nb.pipelines.rig.posing import joint_positions
+from creator_nb.model.scene import Scene
+from creator_nb.pipelines.anima.selection import ScreenView
 from creator_nb.widgets.anima_panel import RELEASE_ITERATIONS, AnimaPanel
 from creator_nb.widgets.drag import DragController, handle_material, hover_color
 from creator_nb.widgets.gizmo import ACTIVE_COLOR, AXIS_COLORS

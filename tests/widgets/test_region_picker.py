@@ -1,6 +1,6 @@
 """RegionPicker: fake picker events (as the browser sets them), assertions on the scene and panel."""
-from creator_nb.drawing import synthetic_drawing
-from creator_nb.scene import Scene
+from creator_nb.pipelines.photo.drawing import synthetic_drawing
+from creator_nb.model.scene import Scene
 from creator_nb.widgets import Viewport
 from creator_nb.widgets.photo_panel import PhotoPanel
 from creator_nb.widgets.region_picker import RegionPicker

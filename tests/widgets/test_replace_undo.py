@@ -4,10 +4,10 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
-from creator_nb.animation import two_endpoint_clip
-from creator_nb.drawing import synthetic_drawing
-from creator_nb.examples import example_strokes
-from creator_nb.motions import builtin_motion
+from creator_nb.pipelines.animate.clips import two_endpoint_clip
+from creator_nb.pipelines.photo.drawing import synthetic_drawing
+from creator_nb.pipelines.sketch.examples import example_strokes
+from creator_nb.pipelines.animate.motions import builtin_motion
 from creator_nb.widgets.app import CreatorApp
 
 

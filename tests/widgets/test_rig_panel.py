@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from creator_nb.posing import joint_positions
-from creator_nb.rigging import PLACED_JOINTS
+from creator_nb.pipelines.rig.posing import joint_positions
+from creator_nb.pipelines.rig.rigging import PLACED_JOINTS
 from creator_nb.widgets import CreatorApp
 from creator_nb.widgets.drag import SENTINEL
 
@@ -172,7 +172,7 @@ def test_no_model_is_an_error():
 
 
 def test_template_joints_placed_on_the_photo():
-    from creator_nb.drawing import synthetic_drawing
+    from creator_nb.pipelines.photo.drawing import synthetic_drawing
 
     app = CreatorApp()
     img = synthetic_drawing(0)
@@ -233,7 +233,7 @@ def test_clicks_place_joints_only_while_placing(app):
 
 
 def test_an_island_no_bone_reaches_is_rigged_with_a_warning_in_the_status_line():
-    from creator_nb.scene import Model
+    from creator_nb.model.scene import Model
 
     from .rig_fixtures import tube
 
@@ -301,7 +301,7 @@ def test_placed_joints_survive_saving_and_reopening_and_undo_takes_back_the_last
 
 
 def test_each_model_keeps_its_own_placed_joints():
-    from creator_nb.scene import Model
+    from creator_nb.model.scene import Model
 
     app = CreatorApp.with_example("bear", make=True)
     bear = app.scene.models[0]
@@ -359,7 +359,7 @@ def test_a_joint_placed_outside_the_model_is_named_in_the_status_line(app):
 
 
 def test_joints_placed_on_the_photo_stay_when_regions_are_merged():
-    from creator_nb.drawing import synthetic_drawing
+    from creator_nb.pipelines.photo.drawing import synthetic_drawing
 
     app = CreatorApp()
     img = synthetic_drawing(0)
@@ -380,7 +380,7 @@ def test_joints_placed_on_the_photo_stay_when_regions_are_merged():
 
 
 def test_the_panel_follows_the_draft_whoever_changes_it(app):
-    from creator_nb.rig_draft import RigDraft
+    from creator_nb.model.rig_draft import RigDraft
 
     panel, model = app.rig_panel, app.scene.models[0]
     d = RigDraft()

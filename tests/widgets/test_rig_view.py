@@ -6,9 +6,9 @@ import pythreejs as p3
 import pytest
 from scipy.spatial.transform import Rotation
 
-from creator_nb.posing import joint_positions
-from creator_nb.scene import Model, Scene
-from creator_nb.skeleton import Pose
+from creator_nb.pipelines.rig.posing import joint_positions
+from creator_nb.model.scene import Model, Scene
+from creator_nb.model.skeleton import Pose
 from creator_nb.widgets.rig_view import top_weights, weight_colors
 from creator_nb.widgets.viewport import Viewport
 

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from creator_nb.scene import Scene
+from creator_nb.model.scene import Scene
 from creator_nb.widgets import SketchCanvas
 
 

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from creator_nb.algorithms.sqem import SphereMesh
-from creator_nb.scene import Scene
+from creator_nb.algorithms.rig.sqem import SphereMesh
+from creator_nb.model.scene import Scene
 from creator_nb.widgets.viewport import Viewport
 from creator_nb.widgets.sphere_linker import SphereLinker
 

@@ -3,10 +3,11 @@ import pythreejs as p3
 import pytest
 from scipy.spatial.transform import Rotation
 
-from creator_nb.animation import Clip, two_endpoint_clip
-from creator_nb.motions import builtin_motion, stick_figure
-from creator_nb.scene import Scene
-from creator_nb.skeleton import Pose
+from creator_nb.model.clip import Clip
+from creator_nb.pipelines.animate.clips import two_endpoint_clip
+from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure
+from creator_nb.model.scene import Scene
+from creator_nb.model.skeleton import Pose
 from creator_nb.widgets.timeline import Timeline
 from creator_nb.widgets.viewport import Viewport
 
@@ -123,7 +124,7 @@ def test_play_in_the_browser_uses_mixers_and_scrub_sends_numbers(scene):
 
 def test_two_endpoint_clip_plays_on_the_mesh_transform():
     import trimesh
-    from creator_nb.scene import Model
+    from creator_nb.model.scene import Model
     s = Scene()
     box = trimesh.creation.box()
     m = Model(name="cloud")

@@ -4,8 +4,8 @@ import pythreejs as p3
 import pytest
 
 import creator_nb
-from creator_nb.examples import example_strokes
-from creator_nb.scene import Scene
+from creator_nb.pipelines.sketch.examples import example_strokes
+from creator_nb.model.scene import Scene
 from creator_nb.widgets import CreatorApp, Viewport
 from tests.widgets.test_sketch_canvas import draw, ring
 
@@ -86,7 +86,7 @@ def test_detail_and_shape_options_reach_the_model():
 
 
 def test_app_photo_path_puts_toon_shaded_region_models_in_the_viewport():
-    from creator_nb.drawing import synthetic_drawing
+    from creator_nb.pipelines.photo.drawing import synthetic_drawing
     app = CreatorApp()
     assert app.inputs.get_title(1) == "From photo"
     out = synthetic_drawing(0)
@@ -154,7 +154,7 @@ def test_save_and_open_through_the_app(tmp_path):
 @pytest.mark.parametrize("uv", [True, False])
 def test_a_model_without_texture_shows_with_a_plain_material(uv):
     """A loaded mesh (no texture, maybe no uv) is drawn in the plain colour; a texture added later shows."""
-    from creator_nb.view_setup import PLAIN_COLOR
+    from creator_nb.pictures.view_setup import PLAIN_COLOR
     made = creator_nb.from_strokes(example_strokes("fish"))
     model = creator_nb.Model(V=made.V, F=made.F, UV=made.UV if uv else None, name="loaded")
     scene = Scene()
@@ -179,7 +179,7 @@ def test_export_glb_writes_the_rig_and_clips_and_offers_a_download(tmp_path, mon
     import re
 
     import pygltflib
-    from creator_nb.motions import builtin_motion, stick_figure
+    from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure
     monkeypatch.chdir(tmp_path)
     empty = CreatorApp()
     assert empty.export_glb() is False and "There is no model to export" in empty.status

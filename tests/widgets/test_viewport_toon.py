@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pythreejs as p3
 
-from creator_nb.scene import Model, Scene
-from creator_nb.view_setup import TOON_SHININESS
+from creator_nb.model.scene import Model, Scene
+from creator_nb.pictures.view_setup import TOON_SHININESS
 from creator_nb.widgets import Viewport
 
 

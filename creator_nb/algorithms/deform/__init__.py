@@ -1,0 +1,1 @@
+"""Deform stage: as-rigid-as-possible deformation and the closest rotations it needs."""

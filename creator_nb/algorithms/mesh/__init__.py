@@ -1,0 +1,1 @@
+"""Triangle meshes: vertex normals, checks (holes, islands, non-manifold edges) and repairs."""

@@ -1,0 +1,1 @@
+"""Motion stage: keyframe interpolation (slerp, Catmull-Rom) and motion paths."""

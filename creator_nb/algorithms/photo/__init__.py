@@ -1,0 +1,1 @@
+"""Photo stage: saturation outlines, enclosed regions, the character's foreground, merging (MagicToon)."""

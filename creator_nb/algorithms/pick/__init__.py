@@ -1,0 +1,1 @@
+"""Picking: ray hits, constrained drags along axes and planes, lasso selection on the screen."""

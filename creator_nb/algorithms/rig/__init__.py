@@ -1,0 +1,1 @@
+"""Rig stage: the human template, sphere meshes, bone-heat weights, forward kinematics and skinning."""

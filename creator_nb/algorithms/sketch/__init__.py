@@ -1,0 +1,1 @@
+"""Sketch stage: strokes, contours, winding numbers, triangulation, inflation, smoothing, UVs."""

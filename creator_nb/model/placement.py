@@ -1,0 +1,321 @@
+"""Models placed in a photo: the photo's plane and camera, and instances of models standing on it.
+
+CREATOR places its models on an ARCore plane; MagicToon registers them on the drawing card and
+copies them with a double tap on the virtual grid plane ("a forest can be created by making a
+few copies of a tree model", Sec. 4.3, Fig. 6c). Here a photo stands in for the camera frame:
+
+* :class:`ARPlane` holds the photo (and its depth), the intrinsics and the camera pose in the
+  **plane's world frame**: the plane is ``y = 0`` with its normal ``+y``, metres, x along the
+  camera's right, so models stand on it the way they stand in the 3-D view (y up).
+* :class:`Placement` is one instance of a model of the scene (an index into ``scene.models``):
+  position on the plane, rotation about the normal, scale. Copies are placements of the same
+  model, never duplicated meshes; the model's lowest point sits on the plane, the centre of its
+  footprint at ``position``.
+* :class:`ARScene` is what the scene stores (``scene.ar``): the plane and the placements, with
+  the operations of the AR view (place by a click ray, copy, move, rotate, scale), each checked
+  first so a rejected one leaves everything as it was.
+
+Every mistake a user can make (a click above the horizon or off the plane, a model behind the
+camera, a missing model) raises :class:`~creator_nb.errors.PhotoARError`.
+"""
+from __future__ import annotations
+
+import numpy as np
+import traitlets
+from traitlets import Dict, Float, Instance, Int, List, Unicode
+
+from creator_nb.algorithms.camera import pinhole as cam
+from creator_nb.algorithms.camera.plane import PlaneFit
+from creator_nb.errors import PhotoARError
+from creator_nb.model.stored import Stored
+from creator_nb.model.traits import Array
+
+__all__ = ["ARPlane", "Placement", "ARScene", "model_base", "GRID_MARGIN"]
+
+#: A plane found from clicks or a sheet extends this many times its rectangle (MagicToon's
+#: virtual grid plane is larger than the card); a depth plane extends 50% beyond its inliers
+#: (the floor goes on under the furniture).
+GRID_MARGIN = {"clicks": 3.0, "sheet": 3.0, "depth": 1.5}
+#: Nearest distance (metres) of a placed model's base to the camera's plane.
+NEAR = 0.02
+
+
+def model_base(V) -> np.ndarray:
+    """The point of a model that stands on the plane: footprint centre (x, z of the bounding
+    box's centre) at the lowest y. ``V (n, 3)`` -> ``(3,)``."""
+    V = np.asarray(V, dtype=np.float64)
+    if V.ndim != 2 or V.shape[1] != 3 or len(V) == 0:
+        raise PhotoARError("The model has no vertices to stand on the plane.", hint="Make or load a model first.")
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    return np.array([(lo[0] + hi[0]) / 2, lo[1], (lo[2] + hi[2]) / 2])
+
+
+class ARPlane(Stored):
+    """A photo, its camera and the plane models stand on (world frame = the plane's frame)."""
+
+    photo = Array(dtype=np.uint8, shape=(None, None, 4), help="The photo, (H, W, 4) uint8 RGBA, top row first.").tag(stored="png")
+    depth = Array(dtype=np.float32, shape=(None, None), help="Metres along the optical axis (H, W), 0 where missing; or None.").tag(stored=True)
+    K = Array(dtype=np.float64, shape=(3, 3), help="Intrinsics in the photo's pixels.").tag(stored=True)
+    camera_pose = Array(dtype=np.float64, shape=(4, 4), help="Camera-to-world (OpenGL camera frame; world: plane y = 0, metres).").tag(stored=True)
+    corners = Array(dtype=np.float64, shape=(4, 3), help="The supporting rectangle on the plane (world), counter-clockwise from above.").tag(stored=True)
+    grid = Array(dtype=np.float64, shape=(4, 3), help="The extent of the grid plane shown and usable for placing (world).").tag(stored=True)
+    source = Unicode("depth", help="How the plane was found: 'depth', 'clicks' or 'sheet'.").tag(stored=True)
+    model_height = Float(0.3, help="Height in metres a newly placed model gets.").tag(stored=True)
+    info = Dict(help="JSON-able diagnostics of the plane fit.").tag(stored=True)
+
+    @traitlets.validate("camera_pose")
+    def _valid_pose(self, proposal):
+        T = proposal["value"]
+        R = T[:3, :3]
+        if not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0 or not np.allclose(T[3], [0, 0, 0, 1]):
+            raise PhotoARError("The camera pose is not a rigid transform.", hint="Pass a 4x4 rotation + translation.")
+        if T[1, 3] <= 0:
+            raise PhotoARError("The camera is below the plane it looks at.", hint="Check the plane's normal.")
+        return T
+
+    @traitlets.validate("depth")
+    def _valid_depth(self, proposal):
+        d = proposal["value"]
+        if d is not None and self.photo is not None and d.shape != self.photo.shape[:2]:
+            raise PhotoARError(f"The depth map is {d.shape[1]}x{d.shape[0]} but the photo is "
+                               f"{self.photo.shape[1]}x{self.photo.shape[0]}.", hint="Use the depth map registered to this photo.")
+        return d
+
+    # -- construction -------------------------------------------------------
+    @classmethod
+    def from_fit(cls, photo, fit: PlaneFit) -> "ARPlane":
+        """The plane of ``fit`` (camera frame) for ``photo`` (an :class:`~creator_nb.io.rgbd.ARPhoto`)."""
+        F = fit.frame()  # plane-to-camera
+        cam_pose = np.linalg.inv(F)  # camera-to-plane: the camera's pose in the plane's world
+        world = lambda X: (np.column_stack([X, np.ones(len(X))]) @ cam_pose.T)[:, :3]  # noqa: E731
+        corners = world(fit.corners)
+        corners[:, 1] = 0.0
+        c = corners.mean(axis=0)
+        grid = c + GRID_MARGIN.get(fit.source, 1.0) * (corners - c)
+        rgba = np.dstack([photo.rgb, np.full(photo.rgb.shape[:2], 255, np.uint8)])
+        if fit.source == "sheet":
+            height = 0.6 * float(max(np.linalg.norm(corners[1] - corners[0]), np.linalg.norm(corners[3] - corners[0])))
+        else:
+            height = 0.25 * float(fit.offset)
+        height = min(height, 0.5 * float(fit.offset))  # never up to the camera
+        info = {k: (float(v) if isinstance(v, (np.floating, float)) else int(v) if isinstance(v, (np.integer, int)) else v)
+                for k, v in fit.info.items() if isinstance(v, (str, int, float, np.floating, np.integer))}
+        return cls(photo=rgba, depth=None if photo.depth is None else photo.depth.astype(np.float32), K=photo.K,
+                   camera_pose=cam_pose, corners=corners, grid=grid, source=fit.source,
+                   model_height=height, info=info)
+
+    # -- geometry -------------------------------------------------------------
+    @property
+    def size(self):
+        """``(width, height)`` of the photo in pixels."""
+        return self.photo.shape[1], self.photo.shape[0]
+
+    @property
+    def world_to_camera(self) -> np.ndarray:
+        return np.linalg.inv(self.camera_pose)
+
+    def to_camera(self, Xw) -> np.ndarray:
+        """World points ``(n, 3)`` in the camera frame."""
+        Xw = np.asarray(Xw, float).reshape(-1, 3)
+        T = self.world_to_camera
+        return Xw @ T[:3, :3].T + T[:3, 3]
+
+    def project(self, Xw):
+        """Pixels ``(n, 2)`` and depths ``(n,)`` of world points (NaN pixels behind the camera)."""
+        return cam.project(self.to_camera(Xw), self.K)
+
+    def ray(self, uv):
+        """World origin ``(3,)`` and unit direction ``(3,)`` of the ray through pixel ``uv``."""
+        d = cam.pixel_ray(np.asarray(uv, float), self.K)
+        return self.camera_pose[:3, 3].copy(), self.camera_pose[:3, :3] @ d
+
+    def hit(self, uv, *, on_grid=True) -> np.ndarray:
+        """Where the ray through pixel ``uv`` meets the plane (world, ``y = 0``).
+
+        Raises
+        ------
+        PhotoARError
+            The pixel is outside the photo, above the plane's horizon, or (with ``on_grid``) the
+            point is off the grid plane.
+        """
+        uv = np.asarray(uv, float).reshape(2)
+        w, h = self.size
+        if not (np.all(np.isfinite(uv)) and -0.5 <= uv[0] <= w - 0.5 and -0.5 <= uv[1] <= h - 0.5):
+            raise PhotoARError(f"The click ({uv[0]:.0f}, {uv[1]:.0f}) is outside the {w}x{h} photo.",
+                               hint="Click on the plane in the photo.", where=uv if np.all(np.isfinite(uv)) else None)
+        o, d = self.ray(uv)
+        if d[1] > -1e-9:
+            raise PhotoARError("That point is above the horizon: its ray never meets the plane.",
+                               hint="Click on the floor or table (the grid).", where=uv)
+        X = o - (o[1] / d[1]) * d
+        X[1] = 0.0
+        if on_grid and not self.on_grid(X):
+            raise PhotoARError("That point is off the plane (outside the detected floor/table).",
+                               hint="Click inside the grid.", where=uv)
+        return X
+
+    def on_grid(self, X) -> bool:
+        """Whether world point ``X`` (on the plane) lies inside the grid rectangle."""
+        g = self.grid[:, [0, 2]]
+        p = np.asarray(X, float)[[0, 2]]
+        e = np.roll(g, -1, axis=0) - g
+        r = p - g
+        cross = e[:, 0] * r[:, 1] - e[:, 1] * r[:, 0]
+        return bool(np.all(cross >= -1e-9) or np.all(cross <= 1e-9))
+
+    def horizon_v(self, u):
+        """Image row of the plane's horizon at column ``u`` (NaN when it is not in view)."""
+        # the horizon is the vanishing line: image of directions with zero y in the world
+        n_cam = self.world_to_camera[:3, :3] @ [0.0, 1.0, 0.0]
+        K = self.K
+        # direction r (GL camera) with n.r = 0 through pixel (u, v): solve for v
+        x = (u - K[0, 2]) / K[0, 0]
+        # r = (x, -y, -1), n.r = n0 x - n1 y - n2 = 0 -> y = (n0 x - n2) / n1
+        if abs(n_cam[1]) < 1e-12:
+            return np.nan
+        y = (n_cam[0] * x - n_cam[2]) / n_cam[1]
+        return K[1, 2] + K[1, 1] * y
+
+
+class Placement(Stored):
+    """One instance of a scene model standing on the plane.
+
+    The model-to-world matrix is ``T(position) R_y(yaw) S(scale) T(-base)`` with ``base`` the
+    model's :func:`model_base`: its lowest point on the plane, footprint centred at ``position``.
+    """
+
+    model = Int(0, help="Index into scene.models of the model this is an instance of.").tag(stored=True)
+    position = Array(dtype=np.float64, shape=(3,), default_value=np.zeros(3),
+                     help="Where the model's base stands, world metres (y = 0: on the plane).").tag(stored=True)
+    yaw = Float(0.0, help="Rotation about the plane's normal, radians (counter-clockwise from above).").tag(stored=True)
+    scale = Float(1.0, help="World metres per model unit.").tag(stored=True)
+    base = Array(dtype=np.float64, shape=(3,), allow_none=True,
+                 help="The model point standing at position (model units); None: the model's own "
+                      "lowest point (model_base). Pieces of one drawing share their group's base.").tag(stored=True)
+
+    @traitlets.validate("scale")
+    def _valid_scale(self, proposal):
+        s = proposal["value"]
+        if not (np.isfinite(s) and s > 0):
+            raise PhotoARError(f"A scale must be a positive number, not {s}.", hint="Scale by a factor > 0.")
+        return s
+
+    @traitlets.validate("position")
+    def _valid_position(self, proposal):
+        p = proposal["value"]
+        if abs(p[1]) > 1e-6:
+            raise PhotoARError(f"A placed model stands on the plane (y = 0), not at height {p[1]:.3g}.",
+                               hint="Place it by clicking on the plane.")
+        return p
+
+    @traitlets.validate("model")
+    def _valid_model(self, proposal):
+        if proposal["value"] < 0:
+            raise PhotoARError("A placement refers to a model by its index in the scene (>= 0).", hint="")
+        return proposal["value"]
+
+    def matrix(self, V) -> np.ndarray:
+        """Model-to-world ``(4, 4)`` for the model's rest vertices ``V (n, 3)``."""
+        from scipy.spatial.transform import Rotation
+
+        M = np.eye(4)
+        M[:3, :3] = Rotation.from_rotvec([0.0, self.yaw, 0.0]).as_matrix() * self.scale
+        M[:3, 3] = self.position - M[:3, :3] @ (model_base(V) if self.base is None else self.base)
+        return M
+
+    def world_vertices(self, V) -> np.ndarray:
+        """The model's vertices ``(n, 3)`` in the world."""
+        M = self.matrix(V)
+        return np.asarray(V, float) @ M[:3, :3].T + M[:3, 3]
+
+    def quaternion(self) -> np.ndarray:
+        """Rotation as ``(x, y, z, w)``."""
+        return np.array([0.0, np.sin(self.yaw / 2), 0.0, np.cos(self.yaw / 2)])
+
+
+class ARScene(Stored):
+    """The photo's plane and the models placed on it (``scene.ar``)."""
+
+    plane = Instance(ARPlane, allow_none=True, help="The photo, camera and plane.").tag(stored=True)
+    placements = List(Instance(Placement), help="Instances of scene models on the plane.").tag(stored=True)
+    selected = Int(-1, help="Index of the selected placement, -1 for none.").tag(stored=True)
+
+    def _need_plane(self):
+        if self.plane is None:
+            raise PhotoARError("There is no photo with a plane yet.",
+                               hint="Load a photo and find its plane (depth, four clicks or a sheet of paper).")
+        return self.plane
+
+    def _check(self, p: Placement, V):
+        """Refuse a placement whose model would be behind the camera or off the plane."""
+        plane = self._need_plane()
+        if not plane.on_grid(p.position):
+            raise PhotoARError("The model would stand off the plane.", hint="Place it inside the grid.")
+        Xc = plane.to_camera(p.world_vertices(V))
+        if np.all(-Xc[:, 2] < NEAR) or -plane.to_camera(p.position)[0, 2] < NEAR:
+            raise PhotoARError("The model would be behind the camera (or touch it).",
+                               hint="Place it in front of the camera, on the grid, or make it smaller.")
+
+    def default_scale(self, V) -> float:
+        """Scale giving a model of vertices ``V`` the plane's :attr:`ARPlane.model_height`."""
+        h = float(np.ptp(np.asarray(V)[:, 1]))
+        return self._need_plane().model_height / (h if h > 0 else 1.0)
+
+    def add(self, model_index, V, position, *, yaw=0.0, scale=None, select=True) -> Placement:
+        """Place a new instance of model ``model_index`` (rest vertices ``V``) at ``position``."""
+        p = Placement(model=int(model_index), position=np.asarray(position, float), yaw=float(yaw),
+                      scale=self.default_scale(V) if scale is None else float(scale))
+        self._check(p, V)
+        self.placements = self.placements + [p]
+        if select:
+            self.selected = len(self.placements) - 1
+        return p
+
+    def add_group(self, model_indices, Vs, position, *, yaw=0.0, scale=None) -> list:
+        """Place several models as one (the pieces of a drawing): they share a base, the lowest
+        point and footprint centre of all of them, and move together only when updated together."""
+        Vall = np.concatenate([np.asarray(V, float) for V in Vs])
+        base = model_base(Vall)
+        scale = self.default_scale(Vall) if scale is None else float(scale)
+        group = [Placement(model=int(i), position=np.asarray(position, float), yaw=float(yaw), scale=scale, base=base)
+                 for i in model_indices]
+        for p, V in zip(group, Vs):
+            self._check(p, V)
+        self.placements = self.placements + group
+        self.selected = len(self.placements) - 1
+        return group
+
+    def update(self, index, V, *, position=None, yaw=None, scale=None) -> Placement:
+        """Move / rotate / scale placement ``index``; a refused change leaves it as it was."""
+        if not 0 <= index < len(self.placements):
+            raise PhotoARError(f"There is no placed model {index}.", hint="Select a placed model first.")
+        p = self.placements[index]
+        trial = Placement(model=p.model, position=p.position if position is None else np.asarray(position, float),
+                          yaw=p.yaw if yaw is None else float(yaw), scale=p.scale if scale is None else float(scale),
+                          base=p.base)
+        self._check(trial, V)
+        with p.hold_trait_notifications():  # observers of the placement's traits redraw
+            p.position, p.yaw, p.scale = trial.position, trial.yaw, trial.scale
+        return p
+
+    def click(self, uv, model_index, V, *, copy=False) -> Placement:
+        """The AR view's click: move the selected instance of the model to where the ray through
+        pixel ``uv`` meets the plane (placing it if it has none); with ``copy`` (a double click)
+        add another instance there (MagicToon's copy)."""
+        X = self._need_plane().hit(uv)
+        sel = self.selected
+        if not copy and 0 <= sel < len(self.placements) and self.placements[sel].model == model_index:
+            return self.update(sel, V, position=X)
+        if not copy:
+            for i, p in enumerate(self.placements):
+                if p.model == model_index:
+                    self.selected = i
+                    return self.update(i, V, position=X)
+        like = self.placements[sel] if copy and 0 <= sel < len(self.placements) and self.placements[sel].model == model_index else None
+        return self.add(model_index, V, X, yaw=like.yaw if like else 0.0, scale=like.scale if like else None)
+
+    def remove(self, index) -> None:
+        if not 0 <= index < len(self.placements):
+            raise PhotoARError(f"There is no placed model {index}.", hint="")
+        self.placements = [p for i, p in enumerate(self.placements) if i != index]
+        self.selected = min(self.selected, len(self.placements) - 1)

@@ -1,0 +1,1 @@
+"""ANIMA stage: labelled handles, ARAP deformation of their frames, lasso selection, prompt to animation."""

@@ -1,0 +1,88 @@
+"""A placed model walking a motion path drawn by clicking on the photo's plane, and its GIF.
+
+CREATOR's motion path ("AR System 1", Fig. 8) records the phone's positions; here the path is a
+few clicks on the plane of the photo: each pixel's ray meets the plane, the points are smoothed
+by mid-point smoothing and timed at constant speed by :func:`creator_nb.model.clip.path_clip`,
+and the model turns about the plane's normal to face along the path.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from creator_nb.errors import CreatorError, PhotoARError
+from creator_nb.model.placement import Placement
+
+__all__ = ["path_on_plane", "walk_clip", "placement_at", "walk_frames", "export_gif"]
+
+
+def path_on_plane(ar, pixels) -> np.ndarray:
+    """World points ``(k, 3)`` (``y = 0``) where the rays through ``pixels (k, 2)`` meet the plane."""
+    px = np.asarray(pixels, dtype=float).reshape(-1, 2)
+    if len(px) < 2:
+        raise PhotoARError("A motion path needs at least two clicks on the plane.",
+                           hint="Click two or more points on the grid, then press Walk.")
+    plane = ar._need_plane()
+    return np.array([plane.hit(uv) for uv in px])
+
+
+def walk_clip(ar, pixels, *, duration=4.0, smooth=3, name="walk"):
+    """An :class:`creator_nb.model.clip.Clip` moving a model along the clicked path (whole-model
+    keys in the plane's world frame; the model's forward is +z)."""
+    from creator_nb.pipelines.animate.clips import path_clip
+
+    P = path_on_plane(ar, pixels)
+    try:
+        return path_clip(P, duration=duration, smooth=smooth, name=name)
+    except CreatorError as exc:
+        raise PhotoARError(f"That motion path cannot be walked: {exc.message}", hint=exc.hint or
+                           "Click points further apart, without going back over the path.") from None
+
+
+def placement_at(p: Placement, clip, t) -> Placement:
+    """A copy of placement ``p`` where the clip puts it at time ``t`` (on the plane, facing along
+    the path)."""
+    pos, rot, _ = clip.sample_transform(t)
+    yaw = 2.0 * np.arctan2(rot[1], rot[3])
+    return Placement(model=p.model, position=np.array([pos[0], 0.0, pos[2]]), yaw=float(yaw),
+                     scale=p.scale, base=p.base)
+
+
+def walk_frames(ar, models, walks, *, fps=12, duration=None, progress=None, **compose_options):
+    """Composited frames ``(H, W, 3)`` uint8 of the placed models, those in ``walks`` (``{placement
+    index: clip}``) walking their paths; ``duration`` defaults to the longest clip. A ``shapes``
+    option (see :func:`creator_nb.pictures.ar_render.compose`) may be a function of the time."""
+    from creator_nb.pictures.ar_render import compose
+    from creator_nb.model.placement import ARScene
+
+    if not walks:
+        raise PhotoARError("No placed model has a motion path.", hint="Draw a path with clicks and press Walk first.")
+    for i in walks:
+        if not 0 <= i < len(ar.placements):
+            raise PhotoARError(f"There is no placed model {i} to walk.", hint="")
+    T = max(c.end_time for c in walks.values()) if duration is None else float(duration)
+    n = max(2, int(round(T * fps)) + 1)
+    shapes = compose_options.pop("shapes", None)
+    frames = []
+    for k, t in enumerate(np.linspace(0.0, T, n)):
+        frame = ARScene(plane=ar.plane, placements=[placement_at(p, walks[i], t) if i in walks else p
+                                                    for i, p in enumerate(ar.placements)])
+        # shapes: one per model, or a function of the time giving them (the models' own clips playing)
+        frames.append(compose(frame, models, shapes=shapes(t) if callable(shapes) else shapes,
+                              **compose_options))
+        if progress is not None:
+            progress((k + 1) / n)
+    return frames
+
+
+def export_gif(ar, models, walks, path, *, fps=12, duration=None, **compose_options):
+    """Write the walk as an animated GIF (looping) and return its path."""
+    from pathlib import Path
+
+    from PIL import Image
+
+    frames = walk_frames(ar, models, walks, fps=fps, duration=duration, **compose_options)
+    ims = [Image.fromarray(f) for f in frames]
+    path = Path(path)
+    ims[0].save(path, save_all=True, append_images=ims[1:], duration=int(round(1000 / fps)), loop=0,
+                optimize=False)
+    return path

@@ -1,0 +1,1 @@
+"""Photo stage: a photo of a paper drawing to one textured model per region (MagicToon)."""

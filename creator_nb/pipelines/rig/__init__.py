@@ -1,0 +1,1 @@
+"""Rig stage: skeletons from spheres or MagicToon's template, bone-heat weights, posing by dragging joints."""

@@ -1,0 +1,414 @@
+"""Rigging pipelines: skeletons from spheres, from MagicToon's template, and weights on a model.
+
+* :func:`chains_to_skeleton` turns chains of sphere-mesh spheres the user
+  linked (CREATOR's auto-rig) into a :class:`~creator_nb.model.skeleton.Skeleton`.
+* :func:`human_skeleton` makes MagicToon's 18-joint human skeleton from the
+  nine joints a person places, optionally snapping elbows, knees and hips onto
+  the limbs' medial axis in the drawing's mask or the model's silhouette.
+* :func:`rig_model` computes bone-heat weights and attaches skeleton, weights
+  and the rest pose to a model.
+"""
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from creator_nb.algorithms.rig import human_template as _ht
+from creator_nb.algorithms.rig.bone_heat import bone_heat
+from creator_nb.errors import RigError, RigWarning
+from creator_nb.model.skeleton import Pose, Skeleton, check_rig
+
+__all__ = ["chains_to_skeleton", "human_skeleton", "rig_model", "auto_spheres", "skeleton_to_world",
+           "joints_outside", "drawing_depth_axis", "HUMAN_JOINTS", "PLACED_JOINTS", "DRAWING_DEPTH_AXIS"]
+
+HUMAN_JOINTS = _ht.JOINTS
+PLACED_JOINTS = _ht.PLACED
+
+
+# ------------------------------------------------------------------ CREATOR
+
+
+def auto_spheres(model, n_spheres=12, progress=None):
+    """The sphere mesh CREATOR proposes bones from (Thiery et al. 2013) for a model."""
+    from creator_nb.algorithms.rig.sqem import sphere_mesh
+
+    V, F = _mesh_of(model)
+    return sphere_mesh(V, F, n_spheres, progress=progress)
+
+
+def chains_to_skeleton(sphere_mesh, chains, root=None, names=None):
+    """A skeleton from chains of sphere indices the user linked.
+
+    Sphere centres become joints. Within a chain each sphere is the child of
+    the one before it. Every chain after the first must share a sphere with
+    the chains before it: it branches there, outwards in both directions, and
+    may retrace bones that already exist (dragging again from the root along
+    an arm and on into a hand is fine); linking two joined spheres another way
+    would make a loop and is refused.
+
+    Parameters
+    ----------
+    sphere_mesh : SphereMesh or (s, 3) array of centres
+    chains : list of list of int
+        Sphere indices, e.g. ``[[0, 1, 2], [1, 5, 6]]``.
+    root : int, optional
+        The sphere that becomes the root (default: the first chain's first).
+    names : list of str, optional
+        One name per joint in the returned order (default ``sphere<i>``).
+
+    Returns
+    -------
+    Skeleton
+        Joints in order of first appearance in the chains.
+    """
+    centers = np.asarray(getattr(sphere_mesh, "centers", sphere_mesh), dtype=float)
+    s = len(centers)
+    chains = [list(map(int, c)) for c in chains]
+    if not chains or all(len(c) < 2 for c in chains):
+        raise RigError("No bones: link at least two spheres into a chain.",
+                       "Click or drag across two or more spheres.")
+    for ci, c in enumerate(chains):
+        bad = [x for x in c if not 0 <= x < s]
+        if bad:
+            raise RigError(f"Chain {ci + 1} names sphere {bad[0]}, but there are only {s} spheres.")
+        if len(set(c)) != len(c):
+            raise RigError(f"Chain {ci + 1} passes through a sphere twice.",
+                           "Drag across each sphere once; start a new chain to branch.")
+    joint_of = {}
+    order, parent = [], []
+
+    def add(x, p):
+        joint_of[x] = len(order)
+        order.append(x)
+        parent.append(p)
+
+    def linked(a, b):
+        return parent[joint_of[b]] == joint_of[a] or parent[joint_of[a]] == joint_of[b]
+
+    for ci, c in enumerate(chains):
+        if len(c) < 2:
+            continue
+        if not order:
+            add(c[0], -1)
+        touching = [i for i, x in enumerate(c) if x in joint_of]
+        if not touching:
+            raise RigError(f"Chain {ci + 1} does not touch the skeleton made so far.",
+                           "Start it on a sphere that is already in an earlier chain.")
+        i0 = touching[0]
+        # walk outwards from where the chain meets the skeleton, both ways
+        for walk in (c[i0:], c[i0::-1]):
+            for a, b in zip(walk[:-1], walk[1:]):
+                if b in joint_of:
+                    if not linked(a, b):
+                        raise RigError(f"Chain {ci + 1} links spheres {a} and {b}, which are already joined "
+                                       "another way: that would make a loop.",
+                                       "Stop the chain before it reaches a sphere already in the skeleton.")
+                else:
+                    add(b, joint_of[a])
+    P = np.asarray(parent, dtype=np.int64)
+    if root is not None and int(root) != order[0]:
+        if int(root) not in joint_of:
+            raise RigError(f"Sphere {root} is not in any chain, so it cannot be the root.")
+        P = _reroot(P, joint_of[int(root)])
+    J = centers[order]
+    names = [f"sphere{x}" for x in order] if names is None else list(names)
+    return Skeleton(J, P, names=names)
+
+
+def _reroot(P, r):
+    """Parents of the same tree hanging from joint ``r``."""
+    P = P.copy()
+    prev, cur = -1, r
+    while cur != -1:
+        nxt = P[cur]
+        P[cur] = prev
+        prev, cur = cur, nxt
+    return P
+
+
+# ------------------------------------------------------------------ MagicToon
+
+
+def _placed_array(placed):
+    if not hasattr(placed, "keys"):
+        raise RigError("The placed joints must map joint names to points.",
+                       f"Give a dict with {', '.join(PLACED_JOINTS)}.")
+    unknown = sorted(set(placed) - set(PLACED_JOINTS))
+    if unknown:
+        raise RigError(f"Unknown template joint {unknown[0]!r}.",
+                       f"Place exactly these nine: {', '.join(PLACED_JOINTS)}.")
+    missing = [n for n in PLACED_JOINTS if n not in placed]
+    if missing:
+        raise RigError(f"The joint{'s' if len(missing) > 1 else ''} {', '.join(missing)} "
+                       f"{'are' if len(missing) > 1 else 'is'} not placed yet ({9 - len(missing)} of 9 placed).",
+                       f"Click the model where the {missing[0].replace('_', ' ')} is"
+                       + (", then the others in turn." if len(missing) > 1 else "."))
+    pts = {}
+    dim = None
+    for n in PLACED_JOINTS:
+        try:
+            p = np.asarray(placed[n], dtype=float).ravel()
+        except (TypeError, ValueError):
+            raise RigError(f"Joint {n!r} must be an (x, y) or (x, y, z) point, got {placed[n]!r}.") from None
+        if p.size not in (2, 3) or not np.isfinite(p).all():
+            raise RigError(f"Joint {n!r} must be an (x, y) or (x, y, z) point of finite numbers.")
+        if dim is None:
+            dim = p.size
+        elif p.size != dim:
+            raise RigError(f"Joint {n!r} has {p.size} coordinates but the others have {dim}.",
+                           "Place every joint in the same frame: all pixels or all model points.")
+        pts[n] = np.concatenate([p, [0.0]]) if p.size == 2 else p
+    return pts, dim
+
+
+def human_skeleton(placed, mask=None, model=None):
+    """MagicToon's 18-joint human skeleton from the nine joints a person places.
+
+    Parameters
+    ----------
+    placed : dict of str -> point
+        ``head, neck, pelvis, left_shoulder, right_shoulder, left_hand,
+        right_hand, left_foot, right_foot`` as ``(x, y)`` image pixels or
+        ``(x, y, z)`` model points. "left" is the character's own left.
+    mask : (h, w) bool, optional
+        The drawing's silhouette in the same pixels: inferred elbows, knees
+        and hips then go onto the limbs' medial axis (a bent arm's elbow on
+        the bend). Only with pixel joints.
+    model : Model or (V, F), optional
+        With model points: the same snapping on the model's front silhouette,
+        the snapped joints then placed half-way through the model's depth.
+
+    Returns
+    -------
+    Skeleton
+        In the frame of ``placed`` (z = 0 for pixels); ``names`` are
+        :data:`HUMAN_JOINTS` and ``J`` rows follow them. Joints may lie
+        outside the model (MagicToon Fig. 7).
+
+    Warns
+    -----
+    RigWarning
+        With a mask or model: naming each placed joint outside it, and each
+        inferred joint left outside (because a placed joint it follows is, or
+        there is no room inside). Inferred joints the rules put outside
+        otherwise (a head's top above a round head) are moved just inside
+        (:func:`creator_nb.algorithms.rig.human_template.pull_inside`).
+    """
+    pts, dim = _placed_array(placed)
+    if dim == 2 and abs(pts["left_shoulder"][0] - pts["right_shoulder"][0]) > 0 \
+            and pts["left_shoulder"][0] < pts["right_shoulder"][0] \
+            and pts["left_hand"][0] < pts["right_hand"][0]:
+        warnings.warn("left_shoulder and left_hand are on the picture's left: for a character facing you, "
+                      "its own left is on your right. Swap left and right unless it faces away.",
+                      RigWarning, stacklevel=2)
+    J = _ht.template_joints(pts)
+    report = None
+    if mask is not None:
+        if dim != 2:
+            raise RigError("A mask works with (x, y) pixel joints only.",
+                           "Pass the model instead (model=...) for (x, y, z) joints.")
+        J, _ = _ht.refine_on_mask(J, mask)
+        J, report = _ht.pull_inside(J, mask)
+    elif model is not None:
+        J, report = _refine_on_model(J, model)
+    if report is not None:
+        for text in _outside_messages(report, "drawing" if mask is not None else "model"):
+            warnings.warn(text, RigWarning, stacklevel=2)
+    try:
+        return Skeleton(J, _ht.PARENTS.copy(), names=list(HUMAN_JOINTS))
+    except RigError as exc:
+        raise RigError(f"The placed joints do not make a skeleton: {exc.message}",
+                       "Place the joints apart from each other.") from None
+
+
+def _refine_on_model(J, model, resolution=400):
+    from skimage.draw import polygon
+
+    V, F = _mesh_of(model)
+    lo, hi = V[:, :2].min(axis=0), V[:, :2].max(axis=0)
+    lo = np.minimum(lo, J[:, :2].min(axis=0))
+    hi = np.maximum(hi, J[:, :2].max(axis=0))
+    s = resolution / max(float((hi - lo).max()), 1e-12)
+    pad = 4
+
+    def to_px(X):  # image x right, y down
+        return np.column_stack([(X[:, 0] - lo[0]) * s + pad, (hi[1] - X[:, 1]) * s + pad])
+
+    h = int(np.ceil((hi[1] - lo[1]) * s)) + 2 * pad + 1
+    w = int(np.ceil((hi[0] - lo[0]) * s)) + 2 * pad + 1
+    mask = np.zeros((h, w), bool)
+    Vp = to_px(V)
+    for tri in F:
+        rr, cc = polygon(Vp[tri, 1], Vp[tri, 0], shape=mask.shape)
+        mask[rr, cc] = True
+    Jp = np.column_stack([to_px(J), np.zeros(len(J))])
+    Jr, _ = _ht.refine_on_mask(Jp, mask)
+    Jr, report = _ht.pull_inside(Jr, mask)
+    out = J.copy()
+    moved = np.flatnonzero(np.any(Jr[:, :2] != Jp[:, :2], axis=1))
+    for j in moved:
+        x = Jr[j, 0] - pad
+        y = Jr[j, 1] - pad
+        out[j, 0] = x / s + lo[0]
+        out[j, 1] = hi[1] - y / s
+        near = np.linalg.norm(V[:, :2] - out[j, :2], axis=1) < 3.0 / s
+        if near.any():  # half-way through the model's depth
+            out[j, 2] = 0.5 * (V[near, 2].min() + V[near, 2].max())
+    return out, report
+
+
+def _outside_messages(report, what):
+    """RigWarning texts for the joints :func:`human_template.pull_inside` found outside the figure."""
+    out = []
+    placed_out = [n for n in PLACED_JOINTS if report.get(n, ("",))[0] == "placed"]
+    for name, (kind, why) in report.items():
+        if kind != "outside":
+            continue
+        if why:
+            out.append(f"The inferred joint {name!r} lies outside the {what} because "
+                       + " and ".join(repr(n) for n in why) + f" {'is' if len(why) == 1 else 'are'} placed outside it; "
+                       "its bone still moves the nearest part (as for a tree's roots). Place "
+                       + " and ".join(repr(n) for n in why) + f" on the {what} if the limb should bend inside it.")
+        else:
+            out.append(f"The inferred joint {name!r} lies outside the {what} and there is no room inside "
+                       f"to move it to. Place {', '.join(repr(n) for n in _ht.rule_sources(name))} "
+                       f"further inside the {what}.")
+    if placed_out:
+        out.insert(0, f"{', '.join(repr(n) for n in placed_out)} {'is' if len(placed_out) == 1 else 'are'} "
+                      f"placed outside the {what}: {'its bone moves' if len(placed_out) == 1 else 'their bones move'} "
+                      "the nearest part. Fine for limbs drawn as a trunk (a tree's roots); "
+                      f"otherwise place {'it' if len(placed_out) == 1 else 'them'} on the {what}.")
+    return out
+
+
+def skeleton_to_world(skeleton, frame):
+    """A pixel-frame skeleton (x right, y down) in world units.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    frame : creator_nb.pipelines.sketch.modeling.Frame, or a Model whose ``meta`` holds
+        ``origin_px`` and ``px_per_unit`` (models made from strokes or drawings).
+    """
+    from creator_nb.pipelines.sketch.modeling import Frame
+
+    if not isinstance(frame, Frame):
+        meta = getattr(frame, "meta", None) or {}
+        if "origin_px" not in meta or "px_per_unit" not in meta:
+            raise RigError("This model does not record the drawing's pixel frame.",
+                           "Place the joints on the model (3-D points) instead of on the picture.")
+        frame = Frame(tuple(meta["origin_px"]), float(meta["px_per_unit"]))
+    Jw = frame.to_world(np.asarray(skeleton.J, dtype=float))
+    return Skeleton(Jw, skeleton.P.copy(), names=list(skeleton.names), kinds=list(skeleton.kinds))
+
+
+# ------------------------------------------------------------------ weights
+
+
+def _mesh_of(model):
+    if isinstance(model, (tuple, list)):
+        V, F = model
+    else:
+        V, F = getattr(model, "V", None), getattr(model, "F", None)
+    if V is None or F is None or len(V) == 0 or len(F) == 0:
+        raise RigError("The model has no mesh to rig.", "Make a 3-D model first.")
+    return np.asarray(V, dtype=float), np.asarray(F, dtype=np.int64)
+
+
+def joints_outside(V, F, J):
+    """Which joints lie outside a (closed) mesh, by generalised winding number."""
+    import igl
+
+    return np.abs(igl.fast_winding_number(np.asarray(V, float), np.asarray(F, np.int64),
+                                          np.asarray(J, float))) < 0.5
+
+
+#: The depth axis of models inflated from a drawing (the drawing lies in the world x-y plane).
+DRAWING_DEPTH_AXIS = (0.0, 0.0, 1.0)
+
+
+def drawing_depth_axis(model):
+    """The made-up depth axis of a model inflated from a drawing (None for other meshes).
+
+    Models made from strokes or a photographed drawing record the drawing's
+    pixel frame (``meta['px_per_unit']``); their depth is the inflation's.
+    """
+    meta = getattr(model, "meta", None) or {}
+    return DRAWING_DEPTH_AXIS if "px_per_unit" in meta and "origin_px" in meta else None
+
+
+def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, laplacian="cotan",
+              in_plane=None):
+    """Rig a model: bone-heat weights for ``skeleton``, attached with the rest pose.
+
+    Parameters
+    ----------
+    model : Model
+        Gets ``skeleton``, ``W`` (n, k) and ``pose`` (identity), all at once;
+        on error the model is left as it was.
+    skeleton : Skeleton or (J, P)
+        In the model's world frame.
+    top_k : int or None
+        Influences kept per vertex (4, as GPU skinning uses); None keeps all.
+    visibility : bool
+        Baran and Popovic's visibility test (on; bones outside the model are
+        then weighted by distance, see :func:`creator_nb.algorithms.rig.bone_heat.bone_heat`).
+    allow_outside : bool, optional
+        Joints outside the model are fine (MagicToon's template allows them);
+        otherwise they get a warning. Default: allowed for the human template.
+    laplacian : {"cotan", "intrinsic_delaunay"}
+    in_plane : bool, optional
+        Measure distances to bones in the drawing's plane (see ``plane_normal``
+        of :func:`~creator_nb.algorithms.rig.bone_heat.bone_heat`). Default: for
+        models inflated from a drawing (:func:`drawing_depth_axis`), whose
+        depth is made up; 3-D distances for other meshes.
+
+    Returns
+    -------
+    list of str
+        Warnings about the rig (also issued as :class:`RigWarning`).
+    """
+    if not isinstance(skeleton, Skeleton):
+        try:
+            J, P = skeleton
+        except (TypeError, ValueError):
+            raise RigError("The skeleton must be a Skeleton or a (J, P) pair.") from None
+        check_rig(J, P)
+        skeleton = Skeleton(J, P)
+    if skeleton.k == 0:
+        raise RigError("The skeleton is empty.", "Add joints (at least two) before rigging.")
+    V, F = _mesh_of(model)
+    J = skeleton.J
+    diag = float(np.linalg.norm(np.ptp(V, axis=0))) or 1.0
+    lo, hi = V.min(axis=0) - diag, V.max(axis=0) + diag
+    if ((J < lo) | (J > hi)).any(axis=1).all():
+        raise RigError("Every joint is far from the model: the skeleton seems to be in another frame "
+                       "(image pixels?).", "Convert it with creator_nb.pipelines.rig.rigging.skeleton_to_world(skeleton, model).")
+    messages = []
+    if allow_outside is None:
+        allow_outside = set(skeleton.names) == set(HUMAN_JOINTS)
+    if not allow_outside:
+        out = np.flatnonzero(joints_outside(V, F, J))
+        if out.size:
+            messages.append(f"{out.size} joint(s) lie outside the model: "
+                            + ", ".join(repr(skeleton.names[j]) for j in out[:6])
+                            + (" ..." if out.size > 6 else "")
+                            + ". Their bones still move the nearest parts; move them inside if that looks wrong.")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", RigWarning)
+        axis = drawing_depth_axis(model)
+        if in_plane and axis is None:
+            axis = DRAWING_DEPTH_AXIS
+        W = bone_heat(V, F, J, skeleton.P, visibility=visibility, top_k=top_k,
+                      laplacian=laplacian, names=list(skeleton.names),
+                      plane_normal=axis if in_plane or in_plane is None else None)
+    messages.extend(str(w.message) for w in caught if issubclass(w.category, RigWarning))
+    pose = Pose.identity(skeleton.k)
+    with model.hold_trait_notifications():
+        model.skeleton = skeleton
+        model.W = W
+        model.pose = pose
+    for m in messages:
+        warnings.warn(m, RigWarning, stacklevel=2)
+    return messages

@@ -1,0 +1,1 @@
+"""Sketch stage: strokes (or outline loops) to a closed, textured model; the built-in drawings."""
