@@ -272,7 +272,7 @@ async ([sel, x0, y0, dx, dy, n, ms]) => {
 
 def measure(run, page, source: str, n: int, moves: int, out_dir: Path, driver: str = "mouse") -> dict:
     """One drag of the hand on mesh ``source``; ``driver``: Playwright's ``mouse`` or ``page`` events at 60 Hz."""
-    from tests.e2e.conftest import shown, wait_until, wait_visible
+    from tests.e2e.conftest import wait_until
     k = run.kernel
     info = k.eval(f"_bench_open({source!r}, {n})", timeout=600)
     page.wait_for_timeout(2500)            # the mesh reaches the browser
@@ -339,7 +339,7 @@ def main(argv=None) -> None:
         launch_chromium,
         new_page,
         open_notebook,
-        shown,
+        on_screen,
         wait_visible,
     )
     chromium = find_chromium()
@@ -363,7 +363,7 @@ def main(argv=None) -> None:
         run = open_notebook(page, server, "app.ipynb", errors, timeout=180)
         try:
             wait_visible(page, ".creator-viewport canvas", timeout=60)
-            shown(page, ".creator-viewport canvas").scroll_into_view_if_needed()
+            on_screen(page, ".creator-viewport canvas").scroll_into_view_if_needed()
             run.kernel.run(KERNEL_SETUP)
             for source, n in sources:
                 for driver in a.drivers.split(","):

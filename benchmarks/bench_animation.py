@@ -162,7 +162,7 @@ def bench_browser(seconds, repeats):
         launch_chromium,
         new_page,
         open_notebook,
-        shown,
+        on_screen,
         wait_until,
         wait_visible,
     )
@@ -176,7 +176,7 @@ def bench_browser(seconds, repeats):
         run = open_notebook(page, server, "app.ipynb", errors, timeout=180)
         try:
             wait_visible(page, ".creator-viewport canvas", timeout=60)
-            shown(page, ".creator-viewport canvas").scroll_into_view_if_needed()
+            on_screen(page, ".creator-viewport canvas").scroll_into_view_if_needed()
             run.kernel.run(KERNEL_SETUP)
             print(f"# browser: chromium {chromium}; load average "
                   f"{' '.join(f'{x:.1f}' for x in os.getloadavg())}", flush=True)

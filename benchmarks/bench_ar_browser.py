@@ -124,7 +124,7 @@ def bench(subdivisions, seconds, timeout):
         launch_chromium,
         new_page,
         open_notebook,
-        shown,
+        on_screen,
         wait_until,
         wait_visible,
     )
@@ -143,7 +143,7 @@ def bench(subdivisions, seconds, timeout):
         try:
             canvas = ".creator-ar-view canvas"
             wait_visible(page, canvas, timeout=60)
-            shown(page, canvas).scroll_into_view_if_needed()
+            on_screen(page, canvas).scroll_into_view_if_needed()
             print(f"chromium {chromium}, WebGL renderer: {page.evaluate(RENDERER)}", flush=True)
             run.kernel.run(KERNEL_SETUP)
             for sub in subdivisions:

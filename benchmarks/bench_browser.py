@@ -56,7 +56,7 @@ from tests.e2e.conftest import (  # noqa: E402
     open_notebook,
     screenshot,
     shape_points,
-    shown,
+    on_screen,
     wait_until,
     wait_visible,
 )
@@ -196,10 +196,10 @@ def bench(sizes: list[int], repeats: int, notebooks: Path, size_expr: str | None
         try:
             for sel in (".creator-sketch", ".creator-viewport", ".creator-clear"):
                 wait_visible(page, sel, timeout=60)
-            shown(page, ".creator-sketch").scroll_into_view_if_needed()
-            shown(page, ".creator-clear").click()
+            on_screen(page, ".creator-sketch").scroll_into_view_if_needed()
+            on_screen(page, ".creator-clear").click()
             wait_until(lambda: run.kernel.eval("len(app.scene.strokes) == 0"), 30, 0.2, "Clear")
-            box = shown(page, ".creator-sketch").bounding_box()
+            box = on_screen(page, ".creator-sketch").bounding_box()
             r = 0.4 * min(box["width"], box["height"])
             draw_stroke(page, ".creator-sketch", shape_points(box["width"] / 2, box["height"] / 2, r, 90, star=True))
             wait_until(lambda: run.kernel.eval("len(app.scene.strokes) == 1"), 30, 0.2, "the stroke")
@@ -246,7 +246,7 @@ def bench(sizes: list[int], repeats: int, notebooks: Path, size_expr: str | None
                         _clear_viewport(run, page)
                         run.kernel.drain_iopub()
                         _page_reset(page, draw_min)
-                        shown(page, ".creator-make3d").click()
+                        on_screen(page, ".creator-make3d").click()
                         d = _wait_drawn(page, timeout)
                         t_click = d["clicks"][0] / 1000 if d["clicks"] else None
                         if t_click is None:

@@ -47,7 +47,7 @@ from tests.e2e.conftest import (  # noqa: E402
     launch_chromium,
     new_page,
     open_notebook,
-    shown,
+    on_screen,
     wait_until,
     wait_visible,
 )
@@ -159,7 +159,7 @@ def _wait_quiet(page, quiet: float = 1.5, timeout: float = 120) -> float:
 
 
 def _box(page):
-    return shown(page, ".creator-viewport canvas").bounding_box()
+    return on_screen(page, ".creator-viewport canvas").bounding_box()
 
 
 def _xy(box, ndc):
@@ -224,7 +224,7 @@ def main(argv=None) -> None:
         run = open_notebook(page, server, "app.ipynb", errors, timeout=180)
         try:
             wait_visible(page, ".creator-viewport canvas", timeout=60)
-            shown(page, ".creator-viewport canvas").scroll_into_view_if_needed()
+            on_screen(page, ".creator-viewport canvas").scroll_into_view_if_needed()
             run.kernel.run(KERNEL_SETUP)
             la = " ".join(f"{x:.1f}" for x in os.getloadavg())
             print(f"# {platform.platform()}; {os.cpu_count()} cores; load average {la}; chromium {chromium}",

@@ -672,7 +672,7 @@ def notebook_session(
         if ready:
             wait_until(lambda: run.kernel.eval(ready), 60, 0.2, f"the kernel to see {ready}")
         if scroll_to:
-            shown(page, scroll_to).scroll_into_view_if_needed()
+            on_screen(page, scroll_to).scroll_into_view_if_needed()
         yield run
     finally:
         if run is not None:
@@ -684,20 +684,21 @@ def notebook_session(
 # --------------------------------------------------------------------------- elements
 
 
-def shown(page: Any, selector: str) -> Any:
+def on_screen(page: Any, selector: str, **filters: Any) -> Any:
     """The first *visible* element that ``selector`` matches, as a Playwright locator.
 
     A page can hold several matches: a notebook in a hidden tab, a view in a closed
     accordion, pythreejs' spare canvas. ``page.locator(sel).first`` would take the first of
-    them in document order, visible or not; this takes the one a person sees.
+    them in document order, visible or not; this takes the one a person sees. ``filters`` are
+    Playwright's locator filters (``has_text=...``).
     """
-    return page.locator(f"{selector} >> visible=true").first
+    return page.locator(f"{selector} >> visible=true", **filters).first
 
 
 def wait_visible(page: Any, selector: str, timeout: float = 60) -> Any:
     """Wait (at most ``timeout`` s) until an element matching ``selector`` is visible; return it."""
     page.wait_for_selector(f"{selector} >> visible=true", state="visible", timeout=timeout * 1000)
-    return shown(page, selector)
+    return on_screen(page, selector)
 
 
 # --------------------------------------------------------------------------- drawing
@@ -715,7 +716,7 @@ def shape_points(cx: float, cy: float, r: float, n: int = 60, star: bool = False
 
 def draw_stroke(page: Any, selector: str, points: list[tuple[float, float]]) -> None:
     """Press, move through ``points`` (canvas pixel coords) and release on ``selector``."""
-    box = shown(page, selector).bounding_box()
+    box = on_screen(page, selector).bounding_box()
     assert box, f"{selector} has no bounding box"
     x0, y0 = box["x"], box["y"]
     page.mouse.move(x0 + points[0][0], y0 + points[0][1])
@@ -727,7 +728,7 @@ def draw_stroke(page: Any, selector: str, points: list[tuple[float, float]]) -> 
 
 def screenshot(page: Any, selector: str, path: Path | None = None) -> np.ndarray:
     """Screenshot of ``selector``'s region (saved to ``path`` if given) as (h, w, 3) uint8."""
-    png = shown(page, selector).screenshot(
+    png = on_screen(page, selector).screenshot(
         path=str(path) if path else None, animations="disabled"
     )
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))

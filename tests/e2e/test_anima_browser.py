@@ -15,7 +15,7 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, shown, wait_until
+from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, on_screen, wait_until
 
 pytestmark = pytest.mark.e2e
 
@@ -55,7 +55,7 @@ def _page_xy(box: dict, ndc) -> tuple[float, float]:
 def test_double_click_picks_a_vertex(anima_run: NotebookRun) -> None:
     page, kernel = anima_run.page, anima_run.kernel
     page.wait_for_timeout(1500)
-    box = shown(page, ".creator-viewport canvas").bounding_box()
+    box = on_screen(page, ".creator-viewport canvas").bounding_box()
     # a point on the torso's front surface
     target = kernel.eval("_m.V[_np.argmax(_m.V[:, 2] - 10 * _np.abs(_m.V[:, 0]) - 10 * _np.abs(_m.V[:, 1]))].tolist()")
     x, y = _page_xy(box, kernel.eval(f"_ndc({target})"))
@@ -73,11 +73,11 @@ def test_drag_a_handle_and_the_mesh_moves(anima_run: NotebookRun, screenshot_dir
     page.wait_for_timeout(1000)
     before = screenshot(page, canvas, screenshot_dir / "anima-before.png")
     assert before.reshape(-1, 3).std(axis=0).max() > 5, "the viewport is blank"
-    toggle = shown(page, ".creator-viewport-mode")
+    toggle = on_screen(page, ".creator-viewport-mode")
     toggle.wait_for(state="visible", timeout=20_000)
     toggle.get_by_text("edit", exact=True).click()
     wait_until(lambda: kernel.eval("app.viewport.mode.value == 'edit'"), 20, 0.2, "edit mode")
-    box = shown(page, canvas).bounding_box()
+    box = on_screen(page, canvas).bounding_box()
     start = np.asarray(kernel.eval("_panel._marker_world('left hand').tolist()"))
     x0, y0 = _page_xy(box, kernel.eval(f"_ndc({start.tolist()})"))
     page.mouse.move(x0, y0)

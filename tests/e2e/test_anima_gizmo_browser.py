@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, shown, wait_until
+from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, on_screen, wait_until
 from .test_anima_browser import SETUP, _page_xy
 
 pytestmark = pytest.mark.e2e
@@ -44,13 +44,13 @@ def test_drag_the_y_arrow_moves_the_handle_along_y_only(gizmo_run: NotebookRun, 
     page.wait_for_timeout(1000)
     no_gizmo = screenshot(page, CANVAS)
     kernel.run(f"_panel.handle_list.value = {LABEL!r}")
-    toggle = shown(page, ".creator-viewport-mode")
+    toggle = on_screen(page, ".creator-viewport-mode")
     toggle.wait_for(state="visible", timeout=20_000)
     toggle.get_by_text("edit", exact=True).click()
     wait_until(lambda: kernel.eval(f"app.viewport.mode.value == 'edit' and _panel.gizmo.label == {LABEL!r} "
                                    "and _panel.gizmo.group.visible"), 20, 0.2, "the gizmo in edit mode")
     page.wait_for_timeout(800)
-    box = shown(page, CANVAS).bounding_box()
+    box = on_screen(page, CANVAS).bounding_box()
     start = np.asarray(kernel.eval(f"_panel._marker_world({LABEL!r}).tolist()"))
     scale = kernel.eval("_panel.gizmo.scale_for_view()")
     grab = (start + [0.0, 0.6 * scale, 0.0]).tolist()             # on the Y arrow's shaft

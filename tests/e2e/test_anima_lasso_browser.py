@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, notebook_session, screenshot, shown, wait_until
+from .conftest import NotebookRun, notebook_session, screenshot, on_screen, wait_until
 
 pytestmark = pytest.mark.e2e
 
@@ -128,7 +128,7 @@ def test_lasso_after_an_orbit_selects_the_visible_end(lasso_run: NotebookRun, sc
     page, kernel = lasso_run.page, lasso_run.kernel
     canvas = ".creator-viewport canvas"
     page.wait_for_timeout(1500)
-    box = shown(page, canvas).bounding_box()
+    box = on_screen(page, canvas).bounding_box()
     # orbit with the mouse: the right end's side and the top come into view
     cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
     page.mouse.move(cx, cy)
@@ -142,7 +142,7 @@ def test_lasso_after_an_orbit_selects_the_visible_end(lasso_run: NotebookRun, sc
     pose = kernel.eval("[list(app.viewport.camera.position), list(app.viewport.camera.quaternion)]")
     assert pose[0][1] > 0.2, f"the orbit did not raise the camera: {pose}"
     # the lasso toggle, clicked in the page, stops the orbit
-    shown(page, ".creator-lasso-toggle").click()
+    on_screen(page, ".creator-lasso-toggle").click()
     wait_until(lambda: kernel.eval("_panel.lasso.on and not app.viewport.controls.enableRotate"), 20, 0.2,
                "lasso mode")
     _listening(page, kernel, box)
@@ -178,12 +178,12 @@ def test_lasso_after_an_orbit_selects_the_visible_end(lasso_run: NotebookRun, sc
     assert set(kernel.eval("_panel.selection")) == set(kernel.eval("_np.flatnonzero(_END).tolist()"))
 
     # name it, add the handle; the lasso goes off and the view turns again
-    shown(page, ".creator-anima input[placeholder^='label']").fill("right end")
+    on_screen(page, ".creator-anima input[placeholder^='label']").fill("right end")
     page.get_by_role("button", name="Add handle").filter(visible=True).first.click()
     wait_until(lambda: kernel.eval("_m.handles is not None and 'right end' in _m.handles.labels"), 20, 0.2,
                "the new handle")
     assert kernel.eval("len(_m.handles.vertices('right end'))") == len(kernel.eval("_np.flatnonzero(_END).tolist()"))
-    shown(page, ".creator-lasso-toggle").click()
+    on_screen(page, ".creator-lasso-toggle").click()
     wait_until(lambda: kernel.eval("not _panel.lasso.on and app.viewport.controls.enableRotate"), 20, 0.2,
                "the orbit back")
     lasso_run.errors.check()
@@ -199,10 +199,10 @@ def test_a_lasso_drawn_right_after_turning_it_on_is_not_missed(lasso_run: Notebo
     page, kernel = lasso_run.page, lasso_run.kernel
     kernel.run("_panel.clear_selection()")
     wait_until(lambda: kernel.eval("not _panel.lasso.on and len(_panel.selection) == 0"), 20, 0.2, "a fresh start")
-    box = shown(page, ".creator-viewport canvas").bounding_box()
+    box = on_screen(page, ".creator-viewport canvas").bounding_box()
     outline = kernel.eval("_outline(_END)")
     pose = kernel.eval("[list(app.viewport.camera.position), list(app.viewport.camera.quaternion)]")
-    shown(page, ".creator-lasso-toggle").click()
+    on_screen(page, ".creator-lasso-toggle").click()
     _draw(page, box, outline)                                # no waiting for the listeners
     try:
         wait_until(lambda: kernel.eval("len(_panel.selection) > 0"), 30, 0.2, "the lasso's selection")
@@ -216,6 +216,6 @@ def test_a_lasso_drawn_right_after_turning_it_on_is_not_missed(lasso_run: Notebo
     undone = kernel.eval("_panel.lasso.n_turned_back")
     print(f"\nlasso right after the toggle: {len(sel)} vertices selected; camera turns undone: {undone}")
     np.testing.assert_allclose(now, pose[0], atol=1e-6, err_msg="the view stayed turned by the early press")
-    shown(page, ".creator-lasso-toggle").click()
+    on_screen(page, ".creator-lasso-toggle").click()
     wait_until(lambda: kernel.eval("not _panel.lasso.on"), 20, 0.2, "the lasso off")
     lasso_run.errors.check()

@@ -18,7 +18,7 @@ from .conftest import (
     changed_fraction,
     notebook_session,
     screenshot,
-    shown,
+    on_screen,
     wait_until,
     wait_visible,
 )
@@ -65,11 +65,11 @@ def test_a_second_view_plays_and_pauses_with_the_first(two_views: NotebookRun, s
     page, kernel = two_views.page, two_views.kernel
     first, second = ".creator-panes .creator-viewport canvas", ".creator-second-view canvas"
     page.wait_for_timeout(1200)
-    shown(page, ".creator-panes .creator-timeline-play").click()
+    on_screen(page, ".creator-panes .creator-timeline-play").click()
     wait_until(lambda: kernel.eval("app.scene.playing and len(_tl2._actions) == 1"), 20, 0.1,
                "both timelines to play")
     # the second timeline's button says so too
-    button2 = shown(page, ".creator-second-view .creator-timeline-play")
+    button2 = on_screen(page, ".creator-second-view .creator-timeline-play")
     try:
         wait_until(lambda: "pause" in button2.inner_text(), 20, 0.2, "the second play button to show pause")
     finally:
@@ -79,7 +79,7 @@ def test_a_second_view_plays_and_pauses_with_the_first(two_views: NotebookRun, s
     assert playing[first] >= 0.5 and playing[second] >= 0.5, f"a view does not play: {playing}"
     screenshot(page, second, screenshot_dir / "second-view-playing.png")
     # pause from the second view: both stop
-    shown(page, ".creator-second-view .creator-timeline-play").click()
+    on_screen(page, ".creator-second-view .creator-timeline-play").click()
     wait_until(lambda: not kernel.eval("app.scene.playing"), 20, 0.1, "the scene to pause")
     page.wait_for_timeout(800)
     paused = _moving(page, [first, second], rounds=4)
@@ -96,10 +96,10 @@ def test_the_end_copy_is_in_view_and_labelled(two_views: NotebookRun, screenshot
 
     page, kernel = two_views.page, two_views.kernel
     canvas = ".creator-panes .creator-viewport canvas"
-    shown(page, ".creator-animate-panel").scroll_into_view_if_needed()
+    on_screen(page, ".creator-animate-panel").scroll_into_view_if_needed()
     page.wait_for_timeout(1200)
     before = screenshot(page, canvas, screenshot_dir / "animate-before.png")
-    shown(page, ".creator-animate-panel button", has_text="Animate").click()
+    on_screen(page, ".creator-animate-panel button", has_text="Animate").click()
     wait_until(lambda: kernel.eval("app.animate_panel.clip is not None"), 30, 0.2, "the end copy")
     page.wait_for_timeout(1500)
     after = screenshot(page, canvas, screenshot_dir / "animate-after.png")

@@ -26,7 +26,7 @@ from .conftest import (
     notebook_session,
     screenshot,
     shape_points,
-    shown,
+    on_screen,
     wait_until,
 )
 
@@ -45,7 +45,7 @@ def kernel_wait(run: NotebookRun, expr: str, timeout: float = 60) -> Any:
 
 def click(page: Any, css_class: str) -> None:
     """Click the app button carrying ``css_class``."""
-    shown(page, f".{css_class}").click()
+    on_screen(page, f".{css_class}").click()
 
 
 def clear_scene(run: NotebookRun) -> None:
@@ -91,7 +91,7 @@ def test_draw_make3d_shows_model(app_run: NotebookRun, screenshot_dir: Path) -> 
 
     sketch_before = screenshot(page, ".creator-sketch", screenshot_dir / "sketch-before.png")
 
-    box = shown(page, ".creator-sketch").bounding_box()
+    box = on_screen(page, ".creator-sketch").bounding_box()
     pts = shape_points(box["width"] / 2, box["height"] / 2, 0.35 * min(box["width"], box["height"]), 60, star=True)
     draw_stroke(page, ".creator-sketch", pts)
     kernel_wait(app_run, "len(app.scene.strokes) >= 1", 30)
@@ -133,7 +133,7 @@ def test_draw_make3d_shows_model(app_run: NotebookRun, screenshot_dir: Path) -> 
     # The status line in the page says what the kernel's app.status says.
     norm = lambda t: " ".join(html.unescape(t).split())  # noqa: E731
     wait_until(
-        lambda: norm(shown(page, ".creator-status").inner_text()) == norm(status),
+        lambda: norm(on_screen(page, ".creator-status").inner_text()) == norm(status),
         20,
         0.2,
         f"the page's status line to read {status!r}",
@@ -148,7 +148,7 @@ def test_undo_removes_stroke(app_run: NotebookRun) -> None:
     """Undo via the button removes the last stroke from the scene."""
     page = app_run.page
     clear_scene(app_run)
-    box = shown(page, ".creator-sketch").bounding_box()
+    box = on_screen(page, ".creator-sketch").bounding_box()
     w, h = box["width"], box["height"]
     draw_stroke(page, ".creator-sketch", shape_points(w * 0.3, h * 0.3, 0.15 * min(w, h), 40))
     draw_stroke(page, ".creator-sketch", shape_points(w * 0.7, h * 0.7, 0.15 * min(w, h), 40))
@@ -194,7 +194,7 @@ def test_photo_regions_merge_by_double_clicking_them_in_the_viewport(app_run: No
     merge = page.get_by_role("button", name="Merge picked")
     merge.wait_for(state="visible", timeout=30_000)
     page.wait_for_timeout(1500)   # the new meshes reach the browser
-    canvas = shown(page, ".creator-viewport canvas")
+    canvas = on_screen(page, ".creator-viewport canvas")
     box = canvas.bounding_box()
     # the two biggest regions (by vertex count) are the easiest to hit
     order = app_run.kernel.eval("sorted(range(len(app.scene.models)), key=lambda i: -app.scene.models[i].n_vertices)")

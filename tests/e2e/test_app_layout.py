@@ -29,7 +29,7 @@ from .conftest import (
     draw_stroke,
     new_page,
     notebook_session,
-    shown,
+    on_screen,
     wait_until,
     wait_visible,
 )
@@ -99,7 +99,7 @@ def test_app_fits_its_cell_with_the_file_browser_open(lab_run: NotebookRun, widt
     page = lab_run.page
     page.set_viewport_size({"width": width, "height": 900})
     page.wait_for_timeout(600)   # lumino relayout
-    shown(page, ".creator-app").scroll_into_view_if_needed()
+    on_screen(page, ".creator-app").scroll_into_view_if_needed()
     b = wait_until(lambda: (lambda x: x if x and x["fileBrowser"] and x["viewport"] else None)(boxes(page)),
                    20, 0.2, "the app, its viewport and the file browser")
     page.screenshot(path=str(screenshot_dir / f"lab-{width}.png"))
@@ -117,7 +117,7 @@ def test_stroke_on_a_scaled_canvas_lands_where_it_is_drawn(lab_run: NotebookRun)
     page = lab_run.page
     page.set_viewport_size({"width": 1024, "height": 900})
     page.wait_for_timeout(600)
-    shown(page, ".creator-sketch").scroll_into_view_if_needed()
+    on_screen(page, ".creator-sketch").scroll_into_view_if_needed()
     b = boxes(page)
     scale = b["sketchPixels"] / b["sketch"]["width"]      # canvas pixels per page pixel
     lab_run.kernel.run("app.scene.clear_strokes()")

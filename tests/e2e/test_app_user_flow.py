@@ -19,7 +19,7 @@ from .conftest import (
     new_page,
     open_notebook,
     screenshot,
-    shown,
+    on_screen,
     wait_until,
     wait_visible,
 )
@@ -37,7 +37,7 @@ def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
     try:
         run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
         wait_visible(page, VIEW, timeout=60)
-        shown(page, ".creator-app").scroll_into_view_if_needed()
+        on_screen(page, ".creator-app").scroll_into_view_if_needed()
         yield run
     finally:
         if run is not None:
@@ -80,10 +80,10 @@ def test_export_glb_downloads_the_file(app_run: NotebookRun, tmp_path: Path) -> 
 
     page, kernel = app_run.page, app_run.kernel
     kernel.run("app.make_3d()")
-    shown(page, ".creator-export").click()
+    on_screen(page, ".creator-export").click()
     wait_visible(page, ".creator-download", timeout=30)
     with page.expect_download(timeout=30_000) as dl:
-        shown(page, ".creator-download").click()
+        on_screen(page, ".creator-download").click()
     out = tmp_path / dl.value.suggested_filename
     dl.value.save_as(out)
     assert out.suffix == ".glb"
@@ -97,7 +97,7 @@ def test_the_photo_tab_shows_whole_button_labels(app_run: NotebookRun, screensho
     page.locator(".creator-app .lm-TabBar-tab").filter(has_text="In a photo").filter(visible=True).first.click()
     wait_visible(page, ".creator-ar-view canvas", timeout=30)
     page.wait_for_timeout(500)
-    shown(page, ".creator-app").screenshot(path=str(screenshot_dir / "photo-tab.png"))
+    on_screen(page, ".creator-app").screenshot(path=str(screenshot_dir / "photo-tab.png"))
     cut = page.evaluate("""() => {
         const tab = document.querySelector('.creator-ar-view').closest('.widget-vbox');
         return Array.from(tab.querySelectorAll('button'))

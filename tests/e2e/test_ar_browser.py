@@ -13,7 +13,7 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, notebook_session, screenshot, shown, wait_until
+from .conftest import NotebookRun, notebook_session, screenshot, on_screen, wait_until
 
 pytestmark = pytest.mark.e2e
 
@@ -50,10 +50,10 @@ def test_click_places_the_model_where_the_ray_meets_the_plane(ar_run: NotebookRu
     run = ar_run
     assert run.kernel.eval("len(scene.ar.placements)") == 0
     w, h = run.kernel.eval("scene.ar.plane.size")
-    box = shown(run.page, CANVAS).bounding_box()
+    box = on_screen(run.page, CANVAS).bounding_box()
     assert abs(box["width"] - w) < 1.5, "the view is drawn at the photo's size"
     u, v = 240, 280  # photo pixel centre (u, v) is CSS pixel (u + 0.5, v + 0.5) on the canvas
-    shown(run.page, CANVAS).click(position={"x": u + 0.5 * box["width"] / w, "y": v + 0.5 * box["height"] / h})
+    on_screen(run.page, CANVAS).click(position={"x": u + 0.5 * box["width"] / w, "y": v + 0.5 * box["height"] / h})
     wait_until(lambda: run.kernel.eval("len(scene.ar.placements)") == 1, 30, 0.2, "a placement")
     err = run.kernel.eval(f"float(np.linalg.norm(scene.ar.placements[0].position - scene.ar.plane.hit(({u}, {v}))))")
     dist = run.kernel.eval(f"float(np.linalg.norm(scene.ar.plane.camera_pose[:3, 3] - scene.ar.plane.hit(({u}, {v}))))")

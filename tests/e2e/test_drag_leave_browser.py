@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, notebook_session, screenshot, shown, wait_until
+from .conftest import NotebookRun, notebook_session, screenshot, on_screen, wait_until
 from .test_anima_browser import SETUP, _page_xy
 
 pytestmark = pytest.mark.e2e
@@ -43,14 +43,14 @@ def _outside(box: dict, y: float) -> tuple[float, float]:
 def test_released_outside_the_view_the_handle_does_not_follow(leave_run: NotebookRun, screenshot_dir: Path) -> None:
     page, kernel = leave_run.page, leave_run.kernel
     page.wait_for_timeout(1000)
-    toggle = shown(page, ".creator-viewport-mode")
+    toggle = on_screen(page, ".creator-viewport-mode")
     toggle.wait_for(state="visible", timeout=20_000)
     toggle.get_by_text("edit", exact=True).click()
     wait_until(lambda: kernel.eval("app.viewport.mode.value == 'edit'"), 20, 0.2, "edit mode")
     wait_until(lambda: kernel.eval("'mouseleave' in app.viewport._pointer_watch.events.watched_events"),
                20, 0.2, "the pointer watch")
     page.wait_for_timeout(500)                                  # its listeners reach the page
-    box = shown(page, CANVAS).bounding_box()
+    box = on_screen(page, CANVAS).bounding_box()
     start = np.asarray(kernel.eval(f"_panel._marker_world({LABEL!r}).tolist()"))
     x0, y0 = _page_xy(box, kernel.eval(f"_ndc({start.tolist()})"))
 

@@ -13,7 +13,7 @@ from typing import Any, Iterator
 
 import pytest
 
-from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, shown, wait_until
+from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, on_screen, wait_until
 
 pytestmark = pytest.mark.e2e
 
@@ -87,12 +87,12 @@ def test_drag_a_joint_and_the_model_moves(rig_run: NotebookRun, screenshot_dir: 
     assert before.reshape(-1, 3).std(axis=0).max() > 5, "the viewport is blank"
 
     # edit mode through the viewport's own toggle
-    toggle = shown(page, ".creator-viewport-mode")
+    toggle = on_screen(page, ".creator-viewport-mode")
     toggle.wait_for(state="visible", timeout=20_000)
     toggle.get_by_text("edit", exact=True).click()
     wait_until(lambda: kernel.eval("app.viewport.mode.value == 'edit'"), 20, 0.2, "edit mode")
 
-    box = shown(page, canvas).bounding_box()
+    box = on_screen(page, canvas).bounding_box()
     x0, y0 = _page_xy(box, kernel.eval("_joint_ndc(2)"))
     page.mouse.move(x0, y0)
     page.mouse.down()
@@ -177,7 +177,7 @@ def test_rig_step_in_the_browser(rig_run: NotebookRun, screenshot_dir: Path) -> 
     wait_until(lambda: kernel.eval("app.rig_panel.placing.value and app.viewport.mode.value == 'edit'"),
                20, 0.2, "placing in edit mode")
     page.wait_for_timeout(800)
-    box = shown(page, canvas).bounding_box()
+    box = on_screen(page, canvas).bounding_box()
     for name, (fx, fy) in BEAR_CLICKS.items():
         ndc = kernel.eval(f"_ndc([(_lo[0] + _hi[0]) / 2 + {fx} * (_hi[0] - _lo[0]) / 2, "
                           f"(_lo[1] + _hi[1]) / 2 + {fy} * (_hi[1] - _lo[1]) / 2, (_lo[2] + _hi[2]) / 2])")  # mid-plane: the ray meets the front inside the outline
@@ -185,7 +185,7 @@ def test_rig_step_in_the_browser(rig_run: NotebookRun, screenshot_dir: Path) -> 
         wait_until(lambda name=name: kernel.eval(f"{name!r} in app.rig_panel.placed"), 20, 0.1, f"{name} placed")
     page.wait_for_timeout(500)
     screenshot(page, canvas, screenshot_dir / "rig-step-placed.png")
-    shown(page, ".creator-rig").click()
+    on_screen(page, ".creator-rig").click()
     wait_until(lambda: kernel.eval("_m.is_rigged and type(app.viewport.mesh_of(_m)).__name__ == 'SkinnedMesh'"),
                120, 0.3, "the model to be rigged")
     assert kernel.eval("_m.skeleton.k") == 18

@@ -13,7 +13,7 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, shown, wait_until
+from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, on_screen, wait_until
 
 pytestmark = pytest.mark.e2e
 
@@ -48,7 +48,7 @@ def test_play_runs_in_the_browser_while_the_kernel_sleeps(anim_run: NotebookRun,
     rest = screenshot(page, canvas, screenshot_dir / "timeline-rest.png")
     assert rest.reshape(-1, 3).std(axis=0).max() > 5, "the viewport is blank"
 
-    shown(page, ".creator-timeline-play").click()
+    on_screen(page, ".creator-timeline-play").click()
     wait_until(lambda: kernel.eval("app.timeline.playing and len(app.timeline._actions) == 1"), 20, 0.1,
                "the timeline to play")
     page.wait_for_timeout(500)
