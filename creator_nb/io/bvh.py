@@ -21,6 +21,7 @@ from scipy.spatial.transform import Rotation
 from creator_nb.errors import AnimationError, MotionFileError
 from creator_nb.model.motion import Motion
 from creator_nb.io.atomic import write_atomic
+from creator_nb.io.text import read_text
 
 __all__ = ["read_bvh", "parse_bvh", "write_bvh"]
 
@@ -76,20 +77,36 @@ class _Tokens:
         return v
 
 
-def _parse_joint(tk, joints, parent, is_root):
+#: Most joints a BVH hierarchy may hold (motion-capture skeletons have tens to a few hundred).
+MAX_JOINTS = 10_000
+
+
+def _open_joint(tk, joints, parent):
+    """Read a joint's name and ``{``; append it to ``joints``; return its index."""
     tok, line = tk.next("a joint name")
     name = tok
     # joint names may contain spaces in some exporters: join until '{'
     while tk.peek() not in (None, "{"):
         name += " " + tk.next()[0]
-    if name in (j["name"] for j in joints):
+    if any(j["name"] == name for j in joints):
         raise tk.error(f"joint name {name!r} is used twice.", line, "Give every joint its own name.")
+    if len(joints) >= MAX_JOINTS:
+        raise tk.error(f"the hierarchy has more than {MAX_JOINTS} joints.", line,
+                       "A motion-capture skeleton has tens to a few hundred joints: check the file.")
     tk.expect("{")
-    me = len(joints)
-    joint = {"name": name, "parent": parent, "offset": None, "channels": [], "line": line,
-             "end": None}
-    joints.append(joint)
-    while True:
+    joints.append({"name": name, "parent": parent, "offset": None, "channels": [], "line": line,
+                   "end": None})
+    return len(joints) - 1
+
+
+def _parse_hierarchy(tk, joints):
+    """Read the ROOT block and every joint nested in it, depth first, with an explicit stack
+    (a hierarchy nested thousands deep is read like a flat one, without recursion)."""
+    stack = [_open_joint(tk, joints, -1)]
+    while stack:
+        me = stack[-1]
+        joint = joints[me]
+        name = joint["name"]
         tok, line = tk.next("'}'")
         key = tok.upper()
         if key == "OFFSET":
@@ -117,7 +134,7 @@ def _parse_joint(tk, joints, parent, is_root):
         elif key == "JOINT":
             if joint["offset"] is None:
                 raise tk.error(f"joint {name!r} has no OFFSET before its children.", line)
-            _parse_joint(tk, joints, me, False)
+            stack.append(_open_joint(tk, joints, me))
         elif key == "END":
             tk.expect("Site")
             tk.expect("{")
@@ -128,7 +145,7 @@ def _parse_joint(tk, joints, parent, is_root):
         elif key == "}":
             if joint["offset"] is None:
                 raise tk.error(f"joint {name!r} has no OFFSET.", joint["line"])
-            return
+            stack.pop()
         elif key == "MOTION":
             raise tk.error("the HIERARCHY ends before every '{' is closed.", line,
                            "Each ROOT, JOINT and End Site block needs its closing '}'.")
@@ -158,7 +175,7 @@ def parse_bvh(text: str, source="BVH") -> Motion:
     tok, line = tk.next("ROOT")
     if tok.upper() != "ROOT":
         raise tk.error(f"expected ROOT, found {tok!r}.", line)
-    _parse_joint(tk, joints, -1, True)
+    _parse_hierarchy(tk, joints)
     tok, line = tk.next("MOTION")
     if tok.upper() == "ROOT":
         raise tk.error("the file has a second ROOT; only one skeleton per file is supported.", line)
@@ -274,11 +291,7 @@ def read_bvh(path) -> Motion:
         The file is missing or malformed; the message names the line.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8", errors="replace")
-    except OSError as exc:
-        raise MotionFileError(f"cannot read {path}: {exc.strerror or exc}.",
-                              "Check the file name.") from None
+    text = read_text(path, "a BVH file", MotionFileError)
     return parse_bvh(text, source=path.name)
 
 
@@ -304,14 +317,29 @@ def write_bvh(motion: Motion, path, order="ZYX", precision=6):
     order = order.upper()
     if sorted(order) != ["X", "Y", "Z"]:
         raise AnimationError(f"rotation order {order!r} must be a permutation of 'XYZ'.")
-    kids = {j: [c for c, p in enumerate(motion.parents) if p == j] for j in range(motion.n_joints)}
+    kids = {j: [] for j in range(motion.n_joints)}
+    for c, p in enumerate(motion.parents):
+        if p >= 0:
+            kids[int(p)].append(c)
     has_pos = np.any(motion.translations != 0, axis=(0, 2))
     rot_names = " ".join(f"{a}rotation" for a in order)
     out = ["HIERARCHY"]
     fmt = f"{{:.{precision}f}}"
 
-    def emit(j, depth):
+    root = int(np.flatnonzero(motion.parents < 0)[0])
+    order_of = []          # joints depth first, as the file lists them (no recursion: any depth)
+    todo = [(root, 0, False)]
+    while todo:
+        j, depth, closing = todo.pop()
         ind = "\t" * depth
+        if closing:
+            if j in motion.end_sites:
+                out.extend([f"{ind}\tEnd Site", f"{ind}\t{{",
+                            f"{ind}\t\tOFFSET " + " ".join(fmt.format(v) for v in motion.end_sites[j]),
+                            f"{ind}\t}}"])
+            out.append(f"{ind}}}")
+            continue
+        order_of.append(j)
         head = "ROOT" if motion.parents[j] < 0 else "JOINT"
         out.append(f"{ind}{head} {motion.names[j]}")
         out.append(f"{ind}{{")
@@ -320,22 +348,8 @@ def write_bvh(motion: Motion, path, order="ZYX", precision=6):
             out.append(f"{ind}\tCHANNELS 6 Xposition Yposition Zposition {rot_names}")
         else:
             out.append(f"{ind}\tCHANNELS 3 {rot_names}")
-        for c in kids[j]:
-            emit(c, depth + 1)
-        if j in motion.end_sites:
-            out.extend([f"{ind}\tEnd Site", f"{ind}\t{{",
-                    f"{ind}\t\tOFFSET " + " ".join(fmt.format(v) for v in motion.end_sites[j]),
-                    f"{ind}\t}}"])
-        out.append(f"{ind}}}")
-    root = int(np.flatnonzero(motion.parents < 0)[0])
-    emit(root, 0)
-    order_of = []
-
-    def walk(j):
-        order_of.append(j)
-        for c in kids[j]:
-            walk(c)
-    walk(root)
+        todo.append((j, depth, True))
+        todo.extend((c, depth + 1, False) for c in reversed(kids[j]))
     eul = Rotation.from_quat(motion.rotations.reshape(-1, 4)).as_euler(order, degrees=True).reshape(
         motion.n_frames, motion.n_joints, 3)
     out += ["MOTION", f"Frames: {motion.n_frames}", f"Frame Time: {motion.frame_time:.8f}"]
