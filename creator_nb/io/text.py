@@ -87,5 +87,5 @@ def read_text(path, what: str, error, max_bytes: int = MAX_TEXT_BYTES) -> str:
                         f"{max_bytes / 2**20:.0f} MiB is not read.", "Cut the file into shorter parts.")
         data = path.read_bytes()
     except OSError as exc:
-        raise error(f"cannot read {path}: {exc.strerror or exc}.", "Check the file name.") from None
+        raise error(f"Cannot read {path}: {exc.strerror or exc}.", "Check the file name.") from None
     return decode_text(data, path.name, what, error)

@@ -133,7 +133,7 @@ def test_bad_files_name_the_line(mutate, line, msg):
 def test_truncated_and_missing_files(tmp_path):
     with pytest.raises(MotionFileError, match="ends where"):
         parse_bvh(small_bvh().split("MOTION")[0][:120])
-    with pytest.raises(MotionFileError, match="cannot read"):
+    with pytest.raises(MotionFileError, match="(?i)cannot read"):
         read_bvh(tmp_path / "nope.bvh")
     with pytest.raises(MotionFileError, match="empty"):
         parse_bvh("")

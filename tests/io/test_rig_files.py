@@ -42,7 +42,7 @@ def test_char_cfg_bad(tmp_path, joints, words):
 
 
 def test_char_cfg_missing_and_not_yaml(tmp_path):
-    with pytest.raises(RigError, match="Cannot read"):
+    with pytest.raises(RigError, match="(?i)cannot read"):
         read_char_cfg(tmp_path / "nope.yaml")
     (tmp_path / "x.yaml").write_text("width: [1, 2\n")
     with pytest.raises(RigError, match="YAML"):
