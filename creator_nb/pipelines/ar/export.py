@@ -41,7 +41,7 @@ __all__ = ["export_png", "glb_bytes", "export_glb", "export_model_viewer", "find
 WALK_ANIMATION = "walk"
 
 #: The checkout this package runs from (an editable install), where ``npm ci`` puts node_modules.
-_CHECKOUT = Path(__file__).resolve().parents[2]
+_CHECKOUT = Path(__file__).resolve().parents[3]
 _MV_REL = Path("node_modules") / "@google" / "model-viewer" / "dist" / "model-viewer.min.js"
 
 
