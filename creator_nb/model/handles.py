@@ -188,8 +188,16 @@ class Handles(Stored):
 
     def move(self, label, delta) -> None:
         """Translate one handle's vertices by ``delta`` (3,)."""
-        delta = np.asarray(delta, dtype=np.float64).reshape(3)
+        try:
+            delta = np.asarray(delta, dtype=np.float64).reshape(3)
+        except (TypeError, ValueError):
+            raise HandleError(f"A move needs three numbers (x, y, z), got {str(delta)[:40]}.") from None
         bc = np.array(self.bc)
+        with np.errstate(over="ignore", invalid="ignore"):
+            moved = bc[self.indices(label)] + delta
+        if not np.isfinite(moved).all():
+            raise HandleError(f"Moving {label!r} by {str(delta.tolist())[:60]} leaves no finite position.",
+                              "Give finite coordinates.")
         bc[self.indices(label)] += delta
         self.bc = bc
 

@@ -192,6 +192,12 @@ def _as_handles(b, n):
     return b
 
 
+#: Largest coordinate a rest shape may have (beyond it cotangent weights overflow in float64).
+MAX_COORDINATE = 1e12
+#: How far a handle may go from the mesh, in mesh sizes, before its positions are refused.
+MAX_HANDLE_REACH = 1e6
+
+
 def precompute(V, F, b, backend: str = "auto", weights: str = "clamped") -> ArapData:
     """Prepare ARAP for a mesh and its handle vertices: weights, operators, the factorisation.
 
@@ -226,6 +232,18 @@ def precompute(V, F, b, backend: str = "auto", weights: str = "clamped") -> Arap
     if V.ndim != 2 or V.shape[1] != 3 or F.ndim != 2 or F.shape[1] != 3 or not len(F):
         raise DeformationError(f"ARAP needs V (n, 3) and F (m, 3) triangles; got {V.shape} and {F.shape}.")
     n = len(V)
+    bad = np.flatnonzero(~np.isfinite(V).all(axis=1))
+    if len(bad):
+        raise DeformationError(f"{len(bad)} of the mesh's {n} vertices have NaN or infinite coordinates "
+                               f"(vertex {int(bad[0])} first).",
+                               "Load the mesh again or repair it; ARAP needs a finite rest shape.")
+    if n and np.abs(V).max() > MAX_COORDINATE:
+        raise DeformationError(f"The mesh's coordinates reach {np.abs(V).max():.3g}, beyond {MAX_COORDINATE:.0g}.",
+                               "Scale the mesh to a usual size (metres or units of its height) first.")
+    if F.min() < 0 or F.max() >= n:
+        worst = int(F.max()) if F.max() >= n else int(F.min())
+        raise DeformationError(f"A face refers to vertex {worst}, but the mesh has vertices 0 to {n - 1}.",
+                               "The faces and vertices do not belong together: load the mesh again.")
     b = _as_handles(b, n)
     lab, count = vertex_islands(n, F)
     loose = np.flatnonzero(lab < 0)
@@ -318,6 +336,12 @@ def _check_bc(data: ArapData, bc):
                                "Give one (x, y, z) per handle vertex, in the order of b.")
     if not np.isfinite(bc).all():
         raise DeformationError("Handle positions contain NaN or infinity.", "Give finite coordinates.")
+    lo, hi = data.V.min(axis=0), data.V.max(axis=0)
+    size = max(float((hi - lo).max()), 1e-12)
+    far = float(np.abs(bc - 0.5 * (lo + hi)).max()) if k else 0.0
+    if far > MAX_HANDLE_REACH * size:
+        raise DeformationError(f"A handle is {far:.3g} from the mesh, over {MAX_HANDLE_REACH:.0g} times its size "
+                               f"({size:.3g}).", "Drag handles to positions near the mesh.")
     return bc
 
 
