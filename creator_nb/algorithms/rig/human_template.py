@@ -98,7 +98,26 @@ def template_joints(placed):
     J : (18, 3) float64
         Rows follow ``JOINTS``.
     """
-    pos = {k: np.asarray(v, dtype=float) for k, v in placed.items()}
+    missing = [n for n in PLACED if n not in placed]
+    if missing:
+        raise RigError(f"The template needs all nine joints; {', '.join(missing)} missing.",
+                       "Place every joint of the list on the model.")
+    pos = {}
+    for k, v in placed.items():
+        try:
+            p = np.asarray(v, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            p = np.array([np.nan])
+        if p.size not in (2, 3) or not np.isfinite(p).all():
+            raise RigError(f"Joint {k!r} is at {str(v)[:40]}: not a finite point.", "Place it on the model.")
+        pos[k] = np.r_[p, 0.0] if p.size == 2 else p
+    spine = float(np.linalg.norm(pos["neck"] - pos["pelvis"]))
+    spread = float(np.ptp(np.stack([pos[n] for n in PLACED]), axis=0).max())
+    if spread == 0.0:
+        raise RigError("All nine joints are at one point.", "Place each joint where that part of the body is.")
+    if spine <= 1e-6 * spread:
+        raise RigError("The neck and the pelvis are at the same point, so the body has no up.",
+                       "Place the neck at the top of the torso and the pelvis at its bottom.")
     left = _body_left(pos)
     dirs = {"left": left, "right": -left, None: np.zeros(3)}
 
