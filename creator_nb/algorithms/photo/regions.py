@@ -150,6 +150,26 @@ def enlarge_loop(L, factor, center=None):
     return (L - center) * float(factor) + center
 
 
+def _clip_segment(a, b, lo, hi):
+    """The part of segment ``a``-``b`` inside the box ``lo``-``hi`` (Liang and Barsky), or None."""
+    d = b - a
+    t0, t1 = 0.0, 1.0
+    for k in range(2):
+        for p, q in ((-d[k], a[k] - lo[k]), (d[k], hi[k] - a[k])):
+            if p == 0:
+                if q < 0:
+                    return None
+                continue
+            t = q / p
+            if p < 0:
+                t0 = max(t0, t)
+            else:
+                t1 = min(t1, t)
+            if t0 > t1:
+                return None
+    return a + t0 * d, a + t1 * d
+
+
 def regions_on_path(labels, path, step=1.0):
     """Labels a drag path crosses, in the order it first meets them.
 
@@ -170,12 +190,21 @@ def regions_on_path(labels, path, step=1.0):
     P = np.asarray(path, float).reshape(-1, 2)
     if len(P) == 0:
         return []
-    if len(P) > 1:
-        seg = np.linalg.norm(np.diff(P, axis=0), axis=1)
-        s = np.concatenate([[0.0], np.cumsum(seg)])
-        t = np.arange(0.0, s[-1] + step, step) if s[-1] > 0 else np.array([0.0])
-        P = np.column_stack([np.interp(t, s, P[:, 0]), np.interp(t, s, P[:, 1])])
     h, w = labels.shape
+    if len(P) > 1:
+        # only the parts of the path over the map are sampled: a point far outside the picture
+        # (a drag that left the page) costs nothing
+        pieces = []
+        for a, b in zip(P[:-1], P[1:]):
+            cut = _clip_segment(a, b, (-0.5, -0.5), (w - 0.5, h - 0.5))
+            if cut is None:
+                continue
+            a, b = cut
+            n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
+            pieces.append(a + np.linspace(0.0, 1.0, n + 1)[:, None] * (b - a))
+        if not pieces:
+            return []
+        P = np.concatenate(pieces)
     xi = np.clip(np.round(P[:, 0]).astype(int), 0, w - 1)
     yi = np.clip(np.round(P[:, 1]).astype(int), 0, h - 1)
     seen = []
