@@ -48,6 +48,27 @@ LIMITS = {
 }
 
 _HINT_OPEN = "Open a file saved with Scene.save."
+#: Share of the memory the machine has free that one scene file may take, decoded.
+MEMORY_SHARE = 0.5
+
+
+def available_memory() -> int | None:
+    """Bytes of memory the machine can give now (Linux ``MemAvailable``), or None where unknown."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def _size_text(nbytes: float) -> str:
+    return f"{nbytes / 2**30:.1f} GB" if nbytes >= 2**30 else f"{nbytes / 2**20:,.0f} MB"
 
 
 # -- encoding -------------------------------------------------------------------
@@ -195,6 +216,67 @@ class _Reader:
         self.total = 0
         self.count = 0
         self.objects: dict[int, Stored] = {}
+        self._decoded: dict[str, np.ndarray] = {}   # a member named many times is decoded once
+
+    def plan(self, manifest) -> None:
+        """Before anything is decoded: every array and image the manifest names, counted with all
+        its references, against :data:`LIMITS` and the memory the machine has free."""
+        refs: dict[tuple, int] = {}
+        todo = [manifest]
+        while todo:
+            v = todo.pop()
+            if isinstance(v, list):
+                todo.extend(v)
+            elif isinstance(v, dict):
+                kind = v.get("$")
+                if kind in ("array", "png") and isinstance(v.get("key"), str):
+                    refs[(kind, v["key"])] = refs.get((kind, v["key"]), 0) + 1
+                else:
+                    todo.extend(v.values())
+        if len(refs) > LIMITS["members"] or sum(refs.values()) > 10 * LIMITS["members"]:
+            raise SceneFileError(f"{self.path} names more than {LIMITS['members']:,} arrays and images.", _HINT_OPEN)
+        sizes = {key: self._declared(*key) for key in refs}
+        total = sum(size * refs[key] for key, size in sizes.items())   # each model holds its own copy
+        biggest = max(sizes, key=lambda key: sizes[key] * refs[key]) if sizes else None
+        free = available_memory()
+        cap = LIMITS["total_bytes"] if free is None else min(LIMITS["total_bytes"], int(MEMORY_SHARE * free))
+        if total > cap:
+            n = refs[biggest]
+            raise SceneFileError(
+                f"{self.path} would take {_size_text(total)} once opened, more than "
+                + (f"the {_size_text(cap)} this machine can give it now" if cap < LIMITS["total_bytes"]
+                   else f"the {_size_text(cap)} a scene file may take")
+                + f"; the largest part is {biggest[1]} ({_size_text(sizes[biggest])}"
+                + (f", named {n} times)." if n > 1 else ")."),
+                "The file is damaged or too large for this machine: open it where more memory is free.")
+
+    def _declared(self, kind: str, key: str) -> int:
+        """Decoded bytes of one member, from its header alone."""
+        info = self._info(key)
+        self.count -= 1      # counted again when it is decoded
+        with self.z.open(info) as fh:
+            if kind == "array":
+                try:
+                    version = np.lib.format.read_magic(fh)
+                    read = {(1, 0): np.lib.format.read_array_header_1_0,
+                            (2, 0): np.lib.format.read_array_header_2_0}.get(version)
+                    if read is None:
+                        raise ValueError(version)
+                    shape, _, dtype = read(fh)
+                except Exception:
+                    raise SceneFileError(f"{self.path}: {key} is not an array this reader knows.", _HINT_OPEN) from None
+                return math.prod(shape) * dtype.itemsize
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+                    with Image.open(fh) as img:
+                        w, h = img.size
+            except Exception:
+                raise SceneFileError(f"{self.path}: {key} is not a readable PNG.", "Open another copy of the scene.") from None
+            if w * h > LIMITS["image_pixels"]:
+                raise SceneFileError(f"{self.path}: {key} is a {w}×{h} image, larger than the "
+                                     f"{LIMITS['image_pixels']:,} pixels a scene file may hold.", "Use a smaller texture.")
+            return w * h * 4
 
     def _info(self, name: str) -> zipfile.ZipInfo:
         if not isinstance(name, str):
@@ -219,9 +301,12 @@ class _Reader:
                                  "The file is damaged or not made by creator_nb.")
 
     def array(self, name: str) -> np.ndarray:
+        if isinstance(name, str) and ("array", name) in self._decoded:
+            return self._decoded[("array", name)]
         info = self._info(name)
         with self.z.open(info) as fh:
-            return self._npy(fh, info.file_size, name)
+            out = self._decoded[("array", name)] = self._npy(fh, info.file_size, name)
+        return out
 
     def _npy(self, fh, declared: int, name: str) -> np.ndarray:
         version = np.lib.format.read_magic(fh)
@@ -246,6 +331,12 @@ class _Reader:
         return arr.copy()
 
     def image(self, name: str) -> np.ndarray:
+        if isinstance(name, str) and ("png", name) in self._decoded:
+            return self._decoded[("png", name)]
+        out = self._decoded[("png", name)] = self._image(name)
+        return out
+
+    def _image(self, name: str) -> np.ndarray:
         info = self._info(name)
         if info.file_size > LIMITS["array_bytes"]:
             self._charge(info.file_size, "an image file")
@@ -364,6 +455,8 @@ def load_scene(path) -> Scene:
                                      "Update creator_nb to open it.")
             if version < 1:
                 raise SceneFileError(f"{path} has an unknown format version {version}.", _HINT_OPEN)
+            if version > 1:
+                reader.plan(doc["scene"])
             scene = _load_v1(z, reader, doc) if version == 1 else reader.decode(doc["scene"], "scene")
             if not isinstance(scene, Scene):
                 raise SceneFileError(f"{path} is damaged: it holds no scene.", "Open another copy of the scene.")

@@ -45,9 +45,10 @@ def test_unreferenced_members_are_never_read(tmp_path, monkeypatch):
     write_zip(path, {"scene.json": json.dumps(doc), **members})
     opened = []
     real = Image.open
-    monkeypatch.setattr(scene_file.Image, "open", lambda fp, *a, **k: opened.append(1) or real(fp, *a, **k))
+    monkeypatch.setattr(scene_file.Image, "open",
+                        lambda fp, *a, **k: opened.append(getattr(fp, "name", "?")) or real(fp, *a, **k))
     sc = Scene.load(path)
-    assert sc.models[0].name == "tri" and len(opened) == 1
+    assert sc.models[0].name == "tri" and opened and "images/huge.png" not in opened
 
 
 def test_declared_sizes_are_checked_before_decoding(tmp_path, monkeypatch):
@@ -72,7 +73,7 @@ def test_declared_sizes_are_checked_before_decoding(tmp_path, monkeypatch):
     # and a cap on any one array, whatever the file holds
     monkeypatch.setitem(scene_file.LIMITS, "array_bytes", 16)
     with pytest.raises(SceneFileError, match="MB"):
-        Scene.load(path)
+        Scene.load(small_scene().save(tmp_path / "u.zip"))
 
 
 def test_object_arrays_and_unknown_entries_are_refused(tmp_path):
@@ -231,3 +232,36 @@ def test_an_object_held_twice_is_written_once_and_shared_again(tmp_path):
     write_zip(tmp_path / "twice.zip", {"scene.json": json.dumps(doc), **members})
     with pytest.raises(SceneFileError, match="refers to object 99"):
         Scene.load(tmp_path / "twice.zip")
+
+
+def test_one_image_named_by_every_model_is_counted_per_reference_and_decoded_once(tmp_path, monkeypatch):
+    """A tiny file whose models all name one big PNG: the plan counts every reference (each model
+    holds its own copy), the PNG is decoded once, and the file is refused in seconds when the
+    machine cannot give what it would take."""
+    import time
+
+    scene = Scene()
+    tex = np.zeros((2048, 2048, 4), np.uint8)
+    tex[..., 3] = 255
+    for i in range(12):
+        scene.add_model(Model(name=f"m{i}", V=np.eye(3), F=np.array([[0, 1, 2]]), UV=np.zeros((3, 2)),
+                              texture=tex))
+    path = scene.save(tmp_path / "many.zip")
+    doc, members = manifest(path)
+    keys = sorted(k for k in members if k.endswith(".png"))
+    text = json.dumps(doc)
+    for k in keys[1:]:                       # every model names the first image
+        text = text.replace(f'"{k}"', f'"{keys[0]}"')
+        del members[k]
+    write_zip(path, {"scene.json": text, **members})
+    decodes = []
+    real = scene_file._Reader._image
+    monkeypatch.setattr(scene_file._Reader, "_image", lambda self, name: decodes.append(name) or real(self, name))
+    loaded = Scene.load(path)
+    assert decodes == [keys[0]] and all(np.array_equal(m.texture, tex) for m in loaded.models)
+    # the machine has little memory free: refused from the headers, naming the part and its references
+    monkeypatch.setattr(scene_file, "available_memory", lambda: 300 * 2**20)   # 150 MB for the file
+    t0 = time.perf_counter()
+    with pytest.raises(SceneFileError, match=f"{keys[0]} \\(16 MB, named 12 times\\)"):
+        Scene.load(path)
+    assert time.perf_counter() - t0 < 5
