@@ -102,6 +102,14 @@ PLAN_SCHEMA = {
 }
 
 
+#: Longest LLM answer read (characters): 240 keys of a few dozen handles fit in well under this.
+MAX_ANSWER_CHARS = 1_000_000
+
+
+def _no_constants(name):
+    raise PlannerError(f"The LLM's answer holds {name}, not a finite number.", "Try again, or use the offline planner.")
+
+
 class PlannerCancelled(PlannerError):
     """The user cancelled planning."""
 
@@ -466,6 +474,9 @@ def _extract_json(text: str):
     """The first JSON object in a model's answer (bare, or inside a ```json fence)."""
     if not isinstance(text, str) or not text.strip():
         raise PlannerError("The LLM answered with nothing.", "Try again, or use the offline planner.")
+    if len(text) > MAX_ANSWER_CHARS:
+        raise PlannerError(f"The LLM's answer is {len(text):,} characters long, more than a plan ever needs "
+                           f"({MAX_ANSWER_CHARS:,}).", "Try again, or use the offline planner.")
     fence = re.search(r"```(?:json)?\s*(\{.*?\})\s*```", text, re.S)
     candidates = [fence.group(1)] if fence else []
     start = text.find("{")
@@ -473,7 +484,7 @@ def _extract_json(text: str):
         candidates.append(text[start:text.rfind("}") + 1])
     for cand in candidates:
         try:
-            return json.loads(cand)
+            return json.loads(cand, parse_constant=_no_constants)   # NaN, Infinity: refused
         except (ValueError, RecursionError):
             continue
     raise PlannerError("The LLM's answer is not JSON.", "Try again, or use the offline planner.")
@@ -488,6 +499,16 @@ def read_plan_answer(answer, req: PlanRequest, source: str) -> Plan:
         Schema violations, unknown labels, repeated times, non-finite or far-away coordinates.
     """
     import jsonschema
+    # the sizes first, so that validation never walks a huge answer
+    limit = PLAN_SCHEMA["properties"]["keys"]["maxItems"]
+    keys = answer.get("keys") if isinstance(answer, dict) else None
+    if isinstance(keys, list) and len(keys) > limit:
+        raise PlannerError(f"The LLM's plan has {len(keys):,} keys; at most {limit} are read.",
+                           "Try again, or use the offline planner.")
+    if isinstance(keys, list) and any(isinstance(k, dict) and isinstance(k.get("positions"), dict)
+                                      and len(k["positions"]) > len(req.labels) + 64 for k in keys):
+        raise PlannerError(f"The LLM's plan moves more handles than the model's {len(req.labels)}.",
+                           "Try again, or use the offline planner.")
     try:
         jsonschema.validate(answer, PLAN_SCHEMA)
     except jsonschema.ValidationError as exc:
@@ -496,6 +517,9 @@ def read_plan_answer(answer, req: PlanRequest, source: str) -> Plan:
                            "Try again, or use the offline planner.") from None
     keys = sorted(answer["keys"], key=lambda k: float(k["time"]))
     times = np.array([float(k["time"]) for k in keys])
+    if not np.isfinite(times).all():
+        raise PlannerError("The LLM's plan has a key time that is not a finite number.",
+                           "Try again, or use the offline planner.")
     if np.any(np.diff(times) <= 0):
         raise PlannerError("The LLM's plan has two keys at the same time.", "Try again, or use the offline planner.")
     unknown = sorted({lab for k in keys for lab in k["positions"]} - set(req.labels))
@@ -532,9 +556,9 @@ class LLMPlanner:
     api_key : str, optional
         Default ``$OPENAI_API_KEY``; a local server without keys gets a placeholder.
     timeout : float
-        Seconds per request.
+        Seconds the whole call may take, every attempt and the validation included.
     retries : int
-        Further attempts after a failed request or an invalid answer.
+        Further attempts after a failed request or an invalid answer, while time is left.
     temperature : float
     """
 
@@ -565,11 +589,12 @@ class LLMPlanner:
         return [{"role": "system", "content": _SYSTEM},
                 {"role": "user", "content": json.dumps(req.to_json())}]
 
-    def _ask(self, openai, client, req):
+    def _ask(self, openai, client, req, timeout=None):
         """One request; returns the answer's text. Runs in a worker thread."""
         try:
             resp = client.chat.completions.create(model=self.model, messages=self.messages(req),
-                                                  temperature=self.temperature)
+                                                  temperature=self.temperature,
+                                                  timeout=self.timeout if timeout is None else timeout)
         except openai.APITimeoutError:
             raise PlannerError(f"The LLM server did not answer within {self.timeout:g} s.",
                                "Try again later, raise the timeout, or use the offline planner.") from None
@@ -599,10 +624,14 @@ class LLMPlanner:
         """
         openai, client = self._client()
         t0 = _time.perf_counter()
+        deadline = t0 + self.timeout
         last_error = None
         try:
             for attempt in range(self.retries + 1):
                 _check_cancel(cancel)
+                left = deadline - _time.perf_counter()
+                if left <= 0.05:
+                    break
                 if progress is not None:
                     progress(attempt / (self.retries + 1),
                              f"asking {self.model}" + (f" (attempt {attempt + 1})" if attempt else ""))
@@ -610,7 +639,7 @@ class LLMPlanner:
 
                 def work():
                     try:
-                        box["text"] = self._ask(openai, client, req)
+                        box["text"] = self._ask(openai, client, req, timeout=left)
                     except PlannerError as exc:
                         box["error"] = exc
 
@@ -619,9 +648,14 @@ class LLMPlanner:
                 while worker.is_alive():
                     worker.join(0.05)
                     _check_cancel(cancel)      # the worker ends by itself at the timeout
+                    if _time.perf_counter() > deadline + 1.0:
+                        break                  # its own timeout did not fire: stop waiting
                 try:
                     if "error" in box:
                         raise box["error"]
+                    if "text" not in box:
+                        raise PlannerError(f"The LLM server did not answer within {self.timeout:g} s.",
+                                           "Try again later, raise the timeout, or use the offline planner.")
                     plan = read_plan_answer(_extract_json(box["text"]), req, self.name)
                 except PlannerError as exc:
                     last_error = exc
@@ -632,7 +666,8 @@ class LLMPlanner:
                 return plan
         finally:
             client.close()
-        raise last_error
+        raise last_error or PlannerError(f"The LLM server did not answer within {self.timeout:g} s.",
+                                         "Try again later, raise the timeout, or use the offline planner.")
 
 
 def _planner(planner):
