@@ -34,6 +34,10 @@ def write_atomic(path, data, error=ExportError):
         data = data.encode("utf-8")
     if path.is_dir():
         raise error(f"{path} is a folder, not a file name.", "Give a file name such as 'model.glb'.")
+    blocker = next((p for p in path.parents if p.exists() and not p.is_dir()), None)
+    if blocker is not None:
+        raise error(f"Cannot write {path}: {blocker} is a file, not a folder.",
+                    "Choose a folder that exists, or another name for the new folder.")
     tmp = None
     try:
         path.parent.mkdir(parents=True, exist_ok=True)

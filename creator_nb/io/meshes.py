@@ -100,6 +100,8 @@ def _read(source, file_type):
                             f"Use one of {', '.join('.' + f for f in MESH_FORMATS)}.")
     if not data.strip():
         raise MeshFileError(f"The file {name!r} is empty.", "Export the mesh again and open the new file.")
+    if file_type == "gltf":
+        _check_gltf_uris(data, name, source.parent if isinstance(source, Path) else None)
     kwargs = {"process": False}
     if file_type == "obj":
         kwargs["maintain_order"] = True
@@ -109,10 +111,51 @@ def _read(source, file_type):
         else:
             geom = trimesh.load(io.BytesIO(data), file_type=file_type, **kwargs)
     except Exception as exc:  # every parser's own error means the same thing to a user
-        raise MeshFileError(f"{name!r} could not be read as {file_type.upper()} "
-                            f"({type(exc).__name__}: {str(exc)[:120]}).",
+        raise MeshFileError(f"{name!r} could not be read as {file_type.upper()}: {_explain(exc)}.",
                             "Check that it is a triangle mesh file, not damaged or of another format.") from None
     return geom, name, file_type
+
+
+def _explain(exc: Exception) -> str:
+    """What a parser's error means for the file, in a user's words (not numpy's)."""
+    text = str(exc)
+    if isinstance(exc, MemoryError) or "cannot reshape" in text or "size" in text and "shape" in text:
+        return "its header promises more vertices or faces than the file holds (it is cut short or damaged)"
+    if isinstance(exc, (UnicodeDecodeError,)):
+        return "it holds bytes that are not text where text was expected"
+    if isinstance(exc, (KeyError, IndexError)):
+        return "a part the format needs is missing or refers to something that is not there"
+    if isinstance(exc, (FileNotFoundError,)):
+        return f"a file it refers to is missing ({Path(text).name[:60]})"
+    return "its contents do not follow the format"
+
+
+_NETWORK = ("http:", "https:", "ftp:", "ftps:", "file:", "//")
+
+
+def _check_gltf_uris(data: bytes, name: str, folder) -> None:
+    """A .gltf's buffers and images must be embedded (``data:``) or files in its own folder."""
+    import json
+    try:
+        doc = json.loads(data.decode("utf-8-sig"))
+    except (UnicodeDecodeError, ValueError, RecursionError):
+        raise MeshFileError(f"{name!r} is not a glTF file: it is not JSON text.",
+                            "Open a .gltf (JSON) or .glb (binary) file.") from None
+    if not isinstance(doc, dict):
+        raise MeshFileError(f"{name!r} is not a glTF file.", "Open a .gltf (JSON) or .glb (binary) file.")
+    for kind in ("buffers", "images"):
+        for i, item in enumerate(doc.get(kind) or []):
+            uri = item.get("uri") if isinstance(item, dict) else None
+            if not isinstance(uri, str) or uri.startswith("data:"):
+                continue
+            if uri.lower().startswith(_NETWORK):
+                raise MeshFileError(f"{name!r} takes its {kind[:-1]} {i} from the network ({uri[:80]}); "
+                                    "creator_nb reads only files beside the glTF.",
+                                    "Download that file into the glTF's folder and point the uri at it, "
+                                    "or export the model as one .glb.")
+            if folder is None or uri.startswith(("/", "\\")) or ".." in Path(uri).parts:
+                raise MeshFileError(f"{name!r} takes its {kind[:-1]} {i} from {uri[:80]!r}, outside its own folder.",
+                                    "Keep the glTF's files in its folder, or export the model as one .glb.")
 
 
 def _texture_of(mesh):
