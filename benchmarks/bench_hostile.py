@@ -229,7 +229,9 @@ def reference_union(timeout: float):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--before", default="caffb62", help="git commit of the 'before' code")
+    ap.add_argument("--before", default="caffb62",
+                    help="git commit of the 'before' code, or 'none' for the 'after' rows only "
+                         "(a shallow clone has no old commit)")
     ap.add_argument("--cases", nargs="*", default=CASES, choices=CASES)
     ap.add_argument("--timeout", type=float, default=10.0, help="seconds per case (wall and CPU cap)")
     ap.add_argument("--mem-gb", type=float, default=2.0, help="address-space cap per case")
@@ -243,20 +245,25 @@ def main(argv=None):
           f"(RLIMIT_CPU) and wall clock")
     with tempfile.TemporaryDirectory(prefix="bench_hostile_") as tmp:
         tmp = Path(tmp)
-        before = tmp / "before"
-        before.mkdir()
-        arch = subprocess.run(["git", "-C", str(REPO), "archive", args.before, "creator_nb"],
-                              capture_output=True, check=True).stdout
-        subprocess.run(["tar", "-x", "-C", str(before)], input=arch, check=True)
+        roots = [("after", REPO)]
+        if args.before.lower() != "none":
+            before = tmp / "before"
+            before.mkdir()
+            arch = subprocess.run(["git", "-C", str(REPO), "archive", args.before, "creator_nb"],
+                                  capture_output=True, check=True).stdout
+            subprocess.run(["tar", "-x", "-C", str(before)], input=arch, check=True)
+            roots.insert(0, ("before", before))
+            print(f"before: git archive {args.before} in {before}; after: {REPO}")
+        else:
+            print(f"after: {REPO} (no 'before' column)")
         setup = make_inputs(tmp)
-        print(f"before: git archive {args.before} in {before}; after: {REPO}")
         trace = "tracemalloc " if args.tracemalloc else ""
         print(f"{'case':<17} {'':<6} {'time':>9} {trace}{'RSS growth':>10} {'max RSS':>10}  outcome")
         t_all = time.perf_counter()
         for case in args.cases:
-            for label, root in (("before", before), ("after", REPO)):
+            for label, root in roots:
                 r = run_case(root, case, setup, mem, args.timeout, args.tracemalloc)
-                print(f"{case if label == 'before' else '':<17} {label:<6} {fmt(r)}", flush=True)
+                print(f"{case if label == roots[0][0] else '':<17} {label:<6} {fmt(r)}", flush=True)
         print(f"(all cases: {time.perf_counter() - t_all:.0f} s. RSS growth = the call's peak resident memory "
               "(VmHWM) minus the resident memory before it; max RSS = that peak, imports included)")
     t_ref, t_ours, _, rel = reference_union(args.timeout)

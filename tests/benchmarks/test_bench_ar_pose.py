@@ -4,16 +4,12 @@ Not a speed test (no timed asserts): it keeps the benchmark script from rotting.
 """
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
 
-BENCH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_ar_pose.py"
+BENCH_NAME = "bench_ar_pose"
 
 
-def test_bench_ar_pose_runs(capsys):
-    spec = importlib.util.spec_from_file_location("bench_ar_pose", BENCH)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+def test_bench_ar_pose_runs(bench, capsys):
+    mod = bench
     mod.bench(frames=2, details={1000: 6})
     out = capsys.readouterr().out
     assert "with AR view" in out and "load average" in out

@@ -1,22 +1,13 @@
 """Smoke test of benchmarks/bench_anima_browser.py's pieces (no browser, no timings asserted)."""
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
 import trimesh
 
-BENCH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_anima_browser.py"
+BENCH_NAME = "bench_anima_browser"
 
-
-@pytest.fixture(scope="module")
-def bench():
-    spec = importlib.util.spec_from_file_location("bench_anima_browser", BENCH)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 def test_rates_count_draws_with_new_positions_only(bench):

@@ -1,21 +1,11 @@
 """Smoke test of benchmarks/bench_weight_bleeding.py's pieces (no timings asserted)."""
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
-import pytest
 
-BENCH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_weight_bleeding.py"
+BENCH_NAME = "bench_weight_bleeding"
 
-
-@pytest.fixture(scope="module")
-def bench():
-    spec = importlib.util.spec_from_file_location("bench_weight_bleeding", BENCH)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 def test_every_character_is_one_shape_with_a_torso_and_a_template_skeleton(bench):

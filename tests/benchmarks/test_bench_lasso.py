@@ -5,20 +5,10 @@ references agree: matplotlib on the inside test, Embree (where installed) on vis
 """
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
-import pytest
-
-BENCH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_lasso.py"
 
 
-@pytest.fixture(scope="module")
-def bench():
-    spec = importlib.util.spec_from_file_location("bench_lasso", BENCH)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+BENCH_NAME = "bench_lasso"
+
 
 
 def test_bench_runs_and_its_references_agree(bench, capsys):

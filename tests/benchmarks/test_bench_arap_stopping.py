@@ -1,18 +1,14 @@
 """Smoke test of benchmarks/bench_arap_stopping.py (no timings; its figures are printed, not asserted)."""
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 
 import numpy as np
 
-BENCH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_arap_stopping.py"
+BENCH_NAME = "bench_arap_stopping"
 
 
-def test_a_small_drag_reports_gaps_to_the_converged_energy(monkeypatch):
-    spec = importlib.util.spec_from_file_location("bench_arap_stopping", BENCH)
-    bench = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(bench)
+def test_a_small_drag_reports_gaps_to_the_converged_energy(bench, monkeypatch):
     monkeypatch.setattr(bench, "SHARED", Path("/nonexistent"))
     name, V, F, b, motion = next(iter(bench.cases(sizes=(1,))))
     assert "box" in name and np.allclose(motion(1e-9), V[b], atol=1e-6)     # the drag starts at rest

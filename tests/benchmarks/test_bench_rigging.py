@@ -1,22 +1,12 @@
 """Smoke test of benchmarks/bench_rigging.py's pieces (no timings asserted, bbw not run)."""
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
-import pytest
 import trimesh
 
-BENCH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_rigging.py"
+BENCH_NAME = "bench_rigging"
 
-
-@pytest.fixture(scope="module")
-def bench():
-    spec = importlib.util.spec_from_file_location("bench_rigging", BENCH)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 def test_the_50k_model_is_a_closed_tube_with_a_chain_inside(bench):

@@ -4,21 +4,11 @@ Not a speed test (no timed asserts): it only keeps the benchmark script from rot
 """
 from __future__ import annotations
 
-import importlib.util
 import io
-from pathlib import Path
-
-import pytest
-
-BENCH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_modeling.py"
 
 
-@pytest.fixture(scope="module")
-def bench():
-    spec = importlib.util.spec_from_file_location("bench_modeling", BENCH)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+BENCH_NAME = "bench_modeling"
+
 
 
 def _header_after(text: str, title: str) -> list[str]:
