@@ -121,6 +121,47 @@ def wait_until(
         time.sleep(interval)
 
 
+def wait_progressing(
+    predicate: Callable[[], Any], progress: Callable[[], Any], stall: float, cap: float,
+    interval: float = 0.25, what: str = "condition",
+) -> Any:
+    """Poll ``predicate`` until truthy, for as long as ``progress()`` keeps changing.
+
+    On a busy machine a notebook may take minutes to run while it is clearly working; a fixed
+    clock fails it. This waits until ``stall`` seconds pass with the same ``progress()`` value
+    (nothing moved: the kernel used no CPU, no cell started or finished), or ``cap`` seconds in
+    all, whichever comes first. ``predicate``'s exceptions propagate (a cell error is final).
+    """
+    t0 = time.monotonic()
+    last, moved = None, t0
+    while True:
+        value = predicate()
+        if value:
+            return value
+        now = time.monotonic()
+        sign = progress()
+        if sign != last:
+            last, moved = sign, now
+        if now - moved > stall or now - t0 > cap:
+            why = (f"no progress for {now - moved:.0f} s" if now - moved > stall
+                   else f"still working after {cap:.0f} s")
+            raise TimeoutError(f"{why} waiting for {what} (last sign of progress: {last!r})")
+        time.sleep(interval)
+
+
+def kernel_cpu_seconds(kernel_id: str) -> float:
+    """CPU seconds used so far by the kernel process whose connection file names ``kernel_id`` (0 if none)."""
+    total = 0.0
+    tick = os.sysconf("SC_CLK_TCK")
+    for pid in _pids_with_cmdline(f"kernel-{kernel_id}.json"):
+        try:
+            fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+            total += (int(fields[11]) + int(fields[12])) / tick
+        except (OSError, IndexError, ValueError):
+            continue
+    return total
+
+
 def find_chromium(install: bool = True) -> str | None:
     """Path of Debian's ``chromium``; run scripts/ensure_chromium.sh once if it is missing."""
     path = shutil.which("chromium")
@@ -580,7 +621,9 @@ def open_notebook(
     """Open ``path`` in JupyterLab, run all cells, wait until done; fail on error outputs.
 
     The wait ends when the kernel is idle, every non-empty code cell has an execution
-    count and none is running, seen on two consecutive polls.  All bounded by ``timeout``.
+    count and none is running, seen on two consecutive polls. It fails when nothing has
+    progressed for ``timeout`` seconds (the kernel used no CPU, no cell changed state), or after
+    four times that in all: a slow but working notebook on a busy machine is waited for.
     """
     t0 = time.monotonic()
     left = lambda: max(1.0, timeout - (time.monotonic() - t0))  # noqa: E731
@@ -629,8 +672,13 @@ def open_notebook(
         stable[0] = stable[0] + 1 if finished else 0
         return stable[0] >= 2
 
+    def progress():
+        st = page.evaluate(_JS_STATE, path)
+        cpu = kernel_cpu_seconds(st["kernelId"]) if st.get("kernelId") else 0.0
+        return (st.get("status"), tuple((c["count"], c["running"]) for c in st.get("cells", [])), round(cpu, 1))
+
     try:
-        wait_until(done, left(), 0.25, f"{path} to finish running")
+        wait_progressing(done, progress, stall=timeout, cap=4 * timeout, what=f"{path} to finish running")
     except TimeoutError as exc:
         raise TimeoutError(f"{exc}; state: {page.evaluate(_JS_STATE, path)}") from None
     kernel_id = page.evaluate(_JS_STATE, path)["kernelId"]
@@ -666,7 +714,7 @@ def notebook_session(
     try:
         run = open_notebook(page, server, path, errors, timeout=timeout)
         for sel in visible:
-            wait_visible(page, sel, timeout=60)
+            wait_visible(page, sel, timeout=120)   # an event, not a clock: waiting longer costs a passing run nothing
         if setup:
             run.kernel.run(setup)
         if ready:
