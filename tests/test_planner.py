@@ -292,14 +292,19 @@ def test_server_down(person):
 
 
 def test_cancel_while_waiting(person):
-    with _Server(_good, delay=1.5) as srv:
-        planner = LLMPlanner(base_url=srv.url, model="m", api_key="k", timeout=10, retries=0)
+    answered = threading.Event()
+
+    def slow(body):                       # the server answers only after its delay
+        answered.set()
+        return _good(body)
+
+    with _Server(slow, delay=5.0) as srv:
+        planner = LLMPlanner(base_url=srv.url, model="m", api_key="k", timeout=30, retries=0)
         cancel = threading.Event()
         threading.Timer(0.2, cancel.set).start()
-        t0 = time.perf_counter()
         with pytest.raises(PlannerCancelled):
             plan_animation(person, "raise the left hand", planner, cancel=cancel, fallback=True)
-        assert time.perf_counter() - t0 < 1.4                  # did not wait for the answer
+        assert not answered.is_set(), "the call waited for the server's answer instead of the cancel"
 
 
 def test_not_configured(monkeypatch, person):
