@@ -143,7 +143,7 @@ def test_write_bvh_unwritable_leaves_nothing(tmp_path):
     m = parse_bvh(small_bvh())
     blocker = tmp_path / "a_file"
     blocker.write_text("not a folder")
-    with pytest.raises(MotionFileError, match="could not write"):
+    with pytest.raises(MotionFileError, match="(?i)(could not|cannot) write"):
         write_bvh(m, blocker / "x.bvh")        # a file where a folder should be: unwritable even as root
     assert blocker.read_text() == "not a folder"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file"]

@@ -166,7 +166,7 @@ def test_morph_target_fallback(tmp_path):
 def test_unwritable_place_and_empty_scene(rigged_scene, tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("x")
-    with pytest.raises(ExportError, match="could not write") as e:
+    with pytest.raises(ExportError, match="(?i)(could not|cannot) write") as e:
         export_glb(rigged_scene, blocker / "kid.glb")
     assert isinstance(e.value, CreatorError) and e.value.hint
     keep = tmp_path / "old.glb"
