@@ -20,14 +20,16 @@ app: install-app
 voila: install-app
 	$(PYTHON) -m voila notebooks/classroom.ipynb --port=$(PORT) --Voila.ip=127.0.0.1 --no-browser
 
-## Every test: unit, property, widget, notebooks (nbval) and the browser end-to-end tests.
+## The import-linter contracts (pyproject.toml), then every test: unit, property, widget, notebooks (nbval) and the browser end-to-end tests.
 test: install
 	bash scripts/ensure_chromium.sh
 	bash scripts/ensure_node.sh
+	lint-imports --no-cache
 	$(PYTHON) -m pytest --nbval-lax -p no:cacheprovider --junitxml=artifacts/test-results.xml
 
 ## Without the browser tests.
 test-fast: install
+	lint-imports --no-cache
 	$(PYTHON) -m pytest --nbval-lax -p no:cacheprovider -m "not e2e"
 
 bench: install

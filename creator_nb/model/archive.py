@@ -13,6 +13,11 @@ against :data:`LIMITS` before anything is decoded, so a damaged or hostile file
 gives a :class:`~creator_nb.errors.SceneFileError` instead of a memory blow-up.
 
 Format 1 (``arrays.npz`` plus a fixed list of scene traits) still opens.
+
+This module knows no stored class by import: like every class a file names, the scene's
+classes are found by name in the registry of :mod:`creator_nb.model.stored` (importing
+:data:`SCENE_MODULE` on first use), so :mod:`creator_nb.model.scene` can import this module
+for ``Scene.save`` / ``Scene.load`` without an import cycle.
 """
 from __future__ import annotations
 
@@ -31,10 +36,9 @@ import numpy as np
 from PIL import Image
 
 from creator_nb.errors import CreatorError, SceneFileError
-from creator_nb.model.scene import Model, Scene, Stroke
 from creator_nb.model.stored import Stored, stored_class, value_codec, value_codec_for
 
-__all__ = ["save_scene", "load_scene", "FORMAT_VERSION", "LIMITS"]
+__all__ = ["save_scene", "load_scene", "FORMAT_VERSION", "LIMITS", "SCENE_MODULE"]
 
 FORMAT_VERSION = 2
 
@@ -48,6 +52,10 @@ LIMITS = {
 }
 
 _HINT_OPEN = "Open a file saved with Scene.save."
+
+#: The module of the scene's classes (``Scene``, ``Model``, ``Stroke``), which format 1 files
+#: do not name and the top level of every file must be.
+SCENE_MODULE = "creator_nb.model.scene"
 
 
 # -- encoding -------------------------------------------------------------------
@@ -123,12 +131,17 @@ def _default_mode() -> int:
     return 0o666 & ~umask
 
 
-def save_scene(scene: Scene, path) -> Path:
+def save_scene(scene: Stored, path) -> Path:
     """Write ``scene`` to ``path`` atomically (a temporary file beside it, then a rename).
 
     An existing file keeps its permission bits; a symbolic link stays a link
     and its target is replaced. On any failure the old file is untouched and
     no temporary file is left behind.
+
+    Parameters
+    ----------
+    scene : creator_nb.model.scene.Scene
+    path : str or pathlib.Path
 
     Returns
     -------
@@ -327,7 +340,16 @@ def _stored_class(name, module):
     return cls
 
 
-def load_scene(path) -> Scene:
+def _scene_class(name: str) -> type:
+    """``Scene`` or ``Model`` of :data:`SCENE_MODULE`, found like any class a file names."""
+    cls = _stored_class(name, SCENE_MODULE)
+    if cls is None:   # only when the package itself is broken
+        raise SceneFileError(f"creator_nb has no stored class {name!r} in {SCENE_MODULE}.",
+                             "Reinstall creator_nb.")
+    return cls
+
+
+def load_scene(path) -> Stored:
     """Read a scene written by :func:`save_scene`.
 
     Raises
@@ -365,7 +387,7 @@ def load_scene(path) -> Scene:
             if version < 1:
                 raise SceneFileError(f"{path} has an unknown format version {version}.", _HINT_OPEN)
             scene = _load_v1(z, reader, doc) if version == 1 else reader.decode(doc["scene"], "scene")
-            if not isinstance(scene, Scene):
+            if not isinstance(scene, _scene_class("Scene")):
                 raise SceneFileError(f"{path} is damaged: it holds no scene.", "Open another copy of the scene.")
             return scene
     except CreatorError:
@@ -385,7 +407,7 @@ def load_scene(path) -> Scene:
 _V1_SCENE_TRAITS = ("canvas_width", "canvas_height", "tool", "pen_color", "pen_width", "clips", "fps")
 
 
-def _load_v1(z: zipfile.ZipFile, reader: _Reader, doc: dict) -> Scene:
+def _load_v1(z: zipfile.ZipFile, reader: _Reader, doc: dict) -> Stored:
     """Format 1: arrays in one ``arrays.npz``, textures as ``texture<i>.png``."""
     info = reader._info("arrays.npz")
     reader._charge(info.file_size, "an array bundle")
@@ -400,6 +422,8 @@ def _load_v1(z: zipfile.ZipFile, reader: _Reader, doc: dict) -> Scene:
         with npz.open(member) as fh:
             return reader._npy(fh, member.file_size, key)
 
+    Scene, Model = _scene_class("Scene"), _scene_class("Model")
+    Stroke = value_codec("stroke")[0]
     s = doc["scene"]
     scene = Scene()
     with scene.hold_trait_notifications():

@@ -1,0 +1,1 @@
+"""Facts declared once: the frame rate, tolerances and limits shared across the package."""

@@ -1,0 +1,146 @@
+"""The architecture's rules, as tests: the import-linter contracts and no import cycles.
+
+The contracts live in ``pyproject.toml`` (``[tool.importlinter]``); ``make test`` runs
+``lint-imports`` first, and each contract is a test here too, so a wrong arrow shows in
+the test results with import-linter's own report. Cycles are checked with grimp (the
+graph library import-linter is built on) over every module and every package's children.
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+grimp = pytest.importorskip("grimp", reason="import-linter (the test extra) is not installed")
+cli = pytest.importorskip("importlinter.cli", reason="import-linter (the test extra) is not installed")
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    tomllib = pytest.importorskip("tomli", reason="reading pyproject.toml needs tomli before Python 3.11")
+
+REPO = Path(__file__).resolve().parents[1]
+CONFIG = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["importlinter"]
+CONTRACT_IDS = [contract["id"] for contract in CONFIG["contracts"]]
+
+
+@pytest.fixture(scope="module")
+def graph():
+    """The import graph of the package in this checkout (not an installed copy elsewhere)."""
+    import creator_nb
+    if Path(creator_nb.__file__).resolve().parents[1] != REPO:
+        pytest.skip(f"creator_nb is imported from {creator_nb.__file__}, not from {REPO}")
+    return grimp.build_graph("creator_nb", cache_dir=None)
+
+
+@pytest.mark.parametrize("contract", CONTRACT_IDS)
+def test_contract_is_kept(contract, graph, capsys, monkeypatch):
+    monkeypatch.chdir(REPO)
+    code = cli.lint_imports(config_filename=str(REPO / "pyproject.toml"), limit_to_contracts=(contract,),
+                            no_cache=True, no_logo=True)
+    report = capsys.readouterr().out
+    assert code == 0, f"import-linter contract {contract!r} is broken:\n{report}"
+
+
+def test_every_layer_of_the_package_is_named_in_a_contract(graph):
+    """A new top-level package or module must be placed in the architecture, not slip past it."""
+    named = set()
+    for contract in CONFIG["contracts"]:
+        for key in ("layers", "source_modules", "forbidden_modules"):
+            for entry in contract.get(key, []):
+                named.update(part.strip() for part in entry.split("|"))
+    top = {m for m in graph.find_children("creator_nb")}
+    assert top - named == set(), "place these in pyproject.toml's [tool.importlinter] contracts"
+
+
+# -- cycles -----------------------------------------------------------------------------------
+def strongly_connected(nodes, edges) -> list[list[str]]:
+    """Groups of two or more nodes that reach each other (Tarjan), each sorted.
+
+    Parameters
+    ----------
+    nodes : iterable of str
+    edges : callable
+        ``edges(node) -> iterable of str``, the nodes ``node`` imports.
+    """
+    index, low, stack, on_stack, groups = {}, {}, [], set(), []
+    for root in sorted(nodes):
+        if root in index:
+            continue
+        work = [(root, iter(sorted(edges(root))))]
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        on_stack.add(root)
+        while work:
+            node, successors = work[-1]
+            for nxt in successors:
+                if nxt not in index:
+                    index[nxt] = low[nxt] = len(index)
+                    stack.append(nxt)
+                    on_stack.add(nxt)
+                    work.append((nxt, iter(sorted(edges(nxt)))))
+                    break
+                if nxt in on_stack:
+                    low[node] = min(low[node], index[nxt])
+            else:
+                work.pop()
+                if work:
+                    low[work[-1][0]] = min(low[work[-1][0]], low[node])
+                if low[node] == index[node]:
+                    group = []
+                    while True:
+                        member = stack.pop()
+                        on_stack.discard(member)
+                        group.append(member)
+                        if member == node:
+                            break
+                    if len(group) > 1:
+                        groups.append(sorted(group))
+    return sorted(groups)
+
+
+def module_cycles(g) -> list[list[str]]:
+    """Modules of the package that import each other, directly or round a loop."""
+    return strongly_connected(g.modules, g.find_modules_directly_imported_by)
+
+
+def sibling_cycles(g) -> list[list[str]]:
+    """Children of one package that import each other (a module of one imports a module of another)."""
+    found = []
+    for package in sorted(m for m in g.modules if g.find_children(m)):
+        children = g.find_children(package)
+
+        def edges(child, children=children):
+            return [other for other in children if other != child
+                    and g.direct_import_exists(importer=child, imported=other, as_packages=True)]
+        found += strongly_connected(children, edges)
+    return found
+
+
+def test_no_module_imports_itself_round_a_loop(graph):
+    assert module_cycles(graph) == []
+
+
+def test_no_sibling_packages_import_each_other(graph):
+    assert sibling_cycles(graph) == []
+
+
+def _toy_graph(imports):
+    g = grimp.ImportGraph()
+    for importer, imported in imports:
+        g.add_module(importer)
+        g.add_module(imported)
+        g.add_import(importer=importer, imported=imported)
+    return g
+
+
+def test_the_cycle_checks_find_a_cycle():
+    """The checks above can fail: a loop of three modules, and two packages through their modules."""
+    loop = _toy_graph([("p.a", "p.b"), ("p.b", "p.c"), ("p.c", "p.a"), ("p.a", "p.d")])
+    assert module_cycles(loop) == [["p.a", "p.b", "p.c"]]
+    packages = _toy_graph([("p", "p.x"), ("p", "p.y"), ("p.x", "p.x.m"), ("p.y", "p.y.n"),
+                           ("p.x.m", "p.y.n"), ("p.y.n", "p.x"), ("p.x", "p.z")])
+    assert module_cycles(packages) == [["p.x", "p.x.m", "p.y.n"]]
+    assert ["p.x", "p.y"] in sibling_cycles(packages)
+    assert module_cycles(_toy_graph([("p.a", "p.b"), ("p.b", "p.c")])) == []
