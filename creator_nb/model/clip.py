@@ -26,12 +26,13 @@ import traitlets
 from traitlets import Bool, Float, Int, List, Unicode
 
 from creator_nb.algorithms.motion import interpolate
+from creator_nb.constants import FPS, KEY_TIME_TOLERANCE, MAX_FPS, MIN_FPS
 from creator_nb.errors import AnimationError
 from creator_nb.model.skeleton import Pose
 from creator_nb.model.stored import Stored
 from creator_nb.model.traits import Array
 
-__all__ = ["Clip", "CLIP_INTERPOLATIONS", "KEY_TOLERANCE", "Recorder", "model_uid"]
+__all__ = ["Clip", "CLIP_INTERPOLATIONS", "SAMPLE_TRAITS", "Recorder", "model_uid"]
 
 
 def model_uid(model) -> str:
@@ -50,8 +51,11 @@ def model_uid(model) -> str:
 #: or a normalised Catmull-Rom on quaternions for ``catmull_rom``).
 CLIP_INTERPOLATIONS = ("linear", "catmull_rom")
 
-#: Key times closer than this (seconds) are the same key.
-KEY_TOLERANCE = 1e-6
+#: The traits that change a clip's samples (baked frames, sampled poses, the model transform):
+#: a change to one clears the clip's cache, and a view showing the clip redraws on them.
+SAMPLE_TRAITS = ("joint_names", "times", "rotations", "root_translation", "model_times", "model_position",
+                 "model_rotation", "model_scale", "pivot", "interpolation", "fps", "duration", "loop")
+
 
 
 class _ClipError(AnimationError, traitlets.TraitError):
@@ -111,7 +115,7 @@ class Clip(Stored):
     model_rotation = Array(np.zeros((0, 4)), dtype=np.float64, shape=(None, 4)).tag(stored=True)
     model_scale = Array(np.zeros((0, 3)), dtype=np.float64, shape=(None, 3)).tag(stored=True)
     pivot = Array(np.zeros(3), dtype=np.float64, shape=(3,)).tag(stored=True)
-    fps = Float(24.0).tag(stored=True)
+    fps = Float(FPS).tag(stored=True)
     duration = Float(0.0).tag(stored=True)
     loop = Bool(True).tag(stored=True)
     interpolation = Unicode("linear").tag(stored=True)
@@ -123,7 +127,7 @@ class Clip(Stored):
     def __init__(self, **kwargs):
         self._cache = {}
         super().__init__(**kwargs)
-        self.observe(self._invalidate, names=list(self._KEY_TRAITS) + ["duration", "loop"])
+        self.observe(self._invalidate, names=list(SAMPLE_TRAITS))
 
     # ------------------------------------------------------------------ target
     def aim_at(self, model) -> "Clip":
@@ -178,8 +182,8 @@ class Clip(Stored):
         if v["interpolation"] not in CLIP_INTERPOLATIONS:
             raise _ClipError(f"interpolation {v['interpolation']!r} is unknown.",
                              f"Use one of {CLIP_INTERPOLATIONS}.")
-        if not (np.isfinite(v["fps"]) and 1 <= v["fps"] <= 240):
-            raise _ClipError(f"fps must be between 1 and 240, got {v['fps']!r}.")
+        if not (np.isfinite(v["fps"]) and MIN_FPS <= v["fps"] <= MAX_FPS):
+            raise _ClipError(f"fps must be between {MIN_FPS} and {MAX_FPS}, got {v['fps']!r}.")
 
     @traitlets.validate(*_KEY_TRAITS)
     def _valid_keys(self, proposal):
@@ -382,7 +386,7 @@ class Clip(Stored):
             self.times, self.rotations, self.root_translation = times, rotations, root_translation
 
     def _key_index(self, t):
-        hit = np.flatnonzero(np.abs(self.times - t) <= KEY_TOLERANCE)
+        hit = np.flatnonzero(np.abs(self.times - t) <= KEY_TIME_TOLERANCE)
         return int(hit[0]) if hit.size else None
 
     def set_key(self, t, pose, snap=True) -> int:
@@ -472,7 +476,7 @@ class Clip(Stored):
             raise AnimationError(f"scale {sc.tolist()} must be positive.",
                                  "A model cannot shrink to nothing or turn inside out.")
         mt = self.model_times
-        hit = np.flatnonzero(np.abs(mt - t) <= KEY_TOLERANCE)
+        hit = np.flatnonzero(np.abs(mt - t) <= KEY_TIME_TOLERANCE)
         P, R, S = self.model_position.copy(), self.model_rotation.copy(), self.model_scale.copy()
         if hit.size:
             i = int(hit[0])

@@ -20,14 +20,13 @@ import numpy as np
 import traitlets
 from traitlets import List, Unicode
 
+from creator_nb.constants import KEY_TIME_TOLERANCE
 from creator_nb.errors import DeformationError
 from creator_nb.model.stored import Stored
 from creator_nb.model.traits import Array
 
-__all__ = ["Handles", "HandleError", "lerp_keys", "KEY_TIME_EPS"]
+__all__ = ["Handles", "HandleError", "lerp_keys"]
 
-#: Two keyframes closer than this (seconds) are the same key.
-KEY_TIME_EPS = 1e-6
 
 
 class HandleError(DeformationError):
@@ -216,7 +215,7 @@ class Handles(Stored):
             raise HandleError(f"Key positions must have shape {self.bc.shape}, got {bc.shape}.")
         times, keys = list(self.key_times), list(self.key_bc) if len(self.key_times) else []
         for i, t in enumerate(times):
-            if abs(t - time) < KEY_TIME_EPS:
+            if abs(t - time) < KEY_TIME_TOLERANCE:
                 keys[i] = bc
                 break
         else:
@@ -227,7 +226,7 @@ class Handles(Stored):
 
     def remove_key(self, time: float) -> None:
         """Remove the key at ``time`` (seconds)."""
-        hit = np.flatnonzero(np.abs(self.key_times - float(time)) < KEY_TIME_EPS)
+        hit = np.flatnonzero(np.abs(self.key_times - float(time)) < KEY_TIME_TOLERANCE)
         if not len(hit):
             raise HandleError(f"There is no key at {time} s.", f"Keys are at {list(np.round(self.key_times, 3))} s.")
         keep = np.ones(len(self.key_times), bool)

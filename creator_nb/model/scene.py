@@ -16,6 +16,7 @@ import numpy as np
 import traitlets
 from traitlets import Bool, Dict, Float, Instance, Int, List, Unicode
 
+from creator_nb.constants import FPS
 from creator_nb.errors import InvalidModelError, InvalidStrokeError, RigError
 from creator_nb.model.skeleton import Pose, Skeleton
 from creator_nb.model.stored import Stored, register_value
@@ -293,7 +294,7 @@ class Scene(Stored):
                              "clip menu); every view shows that clip at current_time.")
     current_time = Float(0.0, help="Current animation time in seconds; every view follows it "
                                    "(frame = round(current_time * fps)).").tag(stored=True)
-    fps = Float(24.0, help="Animation frame rate in frames per second (CREATOR uses 24).").tag(stored=True)
+    fps = Float(FPS, help="Animation frame rate in frames per second (CREATOR uses 24).").tag(stored=True)
     playing = Bool(False, help="True while the animation plays (every timeline and view shows it; "
                                "not stored: a scene opens paused).")
     play_start = traitlets.Tuple(Float(), Float(), default_value=(0.0, 0.0),

@@ -10,15 +10,16 @@ from __future__ import annotations
 import numpy as np
 
 from creator_nb.algorithms.motion import paths
+from creator_nb.constants import FPS, KEY_TIME_TOLERANCE
 from creator_nb.errors import AnimationError
-from creator_nb.model.clip import KEY_TOLERANCE, Clip, model_uid
+from creator_nb.model.clip import Clip, model_uid
 
 __all__ = ["two_endpoint_clip", "path_clip"]
 
 
 def two_endpoint_clip(end_position=(1.0, 0.0, 0.0), end_rotation=(0, 0, 0, 1), end_scale=1.0,
                       duration=2.0, start_position=(0, 0, 0), start_rotation=(0, 0, 0, 1),
-                      start_scale=1.0, name="two endpoints", target="", loop=True, fps=24.0,
+                      start_scale=1.0, name="two endpoints", target="", loop=True, fps=FPS,
                       model=None, pivot=None) -> Clip:
     """MagicToon's default animation: interpolate position, rotation and scale between two ends.
 
@@ -101,7 +102,7 @@ def path_clip(path, duration=4.0, base=None, smooth=3, allow_loops=False, forwar
     P = paths.check_path(P, allow_loops=allow_loops)
     if not (np.isfinite(duration) and duration > 0):
         raise AnimationError(f"duration must be a positive number of seconds, got {duration!r}.")
-    fps = base.fps if base is not None else 24.0
+    fps = base.fps if base is not None else FPS
     n = n_keys or int(min(240, max(2, round(duration * fps) + 1)))
     if recorded is None:
         u = np.linspace(0.0, 1.0, n)
@@ -125,6 +126,6 @@ def path_clip(path, duration=4.0, base=None, smooth=3, allow_loops=False, forwar
             Q.append(base.rotations[sel])
             Rt.append(base.root_translation[sel] * [0, 1, 0])  # the path moves the model on the ground
         T, Q, Rt = np.concatenate(T), np.concatenate(Q), np.concatenate(Rt)
-        keep = np.concatenate([[True], np.diff(T) > KEY_TOLERANCE])
+        keep = np.concatenate([[True], np.diff(T) > KEY_TIME_TOLERANCE])
         c.set_keys(T[keep], Q[keep], Rt[keep], base.joint_names)
     return c

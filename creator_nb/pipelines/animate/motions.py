@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from creator_nb.constants import FPS
 from creator_nb.model.clip import Clip
 from creator_nb.errors import AnimationError
 from creator_nb.pipelines.animate.retarget import TARGET_ALIASES
@@ -119,7 +120,7 @@ MOTIONS = {"jump": (_jump, 1.5, True), "run": (_run, 0.7, True), "walk": (_walk,
            "wave": (_wave, 2.0, True)}
 
 
-def builtin_motion(name, skeleton=None, fps=24.0, duration=None, model=None) -> Clip:
+def builtin_motion(name, skeleton=None, fps=FPS, duration=None, model=None) -> Clip:
     """A built-in motion as a clip for ``skeleton`` (default: :func:`default_human`).
 
     Parameters

@@ -11,6 +11,7 @@ import io
 import numpy as np
 from PIL import Image
 
+from creator_nb.constants import PREVIEW_FPS
 from creator_nb.errors import ExportError
 from creator_nb.io.atomic import write_atomic
 
@@ -40,7 +41,7 @@ def _targets(scene, clip):
     return out
 
 
-def clip_frames(scene, clip=None, times=None, fps=12.0, others=True, **render_options):
+def clip_frames(scene, clip=None, times=None, fps=PREVIEW_FPS, others=True, **render_options):
     """RGBA frames of a clip.
 
     Parameters
@@ -78,7 +79,7 @@ def clip_frames(scene, clip=None, times=None, fps=12.0, others=True, **render_op
             for t in np.atleast_1d(times)]
 
 
-def write_gif(scene, path, clip=None, fps=12.0, size=240, progress=None, **render_options):
+def write_gif(scene, path, clip=None, fps=PREVIEW_FPS, size=240, progress=None, **render_options):
     """Write an animated GIF preview of a clip, atomically.
 
     Parameters

@@ -28,6 +28,7 @@ import numpy as np
 import pygltflib as gl
 from PIL import Image
 
+from creator_nb.constants import FPS
 from creator_nb.errors import PhotoARError
 from creator_nb.model.placement import model_base
 from creator_nb.io.atomic import write_atomic
@@ -55,7 +56,7 @@ def export_png(ar, models, path, **compose_options) -> Path:
     return path
 
 
-def _walk_keys(clip, fps=24.0):
+def _walk_keys(clip, fps=FPS):
     """Key times ``(k,)``, positions on the plane ``(k, 3)`` (``y = 0``) and rotations about the
     normal ``(k, 4)`` xyzw of a walk clip, as :func:`creator_nb.pipelines.ar.walk.placement_at` poses the
     model: the keys themselves for a linear clip, else the clip sampled at ``fps``."""

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from creator_nb.constants import PREVIEW_FPS
 from creator_nb.errors import CreatorError, PhotoARError
 from creator_nb.model.placement import Placement
 
@@ -47,7 +48,7 @@ def placement_at(p: Placement, clip, t) -> Placement:
                      scale=p.scale, base=p.base)
 
 
-def walk_frames(ar, models, walks, *, fps=12, duration=None, progress=None, **compose_options):
+def walk_frames(ar, models, walks, *, fps=PREVIEW_FPS, duration=None, progress=None, **compose_options):
     """Composited frames ``(H, W, 3)`` uint8 of the placed models, those in ``walks`` (``{placement
     index: clip}``) walking their paths; ``duration`` defaults to the longest clip. A ``shapes``
     option (see :func:`creator_nb.pictures.ar_render.compose`) may be a function of the time."""
@@ -74,7 +75,7 @@ def walk_frames(ar, models, walks, *, fps=12, duration=None, progress=None, **co
     return frames
 
 
-def export_gif(ar, models, walks, path, *, fps=12, duration=None, **compose_options):
+def export_gif(ar, models, walks, path, *, fps=PREVIEW_FPS, duration=None, **compose_options):
     """Write the walk as an animated GIF (looping) and return its path."""
     from pathlib import Path
 
