@@ -21,8 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
+from creator_nb.constants import SAME_POINT
 from creator_nb.algorithms.mesh import repair as mesh_repair
-from creator_nb.algorithms.mesh.check import DUPLICATE_DISTANCE, MeshReport, check_mesh
+from creator_nb.algorithms.mesh.check import MeshReport, check_mesh
 from creator_nb.errors import MeshFileError
 from creator_nb.model.scene import Model
 
@@ -196,7 +197,7 @@ def load_mesh(source, file_type: str | None = None, name: str | None = None) -> 
     meta = {"source": str(source) if isinstance(source, (str, os.PathLike)) else stem, "format": ftype}
     if ftype == "stl":
         diag = float(np.linalg.norm(np.ptp(V, axis=0)))
-        V2, F2, _ = mesh_repair.merge_duplicates(V, F, DUPLICATE_DISTANCE * diag)
+        V2, F2, _ = mesh_repair.merge_duplicates(V, F, SAME_POINT * diag)
         meta["stl_welded"] = int(len(V) - len(V2))
         V, F, UV, tex = V2, F2, None, None
     if UV is None:
@@ -271,7 +272,7 @@ def repair_mesh(model: Model, *, fill_holes: bool = False, remove_degenerate: bo
     if merge_duplicates and len(rep.duplicate_vertices):
         diag = float(np.linalg.norm(np.ptp(V, axis=0)))
         n0 = len(V)
-        V, F, idx = mesh_repair.merge_duplicates(V, F, DUPLICATE_DISTANCE * diag)
+        V, F, idx = mesh_repair.merge_duplicates(V, F, SAME_POINT * diag)
         follow(idx)
         done.append(f"merged {n0 - len(V)} duplicate vertex(es)")
     if keep_largest_island:

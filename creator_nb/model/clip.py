@@ -26,7 +26,7 @@ import traitlets
 from traitlets import Bool, Float, Int, List, Unicode
 
 from creator_nb.algorithms.motion import interpolate
-from creator_nb.constants import FPS, KEY_TIME_TOLERANCE, MAX_FPS, MIN_FPS
+from creator_nb.constants import FPS, KEY_TIME_TOLERANCE, MAX_FPS, MIN_FPS, ZERO_NORM
 from creator_nb.errors import AnimationError
 from creator_nb.model.skeleton import Pose
 from creator_nb.model.stored import Stored
@@ -176,7 +176,7 @@ class Clip(Stored):
             if not np.all(np.isfinite(v[name])):
                 raise _ClipError(f"a {name.replace('_', ' ')} key is not a finite number.")
         for name in ("rotations", "model_rotation"):
-            if v[name].size and np.any(np.linalg.norm(v[name], axis=-1) < 1e-9):
+            if v[name].size and np.any(np.linalg.norm(v[name], axis=-1) < ZERO_NORM):
                 raise _ClipError(f"a {name.replace('_', ' ')} key is the zero quaternion.",
                                  "Use (0, 0, 0, 1) for no rotation.")
         if v["interpolation"] not in CLIP_INTERPOLATIONS:
@@ -191,7 +191,7 @@ class Clip(Stored):
         name = proposal["trait"].name
         if name in ("rotations", "model_rotation") and value.size:
             n = np.linalg.norm(value, axis=-1, keepdims=True)
-            if np.all(n > 1e-9) and np.all(np.isfinite(value)):
+            if np.all(n > ZERO_NORM) and np.all(np.isfinite(value)):
                 value = value / n
         self._check(**{name: value})
         return value

@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 import traitlets
 
+from creator_nb.constants import SAME_POINT, TINY, ZERO_NORM
 from creator_nb.errors import RigError
 from creator_nb.model.traits import Array
 
@@ -27,8 +28,6 @@ __all__ = ["Skeleton", "Pose", "JOINT_KINDS", "check_rig"]
 #: CREATOR's joint kinds: the root is fixed, a parent rotates, a child translates and rotates.
 JOINT_KINDS = ("root", "parent", "child")
 
-#: Bones shorter than this fraction of the skeleton's size count as zero-length.
-ZERO_BONE = 1e-9
 
 
 def _raise(message, hint=""):
@@ -121,8 +120,8 @@ def check_rig(J, P, names=None, kinds=None):
         _raise("Joint positions must be finite numbers.")
     child = np.flatnonzero(P >= 0)
     lengths = np.linalg.norm(J[child] - J[P[child]], axis=1)
-    size = max(float(np.ptp(J, axis=0).max()), 1e-300)
-    short = child[lengths <= ZERO_BONE * size]
+    size = max(float(np.ptp(J, axis=0).max()), TINY)
+    short = child[lengths <= SAME_POINT * size]   # a zero-length bone
     if short.size:
         c = int(short[0])
         _raise(f"The bone from {label(int(P[c]))} to {label(c)} has zero length.",
@@ -262,8 +261,8 @@ class Skeleton(Stored):
 def _unit_quaternions(q, name="rotations"):
     q = np.asarray(q, dtype=float)
     n = np.linalg.norm(q, axis=-1, keepdims=True)
-    if (n < 1e-12).any():
-        j = int(np.flatnonzero(n[..., 0] < 1e-12)[0])
+    if (n < ZERO_NORM).any():
+        j = int(np.flatnonzero(n[..., 0] < ZERO_NORM)[0])
         _raise(f"Rotation {j} is the zero quaternion.", "Use (0, 0, 0, 1) for no rotation.")
     return q / n
 

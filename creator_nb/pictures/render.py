@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from creator_nb.constants import ZERO_NORM
 from creator_nb.algorithms.mesh.normals import vertex_normals
 from creator_nb.errors import RenderError
 from creator_nb.pictures.view_setup import (
@@ -222,9 +223,9 @@ def _light(albedo, N, P, eye, lights: Lights, toon: bool):
             irr = np.where(dot * 0.5 + 0.5 < 0.7, 0.7, 1.0)[:, None] * col
             if view is None:
                 view = eye - P
-                view /= np.maximum(np.linalg.norm(view, axis=1, keepdims=True), 1e-12)
+                view /= np.maximum(np.linalg.norm(view, axis=1, keepdims=True), ZERO_NORM)
             half = view + ld
-            half /= np.maximum(np.linalg.norm(half, axis=1, keepdims=True), 1e-12)
+            half /= np.maximum(np.linalg.norm(half, axis=1, keepdims=True), ZERO_NORM)
             dnh = np.clip(np.einsum("ij,ij->i", N, half), 0, 1)
             dlh = np.clip(half @ ld, 0, 1)
             fresnel = np.exp2((-5.55473 * dlh - 6.98316) * dlh)
@@ -400,7 +401,7 @@ def render_models(models, *, width: int = 480, height: int = 480, camera: Camera
         mu = lam / w[tri]
         mu /= mu.sum(1, keepdims=True)                         # perspective-correct barycentrics
         N = np.einsum("kj,kjc->kc", mu, vertex_normals(V, F)[tri])
-        N /= np.maximum(np.linalg.norm(N, axis=1, keepdims=True), 1e-12)
+        N /= np.maximum(np.linalg.norm(N, axis=1, keepdims=True), ZERO_NORM)
         P = np.einsum("kj,kjc->kc", mu, V[tri])
         C = colors[mi]
         if C is not None:

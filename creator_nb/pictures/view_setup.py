@@ -17,6 +17,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from creator_nb.constants import ZERO_NORM
+
 __all__ = ["Camera", "DirectionalLight", "Lights", "DEFAULT_CAMERA", "DEFAULT_LIGHTS",
            "AMBIENT_ONLY", "BACKGROUND", "TOON_SHININESS", "TOON_SPECULAR"]
 
@@ -95,7 +97,7 @@ class Camera:
         z = p - t
         z = z / np.linalg.norm(z)
         x = np.cross(np.asarray(self.up, float), z)
-        if np.linalg.norm(x) < 1e-12:          # looking straight along up
+        if np.linalg.norm(x) < ZERO_NORM:          # looking straight along up
             x = np.cross([0.0, 0.0, 1.0], z)
         x = x / np.linalg.norm(x)
         y = np.cross(z, x)

@@ -42,6 +42,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
+from creator_nb.constants import TINY
 from creator_nb.errors import DeformationError
 from creator_nb.algorithms.mesh.check import vertex_islands
 from creator_nb.algorithms.deform.rotation_fit import closest_rotations
@@ -529,7 +530,7 @@ def rigid_fit(P, Q):
     if len(P) >= 3:
         H = (P - cp).T @ (Q - cq)
         U_, s, Vt = np.linalg.svd(H)
-        if s[1] > 1e-9 * max(s[0], 1e-300):     # not collinear
+        if s[1] > 1e-9 * max(s[0], TINY):     # not collinear
             D = np.diag([1.0, 1.0, np.sign(np.linalg.det(Vt.T @ U_.T)) or 1.0])
             R = Vt.T @ D @ U_.T
     return R, cq - R @ cp
@@ -619,7 +620,7 @@ def solve(data: ArapData, bc, initial=None, *, mode: str = "iterative", tol: flo
         return (U, info) if return_info else U
     its = 0
     energies = []
-    floor = 1e-12 * max(data.rest, 1e-300)     # rigid, up to rounding
+    floor = 1e-12 * max(data.rest, TINY)     # rigid, up to rounding
     converged = False
     rejected = 0
     m = int(window)

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from creator_nb.constants import TINY
 from creator_nb.errors import DeformationError
 
 __all__ = ["closest_rotations", "closest_rotations_svd", "TOL", "MAX_STEPS"]
@@ -89,7 +90,7 @@ def _newton_step(Q, A):
     c00, c11, c22 = h11 * h22 - h12 * h12, h00 * h22 - h02 * h02, h00 * h11 - h01 * h01
     c01, c02, c12 = h02 * h12 - h01 * h22, h01 * h12 - h02 * h11, h01 * h02 - h00 * h12
     det = h00 * c00 + h01 * c01 + h02 * c02
-    scale = np.abs(t) + 1e-300
+    scale = np.abs(t) + TINY
     pd = (h00 > 1e-12 * scale) & (c22 > 1e-12 * scale ** 2) & (det > 1e-12 * scale ** 3)
     inv = np.where(pd, 1.0 / np.where(pd, det, 1.0), 0.0)
     w0 = (c00 * a0 + c01 * a1 + c02 * a2) * inv

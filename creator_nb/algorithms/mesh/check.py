@@ -11,13 +11,13 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
+from creator_nb.constants import SAME_POINT, TINY
+
 __all__ = ["MeshReport", "check_mesh", "edge_counts", "boundary_loops", "vertex_islands",
-           "DEGENERATE_AREA", "DUPLICATE_DISTANCE"]
+           "DEGENERATE_AREA"]
 
 #: A triangle is degenerate when its area is below this fraction of the bounding box diagonal squared.
 DEGENERATE_AREA = 1e-12
-#: Two vertices are duplicates when closer than this fraction of the bounding box diagonal.
-DUPLICATE_DISTANCE = 1e-9
 
 
 @dataclass
@@ -212,7 +212,7 @@ def check_mesh(V: np.ndarray, F: np.ndarray) -> MeshReport:
     area2 = np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
     repeated = (F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 2] == F[:, 0])
     rep.degenerate_faces = np.flatnonzero(repeated | (area2 <= 2 * DEGENERATE_AREA * diag ** 2)).astype(np.int64)
-    rep.duplicate_vertices = duplicate_pairs(V, DUPLICATE_DISTANCE * max(diag, 1e-300))
+    rep.duplicate_vertices = duplicate_pairs(V, SAME_POINT * max(diag, TINY))
     return rep
 
 
@@ -227,7 +227,7 @@ def duplicate_pairs(V: np.ndarray, tol: float) -> np.ndarray:
     V = np.asarray(V, dtype=np.float64)
     if len(V) < 2:
         return np.zeros((0, 2), np.int64)
-    pairs = cKDTree(V).query_pairs(max(tol, 0.0) or 1e-300, output_type="ndarray")
+    pairs = cKDTree(V).query_pairs(max(tol, 0.0) or TINY, output_type="ndarray")
     if not len(pairs):
         return np.zeros((0, 2), np.int64)
     pairs = np.sort(pairs.astype(np.int64), axis=1)

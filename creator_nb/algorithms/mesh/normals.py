@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from creator_nb.constants import TINY
+
 __all__ = ["face_normals", "vertex_normals", "signed_volume"]
 
 
@@ -20,7 +22,7 @@ def face_normals(V: np.ndarray, F: np.ndarray, unit: bool = True) -> np.ndarray:
     """
     N = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
     if unit:
-        N /= np.maximum(np.linalg.norm(N, axis=1), 1e-300)[:, None]
+        N /= np.maximum(np.linalg.norm(N, axis=1), TINY)[:, None]
     return N
 
 

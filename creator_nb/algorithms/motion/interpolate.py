@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from creator_nb.constants import ZERO_NORM
 from creator_nb.errors import AnimationError
 
 __all__ = ["KINDS", "normalize_quaternions", "slerp", "lerp", "catmull_rom", "key_segments",
@@ -40,7 +41,7 @@ def normalize_quaternions(q):
     """
     q = np.asarray(q, dtype=float)
     n = np.linalg.norm(q, axis=-1, keepdims=True)
-    if np.any(n < 1e-12) or not np.all(np.isfinite(q)):
+    if np.any(n < ZERO_NORM) or not np.all(np.isfinite(q)):
         raise AnimationError("a quaternion is zero or not finite.",
                            "Rotations are (x, y, z, w) with a non-zero length; identity is (0, 0, 0, 1).")
     q = q / n
@@ -67,7 +68,7 @@ def slerp(q0, q1, t):
     q0 = np.asarray(q0, dtype=float)
     q1 = np.asarray(q1, dtype=float)
     for name, q in (("q0", q0), ("q1", q1)):
-        if q.shape[-1:] != (4,) or not np.isfinite(q).all() or (np.linalg.norm(q, axis=-1) < 1e-12).any():
+        if q.shape[-1:] != (4,) or not np.isfinite(q).all() or (np.linalg.norm(q, axis=-1) < ZERO_NORM).any():
             raise AnimationError(f"{name} must hold finite, non-zero quaternions (x, y, z, w); got shape "
                                  f"{q.shape}.", "Use unit quaternions, e.g. scipy's Rotation.as_quat().")
     t = np.asarray(t, dtype=float)[..., None]

@@ -17,13 +17,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from creator_nb.constants import SAME_POINT, TINY
 from creator_nb.errors import AnimationError
 
 __all__ = ["clean_path", "check_path", "midpoint_smooth", "arc_length", "resample",
            "point_at", "tangent_at", "facing_quaternions", "arc_length_times"]
 
-#: Points closer than this fraction of the path's bounding-box diagonal merge.
-_DUPLICATE = 1e-9
 
 #: A crossing enclosing less than this fraction of the path's length is jitter, not a loop.
 LOOP_FRACTION = 0.05
@@ -59,9 +58,9 @@ def clean_path(P):
                              "Remove it or draw the path again.")
     if len(P) == 0:
         raise AnimationError("the motion path has no points.", "Draw a path with at least two points.")
-    scale = max(float(np.linalg.norm(P.max(0) - P.min(0))), 1e-300)
+    scale = max(float(np.linalg.norm(P.max(0) - P.min(0))), TINY)
     step = np.linalg.norm(np.diff(P, axis=0), axis=1)
-    keep = np.concatenate([[True], step > _DUPLICATE * scale])
+    keep = np.concatenate([[True], step > SAME_POINT * scale])   # repeated points merge
     P = P[keep]
     if len(P) < 2:
         raise AnimationError("the motion path is a single point: the model would not move.",
@@ -111,7 +110,7 @@ def _crossings(Q, arc=None, min_loop=0.0):
             i0, j0 = int(ii[k]), int(jj[k])
             den = d[i0, 0] * d[j0, 1] - d[i0, 1] * d[j0, 0]
             w = a[j0] - a[i0]
-            u = 0.0 if abs(den) < 1e-300 else (w[0] * d[j0, 1] - w[1] * d[j0, 0]) / den
+            u = 0.0 if abs(den) < TINY else (w[0] * d[j0, 1] - w[1] * d[j0, 0]) / den
             return i0, j0, float(np.clip(u, 0, 1))
     return None
 
@@ -253,12 +252,12 @@ def tangent_at(P, u):
     vt = np.concatenate([seg[:1], seg[:-1] + seg[1:], seg[-1:]])
     n = np.linalg.norm(vt, axis=1, keepdims=True)
     # a full reversal (cusp) has no bisector: use the incoming direction
-    vt = np.where(n > 1e-9, vt / np.maximum(n, 1e-300), np.concatenate([seg[:1], seg])[:len(vt)])
+    vt = np.where(n > 1e-9, vt / np.maximum(n, TINY), np.concatenate([seg[:1], seg])[:len(vt)])
     s = arc_length(P)
     uu = np.clip(np.asarray(u, dtype=float), 0.0, 1.0) * s[-1]
     T = np.stack([np.interp(uu, s, vt[:, c]) for c in range(3)], axis=-1)
     nT = np.linalg.norm(T, axis=-1, keepdims=True)
-    return T / np.maximum(nT, 1e-300)
+    return T / np.maximum(nT, TINY)
 
 
 def facing_quaternions(T, forward=(0.0, 0.0, 1.0)):

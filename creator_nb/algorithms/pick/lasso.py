@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from creator_nb.constants import TINY
 from creator_nb.errors import SelectionError
 
 __all__ = [
@@ -88,7 +89,7 @@ def screen_project(X, view, fov: float, width: int, height: int, zoom: float = 1
     view = np.asarray(view, dtype=np.float64)
     Xc = X @ view[:3, :3].T + view[:3, 3]
     depth = -Xc[:, 2]
-    w = np.where(np.abs(depth) < 1e-300, 1e-300, depth)
+    w = np.where(np.abs(depth) < TINY, TINY, depth)
     f = _focal(fov, zoom)
     aspect = width / height
     x = (Xc[:, 0] / w * (f / aspect) + 1.0) * 0.5 * width

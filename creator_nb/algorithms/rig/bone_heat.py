@@ -44,16 +44,15 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from creator_nb.constants import TINY
 from creator_nb.errors import RigError, RigWarning
-from creator_nb.algorithms.mesh.check import vertex_islands
+from creator_nb.algorithms.mesh.check import DEGENERATE_AREA, vertex_islands
 
 __all__ = ["bone_heat", "point_heat", "bone_segments", "point_segment_distances", "mesh_islands", "keep_top_k",
            "HEAT_CONSTANT"]
 
 #: Baran and Popovic's heat constant c.
 HEAT_CONSTANT = 1.0
-#: Triangles with area below this fraction of the bounding box diagonal squared are dropped.
-DEGENERATE_AREA = 1e-12
 #: Distances closer than this fraction (relative) to the smallest count as ties.
 TIE = 1e-6
 
@@ -92,7 +91,7 @@ def point_segment_distances(X, A, B):
     D : (n, b) float64
     """
     AB = B - A
-    L2 = np.maximum(np.einsum("ij,ij->i", AB, AB), 1e-300)
+    L2 = np.maximum(np.einsum("ij,ij->i", AB, AB), TINY)
     D = np.empty((len(X), len(A)))
     for s in range(len(A)):  # one segment at a time keeps memory at (n, 3)
         AX = X - A[s]
@@ -291,7 +290,7 @@ def _heat_weights(V, F, A, B, owner, k, *, visibility=False, top_k=None, heat=HE
     # drop zero-area triangles: their cotangents are undefined
     if len(F):
         area2 = np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
-        Fg = F[area2 > DEGENERATE_AREA * diag ** 2]
+        Fg = F[area2 > 2 * DEGENERATE_AREA * diag ** 2]   # as check_mesh: area2 is twice the area
     else:
         Fg = F
     L, m = _laplacian_and_mass(V, Fg, laplacian)
@@ -326,7 +325,7 @@ def _heat_weights(V, F, A, B, owner, k, *, visibility=False, top_k=None, heat=HE
     dmin = D_use.min(axis=1)
     seen = np.isfinite(dmin)
     ties = np.zeros(D_use.shape, bool)
-    ties[seen] = D_use[seen] <= dmin[seen, None] * (1 + TIE) + 1e-300
+    ties[seen] = D_use[seen] <= dmin[seen, None] * (1 + TIE) + TINY
     Pm = np.zeros((n, k))  # p_j: 1/m for the m nearest bones' joints
     for s in range(len(A)):
         Pm[:, owner[s]] = np.maximum(Pm[:, owner[s]], ties[:, s])

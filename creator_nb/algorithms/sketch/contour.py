@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import cKDTree
 
+from creator_nb.constants import TINY
 from creator_nb.errors import (
     DegenerateStrokeError,
     DisconnectedShapesError,
@@ -181,7 +182,7 @@ def boolean_loops(polygons, ops=None, min_area=0.0, groups=None):
     first = np.concatenate([[True], run[rep][1:] != run[rep][:-1]])
     rep = rep[first]
     c = 0.5 * (P0[rep] + P1[rep])
-    nrm = np.column_stack([-seg[rep, 1], seg[rep, 0]]) / np.maximum(seg_len[rep], 1e-300)[:, None]
+    nrm = np.column_stack([-seg[rep, 1], seg[rep, 0]]) / np.maximum(seg_len[rep], TINY)[:, None]
     eps = _offset(c, P0, P1, rep, 1e-3 * seg_len[rep])[:, None]
     left = _membership(c + eps * nrm, polys, ops, groups)
     right = _membership(c - eps * nrm, polys, ops, groups)
@@ -208,7 +209,7 @@ def _offset(c, P0, P1, own, cap, k=8):
     a = P0[idx]
     d = P1[idx] - a
     w = c[:, None, :] - a
-    t = np.clip((w * d).sum(-1) / np.maximum((d * d).sum(-1), 1e-300), 0.0, 1.0)
+    t = np.clip((w * d).sum(-1) / np.maximum((d * d).sum(-1), TINY), 0.0, 1.0)
     dist = np.linalg.norm(w - t[..., None] * d, axis=-1)
     dist[idx == own[:, None]] = np.inf
     return np.maximum(np.minimum(cap, dist.min(axis=1) / 3.0), 1e-12)

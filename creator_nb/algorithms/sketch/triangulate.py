@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import triangle
 
+from creator_nb.constants import TINY
 from creator_nb.errors import ModelingError
 from creator_nb.algorithms.sketch.winding import signed_area, winding_number
 
@@ -46,7 +47,7 @@ def _hole_point(L: np.ndarray) -> np.ndarray | None:
     nxt = np.roll(L, -1, axis=0)
     d = nxt - L
     length = np.linalg.norm(d, axis=1)
-    inward = sign * np.column_stack([-d[:, 1], d[:, 0]]) / np.maximum(length, 1e-300)[:, None]
+    inward = sign * np.column_stack([-d[:, 1], d[:, 0]]) / np.maximum(length, TINY)[:, None]
     mids = 0.5 * (L + nxt)
     for frac in (0.5, 0.2, 0.05):
         cand = mids + frac * np.median(length) * inward

@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from creator_nb.constants import ZERO_NORM
 from creator_nb.errors import PlannerError
 
 __all__ = ["PlanRequest", "Plan", "OfflinePlanner", "LLMPlanner", "plan_animation", "animate",
@@ -380,7 +381,7 @@ class OfflinePlanner:
                 meet = mid.copy()
                 meet[2] = max(mid[2], req.center[2] + 0.5 * req.extent[2] + 0.1 * H)
                 side = P - mid
-                side /= np.maximum(np.linalg.norm(side, axis=1, keepdims=True), 1e-12)
+                side /= np.maximum(np.linalg.norm(side, axis=1, keepdims=True), ZERO_NORM)
                 step = meet + 0.02 * H * side - P
                 offsets[:, targets] += phase[:, None, None] * step[None]
             elif c.verb == "wave":
@@ -433,7 +434,7 @@ class OfflinePlanner:
                 amount = 0.2 * H
                 if isinstance(d, str):          # in / out: towards or away from the targets' midpoint
                     vec = P - (mid if len(targets) > 1 else req.center)
-                    vec = vec / np.maximum(np.linalg.norm(vec, axis=1, keepdims=True), 1e-12)
+                    vec = vec / np.maximum(np.linalg.norm(vec, axis=1, keepdims=True), ZERO_NORM)
                     vec = vec * (amount if d == "out" else -amount)
                 else:
                     vec = np.broadcast_to(np.asarray(d, float) * amount, P.shape)

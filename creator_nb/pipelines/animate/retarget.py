@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from creator_nb.constants import TINY, ZERO_NORM
 from creator_nb.model.clip import Clip
 from creator_nb.errors import AnimationError, MotionFileError
 from creator_nb.model.motion import Motion
@@ -190,8 +191,8 @@ def bone_map(skeleton, source_names, joint_map=None):
 
 def _shortest_arc(a, b):
     """(f, 3, 3) rotations turning unit vectors a (f, 3) onto b (f, 3) the shortest way."""
-    a = a / np.maximum(np.linalg.norm(a, axis=-1, keepdims=True), 1e-300)
-    b = b / np.maximum(np.linalg.norm(b, axis=-1, keepdims=True), 1e-300)
+    a = a / np.maximum(np.linalg.norm(a, axis=-1, keepdims=True), TINY)
+    b = b / np.maximum(np.linalg.norm(b, axis=-1, keepdims=True), TINY)
     axis = np.cross(a, b)
     s = np.linalg.norm(axis, axis=-1)
     c = np.sum(a * b, axis=-1)
@@ -199,7 +200,7 @@ def _shortest_arc(a, b):
     # opposite vectors: any perpendicular axis
     perp = np.cross(a, [1.0, 0, 0])
     perp = np.where(np.linalg.norm(perp, axis=-1, keepdims=True) < 1e-6, np.cross(a, [0, 1.0, 0]), perp)
-    axis = np.where(s[..., None] > 1e-12, axis / np.maximum(s[..., None], 1e-300),
+    axis = np.where(s[..., None] > ZERO_NORM, axis / np.maximum(s[..., None], TINY),
                     perp / np.linalg.norm(perp, axis=-1, keepdims=True))
     return Rotation.from_rotvec(axis * ang[..., None]).as_matrix()
 
@@ -288,7 +289,7 @@ def retarget(motion: Motion, skeleton=None, joint_map=None, *, up="+y", start=0,
     _, Xr = motion.world_transforms(rest=True)
     Xr = Xr[0]
     # a source pair of coincident joints (e.g. CMU's zero-offset joints) gives no direction
-    size = max(float(np.ptp(Xr, axis=0).max()), 1e-300)
+    size = max(float(np.ptp(Xr, axis=0).max()), TINY)
     pairs = {c: ab for c, ab in pairs.items() if np.linalg.norm(Xr[ab[1]] - Xr[ab[0]]) > 1e-6 * size
              and np.all(np.linalg.norm(Xs[:, ab[1]] - Xs[:, ab[0]], axis=1) > 1e-6 * size)}
     if not pairs:

@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from creator_nb.constants import TINY
 from creator_nb.algorithms.rig.skinning import forward_kinematics
 from creator_nb.model.skeleton import Pose, Skeleton
 
@@ -60,7 +61,7 @@ def _turn(d, e):
     """The smallest rotation taking direction ``d`` to direction ``e`` (identity if either is 0)."""
     cr = np.cross(d, e)
     s, c = np.linalg.norm(cr), float(np.dot(d, e))
-    if s < 1e-12 * max(np.linalg.norm(d) * np.linalg.norm(e), 1e-300):
+    if s < 1e-12 * max(np.linalg.norm(d) * np.linalg.norm(e), TINY):
         return Rotation.identity()
     return Rotation.from_rotvec(cr / s * np.arctan2(s, c))
 
@@ -188,7 +189,7 @@ def _ccd(skeleton, q, tr, joint, target, ancestors):
             if P[j] >= 0 and inside[P[j]]:
                 inside[j] = True
         subtree[a] = inside
-    tol = _CCD_TOLERANCE * max(float(np.ptp(J, axis=0).max()), 1e-300)
+    tol = _CCD_TOLERANCE * max(float(np.ptp(J, axis=0).max()), TINY)
     for _ in range(_CCD_ITERATIONS if len(ancestors) > 1 else 1):
         for a in ancestors:  # from the joint's parent upwards
             Q = _rodrigues(X[joint] - X[a], target - X[a])
