@@ -39,21 +39,14 @@ from creator_nb.errors import ExportError
 from creator_nb.io.atomic import write_atomic
 
 __all__ = ["export_glb", "glb_bytes", "read_glb", "pose_glb", "export_mesh", "still_posed_models",
-           "INFLUENCES"]
+           "INFLUENCES", "GlbBuilder", "add_material", "key_arrays", "unit_normals"]
 
-_FLOAT, _UBYTE, _USHORT, _UINT = 5126, 5121, 5123, 5125
-_ARRAY, _ELEMENT = 34962, 34963
-
-
-def _top_weights(W, k=INFLUENCES):
-    J4, W4 = strongest_influences(W, k)
-    # renormalise in float32 so each row sums to 1 within the validator's tolerance
-    W4 = W4.astype(np.float32)
-    return J4, (W4 / W4.sum(axis=1, keepdims=True, dtype=np.float32)).astype(np.float32)
+_FLOAT, _UBYTE, _USHORT, _UINT = gl.FLOAT, gl.UNSIGNED_BYTE, gl.UNSIGNED_SHORT, gl.UNSIGNED_INT
+_ARRAY, _ELEMENT = gl.ARRAY_BUFFER, gl.ELEMENT_ARRAY_BUFFER
 
 
-class _Builder:
-    """Accumulates binary data and accessors for one GLB."""
+class GlbBuilder:
+    """Accumulates binary data and accessors for one GLB (this module's and the AR export's)."""
 
     def __init__(self):
         self.g = gl.GLTF2(asset=gl.Asset(version="2.0", generator="creator_nb"))
@@ -106,7 +99,8 @@ def _png(texture) -> bytes:
     return buf.getvalue()
 
 
-def _normals(V, F):
+def unit_normals(V, F):
+    """Unit vertex normals ``(n, 3) float32`` of ``V (n, 3)``, ``F (m, 3)``; +z where none is defined."""
     from creator_nb.algorithms.mesh.normals import vertex_normals
     N = np.asarray(vertex_normals(V, F), dtype=float)
     n = np.linalg.norm(N, axis=1, keepdims=True)
@@ -114,7 +108,8 @@ def _normals(V, F):
     return N.astype(np.float32)
 
 
-def _material(b: _Builder, model) -> int:
+def add_material(b: GlbBuilder, model) -> int:
+    """Add ``model``'s material (its texture, or plain grey) to ``b``; returns its index."""
     pbr = gl.PbrMetallicRoughness(metallicFactor=0.0, roughnessFactor=0.9)
     if model.texture is not None and model.UV is not None:
         v = b.view(_png(model.texture))
@@ -193,7 +188,7 @@ def still_posed_models(scene, clips=None) -> list:
     return [m.name for m in models if _still_pose(m, _clips_for(m, clips)) is not None]
 
 
-def _key_arrays(clip):
+def key_arrays(clip):
     """Times and values to write: the keys themselves (linear) or the baked frames."""
     if clip.interpolation == "linear":
         return (clip.times, clip.rotations, clip.root_translation, clip.model_times,
@@ -226,7 +221,7 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
     morph = morph or {}
     if not models:
         raise ExportError("There is no model to export.", "Make a 3D model first.")
-    b = _Builder()
+    b = GlbBuilder()
     anims = {}   # clip name -> (samplers, channels)
 
     def channel(clip, node, path, times, values):
@@ -247,14 +242,14 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
         V = np.asarray(model.V, float)
         F = np.asarray(model.F)
         attrs = gl.Attributes(POSITION=b.accessor(V.astype(np.float32), "VEC3", _ARRAY, minmax=True),
-                              NORMAL=b.accessor(_normals(V, F), "VEC3", _ARRAY))
+                              NORMAL=b.accessor(unit_normals(V, F), "VEC3", _ARRAY))
         if model.UV is not None and len(model.UV) == len(V):
             uv = np.asarray(model.UV, float).copy()
             uv[:, 1] = 1.0 - uv[:, 1]
             attrs.TEXCOORD_0 = b.accessor(uv.astype(np.float32), "VEC2", _ARRAY)
         idx_dtype = np.uint16 if len(V) < 65535 else np.uint32
         indices = b.accessor(F.astype(idx_dtype).reshape(-1), "SCALAR", _ELEMENT)
-        prim = gl.Primitive(attributes=attrs, indices=indices, material=_material(b, model), mode=4)
+        prim = gl.Primitive(attributes=attrs, indices=indices, material=add_material(b, model), mode=4)
         mesh = gl.Mesh(name=model.name, primitives=[prim])
         b.g.meshes.append(mesh)
         mesh_index = len(b.g.meshes) - 1
@@ -266,7 +261,7 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
         if rigged:
             skel = model.skeleton
             J, P = np.asarray(skel.J, float), np.asarray(skel.P)
-            J4, W4 = _top_weights(model.W)
+            J4, W4 = strongest_influences(model.W, dtype=np.float32)   # float32 rows sum to 1
             jt = np.uint8 if skel.k <= 255 else np.uint16
             attrs.JOINTS_0 = b.accessor(J4.astype(jt), "VEC4", _ARRAY)
             attrs.WEIGHTS_0 = b.accessor(W4, "VEC4", _ARRAY)
@@ -302,7 +297,7 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
             mesh_node = b.node(name=model.name, mesh=mesh_index, skin=len(b.g.skins) - 1)
             b.g.scenes[0].nodes += [mesh_node, armature]
             for clip in my_clips:
-                times, rots, roots, mt, mp, mr, ms = _key_arrays(clip)
+                times, rots, roots, mt, mp, mr, ms = key_arrays(clip)
                 if len(times):
                     for j in range(skel.k):
                         channel(clip, joint_nodes[j], "rotation", times, rots[:, j])
@@ -340,7 +335,7 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
                 b.g.animations.append(gl.Animation(name=f"{model.name} deformation",
                                                    samplers=samplers, channels=chans))
             for clip in my_clips:
-                _, _, _, mt, mp, mr, ms = _key_arrays(clip)
+                _, _, _, mt, mp, mr, ms = key_arrays(clip)
                 channel(clip, moved, "translation", mt, _node_translation(clip, mp, mr, ms, pivot))
                 channel(clip, moved, "rotation", mt, mr)
                 channel(clip, moved, "scale", mt, ms)

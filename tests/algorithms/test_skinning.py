@@ -7,7 +7,7 @@ from hypothesis import given, settings, strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.spatial.transform import Rotation
 
-from creator_nb.algorithms.rig.skinning import dqs, forward_kinematics, lbs
+from creator_nb.algorithms.rig.skinning import INFLUENCES, dqs, forward_kinematics, lbs, strongest_influences
 
 
 def random_weights(rng, n, k):
@@ -155,3 +155,19 @@ def test_strongest_influences_keep_the_largest_and_sum_to_one():
     assert idx[3, 0] == 0 and w[3, 0] == 1.0 and not w[3, 1:].any()
     idx2, w2 = strongest_influences(W[:, :2], 4)          # fewer joints than slots: padded with joint 0, weight 0
     assert np.all(idx2[:, 2:] == 0) and np.all(w2[:, 2:] == 0)
+
+
+def test_strongest_influences_in_float32_rows_sum_to_one_in_float32():
+    rng = np.random.default_rng(7)
+    W = rng.random((200, 9)) ** 3
+    W /= W.sum(axis=1, keepdims=True)
+    W[5] = 0.0                                   # a vertex without weight
+    i64, w64 = strongest_influences(W)
+    i32, w32 = strongest_influences(W, dtype=np.float32)
+    assert w32.dtype == np.float32 and w64.dtype == np.float64
+    assert np.array_equal(i32, i64)              # the same joints either way
+    assert np.abs(w32.sum(axis=1, dtype=np.float32) - 1).max() <= 2 * np.finfo(np.float32).eps
+    assert np.allclose(w32, w64, atol=1e-6)
+    assert w32[5, 0] == 1 and i32[5, 0] == 0
+    order = np.argsort(-W, axis=1, kind="stable")[:, :INFLUENCES]
+    assert np.array_equal(np.sort(i64[np.arange(200) != 5], axis=1), np.sort(order[np.arange(200) != 5], axis=1))

@@ -21,14 +21,15 @@ from creator_nb.pipelines.ar.export import (  # noqa: E402
     export_glb,
     glb_bytes,
 )
-from creator_nb.io.gltf import INFLUENCES, _top_weights, pose_glb, read_glb  # noqa: E402
+from creator_nb.algorithms.rig.skinning import INFLUENCES, strongest_influences  # noqa: E402
+from creator_nb.io.gltf import pose_glb, read_glb  # noqa: E402
 from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure  # noqa: E402
 from creator_nb.pipelines.animate.playback import shown_vertices, vertices_at  # noqa: E402
 
 
 def _four_influences(model):
     """The model's weights cut to the file's top four per vertex (so numpy and the file agree exactly)."""
-    J4, W4 = _top_weights(model.W, INFLUENCES)
+    J4, W4 = strongest_influences(model.W, INFLUENCES, dtype=np.float32)
     W = np.zeros_like(model.W)
     np.put_along_axis(W, J4, W4.astype(float), axis=1)
     model.W = W / W.sum(axis=1, keepdims=True)

@@ -101,20 +101,26 @@ def forward_kinematics(J, P, rotations, root_translation=None):
     return R, t
 
 
-def strongest_influences(W, k: int = INFLUENCES):
+def strongest_influences(W, k: int = INFLUENCES, dtype=np.float64):
     """The ``k`` largest weights of each vertex, renormalised, and their joints (ties: lower index).
+
+    The one home of "the four strongest weights" a GPU skin (three.js ``skinIndex`` /
+    ``skinWeight``) and a glTF skin (``JOINTS_0`` / ``WEIGHTS_0``) take.
 
     Parameters
     ----------
     W : (n, j) float64
         Skinning weights.
     k : int
+    dtype : numpy dtype
+        Of the weights returned; each row is renormalised in it, so rows sum to 1 within that
+        type's rounding (float32 for a GPU or a glTF file, whose validator checks the sum).
 
     Returns
     -------
     index : (n, k) int64
         Joint indices; slots beyond ``j`` joints, or with no weight, name joint 0.
-    weight : (n, k) float64
+    weight : (n, k) dtype
         Rows summing to 1 (a row without weight goes wholly to joint 0).
     """
     W = np.asarray(W, dtype=np.float64)
@@ -130,6 +136,9 @@ def strongest_influences(W, k: int = INFLUENCES):
     index[:, :kk] = idx
     weight[:, :kk] = w
     index[weight == 0] = 0
+    if np.dtype(dtype) != weight.dtype:
+        weight = weight.astype(dtype)
+        weight /= weight.sum(axis=1, keepdims=True, dtype=weight.dtype)
     return index, weight
 
 

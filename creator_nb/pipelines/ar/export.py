@@ -33,7 +33,6 @@ from creator_nb.errors import PhotoARError
 from creator_nb.model.placement import model_base
 from creator_nb.io.atomic import write_atomic
 
-_ARRAY_TARGET = 34962   # ARRAY_BUFFER: vertex data
 
 __all__ = ["export_png", "glb_bytes", "export_glb", "export_model_viewer", "find_model_viewer_js", "WALK_ANIMATION",
            "clip_animation_name"]
@@ -108,7 +107,8 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
     skinned: each copy has its own joint nodes under that child, posed as shown, and its own
     skinned node (at the scene's root, as glTF wants) of the model's shared mesh.
     """
-    from creator_nb.io.gltf import _ELEMENT, _Builder, _key_arrays, _material, _top_weights
+    from creator_nb.algorithms.rig.skinning import strongest_influences
+    from creator_nb.io.gltf import GlbBuilder, add_material, key_arrays
 
     if not ar.placements:
         raise PhotoARError("No model is placed in the photo.", hint="Click on the plane to place one first.")
@@ -119,7 +119,7 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
     if poses is not None and len(poses) != len(models):
         raise PhotoARError(f"{len(poses)} poses were given for {len(models)} models.",
                            hint="Give one pose (or None) per model, in the scene's order.")
-    b = _Builder()
+    b = GlbBuilder()
     b.g.asset.generator = "creator_nb AR"
     meshes = {}
     samplers, channels = [], []
@@ -150,13 +150,13 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
             F = np.asarray(m.F)
             attrs = _mesh_attributes(b, V, F, m.UV)
             if rigged:
-                J4, W4 = _top_weights(m.W)
+                J4, W4 = strongest_influences(m.W, dtype=np.float32)
                 jt = np.uint8 if m.skeleton.k <= 255 else np.uint16
-                attrs.JOINTS_0 = b.accessor(J4.astype(jt), "VEC4", _ARRAY_TARGET)
-                attrs.WEIGHTS_0 = b.accessor(W4, "VEC4", _ARRAY_TARGET)
+                attrs.JOINTS_0 = b.accessor(J4.astype(jt), "VEC4", gl.ARRAY_BUFFER)
+                attrs.WEIGHTS_0 = b.accessor(W4, "VEC4", gl.ARRAY_BUFFER)
             idx_dtype = np.uint16 if len(V) < 65535 else np.uint32
-            prim = gl.Primitive(attributes=attrs, indices=b.accessor(F.astype(idx_dtype).reshape(-1), "SCALAR", _ELEMENT),
-                                material=_material(b, m), mode=4)
+            prim = gl.Primitive(attributes=attrs, indices=b.accessor(F.astype(idx_dtype).reshape(-1), "SCALAR", gl.ELEMENT_ARRAY_BUFFER),
+                                material=add_material(b, m), mode=4)
             b.g.meshes.append(gl.Mesh(name=getattr(m, "name", "") or f"model{p.model}", primitives=[prim]))
             meshes[p.model] = len(b.g.meshes) - 1
         base = model_base(V) if p.base is None else np.asarray(p.base, float)
@@ -168,7 +168,7 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
             under = b.node(name=f"{clip.name} motion of placement {i}", translation=[float(x) for x in tr],
                            rotation=[float(x) for x in rot], scale=[float(x) for x in sc])
             b.g.nodes[child].children = [under]
-            _, _, _, mt, mp, mr, ms = _key_arrays(clip)
+            _, _, _, mt, mp, mr, ms = key_arrays(clip)
             c = np.asarray(clip.pivot, float)
             from scipy.spatial.transform import Rotation
             clip_channel(under, "translation", mt, c + mp - Rotation.from_quat(mr).apply(c[None] * ms))
@@ -190,7 +190,7 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
             b.g.scenes[0].nodes.append(b.node(name=f"{m.name} of placement {i}", mesh=meshes[p.model],
                                               skin=len(b.g.skins) - 1))
             if bones:
-                times, rots, roots = _key_arrays(clip)[:3]
+                times, rots, roots = key_arrays(clip)[:3]
                 for j in range(skel.k):
                     clip_channel(joints[j], "rotation", times, rots[:, j])
                 clip_channel(joints[skel.root], "translation", times,
@@ -281,8 +281,9 @@ def _joint_nodes(b, skel, pose, suffix):
 def _mesh_attributes(b, V, F, UV):
     """Positions (with min/max), normals and texture coordinates (V flipped: glTF's origin is the
     top left) of one mesh, as accessors of builder ``b``."""
-    from creator_nb.io.gltf import _ARRAY as target
-    from creator_nb.io.gltf import _normals as normals
+    from creator_nb.io.gltf import unit_normals as normals
+
+    target = gl.ARRAY_BUFFER
 
     attrs = gl.Attributes(POSITION=b.accessor(V.astype(np.float32), "VEC3", target, minmax=True),
                           NORMAL=b.accessor(normals(V, F), "VEC3", target))
