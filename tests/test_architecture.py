@@ -54,6 +54,39 @@ def test_every_layer_of_the_package_is_named_in_a_contract(graph):
     assert top - named == set(), "place these in pyproject.toml's [tool.importlinter] contracts"
 
 
+def private_imports(package_dir: Path, skip=("widgets",)) -> list[str]:
+    """``file:line name`` for every private name (``_x``) imported from another module of the package.
+
+    What a module needs from another is that module's public interface; files under the
+    folders in ``skip`` are not read (the widgets are being rewritten).
+    """
+    import ast
+
+    found = []
+    for path in sorted(package_dir.rglob("*.py")):
+        rel = path.relative_to(package_dir.parent)
+        if rel.parts[1] in skip:
+            continue
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").startswith("creator_nb")):
+                found += [f"{rel}:{node.lineno} {alias.name}" for alias in node.names
+                          if alias.name.startswith("_") and not alias.name.startswith("__")]
+    return found
+
+
+def test_no_private_name_is_imported_across_modules():
+    assert private_imports(REPO / "creator_nb") == []
+
+
+def test_the_private_import_check_finds_one(tmp_path):
+    pkg = tmp_path / "creator_nb"
+    (pkg / "io").mkdir(parents=True)
+    (pkg / "io" / "a.py").write_text("from creator_nb.io.b import _hidden, shown\nfrom .b import __all__\n")
+    (pkg / "widgets").mkdir()
+    (pkg / "widgets" / "v.py").write_text("from creator_nb.io.b import _skipped\n")
+    assert private_imports(pkg) == ["creator_nb/io/a.py:1 _hidden"]
+
+
 # -- cycles -----------------------------------------------------------------------------------
 def strongly_connected(nodes, edges) -> list[list[str]]:
     """Groups of two or more nodes that reach each other (Tarjan), each sorted.

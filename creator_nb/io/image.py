@@ -31,7 +31,7 @@ from PIL import Image, ImageOps, UnidentifiedImageError
 from creator_nb.errors import ImageError
 from creator_nb.model.frame import DrawingImage
 
-__all__ = ["load_drawing", "read_image_bytes", "to_rgb8", "WORKING_HEIGHT"]
+__all__ = ["load_drawing", "read_image_bytes", "to_rgb8", "from_upload", "WORKING_HEIGHT"]
 
 #: MagicToon scales every drawing to this height (paper, Sec. 4.1).
 WORKING_HEIGHT = 600
@@ -52,8 +52,19 @@ def _target_size(w, h, height, max_aspect=MAX_ASPECT):
     return tw, th, scale
 
 
-def _from_upload(value):
-    """Bytes and name from an ``ipywidgets.FileUpload`` value (v8 tuple of dicts, v7 dict) or one entry."""
+def from_upload(value):
+    """Bytes and name from an ``ipywidgets.FileUpload`` value (v8 tuple of dicts, v7 dict) or one entry.
+
+    Returns
+    -------
+    (bytes, str) or None
+        The last uploaded file's content and name; None when ``value`` is no upload.
+
+    Raises
+    ------
+    ImageError
+        When the upload holds no file.
+    """
     if hasattr(value, "value") and not isinstance(value, (bytes, bytearray, memoryview, np.ndarray)):
         value = value.value  # the widget itself
     if isinstance(value, dict) and "content" not in value:
@@ -65,6 +76,9 @@ def _from_upload(value):
     if isinstance(value, dict) and "content" in value:
         return bytes(value["content"]), str(value.get("name", "upload"))
     return None
+
+
+_from_upload = from_upload   # being removed: creator_nb/widgets/ar_view.py still imports this name
 
 
 def read_image_bytes(data, name="bytes"):
@@ -120,7 +134,7 @@ def _open_any(image):
             raise ImageError(f"{path.name} could not be opened: {exc}.",
                              hint="The file may be corrupted; export the photo again.") from None
         return im, path.name
-    upload = _from_upload(image)
+    upload = from_upload(image)
     if upload is not None:
         data, name = upload
         return read_image_bytes(data, name), name

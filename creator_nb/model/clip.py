@@ -490,17 +490,6 @@ class Clip(Stored):
             self.model_times, self.model_position, self.model_rotation, self.model_scale = mt, P, R, S
         return i
 
-    def delete_transform_key(self, i) -> None:
-        """Delete whole-model key ``i``."""
-        n = len(self.model_times)
-        if not isinstance(i, (int, np.integer)) or not -n <= i < n:
-            raise AnimationError(f"there is no whole-model key {i!r}; the clip has {n}.")
-        with self.hold_trait_notifications():
-            self.model_times = np.delete(self.model_times, i)
-            self.model_position = np.delete(self.model_position, i, 0)
-            self.model_rotation = np.delete(self.model_rotation, i, 0)
-            self.model_scale = np.delete(self.model_scale, i, 0)
-
     def copy(self) -> "Clip":
         """An independent copy."""
         return Clip(**{k: (v.copy() if hasattr(v, "copy") else v)

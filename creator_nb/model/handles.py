@@ -196,10 +196,6 @@ class Handles(Stored):
         """Translate one handle so its centroid is at ``point`` (3,)."""
         self.move(label, np.asarray(point, dtype=np.float64).reshape(3) - self.centroid(label))
 
-    def set_positions(self, bc) -> None:
-        """Set all current handle positions, (k, 3)."""
-        self.bc = bc
-
     def reset(self) -> None:
         """Put every handle back at its rest position."""
         self.bc = self.rest.copy()
@@ -233,9 +229,6 @@ class Handles(Stored):
         keep[hit] = False
         self._assign(key_times=self.key_times[keep],
                      key_bc=self.key_bc[keep] if keep.any() else np.zeros((0, len(self.b), 3)))
-
-    def clear_keys(self) -> None:
-        self._assign(key_times=np.zeros(0), key_bc=np.zeros((0, len(self.b), 3)))
 
     @property
     def duration(self) -> float:

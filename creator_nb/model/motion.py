@@ -161,10 +161,6 @@ class Motion:
         """(n_frames, k, 3) joint positions in the world, in the file's units."""
         return self.world_transforms()[1]
 
-    def rest_positions(self) -> np.ndarray:
-        """(k, 3) joint positions in the rest pose (offsets accumulated)."""
-        return self.world_transforms(rest=True)[1][0]
-
     def subset(self, start=0, stop=None, step=1) -> "Motion":
         """The frames ``start:stop:step`` as a new motion."""
         sl = slice(start, stop, step)

@@ -163,19 +163,6 @@ class ARPlane(Stored):
         cross = e[:, 0] * r[:, 1] - e[:, 1] * r[:, 0]
         return bool(np.all(cross >= -1e-9) or np.all(cross <= 1e-9))
 
-    def horizon_v(self, u):
-        """Image row of the plane's horizon at column ``u`` (NaN when it is not in view)."""
-        # the horizon is the vanishing line: image of directions with zero y in the world
-        n_cam = self.world_to_camera[:3, :3] @ [0.0, 1.0, 0.0]
-        K = self.K
-        # direction r (GL camera) with n.r = 0 through pixel (u, v): solve for v
-        x = (u - K[0, 2]) / K[0, 0]
-        # r = (x, -y, -1), n.r = n0 x - n1 y - n2 = 0 -> y = (n0 x - n2) / n1
-        if abs(n_cam[1]) < 1e-12:
-            return np.nan
-        y = (n_cam[0] * x - n_cam[2]) / n_cam[1]
-        return K[1, 2] + K[1, 1] * y
-
 
 class Placement(Stored):
     """One instance of a scene model standing on the plane.
@@ -240,15 +227,18 @@ class ARScene(Stored):
     placements = List(Instance(Placement), help="Instances of scene models on the plane.").tag(stored=True)
     selected = Int(-1, help="Index of the selected placement, -1 for none.").tag(stored=True)
 
-    def _need_plane(self):
+    def require_plane(self) -> ARPlane:
+        """The photo's plane; a :class:`~creator_nb.errors.PhotoARError` when there is none yet."""
         if self.plane is None:
             raise PhotoARError("There is no photo with a plane yet.",
                                hint="Load a photo and find its plane (depth, four clicks or a sheet of paper).")
         return self.plane
 
+    _need_plane = require_plane   # being removed: creator_nb/widgets/ar_view.py still calls this name
+
     def _check(self, p: Placement, V):
         """Refuse a placement whose model would be behind the camera or off the plane."""
-        plane = self._need_plane()
+        plane = self.require_plane()
         if not plane.on_grid(p.position):
             raise PhotoARError("The model would stand off the plane.", hint="Place it inside the grid.")
         Xc = plane.to_camera(p.world_vertices(V))
@@ -259,7 +249,7 @@ class ARScene(Stored):
     def default_scale(self, V) -> float:
         """Scale giving a model of vertices ``V`` the plane's :attr:`ARPlane.model_height`."""
         h = float(np.ptp(np.asarray(V)[:, 1]))
-        return self._need_plane().model_height / (h if h > 0 else 1.0)
+        return self.require_plane().model_height / (h if h > 0 else 1.0)
 
     def add(self, model_index, V, position, *, yaw=0.0, scale=None, select=True) -> Placement:
         """Place a new instance of model ``model_index`` (rest vertices ``V``) at ``position``."""
@@ -302,7 +292,7 @@ class ARScene(Stored):
         """The AR view's click: move the selected instance of the model to where the ray through
         pixel ``uv`` meets the plane (placing it if it has none); with ``copy`` (a double click)
         add another instance there (MagicToon's copy)."""
-        X = self._need_plane().hit(uv)
+        X = self.require_plane().hit(uv)
         sel = self.selected
         if not copy and 0 <= sel < len(self.placements) and self.placements[sel].model == model_index:
             return self.update(sel, V, position=X)

@@ -177,7 +177,7 @@ def compose(ar, models, *, occlusion=True, shadows=True, grid=False, supersample
     from creator_nb.pictures.render import render_models
     from creator_nb.pictures.view_setup import AMBIENT_ONLY
 
-    plane = ar._need_plane()
+    plane = ar.require_plane()
     w, h = plane.size
     camera = photo_camera(plane)
     img = (plane.photo[..., :3] if background is None else background).astype(np.float64) / 255.0

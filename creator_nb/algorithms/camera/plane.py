@@ -166,17 +166,6 @@ def _surface_area(P, mask):
                         + np.linalg.norm(np.cross(b - d, c - d), axis=1).sum()))
 
 
-def _largest_component(mask):
-    from skimage.measure import label
-
-    lab = label(mask, connectivity=1)
-    if lab.max() == 0:
-        return mask
-    counts = np.bincount(lab.ravel())
-    counts[0] = 0
-    return lab == int(np.argmax(counts))
-
-
 def _components(mask, k, min_size):
     """Up to ``k`` largest 4-connected components of ``mask`` with at least ``min_size`` pixels."""
     from skimage.measure import label

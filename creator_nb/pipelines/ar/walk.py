@@ -22,7 +22,7 @@ def path_on_plane(ar, pixels) -> np.ndarray:
     if len(px) < 2:
         raise PhotoARError("A motion path needs at least two clicks on the plane.",
                            hint="Click two or more points on the grid, then press Walk.")
-    plane = ar._need_plane()
+    plane = ar.require_plane()
     return np.array([plane.hit(uv) for uv in px])
 
 
