@@ -8,7 +8,7 @@ concept's module (:data:`creator_nb.algorithms.rig.skinning.INFLUENCES`,
 from __future__ import annotations
 
 __all__ = ["FPS", "MIN_FPS", "MAX_FPS", "PREVIEW_FPS", "KEY_TIME_TOLERANCE", "TINY", "ZERO_NORM",
-           "SAME_POINT"]
+           "SAME_POINT", "MAX_IMAGE_SIDE", "MAX_IMAGE_PIXELS"]
 
 # -- time -----------------------------------------------------------------------------------
 #: Frames per second of a new scene and of a new clip (Zhou et al., *CREATOR*: six key slots
@@ -32,3 +32,10 @@ ZERO_NORM = 1e-12
 #: Two points closer than this fraction of their object's size (bounding-box diagonal or
 #: extent) are one point: duplicate vertices, repeated path points, zero-length bones.
 SAME_POINT = 1e-9
+
+# -- limits ---------------------------------------------------------------------------------
+#: Largest side (pixels) of a picture the package renders.
+MAX_IMAGE_SIDE = 8192
+#: Largest image (width x height pixels) the package takes in: a texture source, a raster of
+#: strokes, an image in a scene file.
+MAX_IMAGE_PIXELS = MAX_IMAGE_SIDE * MAX_IMAGE_SIDE

@@ -30,6 +30,7 @@ import pygltflib as gl
 from PIL import Image
 from scipy.spatial.transform import Rotation
 
+from creator_nb.constants import ZERO_NORM
 from creator_nb.algorithms.motion.interpolate import sample_keys
 from creator_nb.algorithms.rig.skinning import (  # influences per vertex in the file
     INFLUENCES,
@@ -81,6 +82,17 @@ class GlbBuilder:
         self.g.accessors.append(acc)
         return len(self.g.accessors) - 1
 
+    def indices(self, F, n_vertices: int) -> int:
+        """Accessor of triangles ``F (m, 3)``: uint16 while ``n_vertices`` fit (65535 stays
+        free, glTF's primitive restart value), else uint32."""
+        dtype = np.uint16 if n_vertices < 65535 else np.uint32
+        return self.accessor(np.asarray(F).astype(dtype).reshape(-1), "SCALAR", _ELEMENT)
+
+    def joints(self, J4, n_joints: int) -> int:
+        """Accessor of ``JOINTS_0`` ``(n, 4)``: uint8 for up to 255 joints, else uint16."""
+        dtype = np.uint8 if n_joints <= 255 else np.uint16
+        return self.accessor(np.asarray(J4).astype(dtype), "VEC4", _ARRAY)
+
     def node(self, **kw) -> int:
         self.g.nodes.append(gl.Node(**kw))
         return len(self.g.nodes) - 1
@@ -104,7 +116,7 @@ def unit_normals(V, F):
     from creator_nb.algorithms.mesh.normals import vertex_normals
     N = np.asarray(vertex_normals(V, F), dtype=float)
     n = np.linalg.norm(N, axis=1, keepdims=True)
-    N = np.where(n > 1e-12, N / np.where(n > 1e-12, n, 1.0), [0.0, 0.0, 1.0])
+    N = np.where(n > ZERO_NORM, N / np.where(n > ZERO_NORM, n, 1.0), [0.0, 0.0, 1.0])
     return N.astype(np.float32)
 
 
@@ -247,8 +259,7 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
             uv = np.asarray(model.UV, float).copy()
             uv[:, 1] = 1.0 - uv[:, 1]
             attrs.TEXCOORD_0 = b.accessor(uv.astype(np.float32), "VEC2", _ARRAY)
-        idx_dtype = np.uint16 if len(V) < 65535 else np.uint32
-        indices = b.accessor(F.astype(idx_dtype).reshape(-1), "SCALAR", _ELEMENT)
+        indices = b.indices(F, len(V))
         prim = gl.Primitive(attributes=attrs, indices=indices, material=add_material(b, model), mode=4)
         mesh = gl.Mesh(name=model.name, primitives=[prim])
         b.g.meshes.append(mesh)
@@ -262,8 +273,7 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
             skel = model.skeleton
             J, P = np.asarray(skel.J, float), np.asarray(skel.P)
             J4, W4 = strongest_influences(model.W, dtype=np.float32)   # float32 rows sum to 1
-            jt = np.uint8 if skel.k <= 255 else np.uint16
-            attrs.JOINTS_0 = b.accessor(J4.astype(jt), "VEC4", _ARRAY)
+            attrs.JOINTS_0 = b.joints(J4, skel.k)
             attrs.WEIGHTS_0 = b.accessor(W4, "VEC4", _ARRAY)
             armature = b.node(name=f"{model.name} armature", children=[])
             joint_nodes = []

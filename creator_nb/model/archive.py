@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from creator_nb.constants import MAX_IMAGE_PIXELS
 from creator_nb.errors import CreatorError, SceneFileError
 from creator_nb.model.stored import Stored, stored_class, value_codec, value_codec_for
 
@@ -47,7 +48,7 @@ LIMITS = {
     "json_bytes": 64 * 2**20,       # scene.json
     "array_bytes": 1024 * 2**20,    # one array
     "total_bytes": 4096 * 2**20,    # all arrays and images together, decoded
-    "image_pixels": 8192 * 8192,    # one PNG
+    "image_pixels": MAX_IMAGE_PIXELS,    # one PNG
     "members": 100_000,             # arrays and images named by the manifest
 }
 

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from creator_nb.constants import ZERO_NORM
+from creator_nb.constants import MAX_IMAGE_SIDE, ZERO_NORM
 from creator_nb.algorithms.mesh.normals import vertex_normals
 from creator_nb.errors import RenderError
 from creator_nb.pictures.view_setup import (
@@ -48,7 +48,6 @@ SHADINGS = ("lambert", "toon")
 _PLAIN = np.array([int(PLAIN_COLOR[i:i + 2], 16) / 255.0 for i in (1, 3, 5)])
 #: Candidate pixels handled per batch (bounds the memory of one batch to ~100 MB).
 _BATCH = 1 << 20
-_MAX_SIDE = 8192
 #: Samples (width x height x supersample^2) one picture may take: about 50 bytes each.
 _MAX_SAMPLES = 1 << 24
 
@@ -297,8 +296,8 @@ def visible_faces(models, *, width: int = 480, height: int = 480, camera: Camera
         faces first, then model 1's, ...), -1 where no model is.
     """
     models = _as_models(models)
-    width = _int_option(width, "width", 1, _MAX_SIDE)
-    height = _int_option(height, "height", 1, _MAX_SIDE)
+    width = _int_option(width, "width", 1, MAX_IMAGE_SIDE)
+    height = _int_option(height, "height", 1, MAX_IMAGE_SIDE)
     camera = DEFAULT_CAMERA if camera is None else camera
     if not isinstance(camera, Camera):
         raise RenderError(f"camera={camera!r} is not a Camera.",
@@ -352,8 +351,8 @@ def render_models(models, *, width: int = 480, height: int = 480, camera: Camera
         RGBA; alpha 255 where a model or an opaque background is.
     """
     models = _as_models(models)
-    width = _int_option(width, "width", 1, _MAX_SIDE)
-    height = _int_option(height, "height", 1, _MAX_SIDE)
+    width = _int_option(width, "width", 1, MAX_IMAGE_SIDE)
+    height = _int_option(height, "height", 1, MAX_IMAGE_SIDE)
     s = _int_option(supersample, "supersample", 1, 4)
     if width * height * s * s > _MAX_SAMPLES:
         raise RenderError(f"a {width} x {height} picture with supersample={s} needs "

@@ -15,13 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from creator_nb.constants import MAX_IMAGE_PIXELS
 from creator_nb.errors import ImageError, InvalidStrokeError, OptionError
 
 __all__ = ["Range", "check_number", "check_choice", "check_flag", "check_points", "as_rgba_image",
-           "MAX_IMAGE_PIXELS", "MAX_COORDINATE"]
-
-#: Largest image accepted as a texture source (width x height).
-MAX_IMAGE_PIXELS = 8192 * 8192
+           "MAX_COORDINATE"]
 
 #: Largest magnitude of a stroke coordinate, in pixels (beyond it sizes overflow).
 MAX_COORDINATE = 1e12

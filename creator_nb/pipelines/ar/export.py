@@ -151,11 +151,9 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
             attrs = _mesh_attributes(b, V, F, m.UV)
             if rigged:
                 J4, W4 = strongest_influences(m.W, dtype=np.float32)
-                jt = np.uint8 if m.skeleton.k <= 255 else np.uint16
-                attrs.JOINTS_0 = b.accessor(J4.astype(jt), "VEC4", gl.ARRAY_BUFFER)
+                attrs.JOINTS_0 = b.joints(J4, m.skeleton.k)
                 attrs.WEIGHTS_0 = b.accessor(W4, "VEC4", gl.ARRAY_BUFFER)
-            idx_dtype = np.uint16 if len(V) < 65535 else np.uint32
-            prim = gl.Primitive(attributes=attrs, indices=b.accessor(F.astype(idx_dtype).reshape(-1), "SCALAR", gl.ELEMENT_ARRAY_BUFFER),
+            prim = gl.Primitive(attributes=attrs, indices=b.indices(F, len(V)),
                                 material=add_material(b, m), mode=4)
             b.g.meshes.append(gl.Mesh(name=getattr(m, "name", "") or f"model{p.model}", primitives=[prim]))
             meshes[p.model] = len(b.g.meshes) - 1

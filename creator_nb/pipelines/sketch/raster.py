@@ -11,7 +11,8 @@ import numpy as np
 from PIL import Image, ImageDraw
 from skimage.segmentation import flood
 
-from creator_nb.pipelines.checks import MAX_IMAGE_PIXELS, Range, check_number
+from creator_nb.constants import MAX_IMAGE_PIXELS
+from creator_nb.pipelines.checks import Range, check_number
 from creator_nb.errors import ImageError
 
 __all__ = ["render_strokes", "DrawingCache", "BACKGROUND"]
@@ -48,7 +49,7 @@ def render_strokes(strokes, width: int, height: int, base=None) -> np.ndarray:
     OptionError
         ``width`` or ``height`` is not a whole number from 1 to 16384.
     ImageError
-        The image would exceed :data:`creator_nb.pipelines.checks.MAX_IMAGE_PIXELS`, or
+        The image would exceed :data:`creator_nb.constants.MAX_IMAGE_PIXELS`, or
         ``base`` is not a (height, width, 4) image.
     """
     width = check_number(width, "width", _SIDE)
