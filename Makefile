@@ -24,12 +24,12 @@ voila: install-app
 test: install
 	bash scripts/ensure_chromium.sh
 	bash scripts/ensure_node.sh
-	lint-imports --no-cache
+	PYTHONPATH=.$${PYTHONPATH:+:$$PYTHONPATH} lint-imports --no-cache
 	$(PYTHON) -m pytest --nbval-lax -p no:cacheprovider --junitxml=artifacts/test-results.xml
 
 ## Without the browser tests.
 test-fast: install
-	lint-imports --no-cache
+	PYTHONPATH=.$${PYTHONPATH:+:$$PYTHONPATH} lint-imports --no-cache
 	$(PYTHON) -m pytest --nbval-lax -p no:cacheprovider -m "not e2e"
 
 bench: install

@@ -43,6 +43,18 @@ def test_contract_is_kept(contract, graph, capsys, monkeypatch):
     assert code == 0, f"import-linter contract {contract!r} is broken:\n{report}"
 
 
+def test_a_broken_contract_fails(graph, tmp_path, capsys, monkeypatch):
+    """The harness above can fail: a contract the package breaks today (the model imports
+    algorithms, as it may) makes lint_imports return non-zero and name the import."""
+    config = tmp_path / "broken.toml"
+    config.write_text('[tool.importlinter]\nroot_package = "creator_nb"\n\n[[tool.importlinter.contracts]]\n'
+                      'id = "broken"\nname = "model without algorithms"\ntype = "forbidden"\n'
+                      'source_modules = ["creator_nb.model"]\nforbidden_modules = ["creator_nb.algorithms"]\n')
+    monkeypatch.chdir(REPO)
+    assert cli.lint_imports(config_filename=str(config), no_cache=True, no_logo=True) == 1
+    assert "creator_nb.model" in capsys.readouterr().out
+
+
 def test_every_layer_of_the_package_is_named_in_a_contract(graph):
     """A new top-level package or module must be placed in the architecture, not slip past it."""
     named = set()
