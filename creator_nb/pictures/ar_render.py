@@ -27,12 +27,35 @@ from creator_nb.algorithms.camera import pinhole as cam
 from creator_nb.algorithms.camera.occluder import depth_mesh, shadow_factor
 from creator_nb.errors import PhotoARError
 
-__all__ = ["photo_camera", "image_shear", "to_render", "instance_models", "compose", "plane_overlay", "SHADOW_STRENGTH"]
+__all__ = ["photo_camera", "image_shear", "to_render", "instance_models", "compose", "plane_overlay", "shadow_footprint",
+           "SHADOW_STRENGTH"]
 
 #: Darkening at the centre of a contact shadow.
 SHADOW_STRENGTH = 0.55
 #: Footprint half-size multiplier of the shadow disc.
 SHADOW_SPREAD = 1.6
+#: Smallest radius of a shadow disc (world units), so a flat model still casts one.
+SHADOW_MIN_RADIUS = 1e-3
+
+
+def shadow_footprint(Vw):
+    """Centre and radii of the contact shadow under a placed model (the static picture's and the AR view's).
+
+    Parameters
+    ----------
+    Vw : (n, 3) float64
+        The model's vertices in the world (the plane is y = 0).
+
+    Returns
+    -------
+    centre : (2,) float64
+        x and z of the footprint's centre.
+    radii : (2,) float64
+        Half-sizes along x and z, widened by :data:`SHADOW_SPREAD`, at least :data:`SHADOW_MIN_RADIUS`.
+    """
+    Vw = np.asarray(Vw, dtype=np.float64)
+    lo, hi = Vw[:, [0, 2]].min(axis=0), Vw[:, [0, 2]].max(axis=0)
+    return (lo + hi) / 2, np.maximum((hi - lo) / 2 * SHADOW_SPREAD, SHADOW_MIN_RADIUS)
 
 
 def photo_camera(plane):
@@ -190,9 +213,9 @@ def compose(ar, models, *, occlusion=True, shadows=True, grid=False, supersample
         X, t = _plane_hits(plane)
         centres, radii = [], []
         for m in inst:
-            lo, hi = m.V[:, [0, 2]].min(axis=0), m.V[:, [0, 2]].max(axis=0)
-            centres.append((lo + hi) / 2)
-            radii.append(np.maximum((hi - lo) / 2 * SHADOW_SPREAD, 1e-3))
+            centre, radius = shadow_footprint(m.V)
+            centres.append(centre)
+            radii.append(radius)
         ok = np.isfinite(t)
         if plane.depth is not None:
             ok &= ~((plane.depth > 0) & (plane.depth < np.nan_to_num(t, nan=np.inf) * 0.97))
