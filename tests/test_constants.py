@@ -5,6 +5,7 @@ import inspect
 
 import numpy as np
 import pytest
+from traitlets import TraitError
 
 from creator_nb import constants
 from creator_nb.constants import FPS, KEY_TIME_TOLERANCE, MAX_FPS, MIN_FPS, PREVIEW_FPS
@@ -39,6 +40,14 @@ def test_a_clip_takes_the_frame_rates_at_the_limits(fps):
 def test_a_clip_refuses_a_frame_rate_past_the_limits(fps):
     with pytest.raises(AnimationError, match=f"between {MIN_FPS} and {MAX_FPS}"):
         Clip(fps=fps)
+
+
+@pytest.mark.parametrize("fps", [MIN_FPS, MAX_FPS])
+def test_a_scene_takes_the_same_frame_rates_as_a_clip(fps):
+    assert Scene(fps=fps).fps == fps
+    for bad in (MIN_FPS - 0.5, MAX_FPS + 1):
+        with pytest.raises(TraitError, match=f"between {MIN_FPS} and {MAX_FPS}"):
+            Scene(fps=bad)
 
 
 def test_clip_and_handle_keys_closer_than_the_key_tolerance_are_one_key():

@@ -16,7 +16,7 @@ import numpy as np
 import traitlets
 from traitlets import Bool, Dict, Float, Instance, Int, List, Unicode
 
-from creator_nb.constants import FPS
+from creator_nb.constants import FPS, MAX_FPS, MIN_FPS
 from creator_nb.errors import InvalidModelError, InvalidStrokeError, RigError
 from creator_nb.model.skeleton import Pose, Skeleton
 from creator_nb.model.stored import Stored, register_value
@@ -326,8 +326,8 @@ class Scene(Stored):
     @traitlets.validate("fps")
     def _valid_fps(self, proposal):
         value = float(proposal["value"])
-        if not np.isfinite(value) or not 1.0 <= value <= 240.0:
-            raise traitlets.TraitError(f"fps must be between 1 and 240, got {proposal['value']!r}")
+        if not np.isfinite(value) or not MIN_FPS <= value <= MAX_FPS:
+            raise traitlets.TraitError(f"fps must be between {MIN_FPS} and {MAX_FPS}, got {proposal['value']!r}")
         return value
 
     @traitlets.validate("current_time")
