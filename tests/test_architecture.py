@@ -38,7 +38,7 @@ def graph():
 def test_contract_is_kept(contract, graph, capsys, monkeypatch):
     monkeypatch.chdir(REPO)
     code = cli.lint_imports(config_filename=str(REPO / "pyproject.toml"), limit_to_contracts=(contract,),
-                            no_cache=True, no_logo=True)
+                            no_cache=True)
     report = capsys.readouterr().out
     assert code == 0, f"import-linter contract {contract!r} is broken:\n{report}"
 
@@ -51,7 +51,7 @@ def test_a_broken_contract_fails(graph, tmp_path, capsys, monkeypatch):
                       'id = "broken"\nname = "model without algorithms"\ntype = "forbidden"\n'
                       'source_modules = ["creator_nb.model"]\nforbidden_modules = ["creator_nb.algorithms"]\n')
     monkeypatch.chdir(REPO)
-    assert cli.lint_imports(config_filename=str(config), no_cache=True, no_logo=True) == 1
+    assert cli.lint_imports(config_filename=str(config), no_cache=True) == 1
     assert "creator_nb.model" in capsys.readouterr().out
 
 
