@@ -8,7 +8,7 @@ concept's module (:data:`creator_nb.algorithms.rig.skinning.INFLUENCES`,
 from __future__ import annotations
 
 __all__ = ["FPS", "MIN_FPS", "MAX_FPS", "PREVIEW_FPS", "KEY_TIME_TOLERANCE", "TINY", "ZERO_NORM",
-           "SAME_POINT", "MAX_IMAGE_SIDE", "MAX_IMAGE_PIXELS"]
+           "ROUNDING", "SAME_POINT", "MAX_IMAGE_SIDE", "MAX_IMAGE_PIXELS"]
 
 # -- time -----------------------------------------------------------------------------------
 #: Frames per second of a new scene and of a new clip (Zhou et al., *CREATOR*: six key slots
@@ -29,6 +29,9 @@ TINY = 1e-300
 #: A vector or quaternion whose norm is below this has no direction: it is refused, or not
 #: normalised (and the floor of a norm before dividing by it).
 ZERO_NORM = 1e-12
+#: A quantity below this fraction of its own scale is zero up to float64 rounding (parallel
+#: directions, a rigid fit's residual energy, a degenerate Hessian, a step that loses nothing).
+ROUNDING = 1e-12
 #: Two points closer than this fraction of their object's size (bounding-box diagonal or
 #: extent) are one point: duplicate vertices, repeated path points, zero-length bones.
 SAME_POINT = 1e-9

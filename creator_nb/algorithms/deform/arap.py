@@ -42,7 +42,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from creator_nb.constants import TINY
+from creator_nb.constants import ROUNDING, TINY
 from creator_nb.errors import DeformationError
 from creator_nb.algorithms.mesh.check import vertex_islands
 from creator_nb.algorithms.deform.rotation_fit import closest_rotations
@@ -620,7 +620,7 @@ def solve(data: ArapData, bc, initial=None, *, mode: str = "iterative", tol: flo
         return (U, info) if return_info else U
     its = 0
     energies = []
-    floor = 1e-12 * max(data.rest, TINY)     # rigid, up to rounding
+    floor = ROUNDING * max(data.rest, TINY)     # rigid, up to rounding
     converged = False
     rejected = 0
     m = int(window)

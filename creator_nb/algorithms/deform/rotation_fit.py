@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from creator_nb.constants import TINY
+from creator_nb.constants import ROUNDING, TINY
 from creator_nb.errors import DeformationError
 
 __all__ = ["closest_rotations", "closest_rotations_svd", "TOL", "MAX_STEPS"]
@@ -91,7 +91,7 @@ def _newton_step(Q, A):
     c01, c02, c12 = h02 * h12 - h01 * h22, h01 * h12 - h02 * h11, h01 * h02 - h00 * h12
     det = h00 * c00 + h01 * c01 + h02 * c02
     scale = np.abs(t) + TINY
-    pd = (h00 > 1e-12 * scale) & (c22 > 1e-12 * scale ** 2) & (det > 1e-12 * scale ** 3)
+    pd = (h00 > ROUNDING * scale) & (c22 > ROUNDING * scale ** 2) & (det > ROUNDING * scale ** 3)
     inv = np.where(pd, 1.0 / np.where(pd, det, 1.0), 0.0)
     w0 = (c00 * a0 + c01 * a1 + c02 * a2) * inv
     w1 = (c01 * a0 + c11 * a1 + c12 * a2) * inv
@@ -171,7 +171,7 @@ def closest_rotations(A: np.ndarray, R0: np.ndarray | None = None, *, tol: float
         Qn, angle, gain, f = _newton_step(Q, Aa)
         steps += 1
         # a trusted step: a positive-definite system and no loss (up to rounding)
-        ok = np.isfinite(angle) & (gain >= -1e-12 * np.abs(f))
+        ok = np.isfinite(angle) & (gain >= -ROUNDING * np.abs(f))
         moving = ok & (angle > tol)
         if idx is None:
             R = np.where(ok, Qn, R)

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from creator_nb.constants import SAME_POINT, TINY
+from creator_nb.constants import ROUNDING, SAME_POINT, TINY
 from creator_nb.errors import AnimationError
 
 __all__ = ["clean_path", "check_path", "midpoint_smooth", "arc_length", "resample",
@@ -82,7 +82,7 @@ def _crossings(Q, arc=None, min_loop=0.0):
         return None
     d = b - a
     scale = max(float(np.abs(Q).max()), 1.0)
-    eps = 1e-12 * scale * scale
+    eps = ROUNDING * scale * scale
 
     def orient(p, q, r):
         return (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - \

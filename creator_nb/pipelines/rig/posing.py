@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from creator_nb.constants import TINY
+from creator_nb.constants import ROUNDING, TINY
 from creator_nb.algorithms.rig.skinning import forward_kinematics
 from creator_nb.model.skeleton import Pose, Skeleton
 
@@ -61,7 +61,7 @@ def _turn(d, e):
     """The smallest rotation taking direction ``d`` to direction ``e`` (identity if either is 0)."""
     cr = np.cross(d, e)
     s, c = np.linalg.norm(cr), float(np.dot(d, e))
-    if s < 1e-12 * max(np.linalg.norm(d) * np.linalg.norm(e), TINY):
+    if s < ROUNDING * max(np.linalg.norm(d) * np.linalg.norm(e), TINY):
         return Rotation.identity()
     return Rotation.from_rotvec(cr / s * np.arctan2(s, c))
 
