@@ -1,6 +1,6 @@
 """Benchmark (prints figures, asserts nothing): the kernel's cost of hover highlighting.
 
-In edit mode the viewport's :class:`~creator_nb.widgets.pointer.PointerWatch` receives at
+In edit mode the viewport's :class:`~creator_nb.widgets.view.pointer.PointerWatch` receives at
 most one pointer move per ``HOVER_WAIT_MS`` (ipyevents' throttle) and casts its ray against
 the handles in the kernel. Printed:
 
@@ -41,8 +41,8 @@ from creator_nb.pipelines.anima.examples import label_person, person_model
 from creator_nb.model.scene import Scene
 from creator_nb.pipelines.anima.selection import ScreenView
 from creator_nb.widgets.anima_panel import MARKER_RADIUS, AnimaPanel
-from creator_nb.widgets.pointer import HOVER_WAIT_MS, PointerWatch
-from creator_nb.widgets.viewport import Viewport
+from creator_nb.widgets.view.pointer import HOVER_WAIT_MS, PointerWatch
+from creator_nb.widgets.view.viewport import Viewport
 
 
 def median_time(fn, repeats):

@@ -7,7 +7,7 @@ star drawings, :func:`creator_nb.from_strokes` with ``target_vertices``) it prin
    ``model.meta['timings']`` (contour, triangulate, inflate, smooth, texture), the
    wall-clock total of ``from_strokes``, the model's vertex and triangle counts and
    the bytes the browser has to receive for it (float32 positions, normals, UVs,
-   uint32 indices and the RGBA texture, as :mod:`creator_nb.widgets.viewport` sends them);
+   uint32 indices and the RGBA texture, as :mod:`creator_nb.widgets.view.viewport` sends them);
 2. naive references, run in the same process on the same inputs:
 
    (a) the contour union (:func:`~creator_nb.algorithms.sketch.contour.boolean_loops`, and the

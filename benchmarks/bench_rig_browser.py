@@ -6,7 +6,7 @@ JupyterLab in headless Chromium (the e2e harness of ``tests/e2e/conftest.py``, a
 ``benchmarks/bench_browser.py`` uses it), two ways:
 
 * **bones**: rigged, drawn as a pythreejs ``SkinnedMesh``; a pose change sends the
-  changed bones' quaternions (:class:`creator_nb.widgets.rig_view.RigView`);
+  changed bones' quaternions (:class:`creator_nb.widgets.rig.view.RigView`);
 * **vertices** (the reference): a plain mesh; each pose is skinned in numpy (LBS) and the
   positions and normals are streamed (the viewport replaces both arrays in place, as it
   does for any change of ``model.V``).
@@ -62,7 +62,8 @@ from creator_nb.model.scene import Model as _Model
 from creator_nb.model.skeleton import Pose as _Pose
 from creator_nb.pipelines.rig.posing import drag_joint as _drag, joint_positions as _jp
 from creator_nb.algorithms.rig.skinning import forward_kinematics as _fk, lbs as _lbs
-from creator_nb.widgets.drag import DragController as _DC, handle_material as _hm
+from creator_nb.widgets.three import handle_material as _hm
+from creator_nb.widgets.view.drag import DragController as _DC
 _bench = {}
 
 def _bench_setup(n, rigged):

@@ -90,6 +90,18 @@ MOVED = {
     "ar_render": ('pictures.ar_render',),
     "view_setup": ('pictures.view_setup',),
     "magictoon_paper_data": ('testsets.magictoon_tables',),
+    "widgets.sketch_canvas": ('widgets.sketch.canvas',),
+    "widgets.photo_panel": ('widgets.photo.panel',),
+    "widgets.region_picker": ('widgets.photo.region_picker',),
+    "widgets.rig_panel": ('widgets.rig.panel',),
+    "widgets.rig_view": ('widgets.rig.view', 'widgets.three', 'widgets.rig.pose_bar', 'pipelines.view'),
+    "widgets.sphere_linker": ('widgets.rig.sphere_linker',),
+    "widgets.animate_panel": ('widgets.animate.panel', 'pipelines.animate.drawn_path'),
+    "widgets.viewport": ('widgets.view.viewport', 'widgets.three', 'widgets.old_names'),
+    "widgets.drag": ('widgets.view.drag', 'widgets.three', 'pipelines.pick'),
+    "widgets.gizmo": ('widgets.view.gizmo',),
+    "widgets.pointer": ('widgets.view.pointer',),
+    "widgets.lasso_tool": ('widgets.view.lasso',),
 }
 
 

@@ -10,7 +10,7 @@ from creator_nb.errors import SelectionError
 from creator_nb.model.scene import Scene
 from creator_nb.pipelines.anima.selection import ScreenView, lasso_select
 from creator_nb.pictures.view_setup import DEFAULT_CAMERA
-from creator_nb.widgets.viewport import Viewport
+from creator_nb.widgets.view.viewport import Viewport
 
 
 def _bar():

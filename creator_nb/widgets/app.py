@@ -14,8 +14,8 @@ from creator_nb.errors import CreatorError
 from creator_nb.pipelines.sketch.examples import EXAMPLES, example_strokes
 from creator_nb.pipelines.sketch.modeling import from_strokes
 from creator_nb.model.scene import Scene
-from creator_nb.widgets.sketch_canvas import SketchCanvas
-from creator_nb.widgets.viewport import Viewport
+from creator_nb.widgets.sketch.canvas import SketchCanvas
+from creator_nb.widgets.view.viewport import Viewport
 
 __all__ = ["CreatorApp", "DETAIL_LEVELS"]
 
@@ -93,7 +93,7 @@ class CreatorApp(W.VBox):
                            self.example, self.file_name, self.save_button, self.open_upload,
                            self.export_button],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
-        from creator_nb.widgets.animate_panel import AnimatePanel
+        from creator_nb.widgets.animate.panel import AnimatePanel
         from creator_nb.widgets.timeline import Timeline
         self.timeline = Timeline(self.scene, self.viewport)   # animation: play, scrub, keys
         self.animate_panel = AnimatePanel(self.scene, self.viewport, self.timeline)  # two endpoints, paths
@@ -148,11 +148,11 @@ class CreatorApp(W.VBox):
     # -- photo path (MagicToon), when available ------------------------------
     def _add_photo_tab(self) -> None:
         try:
-            from creator_nb.widgets.photo_panel import PhotoPanel
+            from creator_nb.widgets.photo.panel import PhotoPanel
         except ImportError:
             self.photo = None
             return
-        from creator_nb.widgets.region_picker import RegionPicker
+        from creator_nb.widgets.photo.region_picker import RegionPicker
         self.photo = PhotoPanel(self.scene)
         self.photo.on_replace = self._replaced   # its photos and merges are undone like Make 3D
         self._add_tab("From photo", self.photo)
@@ -178,7 +178,7 @@ class CreatorApp(W.VBox):
 
     # -- rig step (after Make 3D / From photo) ---------------------------------
     def _add_rig_tab(self) -> None:
-        from creator_nb.widgets.rig_panel import RigPanel
+        from creator_nb.widgets.rig.panel import RigPanel
         self.rig_panel = RigPanel(self.scene, self.viewport, photo=self.photo, say=self._set_status,
                                   progress=self._on_rig_progress)
         self._add_tab("Rig", self.rig_panel)

@@ -38,7 +38,7 @@ app.scene.set_models([_m])
 SECOND_VIEW = FIGURE + """
 import ipywidgets as _W
 from creator_nb.widgets.timeline import Timeline as _TL
-from creator_nb.widgets.viewport import Viewport as _VP
+from creator_nb.widgets.view.viewport import Viewport as _VP
 app.scene.add_clip(_bm("run", _m.skeleton), model=_m)
 _vp2 = _VP(app.scene, width=300, height=300)
 _tl2 = _TL(app.scene, _vp2)
@@ -92,7 +92,7 @@ def test_a_second_view_plays_and_pauses_with_the_first(two_views: NotebookRun, s
 
 
 def test_the_end_copy_is_in_view_and_labelled(two_views: NotebookRun, screenshot_dir: Path) -> None:
-    from creator_nb.widgets.animate_panel import END_COLOR
+    from creator_nb.widgets.animate.panel import END_COLOR
 
     page, kernel = two_views.page, two_views.kernel
     canvas = ".creator-panes .creator-viewport canvas"

@@ -9,7 +9,7 @@ from creator_nb.pipelines.anima.examples import label_person, person_model
 from creator_nb.io.meshes import view_transform
 from creator_nb.model.scene import Scene
 from creator_nb.widgets.anima_panel import AnimaPanel
-from creator_nb.widgets.viewport import Viewport
+from creator_nb.widgets.view.viewport import Viewport
 
 
 def _obj_bytes(V, F):

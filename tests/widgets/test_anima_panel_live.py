@@ -6,7 +6,7 @@ import numpy as np
 from creator_nb.pipelines.anima.examples import person_model
 from creator_nb.model.scene import Scene
 from creator_nb.widgets.anima_panel import AnimaPanel
-from creator_nb.widgets.viewport import Viewport
+from creator_nb.widgets.view.viewport import Viewport
 
 
 def test_drag_events_keep_the_material_until_the_look_changes():

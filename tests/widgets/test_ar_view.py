@@ -324,7 +324,7 @@ def test_while_the_scene_plays_the_photo_plays_it_in_the_browser_too():
     from creator_nb.pipelines.animate.clips import two_endpoint_clip
     from creator_nb.pipelines.animate.motions import builtin_motion
     from creator_nb.widgets.timeline import Timeline
-    from creator_nb.widgets.viewport import Viewport
+    from creator_nb.widgets.view.viewport import Viewport
 
     sc, fig = _posed_scene()
     run = builtin_motion("run", model=fig)

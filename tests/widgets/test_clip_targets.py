@@ -9,7 +9,7 @@ from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure
 from creator_nb.model.scene import Scene
 from creator_nb.widgets import CreatorApp
 from creator_nb.widgets.timeline import Timeline
-from creator_nb.widgets.viewport import Viewport
+from creator_nb.widgets.view.viewport import Viewport
 
 
 def test_a_clip_does_not_drive_a_new_model_with_the_old_name():

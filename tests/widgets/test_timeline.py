@@ -9,7 +9,7 @@ from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure
 from creator_nb.model.scene import Scene
 from creator_nb.model.skeleton import Pose
 from creator_nb.widgets.timeline import Timeline
-from creator_nb.widgets.viewport import Viewport
+from creator_nb.widgets.view.viewport import Viewport
 
 
 

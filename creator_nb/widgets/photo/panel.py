@@ -1,0 +1,187 @@
+"""PhotoPanel: MagicToon's "from photo" path (upload, preview, drag to merge, send to the scene).
+
+Thin view: the drawing's state is the scene's: its models and ``scene.drawing``, the
+:class:`~creator_nb.pipelines.photo.drawing.DrawingResult` behind them (``panel.result`` reads and writes it). Every handler takes plain values, so tests call
+them directly or feed fake front-end events to the canvas.
+"""
+from __future__ import annotations
+
+import html
+
+import ipywidgets as W
+import numpy as np
+from ipycanvas import Canvas, hold_canvas
+
+from creator_nb.pipelines.photo.drawing import from_drawing, merge
+from creator_nb.errors import CreatorError
+
+__all__ = ["PhotoPanel"]
+
+_PALETTE = np.array([[230, 25, 75], [60, 180, 75], [255, 225, 25], [0, 130, 200], [245, 130, 48],
+                     [145, 30, 180], [70, 240, 240], [240, 50, 230], [210, 245, 60], [250, 190, 212],
+                     [0, 128, 128], [220, 190, 255]], np.uint8)
+
+
+class PhotoPanel(W.VBox):
+    """Upload a photo of a drawing, see its regions, drag across regions to merge them.
+
+    Parameters
+    ----------
+    scene : creator_nb.model.scene.Scene
+        Receives the models (``scene.set_models``) when "Send to scene" is pressed, or at
+        once when ``auto_send`` is true.
+    auto_send : bool
+    **options
+        Passed to :func:`creator_nb.pipelines.photo.drawing.from_drawing`.
+    """
+
+    def __init__(self, scene, *, auto_send=True, **options):
+        self.scene = scene
+        self.options = options
+        self.auto_send = auto_send
+        #: Called with the :class:`~creator_nb.pipelines.remake.Remake` record whenever the panel replaces the
+        #: scene's models (the app keeps it for its undo button); None: nobody listens.
+        self.on_replace = None
+        self._path = None
+        self.upload = W.FileUpload(accept="image/*", multiple=False, description="Photo")
+        self.canvas = Canvas(width=600, height=600, layout=W.Layout(width="100%", max_width="600px"))
+        self.send = W.Button(description="Send to scene", disabled=True, icon="cube")
+        self.status = W.HTML("Upload a photo of a drawing with closed outlines.")
+        self.upload.observe(self._on_upload, names="value")
+        self.send.on_click(lambda _b: self.send_to_scene())
+        self.canvas.on_mouse_down(self.on_mouse_down)
+        self.canvas.on_mouse_move(self.on_mouse_move)
+        self.canvas.on_mouse_up(self.on_mouse_up)
+        super().__init__([W.HBox([self.upload, self.send]), self.canvas, self.status])
+        # the preview follows scene.drawing, whoever sets it (this panel, another one, Make 3D, a file)
+        self.scene.observe(self._on_drawing, "drawing")
+        self._on_drawing()
+
+    @property
+    def result(self):
+        """The :class:`~creator_nb.pipelines.photo.drawing.DrawingResult` being edited: ``scene.drawing``."""
+        return self.scene.drawing
+
+    @result.setter
+    def result(self, value):
+        self.scene.drawing = value
+
+    # -- handlers -----------------------------------------------------------------------
+    def _on_upload(self, change):
+        if change["new"]:
+            self.load(change["new"])
+
+    def _on_drawing(self, change=None):
+        if self.result is None:
+            self.send.disabled = True
+            with hold_canvas():
+                self.canvas.clear()
+        else:
+            self.send.disabled = False
+            self.draw()
+
+    def load(self, image):
+        """Make models from ``image`` (anything :func:`from_drawing` takes); errors go to the status line.
+
+        On an error the photo shown before (and its regions) stays.
+        """
+        try:
+            result = from_drawing(image, **self.options)
+        except CreatorError as exc:
+            self._say(exc.user_message(), error=True)
+            return None
+        note = " ".join(result.warnings)
+        said = f"{len(result.models)} regions. Drag across regions to merge them. {note}"
+        if self.auto_send:
+            self._replace(result, said)
+        else:
+            self.result = result
+            self._say(said)
+        return self.result
+
+    def on_mouse_down(self, x, y):
+        self._path = [(float(x), float(y))] if self.result is not None else None
+
+    def on_mouse_move(self, x, y):
+        if self._path is not None:
+            self._path.append((float(x), float(y)))
+
+    def on_mouse_up(self, x, y):
+        if self._path is None:
+            return
+        self._path.append((float(x), float(y)))
+        path, self._path = np.asarray(self._path) / self.view_scale(), None
+        if len(path) < 2 or np.ptp(path, axis=0).max() < 2:
+            return
+        self.merge(path=path)
+
+    def merge(self, regions=None, *, path=None):
+        """Merge regions (1-based numbers) or the regions a drag ``path`` crossed; errors go to the status line.
+
+        Returns the new result, or None when nothing was merged.
+        """
+        if self.result is None:
+            return None
+        from creator_nb.model.clip import model_uid
+        for m in self.result.models:
+            model_uid(m)           # the regions the merge renumbers stay the same models (clips, undo)
+        try:
+            merged = merge(self.result, regions, path=path)
+        except CreatorError as exc:
+            self._say(exc.user_message(), error=True)
+            return None
+        said = f"Merged: {len(merged.models)} regions now."
+        if self.auto_send:
+            self._replace(merged, said)
+        else:
+            self.result = merged
+            self._say(said)
+        return self.result
+
+    def send_to_scene(self):
+        """Put the result's models into the scene in place of its models (undoable, see :meth:`_replace`)."""
+        if self.result is not None:
+            return self._replace(self.result, f"Sent {len(self.result.models)} regions to the scene.")
+        return None
+
+    def _replace(self, result, said):
+        """Make ``result`` the scene's drawing and its models the scene's, as Make 3D does
+        (:func:`creator_nb.pipelines.remake.replace_models`: the replaced model's rig, placed joints and clips
+        go to the one new model, if there is one); say what was kept or detached."""
+        from creator_nb.pipelines.remake import replace_models
+        record = replace_models(self.scene, list(result.models), drawing=result, action="From photo")
+        self._say(f"{said} {record.describe()}".strip())
+        if self.on_replace is not None:
+            self.on_replace(record)
+        return record
+
+    # -- view ---------------------------------------------------------------------------
+    def view_scale(self) -> float:
+        """Canvas pixels per photo pixel (the preview is drawn at the photo's size)."""
+        return self.canvas.width / self.result.image.rgb.shape[1] if self.result is not None else 1.0
+
+    def preview(self):
+        """(h, w, 4) uint8: the photo with its regions tinted and the outline map dark."""
+        r = self.result
+        rgb = r.image.rgb.astype(np.float32)
+        lab = r.labels
+        tint = _PALETTE[(lab - 1) % len(_PALETTE)].astype(np.float32)
+        on = lab > 0
+        rgb[on] = 0.55 * rgb[on] + 0.45 * tint[on]
+        rgb[r.segmentation.outline & ~on] *= 0.4
+        out = np.empty(rgb.shape[:2] + (4,), np.uint8)
+        out[..., :3] = rgb.astype(np.uint8)
+        out[..., 3] = 255            # RGBA: ipycanvas sends it as lossless PNG
+        return out
+
+    def draw(self):
+        img = self.preview()
+        h, w = img.shape[:2]
+        with hold_canvas():
+            self.canvas.width, self.canvas.height = w, h
+            self.canvas.clear()
+            self.canvas.put_image_data(img, 0, 0)
+
+    def _say(self, text, error=False):
+        color = "#b00020" if error else "#333"
+        self.status.value = f"<span style=\"color:{color}\">{html.escape(text)}</span>"

@@ -1,0 +1,425 @@
+"""RigView: rigged models in the Viewport as skinned meshes, with draggable joints.
+
+A model with a skeleton and weights is drawn as a pythreejs ``SkinnedMesh``:
+the bones are built in the rest pose (bind pose), each vertex carries its four
+strongest joints (``skinIndex`` / ``skinWeight``), and a pose reaches the
+browser as bone quaternions only, one small message per bone that changed:
+the GPU skins the vertices ("send bones, not vertices").
+
+Joints are small spheres parented to their bones and bones are thin rods
+parented to the bone they hang from, so both follow the pose in the browser
+with no extra messages; they are drawn without depth test after everything
+else, so they show through the model. In the viewport's *edit* mode a joint is
+dragged with the mouse (:class:`~creator_nb.widgets.view.drag.DragController`);
+the drag becomes a pose by CREATOR's joint kinds (:func:`creator_nb.pipelines.rig.posing.drag_joint`),
+and one drag is one undoable pose change (:meth:`creator_nb.model.scene.Model.undo_pose`).
+In edit mode the draggable joint under the pointer is lightened; a drag also ends
+(keeping the pose it reached, one undo step) when the pointer leaves the view or is
+seen with no button held (:mod:`creator_nb.widgets.view.pointer`).
+
+Display modes: the texture, the selected bone's weights as per-vertex colours
+(MagicToon, Fig. 8: blue = no influence, red = full), a wireframe, or the
+normals (as colours, ``0.5 n + 0.5`` of the posed normals, refreshed when a
+drag ends). All of them keep ``skinning=True`` (a material cannot be switched to
+skinning later in three r97, so each mode makes a new material).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import ipywidgets as W
+import numpy as np
+import pythreejs as p3
+
+from creator_nb.model.scene import Model
+from creator_nb.model.skeleton import Pose
+from creator_nb.pipelines.rig.posing import drag_joint, joint_positions
+from creator_nb.pipelines.view import normal_colors, weight_colors
+from creator_nb.widgets.rig.pose_bar import PoseBar
+from creator_nb.widgets.three import (
+    HANDLE_RENDER_ORDER,
+    handle_material,
+    hover_color,
+    rod,
+    skinned_geometry,
+    surface_material,
+)
+from creator_nb.widgets.view.drag import DragController
+
+__all__ = ["RigView"]
+
+_JOINT = "#ff7a00"
+_JOINT_SELECTED = "#00a2ff"
+_JOINT_FIXED = "#7a7a7a"
+_BONE = "#ffd400"
+
+
+@dataclass
+class _Rig:
+    model: Model
+    mesh: p3.SkinnedMesh
+    bones: list
+    handles: list
+    controller: DragController
+    observers: list = field(default_factory=list)
+    start: Pose | None = None     # the pose a drag started from
+    pose_obj: Pose | None = None  # the Pose instance whose traits are observed
+
+
+class RigView:
+    """Skinned meshes and draggable joints for the rigged models of a Viewport.
+
+    The :class:`~creator_nb.widgets.view.viewport.Viewport` asks :meth:`build` for
+    the three.js object of every model that :meth:`wants` (one with a skeleton
+    and matching weights) and calls :meth:`forget` when the model goes.
+
+    Parameters
+    ----------
+    viewport : creator_nb.widgets.view.viewport.Viewport
+    """
+
+    def __init__(self, viewport):
+        self.viewport = viewport
+        self._rigs: dict[int, _Rig] = {}
+        # A page that connects later (reload, Voila) builds the bones from their current,
+        # posed state and would bind there; re-bind at rest whenever a new view appears.
+        self._views = 0
+        renderer = getattr(viewport, "renderer", None)
+        if renderer is not None:
+            renderer._view_count = 0
+            renderer.observe(self._on_view_count, "_view_count")
+        self.selected: tuple[int, int] | None = None   # (id(model), joint)
+        self.hovered: tuple[int, int] | None = None    # (id(model), joint) under the pointer, edit mode
+        self.bar = PoseBar(viewport.scene, self._target)   # shown once a model is rigged
+        # the bar's controls, as the view's own (the panel, the app and tests use them)
+        bar = self.bar
+        self.display, self.move_root, self.info = bar.display, bar.move_root, bar.info
+        self.undo_button, self.redo_button, self.rest_button = bar.undo_button, bar.redo_button, bar.rest_button
+        self.display.observe(lambda c: self.restyle(), "value")
+        self.move_root.observe(lambda c: self._recolor(), "value")
+
+    @property
+    def on_message(self):
+        """Also called with every message (text, kind), e.g. the app's status line."""
+        return self.bar.on_message
+
+    @on_message.setter
+    def on_message(self, fn) -> None:
+        self.bar.on_message = fn
+
+    # -- the contract for the animation helper ------------------------------------
+    def wants(self, model: Model) -> bool:
+        """Whether ``model`` is drawn as a skinned mesh."""
+        return bool(model.is_rigged)
+
+    def mesh_of(self, model: Model):
+        """The SkinnedMesh showing ``model`` (None when it is not rigged or not shown)."""
+        rig = self._rigs.get(id(model))
+        return None if rig is None else rig.mesh
+
+    def bones_of(self, model: Model) -> list:
+        """The model's p3.Bone objects in the skeleton's joint order (names = joint names)."""
+        rig = self._rigs.get(id(model))
+        return [] if rig is None else list(rig.bones)
+
+    def handles_of(self, model: Model) -> list:
+        """The joint spheres, in joint order."""
+        rig = self._rigs.get(id(model))
+        return [] if rig is None else list(rig.handles)
+
+    def controller_of(self, model: Model):
+        rig = self._rigs.get(id(model))
+        return None if rig is None else rig.controller
+
+    @property
+    def models(self) -> list:
+        return [r.model for r in self._rigs.values()]
+
+    # -- building ---------------------------------------------------------------------
+    def build(self, model: Model) -> p3.SkinnedMesh:
+        """The three.js object of a rigged model (bones bound in the rest pose, then posed)."""
+        self.forget(model)
+        sk = model.skeleton
+        J, P = np.asarray(sk.J), np.asarray(sk.P)
+        size = float(np.ptp(np.asarray(model.V), axis=0).max()) or 1.0
+        radius = 0.022 * size
+        bones = []
+        for j, name in enumerate(sk.names):
+            pos = J[j] if P[j] < 0 else J[j] - J[P[j]]
+            bones.append(p3.Bone(name=name, position=tuple(float(v) for v in pos)))
+        handles = []
+        sphere = p3.SphereBufferGeometry(radius=radius, widthSegments=12, heightSegments=8)
+        for j, bone in enumerate(bones):
+            kids = np.flatnonzero(P == j)
+            color = _JOINT_FIXED if P[j] < 0 and not self.move_root.value else _JOINT
+            h = p3.Mesh(sphere, handle_material(color), name=f"joint:{sk.names[j]}")
+            h.renderOrder = HANDLE_RENDER_ORDER + 1
+            handles.append(h)
+            children = [h] + [self._bone_shape(J[c] - J[j], radius, f"bone:{sk.names[j]}-{sk.names[c]}")
+                              for c in kids]
+            bone.children = tuple(children) + tuple(bones[c] for c in kids)
+        root = bones[sk.root]
+        mesh = p3.SkinnedMesh(skinned_geometry(model), self._material(model), children=[root],
+                              frustumCulled=False, name=model.name)
+        mesh.skeleton = p3.Skeleton(bones=bones)   # binds with the bones at rest
+        controller = DragController(
+            self.viewport, handles, root=root,
+            on_drag=lambda j, p, m=model: self._on_drag(m, j, p),
+            on_release=lambda j, p, m=model: self._on_release(m, j, p),
+            on_press=lambda j, p, m=model: self._on_press(m, j, p),
+            on_select=lambda j, m=model: self.select(m, j),
+            position_of=lambda j, m=model: joint_positions(m.skeleton, m.pose)[j],
+            can_grab=lambda j, p, m=model: self.refusal(m, j) is None,
+            on_hover=lambda j, m=model: self._hover(m, j))
+        rig = _Rig(model, mesh, bones, handles, controller)
+        self._rigs[id(model)] = rig
+
+        def on_pose(change, rig=rig):
+            self._watch_pose(rig)
+            self.sync(rig.model)
+
+        model.observe(on_pose, "pose")
+        rig.observers.append((model, on_pose, "pose"))
+        self._watch_pose(rig)
+        self.sync(model)
+        self._show_buttons()
+        return mesh
+
+    @staticmethod
+    def _bone_shape(offset, radius, name):
+        """A thin tapered rod from the joint to a child at ``offset`` (in the joint's frame).
+
+        Only its back faces count (``side='BackSide'``): a ray meets them after it
+        entered the joint spheres at the rod's ends, so the press picker finds the
+        joint, not the rod. (Lines would not do: three r97 picks lines within one
+        world unit whatever the picker's ``lineThreshold``.)
+        """
+        return rod((0.0, 0.0, 0.0), offset, 0.25 * radius, 0.55 * radius,
+                   handle_material(_BONE, opacity=0.9, side="BackSide"), name=name)
+
+    def forget(self, model: Model) -> None:
+        """Drop what :meth:`build` made for ``model`` (observers, pickers)."""
+        rig = self._rigs.pop(id(model), None)
+        if rig is None:
+            return
+        for obj, fn, name in rig.observers:
+            obj.unobserve(fn, name)
+        rig.controller.close()
+        if self.selected and self.selected[0] == id(model):
+            self.selected = None
+        self._show_buttons()
+
+    def _watch_pose(self, rig: _Rig) -> None:
+        """Follow in-place changes of the model's Pose object too (an animation may set its traits)."""
+        pose = rig.model.pose
+        if pose is rig.pose_obj:
+            return
+        rig.observers = [o for o in rig.observers if o[0] is not rig.pose_obj]
+        if rig.pose_obj is not None:
+            rig.pose_obj.unobserve(rig._pose_fn, ["rotations", "root_translation"])
+        rig.pose_obj = pose
+        if pose is not None:
+            rig._pose_fn = lambda change, m=rig.model: self.sync(m)
+            pose.observe(rig._pose_fn, ["rotations", "root_translation"])
+            rig.observers.append((pose, rig._pose_fn, ["rotations", "root_translation"]))
+
+    def _on_view_count(self, change):
+        new = change["new"] or 0
+        if new > self._views and any(r.model.pose is not None and not r.model.pose.is_identity()
+                                     for r in self._rigs.values()):
+            self.rebind()
+        self._views = new
+
+    def rebind(self, model: Model | None = None) -> None:
+        """Bind the skinned mesh(es) again in the rest pose, then pose them.
+
+        three.js binds a SkinnedMesh to the bones' pose at the moment its skeleton
+        is assigned; a page connecting after the model was posed gets posed bones
+        first. This puts the bones at rest, assigns a new Skeleton (a re-bind), and
+        sends the pose again, in that order.
+        """
+        rigs = self._rigs.values() if model is None else [self._rigs[id(model)]]
+        for rig in rigs:
+            sk = rig.model.skeleton
+            for j, bone in enumerate(rig.bones):
+                bone.quaternion = (0.0, 0.0, 0.0, 1.0)
+            rig.bones[sk.root].position = tuple(float(v) for v in sk.J[sk.root])
+            rig.mesh.skeleton = p3.Skeleton(bones=rig.bones)
+            self.sync(rig.model)
+
+    # -- pose -> bones --------------------------------------------------------------
+    def sync(self, model: Model) -> int:
+        """Set the bones' quaternions (and the root's position) from ``model.pose``.
+
+        Returns the number of bones whose values changed (each is one message).
+        """
+        rig = self._rigs.get(id(model))
+        if rig is None:
+            return 0
+        sk, pose = model.skeleton, model.pose
+        k = sk.k
+        q = np.tile([0.0, 0.0, 0.0, 1.0], (k, 1)) if pose is None or pose.rotations is None \
+            else np.asarray(pose.rotations)
+        tr = np.zeros(3) if pose is None else np.asarray(pose.root_translation)
+        changed = 0
+        for j, bone in enumerate(rig.bones):
+            quat = tuple(float(v) for v in q[j])
+            if tuple(bone.quaternion) != quat:
+                bone.quaternion = quat
+                changed += 1
+        r = sk.root
+        pos = tuple(float(v) for v in np.asarray(sk.J[r]) + tr)
+        if tuple(rig.bones[r].position) != pos:
+            rig.bones[r].position = pos
+            changed += 1
+        return changed
+
+    # -- dragging -------------------------------------------------------------------
+    def refusal(self, model, j) -> str | None:
+        """Why joint ``j`` of ``model`` cannot be dragged now (None: it can)."""
+        if self.move_root.value:
+            return None
+        P, names = model.skeleton.P, model.skeleton.names
+        if P[j] < 0:
+            return (f"The root joint {names[j]!r} is fixed (CREATOR); tick "
+                    "'dragging the root moves the model' to move the whole model.")
+        p = int(P[j])
+        if P[p] < 0 and np.count_nonzero(P == p) > 1:
+            return (f"{names[j]!r} hangs from the fixed root {names[p]!r}: turning it would turn the whole "
+                    "model. Drag a joint further out, or tick 'dragging the root moves the model'.")
+        return None
+
+    def _on_press(self, model, j, point):
+        rig = self._rigs[id(model)]
+        why = self.refusal(model, j)
+        if why is not None:
+            self._say(why, "warn")
+            return False
+        rig.start = model.pose
+        return True
+
+    def _hover(self, model, j) -> None:
+        """The draggable joint under the pointer (None: none) is lightened."""
+        new = None if j is None else (id(model), int(j))
+        if new is None and (self.hovered is None or self.hovered[0] != id(model)):
+            return                        # another model's joint stays hovered
+        if new != self.hovered:
+            self.hovered = new
+            self._recolor()
+
+    def _on_drag(self, model, j, point):
+        new = drag_joint(model.skeleton, model.pose, j, point, move_root=self.move_root.value)
+        model.set_pose(new, undoable=False)
+
+    def _on_release(self, model, j, point):
+        rig = self._rigs.get(id(model))
+        if rig is None:
+            return
+        if rig.start is not model.pose:
+            model.record_pose(rig.start if rig.start is not None else Pose.identity(model.skeleton))
+        rig.start = None
+        self._show_buttons()
+        why = {"leave": "the pointer left the view",
+               "buttons": "the mouse button was released outside the view"}.get(rig.controller.ended_by)
+        if why:
+            self._say(f"The drag of {model.skeleton.names[j]!r} ended because {why}; the pose is kept "
+                      "(undo pose takes it back).")
+        if self.display.value == "normals":
+            self.restyle()   # normal colours of the new pose
+
+    def drag(self, model: Model, joint, path) -> None:
+        """Drag ``joint`` (index or name) of ``model`` through the points ``path`` (m, 3), as the mouse would."""
+        j = model.skeleton.index(joint) if isinstance(joint, str) else int(joint)
+        ctl = self.controller_of(model)
+        X = joint_positions(model.skeleton, model.pose)
+        mode = getattr(self.viewport, "mode", None)
+        old = None if mode is None else mode.value
+        if mode is not None:
+            mode.value = "edit"
+        try:
+            ctl.handle({"type": "press", "object": ctl.handles[j], "point": X[j]})
+            for p in np.asarray(path, float).reshape(-1, 3):
+                ctl.handle({"type": "move", "object": ctl.plane, "point": p})
+            ctl.handle({"type": "release", "object": ctl.backdrop, "point": (0, 0, -200)})
+        finally:
+            if mode is not None:
+                mode.value = old
+
+    # -- selection and display ---------------------------------------------------------
+    def select(self, model: Model, joint: int | None) -> None:
+        """Highlight ``joint`` of ``model`` (its bone's weights show in the weights mode)."""
+        self.selected = None if joint is None else (id(model), int(joint))
+        self._recolor()
+        if joint is not None:
+            sk = model.skeleton
+            self._say(f"Joint {sk.names[joint]!r} ({'root' if sk.P[joint] < 0 else sk.kinds[joint]}).")
+        if self.display.value == "weights":
+            self.restyle()
+
+    def _recolor(self) -> None:
+        """Joint colours: selected, fixed root, or draggable."""
+        for rig in self._rigs.values():
+            fixed = not self.move_root.value
+            for j, h in enumerate(rig.handles):
+                sel = self.selected == (id(rig.model), j)
+                color = _JOINT_SELECTED if sel else (
+                    _JOINT_FIXED if rig.model.skeleton.P[j] < 0 and fixed else _JOINT)
+                if self.hovered == (id(rig.model), j):
+                    color = hover_color(color)
+                if h.material.color != color:
+                    h.material.color = color
+
+    def weight_column(self, model: Model) -> int | None:
+        """The weight column shown for the selected joint: its own frame, or its parent's for a leaf."""
+        if self.selected is None or self.selected[0] != id(model):
+            return None
+        j = self.selected[1]
+        P = model.skeleton.P
+        return j if (P == j).any() or P[j] < 0 else int(P[j])
+
+    def _material(self, model: Model):
+        mode = self.display.value
+        if mode == "normals":
+            # three's MeshNormalMaterial cannot skin in pythreejs: normals as vertex colours instead
+            return p3.MeshBasicMaterial(color="#ffffff", vertexColors="VertexColors", skinning=True)
+        if mode == "wireframe":
+            return p3.MeshBasicMaterial(color="#303030", wireframe=True, skinning=True)
+        if mode == "weights":
+            return p3.MeshLambertMaterial(color="#ffffff", vertexColors="VertexColors", skinning=True)
+        return surface_material(model, toon=self.viewport.toon_for(model), skinning=True)
+
+    def restyle(self) -> None:
+        """Apply the display mode to every rigged mesh."""
+        for rig in self._rigs.values():
+            if self.display.value == "weights":
+                col = self.weight_column(rig.model)
+                w = np.zeros(rig.model.n_vertices) if col is None else np.asarray(rig.model.W)[:, col]
+                rig.mesh.geometry.attributes["color"].array = weight_colors(w)
+            elif self.display.value == "normals":
+                rig.mesh.geometry.attributes["color"].array = normal_colors(rig.model.posed_vertices(),
+                                                                            rig.model.F)
+            rig.mesh.material = self._material(rig.model)
+
+    # -- undo ----------------------------------------------------------------------------
+    def _target(self):
+        m = self.viewport.scene.selected
+        if m is not None and id(m) in self._rigs:
+            return m
+        return next(iter(self._rigs.values())).model if self._rigs else None
+
+    def undo(self) -> bool:
+        """Undo the last pose change of the selected rigged model."""
+        return self.bar.undo()
+
+    def redo(self) -> bool:
+        return self.bar.redo()
+
+    def rest_pose(self) -> None:
+        """Back to the rest pose (undoable)."""
+        self.bar.rest_pose()
+
+    def _show_buttons(self) -> None:
+        self.bar.refresh(shown=bool(self._rigs))
+
+    def _say(self, text: str, kind: str = "info") -> None:
+        self.bar.say(text, kind)

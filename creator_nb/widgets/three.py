@@ -1,0 +1,157 @@
+"""The three.js pieces every 3-D view builds the same way (pythreejs, three r97).
+
+* geometry: :func:`model_geometry` (position, normal, index, uv), :func:`skinned_geometry`
+  (also color, skinIndex, skinWeight), :func:`set_surface` (new vertices in place: a new
+  geometry costs 2-3x more in the browser), :func:`line_geometry` (a polyline);
+* materials: :func:`surface_material` (a model's texture or plain colour, Lambert or
+  toon, optionally skinned), :func:`handle_material` (drawn through the model, last),
+  :func:`hover_color`;
+* textures: :func:`image_texture` (an RGBA image, top row first), :func:`model_texture`;
+* shapes: :func:`rod` (a tapered cylinder between two points);
+* pickers: :data:`SENTINEL` and :func:`same_point`.
+
+Normals come from numpy (:func:`creator_nb.pipelines.view.surface_arrays`) and are sent
+with the positions: three's ``computeVertexNormals`` is lost when it runs before a page
+connects. Arrays go as float32 (uint32 indices), binary buffers.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pythreejs as p3
+from scipy.spatial.transform import Rotation
+
+from creator_nb.pictures.view_setup import PLAIN_COLOR, TOON_SHININESS
+from creator_nb.pipelines.view import skin_arrays, surface_arrays
+
+__all__ = ["HANDLE_RENDER_ORDER", "SENTINEL", "handle_material", "has_uv", "hover_color", "image_texture",
+           "line_geometry", "model_geometry", "model_texture", "rod", "same_point", "set_surface",
+           "skinned_geometry", "surface_material"]
+
+#: A picker point no real pick produces: written into a picker before the next
+#: event so that an event at the very same point still counts as a change.
+SENTINEL = (1e30, 1e30, 1e30)
+
+#: Draw handles after everything else and through the model.
+HANDLE_RENDER_ORDER = 1000
+
+
+def same_point(a, b) -> bool:
+    """Whether two points (3,) (either may be None) are the same (``np.allclose``)."""
+    return a is not None and b is not None and np.allclose(np.asarray(a, float), np.asarray(b, float))
+
+
+# -- geometry -------------------------------------------------------------------------------
+def _attribute(array, dtype=np.float32) -> p3.BufferAttribute:
+    return p3.BufferAttribute(np.ascontiguousarray(array, dtype=dtype), normalized=False)
+
+
+def has_uv(model) -> bool:
+    """Whether ``model`` has one uv per vertex."""
+    return model.UV is not None and len(model.UV) == len(model.V)
+
+
+def model_geometry(model) -> p3.BufferGeometry:
+    """A BufferGeometry with position, normal, index and (when the model has them) uv of ``model``."""
+    position, normal = surface_arrays(model.V, model.F)
+    attributes = {"position": _attribute(position), "normal": _attribute(normal)}
+    if has_uv(model):
+        attributes["uv"] = _attribute(model.UV)
+    return p3.BufferGeometry(index=_attribute(np.asarray(model.F).ravel(), np.uint32), attributes=attributes)
+
+
+def skinned_geometry(model) -> p3.BufferGeometry:
+    """BufferGeometry of a rigged model: position, normal, uv, color (white), skinIndex, skinWeight.
+
+    Every attribute a SkinnedMesh may need is there when it is created (three r97 does not
+    add them later); a model without uv gets zeros.
+    """
+    position, normal = surface_arrays(model.V, model.F)
+    index, weight = skin_arrays(model.W)
+    n = len(position)
+    UV = model.UV if model.UV is not None else np.zeros((n, 2))
+    return p3.BufferGeometry(
+        index=_attribute(np.asarray(model.F).ravel(), np.uint32),
+        attributes={"position": _attribute(position), "normal": _attribute(normal), "uv": _attribute(UV),
+                    "color": _attribute(np.ones((n, 3))), "skinIndex": _attribute(index),
+                    "skinWeight": _attribute(weight)})
+
+
+def set_surface(geometry: p3.BufferGeometry, V, F) -> None:
+    """Replace ``geometry``'s position and normal arrays in place with vertices ``V`` (n, 3) of triangles ``F``."""
+    position, normal = surface_arrays(V, F)
+    geometry.attributes["position"].array = position
+    geometry.attributes["normal"].array = normal
+
+
+def line_geometry(P, **attributes) -> p3.BufferGeometry:
+    """A BufferGeometry of points ``P`` (k, 3) for a Line / LineLoop / LineSegments (extra float32 attributes too)."""
+    return p3.BufferGeometry(attributes={"position": _attribute(P),
+                                         **{k: _attribute(v) for k, v in attributes.items()}})
+
+
+# -- textures and materials -----------------------------------------------------------------
+def image_texture(image) -> p3.DataTexture:
+    """A DataTexture of an RGBA ``image`` (h, w, 4) uint8 whose row 0 is the top.
+
+    DataTexture puts data row 0 at v = 0 (the bottom), so the rows are flipped.
+    """
+    img = np.ascontiguousarray(np.flipud(np.asarray(image)), dtype=np.uint8)
+    return p3.DataTexture(data=img, format="RGBAFormat", type="UnsignedByteType",
+                          magFilter="LinearFilter", minFilter="LinearFilter")
+
+
+def model_texture(model) -> p3.DataTexture | None:
+    """The model's texture for three.js; None for a model that cannot show one (no image or no uv)."""
+    if model.texture is None or np.asarray(model.texture).size == 0 or not has_uv(model):
+        return None
+    return image_texture(model.texture)
+
+
+def surface_material(model, *, toon: bool = False, skinning: bool = False):
+    """The material a model is shown with: its texture (white multiplies it) or the plain colour.
+
+    Parameters
+    ----------
+    model : creator_nb.model.scene.Model
+    toon : bool
+        Tone-based shading (MagicToon's regions) instead of smooth Lambert shading.
+    skinning : bool
+        For a SkinnedMesh (three r97 cannot switch a material to skinning later).
+    """
+    tex = model_texture(model)
+    look = {"map": tex, "color": "#ffffff"} if tex is not None else {"color": PLAIN_COLOR}
+    if skinning:
+        look["skinning"] = True
+    if toon:
+        # pythreejs syncs `defines` over three's own, which drops TOON: the material would be plain Phong
+        return p3.MeshToonMaterial(shininess=TOON_SHININESS, defines={"TOON": ""}, **look)
+    return p3.MeshLambertMaterial(**look)
+
+
+def handle_material(color="#ff7a00", opacity=0.95, basic_type=p3.MeshBasicMaterial, **kw):
+    """A material for handles that are always visible (no depth test, drawn last)."""
+    return basic_type(color=color, depthTest=False, depthWrite=False, transparent=True,
+                      opacity=opacity, **kw)
+
+
+def hover_color(color: str, amount: float = 0.55) -> str:
+    """``color`` (``'#rrggbb'``) mixed ``amount`` of the way to white: a handle under the pointer."""
+    c = np.array([int(color[i:i + 2], 16) for i in (1, 3, 5)], dtype=np.float64)
+    c = np.round(c + amount * (255.0 - c)).astype(int)
+    return "#" + "".join(f"{v:02x}" for v in c)
+
+
+# -- shapes ------------------------------------------------------------------------------------
+def rod(a, b, radius_top: float, radius_bottom: float, material, *, radial_segments: int = 6,
+        **kwargs) -> p3.Mesh:
+    """A cylinder from point ``a`` (3,) (its bottom) to ``b`` (3,) (its top), drawn as a handle."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    d = b - a
+    length = float(np.linalg.norm(d)) or 1e-6
+    turn = Rotation.align_vectors([d / length], [[0.0, 1.0, 0.0]])[0]
+    mesh = p3.Mesh(p3.CylinderBufferGeometry(radiusTop=radius_top, radiusBottom=radius_bottom, height=length,
+                                             radialSegments=radial_segments),
+                   material, position=tuple(float(v) for v in (a + b) / 2),
+                   quaternion=tuple(float(v) for v in turn.as_quat()), **kwargs)
+    mesh.renderOrder = HANDLE_RENDER_ORDER
+    return mesh
