@@ -5,7 +5,7 @@ Two ways to a skeleton, as the papers have them:
 * **human template** (MagicToon, Sec. 4.4): place nine joints (head, neck,
   pelvis, shoulders, hands, feet) by clicking the model in the viewport
   (edit mode) or the photo in the From-photo tab; the other nine joints are
-  inferred (:func:`creator_nb.human_skeleton`);
+  inferred (:func:`creator_nb.human_skeleton`; :mod:`creator_nb.widgets.rig.template`);
 * **auto-rig** (CREATOR, Deformation 1): simplify the model into a number of
   spheres (sphere meshes), link spheres into chains in the viewport
   (:class:`~creator_nb.widgets.rig.sphere_linker.SphereLinker`).
@@ -33,26 +33,15 @@ import time
 import warnings
 
 import ipywidgets as W
-import numpy as np
-import pythreejs as p3
 
 from creator_nb.errors import CreatorError, RigError, RigWarning
 from creator_nb.model.rig_draft import RigDraft
-from creator_nb.pipelines.rig.draft import mid_depth
-from creator_nb.pipelines.rig.rigging import (
-    PLACED_JOINTS,
-    auto_spheres,
-    chains_to_skeleton,
-    human_skeleton,
-    rig_model,
-    skeleton_to_world,
-)
+from creator_nb.pipelines.rig.rigging import auto_spheres, chains_to_skeleton, rig_model
 from creator_nb.widgets.rig.sphere_linker import SphereLinker
-from creator_nb.widgets.three import HANDLE_RENDER_ORDER, SENTINEL, handle_material
+from creator_nb.widgets.rig.template import TemplatePlacer
 
 __all__ = ["RigPanel"]
 
-_PLACED = "#d6006f"
 #: The draft's traits the panel shows.
 _DRAFT_SHOWN = ["placed", "placed_on", "rigged"]
 
@@ -87,17 +76,6 @@ class RigPanel(W.VBox):
         self.method = W.ToggleButtons(options=[("human template (MagicToon)", "template"),
                                                ("auto-rig with spheres (CREATOR)", "spheres")],
                                       value="template", style={"button_width": "250px"})
-        # template
-        self.prompt = W.HTML()
-        self.placing = W.ToggleButton(value=False, description="place joints", icon="map-marker",
-                                      tooltip="While on, clicks on the model (edit mode) or the photo place joints",
-                                      layout=W.Layout(width="130px"))
-        self.placing.observe(self._on_placing, "value")
-        self.undo_joint = W.Button(description="undo joint", icon="undo", layout=W.Layout(width="110px"))
-        self.clear_joints = W.Button(description="clear joints", icon="times", layout=W.Layout(width="120px"))
-        self.undo_joint.on_click(lambda _: self.unplace())
-        self.clear_joints.on_click(lambda _: self.clear_placed())
-        self.template_box = W.VBox([self.prompt, W.HBox([self.placing, self.undo_joint, self.clear_joints])])
         # spheres
         self.n_spheres = W.IntSlider(value=12, min=3, max=60, description="spheres",
                                      layout=W.Layout(width="300px"))
@@ -112,16 +90,12 @@ class RigPanel(W.VBox):
         self.rig_button.add_class("creator-rig")
         self.rig_button.on_click(lambda _: self.rig())
         self.method.observe(self._on_method, "value")
-        # markers of placed joints, and a picker that places them on the model
-        self.markers = p3.Group()
-        viewport.three.children = tuple(viewport.three.children) + (self.markers,)
-        self.place_picker = p3.Picker(controlling=viewport.root, event="click", all=False)
-        self.place_picker.point = SENTINEL
-        self.place_picker.observe(self._on_place_pick, "point")
-        viewport.renderer.controls = list(viewport.renderer.controls) + [self.place_picker]
-        if photo is not None:
-            photo.canvas.on_mouse_down(self.on_photo_click)
-        viewport.rig.on_message = self._say   # "the root is fixed" and the like reach the status line
+        # template: the nine joints placed by clicking
+        self.template = TemplatePlacer(self)
+        t = self.template
+        self.prompt, self.placing, self.markers, self.place_picker = t.prompt, t.placing, t.markers, t.place_picker
+        self.template_box = t
+        viewport.rig.on_message = self.say   # "the root is fixed" and the like reach the status line
         super().__init__([self.method, self.template_box, self.spheres_box,
                           W.HBox([self.rig_button]), viewport.rig.bar])
         self.add_class("creator-rig-panel")
@@ -129,12 +103,14 @@ class RigPanel(W.VBox):
         self._bind()
 
     # -- messages -------------------------------------------------------------------------
-    def _say(self, text, kind="info"):
+    def say(self, text, kind="info") -> None:
+        """Tell the user (the app's status line); ``kind`` in ``info ok warn error``."""
         self.last_message, self.last_kind = text, kind
         self._say_fn(text, kind)
 
-    def _error(self, exc: CreatorError):
-        self._say("⚠ " + html.escape(exc.user_message()), "error")
+    def error(self, exc: CreatorError) -> None:
+        """Show a CreatorError's message as an error."""
+        self.say("⚠ " + html.escape(exc.user_message()), "error")
 
     @property
     def model(self):
@@ -144,7 +120,8 @@ class RigPanel(W.VBox):
             m = self.scene.models[0]
         return m
 
-    def _need_model(self):
+    def need_model(self):
+        """The model to rig (RigError saying what to do when there is none)."""
         m = self.model
         if m is None:
             raise RigError("There is no model to rig yet." if not self.scene.models else
@@ -157,7 +134,7 @@ class RigPanel(W.VBox):
         spheres = self.method.value == "spheres"
         self.template_box.layout.display = "none" if spheres else None
         self.spheres_box.layout.display = None if spheres else "none"
-        self._prompt()
+        self.template.show_prompt()
 
     # -- the model's draft ------------------------------------------------------------------
     @property
@@ -166,9 +143,9 @@ class RigPanel(W.VBox):
         m = self.model
         return None if m is None else m.rig_draft
 
-    def _draft(self) -> RigDraft:
+    def ensure_draft(self) -> RigDraft:
         """The model's draft, made on first use (RigError when there is no model)."""
-        m = self._need_model()
+        m = self.need_model()
         if m.rig_draft is None:
             m.rig_draft = RigDraft()   # the observer binds it
         return m.rig_draft
@@ -198,7 +175,7 @@ class RigPanel(W.VBox):
         self.linker.bind(d, rigged=m is not None and m.is_rigged)
         if self.method.value == "template" and d is not None and d.spheres is not None and not d.placed:
             self.method.value = "spheres"     # the model was being auto-rigged: show its spheres
-        self._refresh()
+        self.refresh()
 
     def _on_model_draft(self, change):
         if change["old"] is not None:
@@ -206,198 +183,80 @@ class RigPanel(W.VBox):
         if change["new"] is not None:
             change["new"].observe(self._on_draft_change, _DRAFT_SHOWN)
         self.linker.bind(change["new"], rigged=self.model is not None and self.model.is_rigged)
-        self._refresh()
+        self.refresh()
 
     def _on_draft_change(self, change=None):
-        self._refresh()
+        self.refresh()
 
-    def _refresh(self):
-        self._show_markers()
-        self._prompt()
+    def refresh(self) -> None:
+        """Show the draft: markers and prompt."""
+        self.template.show_markers()
+        self.template.show_prompt()
 
-    # -- the human template ---------------------------------------------------------------
+    # -- the human template (widgets/rig/template.py) -----------------------------------------
     @property
     def placed(self) -> dict:
         """The template joints placed so far (a copy): name -> (x, y, z) model point or (x, y) photo pixel."""
-        d = self.draft
-        return {} if d is None else dict(d.placed)
+        return self.template.placed
 
     @property
     def placed_on(self):
         """Where the placed joints are: ``"model"``, ``"photo"``, or None when none is."""
-        d = self.draft
-        return (d.placed_on or None) if d is not None else None
+        return self.template.placed_on
 
     @property
     def next_joint(self):
         """The next template joint to place (None when all nine are)."""
-        placed = self.placed
-        return next((n for n in PLACED_JOINTS if n not in placed), None)
-
-    def _prompt(self):
-        if self.method.value != "template":
-            return
-        n = self.next_joint
-        m = self.model
-        placed = self.placed
-        if n is None and m is not None and m.is_rigged and self.draft is not None and self.draft.rigged:
-            self.prompt.value = ("Rigged from these nine joints: drag the joints in the 3-D view (<b>edit</b> mode). "
-                                 "<b>clear joints</b> to place them anew.")
-        elif n is None:
-            self.prompt.value = "All nine joints are placed: press <b>Rig</b>."
-        elif not self.placing.value:
-            self.prompt.value = (f"{len(placed)} of 9 joints placed. Press <b>place joints</b> to place "
-                                 f"the {n.replace('_', ' ')}" + (" and the rest." if len(placed) < 8 else "."))
-        else:
-            has_photo = self.photo is not None and getattr(self.photo, "result", None) is not None
-            where = "the model (in <b>edit</b> mode)" + (" or the photo" if has_photo else "")
-            self.prompt.value = (f"Joint {len(placed) + 1} of 9: click {where} where the "
-                                 f"<b>{n.replace('_', ' ')}</b> is (the character's own left and right).")
-
-    def _on_placing(self, change):
-        if change["new"]:
-            self.viewport.mode.value = "edit"   # clicks place joints instead of turning the view
-        self._prompt()
+        return self.template.next_joint
 
     def start_placing(self) -> None:
         """Turn placing on if template joints are missing (the app does this when the Rig tab opens)."""
-        if self.method.value == "template" and self.next_joint is not None and self.model is not None \
-                and not self.model.is_rigged:
-            self.placing.value = True
+        self.template.start_placing()
 
     def place(self, name, point, on="model") -> None:
         """Place template joint ``name`` at ``point`` ((x, y, z) model point or (x, y) photo pixel)."""
-        if name not in PLACED_JOINTS:
-            raise RigError(f"{name!r} is not one of the nine template joints.",
-                           f"Place {', '.join(PLACED_JOINTS)}.")
-        placed, placed_on = self.placed, self.placed_on
-        if placed and placed_on != on:
-            raise RigError(f"The joints so far are on the {placed_on}; this one is on the {on}.",
-                           f"Place all nine on the {placed_on}, or clear the joints.")
-        placed.pop(name, None)   # placed again: it becomes the last one (what undo takes back)
-        placed[name] = tuple(float(v) for v in point)
-        self._draft().set_placed(placed, on)
-        if self.next_joint is None:
-            self.placing.value = False
-        self._refresh()
-        # the status line follows (an earlier "not placed yet" must not stay there)
-        nxt = self.next_joint
-        self._say(f"Placed the {name.replace('_', ' ')} ({len(placed)} of 9)"
-                  + (f"; next: the {nxt.replace('_', ' ')}." if nxt else ": press <b>Rig</b>."), "info")
+        self.template.place(name, point, on)
 
     def unplace(self) -> None:
         """Take back the last placed joint."""
-        d = self.draft
-        if d is not None and d.placed:
-            placed = dict(d.placed)
-            placed.pop(list(placed)[-1])
-            d.set_placed(placed, d.placed_on)
-        self._refresh()
+        self.template.unplace()
 
     def clear_placed(self) -> None:
-        d = self.draft
-        if d is not None:
-            d.set_placed({}, "")
-        self._refresh()
+        self.template.clear_placed()
 
     def on_model_click(self, point) -> None:
-        """A click on the model's surface at ``point``: place the next joint half-way through the model."""
-        if self.method.value != "template" or self.next_joint is None or not self.placing.value:
-            return
-        m = self.model
-        if m is None:
-            return
-        p = np.asarray(point, float)
-        z = mid_depth(m.V, p[:2])
-        if z is not None:
-            p = np.array([p[0], p[1], z])
-        try:
-            self.place(self.next_joint, p, on="model")
-        except CreatorError as exc:
-            self._error(exc)
-
-    def _on_place_pick(self, change):
-        pt = tuple(self.place_picker.point)
-        if pt == SENTINEL:
-            return
-        if getattr(self.viewport, "mode", None) is not None and self.viewport.mode.value != "edit":
-            return   # in orbit mode a click turns the view
-        if self.place_picker.object is None:   # the browser's picker hit nothing
-            self.on_missed_click()
-            self.place_picker.point = SENTINEL  # so the next miss is a change too
-            return
-        self.on_model_click(pt)
+        """A click on the model's surface at ``point`` (3,): place the next joint half-way through the model."""
+        self.template.on_model_click(point)
 
     def on_missed_click(self) -> None:
         """A click in the 3-D view that missed the model while joints are being placed: say so."""
-        if self.method.value != "template" or self.next_joint is None or not self.placing.value \
-                or self.model is None:
-            return
-        has_photo = self.photo is not None and getattr(self.photo, "result", None) is not None
-        n = self.next_joint.replace("_", " ")
-        self._say(f"That click missed the model: click on the model itself where the {n} is"
-                  + (", or on the photo in the <b>From photo</b> tab." if has_photo else "."), "warn")
+        self.template.on_missed_click()
 
     def on_photo_click(self, x, y) -> None:
         """A press on the photo canvas at canvas pixel ``(x, y)``: place the next joint there."""
-        if self.method.value != "template" or self.next_joint is None or self.photo is None \
-                or not self.placing.value:
-            return
-        if self.photo.result is None:
-            return
-        s = self.photo.view_scale()
-        try:
-            self.place(self.next_joint, (x / s, y / s), on="photo")
-        except CreatorError as exc:
-            self._error(exc)
-
-    def _show_markers(self):
-        d = self.draft
-        if self.placed_on != "model" or (d.rigged and self.model.is_rigged):
-            self.markers.children = ()   # none, on the photo, or the rig's joints show them now
-            return
-        m = self.model
-        size = float(np.ptp(np.asarray(m.V), axis=0).max()) if m is not None else 1.0
-        geo = p3.SphereBufferGeometry(radius=0.02 * size, widthSegments=10, heightSegments=6)
-        marks = []
-        for name, p in self.placed.items():
-            mk = p3.Mesh(geo, handle_material(_PLACED), position=p, name=f"placed:{name}")
-            mk.renderOrder = HANDLE_RENDER_ORDER
-            marks.append(mk)
-        self.markers.children = tuple(marks)
+        self.template.on_photo_click(x, y)
 
     def template_skeleton(self):
         """The 18-joint skeleton from the placed joints, in the model's world frame."""
-        m = self._need_model()
-        if self.placed_on == "photo":
-            # photo pixels are the drawing's working pixels: its region masks and frame use them
-            result = self.photo.result if self.photo is not None else None
-            if result is None:
-                raise RigError("The photo's regions are gone (a new photo or sketch?).",
-                               "Clear the joints and place them again.")
-            mask = np.any(np.stack([np.asarray(k, bool) for k in result.masks]), axis=0) \
-                if result.masks else None
-            sk = human_skeleton(self.placed, mask=mask)
-            return skeleton_to_world(sk, result.frame)
-        return human_skeleton(self.placed, model=m)
+        return self.template.skeleton()
 
     # -- CREATOR's spheres -------------------------------------------------------------
     def make_spheres(self):
         """Simplify the model into ``n_spheres`` spheres and show them for linking."""
         try:
-            m = self._need_model()
+            m = self.need_model()
             self._progress(0.05, "spheres")
             t0 = time.perf_counter()
             sm = auto_spheres(m, self.n_spheres.value, progress=lambda f: self._progress(f, "spheres"))
         except CreatorError as exc:
-            self._error(exc)
+            self.error(exc)
             return None
         finally:
             self._progress(None, "")
-        self._draft()
+        self.ensure_draft()
         self.linker.set_spheres(sm)
         self.viewport.mode.value = "edit"
-        self._say(f"{len(sm)} spheres in {1000 * (time.perf_counter() - t0):.0f} ms. Drag across them "
+        self.say(f"{len(sm)} spheres in {1000 * (time.perf_counter() - t0):.0f} ms. Drag across them "
                   "(or click them in order) to link chains, then press <b>Rig</b>.", "ok")
         return sm
 
@@ -418,29 +277,29 @@ class RigPanel(W.VBox):
         t0 = time.perf_counter()
         self.warnings = []
         try:
-            m = self._need_model()
+            m = self.need_model()
             with warnings.catch_warnings(record=True) as caught:   # joints outside the model, named
                 warnings.simplefilter("always", RigWarning)
                 sk = self.skeleton()
             notes = [str(w.message) for w in caught if issubclass(w.category, RigWarning)]
             self._progress(0.2, "weights")
-            self._say("Computing the weights (bone heat)…")
+            self.say("Computing the weights (bone heat)…")
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RigWarning)   # rig_model returns them
                 self.warnings = notes + list(rig_model(m, sk) or [])
         except CreatorError as exc:
-            self._error(exc)
+            self.error(exc)
             return False
         finally:
             self._progress(None, "")
         if self.method.value == "spheres":
             self.linker.set_spheres(None, rigged=True)
         else:
-            self._draft().rigged = True
-        self._refresh()
+            self.ensure_draft().rigged = True
+        self.refresh()
         self.viewport.mode.value = "edit"
         note = (" Note: " + html.escape(" ".join(self.warnings))) if self.warnings else ""
-        self._say(f"Rigged {html.escape(m.name)}: {sk.k} joints, weights in "
+        self.say(f"Rigged {html.escape(m.name)}: {sk.k} joints, weights in "
                   f"{1000 * (time.perf_counter() - t0):.0f} ms. Drag the joints in the 3-D view "
                   f"(edit mode); <b>orbit</b> turns the view.{note}", "warn" if self.warnings else "ok")
         return True

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import ipywidgets as W
 import numpy as np
 import pythreejs as p3
 
