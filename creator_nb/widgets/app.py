@@ -3,9 +3,7 @@ from __future__ import annotations
 
 import html
 import logging
-import os
 import re
-import tempfile
 import time
 
 import ipywidgets as W
@@ -14,6 +12,7 @@ from creator_nb.errors import CreatorError
 from creator_nb.pipelines.sketch.examples import EXAMPLES, example_strokes
 from creator_nb.pipelines.sketch.modeling import from_strokes
 from creator_nb.model.scene import Scene
+from creator_nb.widgets.files import SceneFiles
 from creator_nb.widgets.sketch.canvas import SketchCanvas
 from creator_nb.widgets.view.viewport import Viewport
 
@@ -66,18 +65,9 @@ class CreatorApp(W.VBox):
                                         layout=W.Layout(width="160px", visibility="hidden"))
         self.status_line = W.HTML()
         self.status_line.add_class("creator-status")
-        self.file_name = W.Text(value="my_sketch.creator.zip", layout=W.Layout(width="200px"),
-                                tooltip="File name to save the scene (drawing and models) to")
-        self.save_button = W.Button(description="Save", icon="save", layout=W.Layout(width="80px"))
-        self.open_upload = W.FileUpload(accept=".zip", multiple=False, description="Open",
-                                        layout=W.Layout(width="90px"))
-        self.export_button = W.Button(description="Export GLB", icon="download", layout=W.Layout(width="120px"),
-                                      tooltip="Write the models (with rig and animations) as a .glb file "
-                                              "for Blender, three.js or a phone's AR viewer")
-        self.export_button.add_class("creator-export")
-        self.export_button.on_click(lambda _: self.export_glb())
-        self.save_button.on_click(lambda _: self.save_scene())
-        self.open_upload.observe(self._on_open, "value")
+        self.files = SceneFiles(self.scene, self._set_status, on_opened=self._on_opened)
+        self.file_name, self.save_button = self.files.file_name, self.files.save_button
+        self.open_upload, self.export_button = self.files.open_upload, self.files.export_button
         self.make_button.on_click(lambda _: self.make_3d())
         self.example.observe(self._on_example, "value")
         self._set_status("Draw a closed outline (or pick an example), then press <b>Make 3D</b>.")
@@ -90,8 +80,7 @@ class CreatorApp(W.VBox):
         self._add_ar_tab()
         controls = W.HBox([self.make_button, self.undo_make_button,
                            self.detail, self.inflation, self.thickness, self.holes,
-                           self.example, self.file_name, self.save_button, self.open_upload,
-                           self.export_button],
+                           self.example, *self.files.widgets],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
         from creator_nb.widgets.animate.panel import AnimatePanel
         from creator_nb.widgets.timeline import Timeline
@@ -251,103 +240,22 @@ class CreatorApp(W.VBox):
                              "Press <b>Make 3D</b>.")
             self.example.value = "(example)"
 
-    # -- files ----------------------------------------------------------------
-    _FAILED = object()
-
-    def _file_step(self, step, what: str, path, keep: str):
-        """Run ``step()``; a CreatorError goes to the status line, anything else is logged as a bug.
-
-        Returns what ``step`` returns, or ``_FAILED`` (the status line then says why).
-        """
-        try:
-            return step()
-        except CreatorError as exc:
-            self._set_status("⚠ " + html.escape(exc.user_message()), "error")
-        except Exception as exc:  # a bug: log it, keep the UI friendly
-            log.exception("%s %r failed unexpectedly", what.capitalize(), str(path))
-            self._set_status(f"⚠ Something went wrong while {what} ({html.escape(type(exc).__name__)}). "
-                             f"{keep}", "error")
-        return self._FAILED
-
+    # -- files (widgets/files.py) -----------------------------------------------
     def save_scene(self, path=None) -> bool:
         """Save the scene (drawing and models) to ``path`` (default: the file name box)."""
-        path = path or self.file_name.value.strip() or "my_sketch.creator.zip"
-        written = self._file_step(lambda: self.scene.save(path), "saving", path,
-                                  "Your work is still here; try another file name.")
-        if written is self._FAILED:
-            return False
-        self._set_status(f"Saved the scene to {html.escape(str(written))}.", "ok")
-        return True
-
-    #: Exports up to this size also get a download link in the status line (Voila: the file is on the server).
-    DOWNLOAD_LINK_BYTES = 20 << 20
+        return self.files.save_scene(path)
 
     def export_glb(self, path=None) -> bool:
-        """Write the scene's models, rigs and clips as binary glTF to ``path``.
-
-        The default path is the file name box's, ending in ``.glb``. The status
-        line says where it went, names the models whose hand-made pose the file
-        shows, and offers the file for download.
-        """
-        import base64
-        from pathlib import Path
-        from creator_nb.io.gltf import export_glb, still_posed_models
-
-        if path is None:
-            name = self.file_name.value.strip() or "my_sketch.creator.zip"
-            for ext in (".creator.zip", ".zip"):
-                if name.endswith(ext):
-                    name = name[: -len(ext)]
-                    break
-            path = name + ".glb"
-        written = self._file_step(lambda: Path(export_glb(self.scene, path)), "exporting", path,
-                                  "Your work is still here.")
-        if written is self._FAILED:
-            return False
-        size = written.stat().st_size
-        link = ""
-        if size <= self.DOWNLOAD_LINK_BYTES:
-            data = base64.b64encode(written.read_bytes()).decode("ascii")
-            link = (f" <a download='{html.escape(written.name)}' href='data:model/gltf-binary;base64,{data}'"
-                    " class='creator-download'>Download it</a>.")
-        posed = still_posed_models(self.scene)
-        pose = "" if not posed else (
-            f" The pose of {html.escape(posed[0])} is included (no clip moves its bones)." if len(posed) == 1
-            else f" The poses of {html.escape(', '.join(posed))} are included (no clip moves their bones).")
-        self._set_status(f"Exported {html.escape(str(written))} ({size / 1e6:.1f} MB).{pose}{link}", "ok")
-        return True
+        """Write the scene's models, rigs and clips as binary glTF to ``path`` (default: from the file name)."""
+        return self.files.export_glb(path)
 
     def open_scene(self, path, name=None) -> bool:
-        """Open a scene file into this app (undo brings the previous drawing back).
+        """Open a scene file into this app (undo brings the previous drawing back)."""
+        return self.files.open_scene(path, name)
 
-        ``name`` is what the status line calls the file (an upload's own name).
-        """
-        from creator_nb.model.scene import Scene
-        loaded = self._file_step(lambda: Scene.load(path), "opening the file", path, "Your drawing is kept.")
-        if loaded is self._FAILED:
-            return False
-        self.scene.replace_with(loaded)
+    def _on_opened(self) -> None:
         self._remakes = []   # Make 3D is undone within one scene, not across a file
         self._show_undo_make()
-        self._set_status(f"Opened {html.escape(str(name or path))}: {len(loaded.strokes)} strokes, "
-                         f"{len(loaded.models)} model(s). Undo brings your previous drawing back.", "ok")
-        return True
-
-    def _on_open(self, change) -> None:
-        files = change["new"]
-        if not files:
-            return
-        item = files[0]
-        data = bytes(item["content"]) if isinstance(item, dict) else bytes(item.content)
-        name = item.get("name") if isinstance(item, dict) else getattr(item, "name", None)
-        fd, tmp = tempfile.mkstemp(suffix=".creator.zip")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(data)
-            self.open_scene(tmp, name=name)
-        finally:
-            os.unlink(tmp)
-            self.open_upload.value = ()  # so choosing the same file again opens it again
 
     # -- the action ------------------------------------------------------------
     def make_3d(self) -> bool:
