@@ -136,7 +136,7 @@ class SceneFiles:
         if self.on_opened is not None:
             self.on_opened()
         self.say(f"Opened {html.escape(str(name or path))}: {len(loaded.strokes)} strokes, "
-                         f"{len(loaded.models)} model(s). Undo brings your previous drawing back.", "ok")
+                 f"{len(loaded.models)} model(s). Undo brings your previous drawing back.", "ok")
         return True
 
     def _on_upload(self, change) -> None:
