@@ -63,6 +63,7 @@ class _Rig:
     observers: list = field(default_factory=list)
     start: Pose | None = None     # the pose a drag started from
     pose_obj: Pose | None = None  # the Pose instance whose traits are observed
+    pose_fn: object = None        # its observer
 
 
 class RigView:
@@ -215,12 +216,12 @@ class RigView:
             return
         rig.observers = [o for o in rig.observers if o[0] is not rig.pose_obj]
         if rig.pose_obj is not None:
-            rig.pose_obj.unobserve(rig._pose_fn, ["rotations", "root_translation"])
+            rig.pose_obj.unobserve(rig.pose_fn, ["rotations", "root_translation"])
         rig.pose_obj = pose
         if pose is not None:
-            rig._pose_fn = lambda change, m=rig.model: self.sync(m)
-            pose.observe(rig._pose_fn, ["rotations", "root_translation"])
-            rig.observers.append((pose, rig._pose_fn, ["rotations", "root_translation"]))
+            rig.pose_fn = lambda change, m=rig.model: self.sync(m)
+            pose.observe(rig.pose_fn, ["rotations", "root_translation"])
+            rig.observers.append((pose, rig.pose_fn, ["rotations", "root_translation"]))
 
     def _on_view_count(self, change):
         new = change["new"] or 0
