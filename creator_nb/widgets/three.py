@@ -90,14 +90,15 @@ def line_geometry(P, **attributes) -> p3.BufferGeometry:
 
 
 # -- textures and materials -----------------------------------------------------------------
-def image_texture(image) -> p3.DataTexture:
+def image_texture(image, **kwargs) -> p3.DataTexture:
     """A DataTexture of an RGBA ``image`` (h, w, 4) uint8 whose row 0 is the top.
 
-    DataTexture puts data row 0 at v = 0 (the bottom), so the rows are flipped.
+    DataTexture puts data row 0 at v = 0 (the bottom), so the rows are flipped. ``kwargs``
+    go to the DataTexture (e.g. ``generateMipmaps=False``).
     """
     img = np.ascontiguousarray(np.flipud(np.asarray(image)), dtype=np.uint8)
     return p3.DataTexture(data=img, format="RGBAFormat", type="UnsignedByteType",
-                          magFilter="LinearFilter", minFilter="LinearFilter")
+                          magFilter="LinearFilter", minFilter="LinearFilter", **kwargs)
 
 
 def model_texture(model) -> p3.DataTexture | None:
