@@ -1,0 +1,94 @@
+"""The shared three.js pieces (creator_nb.widgets.three)."""
+import numpy as np
+import pythreejs as p3
+from scipy.spatial.transform import Rotation
+
+from creator_nb.model.scene import Model
+from creator_nb.pictures.view_setup import PLAIN_COLOR
+from creator_nb.pipelines.view import surface_arrays
+from creator_nb.widgets.three import (
+    hover_color,
+    image_texture,
+    line_geometry,
+    model_geometry,
+    model_texture,
+    rod,
+    same_point,
+    set_surface,
+    skinned_geometry,
+    surface_material,
+)
+
+V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
+F = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+IMG = np.zeros((2, 3, 4), np.uint8)
+IMG[0] = 255       # the top row white
+
+
+def _model(uv=True, texture=True, weights=False):
+    m = Model(V=V, F=F)
+    if uv:
+        m.UV = V[:, :2].copy()
+    if texture:
+        m.texture = IMG
+    if weights:
+        m.W = np.tile([0.25, 0.75], (len(V), 1))
+    return m
+
+
+def test_model_geometry_has_uv_only_with_one_per_vertex():
+    geo = model_geometry(_model())
+    assert set(geo.attributes) == {"position", "normal", "uv"}
+    np.testing.assert_array_equal(geo.index.array, F.ravel())
+    assert geo.index.array.dtype == np.uint32 and geo.attributes["position"].array.dtype == np.float32
+    np.testing.assert_allclose(geo.attributes["normal"].array, surface_arrays(V, F)[1])
+    assert "uv" not in model_geometry(_model(uv=False)).attributes
+
+
+def test_set_surface_replaces_positions_and_normals_in_place():
+    geo = model_geometry(_model())
+    position = geo.attributes["position"]
+    turned = Rotation.from_euler("z", 90, degrees=True).apply(V)
+    set_surface(geo, turned, F)
+    assert geo.attributes["position"] is position
+    np.testing.assert_allclose(position.array, turned, atol=1e-6)
+    np.testing.assert_allclose(geo.attributes["normal"].array, surface_arrays(turned, F)[1], atol=1e-6)
+
+
+def test_skinned_geometry_carries_four_influences_summing_to_one():
+    geo = skinned_geometry(_model(weights=True))
+    w = geo.attributes["skinWeight"].array
+    assert w.shape == (len(V), 4) and geo.attributes["skinIndex"].array.shape == (len(V), 4)
+    np.testing.assert_allclose(w.sum(axis=1), 1, rtol=1e-6)
+    assert {"position", "normal", "uv", "color"} <= set(geo.attributes)
+
+
+def test_a_texture_shows_only_with_uvs_and_top_row_first():
+    tex = model_texture(_model())
+    np.testing.assert_array_equal(tex.data[-1], IMG[0])     # DataTexture's last row is the image's top
+    assert model_texture(_model(uv=False)) is None and model_texture(_model(texture=False)) is None
+    assert image_texture(IMG, generateMipmaps=False).generateMipmaps is False
+
+
+def test_surface_material_textured_plain_toon_and_skinned():
+    lit = surface_material(_model())
+    assert isinstance(lit, p3.MeshLambertMaterial) and lit.map is not None and not lit.skinning
+    plain = surface_material(_model(uv=False))
+    assert plain.map is None and plain.color == PLAIN_COLOR
+    toon = surface_material(_model(), toon=True, skinning=True)
+    assert isinstance(toon, p3.MeshToonMaterial) and toon.defines == {"TOON": ""} and toon.skinning
+
+
+def test_rod_runs_from_a_to_b():
+    a, b = np.array([1.0, 2.0, 3.0]), np.array([1.0, 2.0, 5.0])
+    r = rod(a, b, 0.1, 0.2, p3.MeshBasicMaterial())
+    assert r.geometry.height == 2.0
+    ends = np.asarray(r.position) + Rotation.from_quat(r.quaternion).apply([[0, -1, 0], [0, 1, 0]])
+    np.testing.assert_allclose(ends, [a, b], atol=1e-12)
+
+
+def test_line_geometry_and_small_helpers():
+    geo = line_geometry([[0, 0, 0], [1, 1, 1]], lineDistance=[0.0, 3 ** 0.5])
+    assert geo.attributes["position"].array.dtype == np.float32 and "lineDistance" in geo.attributes
+    assert hover_color("#000000") == "#8c8c8c" and hover_color("#ffffff") == "#ffffff"
+    assert same_point((1, 2, 3), np.array([1, 2, 3.0])) and not same_point(None, (0, 0, 0))
