@@ -1,8 +1,9 @@
 """PhotoPanel: MagicToon's "from photo" path (upload, preview, drag to merge, send to the scene).
 
 Thin view: the drawing's state is the scene's: its models and ``scene.drawing``, the
-:class:`~creator_nb.pipelines.photo.drawing.DrawingResult` behind them (``panel.result`` reads and writes it). Every handler takes plain values, so tests call
-them directly or feed fake front-end events to the canvas.
+:class:`~creator_nb.model.drawing.DrawingResult` behind them (``panel.result`` reads and
+writes it). Every handler takes plain values, so tests call them directly or feed fake
+front-end events to the canvas.
 """
 from __future__ import annotations
 
