@@ -7,7 +7,8 @@
   toon, optionally skinned), :func:`handle_material` (drawn through the model, last),
   :func:`hover_color`;
 * textures: :func:`image_texture` (an RGBA image, top row first), :func:`model_texture`;
-* shapes: :func:`rod` (a tapered cylinder between two points);
+* skeletons and shapes: :func:`rest_bones` (a skeleton's bones at rest, as a hierarchy),
+  :func:`rod` (a tapered cylinder between two points);
 * pickers: :data:`SENTINEL` and :func:`same_point`.
 
 Normals come from numpy (:func:`creator_nb.pipelines.view.surface_arrays`) and are sent
@@ -24,7 +25,7 @@ from creator_nb.pictures.view_setup import PLAIN_COLOR, TOON_SHININESS
 from creator_nb.pipelines.view import skin_arrays, surface_arrays
 
 __all__ = ["HANDLE_RENDER_ORDER", "SENTINEL", "handle_material", "has_uv", "hover_color", "image_texture",
-           "line_geometry", "model_geometry", "model_texture", "rod", "same_point", "set_surface",
+           "line_geometry", "model_geometry", "model_texture", "rest_bones", "rod", "same_point", "set_surface",
            "skinned_geometry", "surface_material"]
 
 #: A picker point no real pick produces: written into a picker before the next
@@ -140,6 +141,32 @@ def hover_color(color: str, amount: float = 0.55) -> str:
     c = np.array([int(color[i:i + 2], 16) for i in (1, 3, 5)], dtype=np.float64)
     c = np.round(c + amount * (255.0 - c)).astype(int)
     return "#" + "".join(f"{v:02x}" for v in c)
+
+
+# -- skeletons ---------------------------------------------------------------------------------
+def rest_bones(skeleton, extras=None) -> list:
+    """Bones of ``skeleton`` in the rest pose, named as its joints, each holding its child bones.
+
+    Parameters
+    ----------
+    skeleton : creator_nb.model.skeleton.Skeleton
+        ``J (k, 3)`` rest positions, ``P (k,)`` parents (-1 for the root).
+    extras : callable(j) -> list of Object3D, optional
+        More children of bone ``j`` (handles that follow it), put before its child bones.
+
+    Returns
+    -------
+    list of pythreejs.Bone
+        In joint order (what a Skeleton's ``skinIndex`` refers to); the root's position is
+        its rest position, every other bone's is relative to its parent.
+    """
+    J, P = np.asarray(skeleton.J), np.asarray(skeleton.P)
+    bones = [p3.Bone(name=name, position=tuple(float(v) for v in (J[j] if P[j] < 0 else J[j] - J[P[j]])))
+             for j, name in enumerate(skeleton.names)]
+    for j, bone in enumerate(bones):
+        own = tuple(extras(j)) if extras is not None else ()
+        bone.children = own + tuple(bones[c] for c in np.flatnonzero(P == j))
+    return bones
 
 
 # -- shapes ------------------------------------------------------------------------------------

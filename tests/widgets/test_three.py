@@ -12,6 +12,7 @@ from creator_nb.widgets.three import (
     line_geometry,
     model_geometry,
     model_texture,
+    rest_bones,
     rod,
     same_point,
     set_surface,
@@ -92,3 +93,17 @@ def test_line_geometry_and_small_helpers():
     assert geo.attributes["position"].array.dtype == np.float32 and "lineDistance" in geo.attributes
     assert hover_color("#000000") == "#8c8c8c" and hover_color("#ffffff") == "#ffffff"
     assert same_point((1, 2, 3), np.array([1, 2, 3.0])) and not same_point(None, (0, 0, 0))
+
+
+def test_rest_bones_rebuild_the_rest_joints_as_a_hierarchy():
+    from creator_nb.model.skeleton import Skeleton
+    sk = Skeleton(J=np.array([[0, 0, 0], [0, 1, 0], [0, 2, 0], [1, 1, 0]], float), P=np.array([-1, 0, 1, 1]),
+                  names=["root", "spine", "head", "arm"])
+    marker = p3.Object3D()
+    bones = rest_bones(sk, extras=lambda j: [marker] if j == 1 else [])
+    assert [b.name for b in bones] == sk.names
+    assert bones[1].children == (marker, bones[2], bones[3])
+
+    def world(j):   # rest bones are not turned: positions add up along the chain
+        return np.asarray(bones[j].position) + (world(int(sk.P[j])) if sk.P[j] >= 0 else 0)
+    np.testing.assert_allclose([world(j) for j in range(4)], sk.J)

@@ -95,7 +95,7 @@ class RigPanel(W.VBox):
         t = self.template
         self.prompt, self.placing, self.markers, self.place_picker = t.prompt, t.placing, t.markers, t.place_picker
         self.template_box = t
-        viewport.rig.on_message = self.say   # "the root is fixed" and the like reach the status line
+        viewport.rig.bar.on_message = self.say   # "the root is fixed" and the like reach the status line
         super().__init__([self.method, self.template_box, self.spheres_box,
                           W.HBox([self.rig_button]), viewport.rig.bar])
         self.add_class("creator-rig-panel")

@@ -39,6 +39,7 @@ from creator_nb.widgets.three import (
     HANDLE_RENDER_ORDER,
     handle_material,
     hover_color,
+    rest_bones,
     rod,
     skinned_geometry,
     surface_material,
@@ -98,15 +99,6 @@ class RigView:
         self.display.observe(lambda c: self.restyle(), "value")
         self.move_root.observe(lambda c: self._recolor(), "value")
 
-    @property
-    def on_message(self):
-        """Also called with every message (text, kind), e.g. the app's status line."""
-        return self.bar.on_message
-
-    @on_message.setter
-    def on_message(self, fn) -> None:
-        self.bar.on_message = fn
-
     # -- the contract for the animation helper ------------------------------------
     def wants(self, model: Model) -> bool:
         """Whether ``model`` is drawn as a skinned mesh."""
@@ -143,21 +135,17 @@ class RigView:
         J, P = np.asarray(sk.J), np.asarray(sk.P)
         size = float(np.ptp(np.asarray(model.V), axis=0).max()) or 1.0
         radius = 0.022 * size
-        bones = []
-        for j, name in enumerate(sk.names):
-            pos = J[j] if P[j] < 0 else J[j] - J[P[j]]
-            bones.append(p3.Bone(name=name, position=tuple(float(v) for v in pos)))
-        handles = []
         sphere = p3.SphereBufferGeometry(radius=radius, widthSegments=12, heightSegments=8)
-        for j, bone in enumerate(bones):
-            kids = np.flatnonzero(P == j)
+        handles = []
+        for j, name in enumerate(sk.names):
             color = _JOINT_FIXED if P[j] < 0 and not self.move_root.value else _JOINT
-            h = p3.Mesh(sphere, handle_material(color), name=f"joint:{sk.names[j]}")
+            h = p3.Mesh(sphere, handle_material(color), name=f"joint:{name}")
             h.renderOrder = HANDLE_RENDER_ORDER + 1
             handles.append(h)
-            children = [h] + [self._bone_shape(J[c] - J[j], radius, f"bone:{sk.names[j]}-{sk.names[c]}")
-                              for c in kids]
-            bone.children = tuple(children) + tuple(bones[c] for c in kids)
+        # each bone holds its joint's sphere and the rods to its children, then the child bones
+        bones = rest_bones(sk, extras=lambda j: [handles[j]] + [
+            self._bone_shape(J[c] - J[j], radius, f"bone:{sk.names[j]}-{sk.names[c]}")
+            for c in np.flatnonzero(P == j)])
         root = bones[sk.root]
         mesh = p3.SkinnedMesh(skinned_geometry(model), self._material(model), children=[root],
                               frustumCulled=False, name=model.name)
