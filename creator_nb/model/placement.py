@@ -20,9 +20,11 @@ camera, a missing model) raises :class:`~creator_nb.errors.PhotoARError`.
 """
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 import traitlets
-from traitlets import Dict, Float, Instance, Int, List, Unicode
+from traitlets import Bool, Dict, Float, Instance, Int, List, Unicode
 
 from creator_nb.algorithms.camera import pinhole as cam
 from creator_nb.algorithms.camera.plane import PlaneFit
@@ -30,7 +32,7 @@ from creator_nb.errors import PhotoARError
 from creator_nb.model.stored import Stored
 from creator_nb.model.traits import Array
 
-__all__ = ["ARPlane", "Placement", "ARScene", "model_base", "GRID_MARGIN"]
+__all__ = ["ARPlane", "Placement", "ARScene", "PlaneHits", "model_base", "GRID_MARGIN", "PLANE_DEPTH_TOLERANCE"]
 
 #: A plane found from clicks or a sheet extends this many times its rectangle (MagicToon's
 #: virtual grid plane is larger than the card); a depth plane extends 50% beyond its inliers
@@ -38,6 +40,31 @@ __all__ = ["ARPlane", "Placement", "ARScene", "model_base", "GRID_MARGIN"]
 GRID_MARGIN = {"clicks": 3.0, "sheet": 3.0, "depth": 1.5}
 #: Nearest distance (metres) of a placed model's base to the camera's plane.
 NEAR = 0.02
+#: A depth pixel within this fraction of the distance to the plane along its ray lies on the plane;
+#: nearer than that, a real object stands in front of the plane (hides it, its grid and shadows).
+PLANE_DEPTH_TOLERANCE = 0.03
+
+
+class PlaneHits(NamedTuple):
+    """Where every pixel's ray meets the plane (:meth:`ARPlane.pixel_hits`).
+
+    Attributes
+    ----------
+    X : (H, W, 3) float64
+        World points on the plane (NaN above the horizon).
+    t : (H, W) float64
+        Their depths along the optical axis (NaN above the horizon).
+    on_plane : (H, W) bool
+        The depth map sees the plane there (within :data:`PLANE_DEPTH_TOLERANCE`); all False
+        without a depth map.
+    in_front : (H, W) bool
+        The depth map sees a real object in front of the plane there; all False without one.
+    """
+
+    X: np.ndarray
+    t: np.ndarray
+    on_plane: np.ndarray
+    in_front: np.ndarray
 
 
 def model_base(V) -> np.ndarray:
@@ -62,6 +89,7 @@ class ARPlane(Stored):
     source = Unicode("depth", help="How the plane was found: 'depth', 'clicks' or 'sheet'.").tag(stored=True)
     model_height = Float(0.3, help="Height in metres a newly placed model gets.").tag(stored=True)
     info = Dict(help="JSON-able diagnostics of the plane fit.").tag(stored=True)
+    name = Unicode("", help="The photo's name (its file name when it was read from one).").tag(stored=True)
 
     @traitlets.validate("camera_pose")
     def _valid_pose(self, proposal):
@@ -102,7 +130,7 @@ class ARPlane(Stored):
                 for k, v in fit.info.items() if isinstance(v, (str, int, float, np.floating, np.integer))}
         return cls(photo=rgba, depth=None if photo.depth is None else photo.depth.astype(np.float32), K=photo.K,
                    camera_pose=cam_pose, corners=corners, grid=grid, source=fit.source,
-                   model_height=height, info=info)
+                   model_height=height, info=info, name=str(getattr(photo, "name", "") or ""))
 
     # -- geometry -------------------------------------------------------------
     @property
@@ -154,6 +182,32 @@ class ARPlane(Stored):
                                hint="Click inside the grid.", where=uv)
         return X
 
+    def pixel_hits(self) -> PlaneHits:
+        """Where the ray of every pixel meets the plane, and what the depth map sees there.
+
+        The one place the photo's pixels are intersected with the plane: the AR view's occluder
+        (which leaves the plane's own pixels out), the composited pictures' grid and shadows
+        (hidden where a real object stands in front) and the exports all use it.
+        """
+        w, h = self.size
+        R = cam.pixel_rays(self.K, w, h)  # z = -1: t is the depth along the optical axis
+        T = self.camera_pose
+        d = R @ T[:3, :3].T
+        o = T[:3, 3]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = -o[1] / d[..., 1]
+        t[~(t > 0)] = np.nan
+        X = o + t[..., None] * d
+        if self.depth is None:
+            none = np.zeros((h, w), bool)
+            return PlaneHits(X, t, none, none.copy())
+        depth = np.asarray(self.depth, np.float64)
+        seen = np.isfinite(depth) & (depth > 0) & np.isfinite(t)
+        with np.errstate(invalid="ignore"):
+            on = seen & (np.abs(depth - t) <= PLANE_DEPTH_TOLERANCE * t)
+            front = seen & (depth < (1.0 - PLANE_DEPTH_TOLERANCE) * t)
+        return PlaneHits(X, t, on, front)
+
     def on_grid(self, X) -> bool:
         """Whether world point ``X`` (on the plane) lies inside the grid rectangle."""
         g = self.grid[:, [0, 2]]
@@ -192,6 +246,10 @@ class Placement(Stored):
     base = Array(dtype=np.float64, shape=(3,), allow_none=True,
                  help="The model point standing at position (model units); None: the model's own "
                       "lowest point (model_base). Pieces of one drawing share their group's base.").tag(stored=True)
+    walk = Instance("creator_nb.model.clip.Clip", allow_none=True,
+                    help="The motion path this instance walks (a creator_nb.model.clip.Clip of whole-model keys "
+                         "in the plane's world frame, CREATOR's motion path), or None. It belongs to the "
+                         "placement, not to scene.clips: it moves this instance in the photo only.").tag(stored=True)
 
     @traitlets.validate("scale")
     def _valid_scale(self, proposal):
@@ -207,6 +265,14 @@ class Placement(Stored):
             raise PhotoARError(f"A placed model stands on the plane (y = 0), not at height {p[1]:.3g}.",
                                hint="Place it by clicking on the plane.")
         return p
+
+    @traitlets.validate("walk")
+    def _valid_walk(self, proposal):
+        clip = proposal["value"]
+        if clip is not None and len(clip.model_times) < 2:
+            raise PhotoARError(f"The walk {clip.name!r} has no path: it needs two or more whole-model keys.",
+                               hint="Draw a path of two or more clicks on the plane and press Walk.")
+        return clip
 
     @traitlets.validate("model")
     def _valid_model(self, proposal):
@@ -239,6 +305,28 @@ class ARScene(Stored):
     plane = Instance(ARPlane, allow_none=True, help="The photo, camera and plane.").tag(stored=True)
     placements = List(Instance(Placement), help="Instances of scene models on the plane.").tag(stored=True)
     selected = Int(-1, help="Index of the selected placement, -1 for none.").tag(stored=True)
+    path = List(help="The motion path being drawn: clicked photo pixels [u, v], in order (Walk makes the "
+                     "selected placement's walk of it).").tag(stored=True)
+    walking = Bool(False, help="True while the walks play (every view of the photo shows it; not stored: "
+                               "a scene opens with its models standing).")
+
+    @property
+    def walks(self) -> dict:
+        """``{placement index: Clip}`` of the placements that walk a path."""
+        return {i: p.walk for i, p in enumerate(self.placements) if p.walk is not None}
+
+    def set_walk(self, index, clip) -> Placement:
+        """Make ``clip`` (None: no walk) the walk of placement ``index``."""
+        if not 0 <= index < len(self.placements):
+            raise PhotoARError(f"There is no placed model {index} to walk.", hint="Select a placed model first.")
+        self.placements[index].walk = clip
+        return self.placements[index]
+
+    def clear_walks(self) -> None:
+        """No placement walks any more (and none plays)."""
+        self.walking = False
+        for p in self.placements:
+            p.walk = None
 
     def _need_plane(self):
         if self.plane is None:

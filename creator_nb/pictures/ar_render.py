@@ -106,26 +106,12 @@ def instance_models(ar, models, shapes=None):
     return out
 
 
-def _plane_hits(plane):
-    """World points ``(H, W, 3)`` where each pixel's ray meets the plane (NaN above the horizon)
-    and their depths ``(H, W)``."""
-    w, h = plane.size
-    R = cam.pixel_rays(plane.K, w, h)  # z = -1: t is the depth
-    T = plane.camera_pose
-    d = R @ T[:3, :3].T
-    o = T[:3, 3]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = -o[1] / d[..., 1]
-    t[~(t > 0)] = np.nan
-    return o + t[..., None] * d, t
-
-
 def plane_overlay(plane, rgb=None, *, spacing=None, color=(0.35, 0.85, 1.0), opacity=0.55):
     """The photo with the plane's supporting rectangle drawn as a grid (MagicToon's grid plane).
 
     ``spacing`` defaults to a tenth of the rectangle's longer side. Returns ``(H, W, 3)`` uint8."""
     img = (plane.photo[..., :3] if rgb is None else rgb).astype(np.float64) / 255.0
-    X, t = _plane_hits(plane)
+    X, t, _, in_front = plane.pixel_hits()
     c = plane.corners
     e1, e2 = c[1] - c[0], c[3] - c[0]
     L1, L2 = np.linalg.norm(e1), np.linalg.norm(e2)
@@ -133,8 +119,7 @@ def plane_overlay(plane, rgb=None, *, spacing=None, color=(0.35, 0.85, 1.0), opa
     rel = np.nan_to_num(X - c[0])
     s1, s2 = rel @ (e1 / L1), rel @ (e2 / L2)
     inside = np.isfinite(t) & (s1 >= 0) & (s1 <= L1) & (s2 >= 0) & (s2 <= L2)
-    if plane.depth is not None:  # real things in front of the plane hide it
-        inside &= ~((plane.depth > 0) & (plane.depth < np.nan_to_num(t, nan=np.inf) * 0.97))
+    inside &= ~in_front  # real things in front of the plane hide it
     # half a line width in metres: about one pixel's footprint
     foot = np.nan_to_num(t) / plane.K[0, 0] * 1.2
     on = (np.minimum(np.abs((s1 + spacing / 2) % spacing - spacing / 2),
@@ -187,15 +172,13 @@ def compose(ar, models, *, occlusion=True, shadows=True, grid=False, supersample
     if not inst:
         return np.round(img * 255).astype(np.uint8)
     if shadows:
-        X, t = _plane_hits(plane)
+        X, t, _, in_front = plane.pixel_hits()
         centres, radii = [], []
         for m in inst:
             lo, hi = m.V[:, [0, 2]].min(axis=0), m.V[:, [0, 2]].max(axis=0)
             centres.append((lo + hi) / 2)
             radii.append(np.maximum((hi - lo) / 2 * SHADOW_SPREAD, 1e-3))
-        ok = np.isfinite(t)
-        if plane.depth is not None:
-            ok &= ~((plane.depth > 0) & (plane.depth < np.nan_to_num(t, nan=np.inf) * 0.97))
+        ok = np.isfinite(t) & ~in_front
         light = np.ones((h, w))
         light[ok] = shadow_factor(X[ok][:, [0, 2]], centres, radii, strength=SHADOW_STRENGTH, softness=0.5)
         img = img * light[..., None]

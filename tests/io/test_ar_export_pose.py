@@ -114,7 +114,7 @@ def test_a_whole_model_clip_moves_an_unrigged_model(tmp_path):
 
 
 def test_the_ar_tab_exports_what_it_shows(figure_scene, tmp_path):
-    from creator_nb.widgets.ar_view import ARView
+    from creator_nb.widgets.ar import ARView
 
     sc, fig = figure_scene
     wave = builtin_motion("wave", fig.skeleton).aim_at(fig)

@@ -10,7 +10,7 @@ from creator_nb.algorithms.camera.plane import PlaneFit
 from creator_nb.io.rgbd import ARPhoto
 from creator_nb.model.placement import ARPlane, ARScene
 from creator_nb.model.scene import Model, Scene
-from creator_nb.widgets.ar_view import ARView
+from creator_nb.widgets.ar import ARView
 
 W, H = 320, 240
 K = cam.intrinsic_matrix(300.0, 300.0, (W - 1) / 2, (H - 1) / 2)
@@ -190,8 +190,12 @@ def test_draw_a_path_and_walk_it_in_the_browser():
 
     start = placement_at(sc.ar.placements[0], clip, 0.0).matrix(sc.models[0].V)[:3, 3]
     assert np.allclose(np.asarray(pos_track.values[:3]), start, atol=1e-5)
-    view.stop_walks()
-    assert not view.walks and not view.actions
+    assert sc.ar.placements[0].walk is clip and sc.ar.walking and not sc.ar.path   # in the scene
+    view.stop_walks()            # they stop; the walk stays with its placement
+    assert not view.actions and not sc.ar.walking and sc.ar.placements[0].walk is clip
+    assert "shadow 0" in [c.name for c in view.root.children]     # standing: its shadow is back
+    view.clear_walks_button.click()
+    assert not view.walks and sc.ar.placements[0].walk is None
 
 
 def test_a_new_model_in_the_scene_is_drawn_in_the_photo():

@@ -41,7 +41,7 @@ __all__ = ["export_png", "glb_bytes", "export_glb", "export_model_viewer", "find
 WALK_ANIMATION = "walk"
 
 #: The checkout this package runs from (an editable install), where ``npm ci`` puts node_modules.
-_CHECKOUT = Path(__file__).resolve().parents[2]
+_CHECKOUT = Path(__file__).resolve().parents[3]
 _MV_REL = Path("node_modules") / "@google" / "model-viewer" / "dist" / "model-viewer.min.js"
 
 
@@ -85,8 +85,8 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
     ar : ARScene
     models : list of Model
     walks : dict, optional
-        ``{placement index: Clip}`` (e.g. :func:`creator_nb.pipelines.ar.walk.walk_clip`, or ``ARView.walks``):
-        those placements walk their paths in one glTF animation named ``walk`` (translation and
+        ``{placement index: Clip}`` (e.g. :func:`creator_nb.pipelines.ar.walk.walk_clip`); default
+        the scene's, ``ar.walks`` (each placement's ``walk``): those placements walk their paths in one glTF animation named ``walk`` (translation and
         rotation channels, LINEAR, on the placement's node), posed at every time as
         :func:`creator_nb.pipelines.ar.walk.placement_at` poses them in the photo.
     clip : Clip, optional
@@ -111,7 +111,7 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
 
     if not ar.placements:
         raise PhotoARError("No model is placed in the photo.", hint="Click on the plane to place one first.")
-    walks = dict(walks or {})
+    walks = dict(ar.walks if walks is None else walks)
     for i in walks:
         if not (isinstance(i, (int, np.integer)) and 0 <= i < len(ar.placements)):
             raise PhotoARError(f"There is no placed model {i} to walk.", hint="Walk a placed model (its index).")
@@ -351,7 +351,8 @@ def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_v
     model_viewer_js : path, optional
         The bundle to copy (default: :func:`find_model_viewer_js`).
     walks : dict, optional
-        ``{placement index: Clip}``: those models walk their paths, looping (see :func:`glb_bytes`).
+        ``{placement index: Clip}``: those models walk their paths, looping (see :func:`glb_bytes`);
+        default the scene's (``ar.walks``).
     clip, time, poses
         The playing clip, the scene's time and the poses shown (see :func:`glb_bytes`); the page
         plays the walk when there is one, else the clip.
@@ -366,6 +367,7 @@ def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_v
         raise PhotoARError("model-viewer.min.js was not found, so the page could not work offline.",
                            hint="Run `npm install @google/model-viewer` here, or pass model_viewer_js= its path "
                                 "(node_modules/@google/model-viewer/dist/model-viewer.min.js).")
+    walks = dict(ar.walks if walks is None else walks)
     data = glb_bytes(ar, models, walks, clip=clip, time=time, poses=poses)  # refusals come before anything is written
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)

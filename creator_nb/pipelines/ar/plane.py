@@ -5,11 +5,16 @@ Four clicked corners of a rectangle, the depth map (RANSAC), or a sheet of paper
 """
 from __future__ import annotations
 
-from creator_nb.algorithms.camera.plane import PlaneFit, plane_from_quad, ransac_plane
+import numpy as np
+
+from creator_nb.algorithms.camera.plane import DEFAULT_CAMERA_HEIGHT, PlaneFit, plane_from_quad, ransac_plane
 from creator_nb.algorithms.camera.sheet import detect_sheet, sheet_plane
 from creator_nb.errors import PhotoARError
 
-__all__ = ["plane_from_photo"]
+__all__ = ["plane_from_photo", "stand_in_plane", "plane_from_corners", "CORNER_OPTIONS"]
+
+#: Options of :func:`plane_from_photo` that four corner clicks use too.
+CORNER_OPTIONS = ("known_length", "camera_height")
 
 
 def plane_from_photo(photo, *, clicks=None, paper="A4", prefer="largest", known_length=None,
@@ -37,3 +42,32 @@ def plane_from_photo(photo, *, clicks=None, paper="A4", prefer="largest", known_
             hint="Click the four corners of a rectangle on the floor or table, load the depth map, "
                  "or photograph the drawing on its sheet of paper.") from None
     return sheet_plane(det, photo.K, paper)
+
+
+def stand_in_plane(photo):
+    """An :class:`~creator_nb.model.placement.ARPlane` showing ``photo`` from a level camera
+    :data:`~creator_nb.algorithms.camera.plane.DEFAULT_CAMERA_HEIGHT` above a floor: what the AR
+    view shows while it waits for four corner clicks (no plane was found)."""
+    from creator_nb.model.placement import ARPlane
+
+    n = np.array([0.0, 1.0, 0.0])
+    fit = PlaneFit(normal=n, offset=DEFAULT_CAMERA_HEIGHT, point=np.array([0, -DEFAULT_CAMERA_HEIGHT, -3.0]),
+                   corners=np.array([[-1, -1.5, -4], [1, -1.5, -4], [1, -1.5, -2], [-1, -1.5, -2]], float),
+                   area=4.0, source="clicks")
+    return ARPlane.from_fit(photo, fit)
+
+
+def plane_from_corners(photo, clicks, **options):
+    """The :class:`~creator_nb.model.placement.ARPlane` of four clicked corners ``clicks (4, 2)`` of a
+    rectangle on the floor of ``photo`` (``options``: those of :data:`CORNER_OPTIONS`; others are
+    ignored).
+
+    Raises
+    ------
+    PhotoARError
+        The clicks do not make a convex rectangle seen in perspective (the message says why).
+    """
+    from creator_nb.model.placement import ARPlane
+
+    opts = {k: v for k, v in options.items() if k in CORNER_OPTIONS}
+    return ARPlane.from_fit(photo, plane_from_quad(clicks, photo.K, **opts))

@@ -47,13 +47,14 @@ def placement_at(p: Placement, clip, t) -> Placement:
                      scale=p.scale, base=p.base)
 
 
-def walk_frames(ar, models, walks, *, fps=12, duration=None, progress=None, **compose_options):
+def walk_frames(ar, models, walks=None, *, fps=12, duration=None, progress=None, **compose_options):
     """Composited frames ``(H, W, 3)`` uint8 of the placed models, those in ``walks`` (``{placement
-    index: clip}``) walking their paths; ``duration`` defaults to the longest clip. A ``shapes``
+    index: clip}``, default the scene's ``ar.walks``) walking their paths; ``duration`` defaults to the longest clip. A ``shapes``
     option (see :func:`creator_nb.pictures.ar_render.compose`) may be a function of the time."""
     from creator_nb.pictures.ar_render import compose
     from creator_nb.model.placement import ARScene
 
+    walks = ar.walks if walks is None else walks
     if not walks:
         raise PhotoARError("No placed model has a motion path.", hint="Draw a path with clicks and press Walk first.")
     for i in walks:
@@ -75,7 +76,8 @@ def walk_frames(ar, models, walks, *, fps=12, duration=None, progress=None, **co
 
 
 def export_gif(ar, models, walks, path, *, fps=12, duration=None, **compose_options):
-    """Write the walk as an animated GIF (looping) and return its path."""
+    """Write the walk as an animated GIF (looping) and return its path (``walks``: see
+    :func:`walk_frames`; None: the scene's)."""
     from pathlib import Path
 
     from PIL import Image

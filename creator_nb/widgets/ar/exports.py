@@ -1,0 +1,83 @@
+"""The AR view's exports: what the photo shows now, as a PNG, a GIF, an AR GLB or a model-viewer page.
+
+A mixin of :class:`creator_nb.widgets.ar.view.ARView`. Everything written comes from the scene:
+the placements and their walks (``scene.ar``), the playing clip at the scene's time, and the pose
+shown (one being edited by hand, else the clip's); the view adds only its toggles (occlusion,
+shadows). Each refusal is said in the status line, and nothing is written then.
+"""
+from __future__ import annotations
+
+from creator_nb.errors import CreatorError, PhotoARError
+
+__all__ = ["Exports"]
+
+
+class Exports:
+    """Exports of the AR view (needs ``scene``, ``ar``, ``status``, ``occlusion``, ``shadows``)."""
+
+    def export_model_viewer(self, folder, **options):
+        """Write the placed models, walking their walks, as an AR GLB and an offline model-viewer page
+        (:func:`creator_nb.pipelines.ar.export.export_model_viewer`); returns the page's path, or None
+        with the reason in the status line."""
+        from creator_nb.pipelines.ar.export import export_model_viewer
+
+        page = self._export(lambda: export_model_viewer(self._need_ar(), self.scene.models, folder,
+                                                       **self._shown_now(), **options))
+        if page is not None:
+            self.status.value = f"Exported {page.parent}: serve it over HTTP and open index.html."
+        return page
+
+    def export_glb(self, path):
+        """Write the placed models as shown now (posed, the playing clip and the walks as glTF
+        animations) as an AR GLB (:func:`creator_nb.pipelines.ar.export.export_glb`); returns its path,
+        or None with the reason in the status line."""
+        from creator_nb.pipelines.ar.export import export_glb
+
+        return self._export(lambda: export_glb(self._need_ar(), self.scene.models, path, **self._shown_now()))
+
+    def _shown_now(self) -> dict:
+        """What the photo shows, for the GLB exports: the playing clip, the scene's time, and each
+        model's pose (the one being edited, else the clip's at that time or the model's own)."""
+        from creator_nb.pipelines.animate.playback import active_clip
+        return {"clip": active_clip(self.scene), "time": float(self.scene.current_time),
+                "poses": [self.shown_pose(m) for m in self.scene.models]}
+
+    def export_png(self, path, **options):
+        """Write the photo with the placed models as shown now (their pose at the scene's time) as a
+        PNG (:func:`creator_nb.pipelines.ar.export.export_png`); returns its path, or None with the
+        reason in the status line."""
+        from creator_nb.pipelines.ar.export import export_png
+
+        opts = {"occlusion": self.occlusion.value, "shadows": self.shadows.value, **options}
+        return self._export(lambda: export_png(self._need_ar(), self.scene.models, path,
+                                               shapes=[self.shown_vertices(m) for m in self.scene.models], **opts))
+
+    def export_gif(self, path, **options):
+        """Write the walks as an animated GIF (:func:`creator_nb.pipelines.ar.walk.export_gif`), the
+        models playing the scene's clip as they walk (a pose being edited stays as it is); returns
+        its path, or None with the reason in the status line."""
+        from creator_nb.pipelines.animate.playback import shown_vertices
+        from creator_nb.pipelines.ar.walk import export_gif
+
+        models = list(self.scene.models)
+
+        def shapes(t):
+            return [shown_vertices(self.scene, m, t, pose=m.pose if id(m) in self._edited else None)
+                    for m in models]
+        opts = {"occlusion": self.occlusion.value, "shadows": self.shadows.value, **options}
+        return self._export(lambda: export_gif(self._need_ar(), models, None, path, shapes=shapes, **opts))
+
+    def _export(self, write):
+        """Run ``write()``; its result, said in the status line, or None with the reason there."""
+        try:
+            out = write()
+        except CreatorError as exc:
+            self._say_error(exc)
+            return None
+        self.status.value = f"Exported {out}."
+        return out
+
+    def _need_ar(self):
+        if self.ar is None:
+            raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
+        return self.ar

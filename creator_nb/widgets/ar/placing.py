@@ -1,0 +1,204 @@
+"""What the AR view's clicks, sliders and buttons do: all of it to the scene (``scene.ar``).
+
+A mixin of :class:`creator_nb.widgets.ar.view.ARView`. A click on the photo places the selected
+model where the pixel's ray meets the plane (moves it if it is placed), a double click places a
+copy (MagicToon, Fig. 6c); with *Draw path* on, clicks draw a motion path (``scene.ar.path``) that
+*Walk* makes the selected placement's walk (``Placement.walk``, CREATOR's motion path); while no
+plane was found, four clicks give the corners of a rectangle on the floor. Every refusal is said in
+the status line and changes nothing.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from creator_nb.errors import CreatorError, PhotoARError
+
+__all__ = ["Placing", "DOUBLE_CLICK_S"]
+
+#: Seconds within which a click followed by a double click counts as one double click.
+DOUBLE_CLICK_S = 0.8
+
+
+class Placing:
+    """Event handling of the AR view (needs ``scene``, ``ar``, ``status``, ``path_mode``, ``yaw``, ``size``)."""
+
+    def _say_error(self, exc: CreatorError, then: str = "") -> None:
+        self.status.value = f"<span style='color:#b00'>{exc.user_message()}</span>{then}"
+
+    # -- events (one entry point; tests call it directly) -------------------------
+    def handle_event(self, event: dict):
+        """Handle ``{"type": "click" | "dblclick", "pixel": (u, v)}`` in photo pixels (an optional
+        ``"time"`` in seconds stands in for the clock). A browser's double click arrives as two
+        clicks and a double click: the clicks' move of the selected model is undone, then a copy
+        is placed.
+
+        Returns the placement made or moved, or None when the event was refused (the status
+        line says why; nothing changes)."""
+        if self._corners is not None and event.get("type") == "click":
+            return self._corner_click(event["pixel"])
+        if self.path_mode.value:
+            if event.get("type") == "click":
+                self._path_click(event["pixel"])
+            return None
+        try:
+            if self._corners is not None:
+                return None  # a double click while collecting corners: its clicks were counted
+            if self.ar is None or self.ar.plane is None:
+                raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
+            model = self.scene.selected
+            if model is None:
+                raise PhotoARError("No model is selected.", hint="Make or select a model, then click on the plane.")
+            kind = event.get("type")
+            if kind not in ("click", "dblclick"):
+                return None
+            now = time.monotonic() if event.get("time") is None else float(event["time"])
+            if kind == "dblclick" and self._undo_click is not None and now - self._undo_click[2] < DOUBLE_CLICK_S:
+                # a browser sends two clicks before the double click: put back what they moved
+                i, pos, _ = self._undo_click
+                if 0 <= i < len(self.ar.placements):
+                    self.ar.update(i, self.scene.models[self.ar.placements[i].model].V, position=pos)
+                self._undo_click = None
+            elif kind == "click" and (self._undo_click is None or now - self._undo_click[2] >= DOUBLE_CLICK_S):
+                sel = self.ar.selected
+                self._undo_click = ((sel, self.ar.placements[sel].position.copy(), now)
+                                    if 0 <= sel < len(self.ar.placements) else None)
+            p = self.ar.click(event["pixel"], self.scene.selection, model.V, copy=(kind == "dblclick"))
+        except CreatorError as exc:
+            self._say_error(exc)
+            return None
+        n = sum(q.model == self.scene.selection for q in self.ar.placements)
+        self.status.value = f"{model.name}: {n} placed" + (" (copy added)" if event.get("type") == "dblclick" else "")
+        return p
+
+    def _corner_click(self, uv):
+        """Collect a corner click; the fourth one makes the plane (or says why not)."""
+        from creator_nb.pipelines.ar.plane import plane_from_corners
+
+        state = self._corners
+        state["clicks"].append(tuple(float(x) for x in uv))
+        k = len(state["clicks"])
+        if k < 4:
+            self.status.value = f"Corner {k} of 4. Click the next corner of the rectangle."
+            return None
+        clicks, state["clicks"] = state["clicks"], []
+        try:
+            plane = plane_from_corners(state["photo"], clicks, **state["options"])
+        except CreatorError as exc:
+            self._say_error(exc, " Click the four corners again.")
+            return None
+        self.set_ar(_ar_scene(plane))
+        self.status.value = "Plane set from the four corners. Click on it to place the selected model."
+        return None
+
+    # -- motion paths and walks ------------------------------------------------------
+    @property
+    def path_pixels(self) -> list:
+        """The clicked pixels of the path being drawn (``scene.ar.path``)."""
+        return [tuple(uv) for uv in self.ar.path] if self.ar is not None else []
+
+    @path_pixels.setter
+    def path_pixels(self, pixels) -> None:
+        if self.ar is not None:
+            self.ar.path = [[float(u), float(v)] for u, v in pixels]
+
+    @property
+    def walks(self) -> dict:
+        """``{placement index: Clip}`` of the placements walking a path (``scene.ar.walks``)."""
+        return self.ar.walks if self.ar is not None else {}
+
+    def _on_path_mode(self, change):
+        if change["new"] and self.ar is not None:
+            self.ar.path = []
+            self.status.value = "Click points on the plane for the selected model's path, then press Walk."
+        self._rebuild()
+
+    def _path_click(self, uv):
+        try:
+            if self.ar is None:
+                raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
+            self.ar._need_plane().hit(uv)
+        except CreatorError as exc:
+            self._say_error(exc)
+            return
+        self.ar.path = list(self.ar.path) + [[float(x) for x in uv]]
+        self.status.value = f"Path: {len(self.ar.path)} points. Press Walk when done."
+
+    def start_walk(self, duration=4.0):
+        """The selected placement walks the drawn path (stored as its walk), and every walk plays in
+        the browser (AnimationMixer). With no path drawn, the walks there are play. Returns the
+        selected placement's walk, or None with the reason in the status line."""
+        from creator_nb.pipelines.ar.walk import walk_clip
+
+        try:
+            if self._selected() is None:
+                raise PhotoARError("No placed model is selected.", hint="Place a model, then draw its path.")
+            if len(self.ar.path) or self._selected().walk is None:
+                clip = walk_clip(self.ar, self.ar.path, duration=duration)
+                with self.ar.hold_trait_notifications():
+                    self.ar.set_walk(self.ar.selected, clip)
+                    self.ar.path = []
+        except CreatorError as exc:
+            self._say_error(exc)
+            return None
+        self.path_mode.value = False
+        self.ar.walking = True
+        self.status.value = f"Walking: {len(self.ar.walks)} model(s) on their paths."
+        return self._selected().walk
+
+    def stop_walks(self, clear=False):
+        """Stop the walks playing (the models stand where they are placed); with ``clear``, remove them."""
+        if self.ar is None:
+            return
+        if clear:
+            self.ar.clear_walks()
+        self.ar.walking = False
+
+    # -- the sliders and the remove button -------------------------------------------
+    def _selected(self):
+        if self.ar is None or not 0 <= self.ar.selected < len(self.ar.placements):
+            return None
+        return self.ar.placements[self.ar.selected]
+
+    def _model_of(self, p):
+        return self.scene.models[p.model]
+
+    def _on_yaw(self, change):
+        if self._selected() is None or self._syncing:
+            return
+        self._apply(yaw=np.radians(change["new"]))
+
+    def _on_size(self, change):
+        p = self._selected()
+        if p is None or self._syncing:
+            return
+        self._apply(scale=self.ar.default_scale(self._model_of(p).V) * change["new"])
+
+    def _apply(self, **kw):
+        p = self._selected()
+        try:
+            self.ar.update(self.ar.selected, self._model_of(p).V, **kw)
+        except CreatorError as exc:
+            self._say_error(exc)
+
+    def _remove_selected(self):
+        if self._selected() is not None:
+            self.ar.remove(self.ar.selected)
+
+    def _on_selected(self, change=None):
+        p = self._selected()
+        if p is None:
+            return
+        self._syncing = True
+        try:
+            self.yaw.value = float(np.degrees(p.yaw))
+            base = self.ar.default_scale(self._model_of(p).V)
+            self.size.value = float(np.clip(p.scale / base, 2 ** -3, 2 ** 3))
+        finally:
+            self._syncing = False
+
+
+def _ar_scene(plane):
+    from creator_nb.model.placement import ARScene
+    return ARScene(plane=plane)

@@ -1,0 +1,285 @@
+"""The AR view: the scene's models standing in a photo (pythreejs), placed by clicking on its plane.
+
+A view of ``scene.ar`` (:class:`creator_nb.model.placement.ARScene`), which holds everything it
+shows: the photo and its depth (``ar.plane``), the placements and copies, each one's walk, the path
+being drawn, and whether the walks play. The view keeps none of it: its pythreejs objects (meshes,
+animation actions) are a cache, rebuilt from the scene whenever it changes, so a second view of the
+same scene, a saved and reopened scene, and the exports all show the same thing.
+
+* the photo on a camera-facing rectangle, the camera from the intrinsics at the photo's pose (no
+  orbiting: the photo fixes the view), both from :func:`creator_nb.pipelines.ar.view.camera_setup`;
+  the models are drawn in three's transparent pass, after the photo and the depth-only occluder;
+* the plane as a grid; a depth-only mesh of the depth map hiding the parts of models behind real
+  objects; a soft contact-shadow disc under each model;
+* one mesh per placement sharing its model's geometry and material: copies are instances;
+* the clicks, sliders and buttons (:mod:`creator_nb.widgets.ar.placing`), the pose at the scene's
+  time (:mod:`creator_nb.widgets.ar.posing`) and the exports (:mod:`creator_nb.widgets.ar.exports`).
+
+Browser events reach :meth:`ARView.handle_event` as one payload (``{"type": "click" | "dblclick",
+"pixel": (u, v)}``), so tests drive the view without a browser.
+"""
+from __future__ import annotations
+
+import ipywidgets as W
+import numpy as np
+import pythreejs as p3
+
+from creator_nb.errors import CreatorError, PhotoARError
+from creator_nb.model.placement import ARScene
+from creator_nb.model.scene import Scene
+from creator_nb.pipelines.ar.view import PHOTO_DISTANCE, camera_setup
+from creator_nb.widgets.ar import three
+from creator_nb.widgets.ar.exports import Exports
+from creator_nb.widgets.ar.placing import DOUBLE_CLICK_S, Placing
+from creator_nb.widgets.ar.posing import Posing
+from creator_nb.widgets.viewport import model_geometry
+
+__all__ = ["ARView", "PHOTO_DISTANCE", "DOUBLE_CLICK_S"]
+
+#: Placement traits whose change redraws it.
+_PLACEMENT_TRAITS = ["position", "yaw", "scale", "base", "model", "walk"]
+
+
+class ARView(Placing, Posing, Exports, W.VBox):
+    """Models placed in the scene's AR photo.
+
+    Parameters
+    ----------
+    scene : Scene
+        Its ``ar`` holds the photo, plane, placements and walks (set one with :meth:`set_ar`).
+    width : int
+        Pixels; the height follows the photo's aspect.
+    occlusion, shadows, grid : bool
+        Initial state of the toggles.
+    upload : bool
+        Show the photo and depth-map upload row.
+    """
+
+    def __init__(self, scene: Scene | None = None, width: int = 560, *, occlusion=True, shadows=True,
+                 grid=True, upload=False, **kwargs):
+        self.scene = scene if scene is not None else Scene()
+        self.width = int(width)
+        self.status = W.HTML("")
+        self.occlusion = W.ToggleButton(value=occlusion, description="Occlusion", tooltip="Hide model parts behind real objects")
+        self.shadows = W.ToggleButton(value=shadows, description="Shadows")
+        self.grid = W.ToggleButton(value=grid, description="Grid")
+        self.yaw = W.FloatSlider(value=0.0, min=-180, max=180, step=5, description="Turn", continuous_update=False)
+        self.size = W.FloatLogSlider(value=1.0, base=2, min=-3, max=3, step=0.1, description="Size", continuous_update=False)
+        self.remove = W.Button(description="Remove", tooltip="Remove the selected placed model")
+        self.path_mode = W.ToggleButton(value=False, description="Draw path",
+                                        tooltip="Clicks on the plane draw a motion path for the selected model")
+        self.walk_button = W.Button(description="Walk", tooltip="The selected model walks the drawn path (in the browser)")
+        self.stop_button = W.Button(description="Stop", tooltip="The models stop walking (their paths are kept)")
+        self.clear_walks_button = W.Button(description="Clear paths", tooltip="No model walks a path any more")
+        self.actions = {}       # placement index -> pythreejs AnimationAction playing its walk (a cache)
+        self.camera = p3.PerspectiveCamera(position=[0, 1, 0], fov=50, aspect=4 / 3, near=0.01, far=100.0)
+        self.root = p3.Group()
+        # an explicit shadow object: without one three r97 logs "t.on is not a function"
+        self._lights = (p3.AmbientLight(intensity=0.6),
+                        p3.DirectionalLight(position=[1, 3, 2], intensity=0.6, shadow=p3.DirectionalLightShadow()))
+        self.three = p3.Scene(children=[self.root, self.camera, *self._lights], background="#202020")
+        self.renderer = p3.Renderer(camera=self.camera, scene=self.three, controls=[], width=self.width,
+                                    height=int(self.width * 3 / 4), antialias=True)
+        self.renderer.add_class("creator-ar-view")
+        self._photo = None
+        self._pickers = []
+        self._geometries = {}  # id(model) -> (model, geometry, material): shared by its instances
+        self._watched = []
+        self._syncing = False
+        self._undo_click = None  # (placement, position, time) before the first click of a double click
+        self._corners = None  # collecting four corner clicks: {"photo", "clicks", "options"}
+        for t in (self.occlusion, self.shadows, self.grid):
+            t.observe(lambda ch: self._rebuild(), "value")
+        self.yaw.observe(self._on_yaw, "value")
+        self.size.observe(self._on_size, "value")
+        self.remove.on_click(lambda b: self._remove_selected())
+        self.path_mode.observe(self._on_path_mode, "value")
+        self.walk_button.on_click(lambda b: self.start_walk())
+        self.stop_button.on_click(lambda b: self.stop_walks())
+        self.clear_walks_button.on_click(lambda b: self.stop_walks(clear=True))
+        bar = W.HBox([self.occlusion, self.shadows, self.grid, self.remove, self.path_mode,
+                      self.walk_button, self.stop_button, self.clear_walks_button],
+                     layout=W.Layout(flex_flow="row wrap"))
+        rows = [bar, W.HBox([self.yaw, self.size]), self.renderer, self.status]
+        if upload:
+            rows.insert(0, self._upload_row())
+        for b in bar.children + (rows[0].children if upload else ()):
+            if isinstance(b, (W.Button, W.ToggleButton, W.FileUpload)):
+                b.layout.width = "auto"   # whole labels in a narrow tab (the bar wraps instead)
+        super().__init__(rows, **kwargs)
+        self.scene.observe(self._on_ar, "ar")
+        self.scene.observe(self._on_models, "models")   # a new model (Make 3D, Open) is drawn in its place
+        self._init_posing()
+        self._on_ar()
+
+    def _upload_row(self):
+        """A photo, optionally its 16-bit depth map (registered, same size), and Open."""
+        self.photo_upload = W.FileUpload(accept="image/*", description="Photo")
+        self.depth_upload = W.FileUpload(accept=".png", description="Depth (16-bit)")
+        self.depth_scale = W.Dropdown(options=[("mm (Kinect, ICL)", 1000.0), ("TUM (1/5000 m)", 5000.0)],
+                                      value=1000.0, description="Depth unit", style={"description_width": "initial"})
+        self.open_button = W.Button(description="Open", button_style="primary")
+        self.open_button.on_click(lambda b: self.open_uploads())
+        return W.HBox([self.photo_upload, self.depth_upload, self.depth_scale, self.open_button],
+                      layout=W.Layout(flex_flow="row wrap"))
+
+    # -- scene binding --------------------------------------------------------
+    @property
+    def ar(self) -> ARScene | None:
+        return self.scene.ar
+
+    def set_ar(self, ar: ARScene) -> None:
+        """Show another photo/plane (and its placements)."""
+        self._corners = None
+        self.scene.ar = ar
+
+    def load_photo(self, photo, **plane_options) -> bool:
+        """Show an :class:`~creator_nb.io.rgbd.ARPhoto` and find its plane (depth, else a sheet of
+        paper). When neither works the photo is shown and the next four clicks on it are taken
+        as the corners of a rectangle on the floor. Returns True when a plane was found."""
+        from creator_nb.model.placement import ARPlane
+        from creator_nb.pipelines.ar.plane import plane_from_photo, stand_in_plane
+
+        try:
+            fit = plane_from_photo(photo, **plane_options)
+        except CreatorError as exc:
+            # show the photo from a stand-in plane (level camera above a floor) and ask for clicks
+            self.set_ar(ARScene(plane=stand_in_plane(photo)))
+            self._corners = {"photo": photo, "clicks": [], "options": plane_options}
+            self.status.value = (f"<span style='color:#b60'>{exc.message}</span> Click the four corners of a "
+                                 "rectangle on the floor or table, in order around it.")
+            return False
+        self.set_ar(ARScene(plane=ARPlane.from_fit(photo, fit)))
+        return True
+
+    def open_uploads(self) -> bool:
+        """Read the uploaded photo (and depth map) and show it (see :meth:`load_photo`)."""
+        from creator_nb.io.image import _from_upload
+        from creator_nb.io.rgbd import load_photo
+
+        try:
+            got = _from_upload(self.photo_upload.value) if self.photo_upload.value else None
+            if got is None:
+                raise PhotoARError("No photo was uploaded.", hint="Choose a photo first.")
+            depth = _from_upload(self.depth_upload.value)[0] if self.depth_upload.value else None
+            photo = load_photo(got[0], depth, depth_scale=self.depth_scale.value, name=got[1])
+        except CreatorError as exc:
+            self._say_error(exc)
+            return False
+        return self.load_photo(photo)
+
+    def _on_ar(self, change=None):
+        if change is not None and change["old"] is not None:
+            change["old"].unobserve(self._on_ar_change, ["placements", "path", "walking"])
+            change["old"].unobserve(self._on_selected, "selected")
+        if self.ar is not None:
+            self.ar.observe(self._on_ar_change, ["placements", "path", "walking"])
+            self.ar.observe(self._on_selected, "selected")
+        self._setup_photo()
+        self._rebuild()
+
+    def _on_ar_change(self, change=None):
+        self._rebuild()
+
+    def _on_models(self, change=None):
+        alive = {id(m) for m in self.scene.models}
+        self._geometries = {k: v for k, v in self._geometries.items() if k in alive}
+        self._edited &= alive
+        self._watch_poses()
+        self._rebuild()
+
+    # -- the 3-D content: a cache of the scene ------------------------------------
+    def _shared(self, model):
+        """The geometry and material of ``model``, shared by its placements (made once)."""
+        key = id(model)
+        if key not in self._geometries or self._geometries[key][0] is not model:
+            geom = model_geometry(model)
+            self._geometries[key] = (model, geom, three.model_look(model))
+            three.set_shape(geom, self.shown_vertices(model), model.F)
+        return self._geometries[key][1:]
+
+    def instance_meshes(self):
+        """The pythreejs meshes of the placements, in order (shared geometry per model)."""
+        return [c for c in self.root.children if getattr(c, "name", "").startswith("placement")]
+
+    def _watch(self, placements):
+        """Redraw when a placement moves, turns, is scaled or gets a walk (the list stays the same)."""
+        for p in self._watched:
+            p.unobserve(self._on_ar_change, names=_PLACEMENT_TRAITS)
+        self._watched = list(placements)
+        for p in self._watched:
+            p.observe(self._on_ar_change, names=_PLACEMENT_TRAITS)
+
+    def _rebuild(self):
+        ar = self.ar
+        self._stop_play()
+        for a in self.actions.values():  # the meshes they move are about to be replaced
+            a.stop()
+        self.actions = {}
+        self._watch(ar.placements if ar is not None else ())
+        if ar is None or ar.plane is None:
+            self.root.children = ()
+            return
+        plane = ar.plane
+        children = []
+        if self.grid.value:
+            children.append(three.grid_lines(plane))
+        if self.occlusion.value and plane.depth is not None:
+            children.append(three.occluder(plane))
+        disc = None
+        for i, p in enumerate(ar.placements):
+            if not 0 <= p.model < len(self.scene.models):
+                continue
+            model = self.scene.models[p.model]
+            geom, mat = self._shared(model)
+            M = p.matrix(model.V)
+            mesh = p3.Mesh(geom, mat, name=f"placement {i}", position=tuple(M[:3, 3]),
+                           quaternion=tuple(p.quaternion()), scale=(p.scale,) * 3)
+            children.append(mesh)
+            if ar.walking and p.walk is not None:
+                self.actions[i] = three.walk_action(mesh, p, model.V)
+                continue  # a walking model's contact shadow would stay behind
+            if self.shadows.value:
+                disc = disc or three.shadow_map()
+                sh = three.shadow_mesh(disc, f"shadow {i}")
+                three.place_shadow(sh, p, model.V, self.shown_vertices(model))
+                children.append(sh)
+        if self.path_mode.value and ar.path:
+            children.append(three.path_lines(plane, ar.path))
+        self.root.children = tuple(children)
+        for a in self.actions.values():   # on objects the page has: an action on others does not run
+            a.play()
+        if self.scene.playing:
+            self._start_play()
+
+    # -- the photo, camera and pickers ------------------------------------------
+    def _setup_photo(self):
+        plane = self.ar.plane if self.ar is not None else None
+        if plane is None:
+            self.three.children = (self.root, self.camera, *self._lights)
+            self._photo = None
+            self.status.value = "Load a photo and find its plane to place models in it."
+            return
+        c = camera_setup(plane, self.width)
+        self.renderer.height = c["height"]
+        self.camera.fov, self.camera.aspect, self.camera.near, self.camera.far = c["fov"], c["aspect"], c["near"], c["far"]
+        self.camera.position, self.camera.quaternion = tuple(c["position"]), tuple(c["quaternion"])
+        photo = self._photo = three.photo_mesh(plane, c)
+        self.three.children = (photo, self.root, self.camera, *self._lights)
+        # clicks on the photo rectangle give its uv, hence the pixel
+        self._pickers = [p3.Picker(controlling=photo, event=ev) for ev in ("click", "dblclick")]
+        for pk, ev in zip(self._pickers, ("click", "dblclick")):
+            pk.observe(lambda ch, ev=ev, pk=pk: self._on_pick(ev, pk), "uv")
+        self.renderer.controls = list(self._pickers)
+        if not c["exact"]:
+            self.status.value = (f"The photo's principal point is {np.round(c['offset_px'], 1).tolist()} px off centre: "
+                                 "the photo is shifted to match, leaving a thin border.")
+        else:
+            self.status.value = "Click on the plane to place the selected model; double-click for a copy."
+
+    def _on_pick(self, kind, picker):
+        uv = picker.uv
+        if uv is None or len(uv) < 2 or self.ar is None:
+            return
+        w, h = self.ar.plane.size
+        self.handle_event({"type": kind, "pixel": (uv[0] * w - 0.5, (1.0 - uv[1]) * h - 0.5)})
