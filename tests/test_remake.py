@@ -69,3 +69,44 @@ def test_joints_placed_on_an_unrigged_model_follow_it_and_undo_leaves_them_on_th
     assert "Kept 2 placed joint(s)" in rec.describe() and rec.joints_dropped == []
     undo_remake(s, rec)
     assert s.models == [old] and old.rig_draft.placed == placed
+
+
+def _tri(name):
+    return Model(name=name, V=np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], float), F=np.array([[0, 1, 2]]))
+
+
+def test_clips_of_a_model_nothing_replaces_leave_with_it_and_the_playing_one_keeps_playing():
+    from creator_nb.pipelines.animate.clips import two_endpoint_clip
+    from creator_nb.pipelines.animate.playback import active_clip
+
+    s = Scene()
+    bear, ball = _tri("bear"), _tri("ball")
+    s.set_models([bear, ball])
+    slide = two_endpoint_clip([1.0, 0, 0], duration=2.0, model=bear)
+    wave = builtin_motion("wave").aim_at(bear)            # bone keys, bound to the bear by id
+    roll = two_endpoint_clip([0, 1.0, 0], duration=3.0, model=ball)
+    anyone = two_endpoint_clip([0, 0, 1.0], duration=1.0)  # no target: drives every model
+    s.clips = [slide, roll, wave, anyone]
+    s.clip_index = 1                                       # roll plays
+    assert anyone.target_uid == "" or anyone.drives(ball)
+    regions = [_tri("region0"), _tri("region1")]
+    rec = replace_models(s, [ball] + regions, action="From photo")   # two new models: no heir
+    assert rec.new is None and rec.detached == [slide, wave]
+    assert s.clips == [roll, anyone] and active_clip(s) is roll   # still the one playing
+    assert "Removed 2 clip(s) (two endpoints, wave)" in rec.describe()
+    undo_remake(s, rec)
+    assert s.models == [bear, ball] and s.clips == [slide, roll, wave, anyone]
+    assert s.clip_index == 1 and active_clip(s) is roll and slide.drives(bear) and wave.drives(bear)
+
+
+def test_a_clip_the_new_model_takes_over_stays():
+    from creator_nb.pipelines.animate.clips import two_endpoint_clip
+
+    s = Scene()
+    bear = _tri("bear")
+    s.set_models([bear])
+    slide = two_endpoint_clip([1.0, 0, 0], duration=2.0, model=bear)
+    s.clips = [slide]
+    new = _tri("bear")
+    rec = replace_models(s, new)
+    assert rec.detached == [] and rec.removed == [] and s.clips == [slide] and slide.animates(new)

@@ -17,6 +17,11 @@ model, or none; they are bound when they are added to a scene:
 * a clip that fits no model yet waits and is bound when a model it fits
   joins the scene.
 
+A clip belongs to the model it plays on or is bound to by id (:func:`belongs_to`); when a step
+replaces the scene's models and no new model takes a replaced one's place, its clips are
+:func:`left_behind` and leave the scene with it (:func:`creator_nb.pipelines.remake.replace_models`,
+undoably).
+
 Scene files keep the binding (``target_uid``); files written before it
 existed open as they did (their clips are bound when they are unambiguous).
 """
@@ -24,7 +29,7 @@ from __future__ import annotations
 
 from creator_nb.errors import ClipTargetError
 
-__all__ = ["fitting_models", "bind_clip", "bind_added", "bind_waiting"]
+__all__ = ["fitting_models", "bind_clip", "bind_added", "bind_waiting", "belongs_to", "left_behind"]
 
 
 def _joints_fit(clip, model) -> bool:
@@ -116,3 +121,19 @@ def bind_waiting(clips, models) -> None:
             fits = fitting_models(clip, models)
             if len(fits) == 1:
                 clip.aim_at(fits[0])
+
+
+def belongs_to(clip, model) -> bool:
+    """Whether ``clip`` is ``model``'s: it plays on it, or it is bound to it by id (bone keys
+    waiting for a rig with their joints)."""
+    return clip.animates(model) or bool(clip.target_uid) and clip.drives(model)
+
+
+def left_behind(clips, gone, models) -> list:
+    """The clips (Clip objects of ``clips``, in order) that belong to a model of ``gone``
+    (:func:`belongs_to`) and that no model of ``models`` (the scene's models from now on) answers
+    to: they would move no model in the scene."""
+    from creator_nb.model.clip import Clip
+    gone, models = list(gone), list(models)
+    return [c for c in clips if isinstance(c, Clip) and any(belongs_to(c, m) for m in gone)
+            and not any(c.drives(m) for m in models)]

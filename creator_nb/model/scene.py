@@ -366,6 +366,34 @@ class Scene(Stored):
             self.clips = list(self.clips) + [clip]
         return clip
 
+    def remove_clips(self, clips) -> list:
+        """Take ``clips`` out of the scene; the clip playing stays the one playing when it is kept
+        (else the first plays). Returns ``[(index in clips, clip)]`` for :meth:`restore_clips`."""
+        from creator_nb.model.clip import Clip
+        drop = {id(c) for c in clips}
+        removed = [(i, c) for i, c in enumerate(self.clips) if id(c) in drop]
+        if removed:
+            shown = [c for c in self.clips if isinstance(c, Clip)]
+            playing = shown[min(max(self.clip_index, 0), len(shown) - 1)]
+            kept = [c for c in self.clips if id(c) not in drop]
+            with self.hold_trait_notifications():
+                self.clips = kept
+                self.clip_index = next((k for k, c in enumerate(c for c in kept if isinstance(c, Clip))
+                                        if c is playing), 0)
+        return removed
+
+    def restore_clips(self, removed, clip_index=None) -> None:
+        """Put back clips taken out by :meth:`remove_clips` at their places (those not in the scene
+        again), and make clip ``clip_index`` play (when given)."""
+        clips = list(self.clips)
+        for i, clip in sorted(removed, key=lambda r: r[0]):
+            if not any(c is clip for c in clips):
+                clips.insert(min(i, len(clips)), clip)
+        with self.hold_trait_notifications():
+            self.clips = clips
+            if clip_index is not None:
+                self.clip_index = int(clip_index)
+
     def set_stored_state(self, state) -> None:
         self._opening = True      # the clips are bound once the models are in (a scene file)
         try:

@@ -16,7 +16,12 @@ work must not be lost with it:
 * the **joints placed** in the Rig step on the old model but not rigged yet
   (``model.rig_draft``) move to the new model where they still fall on it (their
   place in the drawing, at the new model's depth; :func:`creator_nb.model.rig_draft.carry_placed`);
-* :func:`undo_remake` puts the previous models, drawing and clip targets back.
+* when no new model takes the replaced models' place (a new photo's regions), their **clips leave
+  the scene with them** (:func:`creator_nb.model.binding.left_behind`): a clip that moves no model
+  in the scene neither plays nor sets the timeline's length;
+* the **placements in the AR photo** follow their models: a kept model's to its new index, a
+  replaced model's to the model taking its place, and those of a model nothing replaces leave;
+* :func:`undo_remake` puts the previous models, drawing, clips, clip targets and placements back.
 
 The same record serves every step that replaces the scene's models: *Make 3D*,
 *From photo* (a photo's regions, merging them) and *Open mesh*.
@@ -61,7 +66,15 @@ class Remake:
     waiting : list of Clip
         Clips kept whose bone keys need a rig with their joints.
     detached : list of Clip
-        Clips of replaced models that no model took over (they play once undone).
+        Clips of replaced models that no model took over: removed from the scene (undoing brings
+        them back).
+    removed : list of (int, Clip)
+        Where each detached clip was in ``scene.clips`` (:meth:`Scene.remove_clips`).
+    clip_index : int
+        ``scene.clip_index`` before.
+    placements : tuple or None
+        ``(ar, placements, their model indices, selected)``: ``scene.ar`` and its placements
+        before, when it had any.
     rigged_from : str
         Name of the model whose rig the new model got ('' for none).
     rig_problem : str
@@ -82,6 +95,9 @@ class Remake:
     playing: list = field(default_factory=list)
     waiting: list = field(default_factory=list)
     detached: list = field(default_factory=list)
+    removed: list = field(default_factory=list)
+    clip_index: int = 0
+    placements: tuple = None
     rigged_from: str = ""
     rig_problem: str = ""
     rig_warnings: list = field(default_factory=list)
@@ -116,8 +132,8 @@ class Remake:
                        + ", ".join(c.name for c in self.waiting) + "): they play once the new model is "
                        "rigged with the same joints.")
         if self.detached:
-            out.append(f"{len(self.detached)} clip(s) (" + ", ".join(c.name for c in self.detached)
-                       + ") belong to the replaced model(s) and play on none of the new ones.")
+            out.append(f"Removed {len(self.detached)} clip(s) (" + ", ".join(c.name for c in self.detached)
+                       + ") with the replaced model(s): they moved none of the new ones.")
         if self.models:
             out.append(f"Undo {self.action} brings the previous model"
                        + ("s" if len(self.models) > 1 else "") + " back.")
@@ -184,6 +200,7 @@ def replace_models(scene, new, *, drawing=None, action="Make 3D", carry_rig=True
     Remake
         What was kept; give it to :func:`undo_remake` to go back.
     """
+    from creator_nb.model.binding import belongs_to, left_behind
     from creator_nb.model.clip import Clip
     from creator_nb.model.rig_draft import RigDraft
     from creator_nb.pipelines.rig.draft import carry_placed
@@ -194,7 +211,7 @@ def replace_models(scene, new, *, drawing=None, action="Make 3D", carry_rig=True
     fresh = [n for n in after if not any(_same(m, n) for m in old)]
     heir = fresh[0] if len(fresh) == 1 and gone else None
     rec = Remake(new=heir, models=old, selection=scene.selection, drawing=scene.drawing, after=after,
-                 action=action)
+                 action=action, clip_index=scene.clip_index)
     src = _rig_source(gone) if heir is not None and carry_rig and not heir.is_rigged else None
     if src is not None:
         try:
@@ -226,17 +243,14 @@ def replace_models(scene, new, *, drawing=None, action="Make 3D", carry_rig=True
                 rec.joints_carried = list(carried.placed)
             rec.joints_dropped = dropped
     moved = []
-    for clip in scene.clips:
-        if not isinstance(clip, Clip):
-            continue
-        was = next((m for m in gone if clip.animates(m) or clip.target_uid and clip.drives(m)), None)
-        if was is None:
-            continue
-        if heir is None:
-            rec.detached.append(clip)
-            continue
-        rec.aims.append((clip, clip.target, clip.target_uid, clip.pivot.copy()))
-        moved.append((clip, was))
+    if heir is None:
+        rec.detached = left_behind(scene.clips, gone, after)
+    else:
+        for clip in scene.clips:
+            was = next((m for m in gone if belongs_to(clip, m)), None) if isinstance(clip, Clip) else None
+            if was is not None:
+                rec.aims.append((clip, clip.target, clip.target_uid, clip.pivot.copy()))
+                moved.append((clip, was))
     with scene.hold_trait_notifications():
         for clip, was in moved:
             with clip.hold_trait_notifications():
@@ -245,9 +259,34 @@ def replace_models(scene, new, *, drawing=None, action="Make 3D", carry_rig=True
                     clip.pivot = clip.pivot + (_centre(heir.V) - _centre(was.V))
                 clip.aim_at(heir)
             (rec.playing if clip.animates(heir) else rec.waiting).append(clip)
+        rec.removed = scene.remove_clips(rec.detached)
         scene.set_models(after)
         scene.drawing = drawing   # where the models come from now: a photo, or not one
+        rec.placements = _follow_models(scene.ar, old, after, heir)
     return rec
+
+
+def _follow_models(ar, old, after, heir):
+    """Point the AR placements of ``old`` models at the same models in ``after`` (a replaced one's
+    at ``heir``), dropping those of models nothing replaces; returns what :func:`undo_remake` needs
+    to put them back (None when there are none)."""
+    if ar is None or not ar.placements:
+        return None
+    before = (ar, list(ar.placements), [p.model for p in ar.placements], ar.selected)
+    keep = []
+    for p in ar.placements:
+        m = old[p.model] if 0 <= p.model < len(old) else None
+        k = next((k for k, n in enumerate(after) if m is not None and _same(m, n)), None)
+        if k is None and m is not None and heir is not None:
+            k = next(k for k, n in enumerate(after) if n is heir)
+        if k is not None:
+            p.model = k
+            keep.append(p)
+    with ar.hold_trait_notifications():
+        sel = before[1][ar.selected] if 0 <= ar.selected < len(before[1]) else None
+        ar.placements = keep
+        ar.selected = next((i for i, p in enumerate(keep) if p is sel), len(keep) - 1 if keep else -1)
+    return before
 
 
 def can_undo_remake(scene, rec) -> bool:
@@ -257,7 +296,8 @@ def can_undo_remake(scene, rec) -> bool:
 
 
 def undo_remake(scene, rec) -> None:
-    """Put back the models, selection, drawing and clip targets that ``rec`` replaced.
+    """Put back the models, selection, drawing, clip targets, the clips that left with the models
+    and the AR placements that ``rec`` replaced or changed.
 
     Clips made since stay in the scene. Raises :class:`~creator_nb.errors.RemakeError`
     when the scene no longer shows the models ``rec`` left (another model was made or opened).
@@ -271,4 +311,12 @@ def undo_remake(scene, rec) -> None:
             with clip.hold_trait_notifications():
                 clip.target, clip.target_uid, clip.pivot = target, uid, pivot
         scene.set_models(rec.models, select=rec.selection)
+        scene.restore_clips(rec.removed, rec.clip_index if rec.removed else None)
         scene.drawing = rec.drawing
+        if rec.placements is not None and rec.placements[0] is scene.ar:   # the same photo
+            ar, placements, indices, selected = rec.placements
+            with ar.hold_trait_notifications():
+                for p, k in zip(placements, indices):
+                    p.model = k
+                ar.placements = placements
+                ar.selected = selected

@@ -9,6 +9,7 @@ from creator_nb.pipelines.photo.drawing import synthetic_drawing
 from creator_nb.pipelines.sketch.examples import example_strokes
 from creator_nb.pipelines.animate.motions import builtin_motion
 from creator_nb.widgets.app import CreatorApp
+from creator_nb.widgets.timeline import KEYING_LENGTH
 
 
 def _app_with_a_model_and_clips():
@@ -30,22 +31,58 @@ def _bar_obj(tmp_path):
     return path
 
 
-def test_a_photo_in_place_of_the_model_can_be_undone_and_says_the_clip_is_detached():
+def test_a_photo_in_place_of_the_model_takes_its_clip_out_and_undo_brings_both_back():
     app, bear, slide = _app_with_a_model_and_clips()
+    slide.duration = 7.0                       # longer than the timeline's keying span
+    app.scene.current_time = 1.0
+    assert app.timeline.length == 7.0 and "moves no model" not in app.timeline.markers.value
     strokes = list(app.scene.strokes)
     rgb, _ = synthetic_drawing(0)
     app.photo.load(rgb)
     regions = list(app.scene.models)
     assert len(regions) >= 2 and bear not in regions and app.scene.drawing is not None
-    assert app.scene.clips == [slide] and slide.drives(bear)        # kept, still for the bear
+    # the clip left with its model: nothing in the scene plays it, nor sets the timeline's length
+    assert app.scene.clips == [] and slide.drives(bear)
+    assert app.timeline.clip is None and app.timeline.length == KEYING_LENGTH
+    assert "moves no model" not in app.timeline.markers.value
     for said in (app.status, app.photo.status.value):
-        assert "slide" in said or slide.name in said
-        assert "play on none" in said and "Undo From photo" in said
+        assert slide.name in said and "Removed 1 clip" in said and "Undo From photo" in said
     assert app.undo_make_button.layout.display is None
     assert app.undo_make_button.description == "Undo From photo"
-    assert app.undo_make_3d()
+    app.undo_make_button.click()
     assert app.scene.models == [bear] and app.scene.drawing is None and slide.drives(bear)
+    assert app.scene.clips == [slide] and app.timeline.clip is slide and app.timeline.length == 7.0
     assert list(app.scene.strokes) == strokes
+
+
+def test_placements_in_the_photo_follow_their_models_and_come_back_on_undo(tmp_path):
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from test_ar_view import make_scene
+
+    app, bear, slide = _app_with_a_model_and_clips()
+    app.scene.ar = make_scene().ar
+    view = app.ar_view
+    view.handle_event({"type": "click", "pixel": (160, 200)})
+    view.handle_event({"type": "dblclick", "pixel": (80, 190)})
+    placed = list(app.scene.ar.placements)
+    assert len(placed) == 2 and len(view.instance_meshes()) == 2
+    # Open mesh: the bar takes the bear's place, in the photo too
+    assert app.anima.open_mesh(str(_bar_obj(tmp_path)))
+    bar = app.scene.models[0]
+    assert app.scene.ar.placements == placed and all(p.model == 0 for p in placed)
+    assert len(view.instance_meshes()[0].geometry.attributes["position"].array) == len(bar.V)
+    assert app.undo_make_3d()
+    # From photo: several new models, none in the bear's place: its placements leave
+    rgb, _ = synthetic_drawing(0)
+    app.photo.load(rgb)
+    assert app.scene.ar.placements == [] and view.instance_meshes() == []
+    assert app.undo_make_3d()
+    assert app.scene.ar.placements == placed and [p.model for p in placed] == [0, 0]
+    assert len(view.instance_meshes()) == 2
+    assert len(view.instance_meshes()[0].geometry.attributes["position"].array) == len(bear.V)
 
 
 def test_merging_regions_is_undone_step_by_step_and_a_region_clip_follows_the_merge():
