@@ -159,3 +159,70 @@ def test_pieces_of_a_drawing_stand_together(ar):
     assert Va[:, 1].min() == pytest.approx(0.0, abs=1e-12)
     assert Vb[:, 1].min() == pytest.approx(1.5 * group[0].scale)  # still above the body
     assert ars.update(1, b.V, yaw=0.3).base is not None
+
+
+# -- where the pixels' rays meet the plane, and what the depth map sees there ----------------
+def test_pixel_hits_agree_with_a_click_ray_and_give_the_depth(ar):
+    ars, _ = ar
+    plane = ars.plane
+    hits = plane.pixel_hits()
+    w, h = plane.size
+    assert hits.X.shape == (h, w, 3) and hits.t.shape == (h, w)
+    for u, v in ((160, 200), (10, 230), (300, 130)):
+        assert np.allclose(hits.X[v, u], plane.hit((u, v), on_grid=False), atol=1e-9)
+        assert hits.t[v, u] == pytest.approx(-plane.to_camera(hits.X[v, u])[0, 2])
+    assert np.isnan(hits.t[0]).all()              # the top row looks above the horizon (15 degrees down)
+    assert not hits.on_plane.any() and not hits.in_front.any()   # no depth map: it sees nothing
+
+
+def test_on_the_plane_or_in_front_is_decided_by_one_tolerance():
+    from creator_nb.model.placement import PLANE_DEPTH_TOLERANCE as tol
+
+    photo, fit, _ = floor_photo()
+    plane = ARPlane.from_fit(photo, fit)
+    t = plane.pixel_hits().t
+    ok = np.isfinite(t)
+    factor = np.ones((H, W))
+    factor[:, : W // 3] = 1.0 - 0.5 * tol          # the floor, seen a little near
+    factor[:, W // 3: 2 * W // 3] = 1.0 - 2.0 * tol  # something in front of it
+    factor[:, 2 * W // 3:] = 1.0 + 2.0 * tol         # behind it (a hole)
+    depth = np.where(ok, np.nan_to_num(t) * factor, 0.0)
+    photo.depth = depth
+    hits = ARPlane.from_fit(photo, fit).pixel_hits()
+    left, mid, right = (slice(None, W // 3), slice(W // 3, 2 * W // 3), slice(2 * W // 3, None))
+    assert hits.on_plane[:, left][ok[:, left]].all() and not hits.in_front[:, left].any()
+    assert hits.in_front[:, mid][ok[:, mid]].all() and not hits.on_plane[:, mid].any()
+    assert not hits.on_plane[:, right].any() and not hits.in_front[:, right].any()
+    assert not (hits.on_plane | hits.in_front)[~ok].any()   # above the horizon: neither
+
+
+def test_a_walk_belongs_to_its_placement_and_goes_to_scene_files(ar, tmp_path):
+    from creator_nb.model.clip import Clip
+    from creator_nb.pipelines.ar.walk import walk_clip
+
+    ars, _ = ar
+    model = box_model()
+    sc = Scene()
+    sc.add_model(model)
+    sc.ar = ars
+    ars.click((160, 200), 0, model.V)
+    ars.click((90, 200), 0, model.V, copy=True)
+    walk = walk_clip(ars, [(90, 200), (160, 190), (230, 200)], duration=2.0)
+    ars.set_walk(1, walk)
+    ars.path = [[100.0, 210.0], [120.0, 205.0]]
+    assert ars.walks == {1: walk} and sc.clips == []       # not a clip of the scene's models
+    with pytest.raises(PhotoARError, match="no path"):
+        ars.set_walk(0, Clip(name="empty"))
+    assert ars.placements[0].walk is None
+    with pytest.raises(PhotoARError, match="no placed model 5"):
+        ars.set_walk(5, walk)
+    sc.save(tmp_path / "walk.creator.zip")
+    back = Scene.load(tmp_path / "walk.creator.zip")
+    (i, got), = back.ar.walks.items()
+    assert i == 1 and np.allclose(got.model_position, walk.model_position)
+    assert np.allclose(got.model_times, walk.model_times) and back.ar.path == ars.path
+    assert not back.ar.walking                             # a scene opens with its models standing
+    back.ar.remove(1)                                      # the walk leaves with its placement
+    assert back.ar.walks == {}
+    ars.clear_walks()
+    assert ars.walks == {}
