@@ -1,6 +1,8 @@
 """The AR view without a browser: fake clicks, instances sharing geometry, refusals shown."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pythreejs as p3
 import pytest
@@ -359,3 +361,108 @@ def test_while_the_scene_plays_the_photo_plays_it_in_the_browser_too():
     assert {".position", ".quaternion", ".scale"} <= names
     assert np.allclose(mesh.geometry.attributes["position"].array, fig.posed_vertices(), atol=1e-5)
     timeline.handle({"type": "pause"})
+
+
+# -- the scene holds it all: two views, a saved file, the exports -----------------------------
+def _walking_scene(view):
+    view.handle_event({"type": "click", "pixel": (60, 200)})
+    view.handle_event({"type": "dblclick", "pixel": (200, 200)})
+    view.ar.selected = 0
+    view.path_mode.value = True
+    for uv in ((60, 200), (160, 190), (260, 200)):
+        view.handle_event({"type": "click", "pixel": uv})
+    view.walk_button.click()
+    return view.ar.placements[0].walk
+
+
+def test_two_views_of_one_scene_show_the_same_path_and_walks():
+    sc = make_scene()
+    a, b = ARView(sc, width=320), ARView(sc, width=320)
+    a.handle_event({"type": "click", "pixel": (60, 200)})
+    a.path_mode.value = b.path_mode.value = True
+    a.handle_event({"type": "click", "pixel": (60, 200)})
+    b.handle_event({"type": "click", "pixel": (160, 190)})     # either view draws the one path
+    assert sc.ar.path == [[60.0, 200.0], [160.0, 190.0]] and a.path_pixels == b.path_pixels
+    assert "path" in [c.name for c in a.root.children] and "path" in [c.name for c in b.root.children]
+    clip = b.start_walk(duration=2.0)
+    assert clip is not None and a.walks == b.walks == {0: clip} and sc.ar.walking
+    assert set(a.actions) == set(b.actions) == {0}
+    a.grid.value = False                    # a's meshes are rebuilt: its walk goes on playing
+    assert set(a.actions) == {0} and a.actions[0].localRoot is a.instance_meshes()[0]
+    a.stop_button.click()
+    assert not a.actions and not b.actions and b.walks == {0: clip}
+
+
+_REOPEN = """
+import json, sys
+import numpy as np
+from creator_nb.io.gltf import read_glb
+from creator_nb.model.scene import Scene
+from creator_nb.pipelines.ar.export import WALK_ANIMATION
+from creator_nb.widgets.ar import ARView
+sc = Scene.load(sys.argv[1])
+view = ARView(sc, width=320)
+out = {"walks": {str(i): np.asarray(c.model_position).tolist() for i, c in view.walks.items()},
+       "positions": [p.position.tolist() for p in sc.ar.placements], "actions_before": len(view.actions)}
+view.walk_button.click()                 # no path drawn: the stored walks play
+out["actions"] = sorted(view.actions)
+glb = view.export_glb(sys.argv[2] + "/scene.glb")
+doc = read_glb(glb)
+out["walk_nodes"] = sorted({doc["gltf"].nodes[n].name for n, *_ in doc["animations"][WALK_ANIMATION]})
+js = sys.argv[2] + "/model-viewer.min.js"
+open(js, "w").write("/* stand-in */")
+page = view.export_model_viewer(sys.argv[2] + "/site", model_viewer_js=js)
+out["page"] = page.read_text()
+print(json.dumps(out))
+"""
+
+
+def test_walks_saved_come_back_in_a_fresh_process_and_go_to_the_exports(tmp_path):
+    import json
+    import os
+    import subprocess
+    import sys
+
+    sc = make_scene()
+    view = ARView(sc, width=320)
+    clip = _walking_scene(view)
+    assert clip is not None and set(view.walks) == {0}
+    sc.save(tmp_path / "walks.creator.zip")
+    repo = str(Path(__file__).resolve().parents[2])
+    env = {**os.environ, "PYTHONPATH": repo + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    run = subprocess.run([sys.executable, "-c", _REOPEN, str(tmp_path / "walks.creator.zip"), str(tmp_path)],
+                         capture_output=True, text=True, env=env, cwd=repo, timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    got = json.loads(run.stdout.strip().splitlines()[-1])
+    assert list(got["walks"]) == ["0"] and np.allclose(got["walks"]["0"], clip.model_position)
+    assert np.allclose(got["positions"], [p.position for p in sc.ar.placements])
+    assert got["actions_before"] == 0 and got["actions"] == [0]   # opens standing; Walk plays it
+    assert got["walk_nodes"] == ["placement0"]
+    assert 'animation-name="walk"' in got["page"] and "1 of them walking" in got["page"]
+
+
+def test_the_gif_shows_the_scene_s_walks(tmp_path):
+    from PIL import Image, ImageSequence
+
+    sc = make_scene(depth=False)
+    view = ARView(sc, width=320, grid=False, shadows=False)
+    assert view.export_gif(tmp_path / "none.gif") is None and "No placed model has a motion path" in view.status.value
+    _walking_scene(view)
+    gif = view.export_gif(tmp_path / "walk.gif", fps=4)
+    frames = [np.asarray(f.convert("RGB")) for f in ImageSequence.Iterator(Image.open(gif))]
+    assert len(frames) >= 8
+    moved = lambda a, b: int(np.any(a != b, axis=2).sum())   # noqa: E731
+    assert moved(frames[0], frames[len(frames) // 2]) > 50    # the walking copy is elsewhere
+
+
+def test_the_ar_view_imports_no_algorithms():
+    import ast
+
+    folder = Path(__file__).resolve().parents[2] / "creator_nb" / "widgets" / "ar"
+    files = sorted(folder.glob("*.py")) + [folder.parent / "ar_view.py"]
+    for f in files:
+        for node in ast.walk(ast.parse(f.read_text())):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            assert not any(n.startswith("creator_nb.algorithms") for n in names), (f.name, names)
+        assert len(f.read_text().splitlines()) < 400, f.name
