@@ -90,6 +90,8 @@ class ARPlane(Stored):
     model_height = Float(0.3, help="Height in metres a newly placed model gets.").tag(stored=True)
     info = Dict(help="JSON-able diagnostics of the plane fit.").tag(stored=True)
     name = Unicode("", help="The photo's name (its file name when it was read from one).").tag(stored=True)
+    focal_source = Unicode("intrinsics", help="Where the focal length came from: 'intrinsics', 'exif' or "
+                                              "'default fov'.").tag(stored=True)
 
     @traitlets.validate("camera_pose")
     def _valid_pose(self, proposal):
@@ -130,7 +132,8 @@ class ARPlane(Stored):
                 for k, v in fit.info.items() if isinstance(v, (str, int, float, np.floating, np.integer))}
         return cls(photo=rgba, depth=None if photo.depth is None else photo.depth.astype(np.float32), K=photo.K,
                    camera_pose=cam_pose, corners=corners, grid=grid, source=fit.source,
-                   model_height=height, info=info, name=str(getattr(photo, "name", "") or ""))
+                   model_height=height, info=info, name=str(getattr(photo, "name", "") or ""),
+                   focal_source=str(getattr(photo, "focal_source", "intrinsics") or "intrinsics"))
 
     # -- geometry -------------------------------------------------------------
     @property

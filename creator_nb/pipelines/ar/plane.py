@@ -11,7 +11,7 @@ from creator_nb.algorithms.camera.plane import DEFAULT_CAMERA_HEIGHT, PlaneFit, 
 from creator_nb.algorithms.camera.sheet import detect_sheet, sheet_plane
 from creator_nb.errors import PhotoARError
 
-__all__ = ["plane_from_photo", "stand_in_plane", "plane_from_corners", "CORNER_OPTIONS"]
+__all__ = ["plane_from_photo", "stand_in_plane", "plane_from_corners", "photo_of", "CORNER_OPTIONS"]
 
 #: Options of :func:`plane_from_photo` that four corner clicks use too.
 CORNER_OPTIONS = ("known_length", "camera_height")
@@ -71,3 +71,13 @@ def plane_from_corners(photo, clicks, **options):
 
     opts = {k: v for k, v in options.items() if k in CORNER_OPTIONS}
     return ARPlane.from_fit(photo, plane_from_quad(clicks, photo.K, **opts))
+
+
+def photo_of(plane):
+    """The :class:`~creator_nb.io.rgbd.ARPhoto` a plane was found in, as the scene stores it (the
+    photo, its depth map and intrinsics in ``plane``): to find the plane again from it."""
+    from creator_nb.io.rgbd import ARPhoto
+
+    depth = None if plane.depth is None else np.asarray(plane.depth, np.float64)
+    return ARPhoto(rgb=np.ascontiguousarray(plane.photo[..., :3]), K=np.array(plane.K), depth=depth,
+                   name=plane.name, focal_source=plane.focal_source)

@@ -74,7 +74,7 @@ class Placing:
 
     def _corner_click(self, uv):
         """Collect a corner click; the fourth one makes the plane (or says why not)."""
-        from creator_nb.pipelines.ar.plane import plane_from_corners
+        from creator_nb.pipelines.ar.plane import photo_of, plane_from_corners
 
         state = self._corners
         state["clicks"].append(tuple(float(x) for x in uv))
@@ -84,7 +84,7 @@ class Placing:
             return None
         clicks, state["clicks"] = state["clicks"], []
         try:
-            plane = plane_from_corners(state["photo"], clicks, **state["options"])
+            plane = plane_from_corners(photo_of(self.ar.plane), clicks, **state["options"])
         except CreatorError as exc:
             self._say_error(exc, " Click the four corners again.")
             return None

@@ -87,7 +87,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self._watched = []
         self._syncing = False
         self._undo_click = None  # (placement, position, time) before the first click of a double click
-        self._corners = None  # collecting four corner clicks: {"photo", "clicks", "options"}
+        self._corners = None  # collecting four corner clicks on the scene's photo: {"clicks", "options"}
         for t in (self.occlusion, self.shadows, self.grid):
             t.observe(lambda ch: self._rebuild(), "value")
         self.yaw.observe(self._on_yaw, "value")
@@ -145,7 +145,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         except CreatorError as exc:
             # show the photo from a stand-in plane (level camera above a floor) and ask for clicks
             self.set_ar(ARScene(plane=stand_in_plane(photo)))
-            self._corners = {"photo": photo, "clicks": [], "options": plane_options}
+            self._corners = {"clicks": [], "options": plane_options}   # the photo is the scene's
             self.status.value = (f"<span style='color:#b60'>{exc.message}</span> Click the four corners of a "
                                  "rectangle on the floor or table, in order around it.")
             return False
