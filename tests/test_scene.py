@@ -118,3 +118,23 @@ def test_time_and_frame():
     with pytest.raises(traitlets.TraitError):
         sc.fps = 0
     assert sc.fps == 24.0
+
+
+def test_removing_clips_keeps_the_playing_one_and_restoring_puts_them_back_in_place():
+    from creator_nb.model.clip import Clip
+    from creator_nb.pipelines.animate.playback import active_clip
+
+    s = Scene()
+    a, b, c = Clip(name="a"), Clip(name="b"), Clip(name="c")
+    s.clips = [a, {"old": "dict"}, b, c]
+    s.clip_index = 2                               # c plays (among the Clip objects)
+    removed = s.remove_clips([a, b])
+    assert [getattr(x, "name", x) for x in s.clips] == [{"old": "dict"}, "c"] and active_clip(s) is c
+    assert removed == [(0, a), (2, b)]
+    assert s.remove_clips([a]) == [] and active_clip(s) is c     # not in the scene: nothing
+    s.remove_clips([c])
+    assert s.clip_index == 0 and active_clip(s) is None
+    s.restore_clips(removed + [(3, c)], clip_index=2)
+    assert s.clips[0] is a and s.clips[2] is b and s.clips[3] is c and active_clip(s) is c
+    s.restore_clips(removed)                       # those in the scene are not added twice
+    assert len(s.clips) == 4
