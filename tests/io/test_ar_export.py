@@ -163,3 +163,23 @@ def test_errors(placed, tmp_path, monkeypatch):
     placed.ar.placements = []
     with pytest.raises(PhotoARError, match="No model is placed"):
         glb_bytes(placed.ar, placed.models)
+
+
+def test_the_scene_s_walks_go_to_the_glb_and_a_png_at_a_walk_time(placed, tmp_path):
+    sc = placed
+    walk = walk_clip(sc.ar, [(80, 215), (140, 205), (200, 215)], duration=2.0)
+    sc.ar.set_walk(2, walk)
+    doc = read_glb(export_glb(sc.ar, sc.models, tmp_path / "scene.glb"))     # walks: the scene's
+    chans = doc["animations"][WALK_ANIMATION]
+    assert {doc["gltf"].nodes[n].name for n, *_ in chans} == {"placement2"}
+    assert WALK_ANIMATION not in read_glb(export_glb(sc.ar, sc.models, tmp_path / "none.glb", walks={}))["animations"]
+    standing = np.asarray(Image.open(export_png(sc.ar, sc.models, tmp_path / "a.png", occlusion=False)))
+    start = np.asarray(Image.open(export_png(sc.ar, sc.models, tmp_path / "b.png", occlusion=False, walk_time=0.0)))
+    looped = np.asarray(Image.open(export_png(sc.ar, sc.models, tmp_path / "c.png", occlusion=False,
+                                              walk_time=walk.end_time)))   # looping: back at the start
+    assert np.any(standing != start, axis=2).sum() > 50   # the walker stands at its path's start
+    assert np.any(start != looped, axis=2).sum() < 0.02 * np.any(standing != start, axis=2).sum() + 5
+    from creator_nb.pipelines.ar.walk import walking_at
+    moved = walking_at(sc.ar, 0.0)
+    assert np.allclose(moved.placements[2].position, placement_at(sc.ar.placements[2], walk, 0.0).position)
+    assert moved.placements[0] is sc.ar.placements[0] and moved.plane is sc.ar.plane

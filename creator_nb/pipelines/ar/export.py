@@ -45,10 +45,16 @@ _CHECKOUT = Path(__file__).resolve().parents[3]
 _MV_REL = Path("node_modules") / "@google" / "model-viewer" / "dist" / "model-viewer.min.js"
 
 
-def export_png(ar, models, path, **compose_options) -> Path:
-    """Write the composited view (see :func:`creator_nb.pictures.ar_render.compose`) as a PNG."""
-    from creator_nb.pictures.ar_render import compose
+def export_png(ar, models, path, *, walk_time=None, **compose_options) -> Path:
+    """Write the composited view (see :func:`creator_nb.pictures.ar_render.compose`) as a PNG.
 
+    ``walk_time`` (seconds): the placements that walk (``ar.walks``) are drawn where their walks,
+    looping, put them then; None: every model stands where it is placed."""
+    from creator_nb.pictures.ar_render import compose
+    from creator_nb.pipelines.ar.walk import walking_at
+
+    if walk_time is not None and ar.walks:
+        ar = walking_at(ar, float(walk_time))
     img = compose(ar, models, **compose_options)
     path = Path(path)
     Image.fromarray(img).save(path, format="PNG")

@@ -12,7 +12,7 @@ import numpy as np
 from creator_nb.errors import CreatorError, PhotoARError
 from creator_nb.model.placement import Placement
 
-__all__ = ["path_on_plane", "walk_clip", "placement_at", "walk_frames", "export_gif"]
+__all__ = ["path_on_plane", "walk_clip", "placement_at", "walking_at", "walk_frames", "export_gif"]
 
 
 def path_on_plane(ar, pixels) -> np.ndarray:
@@ -47,12 +47,26 @@ def placement_at(p: Placement, clip, t) -> Placement:
                      scale=p.scale, base=p.base)
 
 
+def walking_at(ar, t, walks=None, *, loop=True):
+    """A copy of ``ar`` (an :class:`~creator_nb.model.placement.ARScene` sharing its plane) with the
+    placements in ``walks`` (``{placement index: clip}``, default the scene's ``ar.walks``) where
+    their walks put them at time ``t`` (seconds; with ``loop``, wrapped as the browser loops them)."""
+    from creator_nb.model.placement import ARScene
+
+    walks = ar.walks if walks is None else walks
+
+    def at(p, clip):
+        end = float(clip.end_time)
+        return placement_at(p, clip, float(np.mod(t, end)) if loop and end > 0 else float(t))
+    return ARScene(plane=ar.plane, placements=[at(p, walks[i]) if i in walks else p
+                                               for i, p in enumerate(ar.placements)])
+
+
 def walk_frames(ar, models, walks=None, *, fps=12, duration=None, progress=None, **compose_options):
     """Composited frames ``(H, W, 3)`` uint8 of the placed models, those in ``walks`` (``{placement
     index: clip}``, default the scene's ``ar.walks``) walking their paths; ``duration`` defaults to the longest clip. A ``shapes``
     option (see :func:`creator_nb.pictures.ar_render.compose`) may be a function of the time."""
     from creator_nb.pictures.ar_render import compose
-    from creator_nb.model.placement import ARScene
 
     walks = ar.walks if walks is None else walks
     if not walks:
@@ -65,8 +79,7 @@ def walk_frames(ar, models, walks=None, *, fps=12, duration=None, progress=None,
     shapes = compose_options.pop("shapes", None)
     frames = []
     for k, t in enumerate(np.linspace(0.0, T, n)):
-        frame = ARScene(plane=ar.plane, placements=[placement_at(p, walks[i], t) if i in walks else p
-                                                    for i, p in enumerate(ar.placements)])
+        frame = walking_at(ar, t, walks, loop=False)
         # shapes: one per model, or a function of the time giving them (the models' own clips playing)
         frames.append(compose(frame, models, shapes=shapes(t) if callable(shapes) else shapes,
                               **compose_options))

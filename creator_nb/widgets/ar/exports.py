@@ -43,12 +43,15 @@ class Exports:
                 "poses": [self.shown_pose(m) for m in self.scene.models]}
 
     def export_png(self, path, **options):
-        """Write the photo with the placed models as shown now (their pose at the scene's time) as a
-        PNG (:func:`creator_nb.pipelines.ar.export.export_png`); returns its path, or None with the
+        """Write the photo with the placed models as shown now (their pose at the scene's time;
+        while the walks play, the walking ones where their walks put them at that time) as a PNG
+        (:func:`creator_nb.pipelines.ar.export.export_png`); returns its path, or None with the
         reason in the status line."""
         from creator_nb.pipelines.ar.export import export_png
 
-        opts = {"occlusion": self.occlusion.value, "shadows": self.shadows.value, **options}
+        walking = self.ar is not None and self.ar.walking
+        opts = {"occlusion": self.occlusion.value, "shadows": self.shadows.value,
+                "walk_time": float(self.scene.current_time) if walking else None, **options}
         return self._export(lambda: export_png(self._need_ar(), self.scene.models, path,
                                                shapes=[self.shown_vertices(m) for m in self.scene.models], **opts))
 
