@@ -6,7 +6,7 @@ JupyterLab in headless Chromium (the e2e harness of ``tests/e2e/conftest.py``, a
 ``benchmarks/bench_browser.py`` uses it), two ways:
 
 * **bones**: rigged, drawn as a pythreejs ``SkinnedMesh``; a pose change sends the
-  changed bones' quaternions (:class:`creator_nb.widgets.rig.view.RigView`);
+  changed bones' quaternions (:class:`creator_nb.widgets.view.rig_view.RigView`);
 * **vertices** (the reference): a plain mesh; each pose is skinned in numpy (LBS) and the
   positions and normals are streamed (the viewport replaces both arrays in place, as it
   does for any change of ``model.V``).

@@ -25,6 +25,24 @@ CONFIG = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["importlin
 CONTRACT_IDS = [contract["id"] for contract in CONFIG["contracts"]]
 
 
+@pytest.fixture(autouse=True)
+def logging_as_it_was():
+    """import-linter's command configures logging (it disables the loggers that exist); put every
+    logger back as it was, so later tests still see the package's log records."""
+    import logging
+    loggers = [logging.getLogger(), *(lg for lg in logging.root.manager.loggerDict.values()
+                                      if isinstance(lg, logging.Logger))]
+    state = [(lg, lg.disabled, lg.level, list(lg.handlers), lg.propagate) for lg in loggers]
+    disable = logging.root.manager.disable
+    yield
+    for lg, disabled, level, handlers, propagate in state:
+        lg.disabled, lg.level, lg.handlers, lg.propagate = disabled, level, handlers, propagate
+    for lg in logging.root.manager.loggerDict.values():
+        if isinstance(lg, logging.Logger) and all(lg is not s[0] for s in state):
+            lg.disabled = False
+    logging.disable(disable)
+
+
 @pytest.fixture(scope="module")
 def graph():
     """The import graph of the package in this checkout (not an installed copy elsewhere)."""

@@ -78,7 +78,6 @@ def from_upload(value):
     return None
 
 
-_from_upload = from_upload   # being removed: creator_nb/widgets/ar_view.py still imports this name
 
 
 def read_image_bytes(data, name="bytes"):

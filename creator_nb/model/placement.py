@@ -325,7 +325,6 @@ class ARScene(Stored):
                                hint="Load a photo and find its plane (depth, four clicks or a sheet of paper).")
         return self.plane
 
-    _need_plane = require_plane   # being removed: creator_nb/widgets/ar_view.py still calls this name
 
     def _check(self, p: Placement, V):
         """Refuse a placement whose model would be behind the camera or off the plane."""

@@ -24,7 +24,7 @@ def _imports(path):
 
 def test_the_widget_modules_are_found():
     names = {p.relative_to(WIDGETS).as_posix() for p in MODULES}
-    assert {"app.py", "three.py", "view/viewport.py", "view/drag.py", "rig/view.py"} <= names
+    assert {"app.py", "three.py", "view/viewport.py", "view/drag.py", "view/rig_view.py"} <= names
 
 
 @pytest.mark.parametrize("path", MODULES, ids=lambda p: p.relative_to(WIDGETS).as_posix())

@@ -118,7 +118,7 @@ class Placing:
         try:
             if self.ar is None:
                 raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
-            self.ar._need_plane().hit(uv)
+            self.ar.require_plane().hit(uv)
         except CreatorError as exc:
             self._say_error(exc)
             return

@@ -11,7 +11,7 @@ import pythreejs as p3
 
 from creator_nb.pictures.view_setup import PLAIN_COLOR
 from creator_nb.pipelines.ar import view as drawn
-from creator_nb.widgets.viewport import _texture, model_geometry
+from creator_nb.widgets.three import model_geometry, model_texture
 
 __all__ = ["model_look", "shown_geometry", "set_shape", "grid_lines", "occluder", "shadow_mesh", "place_shadow",
            "path_lines", "photo_mesh", "walk_action", "shadow_map"]
@@ -24,7 +24,7 @@ def model_look(model) -> p3.MeshLambertMaterial:
     """The material of ``model`` in the photo: its texture, else the plain colour; transparent (at
     full opacity) so three draws it after the photo and the depth-only occluder."""
     if model.texture is not None and model.UV is not None:
-        return p3.MeshLambertMaterial(map=_texture(model), side="DoubleSide", transparent=True)
+        return p3.MeshLambertMaterial(map=model_texture(model), side="DoubleSide", transparent=True)
     return p3.MeshLambertMaterial(color=PLAIN_COLOR, transparent=True)
 
 

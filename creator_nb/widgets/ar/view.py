@@ -32,7 +32,7 @@ from creator_nb.widgets.ar import three
 from creator_nb.widgets.ar.exports import Exports
 from creator_nb.widgets.ar.placing import DOUBLE_CLICK_S, Placing
 from creator_nb.widgets.ar.posing import Posing
-from creator_nb.widgets.viewport import model_geometry
+from creator_nb.widgets.three import model_geometry
 
 __all__ = ["ARView", "PHOTO_DISTANCE", "DOUBLE_CLICK_S"]
 
@@ -154,14 +154,14 @@ class ARView(Placing, Posing, Exports, W.VBox):
 
     def open_uploads(self) -> bool:
         """Read the uploaded photo (and depth map) and show it (see :meth:`load_photo`)."""
-        from creator_nb.io.image import _from_upload
+        from creator_nb.io.image import from_upload
         from creator_nb.io.rgbd import load_photo
 
         try:
-            got = _from_upload(self.photo_upload.value) if self.photo_upload.value else None
+            got = from_upload(self.photo_upload.value) if self.photo_upload.value else None
             if got is None:
                 raise PhotoARError("No photo was uploaded.", hint="Choose a photo first.")
-            depth = _from_upload(self.depth_upload.value)[0] if self.depth_upload.value else None
+            depth = from_upload(self.depth_upload.value)[0] if self.depth_upload.value else None
             photo = load_photo(got[0], depth, depth_scale=self.depth_scale.value, name=got[1])
         except CreatorError as exc:
             self._say_error(exc)

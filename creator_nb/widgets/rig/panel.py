@@ -11,7 +11,7 @@ Two ways to a skeleton, as the papers have them:
   (:class:`~creator_nb.widgets.rig.sphere_linker.SphereLinker`).
 
 *Rig* computes bone-heat weights (:func:`creator_nb.pipelines.rig.rigging.rig_model`) and the
-joints become draggable in the viewport's edit mode (:class:`~creator_nb.widgets.rig.view.RigView`).
+joints become draggable in the viewport's edit mode (:class:`~creator_nb.widgets.view.rig_view.RigView`).
 Bad input (8 of 9 joints, joints far off, islands) is a
 :class:`~creator_nb.errors.CreatorError` shown in the status line; nothing is lost.
 Joints placed outside the model (MagicToon allows them) and inferred joints left

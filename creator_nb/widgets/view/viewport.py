@@ -5,7 +5,7 @@ sent with the geometry (three's ``computeVertexNormals`` is lost when it runs
 before a page connects). When a model's vertices change (deformation,
 animation) the position and normal arrays are replaced in place; a new
 geometry is built only when the topology changes. Rigged models (a skeleton and
-weights) are drawn by :class:`~creator_nb.widgets.rig.view.RigView` (``viewport.rig``)
+weights) are drawn by :class:`~creator_nb.widgets.view.rig_view.RigView` (``viewport.rig``)
 as skinned meshes posed by bone quaternions, with joints dragged in the *edit* mode of
 the ``mode`` toggle.
 """
@@ -74,7 +74,7 @@ class Viewport(W.VBox):
         self.toon.observe(lambda c: self._restyle(), "value")
         self.reset_button.on_click(lambda _: self.reset_view())
         self._meshes: dict[int, tuple] = {}  # id(model) -> (model, mesh, observer)
-        from creator_nb.widgets.rig.view import RigView
+        from creator_nb.widgets.view.rig_view import RigView
         self.rig = RigView(self)   # rigged models: skinned meshes with draggable joints
         self.scene.observe(self._on_models, ["models", "selection"])
         self._on_models()

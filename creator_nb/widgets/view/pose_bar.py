@@ -1,6 +1,6 @@
 """PoseBar: the bar under the 3-D view for rigged models: what they show, undo / redo / rest pose.
 
-It belongs to a :class:`~creator_nb.widgets.rig.view.RigView` and shows only while a
+It belongs to a :class:`~creator_nb.widgets.view.rig_view.RigView` and shows only while a
 model is rigged. Its buttons act on the rigged model the view names (``target``: the
 selected one, else the first). Pose changes are the model's own undo history
 (:meth:`creator_nb.model.scene.Model.undo_pose`); the bar keeps no state of its own

@@ -34,7 +34,7 @@ from creator_nb.model.scene import Model
 from creator_nb.model.skeleton import Pose
 from creator_nb.pipelines.rig.posing import drag_joint, joint_positions
 from creator_nb.pipelines.view import normal_colors, weight_colors
-from creator_nb.widgets.rig.pose_bar import PoseBar
+from creator_nb.widgets.view.pose_bar import PoseBar
 from creator_nb.widgets.three import (
     HANDLE_RENDER_ORDER,
     handle_material,
