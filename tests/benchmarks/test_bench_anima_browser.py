@@ -1,7 +1,6 @@
 """Smoke test of benchmarks/bench_anima_browser.py's pieces (no browser, no timings asserted)."""
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 import trimesh
@@ -29,7 +28,12 @@ def test_reference_solves_the_same_frames(bench):
     b = np.array([int(np.argmin(V[:, 1])), int(np.argmax(V[:, 1]))])
     frames = [V[b] + [[0, 0, 0], [0.1 * k, 0, 0]] for k in range(1, 4)]
     r = bench.reference_rates(V, F, b, frames, tol=1e-3, max_iter=8)
-    assert r["ours_s"] > 0 and r["igl_s"] > 0 and np.isfinite(r["ours_energy"]) and np.isfinite(r["igl_energy"])
+    assert r["ours_s"] > 0 and r["igl_s"] > 0
+    # both solved the same last frame, measured in one energy: on an icosphere (no obtuse angles,
+    # clamped and plain cotangent weights agree) ours, accelerated, ends no higher than libigl's
+    # ten plain iterations; and the drag did bend the sphere
+    assert r["igl_energy"] > 1e-6 and r["ours_energy"] > 0
+    assert r["ours_energy"] <= 1.05 * r["igl_energy"]
 
 
 def test_machine_line_and_a_missing_mesh(bench):
