@@ -1,5 +1,6 @@
 #!/usr/bin/env node
-// Pose a GLB with three.js (GLTFLoader + AnimationMixer + CPU skinning) and print the vertices.
+// Pose a GLB with three.js (GLTFLoader + AnimationMixer + CPU skinning and morph targets) and print
+// the vertices.
 // Usage: node scripts/pose_glb_three.mjs file.glb animationName time [meshIndex]
 // Prints JSON {"vertices": [[x, y, z], ...]} in world space: what a three.js viewer draws.
 import fs from "node:fs";
@@ -37,7 +38,11 @@ loader.parse(buffer, "", (gltf) => {
   if (mesh.isSkinnedMesh) mesh.skeleton.update();
   for (let i = 0; i < pos.count; i++) {
     v.fromBufferAttribute(pos, i);
-    if (mesh.isSkinnedMesh) {
+    if (mesh.morphTargetInfluences && mesh.morphTargetInfluences.length) {
+      // morph targets as the mixer weighted them (and the skin, for a SkinnedMesh), then to world
+      mesh.getVertexPosition(i, v);
+      v.applyMatrix4(mesh.matrixWorld);
+    } else if (mesh.isSkinnedMesh) {
       mesh.applyBoneTransform(i, v);
       // applyBoneTransform gives the mesh's local frame (bind matrix applied): to world
       v.applyMatrix4(mesh.matrixWorld);

@@ -319,6 +319,9 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
                 moved = b.node(name=f"{model.name} pivot", children=[mesh_node])
             b.g.scenes[0].nodes.append(moved)
             frames = morph.get(model.name)
+            deform = next((c for c in my_clips if getattr(c, "n_vertex_frames", 0)), None)
+            if frames is None and deform is not None:
+                frames = (deform.frame_times, deform.vertex_frames)
             if frames is not None:
                 times, U = np.asarray(frames[0], float), np.asarray(frames[1], float)
                 if U.ndim != 3 or U.shape[1:] != V.shape or len(times) != len(U) or len(U) < 1:
@@ -334,11 +337,18 @@ def glb_bytes(scene, clips=None, morph=None) -> bytes:
                 mesh.extras = {"targetNames": names}
                 ti = b.accessor(times.astype(np.float32), "SCALAR", minmax=True)
                 wi = b.accessor(np.eye(len(U), dtype=np.float32).reshape(-1), "SCALAR")
-                samplers = [gl.AnimationSampler(input=ti, output=wi, interpolation="LINEAR")]
-                chans = [gl.AnimationChannel(sampler=0, target=gl.AnimationChannelTarget(
-                    node=mesh_node, path="weights"))]
-                b.g.animations.append(gl.Animation(name=f"{model.name} deformation",
-                                                   samplers=samplers, channels=chans))
+                sampler = gl.AnimationSampler(input=ti, output=wi, interpolation="LINEAR")
+                chan = gl.AnimationChannel(sampler=0, target=gl.AnimationChannelTarget(
+                    node=mesh_node, path="weights"))
+                if deform is not None and morph.get(model.name) is None:
+                    # in the clip's own animation (with its whole-model channels, its loop and fps)
+                    samplers, channels, _ = anims.setdefault(deform.name, ([], [], deform))
+                    samplers.append(sampler)
+                    chan.sampler = len(samplers) - 1
+                    channels.append(chan)
+                else:
+                    b.g.animations.append(gl.Animation(name=f"{model.name} deformation",
+                                                       samplers=[sampler], channels=[chan]))
             for clip in my_clips:
                 _, _, _, mt, mp, mr, ms = _key_arrays(clip)
                 channel(clip, moved, "translation", mt, _node_translation(clip, mp, mr, ms, pivot))

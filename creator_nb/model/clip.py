@@ -499,7 +499,7 @@ class Clip(Stored):
 
     def copy(self) -> "Clip":
         """An independent copy."""
-        return Clip(**{k: (v.copy() if hasattr(v, "copy") else v)
+        return type(self)(**{k: (v.copy() if hasattr(v, "copy") else v)
                        for k, v in self.stored_state().items()})
 
     def __repr__(self):

@@ -55,7 +55,7 @@ def vertices_at(model, clip, t, pose=None) -> np.ndarray:
     ----------
     model : Model
     clip : Clip or None
-        Its bone pose (when it has bone keys for the model's joints) and its
+        Its per-vertex frames (a DeformClip), its bone pose (when it has bone keys for the model's joints) and its
         whole-model transform; None: the model as posed.
     t : float
         Seconds.
@@ -74,6 +74,8 @@ def vertices_at(model, clip, t, pose=None) -> np.ndarray:
             and list(model.skeleton.names) == list(clip.joint_names)
         pose = clip.sample(t) if fits else model.pose
     V = np.array(model.V, dtype=np.float64)
+    if clip is not None and getattr(clip, "n_vertex_frames", 0) and clip.animates(model):
+        V = clip.vertices_at(t)          # solved per-vertex frames (ANIMA), before any skinning
     if model.is_rigged and pose is not None and pose.rotations is not None \
             and len(pose.rotations) == model.skeleton.k:
         R, tr = forward_kinematics(model.skeleton.J, model.skeleton.P, pose.rotations,
