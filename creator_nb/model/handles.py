@@ -72,10 +72,15 @@ class Handles(Stored):
     bc = Array(dtype=np.float64, shape=(None, 3), help="Current positions of the handle vertices, (k, 3).").tag(stored=True)
     key_times = Array(dtype=np.float64, shape=(None,), help="Keyframe times in seconds, (s,) increasing.").tag(stored=True)
     key_bc = Array(dtype=np.float64, shape=(None, None, 3), help="Handle positions at each key, (s, k, 3).").tag(stored=True)
+    picked = Array(dtype=np.int64, shape=(None,),
+                   help="Vertices picked for the next handle (the pick, lasso or brush), (p,) int64.").tag(stored=True)
+    active = Unicode("", help="The selected handle's label (the one the list and the gizmo show); '' for none."
+                     ).tag(stored=True)
 
     def __init__(self, **kwargs):
         empty = {"b": np.zeros(0, np.int64), "group": np.zeros(0, np.int64), "rest": np.zeros((0, 3)),
-                 "bc": np.zeros((0, 3)), "key_times": np.zeros(0), "key_bc": np.zeros((0, 0, 3))}
+                 "bc": np.zeros((0, 3)), "key_times": np.zeros(0), "key_bc": np.zeros((0, 0, 3)),
+                 "picked": np.zeros(0, np.int64)}
         for k, v in empty.items():
             kwargs.setdefault(k, v)
         super().__init__(**kwargs)

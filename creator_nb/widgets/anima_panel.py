@@ -22,7 +22,18 @@ ANIMA (Lean and Setiadi) in the viewport:
   it was last dragged, the final ARAP solve runs as on a release, and the status says so.
 * **Keys**: *Set key* stores the handles at the scene's current time; the scene's
   ``current_time`` (moved by the project's timeline) shows the interpolated frame.
-* **Prompt**: offline or LLM planner, with progress and cancel; the plan becomes keys.
+  *Solve clip* solves every frame of the keys and stores them in the scene as a
+  :class:`~creator_nb.model.deform_clip.DeformClip`, which the timeline lists and plays
+  (in the browser, as morph targets), the GLB export writes and a scene file keeps.
+* **Prompt**: offline or LLM planner, with progress and cancel; the plan becomes keys
+  and then a solved clip. *Cancel* stops waiting at once (a late answer is dropped).
+
+State lives in the scene, not here: the handles, their keys, the picked vertices and the
+selected handle are on ``model.handles`` (:class:`~creator_nb.model.handles.Handles`), the
+solved frames are a clip in ``scene.clips``, the time is ``scene.current_time``. The ARAP
+deformer is a cache derived from the handles
+(:func:`~creator_nb.pipelines.anima.deformer.deformer_for`), and ``U`` (the shape shown)
+is derived from the handles or the playing clip.
 * **Visual modes**: texture, surface normals, handle influence, wireframe, per-vertex
   ARAP energy.
 
@@ -40,12 +51,14 @@ import pythreejs as p3
 
 from creator_nb.algorithms.mesh.normals import vertex_normals
 from creator_nb.errors import CreatorError
-from creator_nb.pipelines.anima.deformer import HandleDeformer
+from creator_nb.pipelines.anima.deformer import HandleDeformer, deformer_for, solve_clip
+from creator_nb.pipelines.animate.playback import clip_for
 from creator_nb.model.handles import Handles
 from creator_nb.io.meshes import MESH_FORMATS, load_mesh, mesh_report, repair_mesh, view_transform
 from creator_nb.widgets.drag import SENTINEL, DragController, handle_material, hover_color
 from creator_nb.widgets.gizmo import TranslateGizmo
 from creator_nb.widgets.lasso_tool import LassoTool
+from creator_nb.widgets.mixer import has_morphs
 
 __all__ = ["AnimaPanel", "VISUAL_MODES"]
 
@@ -81,9 +94,8 @@ class AnimaPanel(W.VBox):
     def __init__(self, viewport, mode: str = "iterative"):
         self.viewport = viewport
         self.scene = viewport.scene
-        self.selection: list[int] = []        # vertices picked for the next handle
-        self.deformer: HandleDeformer | None = None
-        self.U: np.ndarray | None = None      # the vertices shown (deformed)
+        self.deformer: HandleDeformer | None = None   # derived cache (deformer_for the model)
+        self.U: np.ndarray | None = None      # the vertices shown: derived from the handles or the clip
         self._cancel = threading.Event()
         self._quiet = False
         self.active = True                    # picks count (the app clears it while another tab is open)
@@ -118,6 +130,8 @@ class AnimaPanel(W.VBox):
         # -- keys and prompt --------------------------------------------------------
         self.key_button = W.Button(description="Set key", icon="key", layout=W.Layout(width="90px"),
                                    tooltip="Store the handles' positions at the scene's current time")
+        self.solve_button = W.Button(description="Solve clip", icon="film", layout=W.Layout(width="100px"),
+                                     tooltip="Solve every frame of the keys into a clip the timeline plays")
         self.keys_info = W.HTML()
         self.prompt = W.Textarea(placeholder="make the model's hands clap while having his left leg move "
                                              "forward and right leg move backwards",
@@ -156,7 +170,7 @@ class AnimaPanel(W.VBox):
                                     on_release=lambda lab, p: self._on_release(lab, p, self.gizmo.controller),
                                     root=self.markers, clearance=MARKER_RADIUS)
         self.drag.key_for = self.gizmo.centre_key       # an arrow in front of the marker yields to it
-        self.handle_list.observe(lambda c: self._sync_gizmo(), "value")
+        self.handle_list.observe(self._on_list, "value")
         self.lasso = LassoTool(viewport, self._lasso_shape, lambda: self.selection, self._select,
                                self._set_status, enabled=lambda: self.active, route=self.handle,
                                see_through=lambda: self.visual.value == "wireframe", note=self._taken_note)
@@ -169,12 +183,14 @@ class AnimaPanel(W.VBox):
         self.remove_button.on_click(lambda _: self.remove_handle())
         self.reset_button.on_click(lambda _: self.rest_pose())
         self.key_button.on_click(lambda _: self.set_key())
+        self.solve_button.on_click(lambda _: self.solve())
         self.animate_button.on_click(lambda _: self.animate(background=True))
-        self.cancel_button.on_click(lambda _: self._cancel.set())
+        self.cancel_button.on_click(lambda _: self.cancel())
         self.visual.observe(lambda c: self._show(), "value")
         self.arap_mode.observe(self._on_arap_mode, "value")
         self.scene.observe(self._on_models, ["models", "selection"])
         self.scene.observe(self._on_time, "current_time")
+        self.scene.observe(self._on_playing, "playing")
         self._on_models()
         row = lambda *c: W.HBox(list(c), layout=W.Layout(flex_flow="row wrap", align_items="center"))
         super().__init__([
@@ -183,7 +199,8 @@ class AnimaPanel(W.VBox):
                    "region), type a label, <i>Add handle</i>; "
                    "drag the coloured markers in <i>edit</i> mode."),
             row(self.brush, self.label, self.add_button, self.clear_button), self.lasso,
-            row(self.handle_list, W.VBox([self.remove_button, self.reset_button, self.key_button])),
+            row(self.handle_list, W.VBox([self.remove_button, self.reset_button, self.key_button,
+                                          self.solve_button])),
             row(self.visual, self.arap_mode, self.energy), self.keys_info,
             W.HTML("<b>Prompt</b> (ANIMA): the labelled handles and your words become keyframes."),
             self.prompt, row(self.planner, self.llm_url, self.llm_model, self.fallback),
@@ -214,6 +231,30 @@ class AnimaPanel(W.VBox):
         m = self.model
         return None if m is None else m.handles
 
+    @property
+    def selection(self) -> list:
+        """Vertices picked for the next handle: ``model.handles.picked`` (stored with the scene)."""
+        h = self.handles
+        return [] if h is None else [int(v) for v in h.picked]
+
+    @selection.setter
+    def selection(self, vertices) -> None:
+        m = self.model
+        if m is None:
+            return
+        vertices = np.asarray(list(vertices), dtype=np.int64)
+        if m.handles is None:
+            if not len(vertices):
+                return
+            m.handles = Handles()
+        m.handles.picked = vertices
+
+    def deform_clip(self):
+        """The playing clip when it holds solved frames of the model (a DeformClip), else None."""
+        m = self.model
+        clip = None if m is None else clip_for(self.scene, m)
+        return clip if getattr(clip, "n_vertex_frames", 0) else None
+
     def _set_status(self, text: str, kind: str = "info") -> None:
         color = {"info": "#333", "ok": "#1b7f3b", "error": "#b00020", "warn": "#8a5a00"}[kind]
         self.status_text = text
@@ -222,14 +263,17 @@ class AnimaPanel(W.VBox):
     def _on_models(self, change=None) -> None:
         m = self.model
         if self.deformer is not None and (m is None or self.deformer.model is not m):
-            self.deformer.close()
             self.deformer = None
         if m is not None and self.deformer is None:
-            self.deformer = HandleDeformer(m, mode=self.arap_mode.value, max_iter=LIVE_ITERATIONS)
+            self.deformer = deformer_for(m, mode=self.arap_mode.value, max_iter=LIVE_ITERATIONS)
         self.U = None if m is None else np.array(m.V)
-        self.selection = []
         self._sync_markers()
-        self._show()
+        self._show_pick()
+        if m is not None and (self.deform_clip() is not None or
+                              (m.handles is not None and len(m.handles.key_times))):
+            self._on_time({"new": self.scene.current_time})     # a reopened scene shows its frame
+        else:
+            self._show()
 
     def _on_arap_mode(self, change) -> None:
         if self.deformer is not None:
@@ -467,7 +511,14 @@ class AnimaPanel(W.VBox):
             self._refresh()
 
     def _marker_world(self, label):
-        return self._to_world(self.handles.centroid(label))
+        """World position of a handle's marker: its centroid in the shape shown (the clip's frame,
+        when a solved clip shows the model), else its current position."""
+        h, U = self.handles, self.U
+        if U is not None and self._showing_frames and len(U) == self.model.n_vertices:
+            return self._to_world(U[h.vertices(label)].mean(axis=0))
+        return self._to_world(h.centroid(label))
+
+    _showing_frames = False      # the shape shown is a frame of the time (the clip's or the keys')
 
     def _sync_markers(self) -> None:
         h, m = self.handles, self.model
@@ -493,10 +544,17 @@ class AnimaPanel(W.VBox):
         self._marker_color = {lab: c for lab, c in self._marker_color.items() if lab in objs}
         self.markers.children = tuple(objs.values()) + (self.gizmo.group,)
         self.drag.set_handles(objs)
-        self._select_handle(self.gizmo.label)   # the gizmo stays on its handle while that exists
+        # the stored selected handle, else the gizmo stays on its handle while that exists
+        self._select_handle(h.active if h is not None and h.active in labels else self.gizmo.label)
         if labels and self.viewport.mode.layout.display == "none":
             self.viewport.mode.layout.display = None
         self.keys_info.value = self._keys_text()
+
+    def _on_list(self, change) -> None:
+        h = self.handles
+        if h is not None and (change["new"] or "") != h.active:
+            h.active = change["new"] or ""      # the selected handle is stored with the scene
+        self._sync_gizmo()
 
     def _select_handle(self, label) -> None:
         """Select ``label`` in the handle list (a click on its marker); the gizmo moves to it."""
@@ -570,8 +628,8 @@ class AnimaPanel(W.VBox):
                 return None
             self.energy.value = (f"<span class='anima-energy'>energy: {self.deformer.last_energy:.4g} "
                                  f"({self.deformer.last_iterations} it.)</span>")
-        for lab, obj in self._marker_of.items():
-            obj.position = tuple(float(c) for c in self._marker_world(lab))
+        self._showing_frames = False      # the live shape: the handles where they are dragged
+        self._place_markers()
         self._show()
         return self.U
 
@@ -589,15 +647,42 @@ class AnimaPanel(W.VBox):
         return True
 
     def _on_time(self, change) -> None:
-        h = self.handles
-        if h is None or not len(h.key_times) or self.deformer is None:
-            return
+        """The scene's time moved (scrub, pause, a timeline): show its frame, the markers follow."""
+        if self.scene.playing:
+            return          # the browser plays the clip; the markers follow when it stops
+        self.show_time(change["new"])
+
+    def _on_playing(self, change) -> None:
+        if not change["new"]:
+            self.show_time(self.scene.current_time)
+
+    def show_time(self, t: float) -> bool:
+        """Show the model at scene time ``t``: the solved clip's frame, else the keys' ARAP frame.
+
+        The handle markers (and the gizmo on the selected one) move to the handles in that frame.
+        Returns whether a frame was shown.
+        """
+        h, clip = self.handles, self.deform_clip()
         try:
-            self.U = self.deformer.at_time(change["new"], self.scene.fps)
+            if clip is not None:
+                self.U = clip.vertices_at(t)
+            elif h is not None and len(h.key_times) and self.deformer is not None:
+                self.U = self.deformer.at_time(t, self.scene.fps)
+            else:
+                return False
         except CreatorError as exc:
             self._set_status("⚠ " + exc.user_message(), "error")
-            return
+            return False
+        self._showing_frames = True
+        self._place_markers()
         self._show()
+        return True
+
+    def _place_markers(self) -> None:
+        for lab, obj in self._marker_of.items():
+            p = tuple(float(c) for c in self._marker_world(lab))
+            if tuple(obj.position) != p:
+                obj.position = p
 
     # -- prompt --------------------------------------------------------------------------------------
     def _planner(self):
@@ -607,9 +692,11 @@ class AnimaPanel(W.VBox):
         return LLMPlanner(base_url=self.llm_url.value.strip() or None, model=self.llm_model.value.strip() or None)
 
     def animate(self, prompt: str | None = None, background: bool = False) -> bool:
-        """Plan from the prompt (offline or LLM), store the keys and compute the frames.
+        """Plan from the prompt (offline or LLM), store the keys, solve the frames into a clip.
 
-        With ``background=True`` (the button) the work runs in a thread so *Cancel* works.
+        The clip (a :class:`~creator_nb.model.deform_clip.DeformClip`) joins ``scene.clips`` in
+        place of the model's earlier one and becomes the clip the timeline plays. With
+        ``background=True`` (the button) the work runs in a thread so *Cancel* works.
         """
         from creator_nb.pipelines.anima.planner import PlannerCancelled, animate
         m = self.model
@@ -617,46 +704,85 @@ class AnimaPanel(W.VBox):
         if m is None:
             self._set_status("Open a mesh and label its handles first.", "warn")
             return False
-        self._cancel.clear()
+        self._cancel = cancel = threading.Event()      # one per run: a late run sees its own
         self.animate_button.disabled, self.cancel_button.disabled = True, False
         self.progress.value = 0.0
         result = {}
 
         def progress(fraction, message):
+            if cancel.is_set():
+                return
             self.progress.value = float(fraction)
             self.progress.description = message[:18]
 
         def work():
             try:
                 plan = animate(m, prompt, self._planner(), fallback=self.fallback.value,
-                               progress=progress, cancel=self._cancel)
+                               progress=progress, cancel=cancel)
+
                 def frame_progress(fraction, message):
                     progress(fraction, message)
-                    if self._cancel.is_set():
+                    if cancel.is_set():
                         raise PlannerCancelled("Cancelled while computing frames (the keys are kept).",
-                                               "Move the time to compute single frames, or Animate again.")
+                                               "Press Solve clip, or Animate again.")
 
-                frames = self.deformer.frames(self.scene.fps, progress=frame_progress)
-                result["plan"], result["frames"] = plan, frames
+                clip = solve_clip(m, self.scene.fps, progress=frame_progress, deformer=self.deformer)
+                if cancel.is_set():
+                    raise PlannerCancelled("Cancelled (the keys are kept).", "Press Solve clip, or Animate again.")
+                self._store_clip(clip)
+                result["plan"], result["clip"] = plan, clip
                 notes = "; ".join(plan.notes)
-                self._set_status(f"{plan.source} plan: {len(plan.times)} keys, {len(frames)} frames. {notes}",
-                                 "warn" if "failed" in notes else "ok")
+                self._set_status(f"{plan.source} plan: {len(plan.times)} keys, {clip.n_vertex_frames} frames. "
+                                 f"Press play to see it. {notes}", "warn" if "failed" in notes else "ok")
             except CreatorError as exc:
-                self._set_status("⚠ " + exc.user_message(), "error")
+                if not (cancel.is_set() and self._cancel is not cancel):   # a newer run speaks for itself
+                    self._set_status("⚠ " + exc.user_message(), "error")
                 result["error"] = exc
             finally:
-                self.animate_button.disabled, self.cancel_button.disabled = False, True
-                self._sync_markers()
+                if self._cancel is cancel:
+                    self.animate_button.disabled, self.cancel_button.disabled = False, True
+                    self._sync_markers()
 
         if background:
             self._worker = threading.Thread(target=work, daemon=True, name="creator-nb-anima")
             self._worker.start()
             return True
         work()
-        if "frames" in result:
-            self.U = result["frames"][0]
-            self._show()
         return "plan" in result
+
+    def cancel(self) -> None:
+        """Stop the running Animate at once: the buttons come back now, a late plan is dropped."""
+        if self.cancel_button.disabled:
+            return
+        self._cancel.set()
+        self.animate_button.disabled, self.cancel_button.disabled = False, True
+        self.progress.value = 0.0
+        self._set_status("Cancelled: nothing from this run is kept beyond the keys already made.", "info")
+
+    def solve(self) -> bool:
+        """Solve every frame of the handles' keys into the model's clip (see :meth:`animate`)."""
+        m = self.model
+        try:
+            clip = solve_clip(m, self.scene.fps, deformer=self.deformer) if m is not None else None
+        except CreatorError as exc:
+            self._set_status("⚠ " + exc.user_message(), "error")
+            return False
+        if clip is None:
+            self._set_status("Open a mesh first.", "warn")
+            return False
+        self._store_clip(clip)
+        self._set_status(f"Solved {clip.n_vertex_frames} frames into clip {clip.name!r}: press play.", "ok")
+        return True
+
+    def _store_clip(self, clip) -> None:
+        """Put ``clip`` in the scene in place of the model's earlier solved clip; the timeline plays it."""
+        from creator_nb.model.clip import Clip
+        from creator_nb.model.deform_clip import DeformClip
+        m = self.model
+        kept = [c for c in self.scene.clips if not (isinstance(c, DeformClip) and c.drives(m))]
+        self.scene.clips = kept + [clip]
+        self.scene.clip_index = [c for c in self.scene.clips if isinstance(c, Clip)].index(clip)
+        self.show_time(self.scene.current_time)
 
     # -- display ---------------------------------------------------------------------------------------
     def influence(self) -> np.ndarray:
@@ -693,15 +819,18 @@ class AnimaPanel(W.VBox):
             if colors is not None:
                 geo = p3.BufferGeometry(index=geo.index, attributes={
                     **{k: v for k, v in geo.attributes.items() if k != "color"},
-                    "color": p3.BufferAttribute(colors, normalized=False)})
+                    "color": p3.BufferAttribute(colors, normalized=False)},
+                    morphAttributes=dict(geo.morphAttributes))
                 mesh.geometry = geo
             geo.attributes["position"].array = U.astype(np.float32)
             geo.attributes["normal"].array = vertex_normals(U, m.F).astype(np.float32)
             # a new material only when the look changes: one per drag event is a new widget (and
             # shader) each time, which costs the live drag about a third of its round trip
-            style = (mode, colors is not None)
+            style = (mode, colors is not None, has_morphs(mesh))
             if getattr(self, "_style", None) != (style, mesh.material):
                 mesh.material = self._material(mode, colors is not None)
+                if has_morphs(mesh) and hasattr(mesh.material, "morphTargets"):
+                    mesh.material.morphTargets = True     # the timeline plays its clip as morph targets
                 self._style = (style, mesh.material)
 
     def _material(self, mode, vertex_colors):

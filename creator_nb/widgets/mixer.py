@@ -4,14 +4,77 @@ Views that play a clip in the browser (the timeline's 3-D view, the AR photo) gi
 an ``AnimationMixer`` these tracks: one quaternion track per bone (named by the
 skeleton's joint names, as the bones are), the root bone's position, and the
 object's own position, quaternion and scale for the whole-model keys (sampled
-per frame, so the pivot stays exact).
+per frame, so the pivot stays exact). A clip of solved per-vertex frames
+(:class:`~creator_nb.model.deform_clip.DeformClip`, ANIMA) becomes morph targets
+on the mesh's geometry, one per frame (three r97 takes them as absolute
+positions), and one ``NumberKeyframeTrack`` per frame on
+``.morphTargetInfluences[i]`` rising from 0 to 1 at its frame and back to 0 at
+the next: linear between two frames, as
+:meth:`DeformClip.vertices_at <creator_nb.model.deform_clip.DeformClip.vertices_at>`.
+The browser receives the frames once and then plays at display rate without the kernel.
 """
 from __future__ import annotations
 
 import numpy as np
 import pythreejs as p3
 
-__all__ = ["clip_tracks", "skinned_copy", "clip_action"]
+__all__ = ["clip_tracks", "skinned_copy", "clip_action", "install_morphs", "morph_tracks", "has_morphs"]
+
+
+def has_morphs(mesh, clip=None) -> bool:
+    """Whether ``mesh`` carries morph targets (``clip``'s frames, when given)."""
+    key = getattr(mesh, "_creator_morphs", None)
+    return key is not None and (clip is None or key == _morph_key(clip))
+
+
+def _morph_key(clip):
+    return (id(clip), clip.n_vertex_frames, clip.vertex_frames.shape[1])
+
+
+def install_morphs(mesh, clip) -> bool:
+    """Put ``clip``'s frames on ``mesh`` as morph targets (once per clip), and let its material morph.
+
+    Parameters
+    ----------
+    mesh : pythreejs.Mesh
+        Showing the clip's model (its ``position`` attribute has the model's vertex count).
+    clip : DeformClip
+
+    Returns
+    -------
+    bool
+        False when the mesh does not fit the clip (nothing changed).
+    """
+    geo = mesh.geometry
+    pos = getattr(geo, "attributes", {}).get("position")
+    if pos is None or np.asarray(pos.array).shape[0] != clip.vertex_frames.shape[1]:
+        return False
+    if has_morphs(mesh, clip):
+        return True
+    frames = tuple(p3.BufferAttribute(np.ascontiguousarray(U, np.float32), normalized=False)
+                   for U in clip.vertex_frames)
+    morphed = p3.BufferGeometry(index=geo.index, attributes=dict(geo.attributes),
+                                morphAttributes={"position": frames})
+    with mesh.hold_sync():
+        mesh.geometry = morphed
+        mesh.morphTargetInfluences = [0.0] * len(frames)   # in place in three (the mixer binds to it)
+        if hasattr(mesh.material, "morphTargets"):
+            mesh.material.morphTargets = True
+    mesh._creator_morphs = _morph_key(clip)
+    return True
+
+
+def morph_tracks(clip) -> list:
+    """One ``NumberKeyframeTrack`` per frame of a DeformClip: 0, 1 at its frame, 0 (linear between)."""
+    times = np.asarray(clip.frame_times, np.float64)
+    tracks = []
+    for i in range(len(times)):
+        lo, hi = max(i - 1, 0), min(i + 1, len(times) - 1)
+        t = np.unique(times[[lo, i, hi]])
+        v = np.array([1.0 if abs(x - times[i]) < 1e-12 else 0.0 for x in t], np.float32)
+        tracks.append(p3.NumberKeyframeTrack(name=f".morphTargetInfluences[{i}]",
+                                             times=t.astype(np.float32), values=v))
+    return tracks
 
 
 def clip_tracks(model, clip, bones: bool = True) -> list:
@@ -26,6 +89,8 @@ def clip_tracks(model, clip, bones: bool = True) -> list:
         named as ``model.skeleton``'s joints).
     """
     tracks = []
+    if getattr(clip, "n_vertex_frames", 0):
+        tracks += morph_tracks(clip)
     times, rots, roots = clip.times, clip.rotations, clip.root_translation
     if clip.n_keys and clip.interpolation != "linear":
         b = clip.bake()
@@ -69,6 +134,8 @@ def skinned_copy(model, material, **kwargs) -> p3.SkinnedMesh:
 
 def clip_action(mesh, model, clip):
     """``(mixer, action)`` playing ``clip`` on ``mesh`` (paused: ``timeScale`` 0), or None without tracks."""
+    if getattr(clip, "n_vertex_frames", 0) and not install_morphs(mesh, clip):
+        return None
     tracks = clip_tracks(model, clip, bones=isinstance(mesh, p3.SkinnedMesh))
     if not tracks:
         return None

@@ -11,7 +11,15 @@ bone, the root's position, the whole model's position/rotation/scale), so it
 keeps playing at display rate while the kernel is busy. Scrubbing sets the
 actions' ``time`` (one number per model and frame, with ``timeScale = 0``)
 instead of sending vertices or bones. Without a viewport, or while the user
-edits a pose, the kernel samples the clip and sets ``model.pose``.
+edits a pose, the kernel samples the clip and sets ``model.pose``. A clip of
+solved per-vertex frames (:class:`~creator_nb.model.deform_clip.DeformClip`, ANIMA)
+plays as three.js morph targets (:func:`creator_nb.widgets.mixer.clip_action`).
+
+While the browser plays, an ipywidgets ``Play`` (hidden; its timer runs in the
+browser) ticks every :data:`TICK_MS` ms; each tick moves the slider and the time
+label to where playback has got to (one message from the browser and two to it
+per tick). ``scene.current_time`` stays put while playing, so the views that
+follow it do no work per tick; *pause* sets it to where playback got to.
 
 All front-end events go through :meth:`Timeline.handle` with a payload, so
 tests drive the widget without a browser.
@@ -26,13 +34,17 @@ import numpy as np
 
 from creator_nb.model.clip import Clip
 from creator_nb.errors import AnimationError, CreatorError
-from creator_nb.widgets.mixer import clip_action
+from creator_nb.widgets.mixer import clip_action, has_morphs
 
-__all__ = ["Timeline", "KEYING_LENGTH"]
+__all__ = ["Timeline", "KEYING_LENGTH", "TICK_MS"]
 
 #: Seconds the slider spans while keying a clip that has no duration yet:
 #: CREATOR's six key slots half a second apart.
 KEYING_LENGTH = 2.5
+
+#: Milliseconds between two updates of the slider and time label while the browser plays:
+#: 10 a second, smooth enough to read and ~30 widget messages a second (a tick up, slider and label down).
+TICK_MS = 100
 
 _EVENTS = ("play", "pause", "toggle", "scrub", "loop", "fps", "clip", "set_key", "delete_key",
            "record", "step", "slot", "key_step")
@@ -81,6 +93,12 @@ class Timeline(W.VBox):
         self.slots.observe(lambda c: self._setting or c["new"] is None
                            or self.handle({"type": "slot", "value": c["new"]}), "value")
         self.time_label = W.HTML()
+        # the browser's clock for the label while playing: its timer runs in the page, not the kernel
+        self.ticker = W.Play(value=0, min=0, max=1000, step=TICK_MS, interval=TICK_MS, show_repeat=False,
+                             layout=W.Layout(display="none"))
+        self.ticker.add_class("creator-timeline-ticker")
+        self.ticker.observe(self._on_tick, "value")
+        self.ticks = 0                     # ticks received while playing (benchmarks)
         self.markers = W.HTML()
         self.status = W.HTML()
         self.play_button.observe(lambda c: self.handle({"type": "play" if c["new"] else "pause"}), "value")
@@ -102,7 +120,7 @@ class Timeline(W.VBox):
         scene.observe(self._on_playing, "playing")
         self._watched_models = []
         self._on_clips()
-        bar = W.HBox([self.play_button, self.loop, self.slider, self.time_label],
+        bar = W.HBox([self.play_button, self.loop, self.slider, self.time_label, self.ticker],
                      layout=W.Layout(align_items="center"))
         keys = W.HBox([self.clip_menu, self.set_key_button, self.delete_key_button, self.record_button,
                        self.fps], layout=W.Layout(flex_flow="row wrap", align_items="center"))
@@ -319,12 +337,44 @@ class Timeline(W.VBox):
                 self._say("Playing in the browser.")
             else:
                 self._say("Playing (no viewport: the kernel shows frames when you scrub).")
+            self._start_ticker()
         else:
             self._set_button(False)
+            self._stop_ticker()
             for mixer, action, _, _ in self._actions.values():
                 action.timeScale = 0.0
                 self.messages += 1
             self._say("")
+
+    def _start_ticker(self):
+        clip = self.clip
+        self._setting = True
+        try:
+            with self.ticker.hold_sync():
+                self.ticker.max = max(int(round(self.length * 1000)), TICK_MS)
+                self.ticker.repeat = bool(clip is not None and clip.loop)
+                self.ticker.value = int(round(self.play_position() * 1000)) % (self.ticker.max + 1)
+                self.ticker.playing = True
+        finally:
+            self._setting = False
+
+    def _stop_ticker(self):
+        if self.ticker.playing:
+            self.ticker.playing = False
+
+    def _on_tick(self, change=None):
+        """The browser's timer ticked: move the slider and label to where playback is (no view redraws)."""
+        if self._setting or not self.playing:
+            return
+        self.ticks += 1
+        t = self.play_position()
+        self._setting = True
+        try:
+            self.slider.value = min(t, self.slider.max)
+        finally:
+            self._setting = False
+        self._label(t)
+        self.messages += 2
 
     def _set_button(self, on):
         if self.play_button.value != on:
@@ -400,6 +450,21 @@ class Timeline(W.VBox):
                 self._editing = True
             except CreatorError as exc:
                 self._say(exc.user_message(), "error")
+
+    def _watch_handles(self, change=None):
+        for h in getattr(self, "_watched_handles", []):
+            h.unobserve(self._on_handles_edit, "bc")
+        self._watched_handles = [m.handles for m in self._watched_models if m.handles is not None]
+        for h in self._watched_handles:
+            h.observe(self._on_handles_edit, "bc")
+
+    def _on_handles_edit(self, change):
+        """A handle was dragged (ANIMA): the live shape shows, so morph playback lets go of the mesh."""
+        if self._setting:
+            return
+        if any(has_morphs(entry[3]) for entry in self._actions.values()):
+            self._stop_browser()        # stopped actions give the morph weights back (all 0)
+            self._editing = True
 
     # ------------------------------------------------------------ browser playback
     def _browser_ready(self) -> bool:
@@ -490,9 +555,12 @@ class Timeline(W.VBox):
             c.observe(self._on_clip_edit, ["times", "model_times", "duration", "loop"])
         for m in self._watched_models:
             m.unobserve(self._on_pose, "pose")
+            m.unobserve(self._watch_handles, "handles")
         self._watched_models = list(self.scene.models)
         for m in self._watched_models:
             m.observe(self._on_pose, "pose")
+            m.observe(self._watch_handles, "handles")
+        self._watch_handles()
         index = min(self.clip_index, max(len(clips) - 1, 0))
         opts = [(f"{c.name} ({c.end_time:.1f} s)", i) for i, c in enumerate(clips)]
         self._setting = True
@@ -562,11 +630,13 @@ class Timeline(W.VBox):
         finally:
             self._setting = False
 
-    def _label(self):
+    def _label(self, t=None):
+        """Show time ``t`` (default: the scene's current time) in the label."""
         end = self.length   # what the slider spans (a clip being keyed: CREATOR's keying span)
-        t = self.scene.current_time
+        t = self.scene.current_time if t is None else float(t)
+        frame = int(round(t * self.scene.fps))
         self.time_label.value = (f"<span class='creator-timeline-time'>{t:.2f} s / {end:.2f} s &nbsp; "
-                                 f"frame {self.scene.current_frame}</span>")
+                                 f"frame {frame}</span>")
 
     def slot_times(self) -> np.ndarray:
         """Times of CREATOR's key slots (six by default), spread over the slider, on the frame grid."""
@@ -607,4 +677,8 @@ class Timeline(W.VBox):
         self.scene.unobserve(self._on_playing, "playing")
         for m in self._watched_models:
             m.unobserve(self._on_pose, "pose")
+            m.unobserve(self._watch_handles, "handles")
+        self._watched_models = []
+        self._watch_handles()
+        self._stop_ticker()
         super().close()

@@ -11,7 +11,7 @@ import numpy as np
 from creator_nb.errors import DeformationError
 from creator_nb.model.handles import Handles
 
-__all__ = ["HandleDeformer"]
+__all__ = ["HandleDeformer", "deformer_for", "solve_clip"]
 
 
 class HandleDeformer:
@@ -201,3 +201,61 @@ class HandleDeformer:
     def cached_frames(self) -> list:
         """Indices of the frames in the cache."""
         return sorted(self._frames)
+
+
+_DEFORMERS: "weakref.WeakKeyDictionary" = None
+
+
+def deformer_for(model, mode: str = "iterative", max_iter: int | None = None) -> HandleDeformer:
+    """The model's HandleDeformer: a cache derived from ``model.handles`` (made on first use, shared).
+
+    Every view and panel of one model solves with the same factorisation; it is rebuilt when
+    the mesh or the handle set changes (see :meth:`HandleDeformer.invalidate`). Nothing here is
+    stored: the handles, keys and solved clips are on the model and the scene.
+
+    Parameters
+    ----------
+    model : Model
+    mode : {'iterative', 'linear'}
+        Set on the shared deformer.
+    max_iter : int, optional
+        Set on the shared deformer.
+    """
+    global _DEFORMERS
+    import weakref
+    if _DEFORMERS is None:
+        _DEFORMERS = weakref.WeakKeyDictionary()
+    d = _DEFORMERS.get(model)
+    if d is None:
+        d = _DEFORMERS[model] = HandleDeformer(model, mode=mode, max_iter=max_iter)
+    d.mode = mode
+    if max_iter is not None:
+        d.max_iter = max_iter
+    return d
+
+
+def solve_clip(model, fps: float, name: str | None = None, progress=None, deformer=None):
+    """Solve every frame of ``model``'s handle keys and return them as a DeformClip.
+
+    Parameters
+    ----------
+    model : Model
+        With keyed handles (``model.handles.key_times``).
+    fps : float
+    progress : callable, optional
+        ``progress(fraction, message)``; may raise to stop.
+    deformer : HandleDeformer, optional
+        Default :func:`deformer_for`.
+
+    Returns
+    -------
+    DeformClip
+    """
+    from creator_nb.model.deform_clip import DeformClip
+    h = model.handles
+    if h is None or not len(h.key_times):
+        raise DeformationError("The handles have no keys to solve.",
+                               "Set keys (or Animate from a prompt) first.")
+    d = deformer if deformer is not None else deformer_for(model)
+    frames = d.frames(fps, progress=progress)
+    return DeformClip.from_frames(model, frames, fps, handles=h, name=name or f"{model.name} ANIMA")

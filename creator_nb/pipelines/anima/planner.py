@@ -548,15 +548,18 @@ class LLMPlanner:
         self.temperature = float(temperature)
         self.name = f"llm:{self.model}"
 
+    def _configured(self):
+        if self.api_key is None and self.base_url is None:
+            raise PlannerError("No LLM server is configured.",
+                               "Set OPENAI_BASE_URL (and OPENAI_API_KEY) or pass base_url=, or use the offline planner.")
+
     def _client(self):
+        self._configured()
         try:
             import openai
         except ImportError:
             raise PlannerError("The LLM planner needs the openai package.",
                                "pip install openai, or use the offline planner.") from None
-        if self.api_key is None and self.base_url is None:
-            raise PlannerError("No LLM server is configured.",
-                               "Set OPENAI_BASE_URL (and OPENAI_API_KEY) or pass base_url=, or use the offline planner.")
         return openai, openai.OpenAI(base_url=self.base_url, api_key=self.api_key or "not-needed",
                                      timeout=self.timeout, max_retries=0)
 
@@ -597,41 +600,45 @@ class LLMPlanner:
         PlannerCancelled
             ``cancel`` was set while waiting.
         """
-        openai, client = self._client()
+        self._configured()
         t0 = _time.perf_counter()
         last_error = None
-        try:
-            for attempt in range(self.retries + 1):
-                _check_cancel(cancel)
-                if progress is not None:
-                    progress(attempt / (self.retries + 1),
-                             f"asking {self.model}" + (f" (attempt {attempt + 1})" if attempt else ""))
-                box = {}
+        for attempt in range(self.retries + 1):
+            _check_cancel(cancel)
+            if progress is not None:
+                progress(attempt / (self.retries + 1),
+                         f"asking {self.model}" + (f" (attempt {attempt + 1})" if attempt else ""))
+            box = {}
 
-                def work():
-                    try:
-                        box["text"] = self._ask(openai, client, req)
-                    except PlannerError as exc:
-                        box["error"] = exc
-
-                worker = threading.Thread(target=work, daemon=True, name="creator-nb-llm")
-                worker.start()
-                while worker.is_alive():
-                    worker.join(0.05)
-                    _check_cancel(cancel)      # the worker ends by itself at the timeout
+            def work(box=box):
+                # the worker owns its client (importing openai, asking, closing): a cancel never
+                # waits for any of it, and its late answer lands in a box nobody reads
+                client = None
                 try:
-                    if "error" in box:
-                        raise box["error"]
-                    plan = read_plan_answer(_extract_json(box["text"]), req, self.name)
+                    openai, client = self._client()
+                    box["text"] = self._ask(openai, client, req)
                 except PlannerError as exc:
-                    last_error = exc
-                    continue
-                plan.seconds = _time.perf_counter() - t0
-                if progress is not None:
-                    progress(1.0, "plan received")
-                return plan
-        finally:
-            client.close()
+                    box["error"] = exc
+                finally:
+                    if client is not None:
+                        client.close()
+
+            worker = threading.Thread(target=work, daemon=True, name="creator-nb-llm")
+            worker.start()
+            while worker.is_alive():
+                worker.join(0.05)
+                _check_cancel(cancel)      # at once: the worker's late answer is dropped
+            try:
+                if "error" in box:
+                    raise box["error"]
+                plan = read_plan_answer(_extract_json(box["text"]), req, self.name)
+            except PlannerError as exc:
+                last_error = exc
+                continue
+            plan.seconds = _time.perf_counter() - t0
+            if progress is not None:
+                progress(1.0, "plan received")
+            return plan
         raise last_error
 
 
