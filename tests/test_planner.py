@@ -307,3 +307,23 @@ def test_not_configured(monkeypatch, person):
         monkeypatch.delenv(var, raising=False)
     with pytest.raises(PlannerError, match="No LLM server"):
         plan_animation(person, "clap", "llm")
+
+
+def _join_llm_workers(seconds=10.0):
+    """Wait (bounded) for abandoned request threads, so none outlives the test."""
+    end = time.monotonic() + seconds
+    for t in [t for t in threading.enumerate() if t.name == "creator-nb-llm"]:
+        t.join(max(0.0, end - time.monotonic()))
+
+
+def test_cancel_returns_at_once_with_a_long_timeout(person):
+    with _Server(_good, delay=3.0) as srv:
+        planner = LLMPlanner(base_url=srv.url, model="m", api_key="k", timeout=90, retries=0)
+        cancel = threading.Event()
+        threading.Timer(0.3, cancel.set).start()
+        t0 = time.perf_counter()
+        with pytest.raises(PlannerCancelled):
+            plan_animation(person, "raise the left hand", planner, cancel=cancel)
+        waited = time.perf_counter() - t0
+        assert waited < 0.3 + 0.5, waited            # not the answer's 3 s, nor the 90 s timeout
+        _join_llm_workers()

@@ -101,6 +101,7 @@ class DeformClip(Clip):
         times = keep / float(fps)
         clip = cls(name=name or f"{model.name} ANIMA", fps=float(fps), loop=True)
         clip.aim_at(model)
+        clip.duration = float(times[-1])       # the timeline spans the frames, not a keying span
         if step == 1:
             clip.frame_step = 1.0 / float(fps)
             clip.vertex_frames = U
@@ -109,7 +110,6 @@ class DeformClip(Clip):
             grid = np.arange(int(np.ceil(times[-1] / clip.frame_step - 1e-9)) + 1) * clip.frame_step
             grid[-1] = min(grid[-1], times[-1])
             clip.vertex_frames = np.stack([_lerp(times, U[keep], t) for t in grid]).astype(np.float32)
-            clip.duration = float(times[-1])
         if handles is not None and len(handles.key_times):
             clip.handle_times = handles.key_times
             clip.handle_positions = handles.key_bc
