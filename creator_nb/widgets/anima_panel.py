@@ -58,7 +58,7 @@ from creator_nb.io.meshes import MESH_FORMATS, load_mesh, mesh_report, repair_me
 from creator_nb.widgets.drag import SENTINEL, DragController, handle_material, hover_color
 from creator_nb.widgets.gizmo import TranslateGizmo
 from creator_nb.widgets.lasso_tool import LassoTool
-from creator_nb.widgets.mixer import has_morphs
+from creator_nb.widgets.mixer import has_morphs, morph_material
 
 __all__ = ["AnimaPanel", "VISUAL_MODES"]
 
@@ -829,8 +829,8 @@ class AnimaPanel(W.VBox):
             style = (mode, colors is not None, has_morphs(mesh))
             if getattr(self, "_style", None) != (style, mesh.material):
                 mesh.material = self._material(mode, colors is not None)
-                if has_morphs(mesh) and hasattr(mesh.material, "morphTargets"):
-                    mesh.material.morphTargets = True     # the timeline plays its clip as morph targets
+                if has_morphs(mesh):
+                    morph_material(mesh.material)     # the timeline plays its clip as morph targets
                 self._style = (style, mesh.material)
 
     def _material(self, mode, vertex_colors):

@@ -7,9 +7,8 @@ object's own position, quaternion and scale for the whole-model keys (sampled
 per frame, so the pivot stays exact). A clip of solved per-vertex frames
 (:class:`~creator_nb.model.deform_clip.DeformClip`, ANIMA) becomes morph targets
 on the mesh's geometry, one per frame (three r97 takes them as absolute
-positions), and one ``NumberKeyframeTrack`` per frame on
-``.morphTargetInfluences[i]`` rising from 0 to 1 at its frame and back to 0 at
-the next: linear between two frames, as
+positions), and one ``NumberKeyframeTrack`` on ``.morphTargetInfluences`` whose
+keys are one-hot weights per frame: linear between two frames, as
 :meth:`DeformClip.vertices_at <creator_nb.model.deform_clip.DeformClip.vertices_at>`.
 The browser receives the frames once and then plays at display rate without the kernel.
 """
@@ -18,7 +17,8 @@ from __future__ import annotations
 import numpy as np
 import pythreejs as p3
 
-__all__ = ["clip_tracks", "skinned_copy", "clip_action", "install_morphs", "morph_tracks", "has_morphs"]
+__all__ = ["clip_tracks", "skinned_copy", "clip_action", "install_morphs", "morph_tracks", "has_morphs",
+           "morph_material"]
 
 
 def has_morphs(mesh, clip=None) -> bool:
@@ -58,23 +58,34 @@ def install_morphs(mesh, clip) -> bool:
     with mesh.hold_sync():
         mesh.geometry = morphed
         mesh.morphTargetInfluences = [0.0] * len(frames)   # in place in three (the mixer binds to it)
-        if hasattr(mesh.material, "morphTargets"):
-            mesh.material.morphTargets = True
+    morph_material(mesh.material)
     mesh._creator_morphs = _morph_key(clip)
     return True
 
 
+def morph_material(material) -> None:
+    """Let ``material`` draw morph targets: ``morphTargets`` on, and its shader rebuilt.
+
+    three r97 compiles a material's shader once: turning ``morphTargets`` on later is not
+    seen until ``needsUpdate`` (pythreejs sends that as a message), so without it the mesh
+    keeps its rest shape while the mixer moves the weights (seen in the browser).
+    """
+    if hasattr(material, "morphTargets"):
+        if not material.morphTargets:
+            material.morphTargets = True
+        material.needsUpdate = True
+
+
 def morph_tracks(clip) -> list:
-    """One ``NumberKeyframeTrack`` per frame of a DeformClip: 0, 1 at its frame, 0 (linear between)."""
-    times = np.asarray(clip.frame_times, np.float64)
-    tracks = []
-    for i in range(len(times)):
-        lo, hi = max(i - 1, 0), min(i + 1, len(times) - 1)
-        t = np.unique(times[[lo, i, hi]])
-        v = np.array([1.0 if abs(x - times[i]) < 1e-12 else 0.0 for x in t], np.float32)
-        tracks.append(p3.NumberKeyframeTrack(name=f".morphTargetInfluences[{i}]",
-                                             times=t.astype(np.float32), values=v))
-    return tracks
+    """The ``NumberKeyframeTrack`` that plays a DeformClip's frames: all weights per key.
+
+    One track on ``.morphTargetInfluences`` (the whole array, as three's GLTFLoader plays a
+    glTF weights channel): at frame ``j``'s time the weights are one-hot on ``j``, linear
+    in between, so two neighbouring frames blend as in ``DeformClip.vertices_at``.
+    """
+    times, weights = clip.morph_weights()
+    return [p3.NumberKeyframeTrack(name=".morphTargetInfluences", times=np.asarray(times, np.float32),
+                                   values=np.asarray(weights, np.float32).reshape(-1))]
 
 
 def clip_tracks(model, clip, bones: bool = True) -> list:

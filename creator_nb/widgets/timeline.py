@@ -104,8 +104,7 @@ class Timeline(W.VBox):
         self.play_button.observe(lambda c: self.handle({"type": "play" if c["new"] else "pause"}), "value")
         self.loop.observe(lambda c: self._setting or self.handle({"type": "loop", "value": c["new"]}),
                           "value")
-        self.slider.observe(lambda c: self._setting or self.handle({"type": "scrub", "value": c["new"]}),
-                            "value")
+        self.slider.observe(self._on_slider, "value")
         self.fps.observe(lambda c: self.handle({"type": "fps", "value": c["new"]}), "value")
         self.clip_menu.observe(lambda c: self._setting or c["new"] is None
                                or self.handle({"type": "clip", "value": c["new"]}), "value")
@@ -346,6 +345,15 @@ class Timeline(W.VBox):
                 self.messages += 1
             self._say("")
 
+    def _on_slider(self, change):
+        if self._setting:
+            return
+        if self.playing and abs(change["new"] - self._ticked) <= 0.5 / self.scene.fps + 1e-9:
+            return      # the browser's slider snapped a tick's time to its step and echoed it
+        self.handle({"type": "scrub", "value": change["new"]})
+
+    _ticked = -1.0          # the time the last tick put on the slider
+
     def _start_ticker(self):
         clip = self.clip
         self._setting = True
@@ -370,7 +378,8 @@ class Timeline(W.VBox):
         t = self.play_position()
         self._setting = True
         try:
-            self.slider.value = min(t, self.slider.max)
+            self._ticked = min(t, self.slider.max)
+            self.slider.value = self._ticked
         finally:
             self._setting = False
         self._label(t)
