@@ -653,8 +653,43 @@ class AnimaPanel(W.VBox):
         self.show_time(change["new"])
 
     def _on_playing(self, change) -> None:
-        if not change["new"]:
+        if change["new"]:
+            self._play_markers()
+        else:
+            self._stop_markers()
             self.show_time(self.scene.current_time)
+
+    _marker_action = None
+
+    def _play_markers(self) -> None:
+        """While the browser plays a solved clip, the markers ride along: one position track each
+        (their world centroids per frame) on a mixer of the markers' group, at display rate."""
+        from creator_nb.pipelines.animate.playback import play_position
+        clip, h = self.deform_clip(), self.handles
+        if clip is None or h is None or not self._marker_of:
+            return
+        times = np.asarray(clip.frame_times, np.float32)
+        tracks = []
+        for lab, obj in self._marker_of.items():
+            if any(c in lab for c in ".[]/:"):
+                continue        # three's track names cannot name it: that marker waits for the pause
+            P = self._to_world(clip.vertex_frames[:, h.vertices(lab)].mean(axis=1))
+            tracks.append(p3.VectorKeyframeTrack(name=f"{lab}.position", times=times,
+                                                 values=P.astype(np.float32).reshape(-1)))
+        if not tracks:
+            return
+        aclip = p3.AnimationClip(name="markers", duration=float(clip.end_time), tracks=tracks)
+        mixer = p3.AnimationMixer(rootObject=self.markers)
+        action = p3.AnimationAction(mixer=mixer, clip=aclip, localRoot=self.markers,
+                                    loop="LoopRepeat" if clip.loop else "LoopOnce", clampWhenFinished=True)
+        action.time = float(clip.local_time(play_position(self.scene)))
+        action.play()
+        self._marker_action = action
+
+    def _stop_markers(self) -> None:
+        action, self._marker_action = self._marker_action, None
+        if action is not None:
+            action.stop()          # three puts the markers back; show_time then places them
 
     def show_time(self, t: float) -> bool:
         """Show the model at scene time ``t``: the solved clip's frame, else the keys' ARAP frame.

@@ -57,11 +57,11 @@ def test_play_runs_in_the_browser_as_morph_targets(app):
     np.testing.assert_allclose(frames[10].array, clip.vertex_frames[10])
     assert mesh.material.morphTargets and mesh.morphTargetInfluences == [0.0] * 49
     (_, action, _, _), = app.timeline._actions.values()
-    names = [t.name for t in action.clip.tracks]
-    assert names[:2] == [".morphTargetInfluences[0]", ".morphTargetInfluences[1]"] and len(names) == 49
-    t1 = action.clip.tracks[1]
-    np.testing.assert_allclose(t1.times, clip.frame_times[:3], atol=1e-6)
-    np.testing.assert_allclose(t1.values, [0, 1, 0])
+    (track,) = action.clip.tracks                         # all the weights, one key per frame
+    assert track.name == ".morphTargetInfluences"
+    np.testing.assert_allclose(track.times, clip.frame_times, atol=1e-6)
+    W = np.asarray(track.values).reshape(49, 49)
+    np.testing.assert_allclose(W, np.eye(49))
     assert action.timeScale == 1.0 and app.timeline.ticker.playing
 
 
@@ -167,3 +167,19 @@ def test_cancel_stops_waiting_for_the_llm_and_drops_its_answer(app):
         _join_llm_workers()
     assert len(h.key_times) == keys_before                   # the late answer was dropped
     assert not any(isinstance(c, DeformClip) for c in app.scene.clips)
+
+
+def test_markers_ride_along_while_the_browser_plays(app):
+    clip = _nod(app)
+    p = app.anima
+    h = p.model.handles
+    app.timeline.play_button.value = True
+    action = p._marker_action
+    assert action is not None and action.localRoot is p.markers
+    tracks = {t.name: t for t in action.clip.tracks}
+    assert set(tracks) == {f"{lab}.position" for lab in h.labels}
+    s, off = view_transform(p.model)
+    head = tracks["head.position"].values.reshape(-1, 3)
+    np.testing.assert_allclose(head[20], clip.vertex_frames[20][h.vertices("head")].mean(0) * s + off, atol=1e-5)
+    app.timeline.play_button.value = False
+    assert p._marker_action is None
