@@ -348,14 +348,17 @@ class Timeline(W.VBox):
     def _on_slider(self, change):
         if self._setting:
             return
-        if self.playing and abs(change["new"] - self._ticked) <= 0.5 / self.scene.fps + 1e-9:
-            return      # the browser's slider snapped a tick's time to its step and echoed it
+        if abs(change["new"] - self._ticked) <= 0.5 / self.scene.fps + 1e-9:
+            # the browser's slider snapped a tick's time to its step and echoed it (it can arrive
+            # just after a pause, too: it must not move the paused time)
+            return
         self.handle({"type": "scrub", "value": change["new"]})
 
     _ticked = -1.0          # the time the last tick put on the slider
 
     def _start_ticker(self):
         clip = self.clip
+        self._ticked = -1.0
         self._setting = True
         try:
             with self.ticker.hold_sync():

@@ -94,9 +94,11 @@ def test_a_prompt_animation_plays_in_the_browser(play_run: NotebookRun, screensh
     # pause: the time stays where the browser was, the markers sit on the frame shown
     on_screen(page, ".creator-timeline-play").click()
     wait_until(lambda: not kernel.eval("app.scene.playing"), 20, 0.1, "the pause")
+    # (the page's slider snaps the paused time to its frame step and may echo it back once)
+    wait_until(lambda: abs(_label_time(page) - kernel.eval("app.scene.current_time")) < 0.006, 10, 0.2,
+               "the label to show the paused time")
     t = kernel.eval("app.scene.current_time")
     assert 0.0 < t <= 2.0 + 1e-9
-    wait_until(lambda: abs(_label_time(page) - t) < 0.006, 10, 0.1, "the label to show the paused time")
     off = kernel.eval(
         "float(max(_np.linalg.norm(_np.asarray(_panel.drag.handles[l].position) - _panel._to_world("
         "app.timeline.clip.vertices_at(app.scene.current_time)[_m.handles.vertices(l)].mean(0))) "
