@@ -106,8 +106,9 @@ def test_markers_and_gizmo_follow_the_frame_on_pause_and_scrub(app):
         np.testing.assert_allclose(p.drag.handles["head"].position, head, atol=1e-6)
         np.testing.assert_allclose(p.gizmo.group.position, head, atol=1e-6)
         np.testing.assert_allclose(p.shown_vertices(), U, atol=1e-5)
-    # the rest pose is far from the nodded head: the markers did move
-    assert np.linalg.norm(np.asarray(p.drag.handles["head"].position) - (h.centroid("head", rest=True) * s + off)) > 1e-3
+        if when == "scrub":   # half a second in, the head is nodded: its marker left the rest position
+            rest = h.centroid("head", rest=True) * s + off
+            assert np.linalg.norm(np.asarray(p.drag.handles["head"].position) - rest) > 1e-3
 
 
 def test_a_drag_after_play_lets_go_of_the_morphs(app):
