@@ -1,6 +1,6 @@
 """The camera and the lights every view of a scene uses, declared once.
 
-The live viewport (:mod:`creator_nb.widgets.viewport`, three.js through
+The live viewport (:mod:`creator_nb.widgets.view.viewport`, three.js through
 pythreejs) and the static renderer (:mod:`creator_nb.pictures.render`) both build their
 camera and lights from these values, so a notebook figure shows a model the
 way the app does.

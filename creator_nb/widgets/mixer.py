@@ -130,7 +130,7 @@ def clip_tracks(model, clip, bones: bool = True) -> list:
 
 def skinned_copy(model, material, **kwargs) -> p3.SkinnedMesh:
     """A SkinnedMesh of a rigged model at rest, its bones named as the skeleton's joints (no handles)."""
-    from creator_nb.widgets.rig_view import skinned_geometry
+    from creator_nb.widgets.three import skinned_geometry
     sk = model.skeleton
     J, P = np.asarray(sk.J), np.asarray(sk.P)
     bones = [p3.Bone(name=name, position=tuple(float(v) for v in (J[j] if P[j] < 0 else J[j] - J[P[j]])))

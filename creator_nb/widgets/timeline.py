@@ -56,7 +56,7 @@ class Timeline(W.VBox):
     Parameters
     ----------
     scene : Scene
-    viewport : creator_nb.widgets.viewport.Viewport, optional
+    viewport : creator_nb.widgets.view.viewport.Viewport, optional
         Where to play in the browser (its rigged models' SkinnedMeshes).
     """
 

@@ -8,7 +8,7 @@ import creator_nb.widgets
 
 WIDGETS = Path(creator_nb.widgets.__file__).parent
 #: Modules still being rewritten; they import algorithms and old module names until then.
-NOT_YET = {"anima_panel.py", "ar_view.py", "timeline.py", "mixer.py", "old_names.py"}
+NOT_YET: set = set()   # every widget module follows the rules
 MODULES = sorted(p for p in WIDGETS.rglob("*.py") if p.name not in NOT_YET or p.parent != WIDGETS)
 
 

@@ -137,6 +137,10 @@ class ArapData:
     def n(self) -> int:
         return len(self.V)
 
+    def solve_free(self, rhs: np.ndarray) -> np.ndarray:
+        """``L_ff^{-1} rhs`` with the precomputed factorisation: ``rhs`` (n_free,) or (n_free, c)."""
+        return self._solve_ff(rhs)
+
 
 @dataclass
 class ArapResult:

@@ -11,7 +11,7 @@ import numpy as np
 from creator_nb.errors import DeformationError
 from creator_nb.model.handles import Handles
 
-__all__ = ["HandleDeformer", "deformer_for", "solve_clip"]
+__all__ = ["handle_influence", "HandleDeformer", "deformer_for", "solve_clip"]
 
 
 class HandleDeformer:
@@ -259,3 +259,17 @@ def solve_clip(model, fps: float, name: str | None = None, progress=None, deform
     d = deformer if deformer is not None else deformer_for(model)
     frames = d.frames(fps, progress=progress)
     return DeformClip.from_frames(model, frames, fps, handles=h, name=name or f"{model.name} ANIMA")
+
+
+def handle_influence(deformer: "HandleDeformer", label: str) -> np.ndarray:
+    """Per-vertex influence of one handle, (n,) in [0, 1]: the harmonic function that is 1 on the
+    handle's vertices and 0 on the other handles' (what the ARAP system's Laplacian spreads)."""
+    h = deformer.handles
+    data = deformer.data()
+    ind = np.zeros((len(h.b), 1))
+    ind[h.indices(label)] = 1.0
+    w = np.zeros(len(data.V))
+    w[data.b] = ind[:, 0]
+    if len(data.free):
+        w[data.free] = data.solve_free(-(data.L_fb @ ind))[:, 0]
+    return np.clip(w, 0.0, 1.0)

@@ -1,7 +1,7 @@
 """Selecting mesh vertices by what the user sees: the viewport's camera and a lasso on the screen.
 
 :class:`ScreenView` is the camera the user looks through, read from a
-:class:`~creator_nb.widgets.viewport.Viewport`: pythreejs sends the camera's
+:class:`~creator_nb.widgets.view.viewport.Viewport`: pythreejs sends the camera's
 ``position`` and ``zoom`` and the orbit controls' ``target`` back to the kernel at
 the end of every orbit, pan or wheel zoom (three.js ``OrbitControls`` fires
 ``end``), and the orbit controls keep the camera looking at that target
@@ -55,7 +55,7 @@ class ScreenView:
 
     @classmethod
     def of_viewport(cls, viewport) -> ScreenView:
-        """The camera a :class:`~creator_nb.widgets.viewport.Viewport` shows, as the browser last reported it."""
+        """The camera a :class:`~creator_nb.widgets.view.viewport.Viewport` shows, as the browser last reported it."""
         cam, renderer = viewport.camera, viewport.renderer
         zoom = float(getattr(cam, "zoom", 1.0) or 1.0)
         fov = float(np.degrees(2.0 * np.arctan(np.tan(np.radians(float(cam.fov)) / 2.0) / zoom)))

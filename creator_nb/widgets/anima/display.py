@@ -4,10 +4,11 @@ from __future__ import annotations
 import numpy as np
 import pythreejs as p3
 
-from creator_nb.algorithms.mesh.normals import vertex_normals
 from creator_nb.errors import CreatorError
 from creator_nb.widgets.anima.common import colormap
+from creator_nb.pipelines.anima.deformer import handle_influence
 from creator_nb.widgets.mixer import has_morphs, morph_material
+from creator_nb.widgets.three import set_surface
 
 __all__ = ["DisplayMixin"]
 
@@ -21,14 +22,7 @@ class DisplayMixin:
         h, m = self.handles, self.model
         if h is None or not len(h.b) or self.deformer is None:
             return np.zeros(0 if m is None else m.n_vertices)
-        data = self.deformer.data()
-        label = self.handle_list.value or h.labels[0]
-        ind = np.zeros((len(h.b), 1))
-        ind[h.indices(label)] = 1.0
-        w = np.zeros(m.n_vertices)
-        w[data.b] = ind[:, 0]
-        w[data.free] = data._solve_ff(-(data.L_fb @ ind))[:, 0] if len(data.free) else []
-        return np.clip(w, 0.0, 1.0)
+        return handle_influence(self.deformer, self.handle_list.value or h.labels[0])
 
     def _show(self) -> None:
         m = self.model
@@ -53,8 +47,7 @@ class DisplayMixin:
                     "color": p3.BufferAttribute(colors, normalized=False)},
                     morphAttributes=dict(geo.morphAttributes))
                 mesh.geometry = geo
-            geo.attributes["position"].array = U.astype(np.float32)
-            geo.attributes["normal"].array = vertex_normals(U, m.F).astype(np.float32)
+            set_surface(geo, U, m.F)
             # a new material only when the look changes: one per drag event is a new widget (and
             # shader) each time, which costs the live drag about a third of its round trip
             style = (mode, colors is not None, has_morphs(mesh))

@@ -7,7 +7,7 @@ import pythreejs as p3
 from creator_nb.errors import CreatorError
 from creator_nb.model.handles import Handles
 from creator_nb.widgets.anima.common import MARKER_COLORS, MARKER_RADIUS, RELEASE_ITERATIONS
-from creator_nb.widgets.drag import handle_material, hover_color
+from creator_nb.widgets.three import handle_material, hover_color
 
 __all__ = ["HandlesMixin"]
 

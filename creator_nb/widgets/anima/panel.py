@@ -8,13 +8,13 @@ ANIMA (Lean and Setiadi) in the viewport:
 * **Pick**: double-click the mesh (single clicks and drags orbit the view) to pick the
   vertex nearest the click on the picked triangle; with a brush radius above zero, every
   vertex within that distance joins. Or turn *lasso* on and draw around a region in the
-  view (:class:`~creator_nb.widgets.lasso_tool.LassoTool`): the vertices seen inside it
+  view (:class:`~creator_nb.widgets.view.lasso.LassoTool`): the vertices seen inside it
   are picked (*through* also the hidden ones). Type a label and *Add handle*.
 * **Drag**: in the viewport's *edit* mode the handles' markers can be dragged
-  (:class:`~creator_nb.widgets.drag.DragController`); each move solves ARAP warm started
+  (:class:`~creator_nb.widgets.view.drag.DragController`); each move solves ARAP warm started
   from the last (:class:`~creator_nb.model.handles.HandleDeformer`) and the energy is shown.
   The selected handle (in the list, or the marker last clicked) carries a translate
-  gizmo (:class:`~creator_nb.widgets.gizmo.TranslateGizmo`): its arrows move the handle
+  gizmo (:class:`~creator_nb.widgets.view.gizmo.TranslateGizmo`): its arrows move the handle
   along one world axis, its squares in one plane, through the same live ARAP path.
   In edit mode the marker or gizmo part under the pointer is lightened (what a press
   would grab). A drag ends when the pointer leaves the view or is seen with no button
@@ -57,9 +57,9 @@ from creator_nb.widgets.anima.display import DisplayMixin
 from creator_nb.widgets.anima.handles import HandlesMixin
 from creator_nb.widgets.anima.picking import PickingMixin
 from creator_nb.widgets.anima.playing import PlayingMixin
-from creator_nb.widgets.drag import DragController
-from creator_nb.widgets.gizmo import TranslateGizmo
-from creator_nb.widgets.lasso_tool import LassoTool
+from creator_nb.widgets.view.drag import DragController
+from creator_nb.widgets.view.gizmo import TranslateGizmo
+from creator_nb.widgets.view.lasso import LassoTool
 
 __all__ = ["AnimaPanel"]
 
@@ -69,7 +69,7 @@ class AnimaPanel(PickingMixin, HandlesMixin, PlayingMixin, DisplayMixin, W.VBox)
 
     Parameters
     ----------
-    viewport : creator_nb.widgets.viewport.Viewport
+    viewport : creator_nb.widgets.view.viewport.Viewport
     mode : {'iterative', 'linear'}
         ARAP mode of live drags.
     """
@@ -269,7 +269,7 @@ class AnimaPanel(PickingMixin, HandlesMixin, PlayingMixin, DisplayMixin, W.VBox)
         ``{"type": "pick", "object": mesh, "point": (3,), "face": int}``,
         ``{"type": "drag", "label": str, "point": (3,)}``, ``{"type": "release", "label": str}``,
         ``{"type": "lasso", "phase": "down"|"move"|"up"|"leave"|"cancel", "x": px, "y": px, ...}``
-        (:meth:`LassoTool.handle <creator_nb.widgets.lasso_tool.LassoTool.handle>`).
+        (:meth:`LassoTool.handle <creator_nb.widgets.view.lasso.LassoTool.handle>`).
         """
         kind = event.get("type")
         if kind == "upload":

@@ -11,7 +11,7 @@ import pythreejs as p3
 from creator_nb.errors import CreatorError
 from creator_nb.io.meshes import load_mesh, mesh_report, repair_mesh, view_transform
 from creator_nb.model.handles import Handles
-from creator_nb.widgets.drag import SENTINEL
+from creator_nb.widgets.three import SENTINEL
 
 __all__ = ["PickingMixin"]
 

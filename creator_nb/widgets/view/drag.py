@@ -237,7 +237,7 @@ class DragController:
             raise ValueError(f"unknown drag event type {kind!r}")
 
     def _pointer(self, event: dict) -> None:
-        """A DOM pointer event (see :mod:`~creator_nb.widgets.pointer`): end a drag the pickers cannot end."""
+        """A DOM pointer event (see :mod:`~creator_nb.widgets.view.pointer`): end a drag the pickers cannot end."""
         if self.active is None:
             return
         phase, buttons = event.get("phase"), event.get("buttons")
