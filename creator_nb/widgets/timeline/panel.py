@@ -26,31 +26,22 @@ tests drive the widget without a browser.
 """
 from __future__ import annotations
 
-import html
 import time as _time
 
 import ipywidgets as W
 import numpy as np
 
 from creator_nb.model.clip import Clip
-from creator_nb.errors import AnimationError, CreatorError
-from creator_nb.widgets.mixer import clip_action, has_morphs
+from creator_nb.widgets.timeline.facts import EVENTS, KEYING_LENGTH, TICK_MS
+from creator_nb.errors import CreatorError
+from creator_nb.widgets.timeline.browser import BrowserMixin
+from creator_nb.widgets.timeline.clips import ClipsMixin
+from creator_nb.widgets.timeline.keys import KeysMixin
 
 __all__ = ["Timeline", "KEYING_LENGTH", "TICK_MS"]
 
-#: Seconds the slider spans while keying a clip that has no duration yet:
-#: CREATOR's six key slots half a second apart.
-KEYING_LENGTH = 2.5
 
-#: Milliseconds between two updates of the slider and time label while the browser plays:
-#: 10 a second, smooth enough to read and ~30 widget messages a second (a tick up, slider and label down).
-TICK_MS = 100
-
-_EVENTS = ("play", "pause", "toggle", "scrub", "loop", "fps", "clip", "set_key", "delete_key",
-           "record", "step", "slot", "key_step")
-
-
-class Timeline(W.VBox):
+class Timeline(KeysMixin, ClipsMixin, BrowserMixin, W.VBox):
     """Transport and keyframe controls bound to a scene.
 
     Parameters
@@ -191,7 +182,7 @@ class Timeline(W.VBox):
         ``record`` (bool).
         """
         kind = event.get("type")
-        if kind not in _EVENTS:
+        if kind not in EVENTS:
             raise ValueError(f"unknown timeline event {kind!r}")
         try:
             if kind == "toggle":
@@ -356,328 +347,11 @@ class Timeline(W.VBox):
 
     _ticked = -1.0          # the time the last tick put on the slider
 
-    def _start_ticker(self):
-        clip = self.clip
-        self._ticked = -1.0
-        self._setting = True
-        try:
-            with self.ticker.hold_sync():
-                self.ticker.max = max(int(round(self.length * 1000)), TICK_MS)
-                self.ticker.repeat = bool(clip is not None and clip.loop)
-                self.ticker.value = int(round(self.play_position() * 1000)) % (self.ticker.max + 1)
-                self.ticker.playing = True
-        finally:
-            self._setting = False
-
-    def _stop_ticker(self):
-        if self.ticker.playing:
-            self.ticker.playing = False
-
-    def _on_tick(self, change=None):
-        """The browser's timer ticked: move the slider and label to where playback is (no view redraws)."""
-        if self._setting or not self.playing:
-            return
-        self.ticks += 1
-        t = self.play_position()
-        self._setting = True
-        try:
-            self._ticked = min(t, self.slider.max)
-            self.slider.value = self._ticked
-        finally:
-            self._setting = False
-        self._label(t)
-        self.messages += 2
-
     def _set_button(self, on):
         if self.play_button.value != on:
             self.play_button.value = on
         self.play_button.description = "pause" if on else "play"
         self.play_button.icon = "pause" if on else "play"
-
-    # ------------------------------------------------------------ keys
-    def _key_model(self):
-        models = self.targets()
-        if models:
-            return models[0]
-        sel = self.scene.models[self.scene.selection] if 0 <= self.scene.selection < len(self.scene.models) else None
-        return sel
-
-    def set_key(self) -> int:
-        """Key the current pose of the clip's (first) model at the current time.
-
-        Makes a clip for the selected rigged model when the scene has none.
-        """
-        clip = self.clip
-        if clip is None:
-            m = self._key_model()
-            if m is None or m.skeleton is None:
-                raise AnimationError("There is no rigged model to key.", "Rig a model first.")
-            clip = Clip(name=f"{m.name} keys", target=m.name, joint_names=list(m.skeleton.names),
-                        fps=self.scene.fps).aim_at(m)
-            self.scene.clips = list(self.scene.clips) + [clip]
-            self._select_clip(len([c for c in self.scene.clips if isinstance(c, Clip)]) - 1)
-        m = self._key_model()
-        if m is None or m.pose is None:
-            raise AnimationError("The model has no pose to key.", "Rig the model first.")
-        pose = self._current_pose(m, clip)
-        i = clip.set_key(self.scene.current_time, pose)
-        self._after_edit()
-        self._say(f"Key {i + 1} set at {clip.times[i]:.2f} s.")
-        return i
-
-    def _current_pose(self, m, clip):
-        """The model's pose as the user sees it (the clip's when the browser plays it)."""
-        if self._browser_ready() and not self._editing and clip.n_keys:
-            return clip.sample(self.scene.current_time)
-        return m.pose
-
-    def delete_key(self) -> None:
-        """Delete the bone key nearest the current time (within half a frame)."""
-        clip = self.clip
-        if clip is None or not clip.n_keys:
-            raise AnimationError("There is no key to delete.")
-        i = int(np.argmin(np.abs(clip.times - self.scene.current_time)))
-        if abs(clip.times[i] - self.scene.current_time) > 0.5 / clip.fps:
-            raise AnimationError(f"there is no key at {self.scene.current_time:.2f} s.",
-                                 "Move the slider onto a key marker first.")
-        clip.delete_key(i)
-        self._after_edit()
-        self._say(f"Key deleted; {clip.n_keys} left.")
-
-    def _after_edit(self):
-        self._editing = False
-        self._reset_actions()
-        self._refresh()
-
-    def _on_pose(self, change):
-        if self._setting:
-            return
-        # the user moved a joint: the kernel drives the bones until the next play or scrub
-        self._stop_browser()
-        self._editing = True
-        if self._recording and self.clip is not None:
-            try:
-                self.clip.set_key(self.scene.current_time, change["new"])
-                self._after_edit()
-                self._editing = True
-            except CreatorError as exc:
-                self._say(exc.user_message(), "error")
-
-    def _watch_handles(self, change=None):
-        for h in getattr(self, "_watched_handles", []):
-            h.unobserve(self._on_handles_edit, "bc")
-        self._watched_handles = [m.handles for m in self._watched_models if m.handles is not None]
-        for h in self._watched_handles:
-            h.observe(self._on_handles_edit, "bc")
-
-    def _on_handles_edit(self, change):
-        """A handle was dragged (ANIMA): the live shape shows, so morph playback lets go of the mesh."""
-        if self._setting:
-            return
-        if any(has_morphs(entry[3]) for entry in self._actions.values()):
-            self._stop_browser()        # stopped actions give the morph weights back (all 0)
-            self._editing = True
-
-    # ------------------------------------------------------------ browser playback
-    def _browser_ready(self) -> bool:
-        """Whether the browser plays the clip: actions exist and still drive the shown meshes."""
-        if not self._actions:
-            return False
-        shown = {id(m): self.viewport.mesh_of(m) for m in self.targets()} if self.viewport else {}
-        if any(shown.get(key) is not entry[3] for key, entry in self._actions.items()):
-            # a model was rebuilt (re-rigged, new topology) or removed: start again on the new meshes
-            self._stop_browser()
-            return False
-        return True
-
-    def _build_actions(self) -> bool:
-        """Mixers and actions for the clip's models in the viewport (reused until the clip changes)."""
-        if self.viewport is None:
-            return False
-        clip = self.clip
-        if clip is None:
-            return False
-        alive = {}
-        for m in self.targets(clip):
-            mesh = self.viewport.mesh_of(m)
-            if mesh is None:
-                continue
-            old = self._actions.get(id(m))
-            if old is not None and old[2] == (id(clip), clip.n_keys, id(mesh)):
-                alive[id(m)] = old
-                continue
-            made = clip_action(mesh, m, clip)    # bone tracks named as the rig view's bones
-            if made is None:
-                continue
-            mixer, action = made
-            alive[id(m)] = (mixer, action, (id(clip), clip.n_keys, id(mesh)), mesh)
-        for key, (mixer, action, _, _) in self._actions.items():
-            if key not in alive:
-                action.stop()
-        self._actions = alive
-        return bool(alive)
-
-    def _refresh_actions(self, loop_only=False):
-        clip = self.clip
-        for mixer, action, _, _ in self._actions.values():
-            action.loop = "LoopRepeat" if clip.loop else "LoopOnce"
-
-    def _stop_browser(self):
-        actions, self._actions = self._actions, {}
-        if self.playing:
-            self.scene.playing = False     # every view stops (_on_playing)
-        for mixer, action, _, _ in actions.values():
-            action.stop()
-            self.messages += 1
-
-    def _reset_actions(self):
-        was = bool(self._actions)
-        self._stop_browser()
-        if was:
-            self._build_actions()
-            for mixer, action, _, _ in self._actions.values():
-                action.play()
-            self.apply(self.scene.current_time)
-
-    def scrub_ready(self) -> bool:
-        """Prepare browser-side scrubbing (actions playing with timeScale 0); True when available."""
-        if not self._build_actions():
-            return False
-        for mixer, action, _, _ in self._actions.values():
-            action.timeScale = 0.0
-            action.play()
-        self._editing = False
-        self.apply(self.scene.current_time)
-        return True
-
-    # ------------------------------------------------------------ display
-    def _on_fps(self, change=None):
-        fps = int(round(self.scene.fps))
-        if self.fps.value != fps:
-            self.fps.value = fps
-        self.slider.step = 1.0 / self.scene.fps
-        self._label()
-
-    def _on_clips(self, change=None):
-        clips = [c for c in self.scene.clips if isinstance(c, Clip)]
-        for c in getattr(self, "_watched_clips", []):
-            c.unobserve(self._on_clip_edit, ["times", "model_times", "duration", "loop"])
-        self._watched_clips = clips
-        for c in clips:
-            c.observe(self._on_clip_edit, ["times", "model_times", "duration", "loop"])
-        for m in self._watched_models:
-            m.unobserve(self._on_pose, "pose")
-            m.unobserve(self._watch_handles, "handles")
-        self._watched_models = list(self.scene.models)
-        for m in self._watched_models:
-            m.observe(self._on_pose, "pose")
-            m.observe(self._watch_handles, "handles")
-        self._watch_handles()
-        index = min(self.clip_index, max(len(clips) - 1, 0))
-        opts = [(f"{c.name} ({c.end_time:.1f} s)", i) for i, c in enumerate(clips)]
-        self._setting = True
-        try:
-            self.clip_menu.options = opts
-            self.clip_menu.value = index if clips else None
-        finally:
-            self._setting = False
-        if index != self.clip_index:
-            self.clip_index = index     # _on_clip_index shows it
-        self._refresh()
-
-    def _select_clip(self, i: int) -> None:
-        """Make clip ``i`` the one played and keyed; the clip menu shows it."""
-        self.clip_index = i
-        self._setting = True
-        try:
-            self.clip_menu.value = i if self.clip is not None else None
-        finally:
-            self._setting = False
-
-    def _on_clip_index(self, change=None):
-        """Another clip plays (this timeline's menu, another timeline's, or code)."""
-        self._setting = True
-        try:
-            self.clip_menu.value = self.clip_index if self.clip is not None else None
-        finally:
-            self._setting = False
-        self._reset_actions()
-        self._refresh()
-        self.apply(self.scene.current_time)
-
-    def _on_models(self, change=None):
-        self._stop_browser()
-        self._on_clips()
-
-    def _on_clip_edit(self, change=None):
-        self._refresh()
-
-    def _refresh(self):
-        clip = self.clip
-        self._setting = True
-        try:
-            self.slider.max = self.length
-            self.slider.step = 1.0 / self.scene.fps
-            self.slider.value = min(self.scene.current_time, self.slider.max)
-            if clip is not None and self.loop.value != clip.loop:
-                self.loop.value = clip.loop
-        finally:
-            self._setting = False
-        self._label()
-        self.markers.value = self._markers_svg()
-        self._refresh_slots()
-
-    def _refresh_slots(self):
-        times, keys = self.slot_times(), self.key_times()
-        half = 0.5 / self.scene.fps
-        filled = [bool(np.any(np.abs(keys - t) <= half)) for t in times]
-        opts = [(("\u25cf " if f else "") + str(i + 1), i) for i, f in enumerate(filled)]
-        here = [i for i, t in enumerate(times) if abs(t - self.scene.current_time) <= half]
-        self._setting = True
-        try:
-            if list(self.slots.options) != opts:
-                self.slots.options = opts
-                self.slots.tooltips = [f"key slot {i + 1}: {t:.2f} s" for i, t in enumerate(times)]
-            self.slots.value = here[0] if here else None
-        finally:
-            self._setting = False
-
-    def _label(self, t=None):
-        """Show time ``t`` (default: the scene's current time) in the label."""
-        end = self.length   # what the slider spans (a clip being keyed: CREATOR's keying span)
-        t = self.scene.current_time if t is None else float(t)
-        frame = int(round(t * self.scene.fps))
-        self.time_label.value = (f"<span class='creator-timeline-time'>{t:.2f} s / {end:.2f} s &nbsp; "
-                                 f"frame {frame}</span>")
-
-    def slot_times(self) -> np.ndarray:
-        """Times of CREATOR's key slots (six by default), spread over the slider, on the frame grid."""
-        clip = self.clip
-        n = clip.slots if clip is not None else 6
-        return np.round(np.linspace(0.0, self.length, n) * self.scene.fps) / self.scene.fps
-
-    def key_times(self) -> np.ndarray:
-        """Times of the markers shown (bone and whole-model keys of the current clip)."""
-        clip = self.clip
-        return np.zeros(0) if clip is None else clip.key_times()
-
-    def _markers_svg(self, width=320, height=18):
-        clip = self.clip
-        if clip is None:
-            return "<span style='color:#888'>no clip yet: pose the model and press <b>set key</b></span>"
-        end = self.length
-        slots = "".join(f"<line x1='{x:.1f}' y1='12' x2='{x:.1f}' y2='18' stroke='#bbb'/>"
-                        for x in clip.slot_times() / end * (width - 8) + 4)
-        marks = "".join(f"<polygon class='creator-key' points='{x:.1f},1 {x + 4:.1f},8 {x:.1f},15 {x - 4:.1f},8' "
-                        f"fill='#ff7a00'/>" for x in self.key_times() / end * (width - 8) + 4)
-        idle = ""
-        if not clip.is_empty and self.scene.models and not self.targets(clip):
-            why = (f"its joints are not {'any model' if not clip.target else repr(clip.target)}'s"
-                   if clip.n_keys else "its model is not in the scene")
-            idle = (f" <span class='creator-timeline-idle' style='color:#8a5a00'>{html.escape(clip.name)!s} "
-                    f"moves no model here: {html.escape(why)}.</span>")
-        return (f"<svg width='{width}' height='{height}' class='creator-timeline-keys'>"
-                f"<line x1='4' y1='8' x2='{width - 4}' y2='8' stroke='#ccc'/>{slots}{marks}</svg>{idle}")
 
     def close(self):
         self._stop_browser()
