@@ -113,13 +113,6 @@ class SphereLinker(W.VBox):
         self.controller.set_handles(self.meshes)
         self._show()
 
-    def close_view(self) -> None:
-        """Remove the spheres, links and pickers from the viewport (the draft keeps its spheres and chains)."""
-        self.bind(None)
-        self.controller.close()
-        vp = self.viewport
-        vp.three.children = tuple(c for c in vp.three.children if c is not self.links)
-
     # -- linking -----------------------------------------------------------------------
     def new_chain(self) -> None:
         """The next sphere pressed starts a new chain."""
