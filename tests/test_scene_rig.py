@@ -128,3 +128,12 @@ def test_a_reachable_target_is_reached_by_a_child_joint(angle, r):
     target = m.skeleton.J[0] + radius * np.array([np.cos(angle), np.sin(angle), 0.0])
     pose = drag_joint(m.skeleton, m.pose, 2, target)
     assert np.linalg.norm(joint_positions(m.skeleton, pose)[2] - target) < 1e-2
+
+
+def test_a_target_near_full_reach_off_the_chain_is_reached():
+    """CCD's slow case (found by hypothesis): a straight chain dragged to a target at 94 % of its reach, sideways."""
+    m = rigged_tube()
+    angle, r = 1.5625, 0.875
+    target = m.skeleton.J[0] + (1.0 + r) * np.array([np.cos(angle), np.sin(angle), 0.0])
+    pose = drag_joint(m.skeleton, m.pose, 2, target)
+    assert np.linalg.norm(joint_positions(m.skeleton, pose)[2] - target) < 1e-2

@@ -58,7 +58,7 @@ SAMPLE_TRAITS = ("joint_names", "times", "rotations", "root_translation", "model
 
 
 
-class _ClipError(AnimationError, traitlets.TraitError):
+class ClipError(AnimationError, traitlets.TraitError):
     """An AnimationError traitlets also recognises, so held assignments roll back."""
 
 
@@ -158,32 +158,32 @@ class Clip(Stored):
         m = len(v["times"])
         k = len(v["joint_names"])
         if v["rotations"].shape[0] != m or v["root_translation"].shape[0] != m:
-            raise _ClipError(f"{m} bone key times but {v['rotations'].shape[0]} rotation keys and "
+            raise ClipError(f"{m} bone key times but {v['rotations'].shape[0]} rotation keys and "
                              f"{v['root_translation'].shape[0]} root keys.",
                              "Set keys with Clip.set_key or Clip.set_keys.")
         if m and v["rotations"].shape[1] != k:
-            raise _ClipError(f"the rotation keys have {v['rotations'].shape[1]} joints but the clip "
+            raise ClipError(f"the rotation keys have {v['rotations'].shape[1]} joints but the clip "
                              f"names {k}.", "Give one joint name per rotation column.")
         q = len(v["model_times"])
         if not (len(v["model_position"]) == len(v["model_rotation"]) == len(v["model_scale"]) == q):
-            raise _ClipError("the whole-model keys need one position, rotation and scale per time.")
+            raise ClipError("the whole-model keys need one position, rotation and scale per time.")
         for name in ("times", "model_times"):
             t = v[name]
             if len(t) and (not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0) or t[0] < 0):
-                raise _ClipError(f"{name} must be finite, >= 0 and strictly increasing.")
+                raise ClipError(f"{name} must be finite, >= 0 and strictly increasing.")
         for name in ("rotations", "root_translation", "model_position", "model_rotation",
                      "model_scale"):
             if not np.all(np.isfinite(v[name])):
-                raise _ClipError(f"a {name.replace('_', ' ')} key is not a finite number.")
+                raise ClipError(f"a {name.replace('_', ' ')} key is not a finite number.")
         for name in ("rotations", "model_rotation"):
             if v[name].size and np.any(np.linalg.norm(v[name], axis=-1) < ZERO_NORM):
-                raise _ClipError(f"a {name.replace('_', ' ')} key is the zero quaternion.",
+                raise ClipError(f"a {name.replace('_', ' ')} key is the zero quaternion.",
                                  "Use (0, 0, 0, 1) for no rotation.")
         if v["interpolation"] not in CLIP_INTERPOLATIONS:
-            raise _ClipError(f"interpolation {v['interpolation']!r} is unknown.",
+            raise ClipError(f"interpolation {v['interpolation']!r} is unknown.",
                              f"Use one of {CLIP_INTERPOLATIONS}.")
         if not (np.isfinite(v["fps"]) and MIN_FPS <= v["fps"] <= MAX_FPS):
-            raise _ClipError(f"fps must be between {MIN_FPS} and {MAX_FPS}, got {v['fps']!r}.")
+            raise ClipError(f"fps must be between {MIN_FPS} and {MAX_FPS}, got {v['fps']!r}.")
 
     @traitlets.validate(*_KEY_TRAITS)
     def _valid_keys(self, proposal):
@@ -200,7 +200,7 @@ class Clip(Stored):
     def _valid_duration(self, proposal):
         d = float(proposal["value"])
         if not np.isfinite(d) or d < 0:
-            raise _ClipError(f"duration must be a number of seconds >= 0, got {proposal['value']!r}.")
+            raise ClipError(f"duration must be a number of seconds >= 0, got {proposal['value']!r}.")
         return d
 
     def _invalidate(self, change=None):

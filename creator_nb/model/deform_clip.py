@@ -20,7 +20,7 @@ import numpy as np
 import traitlets
 from traitlets import Float
 
-from creator_nb.model.clip import Clip, _ClipError
+from creator_nb.model.clip import Clip, ClipError
 from creator_nb.model.traits import Array
 
 __all__ = ["DeformClip", "MAX_VERTEX_FRAMES", "thin_frames"]
@@ -92,7 +92,7 @@ class DeformClip(Clip):
         U = np.asarray(frames, dtype=np.float32)
         n = model.n_vertices
         if U.ndim != 3 or U.shape[1:] != (n, 3) or not len(U):
-            raise _ClipError(f"deformation frames must be (f, {n}, 3) for {model.name!r}, got {U.shape}.",
+            raise ClipError(f"deformation frames must be (f, {n}, 3) for {model.name!r}, got {U.shape}.",
                              "Solve the frames for this model (HandleDeformer.frames).")
         step = thin_frames(len(U), n, limit)
         keep = np.arange(0, len(U), step)
@@ -120,14 +120,14 @@ class DeformClip(Clip):
     def _valid_step(self, proposal):
         s = float(proposal["value"])
         if not np.isfinite(s) or s <= 0:
-            raise _ClipError(f"frame_step must be a positive number of seconds, got {proposal['value']!r}.")
+            raise ClipError(f"frame_step must be a positive number of seconds, got {proposal['value']!r}.")
         return s
 
     @traitlets.validate("handle_positions")
     def _valid_handles(self, proposal):
         v = proposal["value"]
         if len(v) != len(self.handle_times) and len(self.handle_times):
-            raise _ClipError("handle_positions needs one row of positions per handle time.")
+            raise ClipError("handle_positions needs one row of positions per handle time.")
         return v
 
     @traitlets.observe("vertex_frames", "frame_step")
@@ -177,7 +177,7 @@ class DeformClip(Clip):
         (n, 3) float64
         """
         if not self.n_vertex_frames:
-            raise _ClipError(f"clip {self.name!r} has no frames.", "Animate the handles first.")
+            raise ClipError(f"clip {self.name!r} has no frames.", "Animate the handles first.")
         return _lerp(self.frame_times, self.vertex_frames, float(self.local_time(t)))
 
     def handle_centroids_at(self, t: float, handles) -> dict:

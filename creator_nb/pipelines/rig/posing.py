@@ -30,7 +30,10 @@ __all__ = ["joint_positions", "aim_bone", "drag_joint", "DEFAULT_CHAIN"]
 
 #: How many bones a child joint's drag may bend (CCD), at most.
 DEFAULT_CHAIN = 3
-_CCD_ITERATIONS = 60
+#: Most CCD sweeps per drag step. Near full extension (a target almost at the chain's reach, off its
+#: line) CCD converges slowly: 60 sweeps left a straight two-bone chain 2 % of its length short of a
+#: reachable target; it stops early as soon as it is within the tolerance, so easy drags cost no more.
+_CCD_ITERATIONS = 200
 #: CCD stops once the joint is this close to the target (a fraction of the skeleton's size).
 _CCD_TOLERANCE = 1e-4
 
