@@ -29,7 +29,7 @@ from creator_nb.io.rgbd import ARPhoto  # noqa: E402
 from creator_nb.pipelines.animate.motions import builtin_motion, stick_figure  # noqa: E402
 from creator_nb.model.placement import ARPlane, ARScene  # noqa: E402
 from creator_nb.model.scene import Scene  # noqa: E402
-from creator_nb.widgets.ar_view import ARView  # noqa: E402
+from creator_nb.widgets.ar import ARView  # noqa: E402
 from creator_nb.widgets.timeline import Timeline  # noqa: E402
 
 #: stick_figure detail for ~1k, ~10k and ~50k vertices

@@ -40,7 +40,7 @@ from creator_nb.algorithms.pick.ray_hits import ray_sphere_hits
 from creator_nb.pipelines.anima.examples import label_person, person_model
 from creator_nb.model.scene import Scene
 from creator_nb.pipelines.anima.selection import ScreenView
-from creator_nb.widgets.anima_panel import MARKER_RADIUS, AnimaPanel
+from creator_nb.widgets.anima import MARKER_RADIUS, AnimaPanel
 from creator_nb.widgets.view.pointer import HOVER_WAIT_MS, PointerWatch
 from creator_nb.widgets.view.viewport import Viewport
 

@@ -102,6 +102,8 @@ MOVED = {
     "widgets.gizmo": ('widgets.view.gizmo',),
     "widgets.pointer": ('widgets.view.pointer',),
     "widgets.lasso_tool": ('widgets.view.lasso',),
+    "widgets.anima_panel": ('widgets.anima',),
+    "widgets.ar_view": ('widgets.ar',),
 }
 
 

@@ -157,7 +157,7 @@ class CreatorApp(W.VBox):
 
     # -- imported meshes (ANIMA): handles, ARAP, prompts ----------------------
     def _add_anima_tab(self) -> None:
-        from creator_nb.widgets.anima_panel import AnimaPanel
+        from creator_nb.widgets.anima import AnimaPanel
         self.anima = AnimaPanel(self.viewport)
         self.anima.on_replace = self._replaced   # opening a mesh is undone like Make 3D
         self._add_tab("Open mesh", self.anima)

@@ -13,7 +13,7 @@ from scipy.spatial.transform import Rotation
 from creator_nb.algorithms.pick.constrained_drag import ray_plane_intersection
 from creator_nb.io.meshes import view_transform
 from creator_nb.model.scene import Scene
-from creator_nb.widgets.anima_panel import AnimaPanel
+from creator_nb.widgets.anima import AnimaPanel
 from creator_nb.widgets.view.gizmo import ACTIVE_COLOR, AXIS_COLORS, TranslateGizmo
 from creator_nb.widgets.view.viewport import Viewport
 

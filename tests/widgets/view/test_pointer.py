@@ -13,7 +13,7 @@ import pythreejs as p3
 from creator_nb.pipelines.rig.posing import joint_positions
 from creator_nb.model.scene import Scene
 from creator_nb.pipelines.anima.selection import ScreenView
-from creator_nb.widgets.anima_panel import RELEASE_ITERATIONS, AnimaPanel
+from creator_nb.widgets.anima import RELEASE_ITERATIONS, AnimaPanel
 from creator_nb.widgets.three import handle_material, hover_color
 from creator_nb.widgets.view.drag import DragController
 from creator_nb.widgets.view.gizmo import ACTIVE_COLOR, AXIS_COLORS

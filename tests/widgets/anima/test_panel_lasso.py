@@ -8,7 +8,7 @@ import trimesh
 from creator_nb.io.meshes import view_transform
 from creator_nb.model.scene import Scene
 from creator_nb.pipelines.anima.selection import ScreenView
-from creator_nb.widgets.anima_panel import AnimaPanel
+from creator_nb.widgets.anima import AnimaPanel
 from creator_nb.widgets.view.lasso import LASSO_EVENTS, PRESS_EVENTS
 from creator_nb.pictures.view_setup import DEFAULT_CAMERA
 from creator_nb.widgets.view.viewport import Viewport

@@ -428,7 +428,7 @@ def test_walks_saved_come_back_in_a_fresh_process_and_go_to_the_exports(tmp_path
     clip = _walking_scene(view)
     assert clip is not None and set(view.walks) == {0}
     sc.save(tmp_path / "walks.creator.zip")
-    repo = str(Path(__file__).resolve().parents[2])
+    repo = str(Path(__file__).resolve().parents[3])
     env = {**os.environ, "PYTHONPATH": repo + os.pathsep + os.environ.get("PYTHONPATH", "")}
     run = subprocess.run([sys.executable, "-c", _REOPEN, str(tmp_path / "walks.creator.zip"), str(tmp_path)],
                          capture_output=True, text=True, env=env, cwd=repo, timeout=300)
@@ -458,8 +458,8 @@ def test_the_gif_shows_the_scene_s_walks(tmp_path):
 def test_the_ar_view_imports_no_algorithms():
     import ast
 
-    folder = Path(__file__).resolve().parents[2] / "creator_nb" / "widgets" / "ar"
-    files = sorted(folder.glob("*.py")) + [folder.parent / "ar_view.py"]
+    folder = Path(__file__).resolve().parents[3] / "creator_nb" / "widgets" / "ar"
+    files = sorted(folder.glob("*.py"))
     for f in files:
         for node in ast.walk(ast.parse(f.read_text())):
             names = ([a.name for a in node.names] if isinstance(node, ast.Import)

@@ -8,7 +8,7 @@ import trimesh
 from creator_nb.pipelines.anima.examples import label_person, person_model
 from creator_nb.io.meshes import view_transform
 from creator_nb.model.scene import Scene
-from creator_nb.widgets.anima_panel import AnimaPanel
+from creator_nb.widgets.anima import AnimaPanel
 from creator_nb.widgets.view.viewport import Viewport
 
 

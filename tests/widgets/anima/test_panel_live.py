@@ -5,7 +5,7 @@ import numpy as np
 
 from creator_nb.pipelines.anima.examples import person_model
 from creator_nb.model.scene import Scene
-from creator_nb.widgets.anima_panel import AnimaPanel
+from creator_nb.widgets.anima import AnimaPanel
 from creator_nb.widgets.view.viewport import Viewport
 
 
