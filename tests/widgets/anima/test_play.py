@@ -184,3 +184,32 @@ def test_markers_ride_along_while_the_browser_plays(app):
     np.testing.assert_allclose(head[20], clip.vertex_frames[20][h.vertices("head")].mean(0) * s + off, atol=1e-5)
     app.timeline.play_button.value = False
     assert p._marker_action is None
+
+
+def test_the_prompt_animation_plays_in_the_photo_too(app):
+    """The In a photo tab: a placed copy of the animated mesh plays the same frames as morph targets."""
+    from creator_nb.algorithms.camera import pinhole as cam
+    from creator_nb.algorithms.camera.plane import PlaneFit
+    from creator_nb.io.rgbd import ARPhoto
+    from creator_nb.model.placement import ARPlane, ARScene
+
+    clip = _nod(app)
+    W_, H_ = 160, 120
+    K = cam.intrinsics_from_fov(W_, H_, 60.0)
+    T = cam.look_at_pose([0, 1.5, 0], [0, 1.2, -1.0])
+    corners = np.array([[-2, 0, -5], [2, 0, -5], [2, 0, -1], [-2, 0, -1]], float)
+    cc = (np.column_stack([corners, np.ones(4)]) @ np.linalg.inv(T).T)[:, :3]
+    fit = PlaneFit(normal=T[:3, :3].T @ [0, 1, 0], offset=1.5, point=cc.mean(axis=0), corners=cc, area=16,
+                   source="clicks")
+    app.scene.ar = ARScene(plane=ARPlane.from_fit(ARPhoto(rgb=np.full((H_, W_, 3), 90, np.uint8), K=K), fit))
+    view = app.ar_view
+    model = app.anima.model
+    app.scene.ar.click((80, 100), app.scene.models.index(model), model.V)
+    app.timeline.play_button.value = True
+    (i, mesh), = view.playing_meshes().items()
+    frames = mesh.geometry.morphAttributes["position"]
+    assert len(frames) == clip.n_vertex_frames
+    np.testing.assert_allclose(frames[20].array, clip.vertex_frames[20])
+    assert mesh.material.morphTargets
+    app.timeline.play_button.value = False
+    assert view.playing_meshes() == {}
