@@ -291,7 +291,7 @@ class Scene(Stored):
     clips = List(traitlets.Union([Instance("creator_nb.model.clip.Clip"), Dict()]),
                  help="Animation clips (creator_nb.model.clip.Clip; plain dicts from older files).").tag(stored=True)
     clip_index = Int(0, help="Which clip plays: an index among the Clip objects of clips (the timeline's "
-                             "clip menu); every view shows that clip at current_time.")
+                             "clip menu); every view shows that clip at current_time.").tag(stored=True)
     current_time = Float(0.0, help="Current animation time in seconds; every view follows it "
                                    "(frame = round(current_time * fps)).").tag(stored=True)
     fps = Float(FPS, help="Animation frame rate in frames per second (CREATOR uses 24).").tag(stored=True)

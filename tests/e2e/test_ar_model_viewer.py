@@ -10,7 +10,6 @@ three.js needs.
 from __future__ import annotations
 
 import contextlib
-import sys
 from pathlib import Path
 from typing import Any, Iterator
 
@@ -21,8 +20,7 @@ from .conftest import new_page, screenshot, wait_until
 from .http_folder import serve_folder
 from .test_ar_browser import red_mask
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "widgets"))
-from test_ar_view import make_scene  # noqa: E402
+from tests.widgets.ar.test_view import make_scene  # noqa: E402
 
 from creator_nb.pipelines.ar.walk import walk_clip  # noqa: E402
 from creator_nb.pipelines.ar.export import (  # noqa: E402

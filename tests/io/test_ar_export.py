@@ -4,15 +4,12 @@ from __future__ import annotations
 import json
 import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 from PIL import Image
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "widgets"))
-from test_ar_view import make_scene  # noqa: E402
+from tests.widgets.ar.test_view import make_scene  # noqa: E402
 
 from test_gltf import REPO, validate  # noqa: E402
 

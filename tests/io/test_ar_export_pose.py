@@ -1,14 +1,11 @@
 """The AR GLB shows what the photo shows: the pose at the scene's time and the playing clip."""
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "widgets"))
-from test_ar_view import make_scene  # noqa: E402
+from tests.widgets.ar.test_view import make_scene  # noqa: E402
 
 from test_gltf import validate  # noqa: E402
 

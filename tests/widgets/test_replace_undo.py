@@ -60,7 +60,7 @@ def test_placements_in_the_photo_follow_their_models_and_come_back_on_undo(tmp_p
     from pathlib import Path
 
     sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from test_ar_view import make_scene
+    from tests.widgets.ar.test_view import make_scene
 
     app, bear, slide = _app_with_a_model_and_clips()
     app.scene.ar = make_scene().ar

@@ -55,6 +55,8 @@ class ClipsMixin:
 
     def _on_clip_index(self, change=None):
         """Another clip plays (this timeline's menu, another timeline's, or code)."""
+        if self.clip is not None and self.clip_index not in [v for _, v in self.clip_menu.options]:
+            self._on_clips()    # the clips changed with the index (a file opened): the menu first
         self._setting = True
         try:
             self.clip_menu.value = self.clip_index if self.clip is not None else None

@@ -1,8 +1,6 @@
 """What the AR view draws, as arrays: the camera, the occluder without the plane, shadows, walk keys."""
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,8 +8,7 @@ import pytest
 from creator_nb.model.placement import ARPlane
 from creator_nb.pipelines.ar import view as drawn
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "widgets"))
-from test_ar_view import H, W, make_scene  # noqa: E402
+from tests.widgets.ar.test_view import H, W, make_scene  # noqa: E402
 
 
 def test_the_camera_and_the_photo_rectangle_come_from_the_intrinsics():

@@ -17,7 +17,7 @@ from creator_nb.widgets.anima import AnimaPanel
 from creator_nb.widgets.view.gizmo import ACTIVE_COLOR, AXIS_COLORS, TranslateGizmo
 from creator_nb.widgets.view.viewport import Viewport
 
-from ..test_anima_panel import _bar_file, _two_handles
+from ..anima.test_panel import _bar_file, _two_handles
 
 
 @pytest.fixture

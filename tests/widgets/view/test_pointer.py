@@ -21,7 +21,7 @@ from creator_nb.widgets.view.pointer import PointerWatch
 from creator_nb.widgets.view.viewport import Viewport
 
 from ..rig_fixtures import rigged_tube
-from ..test_anima_panel import _bar_file, _two_handles
+from ..anima.test_panel import _bar_file, _two_handles
 
 
 def _dom(kind, x=10.0, y=10.0, buttons=1):
