@@ -1,7 +1,8 @@
 """Every kind of state a person makes in the app, built through the widgets' own events, saved,
 opened in a fresh Python process, and compared there view by view and export by export.
 
-The state: a drawn outline made 3-D (the sketch canvas's pointer events and Make 3D), MagicToon's
+The state: a drawn outline made 3-D (the sketch canvas's pointer events and Make 3D), rigged from
+the nine template joints clicked on it and posed by dragging a joint (the Rig tab), MagicToon's
 two-endpoint clip (Animate), ANIMA's labelled handles and a prompt animation (the Open mesh tab),
 a photo with the model placed twice, a motion path and a walk (the In a photo tab's clicks).
 What is compared: the scene's contents, what the 3-D view's meshes hold, the timeline's clip menu,
@@ -40,6 +41,8 @@ def fingerprint(app, out_dir):
     sc = app.scene
     fp = {"strokes": [_h(s.points) for s in sc.strokes],
           "models": [(m.name, _h(m.V), _h(m.F), None if m.texture is None else _h(m.texture)) for m in sc.models],
+          "rigs": [(m.skeleton.names, _h(m.skeleton.J), _h(np.round(m.W, 12)), _h(m.pose.rotations))
+                   for m in sc.models if m.is_rigged],
           "clips": [(type(c).__name__, c.name, round(float(c.end_time), 6), c.drives(m))
                     for c in sc.clips for m in sc.models[:1]],
           "clip_menu": [o[0] for o in app.timeline.clip_menu.options],
@@ -50,6 +53,7 @@ def fingerprint(app, out_dir):
     vp = app.viewport
     fp["viewport"] = [_h(np.round(np.asarray(vp.mesh_of(m).geometry.attributes["position"].array, float), 5))
                       for m in sc.models if vp.mesh_of(m) is not None]
+    fp["bones"] = [_h(np.round([b.quaternion for b in vp.rig.bones_of(m)], 9)) for m in sc.models if m.is_rigged]
     fp["ar_instances"] = sorted(c.name for c in app.ar_view.instance_meshes())
     assert app.export_glb(out_dir + "/scene.glb"), app.status
     fp["glb"] = _glb(out_dir + "/scene.glb")
@@ -105,6 +109,29 @@ def built(tmp_path_factory):
     t = np.linspace(0, 2 * np.pi, 90)
     _draw(app, np.column_stack([300 + 110 * np.cos(t), 230 + 150 * np.sin(t)]).tolist())
     assert app.make_3d(), app.status
+    # the Rig tab: the nine template joints clicked on the model, Rig, then a joint dragged (a pose)
+    from scipy.spatial.transform import Rotation
+
+    from creator_nb.pipelines.rig.posing import joint_positions
+    from tests.widgets.rig.test_panel import _click_point
+
+    model = app.scene.models[0]
+    app.show_tab("Rig")
+    for name in ("head", "neck", "pelvis", "left_shoulder", "right_shoulder", "left_hand", "right_hand",
+                 "left_foot", "right_foot"):
+        app.rig_panel.place_picker.set_state({"point": list(_click_point(model, name)),
+                                              "object": app.viewport.mesh_of(model)})
+    assert app.rig_panel.rig(), app.status
+    sk = model.skeleton
+    j, s = sk.index("left_hand"), sk.index("left_shoulder")
+    X = joint_positions(sk, model.pose)
+    ctl = app.viewport.rig.controller_of(model)
+    target = X[s] + Rotation.from_euler("z", -40, degrees=True).apply(0.9 * (X[j] - X[s]))
+    ctl.handle({"type": "press", "object": ctl.handles[j], "point": X[j]})
+    ctl.handle({"type": "move", "object": ctl.plane, "point": target})
+    ctl.handle({"type": "release", "object": ctl.plane, "point": target})
+    assert not model.pose.is_identity()
+    app.show_tab("Sketch")
     app.animate_panel.handle({"type": "animate"})            # MagicToon's two endpoints
     # ANIMA: a labelled person, a handle picked, a prompt animation
     person = person_model(target_vertices=500)
@@ -140,7 +167,7 @@ def test_the_state_holds_every_kind(built):
     assert {"Clip", "DeformClip"} <= kinds, fp["clips"]
     assert len(fp["placements"]) == 2 and fp["placements"][0][2], "the copy and the walk are there"
     assert fp["handles"] and fp["handles"][0][2] == [0, 1, 2]
-    assert len(fp["strokes"]) >= 1 and len(fp["models"]) == 2
+    assert len(fp["strokes"]) >= 1 and len(fp["models"]) == 2 and len(fp["rigs"]) == 1
 
 
 def test_a_fresh_process_shows_and_exports_the_same(built):
