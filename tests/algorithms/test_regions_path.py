@@ -29,3 +29,10 @@ def test_a_point_far_outside_costs_nothing_and_keeps_what_it_crossed(stripes, fa
 
 def test_a_diagonal_that_enters_from_outside(stripes):
     assert regions_on_path(stripes, [(-1000, 20), (40, 20)]) == [1, 2]
+
+
+@pytest.mark.parametrize("step", [0.0, -1.0, float("nan")])
+def test_a_step_that_samples_nothing_is_refused(stripes, step):
+    from creator_nb.errors import CreatorError
+    with pytest.raises(CreatorError, match="step must be a positive"):
+        regions_on_path(stripes, [(10, 20), (80, 20)], step=step)

@@ -149,11 +149,18 @@ def wait_progressing(
         time.sleep(interval)
 
 
+_KERNEL_PIDS: dict[str, list[int]] = {}
+
+
 def kernel_cpu_seconds(kernel_id: str) -> float:
-    """CPU seconds used so far by the kernel process whose connection file names ``kernel_id`` (0 if none)."""
+    """CPU seconds used so far by the kernel process whose connection file names ``kernel_id`` (0 if none).
+
+    The process is looked up in /proc once per kernel (a poll loop calls this four times a second)."""
     total = 0.0
     tick = os.sysconf("SC_CLK_TCK")
-    for pid in _pids_with_cmdline(f"kernel-{kernel_id}.json"):
+    if not _KERNEL_PIDS.get(kernel_id):
+        _KERNEL_PIDS[kernel_id] = _pids_with_cmdline(f"kernel-{kernel_id}.json")
+    for pid in _KERNEL_PIDS[kernel_id]:
         try:
             fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
             total += (int(fields[11]) + int(fields[12])) / tick

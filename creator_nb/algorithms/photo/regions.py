@@ -14,6 +14,7 @@ import numpy as np
 from scipy import ndimage as ndi
 from skimage.measure import find_contours
 
+from creator_nb.errors import CreatorError
 from creator_nb.algorithms.photo.masks import bbox as _bbox
 from creator_nb.algorithms.photo.masks import fill_holes as _fill_holes
 
@@ -187,6 +188,9 @@ def regions_on_path(labels, path, step=1.0):
     list of int
         Distinct positive labels.
     """
+    if not (np.isfinite(step) and step > 0):
+        raise CreatorError(f"regions_on_path: step must be a positive number of pixels, got {step!r}.",
+                           "Sample the path every pixel (step=1.0) or a few.")
     P = np.asarray(path, float).reshape(-1, 2)
     if len(P) == 0:
         return []

@@ -19,10 +19,9 @@ import numpy as np
 
 from creator_nb.algorithms.camera import pinhole as cam
 from creator_nb.algorithms.camera.occluder import depth_mesh, shadow_disc
-from creator_nb.algorithms.mesh.normals import vertex_normals
-from creator_nb.pictures.ar_render import SHADOW_SPREAD
+from creator_nb.pictures.ar_render import shadow_footprint as picture_footprint
 
-__all__ = ["PHOTO_DISTANCE", "camera_setup", "grid_segments", "occluder_mesh", "path_segments", "normals",
+__all__ = ["PHOTO_DISTANCE", "camera_setup", "grid_segments", "occluder_mesh", "path_segments",
            "shadow_texture", "shadow_footprint", "walk_keys", "LIFT"]
 
 #: Distance of the photo rectangle from the camera, as a fraction of the far plane.
@@ -94,11 +93,6 @@ def path_segments(plane, pixels) -> np.ndarray | None:
     return np.repeat(X, 2, axis=0)[1:-1]
 
 
-def normals(V, F) -> np.ndarray:
-    """Vertex normals ``(n, 3) float32`` of the mesh ``V (n, 3)``, ``F (m, 3)`` (for shading)."""
-    return vertex_normals(np.asarray(V, float), F).astype(np.float32)
-
-
 def shadow_texture(size=64) -> np.ndarray:
     """The contact-shadow texture ``(size, size, 4) uint8``: dark, alpha carrying the fall-off."""
     return np.ascontiguousarray(shadow_disc(size))
@@ -111,9 +105,7 @@ def shadow_footprint(p, V_rest, V_shown=None):
     the model, not where it stands."""
     M = p.matrix(V_rest)
     V = np.asarray(V_rest if V_shown is None else V_shown, float)
-    Vw = V @ M[:3, :3].T + M[:3, 3]
-    lo, hi = Vw[:, [0, 2]].min(axis=0), Vw[:, [0, 2]].max(axis=0)
-    return (lo + hi) / 2, np.maximum((hi - lo) / 2 * SHADOW_SPREAD, 1e-3)
+    return picture_footprint(V @ M[:3, :3].T + M[:3, 3])
 
 
 def walk_keys(p, V):

@@ -11,7 +11,7 @@ import pythreejs as p3
 
 from creator_nb.pictures.view_setup import PLAIN_COLOR
 from creator_nb.pipelines.ar import view as drawn
-from creator_nb.widgets.three import model_geometry, model_texture
+from creator_nb.widgets.three import model_geometry, model_texture, set_surface
 
 __all__ = ["model_look", "shown_geometry", "set_shape", "grid_lines", "occluder", "shadow_mesh", "place_shadow",
            "path_lines", "photo_mesh", "walk_action", "shadow_map"]
@@ -34,16 +34,14 @@ def set_shape(geom, V, F) -> bool:
     if len(V) != len(geom.attributes["position"].array):
         return False
     with geom.hold_sync():
-        geom.attributes["position"].array = np.asarray(V, np.float32)
-        geom.attributes["normal"].array = drawn.normals(V, F)
+        set_surface(geom, V, F)
     return True
 
 
 def shown_geometry(model, V) -> p3.BufferGeometry:
     """A new geometry of ``model`` showing vertices ``V (n, 3)`` (posed, moved)."""
     geom = model_geometry(model)
-    geom.attributes["position"].array = np.asarray(V, np.float32)
-    geom.attributes["normal"].array = drawn.normals(V, model.F)
+    set_surface(geom, V, model.F)
     return geom
 
 
