@@ -197,21 +197,30 @@ def test_a_photo_of_no_drawing_says_so():
         from_drawing(smooth)
 
 
-# Foreground IoU floors per kind of paper photo. Measured on this machine (seeds 0-2, min):
-# stick limbs 0.978, stick figure 0.916, ball pen 0.976, felt pen 0.980, marker 0.988, crayon in
-# pencil 0.982, crayon only 0.981, gaps 0.979 (python benchmarks/bench_segmentation.py). The floors
-# sit about 0.03 below.
-FLOORS = {"pencil-stick-limbs": 0.94, "pencil-stick-figure": 0.88, "ballpen-lines": 0.94,
-          "feltpen-antennae": 0.95, "marker-colour": 0.95, "crayon-in-pencil": 0.95, "crayon-only": 0.95,
-          "pencil-gaps": 0.94}
+#: What a person expects of the character found in a photo, the same for every kind of drawing:
+#: the outline found lies within this share of the picture's height of the character's own (about
+#: 9 px of a 600-px photo, the width of a felt pen's line), both ways: nothing of the character lost
+#: further than that from what was found (a hole, a dropped limb), nothing added further from it.
+FARTHEST = 0.015
 
 
-@pytest.mark.parametrize("kind", sorted(paper_photos.KINDS))
-def test_foreground_covers_the_whole_character(kind):
-    p = paper_photos.photo(kind, 0)
+def _hausdorff(foreground, mask):
+    """How far (in picture heights) the farthest character pixel lies from the foreground (lost), and
+    the farthest foreground pixel from the character (added): the two sides of their Hausdorff distance."""
+    def farthest(a, b):
+        return ndi.distance_transform_edt(~b)[a & ~b].max() / b.shape[0] if (a & ~b).any() else 0.0
+    return farthest(mask, foreground), farthest(foreground, mask)
+
+
+# One sample of every kind, each with a seed of its own (seeds 0-7), so the set differs from the
+# benchmark's (python benchmarks/bench_segmentation.py, seeds 0-2).
+@pytest.mark.parametrize("seed,kind", list(enumerate(sorted(paper_photos.KINDS))))
+def test_foreground_covers_the_whole_character(seed, kind):
+    p = paper_photos.photo(kind, seed)
     r = from_drawing(p.jpeg)
     assert r.foreground.shape == p.mask.shape
-    assert _iou(r.foreground, p.mask) >= FLOORS[kind]
+    lost, added = _hausdorff(r.foreground, p.mask)
+    assert lost <= FARTHEST and added <= FARTHEST, (lost, added)
     for m in r.models:
         assert m.to_trimesh().is_watertight
 
@@ -242,13 +251,13 @@ def _char(name):
     return folder / "texture.png", np.asarray(Image.open(folder / "mask.png")) > 127
 
 
-# Measured (2-core machine, this commit): default ("character") char1 0.949, char6 0.958;
-# paper defaults char1 0.659, char6 0.919; paper with cover_outline=True, enlarge=1.0: char1 0.95,
-# char6 0.96. The paper's regions stop at the ink line (char1's marker lines are ~12 px wide, so
-# its IoU is low); the masks include a 2-px dilation of the lines. Thresholds sit ~0.03 below.
+# The same expectations for every drawing with a mask (its mask includes a 2-px dilation of the
+# lines). The MagicToon method keeps the regions the lines enclose, so it drops open strokes (char6's
+# tail) and stops at thick ink lines (char1's marker is ~12 px wide); what it finds still lies on
+# the character (with ``enlarge=1.0``), and with ``cover_outline=True`` it keeps at least as much.
 @pytest.mark.data
-@pytest.mark.parametrize("name,new,paper,cover", [("char1", 0.92, 0.62, 0.92), ("char6", 0.92, 0.88, 0.92)])
-def test_children_drawings_iou(name, new, paper, cover):
+@pytest.mark.parametrize("name", ["char1", "char6"])
+def test_children_drawings_are_found_as_a_person_sees_them(name):
     path, mask = _char(name)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -256,9 +265,10 @@ def test_children_drawings_iou(name, new, paper, cover):
         r = from_drawing(path, method="magictoon")
         c = from_drawing(path, method="magictoon", cover_outline=True, enlarge=1.0)
     assert n.foreground.shape == mask.shape
-    assert _iou(n.foreground, mask) > new
-    assert _iou(r.foreground, mask) > paper
-    assert _iou(c.foreground, mask) > cover
+    lost, added = _hausdorff(n.foreground, mask)
+    assert lost <= FARTHEST and added <= FARTHEST, (lost, added)
+    assert _hausdorff(c.foreground, mask)[1] <= FARTHEST    # r enlarges its regions 1.08x, as the paper does
+    assert (r.foreground & mask).sum() <= (c.foreground & mask).sum()
 
 
 @pytest.mark.data

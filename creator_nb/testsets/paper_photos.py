@@ -286,6 +286,8 @@ def photo(kind, seed=0, *, size=(600, 800), camera=1.0) -> PaperPhoto:
     strokes = [_wobble(_densify(P, 3.0, False), rng, 1.0 * k, False) for P in strokes]
     tool = spec["tool"]
     width = TOOLS[tool]["width"] * k * rng.uniform(0.85, 1.2) if tool else 0.0
+    if tool is None:    # a fill alone draws no lines: no open strokes, and none in the mask
+        strokes = []
     outlines = shapes
     open_lines = list(strokes)
     if spec.get("gaps"):
