@@ -163,21 +163,33 @@ def _ellipse_stroke(c, r, n=80):
     return Stroke(np.column_stack([c[0] + r[0] * np.cos(t), c[1] + r[1] * np.sin(t)]), "#333333", 4)
 
 
-@pytest.fixture(scope="module")
-def arms_beside():
-    """A figure whose arms hang beside the body with a gap, joined to it at the shoulders; its torso
-    vertices (known from the drawn body, away from the arms) and the template skeleton."""
+@pytest.fixture(scope="module", params=[0, 1, 2])
+def arms_beside(request):
+    """A generated figure (seeded sizes and gaps) whose arms hang beside the body with a gap, joined
+    to it at the shoulders; its torso vertices (inside the drawn body shrunk to 0.8, away from the
+    arms) and the template skeleton placed on the drawn parts."""
     from creator_nb.pipelines.sketch.modeling import Frame
 
-    shapes = [((300, 280), (70, 110)), ((300, 130), (55, 50)), ((395, 280), (15, 70)), ((205, 280), (15, 70)),
-              ((375, 212), (32, 14)), ((225, 212), (32, 14)), ((265, 395), (30, 18)), ((335, 395), (30, 18))]
+    rng = np.random.default_rng(request.param)
+    bx, by = rng.uniform(60, 80), rng.uniform(100, 120)             # body radii
+    hr = rng.uniform(45, 60)                                        # head radius
+    ar = (rng.uniform(12, 18), rng.uniform(60, 80))                 # arm radii
+    gap = rng.uniform(8, 20)                                        # between body and arm
+    ax = 300 + bx + gap + ar[0]                                     # left arm's centre x
+    sy = 280 - 0.6 * min(by, ar[1])                                 # shoulder height
+    cx, cr = 0.5 * (300 + 0.5 * bx + ax), 0.5 * (ax - 300 - 0.5 * bx)  # a shoulder: body to arm centre
+    shapes = [((300, 280), (bx, by)), ((300, 280 - by - hr + 10), (hr, 0.9 * hr)),
+              ((ax, 280), ar), ((600 - ax, 280), ar),
+              ((cx, sy), (cr, 14)), ((600 - cx, sy), (cr, 14)),
+              ((300 - 0.45 * bx, 280 + by - 5), (30, 18)), ((300 + 0.45 * bx, 280 + by - 5), (30, 18))]
     model = creator_nb.from_strokes([_ellipse_stroke(c, r) for c, r in shapes])
     frame = Frame(tuple(model.meta["origin_px"]), float(model.meta["px_per_unit"]))
     X = frame.to_pixels(model.V)
-    torso = ((X[:, 0] - 300) / 56) ** 2 + ((X[:, 1] - 280) / 88) ** 2 < 1
-    placed = {"head": (300, 130), "neck": (300, 185), "pelvis": (300, 340), "left_shoulder": (380, 212),
-              "right_shoulder": (220, 212), "left_hand": (395, 340), "right_hand": (205, 340),
-              "left_foot": (265, 400), "right_foot": (335, 400)}
+    torso = ((X[:, 0] - 300) / (0.8 * bx)) ** 2 + ((X[:, 1] - 280) / (0.8 * by)) ** 2 < 1
+    placed = {"head": (300, 280 - by - hr + 10), "neck": (300, 280 - by + 5), "pelvis": (300, 280 + 0.55 * by),
+              "left_shoulder": (ax - 15, sy), "right_shoulder": (600 - ax + 15, sy),
+              "left_hand": (ax, 280 + 0.8 * ar[1]), "right_hand": (600 - ax, 280 + 0.8 * ar[1]),
+              "left_foot": (300 - 0.45 * bx, 280 + by), "right_foot": (300 + 0.45 * bx, 280 + by)}
     sk = skeleton_to_world(human_skeleton(placed), frame)
     sk.J = np.column_stack([sk.J[:, :2], np.full(sk.k, 0.5 * (model.V[:, 2].min() + model.V[:, 2].max()))])
     return model, torso, sk
@@ -204,8 +216,8 @@ def test_an_arm_beside_the_body_does_not_drag_the_belly(arms_beside):
     _, moved_blind = _arm_bleeding(model, torso, sk)
     rig_model(model, sk)                       # the default: Baran and Popovic's visibility test
     dominated, moved = _arm_bleeding(model, torso, sk)
-    assert moved_blind > 0.05
-    assert dominated < 0.01 and moved < 0.02 and moved < moved_blind / 4
+    assert moved_blind > 0.02                  # blind, the belly moves more than a user accepts ...
+    assert dominated < 0.01 and moved < 0.02 and moved < moved_blind / 4, (dominated, moved, moved_blind)
     # the arm itself still follows its bones
     arm = np.isin(model.W.argmax(axis=1), [sk.index("left_shoulder"), sk.index("left_elbow")])
     assert arm.sum() > 50
@@ -255,14 +267,22 @@ def test_a_joint_placed_outside_the_model_is_named_in_a_warning(bear):
     assert all("left_foot" in str(w.message) for w in caught)
 
 
-def test_the_bears_arm_leaves_its_belly_alone():
-    """The built-in bear (arms drawn against the body): posing an arm barely moves the drawn belly."""
+@pytest.mark.parametrize("seed", [7, 11])
+def test_the_bears_arm_leaves_its_belly_alone(seed):
+    """The built-in bear (arms drawn against the body, any wobble): posing an arm barely moves the
+    drawn belly. The belly and the arm are the vertices inside their own strokes."""
+    from matplotlib.path import Path as Outline
+
     from creator_nb.pipelines.sketch.modeling import Frame
 
-    bear = creator_nb.from_strokes(example_strokes("bear"))
+    strokes = example_strokes("bear", seed=seed)
+    bear = creator_nb.from_strokes(strokes)
     frame = Frame(tuple(bear.meta["origin_px"]), float(bear.meta["px_per_unit"]))
     X = frame.to_pixels(bear.V)
-    belly = ((X[:, 0] - 300) / 55) ** 2 + ((X[:, 1] - 300) / 65) ** 2 < 1      # the belly patch's stroke
+    outlines = [s for s in strokes if s.tool != "fill"]
+    body, left_arm, belly_stroke = outlines[0], outlines[5], outlines[8]     # as the example draws them
+    belly = Outline(belly_stroke.points).contains_points(X)
+    arm_side = Outline(left_arm.points).contains_points(X) & ~Outline(body.points).contains_points(X)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RigWarning)
         sk = human_skeleton(_clicks(bear, BEAR_CLICKS), model=bear)
@@ -273,10 +293,10 @@ def test_the_bears_arm_leaves_its_belly_alone():
     rig_model(bear, sk)
     after = bear.W[belly][:, arm].sum(axis=1).mean()
     dominated, moved = _arm_bleeding(bear, belly, sk)
+    assert belly.sum() > 50 and arm_side.sum() > 50
     assert before > 0.2 and after < 0.1 and dominated < 0.05
     assert moved < 0.75 * moved_before
-    # the arm still moves: its bump follows the shoulder
-    arm_side = X[:, 0] > 410
+    # the arm still moves: the part of it outside the body follows the shoulder
     assert (bear.W[arm_side][:, [sk.index("left_shoulder"), sk.index("left_elbow")]].sum(axis=1) > 0.5).mean() > 0.8
 
 
