@@ -251,6 +251,13 @@ class LabServer:
         (notif / "notification.jupyterlab-settings").write_text(
             json.dumps({"fetchNews": "false", "checkForUpdates": False})
         )
+        # No autosave: Lab saves an open notebook every 120 s, outputs and all. A notebook open that
+        # long (a slow run on a busy machine) was saved with its widget views; the next test that
+        # opened it rendered those views before its own run replaced them, and the browser logged
+        # "widget model not found" for each (their models lived in the previous kernel).
+        docs = self.workdir / "lab-settings" / "@jupyterlab" / "docmanager-extension"
+        docs.mkdir(parents=True, exist_ok=True)
+        (docs / "plugin.jupyterlab-settings").write_text(json.dumps({"autosave": False}))
 
     @property
     def base_url(self) -> str:
@@ -716,6 +723,8 @@ def notebook_session(
     Waits for each selector in ``visible``; then runs ``setup`` in the kernel, waits
     until the kernel expression ``ready`` is true, and scrolls ``scroll_to`` into view.
     """
+    notebook_file = Path(server.root_dir) / path
+    on_disk = notebook_file.read_bytes() if notebook_file.is_file() else None
     context, page, errors = new_page(browser, width=width, height=height)
     run = None
     try:
@@ -734,6 +743,10 @@ def notebook_session(
             run.close()
         with contextlib.suppress(Exception):
             context.close()
+    # Reached only when the test passed: the next test must open the notebook as it was.
+    if on_disk is not None and notebook_file.read_bytes() != on_disk:
+        raise AssertionError(f"{path} was saved during the test (autosave?): the next test that opens it "
+                             "would render this run's widget outputs, whose models are gone")
 
 
 # --------------------------------------------------------------------------- elements
