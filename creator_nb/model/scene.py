@@ -22,11 +22,21 @@ from creator_nb.model.skeleton import Pose, Skeleton
 from creator_nb.model.stored import Stored, register_value
 from creator_nb.model.traits import Array
 
-__all__ = ["Stroke", "Model", "Scene", "TOOLS"]
+__all__ = ["Stroke", "Model", "Scene", "TOOLS", "SIDES", "BODY_PART", "MAX_PARTS"]
 
 #: Stroke tools. ``pen`` draws an outline (and colour); ``fill`` colours the
 #: enclosed area under its single point, like a paint bucket.
 TOOLS = ("pen", "fill")
+
+#: Where a part drawn over the body goes in depth (Dvorožňák et al., "Monster Mash: a
+#: single-view approach to casual 3D modeling and animation": the drawn depth order).
+SIDES = ("front", "back")
+
+#: The part number of the body: strokes of part 0 make one outline, as CREATOR's union does.
+BODY_PART = 0
+
+#: Most parts a drawing may have.
+MAX_PARTS = 64
 
 _COLOR = re.compile(r"^#[0-9a-fA-F]{6}$")
 
@@ -54,12 +64,22 @@ class Stroke:
     tool : {'pen', 'fill'}
         A pen stroke adds outline; a fill is one point that paints the region
         around it.
+    part : int
+        The part the stroke belongs to: 0 (:data:`BODY_PART`) is the body; the
+        strokes of part ``p > 0`` make their own outline, inflated apart and
+        joined to the body in front of it or behind it (``side``), as in
+        Dvorožňák et al.'s Monster Mash. An arm drawn over the body as a part
+        keeps its own surface, so its bones do not move the belly.
+    side : {'front', 'back'}
+        For a part, whether it lies in front of the body or behind it.
     """
 
     points: np.ndarray
     color: str = "#222222"
     width: float = 4.0
     tool: str = "pen"
+    part: int = BODY_PART
+    side: str = "front"
 
     def __post_init__(self):
         try:
@@ -82,10 +102,19 @@ class Stroke:
         if not np.isfinite(w) or w <= 0:
             raise InvalidStrokeError(f"stroke width {self.width!r} must be a positive number.")
         object.__setattr__(self, "width", w)
+        part = self.part
+        if isinstance(part, (bool, np.bool_)) or not isinstance(part, (int, np.integer)) \
+                or not 0 <= int(part) < MAX_PARTS:
+            raise InvalidStrokeError(f"stroke part {part!r} must be a whole number from 0 to {MAX_PARTS - 1}.",
+                                     "Use 0 for the body, 1, 2, ... for parts drawn over it.")
+        object.__setattr__(self, "part", int(part))
+        if self.side not in SIDES:
+            raise InvalidStrokeError(f"unknown part side {self.side!r}.", f"Use one of {SIDES}.")
 
     def __eq__(self, other):
         return (isinstance(other, Stroke) and self.color == other.color
                 and self.width == other.width and self.tool == other.tool
+                and self.part == other.part and self.side == other.side
                 and self.points.shape == other.points.shape
                 and np.array_equal(self.points, other.points, equal_nan=True))
 
@@ -93,12 +122,13 @@ class Stroke:
 
     def to_dict(self) -> dict:
         """JSON-ready description (points are stored separately, losslessly)."""
-        return {"color": self.color, "width": self.width, "tool": self.tool}
+        return {"color": self.color, "width": self.width, "tool": self.tool, "part": self.part, "side": self.side}
 
 
 register_value("stroke", Stroke,
                lambda s: {"points": s.points, **s.to_dict()},
-               lambda d: Stroke(d["points"], color=d["color"], width=d["width"], tool=d["tool"]))
+               lambda d: Stroke(d["points"], color=d["color"], width=d["width"], tool=d["tool"],
+                                part=int(d.get("part", BODY_PART)), side=d.get("side", "front")))
 
 
 class Model(Stored):
@@ -124,18 +154,24 @@ class Model(Stored):
     pose = Instance(Pose, allow_none=True, help="The skeleton's current pose (local joint rotations, root translation).").tag(stored=True)
     rig_draft = Instance("creator_nb.model.rig_draft.RigDraft", allow_none=True,
                          help="The Rig step's input so far: placed template joints, spheres and linked chains, or None.").tag(stored=True)
+    parts = Array(dtype=np.int64, shape=(None,), help="The drawn part of each vertex, (n,) int64 (0: the body; "
+                                                       "parts drawn over it, Monster Mash's layers, 1, 2, ...), "
+                                                       "or None for one surface. Rigging keeps a bone's weight "
+                                                       "on the parts its chain belongs to.").tag(stored=True)
+    part_sides = Dict(help="Part number (as text) -> 'front' or 'back': where each part drawn over the body "
+                           "lies in depth.").tag(stored=True)
 
-    @traitlets.validate("V", "F", "UV", "W")
+    @traitlets.validate("V", "F", "UV", "W", "parts")
     def _valid_geometry(self, proposal):
         value = proposal["value"]
-        arrays = {k: getattr(self, k) for k in ("V", "F", "UV", "W")}
+        arrays = {k: getattr(self, k) for k in ("V", "F", "UV", "W", "parts")}
         arrays[proposal["trait"].name] = value
         problem = _geometry_problem(**arrays)
         if problem:
             raise InvalidModelError(problem, "Assign V, F, UV and W together with Model.set_geometry.")
         return value
 
-    def set_geometry(self, V, F, UV=None, W=None) -> None:
+    def set_geometry(self, V, F, UV=None, W=None, parts=None) -> None:
         """Replace the mesh at once (validated together; on error nothing changes).
 
         Parameters
@@ -145,13 +181,18 @@ class Model(Stored):
         UV : (n, 2) array_like of float, optional
         W : (n, k) array_like of float, optional
             Dropped (set to None) when not given and the vertex count changes.
+        parts : (n,) array_like of int, optional
+            The drawn part of each vertex; kept when not given and the vertex
+            count stays, dropped when it changes.
         """
         if W is None and self.W is not None and len(self.W) != len(np.asarray(V)):
             W = None
         elif W is None:
             W = self.W
+        if parts is None and self.parts is not None and len(self.parts) == len(np.asarray(V)):
+            parts = self.parts
         with self.hold_trait_notifications():
-            self.V, self.F, self.UV, self.W = V, F, UV, W
+            self.V, self.F, self.UV, self.W, self.parts = V, F, UV, W, parts
 
     @property
     def n_vertices(self) -> int:
@@ -256,7 +297,7 @@ class Model(Stored):
         return f"<Model {self.name!r}: {self.n_vertices} vertices, {self.n_faces} triangles>"
 
 
-def _geometry_problem(V, F, UV, W) -> str:
+def _geometry_problem(V, F, UV, W, parts=None) -> str:
     """What is inconsistent between a model's arrays, or '' when they fit together."""
     if V is None:
         return "" if F is None or not F.size else "F has triangles but there is no V"
@@ -268,6 +309,10 @@ def _geometry_problem(V, F, UV, W) -> str:
         return f"UV has {len(UV)} rows but V has {n}"
     if W is not None and W.size and len(W) != n:
         return f"W has {len(W)} rows but V has {n}"
+    if parts is not None and parts.size and len(parts) != n:
+        return f"parts has {len(parts)} entries but V has {n}"
+    if parts is not None and parts.size and (parts.min() < 0 or parts.max() >= MAX_PARTS):
+        return f"parts holds part {int(parts.min() if parts.min() < 0 else parts.max())}, not 0 to {MAX_PARTS - 1}"
     return ""
 
 
@@ -287,6 +332,10 @@ class Scene(Stored):
     tool = Unicode("pen", help="Current drawing tool: 'pen', 'fill' or 'eraser' (the eraser removes strokes it touches).").tag(stored=True)
     pen_color = Unicode("#222222", help="Current pen colour, '#rrggbb'.").tag(stored=True)
     pen_width = Float(4.0, help="Current pen width in canvas pixels.").tag(stored=True)
+    part = Int(BODY_PART, help="The part new strokes belong to: 0 the body, 1, 2, ... parts drawn over it "
+                               "(Monster Mash's layers; see Stroke.part).").tag(stored=True)
+    part_side = Unicode("front", help="Where the current part lies: 'front' (in front of the body) or "
+                                      "'back' (behind it).").tag(stored=True)
     # Room for later capabilities (animation, AR); empty until they are used.
     clips = List(traitlets.Union([Instance("creator_nb.model.clip.Clip"), Dict()]),
                  help="Animation clips (creator_nb.model.clip.Clip; plain dicts from older files).").tag(stored=True)
@@ -316,6 +365,48 @@ class Scene(Stored):
     @traitlets.validate("pen_color")
     def _valid_color(self, proposal):
         return _check_color(proposal["value"])
+
+    @traitlets.validate("part")
+    def _valid_part(self, proposal):
+        value = proposal["value"]
+        if not 0 <= value < MAX_PARTS:
+            raise traitlets.TraitError(f"part must be from 0 to {MAX_PARTS - 1}, got {value!r}")
+        return value
+
+    @traitlets.validate("part_side")
+    def _valid_part_side(self, proposal):
+        if proposal["value"] not in SIDES:
+            raise traitlets.TraitError(f"part_side must be one of {SIDES}, got {proposal['value']!r}")
+        return proposal["value"]
+
+    def new_part(self, side: str = "front") -> int:
+        """Start a new part (Monster Mash's layer): later strokes belong to it. Returns its number.
+
+        Parameters
+        ----------
+        side : {'front', 'back'}
+            In front of the body or behind it.
+        """
+        if side not in SIDES:
+            raise InvalidStrokeError(f"unknown part side {side!r}.", f"Use one of {SIDES}.")
+        used = {s.part for s in self.strokes}
+        if self.part != BODY_PART and self.part not in used:   # a new part with nothing drawn yet: re-side it
+            number = self.part
+        else:
+            number = max(used | {self.part}) + 1
+        if number >= MAX_PARTS:
+            raise InvalidStrokeError(f"The drawing already has {MAX_PARTS - 1} parts.",
+                                     "Draw more strokes into an existing part.")
+        with self.hold_trait_notifications():
+            self.part = number
+            self.part_side = side
+        return self.part
+
+    def body_part(self) -> None:
+        """Draw on the body again (part 0)."""
+        with self.hold_trait_notifications():
+            self.part = BODY_PART
+            self.part_side = "front"
 
     @traitlets.validate("tool")
     def _valid_tool(self, proposal):
@@ -433,7 +524,8 @@ class Scene(Stored):
         tool : {'pen', 'fill'}
         """
         stroke = Stroke(points, color=color or self.pen_color,
-                        width=self.pen_width if width is None else width, tool=tool)
+                        width=self.pen_width if width is None else width, tool=tool,
+                        part=self.part, side=self.part_side)
         self._commit(self.strokes + [stroke])
         return stroke
 

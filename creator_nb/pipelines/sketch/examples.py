@@ -29,26 +29,30 @@ def star(cx, cy, r_out, r_in, points=5, n_per_edge=8, rotation=-np.pi / 2):
     return (corners[None] * (1 - s) + nxt[None] * s).transpose(1, 0, 2).reshape(-1, 2)
 
 
-def _bear(rng):
+def _bear(rng, parts=True):
+    """The bear; with ``parts`` its arms and feet are parts drawn in front of the body (Monster Mash)."""
     ink = "#3b2a1e"
+    arm_r, arm_l, foot_r, foot_l = (1, 2, 3, 4) if parts else (0, 0, 0, 0)
     strokes = [
         Stroke(ellipse(300, 290, 105, 120, 110, wobble=0.02, rng=rng), ink, 5),     # body
         Stroke(ellipse(300, 150, 78, 70, 100, wobble=0.02, rng=rng), ink, 5),       # head
         Stroke(ellipse(240, 88, 28, 26, 50, wobble=0.03, rng=rng), ink, 5),         # ears
         Stroke(ellipse(360, 88, 28, 26, 50, wobble=0.03, rng=rng), ink, 5),
-        Stroke(ellipse(200, 270, 30, 58, 60, wobble=0.03, rng=rng, start=0.3), ink, 5),  # arms
-        Stroke(ellipse(400, 270, 30, 58, 60, wobble=0.03, rng=rng, start=0.3), ink, 5),
-        Stroke(ellipse(245, 400, 42, 28, 60, wobble=0.03, rng=rng), ink, 5),        # feet
-        Stroke(ellipse(355, 400, 42, 28, 60, wobble=0.03, rng=rng), ink, 5),
+        Stroke(ellipse(200, 270, 30, 58, 60, wobble=0.03, rng=rng, start=0.3), ink, 5, part=arm_r),  # arms
+        Stroke(ellipse(400, 270, 30, 58, 60, wobble=0.03, rng=rng, start=0.3), ink, 5, part=arm_l),
+        Stroke(ellipse(245, 400, 42, 28, 60, wobble=0.03, rng=rng), ink, 5, part=foot_r),        # feet
+        Stroke(ellipse(355, 400, 42, 28, 60, wobble=0.03, rng=rng), ink, 5, part=foot_l),
     ]
-    fills = [((300, 300), "#c98b52"), ((300, 160), "#d99a5e"), ((240, 84), "#e8a0a8"),
-             ((360, 84), "#e8a0a8"), ((190, 270), "#b87a45"), ((410, 270), "#b87a45"),
-             ((240, 410), "#8c5a33"), ((360, 410), "#8c5a33"),
+    fills = [((300, 300), "#c98b52", 0), ((300, 160), "#d99a5e", 0), ((240, 84), "#e8a0a8", 0),
+             ((360, 84), "#e8a0a8", 0), ((190, 270), "#b87a45", arm_r), ((410, 270), "#b87a45", arm_l),
+             ((240, 410), "#8c5a33", foot_r), ((360, 410), "#8c5a33", foot_l),
              # the lens-shaped overlaps between parts
-             ((300, 200), "#d99a5e"), ((214, 270), "#b87a45"), ((386, 270), "#b87a45"),
-             ((245, 383), "#8c5a33"), ((355, 383), "#8c5a33"), ((252, 104), "#e8a0a8"),
-             ((348, 104), "#e8a0a8")]
-    strokes += [Stroke([p], c, 1, tool="fill") for p, c in fills]
+             ((300, 200), "#d99a5e", 0), ((214, 270), "#b87a45", arm_r), ((386, 270), "#b87a45", arm_l),
+             ((245, 383), "#8c5a33", foot_r), ((355, 383), "#8c5a33", foot_l), ((252, 104), "#e8a0a8", 0),
+             ((348, 104), "#e8a0a8", 0)]
+    if parts:   # the arms no longer close the gaps at the ends of the body's outline: close every outline
+        strokes = [Stroke(np.vstack([s.points, s.points[:1]]), s.color, s.width, part=s.part) for s in strokes]
+    strokes += [Stroke([p], c, 1, tool="fill", part=k) for p, c, k in fills]
     strokes += [
         Stroke(ellipse(300, 300, 55, 65, 60), "#f3dcc0", 3),                        # belly
         Stroke([(300, 300)], "#f3dcc0", 1, tool="fill"),
@@ -83,7 +87,7 @@ def _star(rng):
 EXAMPLES = {"bear": _bear, "fish": _fish, "star": _star}
 
 
-def example_strokes(name: str = "bear", seed: int = 7):
+def example_strokes(name: str = "bear", seed: int = 7, parts: bool = True):
     """Strokes of a built-in example drawing on a 600 x 450 canvas.
 
     Parameters
@@ -91,6 +95,10 @@ def example_strokes(name: str = "bear", seed: int = 7):
     name : {'bear', 'fish', 'star'}
     seed : int
         Seed of the hand-drawn wobble.
+    parts : bool
+        The bear's arms and feet as parts drawn in front of its body (each its
+        own surface, Monster Mash's layers); False fuses them into one outline
+        as CREATOR does.
 
     Returns
     -------
@@ -98,4 +106,5 @@ def example_strokes(name: str = "bear", seed: int = 7):
     """
     if name not in EXAMPLES:
         raise KeyError(f"unknown example {name!r}; choose one of {sorted(EXAMPLES)}")
-    return EXAMPLES[name](np.random.default_rng(seed))
+    rng = np.random.default_rng(seed)
+    return EXAMPLES[name](rng, parts=parts) if name == "bear" else EXAMPLES[name](rng)

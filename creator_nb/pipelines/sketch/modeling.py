@@ -47,6 +47,7 @@ from creator_nb.pipelines.checks import (
     check_points,
 )
 from creator_nb.errors import CreatorError, ModelingError, OptionError, SketchError
+from creator_nb.pipelines.sketch import parts as _parts
 from creator_nb.pipelines.sketch.raster import render_strokes
 from creator_nb.model.frame import Frame
 from creator_nb.model.scene import Model, Stroke
@@ -523,6 +524,26 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
                 warnings.append(f"the drawing is {float((allp.max(0) - allp.min(0)).max()):.0f} px across; "
                                 f"it was scaled by {work.scale:.3g} to fit a {MAX_TEXTURE} px texture")
     spacing = contour_spacing(pen, target_vertices)
+    if _parts.has_parts(items):   # Monster Mash's parts: each inflated on its own, joined in depth order
+        if image is None:
+            image = render_strokes(_parts.depth_order(items), int(canvas_size[0]), int(canvas_size[1]))
+        try:
+            model, result = _parts.model_from_parts(
+                pen, [s for s in items if not isinstance(s, Stroke) or s.tool == "pen"], image,
+                inflate=model_from_loops, spacing=spacing, close_tolerance=close_tolerance, holes=holes, allow_parts=allow_parts,
+                name=name, target_vertices=target_vertices, inflation=inflation, thickness=thickness,
+                smooth_iterations=smooth_iterations, min_angle=min_angle, progress=progress, stages=stages)
+        except CreatorError:
+            raise
+        except Exception as exc:
+            raise ModelingError(f"Building the model failed ({type(exc).__name__}: {exc}).",
+                                "Try redrawing the outline more simply; your drawing is kept.") from exc
+        meta = dict(model.meta)
+        if work is not None:
+            work.unmap_frame(meta)
+        meta["warnings"] = warnings + list(result.warnings)
+        model.meta = meta
+        return model
     result = _contour.union_strokes(pen, spacing=spacing, close_tolerance=close_tolerance,
                                     holes=holes, allow_parts=allow_parts)
     clock.done("contour")
