@@ -1,28 +1,31 @@
-"""Weight bleeding benchmark: do an arm's bone-heat weights reach the torso?
+"""Weight bleeding benchmark: how much weight of one limb's bones lands on another limb?
 
-For the built-in bear (``creator_nb.pipelines.sketch.examples``, arms drawn overlapping the
-body) and three procedural characters made here (arms hanging beside the body
-with a gap and joined at the shoulder, arms held out, a boxy robot with arms
-close to its sides), the human template is rigged from nine joints placed
-where a person would (in the drawing's pixels, then in world units), and bone
-heat is computed. Printed per character and weighting:
+For every character the skinning weights are measured per limb: each vertex is
+given the limb it belongs to from how the character is made (the shape or drawn
+part it lies in, the tube it is), never from the weights; the leaked weight of
+a vertex is the summed weight of the joints of every other limb (a joint's limb
+from its name: ``left_shoulder``, ``left_elbow`` and ``left_hand`` are the left
+arm, ``*_hip``, ``*_knee``, ``*_foot`` a leg, the rest the trunk). Vertices
+near a join (within 12 % of the figure's height of a shoulder or hip joint)
+are left out: the blend there is wanted. Printed per character and weighting:
 
-* time of the weights;
-* ``dominant``: the fraction of torso vertices (inside the body's outline
-  shrunk to 80 %, away from the arms; for the bear also its drawn belly patch)
-  whose largest weight is an arm bone;
-* ``arm w``: the mean weight of the arm bones over the torso vertices;
-* ``moved`` and ``p95``: the largest displacement of a torso vertex, and the
-  95th percentile, when the left arm is turned 60 degrees at the shoulder, as
-  a fraction of the model's height.
+* ``leak``: the largest leaked weight of any vertex, and ``n>0.05`` how many
+  vertices leak more than 0.05 (the target: none);
+* ``worst``: the limb pair (vertex's limb <- bone's limb) of the largest leak;
+* ``moved``: the largest displacement of a trunk vertex (as a fraction of the
+  model's height) when the left arm is turned 60 degrees at the shoulder;
+* ``ms``: time of the weights.
 
-Three weightings: distances in 3-D without the visibility test (what the Rig
-step did before), with it, and with distances in the drawing's plane as well
-(what :func:`creator_nb.pipelines.rig.rigging.rig_model` now does for models inflated from a
-drawing).
-
-The torso is known from the shapes the characters are drawn from, not from
-the weights. Reproduce: ``python benchmarks/bench_weight_bleeding.py``.
+Characters: the built-in bear (arms and feet drawn over the body); the
+animation notebook's mannequin (:func:`creator_nb.pipelines.animate.motions.stick_figure`:
+its shipped Gaussian weights and bone heat); AnimatedDrawings' ``char1`` from
+``../shared/data`` (when present); and procedural figures with arms drawn over
+the body (seeded). Weightings: "fused" is the drawing as one outline (CREATOR's
+union) with :func:`creator_nb.pipelines.rig.rigging.rig_model`'s bone heat
+(visibility test on, distances in the drawing's plane); "parts" draws the
+limbs as parts in front of the body (Monster Mash) and keeps each bone's
+weight on its chain's parts (``rig_model``'s default ``by_part=True``).
+Reproduce: ``python benchmarks/bench_weight_bleeding.py``.
 """
 from __future__ import annotations
 
@@ -32,6 +35,7 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
+import dataclasses  # noqa: E402
 import platform  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
@@ -44,26 +48,107 @@ from scipy.spatial.transform import Rotation  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import creator_nb  # noqa: E402
-from creator_nb.algorithms.rig.bone_heat import bone_heat  # noqa: E402
 from creator_nb.algorithms.rig.skinning import forward_kinematics, lbs  # noqa: E402
-from creator_nb.pipelines.sketch.examples import example_strokes  # noqa: E402
-from creator_nb.pipelines.sketch.modeling import Frame  # noqa: E402
 from creator_nb.errors import RigWarning  # noqa: E402
-from creator_nb.pipelines.rig.rigging import DRAWING_DEPTH_AXIS, human_skeleton  # noqa: E402
+from creator_nb.model.frame import Frame  # noqa: E402
 from creator_nb.model.scene import Stroke  # noqa: E402
+from creator_nb.pipelines.rig.rigging import human_skeleton, rig_model  # noqa: E402
+from creator_nb.pipelines.sketch.examples import example_strokes  # noqa: E402
 
-ARM_BONES = ("left_shoulder", "left_elbow", "right_shoulder", "right_elbow")
+#: Leaked weight a vertex may carry (the target).
+LEAK_LIMIT = 0.05
+#: Vertices this close (fraction of the figure's height, in the drawing's plane) to a join are not measured.
+JOIN_RADIUS = 0.12
+TRUNK = "trunk"
+UNKNOWN = ""
 
 
-def rotated_ellipse(c, r, angle_deg, n=80):
-    """Points of an ellipse centred at ``c`` with radii ``r``, turned by ``angle_deg``."""
+def limb_of(name: str) -> str:
+    """The limb a joint belongs to, from its name (template, AnimatedDrawings and BVH names)."""
+    low = name.lower()
+    side = "left" if "left" in low or low.startswith("l_") else "right" if "right" in low or low.startswith("r_") \
+        else ""
+    if side and any(w in low for w in ("shoulder", "elbow", "hand", "wrist", "arm")):
+        return f"{side} arm"
+    if side and any(w in low for w in ("hip", "knee", "foot", "ankle", "leg", "toe")):
+        return f"{side} leg"
+    return TRUNK
+
+
+def join_joints(names):
+    """Indices of the joints where a limb meets the trunk (shoulders, hips)."""
+    return [i for i, n in enumerate(names) if any(w in n.lower() for w in ("shoulder", "hip"))
+            and limb_of(n) != TRUNK]
+
+
+def leak(model, truth, names=None):
+    """Leaked weight per vertex.
+
+    Parameters
+    ----------
+    model : Model
+        Rigged.
+    truth : (n,) array of str
+        Each vertex's limb ('' where it is not known).
+
+    Returns
+    -------
+    dict
+        ``max``, ``count`` (vertices above :data:`LEAK_LIMIT`), ``worst``
+        (``'limb <- bone limb'``), ``per_vertex`` (n,) and ``measured`` (n,) bool.
+    """
+    sk = model.skeleton
+    names = list(sk.names if names is None else names)
+    limbs = np.array([limb_of(n) for n in names])
+    W = model.W
+    V = model.V
+    height = float(np.ptp(V[:, 1])) or 1.0
+    joins = sk.J[join_joints(names)]
+    near = np.zeros(len(V), bool)
+    if len(joins):
+        d = np.linalg.norm(V[:, None, :2] - joins[None, :, :2], axis=2).min(axis=1)
+        near = d < JOIN_RADIUS * height
+    measured = (truth != UNKNOWN) & ~near
+    other = truth[:, None] != limbs[None, :]
+    per = np.where(measured, (W * other).sum(axis=1), 0.0)
+    worst = ""
+    if per.max() > 0:
+        i = int(np.argmax(per))
+        j = int(np.argmax(W[i] * other[i]))
+        worst = f"{truth[i]} <- {limbs[j]}"
+    return {"max": float(per.max()), "count": int((per > LEAK_LIMIT).sum()), "worst": worst,
+            "per_vertex": per, "measured": measured}
+
+
+def trunk_moved(model, truth):
+    """Largest displacement of a measured trunk vertex with the left arm turned 60 degrees."""
+    sk = model.skeleton
+    names = list(sk.names)
+    arm = [i for i, n in enumerate(names) if limb_of(n) == "left arm"]
+    if not arm:
+        return float("nan")
+    root = next(i for i in arm if sk.P[i] < 0 or limb_of(names[sk.P[i]]) != "left arm")
+    q = np.tile([0.0, 0.0, 0.0, 1.0], (sk.k, 1))
+    q[root] = Rotation.from_euler("z", 60, degrees=True).as_quat()
+    R, t = forward_kinematics(sk.J, sk.P, q, np.zeros(3))
+    d = np.linalg.norm(lbs(model.V, model.W, R, t) - model.V, axis=1)
+    sel = truth == TRUNK
+    return float(d[sel].max() / np.ptp(model.V[:, 1])) if sel.any() else float("nan")
+
+
+# ---------------------------------------------------------------- characters
+
+
+def ellipse(c, r, angle_deg=0.0, n=80):
+    """A closed ellipse stroke's points, (n + 1, 2) pixels."""
     t = np.linspace(0, 2 * np.pi, n, endpoint=False)
     a = np.radians(angle_deg)
     x, y = r[0] * np.cos(t), r[1] * np.sin(t)
-    return np.column_stack([c[0] + x * np.cos(a) - y * np.sin(a), c[1] + x * np.sin(a) + y * np.cos(a)])
+    P = np.column_stack([c[0] + x * np.cos(a) - y * np.sin(a), c[1] + x * np.sin(a) + y * np.cos(a)])
+    return np.vstack([P, P[:1]])
 
 
-def inside_ellipse(X, c, r, angle_deg=0.0, scale=1.0):
+def inside(X, c, r, angle_deg=0.0, scale=1.0):
     a = np.radians(angle_deg)
     d = X[:, :2] - np.asarray(c, float)
     u = d[:, 0] * np.cos(a) + d[:, 1] * np.sin(a)
@@ -71,127 +156,205 @@ def inside_ellipse(X, c, r, angle_deg=0.0, scale=1.0):
     return (u / (r[0] * scale)) ** 2 + (v / (r[1] * scale)) ** 2 < 1
 
 
-def _figure(body, arms, head, feet, bridges=()):
-    """Strokes of a figure from (centre, radii, angle) ellipses, and its torso test in pixels."""
-    shapes = [body, head] + list(arms) + list(feet) + list(bridges)
-    strokes = [Stroke(np.vstack([rotated_ellipse(*s), rotated_ellipse(*s)[:1]]), "#333333", 4) for s in shapes]
+@dataclasses.dataclass
+class Drawn:
+    """A figure drawn from ellipses: ``shapes`` are (centre, radii, angle, limb); the first is the body."""
 
-    def torso(X):
-        t = inside_ellipse(X, *body, scale=0.8)
-        for a in arms:
-            t &= ~inside_ellipse(X, *a, scale=1.25)
-        return t
+    name: str
+    shapes: list
+    placed: dict
+    strokes_fused: list = None
+    strokes_parts: list = None
 
-    return strokes, torso
+    def strokes(self, parts):
+        given = self.strokes_parts if parts else self.strokes_fused
+        if given is not None:
+            return given
+        out = []
+        for k, (c, r, a, limb) in enumerate(self.shapes):
+            part = k if parts and limb != TRUNK else 0
+            out.append(Stroke(ellipse(c, r, a), "#333333", 4, part=part))
+        return out
 
-
-def characters():
-    """name -> (strokes, torso(pixels) -> bool, placed joints in pixels)."""
-    out = {}
-    # the built-in bear: arms overlap the body's outline
-    bear_placed = {"head": (300, 150), "neck": (300, 215), "pelvis": (300, 340), "left_shoulder": (395, 220),
-                   "right_shoulder": (205, 220), "left_hand": (410, 320), "right_hand": (190, 320),
-                   "left_foot": (355, 405), "right_foot": (245, 405)}
-    out["bear belly"] = (example_strokes("bear"), lambda X: inside_ellipse(X, (300, 300), (55, 65)), bear_placed)
-    # the joints the widget tests click (shoulders inside the body's outline)
-    out["bear, in-body"] = (example_strokes("bear"), lambda X: inside_ellipse(X, (300, 300), (55, 65)),
-                            dict(bear_placed, left_shoulder=(352, 208), right_shoulder=(248, 208),
-                                 left_hand=(404, 263), right_hand=(196, 263)))
-    out["bear torso"] = (
-        example_strokes("bear"),
-        lambda X: inside_ellipse(X, (300, 290), (105, 120), scale=0.8)
-        & ~inside_ellipse(X, (200, 270), (30, 58), scale=1.25) & ~inside_ellipse(X, (400, 270), (30, 58), scale=1.25),
-        {"head": (300, 150), "neck": (300, 215), "pelvis": (300, 340), "left_shoulder": (395, 220),
-         "right_shoulder": (205, 220), "left_hand": (410, 320), "right_hand": (190, 320),
-         "left_foot": (355, 405), "right_foot": (245, 405)})
-    # arms hanging beside the body, a gap between arm and body below the shoulder
-    s, tor = _figure(((300, 280), (70, 110), 0), [((395, 280), (15, 70), 0), ((205, 280), (15, 70), 0)],
-                     ((300, 130), (55, 50), 0), [((265, 395), (30, 18), 0), ((335, 395), (30, 18), 0)],
-                     bridges=[((375, 212), (32, 14), 0), ((225, 212), (32, 14), 0)])
-    out["arms beside"] = (s, tor, {"head": (300, 130), "neck": (300, 185), "pelvis": (300, 340),
-                                   "left_shoulder": (380, 212), "right_shoulder": (220, 212),
-                                   "left_hand": (395, 340), "right_hand": (205, 340),
-                                   "left_foot": (265, 400), "right_foot": (335, 400)})
-    # arms held out and down at 45 degrees
-    s, tor = _figure(((300, 270), (70, 100), 0), [((395, 255), (15, 65), -50), ((205, 255), (15, 65), 50)],
-                     ((300, 130), (50, 48), 0), [((270, 375), (26, 16), 0), ((330, 375), (26, 16), 0)])
-    out["arms out"] = (s, tor, {"head": (300, 125), "neck": (300, 178), "pelvis": (300, 330),
-                                "left_shoulder": (355, 215), "right_shoulder": (245, 215),
-                                "left_hand": (440, 295), "right_hand": (160, 295),
-                                "left_foot": (270, 378), "right_foot": (330, 378)})
-    # a boxy robot: a rectangle body, long thin arms close to its sides
-    box = np.array([(230, 170), (370, 170), (370, 360), (230, 360), (230, 170)], float)
-    arm_r = np.array([(360, 175), (392, 175), (392, 345), (382, 345), (382, 190), (360, 190), (360, 175)], float)
-    arm_l = arm_r.copy()
-    arm_l[:, 0] = 600 - arm_l[:, 0]
-    head = rotated_ellipse((300, 135), (45, 40), 0)
-    legs = [np.array([(250, 358), (280, 358), (280, 420), (250, 420), (250, 358)], float),
-            np.array([(320, 358), (350, 358), (350, 420), (320, 420), (320, 358)], float)]
-    strokes = [Stroke(p, "#333333", 4) for p in [box, arm_r, arm_l, np.vstack([head, head[:1]])] + legs]
-
-    def robot_torso(X):
-        return (X[:, 0] > 244) & (X[:, 0] < 356) & (X[:, 1] > 185) & (X[:, 1] < 345)
-
-    out["robot"] = (strokes, robot_torso, {"head": (300, 135), "neck": (300, 172), "pelvis": (300, 340),
-                                           "left_shoulder": (385, 185), "right_shoulder": (215, 185),
-                                           "left_hand": (387, 340), "right_hand": (213, 340),
-                                           "left_foot": (335, 415), "right_foot": (265, 415)})
-    return out
+    def truth(self, model, frame):
+        """Each vertex's limb: its drawn part, or (one outline) the shape it lies in alone."""
+        X = frame.to_pixels(model.V)
+        labels = np.full(len(X), UNKNOWN, dtype=object)
+        if model.parts is not None:
+            limbs_of_part = {0: TRUNK}
+            for k, (c, r, a, limb) in enumerate(self.shapes):
+                if limb != TRUNK:
+                    limbs_of_part[k] = limb
+            for part in np.unique(model.parts):
+                labels[model.parts == part] = limbs_of_part.get(int(part), TRUNK)
+            return labels.astype(str)
+        body = [s for s in self.shapes if s[3] == TRUNK]
+        limbs = [s for s in self.shapes if s[3] != TRUNK]
+        in_body = np.zeros(len(X), bool)
+        for c, r, a, _ in body:
+            in_body |= inside(X, c, r, a, 0.9)
+        near_limb = np.zeros(len(X), bool)
+        for c, r, a, limb in limbs:
+            in_l = inside(X, c, r, a, 1.0)
+            out_body = np.ones(len(X), bool)
+            for cb, rb, ab, _ in body:
+                out_body &= ~inside(X, cb, rb, ab, 1.1)
+            labels[in_l & out_body] = limb
+            near_limb |= inside(X, c, r, a, 1.15)
+        labels[in_body & ~near_limb] = TRUNK
+        return labels.astype(str)
 
 
-def measure(model, sk, W, torso):
-    names = sk.names
-    arm = [names.index(n) for n in ARM_BONES]
-    V = model.V
-    dominant = float(np.isin(W.argmax(axis=1)[torso], arm).mean())
-    arm_w = float(W[torso][:, arm].sum(axis=1).mean())
-    q = np.tile([0.0, 0.0, 0.0, 1.0], (sk.k, 1))
-    q[names.index("left_shoulder")] = Rotation.from_euler("z", 60, degrees=True).as_quat()
-    R, t = forward_kinematics(sk.J, sk.P, q, np.zeros(3))
-    d = np.linalg.norm(lbs(V, W, R, t) - V, axis=1)[torso] / np.ptp(V[:, 1])
-    return dominant, arm_w, float(d.max()), float(np.percentile(d, 95))
+BEAR_PLACED = {"head": (300, 150), "neck": (300, 215), "pelvis": (300, 340), "left_shoulder": (395, 220),
+               "right_shoulder": (205, 220), "left_hand": (410, 320), "right_hand": (190, 320),
+               "left_foot": (355, 405), "right_foot": (245, 405)}
 
 
-def rig_inputs(strokes, placed):
-    """The model, its pixel frame, and the template skeleton as the Rig panel makes it from clicks
-    on the model (half-way through its depth, refined on its silhouette)."""
-    model = creator_nb.from_strokes(strokes, allow_parts=False)
+def bear():
+    shapes = [((300, 290), (105, 120), 0, TRUNK), ((300, 150), (78, 70), 0, TRUNK),
+              ((200, 270), (30, 58), 0, "right arm"), ((400, 270), (30, 58), 0, "left arm"),
+              ((245, 400), (42, 28), 0, "right leg"), ((355, 400), (42, 28), 0, "left leg")]
+    d = Drawn("bear", shapes, BEAR_PLACED, strokes_fused=example_strokes("bear", parts=False),
+              strokes_parts=example_strokes("bear", parts=True))
+    return d
+
+
+def figure(seed):
+    """A procedural figure with both arms drawn over the body (crossing it), legs below."""
+    rng = np.random.default_rng(seed)
+    cx, cy = 300.0, 260.0
+    bw, bh = rng.uniform(70, 110), rng.uniform(95, 130)
+    head_r = rng.uniform(40, 60)
+    head = (cx, cy - bh - head_r * 0.8)
+    shapes = [((cx, cy), (bw, bh), 0.0, TRUNK), (head, (head_r, head_r * rng.uniform(0.85, 1.0)), 0.0, TRUNK)]
+    placed = {"head": head, "neck": (cx, cy - bh * 0.9), "pelvis": (cx, cy + bh * 0.7)}
+    for side, sgn in (("left", 1.0), ("right", -1.0)):
+        sh = np.array([cx + sgn * bw * rng.uniform(0.55, 0.8), cy - bh * rng.uniform(0.55, 0.7)])
+        # the hand crosses the body towards the middle (arms folded) or hangs over the flank
+        ang = np.radians(rng.uniform(-35, 25))
+        length = bh * rng.uniform(1.0, 1.3)
+        hand = sh + length * np.array([-sgn * np.sin(ang) * 0.9, np.cos(ang)])
+        c = 0.5 * (sh + hand)
+        a = np.degrees(np.arctan2(hand[1] - sh[1], hand[0] - sh[0]))
+        r = (0.5 * np.linalg.norm(hand - sh) + 14, rng.uniform(14, 22))
+        shapes.append((tuple(c), r, a, f"{side} arm"))
+        placed[f"{side}_shoulder"] = tuple(sh + 0.12 * (hand - sh))
+        placed[f"{side}_hand"] = tuple(hand - 0.12 * (hand - sh))
+        hip_x = cx + sgn * bw * 0.4
+        foot = np.array([hip_x + sgn * rng.uniform(0, 15), cy + bh + rng.uniform(45, 70)])
+        top = np.array([hip_x, cy + bh * 0.75])
+        lc = 0.5 * (top + foot)
+        la = np.degrees(np.arctan2(foot[1] - top[1], foot[0] - top[0]))
+        shapes.append((tuple(lc), (0.5 * np.linalg.norm(foot - top) + 10, rng.uniform(16, 24)), la, f"{side} leg"))
+        placed[f"{side}_foot"] = tuple(foot - [0, 6])
+    return Drawn(f"figure {seed}", shapes, placed)
+
+
+def rig_drawn(drawn, parts, by_part=None):
+    """Model the figure, place the template's nine joints, rig with rig_model; (model, frame, seconds)."""
+    model = creator_nb.from_strokes(drawn.strokes(parts), allow_parts=False)
     frame = Frame(tuple(model.meta["origin_px"]), float(model.meta["px_per_unit"]))
     z = 0.5 * (model.V[:, 2].min() + model.V[:, 2].max())
-    world = {n: frame.to_world(np.array([[p[0], p[1], 0.0]]))[0] + [0, 0, z] for n, p in placed.items()}
+    world = {n: frame.to_world(np.array([[p[0], p[1], 0.0]]))[0] + [0, 0, z] for n, p in drawn.placed.items()}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RigWarning)
         sk = human_skeleton(world, model=model)
-    return model, frame, sk
+        t0 = time.perf_counter()
+        rig_model(model, sk, by_part=parts if by_part is None else by_part)
+    return model, frame, time.perf_counter() - t0
+
+
+def mannequin(weights):
+    """The animation notebook's stick figure: its shipped weights, or bone heat (by islands, or not)."""
+    from creator_nb.pipelines.animate.motions import stick_figure
+
+    m = stick_figure(height=1.6, name="figure")
+    sk = m.skeleton
+    bones = sk.bones()
+    n_per = len(m.V) // len(bones)
+    # a tube from the chest to a shoulder (or the pelvis to a hip) is the join itself: not measured
+    truth = np.array([limb_of(sk.names[c]) if limb_of(sk.names[c]) == limb_of(sk.names[p]) else UNKNOWN
+                      for p, c in bones for _ in range(n_per)])
+    t0 = time.perf_counter()
+    if weights != "shipped":
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RigWarning)
+            rig_model(m, sk.copy(), by_part=weights == "parts")
+    return m, truth, time.perf_counter() - t0
+
+
+def char1(data, by_part):
+    """AnimatedDrawings' char1: its joints file, bone heat on the photographed drawing's models."""
+    d = data / "drawings" / "char1"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        t0 = time.perf_counter()
+        scene = creator_nb.animate_drawing(d / "texture.png", "jump", joints=d / "char_cfg.yaml")
+        if not by_part:
+            for m in scene.models:
+                rig_model(m, m.skeleton.copy(), allow_outside=True, by_part=False)
+    return scene.models, time.perf_counter() - t0
+
+
+def truth_by_nearest(model, margin=0.6):
+    """Limb of each vertex from its nearest bone in the drawing's plane, where another limb's
+    bone is clearly further (nearest limb distance below ``margin`` times the next limb's)."""
+    from creator_nb.algorithms.rig.bone_heat import bone_segments, point_segment_distances
+
+    sk = model.skeleton
+    A, B, owner = bone_segments(sk.J, sk.P)
+    flat = np.array([1.0, 1.0, 0.0])
+    D = point_segment_distances(model.V * flat, A * flat, B * flat)
+    limbs = np.array([limb_of(sk.names[o]) for o in owner])
+    names = sorted(set(limbs))
+    per = np.column_stack([D[:, limbs == L].min(axis=1) for L in names])
+    order = np.sort(per, axis=1)
+    best = np.array(names)[np.argmin(per, axis=1)]
+    clear = order[:, 0] < margin * order[:, 1] if per.shape[1] > 1 else np.ones(len(per), bool)
+    return np.where(clear, best, UNKNOWN).astype(str)
+
+
+def shared_data():
+    env = os.environ.get("CREATOR_NB_SHARED_DATA")
+    return Path(env) if env else Path(__file__).resolve().parents[2] / "shared" / "data"
+
+
+def rows(seeds=(1, 2, 3, 4), data=None):
+    """Every measured row: (character, weighting, n vertices, ms, leak dict, trunk moved)."""
+    out = []
+    for drawn in [bear()] + [figure(s) for s in seeds]:
+        for parts in (False, True):
+            model, frame, sec = rig_drawn(drawn, parts)
+            truth = drawn.truth(model, frame)
+            out.append((drawn.name, "parts" if parts else "fused", model.n_vertices, 1000 * sec,
+                        leak(model, truth), trunk_moved(model, truth)))
+    for weights in ("shipped", "bone heat", "parts"):
+        m, truth, sec = mannequin(weights)
+        out.append(("mannequin", weights, m.n_vertices, 1000 * sec, leak(m, truth), trunk_moved(m, truth)))
+    data = shared_data() if data is None else data
+    if (data / "drawings" / "char1" / "texture.png").exists():
+        for by_part in (False, True):
+            models, sec = char1(data, by_part)
+            for m in models:
+                truth = truth_by_nearest(m)
+                out.append((f"char1 {m.name}"[:22], "parts" if by_part else "one surface", m.n_vertices,
+                            1000 * sec, leak(m, truth), trunk_moved(m, truth)))
+    return out
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=3, help="timings: best of this many runs")
+    ap.add_argument("--seeds", type=int, default=4, help="procedural figures")
     args = ap.parse_args(argv)
     load = os.getloadavg()
     print(f"{platform.node()} | {os.cpu_count()} cores | load {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} | "
           f"python {platform.python_version()} | numpy {np.__version__}")
-    print(f"{'character':14s} {'n':>5s} {'weights':>22s} {'ms':>6s} {'dominant':>9s} {'arm w':>7s} "
-          f"{'moved':>7s} {'p95':>7s}")
-    options = [("no visibility, 3-D", dict(visibility=False)),
-               ("visibility, 3-D", dict(visibility=True)),
-               ("visibility, in plane", dict(visibility=True, plane_normal=DRAWING_DEPTH_AXIS))]
-    for name, (strokes, torso_px, placed) in characters().items():
-        model, frame, sk = rig_inputs(strokes, placed)
-        torso = torso_px(frame.to_pixels(model.V))
-        for label, opt in options:
-            ts = []
-            for _ in range(max(1, args.repeat)):
-                t0 = time.perf_counter()
-                W = bone_heat(model.V, model.F, sk.J, sk.P, top_k=4, **opt)
-                ts.append(time.perf_counter() - t0)
-            d, a, mv, p95 = measure(model, sk, W, torso)
-            print(f"{name:14s} {model.n_vertices:5d} {label:>22s} {1000 * min(ts):6.0f} {d:9.3f} {a:7.3f} "
-                  f"{mv:7.3f} {p95:7.3f}")
-        print(f"{'':14s} ({int(torso.sum())} torso vertices)")
-    print("before: 'no visibility, 3-D'; after: rig_model's default for models made from a drawing "
-          "('visibility, in plane'); 'visibility, 3-D' is the default for other meshes.")
+    print(f"{'character':22s} {'weights':>12s} {'n':>5s} {'ms':>7s} {'leak':>6s} {'n>0.05':>7s} "
+          f"{'moved':>6s}  worst")
+    for name, how, n, ms, lk, mv in rows(seeds=tuple(range(1, args.seeds + 1))):
+        print(f"{name:22s} {how:>12s} {n:5d} {ms:7.0f} {lk['max']:6.3f} {lk['count']:7d} {mv:6.3f}  {lk['worst']}")
+    print(f"leak: the largest weight a vertex takes from another limb's joints (target: none above "
+          f"{LEAK_LIMIT}); vertices within {JOIN_RADIUS:.2f} of the height of a shoulder or hip are not measured.")
 
 
 if __name__ == "__main__":

@@ -263,3 +263,55 @@ def test_char1_annotations(shared_data, capsys):
             print(f"\nchar1 {'with' if m is not None else 'without'} mask, error in % of figure height: "
                   + ", ".join(f"{n} {e:.1f}" for n, e in err.items()))
         assert max(err.values()) < 5.0
+
+
+def skirt_figure(skirt_width, skirt_length, leg_gap, seed=0):
+    """A figure in a skirt (a trapezoid from the waist), legs below it; mask, placed joints, pelvis."""
+    from skimage.draw import polygon
+    rng = np.random.default_rng(seed)
+    mask = np.zeros((640, 500), bool)
+    pelvis, neck, head = np.array([250, 330.0]), np.array([250, 160.0]), np.array([250, 110.0])
+    thick_polyline(mask, [pelvis, neck], 40)
+    yy, xx = np.mgrid[0:640, 0:500]
+    mask |= np.hypot(xx - head[0], yy - head[1]) < 45
+    top, bottom = pelvis[1] - 20, pelvis[1] + skirt_length
+    rr, cc = polygon([top, top, bottom, bottom], [210, 290, 250 + skirt_width, 250 - skirt_width], mask.shape)
+    mask[rr, cc] = True
+    placed = {"head": head, "neck": neck, "pelvis": pelvis}
+    for side, sx in (("left", 1), ("right", -1)):
+        sh = np.array([250 + sx * 50, 180.0])
+        ha = sh + [sx * 40, 150 + rng.uniform(-10, 10)]
+        thick_polyline(mask, [sh, ha], 12)
+        ft = np.array([250 + sx * leg_gap, 600.0])
+        thick_polyline(mask, [np.array([250 + sx * leg_gap, bottom - 5]), ft], 12)
+        placed.update({f"{side}_shoulder": sh, f"{side}_hand": ha, f"{side}_foot": ft})
+    return mask, placed, pelvis
+
+
+@settings(max_examples=12, deadline=None)
+@given(skirt_width=st.floats(60, 180), skirt_length=st.floats(90, 200), leg_gap=st.floats(15, 60),
+       seed=st.integers(0, 1000))
+def test_hips_sit_at_the_pelvis_height_beside_it_on_a_figure_in_a_skirt(skirt_width, skirt_length, leg_gap, seed):
+    mask, placed, pelvis = skirt_figure(skirt_width, skirt_length, leg_gap, seed)
+    H = height(mask)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RigWarning)
+        s = human_skeleton(placed, mask=mask)
+    for side, sx in (("left", 1), ("right", -1)):
+        hip = s.J[s.index(f"{side}_hip"), :2]
+        assert abs(hip[1] - pelvis[1]) / H < 0.02, (side, hip, pelvis)       # at the pelvis' height
+        assert sx * (hip[0] - pelvis[0]) > 0                                 # beside it, on its side
+        assert mask[int(round(hip[1])), int(round(hip[0]))]
+
+
+def test_char1_hips_at_the_annotated_height(shared_data):
+    from skimage.io import imread
+    cfg = yaml.safe_load((shared_data / "drawings" / "char1" / "char_cfg.yaml").read_text())
+    loc = {j["name"]: np.array(j["loc"], float) for j in cfg["skeleton"]}
+    mask = imread(shared_data / "drawings" / "char1" / "mask.png") > 0
+    placed = dict(head=loc["neck"] + 0.5 * (loc["neck"] - loc["torso"]), neck=loc["neck"], pelvis=loc["hip"],
+                  **{f"{s}_{a}": loc[f"{s}_{a}"] for s in ("left", "right") for a in ("shoulder", "hand", "foot")})
+    H = height(mask)
+    s = human_skeleton(placed, mask=mask)
+    for side in ("left", "right"):
+        assert abs(s.J[s.index(f"{side}_hip"), 1] - loc[f"{side}_hip"][1]) / H < 0.03

@@ -179,7 +179,7 @@ def _island_text(labels, island, V, names, owner_of_vertex):
 
 
 def bone_heat(V, F, J, P, *, visibility=True, top_k=None, heat=HEAT_CONSTANT,
-              laplacian="cotan", names=None, plane_normal=None):
+              laplacian="cotan", names=None, plane_normal=None, allowed=None):
     """Bone-heat skinning weights, one column per joint.
 
     Parameters
@@ -214,6 +214,11 @@ def bone_heat(V, F, J, P, *, visibility=True, top_k=None, heat=HEAT_CONSTANT,
         as the outline shows rather than as far as the model is deep, so an arm
         drawn against the body does not out-heat the spine there. The
         visibility test stays three-dimensional.
+    allowed : (n, k) bool, optional
+        The joints each vertex may take weight from (a model drawn in parts:
+        :func:`creator_nb.algorithms.rig.part_weights.allowed_joints`). A
+        vertex then heats up only from the nearest of its allowed bones, and
+        the weights are confined to them.
 
     Returns
     -------
@@ -241,8 +246,19 @@ def bone_heat(V, F, J, P, *, visibility=True, top_k=None, heat=HEAT_CONSTANT,
             raise RigError(f"plane_normal must be a nonzero (3,) direction, got {plane_normal!r}.",
                            "Use (0, 0, 1) for a model inflated from a drawing in the x-y plane.")
         plane_normal = nrm / np.linalg.norm(nrm)
-    return _heat_weights(V, F, A, B, owner, k, visibility=visibility, top_k=top_k, heat=heat,
-                         laplacian=laplacian, names=names, plane_normal=plane_normal)
+    if allowed is not None:
+        allowed = np.asarray(allowed, dtype=bool)
+        if allowed.shape != (n, k):
+            raise RigError(f"allowed must be an (n, k) = ({n}, {k}) mask, got shape {allowed.shape}.")
+        # every vertex needs one allowed bone: a row without any may take them all
+        allowed = np.where(allowed[:, owner].any(axis=1)[:, None], allowed, True)
+    W = _heat_weights(V, F, A, B, owner, k, visibility=visibility, top_k=top_k, heat=heat,
+                      laplacian=laplacian, names=names, plane_normal=plane_normal,
+                      allowed=None if allowed is None else allowed[:, owner])
+    if allowed is not None:
+        from creator_nb.algorithms.rig.part_weights import confine
+        W = keep_top_k(confine(W, allowed), top_k)
+    return W
 
 
 def point_heat(V, F, C, *, top_k=None, heat=HEAT_CONSTANT, laplacian="cotan"):
@@ -283,7 +299,7 @@ def _flatten(X, n):
 
 
 def _heat_weights(V, F, A, B, owner, k, *, visibility=False, top_k=None, heat=HEAT_CONSTANT,
-                  laplacian="cotan", names=None, plane_normal=None):
+                  laplacian="cotan", names=None, plane_normal=None, allowed=None):
     n = len(V)
     diag = float(np.linalg.norm(np.ptp(np.vstack([V, A, B]), axis=0))) or 1.0
 
@@ -299,6 +315,8 @@ def _heat_weights(V, F, A, B, owner, k, *, visibility=False, top_k=None, heat=HE
         D = point_segment_distances(V, A, B)  # (n, b)
     else:
         D = point_segment_distances(_flatten(V, plane_normal), _flatten(A, plane_normal), _flatten(B, plane_normal))
+    if allowed is not None:     # (n, b): a vertex is heated only by the bones of its own part
+        D = np.where(allowed, D, np.inf)
     count, labels = mesh_islands(n, Fg)
     reached = np.zeros(count, bool)
     if visibility:

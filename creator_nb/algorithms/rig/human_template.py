@@ -12,8 +12,8 @@ children's drawings (hips a quarter of the torso's length either side of the
 pelvis, elbows and knees half-way along the limb, spine and chest at thirds of
 the torso, the head's top as far above the head as the neck is below it).
 
-Beyond the paper, :func:`refine_on_mask` moves the inferred elbows, knees and
-hips onto the limb's medial axis in the drawing's mask (the skeleton of the
+Beyond the paper, :func:`refine_on_mask` moves the inferred
+elbows and knees onto the limb's medial axis in the drawing's mask (the skeleton of the
 mask, skimage's ``skeletonize``): the elbow goes where the shoulder-to-hand
 path along the medial axis bends most, so a bent arm's elbow sits on the bend
 rather than on the straight line from shoulder to hand.
@@ -191,7 +191,7 @@ def _bend_point(path, on_axis, ratio, tol=BEND_TOLERANCE, window=0.2):
 
 
 def refine_on_mask(J, mask):
-    """Move the inferred elbows, knees and hips onto the limbs' medial axis.
+    """Move the inferred elbows and knees onto the limbs' medial axis.
 
     Parameters
     ----------
@@ -203,7 +203,9 @@ def refine_on_mask(J, mask):
     Returns
     -------
     J : (18, 3) float64
-        A copy with ``*_elbow``, ``*_knee`` and ``*_hip`` moved.
+        A copy with ``*_elbow`` and ``*_knee`` moved (the hips stay at the
+        pelvis' height, see :func:`template_joints`; :func:`pull_inside` moves
+        one that falls outside the figure towards the pelvis).
     bent : dict of str -> bool
         Whether each elbow/knee was put on a bend (True) or at the template's
         ratio along a straight medial path (False).
@@ -223,19 +225,11 @@ def refine_on_mask(J, mask):
         return skel[yi, xi]
 
     for side in ("left", "right"):
-        # hip: where the foot-to-pelvis medial path passes closest to the template's hip
-        leg = limb_path(cost, J[ix[f"{side}_foot"], :2], J[ix["pelvis"], :2])
-        hip_guess = J[ix[f"{side}_hip"], :2]
-        dist = np.linalg.norm(leg - hip_guess, axis=1)
-        # only points at least half as far to this side of the pelvis as the template's hip: in a
-        # wide body the medial path runs up the middle, and the hips would both fall on the pelvis
-        out = hip_guess - J[ix["pelvis"], :2]
-        reach = float(np.linalg.norm(out))
-        lateral = (leg - J[ix["pelvis"], :2]) @ (out / reach) if reach > 0 else np.zeros(len(leg))
-        aside = lateral >= 0.5 * reach
-        near = int(np.argmin(np.where(aside, dist, np.inf))) if aside.any() else int(np.argmin(dist))
-        if aside.any():
-            J[ix[f"{side}_hip"], :2] = leg[near]
+        # the hip stays where the template puts it, at the pelvis' height beside it (as the annotated
+        # drawings of AnimatedDrawings have it): following the foot-to-pelvis medial path instead put
+        # it far below the pelvis on a figure in a skirt, where that path runs down the skirt's middle
+        leg = limb_path(cost, J[ix[f"{side}_foot"], :2], J[ix[f"{side}_hip"], :2])
+        near = len(leg) - 1
         thigh = leg[: near + 1]  # foot ... hip
         if len(thigh) >= 3:
             p, bent[f"{side}_knee"] = _bend_point(thigh[::-1], on_axis(thigh[::-1]), RULES[f"{side}_knee"][2])

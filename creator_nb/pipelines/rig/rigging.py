@@ -20,7 +20,7 @@ from creator_nb.errors import RigError, RigWarning
 from creator_nb.model.skeleton import Pose, Skeleton, check_rig
 
 __all__ = ["chains_to_skeleton", "human_skeleton", "rig_model", "auto_spheres", "skeleton_to_world",
-           "joints_outside", "drawing_depth_axis", "HUMAN_JOINTS", "PLACED_JOINTS", "DRAWING_DEPTH_AXIS"]
+           "joints_outside", "drawing_depth_axis", "vertex_parts", "HUMAN_JOINTS", "PLACED_JOINTS", "DRAWING_DEPTH_AXIS"]
 
 HUMAN_JOINTS = _ht.JOINTS
 PLACED_JOINTS = _ht.PLACED
@@ -338,8 +338,29 @@ def drawing_depth_axis(model):
     return DRAWING_DEPTH_AXIS if "px_per_unit" in meta and "origin_px" in meta else None
 
 
+def vertex_parts(model):
+    """Each vertex's part: the drawn parts (``model.parts``), else the mesh's separate islands.
+
+    Returns
+    -------
+    (n,) int64 or None
+        None when the model is one surface (a bone may then weight any of it).
+    """
+    from creator_nb.algorithms.rig.bone_heat import mesh_islands
+    from creator_nb.model.scene import MAX_PARTS
+
+    labels = getattr(model, "parts", None)
+    V, F = _mesh_of(model)
+    if labels is None or len(labels) != len(V):
+        count, labels = mesh_islands(len(V), F)
+        if count < 2 or count > MAX_PARTS:
+            return None
+    labels = np.asarray(labels, dtype=np.int64)
+    return labels if len(np.unique(labels)) > 1 else None
+
+
 def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, laplacian="cotan",
-              in_plane=None):
+              in_plane=None, by_part=True):
     """Rig a model: bone-heat weights for ``skeleton``, attached with the rest pose.
 
     Parameters
@@ -363,6 +384,12 @@ def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, 
         of :func:`~creator_nb.algorithms.rig.bone_heat.bone_heat`). Default: for
         models inflated from a drawing (:func:`drawing_depth_axis`), whose
         depth is made up; 3-D distances for other meshes.
+    by_part : bool
+        Keep each bone's weight on the parts its chain runs through, with a
+        blend at the joins (:mod:`creator_nb.algorithms.rig.part_weights`): the
+        parts drawn over the body (``model.parts``, Dvorožňák et al.'s Monster
+        Mash), or the mesh's separate islands. On by default; no effect on a
+        model that is one surface.
 
     Returns
     -------
@@ -400,9 +427,15 @@ def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, 
         axis = drawing_depth_axis(model)
         if in_plane and axis is None:
             axis = DRAWING_DEPTH_AXIS
+        labels = vertex_parts(model) if by_part else None
+        allowed = None
+        if labels is not None:
+            from creator_nb.algorithms.rig.part_weights import allowed_joints
+            body = 0 if getattr(model, "parts", None) is not None and (labels == 0).any() else None
+            allowed, _ = allowed_joints(V, F, labels, J, skeleton.P, body=body)
         W = bone_heat(V, F, J, skeleton.P, visibility=visibility, top_k=top_k,
                       laplacian=laplacian, names=list(skeleton.names),
-                      plane_normal=axis if in_plane or in_plane is None else None)
+                      plane_normal=axis if in_plane or in_plane is None else None, allowed=allowed)
     messages.extend(str(w.message) for w in caught if issubclass(w.category, RigWarning))
     pose = Pose.identity(skeleton.k)
     with model.hold_trait_notifications():
