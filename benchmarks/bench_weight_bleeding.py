@@ -81,7 +81,7 @@ def join_joints(names):
             and limb_of(n) != TRUNK]
 
 
-def leak(model, truth, names=None):
+def leak(model, truth, names=None, joint_limbs=None):
     """Leaked weight per vertex.
 
     Parameters
@@ -90,6 +90,8 @@ def leak(model, truth, names=None):
         Rigged.
     truth : (n,) array of str
         Each vertex's limb ('' where it is not known).
+    joint_limbs : (k,) array of str, optional
+        Each joint's limb (default: from its name, :func:`limb_of`).
 
     Returns
     -------
@@ -99,7 +101,7 @@ def leak(model, truth, names=None):
     """
     sk = model.skeleton
     names = list(sk.names if names is None else names)
-    limbs = np.array([limb_of(n) for n in names])
+    limbs = np.array([limb_of(n) for n in names]) if joint_limbs is None else np.asarray(joint_limbs)
     W = model.W
     V = model.V
     height = float(np.ptp(V[:, 1])) or 1.0
@@ -110,6 +112,11 @@ def leak(model, truth, names=None):
         near = d < JOIN_RADIUS * height
     measured = (truth != UNKNOWN) & ~near
     other = truth[:, None] != limbs[None, :]
+    # the joint a limb hangs from (the chest for an arm) blends into it at the join: not a leak
+    for j in range(len(names)):
+        p = sk.P[j]
+        if p >= 0 and limbs[j] != limbs[p]:
+            other[truth == limbs[j], p] = False
     per = np.where(measured, (W * other).sum(axis=1), 0.0)
     worst = ""
     if per.max() > 0:
@@ -165,6 +172,8 @@ class Drawn:
     placed: dict
     strokes_fused: list = None
     strokes_parts: list = None
+    #: part number -> limb, for strokes given as they are (the bear's)
+    part_limbs: dict = None
 
     def strokes(self, parts):
         given = self.strokes_parts if parts else self.strokes_fused
@@ -176,6 +185,25 @@ class Drawn:
             out.append(Stroke(ellipse(c, r, a), "#333333", 4, part=part))
         return out
 
+    def joint_limbs(self, model, frame):
+        """Each joint's limb: the drawn shape its bones run through (a limb's over the body's)."""
+        sk = model.skeleton
+        Jp = frame.to_pixels(sk.J)[:, :2]
+        out = np.array([TRUNK] * sk.k, dtype=object)
+        t = np.linspace(0, 1, 9)[1:]
+        for j in range(sk.k):
+            kids = np.flatnonzero(sk.P == j)
+            if not len(kids):
+                out[j] = out[sk.P[j]] if sk.P[j] >= 0 else TRUNK
+                continue
+            S = (Jp[j][None, None] + t[None, :, None] * (Jp[kids] - Jp[j])[:, None]).reshape(-1, 2)
+            best, count = TRUNK, 0
+            for c, r, a, limb in self.shapes:
+                if limb != TRUNK and inside(S, c, r, a).sum() > count:
+                    best, count = limb, int(inside(S, c, r, a).sum())
+            out[j] = best if 2 * count >= len(S) else TRUNK
+        return out.astype(str)
+
     def truth(self, model, frame):
         """Each vertex's limb: its drawn part, or (one outline) the shape it lies in alone."""
         X = frame.to_pixels(model.V)
@@ -185,6 +213,8 @@ class Drawn:
             for k, (c, r, a, limb) in enumerate(self.shapes):
                 if limb != TRUNK:
                     limbs_of_part[k] = limb
+            if self.part_limbs is not None:
+                limbs_of_part = dict(self.part_limbs)
             for part in np.unique(model.parts):
                 labels[model.parts == part] = limbs_of_part.get(int(part), TRUNK)
             return labels.astype(str)
@@ -215,7 +245,8 @@ def bear():
               ((200, 270), (30, 58), 0, "right arm"), ((400, 270), (30, 58), 0, "left arm"),
               ((245, 400), (42, 28), 0, "right leg"), ((355, 400), (42, 28), 0, "left leg")]
     d = Drawn("bear", shapes, BEAR_PLACED, strokes_fused=example_strokes("bear", parts=False),
-              strokes_parts=example_strokes("bear", parts=True))
+              strokes_parts=example_strokes("bear", parts=True),
+              part_limbs={0: TRUNK, 1: "right arm", 2: "left arm", 3: "right leg", 4: "left leg"})
     return d
 
 
@@ -327,7 +358,8 @@ def rows(seeds=(1, 2, 3, 4), data=None):
             model, frame, sec = rig_drawn(drawn, parts)
             truth = drawn.truth(model, frame)
             out.append((drawn.name, "parts" if parts else "fused", model.n_vertices, 1000 * sec,
-                        leak(model, truth), trunk_moved(model, truth)))
+                        leak(model, truth, joint_limbs=drawn.joint_limbs(model, frame)),
+                        trunk_moved(model, truth)))
     for weights in ("shipped", "bone heat", "parts"):
         m, truth, sec = mannequin(weights)
         out.append(("mannequin", weights, m.n_vertices, 1000 * sec, leak(m, truth), trunk_moved(m, truth)))

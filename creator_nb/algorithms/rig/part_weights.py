@@ -58,8 +58,7 @@ def joint_parts(V, F, labels, J, P, body=None):
     J = np.asarray(J, dtype=float)
     P = np.asarray(P, dtype=np.int64)
     parts = np.unique(labels)
-    if body is None:
-        body = int(parts[np.argmax([(labels == p).sum() for p in parts])])
+    body = _body(labels, body)
     k = len(J)
     t = np.linspace(0.0, 1.0, SAMPLES)[1:]          # not the bone's start: that is the join
     face_part = labels[F[:, 0]]
@@ -87,6 +86,14 @@ def joint_parts(V, F, labels, J, P, body=None):
     return out
 
 
+def _body(labels, body):
+    """The given body part, else the part with the most vertices."""
+    if body is not None:
+        return int(body)
+    parts, counts = np.unique(labels, return_counts=True)
+    return int(parts[np.argmax(counts)])
+
+
 def _topological(P):
     order, seen = [], np.zeros(len(P), bool)
     for j in range(len(P)):
@@ -100,7 +107,7 @@ def _topological(P):
     return order
 
 
-def part_joint_mask(parts, joint_part, P):
+def part_joint_mask(parts, joint_part, P, body=None):
     """Which joints may weight each part: its own, plus the joint each of its chains hangs from.
 
     Parameters
@@ -110,13 +117,15 @@ def part_joint_mask(parts, joint_part, P):
     joint_part : (k,) int64
         From :func:`joint_parts`.
     P : (k,) int64
+    body : int, optional
+        The part the others are joined to (default: the part most joints
+        belong to).
 
     Returns
     -------
     (p, k) bool
-        Row ``i`` for ``parts[i]``. A part no joint belongs to (an ear drawn
-        as a part, a boneless tail) follows the part its nearest chain hangs
-        from: it gets the row of the part most joints belong to.
+        Row ``i`` for ``parts[i]``. A part no bone belongs to (an ear drawn
+        as a part, a boneless tail) follows the body: it gets the body's row.
     """
     parts = np.asarray(parts, dtype=np.int64)
     joint_part = np.asarray(joint_part, dtype=np.int64)
@@ -132,6 +141,8 @@ def part_joint_mask(parts, joint_part, P):
         mask[i, P[roots]] = True          # the blend at the join
     counts = np.array([(joint_part == p).sum() for p in parts])
     main = int(np.argmax(counts)) if len(parts) else 0
+    if body is not None and (parts == body).any():
+        main = int(np.flatnonzero(parts == body)[0])
     for i in range(len(parts)):
         if not (mask[i] & has_bone).any():
             mask[i] = mask[main] if (mask[main] & has_bone).any() else has_bone
@@ -152,9 +163,10 @@ def allowed_joints(V, F, labels, J, P, body=None):
     joint_part : (k,) int64
     """
     labels = np.asarray(labels, dtype=np.int64)
+    body = _body(labels, body)
     joint_part = joint_parts(V, F, labels, J, P, body=body)
     parts, inverse = np.unique(labels, return_inverse=True)
-    mask = part_joint_mask(parts, joint_part, P)
+    mask = part_joint_mask(parts, joint_part, P, body=body)
     return mask[inverse], joint_part
 
 

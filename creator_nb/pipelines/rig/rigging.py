@@ -237,13 +237,33 @@ def _refine_on_model(J, model, resolution=400):
 
     h = int(np.ceil((hi[1] - lo[1]) * s)) + 2 * pad + 1
     w = int(np.ceil((hi[0] - lo[0]) * s)) + 2 * pad + 1
-    mask = np.zeros((h, w), bool)
     Vp = to_px(V)
-    for tri in F:
-        rr, cc = polygon(Vp[tri, 1], Vp[tri, 0], shape=mask.shape)
-        mask[rr, cc] = True
+
+    def footprint(faces):
+        m = np.zeros((h, w), bool)
+        for tri in faces:
+            rr, cc = polygon(Vp[tri, 1], Vp[tri, 0], shape=m.shape)
+            m[rr, cc] = True
+        return m
+
+    mask = footprint(F)
     Jp = np.column_stack([to_px(J), np.zeros(len(J))])
     Jr, _ = _ht.refine_on_mask(Jp, mask)
+    labels = getattr(model, "parts", None)
+    if labels is not None and len(labels) == len(V) and len(np.unique(labels)) > 1:
+        # a limb drawn as a part of its own (Monster Mash): its elbow or knee goes onto that part's
+        # medial axis, not onto the body's it is drawn over
+        from creator_nb.algorithms.sketch.parts import footprint_contains
+        ix = {n: i for i, n in enumerate(HUMAN_JOINTS)}
+        face_part = np.asarray(labels)[F[:, 0]]
+        for end, mid in (("hand", "elbow"), ("foot", "knee")):
+            for side in ("left", "right"):
+                e = J[ix[f"{side}_{end}"]]
+                holding = [p for p in np.unique(face_part) if p != 0
+                           and footprint_contains(V, F[face_part == p], e[None])[0]]
+                if holding:
+                    Jl, _ = _ht.refine_on_mask(Jp, footprint(F[np.isin(face_part, holding)]))
+                    Jr[ix[f"{side}_{mid}"]] = Jl[ix[f"{side}_{mid}"]]
     Jr, report = _ht.pull_inside(Jr, mask)
     out = J.copy()
     moved = np.flatnonzero(np.any(Jr[:, :2] != Jp[:, :2], axis=1))
