@@ -11,12 +11,23 @@ import ipywidgets as W
 import numpy as np
 from ipycanvas import MultiCanvas, hold_canvas
 
+from creator_nb.pipelines.sketch.parts import depth_order
 from creator_nb.pipelines.sketch.raster import DrawingCache
-from creator_nb.model.scene import Scene
+from creator_nb.model.scene import BODY_PART, Scene
 
 __all__ = ["SketchCanvas"]
 
 _TOOLS = [("Pen", "pen"), ("Fill", "fill"), ("Eraser", "eraser")]
+
+#: The part control: draw on the body, or start a new part in front of it or behind it.
+PART_CHOICES = [("Body", "body"), ("New part: in front", "front"), ("New part: behind", "back")]
+_PART_TIPS = ["Draw the body: its strokes make one shape",
+              "Start a new part drawn over the body, in front of it (Monster Mash's layer in front): "
+              "an arm or a leg drawn this way moves on its own",
+              "Start a new part drawn over the body, behind it (Monster Mash's layer behind): "
+              "a tail, a far arm"]
+#: Outline colours of parts in the canvas: in front, behind.
+PART_COLORS = {"front": "#1f77b4", "back": "#d62728"}
 
 
 class SketchCanvas(W.VBox):
@@ -30,14 +41,16 @@ class SketchCanvas(W.VBox):
     Notes
     -----
     Layer 0 shows the rendered drawing (the same image the texture is made
-    from); layer 1 shows the stroke being drawn. The eraser removes every
-    stroke it touches (undo brings them back).
+    from: parts behind the body first, then the body, then parts in front);
+    layer 1 outlines the parts drawn over the body (dashed, blue in front, red
+    behind, with their number), layer 2 shows the stroke being drawn. The
+    eraser removes every stroke it touches (undo brings them back).
     """
 
     def __init__(self, scene: Scene | None = None, **kwargs):
         self.scene = scene if scene is not None else Scene()
         w, h = self.scene.canvas_width, self.scene.canvas_height
-        self.canvas = MultiCanvas(2, width=w, height=h,
+        self.canvas = MultiCanvas(3, width=w, height=h,
                                   layout=W.Layout(width=f"{w}px", height=f"{h}px",
                                                   border="1px solid #bbb"))
         self.canvas.add_class("creator-sketch")
@@ -61,6 +74,13 @@ class SketchCanvas(W.VBox):
         self.clear_button = W.Button(description="Clear", icon="trash",
                                      tooltip="Remove every stroke (undo brings them back)",
                                      layout=W.Layout(width="80px"))
+        self.part = W.ToggleButtons(options=PART_CHOICES, value=self._part_choice(),
+                                    style={"button_width": "140px"}, icons=["child", "clone", "clone"],
+                                    tooltips=_PART_TIPS)
+        self.part.add_class("creator-part")
+        self.part_label = W.HTML(layout=W.Layout(margin="0 0 0 6px"))
+        self.part_label.add_class("creator-part-label")
+        self.part.observe(self._on_part_choice, "value")
         self.undo_button.add_class("creator-undo")
         self.redo_button.add_class("creator-redo")
         self.clear_button.add_class("creator-clear")
@@ -84,14 +104,44 @@ class SketchCanvas(W.VBox):
         c.on_client_ready(self._on_client_ready)
         self.scene.observe(self._on_strokes, "strokes")
         self.scene.observe(self._on_buttons, ["strokes"])
+        self.scene.observe(self._on_scene_part, ["part", "part_side"])
         toolbar = W.HBox([self.tool, self.color, self.width, self.undo_button,
                           self.redo_button, self.clear_button],
                          layout=W.Layout(align_items="center", flex_flow="row wrap"))
-        super().__init__([toolbar, self.canvas], **kwargs)
+        parts_bar = W.HBox([self.part, self.part_label],
+                           layout=W.Layout(align_items="center", flex_flow="row wrap"))
+        super().__init__([toolbar, parts_bar, self.canvas], **kwargs)
         self.redraw()
         self._on_buttons()
+        self._on_scene_part()
 
     # -- events -------------------------------------------------------------
+    # -- parts (Monster Mash's layers) ------------------------------------------
+    def _part_choice(self) -> str:
+        return "body" if self.scene.part == BODY_PART else self.scene.part_side
+
+    def _on_part_choice(self, change) -> None:
+        if getattr(self, "_syncing", False):
+            return
+        if change["new"] == "body":
+            self.scene.body_part()
+        else:
+            self.scene.new_part(change["new"])
+
+    def _on_scene_part(self, change=None) -> None:
+        self._syncing = True
+        try:
+            self.part.value = self._part_choice()
+        finally:
+            self._syncing = False
+        if self.scene.part == BODY_PART:
+            self.part_label.value = "drawing the <b>body</b>"
+        else:
+            where = "in front of" if self.scene.part_side == "front" else "behind"
+            color = PART_COLORS[self.scene.part_side]
+            self.part_label.value = (f"drawing <b style='color:{color}'>part {self.scene.part}</b>, "
+                                     f"{where} the body")
+
     def handle_pointer(self, kind: str, x, y) -> None:
         """Handle one pointer event.
 
@@ -104,7 +154,7 @@ class SketchCanvas(W.VBox):
         tool = self.scene.tool
         if kind == "down":
             self.marked = None
-            self.canvas[1].clear()
+            self.canvas[2].clear()
             if tool == "fill":
                 self.scene.add_stroke([(x, y)], tool="fill", width=1.0)
                 return
@@ -118,7 +168,7 @@ class SketchCanvas(W.VBox):
             self._points.append(p)
         elif kind in ("up", "cancel"):
             pts, self._points = self._points, None
-            self.canvas[1].clear()
+            self.canvas[2].clear()
             if pts is None or kind == "cancel":
                 return
             if x is not None and (float(x), float(y)) != pts[-1]:
@@ -140,7 +190,7 @@ class SketchCanvas(W.VBox):
 
     # -- drawing --------------------------------------------------------------
     def _draw_segment(self, a, b) -> None:
-        layer = self.canvas[1]
+        layer = self.canvas[2]
         with hold_canvas():
             if self.scene.tool == "eraser":
                 layer.stroke_style = "rgba(120, 120, 120, 0.5)"
@@ -158,7 +208,7 @@ class SketchCanvas(W.VBox):
         The mark sits on the live layer: it is not part of the drawing and goes
         away with the next stroke.
         """
-        layer = self.canvas[1]
+        layer = self.canvas[2]
         with hold_canvas():
             layer.clear()
             if where is None:
@@ -172,14 +222,39 @@ class SketchCanvas(W.VBox):
             layer.stroke_circle(x, y, radius + 6)
 
     def image(self) -> np.ndarray:
-        """The drawing as an (h, w, 4) uint8 image (what the texture is made from)."""
-        return self._cache.render(self.scene.strokes)
+        """The drawing as an (h, w, 4) uint8 image (what the texture is made from), parts in depth order."""
+        return self._cache.render(depth_order(self.scene.strokes))
+
+    def part_outlines(self):
+        """``[(part, side, [(k, 2) points, ...])]`` of the parts drawn over the body (what layer 1 shows)."""
+        out = {}
+        for s in self.scene.strokes:
+            if s.part != BODY_PART and s.tool == "pen":
+                out.setdefault(s.part, (s.side, []))[1].append(s.points)
+        return [(p, side, pts) for p, (side, pts) in sorted(out.items())]
 
     def redraw(self) -> None:
-        """Show the scene's strokes."""
+        """Show the scene's strokes, and outline the parts drawn over the body."""
         img = self.image()
+        parts = self.part_outlines()
         with hold_canvas():
             self.canvas[0].put_image_data(np.ascontiguousarray(img), 0, 0)
+            layer = self.canvas[1]
+            layer.clear()
+            for part, side, strokes in parts:
+                layer.stroke_style = PART_COLORS[side]
+                layer.fill_style = PART_COLORS[side]
+                layer.line_width = 2
+                layer.set_line_dash([6, 4])
+                for P in strokes:
+                    if len(P) > 1:
+                        layer.stroke_lines(P.tolist())
+                top = min(strokes, key=lambda P: P[:, 1].min())
+                i = int(np.argmin(top[:, 1]))
+                layer.font = "bold 13px sans-serif"
+                layer.fill_text(f"{part} {'front' if side == 'front' else 'back'}",
+                                float(top[i, 0]) + 4, float(top[i, 1]) - 4)
+            layer.set_line_dash([])
 
     def _on_strokes(self, change=None) -> None:
         self.redraw()

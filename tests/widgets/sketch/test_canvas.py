@@ -104,3 +104,38 @@ def test_move_without_down_and_cancel_do_nothing(sketch):
     send(sketch, "touch_start", touches=[(5, 5)])
     send(sketch, "touch_cancel", touches=[])
     assert sketch.scene.strokes == []
+
+
+def test_the_part_control_starts_parts_in_front_and_behind_and_the_canvas_outlines_them():
+    import numpy as np
+    from creator_nb.model.scene import Scene
+    from creator_nb.widgets.sketch.canvas import PART_CHOICES, SketchCanvas
+
+    scene = Scene()
+    sketch = SketchCanvas(scene)
+    assert [v for _, v in PART_CHOICES] == ["body", "front", "back"]
+    assert "Monster Mash" in " ".join(sketch.part.tooltips)
+    t = np.linspace(0, 2 * np.pi, 40)
+
+    def draw(cx, cy, r):
+        pts = np.column_stack([cx + r * np.cos(t), cy + r * np.sin(t)])
+        sketch.handle_pointer("down", *pts[0])
+        for p in pts[1:]:
+            sketch.handle_pointer("move", *p)
+        sketch.handle_pointer("up", *pts[-1])
+
+    draw(300, 220, 100)
+    sketch.part.value = "front"
+    draw(220, 220, 40)
+    sketch.part.value = "back"
+    draw(380, 220, 40)
+    assert [(s.part, s.side) for s in scene.strokes] == [(0, "front"), (1, "front"), (2, "back")]
+    assert "part 2" in sketch.part_label.value and "behind" in sketch.part_label.value
+    assert [(p, side) for p, side, _ in sketch.part_outlines()] == [(1, "front"), (2, "back")]
+    sketch.part.value = "body"
+    assert scene.part == 0 and "body" in sketch.part_label.value
+    scene.new_part("front")                      # the scene drives the control too
+    assert sketch.part.value == "front" and scene.part == 3
+    # behind the body: hidden by it in the drawing (and the texture), in front: over it
+    img = sketch.image()
+    assert img.shape == (scene.canvas_height, scene.canvas_width, 4)
