@@ -1,22 +1,31 @@
 """Smoke test of benchmarks/bench_weight_bleeding.py's pieces (no timings asserted)."""
 from __future__ import annotations
 
-
 import numpy as np
 
 BENCH_NAME = "bench_weight_bleeding"
 
 
+def test_every_drawn_figure_has_limbs_known_from_its_shapes_and_no_leak_in_parts(bench):
+    for drawn in (bench.bear(), bench.figure(3)):
+        for parts in (False, True):
+            model, frame, _ = bench.rig_drawn(drawn, parts)
+            truth = drawn.truth(model, frame)
+            limbs = set(truth) - {bench.UNKNOWN}
+            assert {bench.TRUNK, "left arm", "right arm"} <= limbs, (drawn.name, limbs)
+            lk = bench.leak(model, truth, joint_limbs=drawn.joint_limbs(model, frame))
+            assert 0 <= lk["max"] <= 1 and lk["per_vertex"].shape == (model.n_vertices,)
+            if parts:
+                assert lk["count"] == 0, (drawn.name, lk["worst"])
 
-def test_every_character_is_one_shape_with_a_torso_and_a_template_skeleton(bench):
-    from creator_nb.algorithms.rig.bone_heat import bone_heat
 
-    for name, (strokes, torso_px, placed) in bench.characters().items():
-        model, frame, sk = bench.rig_inputs(strokes, placed)
-        torso = torso_px(frame.to_pixels(model.V))
-        assert torso.dtype == bool and 200 < torso.sum() < 0.8 * model.n_vertices, name
-        assert sk.k == 18
-        W = bone_heat(model.V, model.F, sk.J, sk.P, top_k=4, visibility=False)
-        dominant, arm_w, moved, p95 = bench.measure(model, sk, W, torso)
-        assert 0 <= dominant <= 1 and 0 <= arm_w <= 1 and 0 <= p95 <= moved < 1, name
-        assert np.isfinite([dominant, arm_w, moved, p95]).all()
+def test_limbs_from_joint_names(bench):
+    assert bench.limb_of("left_elbow") == "left arm" and bench.limb_of("RightKnee") == "right leg"
+    assert bench.limb_of("chest") == "trunk"
+
+
+def test_the_mannequin_tubes_have_limbs(bench):
+    m, truth, _ = bench.mannequin("parts")
+    assert len(truth) == m.n_vertices
+    lk = bench.leak(m, truth)
+    assert np.isfinite(lk["max"])

@@ -22,7 +22,8 @@ import numpy as np
 
 from creator_nb.errors import RigError, RigWarning
 
-__all__ = ["SphereMesh", "sphere_mesh", "vertex_quadrics", "barycentric_cell_areas", "REGULARIZATION"]
+__all__ = ["SphereMesh", "sphere_mesh", "vertex_quadrics", "barycentric_cell_areas", "inside_spheres",
+           "merge_coincident", "sphere_links", "sphere_chains", "REGULARIZATION"]
 
 #: Weight of the term pulling sphere centres towards the vertices they replace
 #: (keeps the optimum unique on flat and cylindrical parts; dimensionless).
@@ -229,3 +230,182 @@ def sphere_mesh(V, F, n_spheres, progress=None, regularization=REGULARIZATION):
     edges = np.unique(edges[edges[:, 0] != edges[:, 1]], axis=0).astype(np.int64).reshape(-1, 2)
     return SphereMesh(centers=spheres[keep, :3].copy(), radii=spheres[keep, 3].copy(),
                       edges=edges, vertex_sphere=vertex_sphere)
+
+
+def inside_spheres(V, F, sphere_mesh, samples=24):
+    """The sphere mesh with every centre inside the model and every radius its distance to the surface.
+
+    The SQEM optimum of a few nearly coplanar faces is a sphere of radius zero
+    on (or just off) the surface, and on a convex bulge the optimum's centre
+    can leave the model: as joints such spheres put a bone outside the body.
+    A centre outside the closed mesh (generalised winding number below 1/2),
+    or a sphere of radius zero, is moved to the middle of the model's
+    thickness under the vertices it covers: along their mean inward normal
+    from their centroid, half-way between where that line enters and leaves
+    the model. Each radius becomes the centre's distance to the nearest of
+    its vertices (the sphere then touches the surface).
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+    F : (m, 3) int64
+        A closed mesh (each island closed).
+    sphere_mesh : SphereMesh
+    samples : int
+        Points tried along each inward line.
+
+    Returns
+    -------
+    SphereMesh
+        A new sphere mesh (same edges and ``vertex_sphere``).
+    """
+    import igl
+
+    V = np.asarray(V, dtype=float)
+    F = np.asarray(F, dtype=np.int64)
+    C = np.array(sphere_mesh.centers, dtype=float)
+    R = np.array(sphere_mesh.radii, dtype=float)
+    vs = sphere_mesh.vertex_sphere
+    N = igl.per_vertex_normals(V, F)
+    diag = float(np.linalg.norm(np.ptp(V, axis=0))) or 1.0
+    wn = np.abs(igl.fast_winding_number(V, F, C))
+    for s in np.flatnonzero((wn < 0.5) | (R <= 1e-6 * diag)):
+        idx = np.flatnonzero(vs == s)
+        if not len(idx):
+            continue
+        base = V[idx].mean(axis=0)
+        inward = -N[idx].sum(axis=0)
+        if np.linalg.norm(inward) < 1e-12:
+            inward = V.mean(axis=0) - base
+        inward /= np.linalg.norm(inward) or 1.0
+        t = np.linspace(-0.25, 1.0, samples) * diag
+        line = base + t[:, None] * inward
+        inside = np.abs(igl.fast_winding_number(V, F, line)) > 0.5
+        if not inside.any():
+            continue
+        # the first run of inside points along the line
+        first = int(np.argmax(inside))
+        last = first
+        while last + 1 < len(inside) and inside[last + 1]:
+            last += 1
+        C[s] = 0.5 * (line[first] + line[last])
+    R = np.array([np.linalg.norm(V[vs == s] - C[s], axis=1).min() if (vs == s).any() else R[s]
+                  for s in range(len(C))])
+    return SphereMesh(centers=C, radii=R, edges=sphere_mesh.edges.copy(), vertex_sphere=vs.copy())
+
+
+def sphere_links(sphere_mesh, overlap=1.0):
+    """Pairs of spheres a drag may link: the mesh's links, overlapping spheres, and the joins of islands.
+
+    Parameters
+    ----------
+    sphere_mesh : SphereMesh
+    overlap : float
+        Spheres ``i, j`` with ``|c_i - c_j| < overlap (r_i + r_j)`` are linked
+        too (a part drawn over the body overlaps it without sharing a mesh
+        edge, Dvorožňák et al.'s Monster Mash).
+
+    Returns
+    -------
+    (e, 2) int64
+        ``i < j``. Groups of spheres still apart (separate islands that do not
+        overlap) are joined by their closest pair of spheres, so the links make
+        one connected graph.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    C, R = sphere_mesh.centers, sphere_mesh.radii
+    s = len(C)
+    D = np.linalg.norm(C[:, None] - C[None], axis=2)
+    i, j = np.nonzero(np.triu(D < overlap * (R[:, None] + R[None]), 1))
+    E = np.vstack([sphere_mesh.edges.reshape(-1, 2), np.column_stack([i, j])]).astype(np.int64)
+    E = np.unique(np.sort(E, axis=1), axis=0) if len(E) else np.zeros((0, 2), np.int64)
+    while s > 1:
+        n, lab = connected_components(coo_matrix((np.ones(len(E)), (E[:, 0], E[:, 1])), shape=(s, s)),
+                                      directed=False)
+        if n == 1:
+            break
+        gap = D - R[:, None] - R[None]
+        gap[lab[:, None] == lab[None]] = np.inf
+        a, b = np.unravel_index(np.argmin(np.where(lab[:, None] == 0, gap, np.inf)), gap.shape)
+        E = np.vstack([E, np.sort([[a, b]], axis=1)])
+    return E
+
+
+def sphere_chains(sphere_mesh, root, links=None):
+    """Chains from ``root`` out to every extremity, along the shortest paths over the links.
+
+    What a person drags in CREATOR's rig step: from the middle of the body out
+    to each hand, foot and the head. The shortest-path tree from the root
+    (edge lengths between centres) never runs a leg through the other foot
+    (a spanning tree of shortest links can).
+
+    Parameters
+    ----------
+    sphere_mesh : SphereMesh
+    root : int
+    links : (e, 2) int64, optional
+        Default :func:`sphere_links`.
+
+    Returns
+    -------
+    list of list of int
+        One chain per leaf of the tree, each starting at ``root``.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    C = sphere_mesh.centers
+    s = len(C)
+    E = sphere_links(sphere_mesh) if links is None else np.asarray(links, np.int64)
+    w = np.linalg.norm(C[E[:, 0]] - C[E[:, 1]], axis=1) + 1e-12
+    G = coo_matrix((np.r_[w, w], (np.r_[E[:, 0], E[:, 1]], np.r_[E[:, 1], E[:, 0]])), shape=(s, s)).tocsr()
+    dist, pred = dijkstra(G, indices=int(root), return_predecessors=True)
+    reach = np.flatnonzero(np.isfinite(dist))
+    has_child = np.zeros(s, bool)
+    has_child[pred[reach[pred[reach] >= 0]]] = True
+    chains = []
+    for leaf in sorted((x for x in reach if not has_child[x] and x != root), key=lambda x: -dist[x]):
+        path = [int(leaf)]
+        while path[-1] != root:
+            path.append(int(pred[path[-1]]))
+        chains.append(path[::-1])
+    return chains
+
+
+def merge_coincident(sphere_mesh, tolerance=0.25):
+    """Merge spheres whose centres (nearly) coincide: as joints they would hide each other.
+
+    On a round, thick body the SQEM keeps two almost equal spheres at one
+    place; two joints there make a zero-length bone and hide each other in
+    every picture.
+
+    Parameters
+    ----------
+    sphere_mesh : SphereMesh
+    tolerance : float
+        Spheres closer than ``tolerance`` times the smaller radius merge.
+
+    Returns
+    -------
+    SphereMesh
+        Merged spheres take the mean centre and the larger radius; edges and
+        ``vertex_sphere`` are renumbered.
+    """
+    C, R = sphere_mesh.centers, sphere_mesh.radii
+    s = len(C)
+    group = np.arange(s)
+    D = np.linalg.norm(C[:, None] - C[None], axis=2)
+    close = np.triu(D < tolerance * np.minimum(R[:, None], R[None]), 1)
+    for i, j in zip(*np.nonzero(close)):
+        gi, gj = group[i], group[j]
+        group[group == gj] = gi
+    keep, new = np.unique(group, return_inverse=True)
+    if len(keep) == s:
+        return sphere_mesh
+    Cn = np.array([C[new == g].mean(axis=0) for g in range(len(keep))])
+    Rn = np.array([R[new == g].max() for g in range(len(keep))])
+    E = new[sphere_mesh.edges] if len(sphere_mesh.edges) else np.zeros((0, 2), np.int64)
+    E = np.unique(np.sort(E[E[:, 0] != E[:, 1]], axis=1), axis=0).reshape(-1, 2).astype(np.int64)
+    return SphereMesh(centers=Cn, radii=Rn, edges=E, vertex_sphere=new[sphere_mesh.vertex_sphere].astype(np.int64))

@@ -30,11 +30,22 @@ PLACED_JOINTS = _ht.PLACED
 
 
 def auto_spheres(model, n_spheres=12, progress=None):
-    """The sphere mesh CREATOR proposes bones from (Thiery et al. 2013) for a model."""
-    from creator_nb.algorithms.rig.sqem import sphere_mesh
+    """The sphere mesh CREATOR proposes bones from (Thiery et al. 2013) for a model.
+
+    Spheres whose centres coincide are merged, and every sphere is moved
+    inside the model (:func:`creator_nb.algorithms.rig.sqem.inside_spheres`): a
+    sphere becomes a joint, and a joint off the model puts a bone outside it.
+    A model in parts (or islands) gets links between the spheres of parts that
+    overlap (:func:`~creator_nb.algorithms.rig.sqem.sphere_links`), so chains
+    can be dragged from the body into an arm drawn over it.
+    """
+    import dataclasses
+
+    from creator_nb.algorithms.rig.sqem import inside_spheres, merge_coincident, sphere_links, sphere_mesh
 
     V, F = _mesh_of(model)
-    return sphere_mesh(V, F, n_spheres, progress=progress)
+    sm = inside_spheres(V, F, merge_coincident(sphere_mesh(V, F, n_spheres, progress=progress)))
+    return dataclasses.replace(sm, edges=sphere_links(sm))
 
 
 def chains_to_skeleton(sphere_mesh, chains, root=None, names=None):
