@@ -12,7 +12,8 @@ from creator_nb.algorithms.rig.skinning import forward_kinematics, lbs
 from creator_nb.algorithms.rig.sqem import SphereMesh
 from creator_nb.errors import RigError, RigWarning
 from creator_nb.pipelines.sketch.examples import example_strokes
-from creator_nb.pipelines.rig.rigging import (
+from creator_nb.pipelines.rig.rigging import (  # noqa: I001
+    joints_outside,
     auto_spheres,
     chains_to_skeleton,
     human_skeleton,
@@ -75,11 +76,13 @@ def bear():
 
 def test_auto_rig_on_the_bear(bear):
     sm = auto_spheres(bear, 12)
-    assert len(sm) == 12
-    # a chain along the sphere-mesh edges from the lowest to the highest sphere
+    n = len(sm)
+    assert 5 <= n <= 12                        # coincident spheres merge; each of the 5 parts keeps one
+    assert not joints_outside(bear.V, bear.F, sm.centers).any() and (sm.radii > 0).all()
+    # a chain along the sphere-mesh links from the lowest to the highest sphere
     import scipy.sparse as sp
     from scipy.sparse.csgraph import shortest_path
-    A = sp.coo_matrix((np.ones(len(sm.edges)), tuple(sm.edges.T)), shape=(12, 12))
+    A = sp.coo_matrix((np.ones(len(sm.edges)), tuple(sm.edges.T)), shape=(n, n))
     lo, hi = int(np.argmin(sm.centers[:, 1])), int(np.argmax(sm.centers[:, 1]))
     _, pred = shortest_path(A, directed=False, indices=lo, return_predecessors=True)
     chain, x = [hi], hi

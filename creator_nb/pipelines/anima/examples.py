@@ -53,7 +53,9 @@ def label_person(model, radius: float = 0.12):
     ----------
     model : Model
     radius : float
-        Region radius, as a fraction of the model's height.
+        Region radius of the hands, feet and head, as a fraction of the
+        model's height; the torso's region is the torso (from below the
+        armpits to above the legs), so it stays whole when the limbs move.
 
     Returns
     -------
@@ -75,7 +77,13 @@ def label_person(model, radius: float = 0.12):
     h = Handles()
     for label in PERSON_LABELS:
         d = np.linalg.norm((V - landmarks[label])[:, :2], axis=1)    # front and back alike
-        region = np.flatnonzero(d < radius * H * (1.0 if label != "torso" else 0.6))
+        if label == "torso":
+            # the whole torso, from below the armpits to above the legs: a small patch at the belly
+            # left the chest free, and ARAP crumpled it when the hands moved far (a clap)
+            region = np.flatnonzero((np.abs(V[:, 0] - mid[0]) < 0.1 * H)
+                                    & (V[:, 1] < hi[1] - 0.37 * H) & (V[:, 1] > lo[1] + 0.36 * H))
+        else:
+            region = np.flatnonzero(d < radius * H)
         if not len(region):
             region = np.array([int(np.argmin(d))])
         h.add(label, region, V)

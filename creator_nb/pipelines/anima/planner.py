@@ -299,6 +299,12 @@ def parse_prompt(prompt: str) -> list:
     return clauses
 
 
+#: Where the offline planner puts a shoulder: this fraction of the way from the body's axis to
+#: the hand at rest (the arm's root is not among the handles). A figure drawn with its arms out
+#: (ANIMA's, the example person) has its shoulders at about 0.3 of the reach.
+SHOULDER_REACH = 0.3
+
+
 class OfflinePlanner:
     """Rule-based plans from verbs x body parts x sides; needs no network.
 
@@ -385,13 +391,20 @@ class OfflinePlanner:
                 if len(targets) < 2:
                     raise PlannerError(f"Clapping needs two hands, but only {names} matched.",
                                        "Label both hands ('left hand', 'right hand').")
-                # the hands meet in front of the body (clear of its front), a small gap between them
-                meet = mid.copy()
-                meet[2] = max(mid[2], req.center[2] + 0.5 * req.extent[2] + 0.1 * H)
+                # the hands meet in front of the body (clear of its front), a small gap between them,
+                # each at its arm's length from its shoulder: meeting closer than that (at the
+                # hands' midpoint) squeezes the arms, and ARAP pushes the squeeze into the torso
                 side = P - mid
                 side /= np.maximum(np.linalg.norm(side, axis=1, keepdims=True), ZERO_NORM)
-                step = meet + 0.02 * H * side - P
-                offsets[:, targets] += phase[:, None, None] * step[None]
+                meet = mid + 0.02 * H * side
+                shoulder = req.center + SHOULDER_REACH * (P - req.center) * [1, 0, 0]
+                shoulder[:, 1:] = P[:, 1:]
+                arm = np.linalg.norm(P - shoulder, axis=1)
+                across = np.abs(meet[:, 0] - shoulder[:, 0])
+                forward = np.sqrt(np.maximum(arm ** 2 - across ** 2, 0.0))
+                front = req.center[2] + 0.5 * req.extent[2] + 0.1 * H
+                meet[:, 2] = np.maximum(shoulder[:, 2] + forward, front)
+                offsets[:, targets] += phase[:, None, None] * (meet - P)[None]
             elif c.verb == "wave":
                 up = np.array([0, 0.3 * H, 0])
                 side = np.array([0.08 * H, 0, 0])
