@@ -19,7 +19,7 @@ import numpy as np
 
 from creator_nb.constants import ZERO_NORM
 
-__all__ = ["Camera", "DirectionalLight", "Lights", "DEFAULT_CAMERA", "DEFAULT_LIGHTS",
+__all__ = ["Camera", "motion_camera", "DirectionalLight", "Lights", "DEFAULT_CAMERA", "DEFAULT_LIGHTS",
            "AMBIENT_ONLY", "BACKGROUND", "TOON_SHININESS", "TOON_SPECULAR"]
 
 
@@ -66,7 +66,11 @@ class Camera:
 
         Parameters
         ----------
-        models : Model, list of Model, Scene, or (n, 3) array of points
+        models : Model, list of Model, Scene, (n, 3) array of points, or a list of them
+            To frame a motion, pass every frame (posed models or vertex
+            arrays): the picture then holds the model all the way through
+            (a raised arm, a jump's peak), not just at rest. See
+            :func:`motion_camera`.
         margin : float
             Empty space around the models (1 = the sphere touches the frame).
         aspect : float
@@ -79,7 +83,8 @@ class Camera:
         if isinstance(models, np.ndarray):
             P = np.asarray(models, float).reshape(-1, 3)
         else:
-            P = np.vstack([np.asarray(m.V, float) for m in models] or [np.zeros((1, 3))])
+            P = np.vstack([np.asarray(getattr(m, "V", m), float).reshape(-1, 3) for m in models]
+                          or [np.zeros((1, 3))])
         lo, hi = P.min(axis=0), P.max(axis=0)
         centre = (lo + hi) / 2
         radius = max(float(np.linalg.norm(P - centre, axis=1).max()), 1e-9)
@@ -146,3 +151,23 @@ TOON_SHININESS = 4.0
 TOON_SPECULAR = 0x11 / 255.0
 #: Colour of a model without a texture (a loaded mesh): the viewport's plain material, the renderer's albedo.
 PLAIN_COLOR = "#bfbfbf"
+
+
+def motion_camera(camera, frames, margin: float = 1.08, aspect: float = 1.0) -> "Camera":
+    """``camera`` moved along its view direction to frame every frame of a motion.
+
+    Parameters
+    ----------
+    camera : Camera
+        Gives the view direction (an orbit of :data:`DEFAULT_CAMERA`, say).
+    frames : iterable of (n, 3) arrays or models
+        The posed vertices of every frame shown (or of the whole clip).
+    margin, aspect
+        As for :meth:`Camera.fit`.
+
+    Returns
+    -------
+    Camera
+        One camera for all the frames, so they compare and none leaves the picture.
+    """
+    return camera.fit(list(frames), margin=margin, aspect=aspect)
