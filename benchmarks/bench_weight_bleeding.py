@@ -35,7 +35,6 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
-import dataclasses  # noqa: E402
 import platform  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
@@ -163,17 +162,16 @@ def inside(X, c, r, angle_deg=0.0, scale=1.0):
     return (u / (r[0] * scale)) ** 2 + (v / (r[1] * scale)) ** 2 < 1
 
 
-@dataclasses.dataclass
 class Drawn:
-    """A figure drawn from ellipses: ``shapes`` are (centre, radii, angle, limb); the first is the body."""
+    """A figure drawn from ellipses: ``shapes`` are (centre, radii, angle, limb); the first is the body.
 
-    name: str
-    shapes: list
-    placed: dict
-    strokes_fused: list = None
-    strokes_parts: list = None
-    #: part number -> limb, for strokes given as they are (the bear's)
-    part_limbs: dict = None
+    ``strokes_fused`` / ``strokes_parts`` give the strokes as they are (the bear's), with
+    ``part_limbs`` (part number -> limb); otherwise they are drawn from the shapes.
+    """
+
+    def __init__(self, name, shapes, placed, strokes_fused=None, strokes_parts=None, part_limbs=None):
+        self.name, self.shapes, self.placed = name, shapes, placed
+        self.strokes_fused, self.strokes_parts, self.part_limbs = strokes_fused, strokes_parts, part_limbs
 
     def strokes(self, parts):
         given = self.strokes_parts if parts else self.strokes_fused

@@ -216,13 +216,15 @@ def test_an_arm_beside_the_body_does_not_drag_the_belly(arms_beside):
 
 def _clicks(model, where):
     """Template joints where a person clicks, given as fractions of the model's half-extent."""
+    from creator_nb.pipelines.rig.draft import mid_depth
+
     V = model.V
     c, h = (V.max(0) + V.min(0)) / 2, (V.max(0) - V.min(0)) / 2
     out = {}
     for n, (fx, fy) in where.items():
         p = np.array([c[0] + fx * h[0], c[1] + fy * h[1]])
-        near = np.linalg.norm(V[:, :2] - p, axis=1) < 0.1 * h.max()
-        out[n] = (p[0], p[1], 0.5 * (V[near, 2].min() + V[near, 2].max()) if near.any() else c[2])
+        z = mid_depth(V, p, model.parts)          # as the Rig step does: half-way through the part clicked
+        out[n] = (p[0], p[1], c[2] if z is None else z)
     return out
 
 

@@ -12,7 +12,8 @@ def test_every_drawn_figure_has_limbs_known_from_its_shapes_and_no_leak_in_parts
             model, frame, _ = bench.rig_drawn(drawn, parts)
             truth = drawn.truth(model, frame)
             limbs = set(truth) - {bench.UNKNOWN}
-            assert {bench.TRUNK, "left arm", "right arm"} <= limbs, (drawn.name, limbs)
+            # one outline: an arm is known where it leaves the body; in parts, every limb is a part
+            assert ({bench.TRUNK, "left arm", "right arm"} if parts else {bench.TRUNK}) <= limbs, (drawn.name, limbs)
             lk = bench.leak(model, truth, joint_limbs=drawn.joint_limbs(model, frame))
             assert 0 <= lk["max"] <= 1 and lk["per_vertex"].shape == (model.n_vertices,)
             if parts:

@@ -133,7 +133,7 @@ def test_make_3d_of_a_smaller_drawing_keeps_the_joints_that_fall_on_it_and_names
     from dataclasses import replace
 
     app = CreatorApp()
-    app.scene.set_strokes(example_strokes("bear"))
+    app.scene.set_strokes(example_strokes("bear", parts=False))   # one outline: its rim point falls off
     assert app.make_3d()
     bear = app.scene.models[0]
     panel = app.rig_panel

@@ -294,7 +294,7 @@ def inside_spheres(V, F, sphere_mesh, samples=24):
     return SphereMesh(centers=C, radii=R, edges=sphere_mesh.edges.copy(), vertex_sphere=vs.copy())
 
 
-def sphere_links(sphere_mesh, overlap=1.0):
+def sphere_links(sphere_mesh, overlap=0.0):
     """Pairs of spheres a drag may link: the mesh's links, overlapping spheres, and the joins of islands.
 
     Parameters
@@ -302,8 +302,7 @@ def sphere_links(sphere_mesh, overlap=1.0):
     sphere_mesh : SphereMesh
     overlap : float
         Spheres ``i, j`` with ``|c_i - c_j| < overlap (r_i + r_j)`` are linked
-        too (a part drawn over the body overlaps it without sharing a mesh
-        edge, Dvorožňák et al.'s Monster Mash).
+        too (0, the default: only the mesh's links and the joins).
 
     Returns
     -------

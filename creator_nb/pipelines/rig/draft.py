@@ -15,7 +15,7 @@ __all__ = ["mid_depth", "over_surface", "carry_placed", "DEPTH_RADII"]
 DEPTH_RADII = (0.02, 0.05, 0.1)
 
 
-def mid_depth(V, xy):
+def mid_depth(V, xy, parts=None):
     """The depth half-way through the model at ``xy``: the Rig step puts a joint clicked on the
     surface there (the middle of the nearest vertices' depths, searched within growing radii).
 
@@ -24,6 +24,10 @@ def mid_depth(V, xy):
     V : (n, 3) float64
         The model's vertices (the drawing plane is x, y; depth z).
     xy : (2,) float
+    parts : (n,) int64, optional
+        Each vertex's drawn part (``Model.parts``): where a part lies over the
+        body, the joint goes half-way through the front-most part there (the
+        one clicked), not through the body and the part together.
 
     Returns
     -------
@@ -36,6 +40,10 @@ def mid_depth(V, xy):
     for r in DEPTH_RADII:
         near = d < r * size
         if near.any():
+            if parts is not None and len(parts) == len(V):
+                labels = np.asarray(parts)
+                front = labels[np.flatnonzero(near)[np.argmax(V[near, 2])]]
+                near &= labels == front
             return float(0.5 * (V[near, 2].min() + V[near, 2].max()))
     return None
 
@@ -126,7 +134,7 @@ def carry_placed(draft, old, new, same_drawing=True):
     on = over_surface(new.V, new.F, xy)
     out, dropped = {}, []
     for name, q, ok in zip(names, xy, on):
-        z = mid_depth(new.V, q) if ok else None
+        z = mid_depth(new.V, q, getattr(new, "parts", None)) if ok else None
         if z is None:
             dropped.append(name)
         else:

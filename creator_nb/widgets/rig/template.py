@@ -167,7 +167,7 @@ class TemplatePlacer(W.VBox):
         if m is None:
             return
         p = np.asarray(point, float)
-        z = mid_depth(m.V, p[:2])
+        z = mid_depth(m.V, p[:2], m.parts)
         if z is not None:
             p = np.array([p[0], p[1], z])
         try:
