@@ -332,3 +332,27 @@ def test_cancel_returns_at_once_with_a_long_timeout(person):
         waited = time.perf_counter() - t0
         assert waited < 0.3 + 0.5, waited            # not the answer's 3 s, nor the 90 s timeout
         _join_llm_workers()
+
+
+def test_clapping_hands_meet_in_front_at_their_arms_length_and_the_torso_handle_is_the_torso():
+    """The clap kept arms whole: hands pulled to their midpoint (nearer the shoulders than the arms
+    are long) squeezed the arms into a free chest."""
+    from creator_nb.pipelines.anima.examples import label_person, person_model
+    from creator_nb.pipelines.anima.planner import SHOULDER_REACH, OfflinePlanner, PlanRequest
+
+    model = person_model(target_vertices=1200)
+    handles = label_person(model)
+    V = model.V
+    torso = V[handles.vertices("torso")]
+    H = float(np.ptp(V[:, 1]))
+    assert np.ptp(torso[:, 1]) > 0.2 * H                              # the torso's length, not a patch
+    req = PlanRequest.from_model(model, "clap the hands")
+    plan = OfflinePlanner(cycles=1).plan(req)
+    for lab in ("left hand", "right hand"):
+        i = req.labels.index(lab)
+        P = req.positions[i]
+        shoulder = np.array([req.center[0] + SHOULDER_REACH * (P[0] - req.center[0]), P[1], P[2]])
+        meet = plan.positions[lab][1]
+        assert abs(np.linalg.norm(meet - shoulder) / np.linalg.norm(P - shoulder) - 1) < 0.05
+        assert meet[2] > req.center[2] + 0.5 * req.extent[2]            # in front of the body
+        assert abs(meet[0] - req.center[0]) < 0.05 * H                   # together

@@ -87,3 +87,62 @@ def test_bad_sphere_counts():
             sphere_mesh(V, F, n)
     sm = sphere_mesh(V, F, len(V))
     assert len(sm) == len(V) and (sm.radii == 0).all()
+
+
+# -- spheres inside the model, coincident spheres merged, chains along shortest paths ----------------
+
+def _figure_model(seed):
+    import creator_nb
+    from creator_nb.model.scene import Stroke
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0, 2 * np.pi, 70, endpoint=False)
+
+    def ell(cx, cy, rx, ry):
+        P = np.column_stack([cx + rx * np.cos(t), cy + ry * np.sin(t)])
+        return np.vstack([P, P[:1]])
+
+    bw, bh = rng.uniform(70, 110), rng.uniform(90, 130)
+    strokes = [Stroke(ell(300, 250, bw, bh)), Stroke(ell(300, 250 - bh - 35, 45, 40))]
+    for k, s in enumerate((1, -1), start=1):
+        strokes.append(Stroke(ell(300 + s * bw * 0.7, 250 + rng.uniform(-20, 20), 18, rng.uniform(50, 80)),
+                              part=k if seed % 2 else 0))
+    return creator_nb.from_strokes(strokes, target_vertices=1500)
+
+
+@settings(max_examples=4, deadline=None)
+@given(seed=st.integers(0, 1000), n=st.integers(6, 16))
+def test_auto_spheres_lie_inside_the_model_apart_and_linked(seed, n):
+    from creator_nb.algorithms.rig.sqem import sphere_chains
+    from creator_nb.pipelines.rig.rigging import auto_spheres, chains_to_skeleton, joints_outside
+
+    model = _figure_model(seed)
+    sm = auto_spheres(model, n)
+    assert not joints_outside(model.V, model.F, sm.centers).any()
+    assert (sm.radii > 0).all()
+    D = np.linalg.norm(sm.centers[:, None] - sm.centers[None], axis=2) + np.eye(len(sm)) * 1e9
+    assert (D >= 0.25 * np.minimum(sm.radii[:, None], sm.radii[None])).all()      # none coincide
+    root = int(np.argmin(np.linalg.norm(sm.centers - model.V.mean(0), axis=1)))
+    chains = sphere_chains(sm, root)
+    links = {tuple(e) for e in sm.edges.tolist()}
+    assert sorted({x for c in chains for x in c}) == list(range(len(sm)))         # every sphere reached
+    for c in chains:
+        assert c[0] == root and all(tuple(sorted(p)) in links for p in zip(c[:-1], c[1:]))
+    leaves = {c[-1] for c in chains}
+    assert not any(x in leaves for c in chains for x in c[:-1])                 # no chain runs through a tip
+    chains_to_skeleton(sm, chains)
+
+
+def test_inside_spheres_moves_an_outside_sphere_into_the_middle_of_the_model():
+    import trimesh
+    from creator_nb.algorithms.rig.sqem import SphereMesh, inside_spheres
+    from creator_nb.pipelines.rig.rigging import joints_outside
+
+    box = trimesh.creation.box((2.0, 1.0, 0.5))
+    V, F = np.asarray(box.vertices, float), np.asarray(box.faces, np.int64)
+    vs = (V[:, 0] > 0).astype(np.int64)
+    sm = SphereMesh(centers=np.array([[-0.5, 0, 0.0], [1.5, 0.8, 0.0]]), radii=np.array([0.2, 0.0]),
+                    edges=np.array([[0, 1]]), vertex_sphere=vs)
+    out = inside_spheres(V, F, sm)
+    assert not joints_outside(V, F, out.centers).any() and (out.radii > 0).all()
+    assert abs(out.centers[1, 2]) < 0.05                                    # half-way through the thickness
+    assert np.array_equal(out.centers[0], sm.centers[0])                    # an inside sphere stays
