@@ -20,7 +20,7 @@ from creator_nb.errors import RigError, RigWarning
 from creator_nb.model.skeleton import Pose, Skeleton, check_rig
 
 __all__ = ["chains_to_skeleton", "human_skeleton", "rig_model", "auto_spheres", "skeleton_to_world",
-           "joints_outside", "drawing_depth_axis", "HUMAN_JOINTS", "PLACED_JOINTS", "DRAWING_DEPTH_AXIS"]
+           "joints_outside", "drawing_depth_axis", "vertex_parts", "HUMAN_JOINTS", "PLACED_JOINTS", "DRAWING_DEPTH_AXIS"]
 
 HUMAN_JOINTS = _ht.JOINTS
 PLACED_JOINTS = _ht.PLACED
@@ -30,11 +30,22 @@ PLACED_JOINTS = _ht.PLACED
 
 
 def auto_spheres(model, n_spheres=12, progress=None):
-    """The sphere mesh CREATOR proposes bones from (Thiery et al. 2013) for a model."""
-    from creator_nb.algorithms.rig.sqem import sphere_mesh
+    """The sphere mesh CREATOR proposes bones from (Thiery et al. 2013) for a model.
+
+    Spheres whose centres coincide are merged, and every sphere is moved
+    inside the model (:func:`creator_nb.algorithms.rig.sqem.inside_spheres`): a
+    sphere becomes a joint, and a joint off the model puts a bone outside it.
+    A model in parts (or islands) gets links between the spheres of parts that
+    overlap (:func:`~creator_nb.algorithms.rig.sqem.sphere_links`), so chains
+    can be dragged from the body into an arm drawn over it.
+    """
+    import dataclasses
+
+    from creator_nb.algorithms.rig.sqem import inside_spheres, merge_coincident, sphere_links, sphere_mesh
 
     V, F = _mesh_of(model)
-    return sphere_mesh(V, F, n_spheres, progress=progress)
+    sm = inside_spheres(V, F, merge_coincident(sphere_mesh(V, F, n_spheres, progress=progress)))
+    return dataclasses.replace(sm, edges=sphere_links(sm))
 
 
 def chains_to_skeleton(sphere_mesh, chains, root=None, names=None):
@@ -237,13 +248,33 @@ def _refine_on_model(J, model, resolution=400):
 
     h = int(np.ceil((hi[1] - lo[1]) * s)) + 2 * pad + 1
     w = int(np.ceil((hi[0] - lo[0]) * s)) + 2 * pad + 1
-    mask = np.zeros((h, w), bool)
     Vp = to_px(V)
-    for tri in F:
-        rr, cc = polygon(Vp[tri, 1], Vp[tri, 0], shape=mask.shape)
-        mask[rr, cc] = True
+
+    def footprint(faces):
+        m = np.zeros((h, w), bool)
+        for tri in faces:
+            rr, cc = polygon(Vp[tri, 1], Vp[tri, 0], shape=m.shape)
+            m[rr, cc] = True
+        return m
+
+    mask = footprint(F)
     Jp = np.column_stack([to_px(J), np.zeros(len(J))])
     Jr, _ = _ht.refine_on_mask(Jp, mask)
+    labels = getattr(model, "parts", None)
+    if labels is not None and len(labels) == len(V) and len(np.unique(labels)) > 1:
+        # a limb drawn as a part of its own (Monster Mash): its elbow or knee goes onto that part's
+        # medial axis, not onto the body's it is drawn over
+        from creator_nb.algorithms.sketch.parts import footprint_contains
+        ix = {n: i for i, n in enumerate(HUMAN_JOINTS)}
+        face_part = np.asarray(labels)[F[:, 0]]
+        for end, mid in (("hand", "elbow"), ("foot", "knee")):
+            for side in ("left", "right"):
+                e = J[ix[f"{side}_{end}"]]
+                holding = [p for p in np.unique(face_part) if p != 0
+                           and footprint_contains(V, F[face_part == p], e[None])[0]]
+                if holding:
+                    Jl, _ = _ht.refine_on_mask(Jp, footprint(F[np.isin(face_part, holding)]))
+                    Jr[ix[f"{side}_{mid}"]] = Jl[ix[f"{side}_{mid}"]]
     Jr, report = _ht.pull_inside(Jr, mask)
     out = J.copy()
     moved = np.flatnonzero(np.any(Jr[:, :2] != Jp[:, :2], axis=1))
@@ -338,8 +369,29 @@ def drawing_depth_axis(model):
     return DRAWING_DEPTH_AXIS if "px_per_unit" in meta and "origin_px" in meta else None
 
 
+def vertex_parts(model):
+    """Each vertex's part: the drawn parts (``model.parts``), else the mesh's separate islands.
+
+    Returns
+    -------
+    (n,) int64 or None
+        None when the model is one surface (a bone may then weight any of it).
+    """
+    from creator_nb.algorithms.rig.bone_heat import mesh_islands
+    from creator_nb.model.scene import MAX_PARTS
+
+    labels = getattr(model, "parts", None)
+    V, F = _mesh_of(model)
+    if labels is None or len(labels) != len(V):
+        count, labels = mesh_islands(len(V), F)
+        if count < 2 or count > MAX_PARTS:
+            return None
+    labels = np.asarray(labels, dtype=np.int64)
+    return labels if len(np.unique(labels)) > 1 else None
+
+
 def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, laplacian="cotan",
-              in_plane=None):
+              in_plane=None, by_part=True):
     """Rig a model: bone-heat weights for ``skeleton``, attached with the rest pose.
 
     Parameters
@@ -363,6 +415,12 @@ def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, 
         of :func:`~creator_nb.algorithms.rig.bone_heat.bone_heat`). Default: for
         models inflated from a drawing (:func:`drawing_depth_axis`), whose
         depth is made up; 3-D distances for other meshes.
+    by_part : bool
+        Keep each bone's weight on the parts its chain runs through, with a
+        blend at the joins (:mod:`creator_nb.algorithms.rig.part_weights`): the
+        parts drawn over the body (``model.parts``, Dvorožňák et al.'s Monster
+        Mash), or the mesh's separate islands. On by default; no effect on a
+        model that is one surface.
 
     Returns
     -------
@@ -400,9 +458,15 @@ def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, 
         axis = drawing_depth_axis(model)
         if in_plane and axis is None:
             axis = DRAWING_DEPTH_AXIS
+        labels = vertex_parts(model) if by_part else None
+        allowed = None
+        if labels is not None:
+            from creator_nb.algorithms.rig.part_weights import allowed_joints
+            body = 0 if getattr(model, "parts", None) is not None and (labels == 0).any() else None
+            allowed, _ = allowed_joints(V, F, labels, J, skeleton.P, body=body)
         W = bone_heat(V, F, J, skeleton.P, visibility=visibility, top_k=top_k,
                       laplacian=laplacian, names=list(skeleton.names),
-                      plane_normal=axis if in_plane or in_plane is None else None)
+                      plane_normal=axis if in_plane or in_plane is None else None, allowed=allowed)
     messages.extend(str(w.message) for w in caught if issubclass(w.category, RigWarning))
     pose = Pose.identity(skeleton.k)
     with model.hold_trait_notifications():
