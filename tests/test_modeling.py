@@ -1,4 +1,5 @@
 """Properties of the whole modeling pipeline (CREATOR's 2D-to-3D system)."""
+from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
@@ -178,3 +179,25 @@ def test_input_strokes_are_not_modified():
     before = s.copy()
     creator_nb.from_strokes([s])
     assert np.array_equal(s, before)
+
+
+REFERENCE = Path(__file__).parent / "data" / "modeling_reference_0.1.npz"
+
+
+@pytest.mark.parametrize("name", ["bear", "star"])
+@pytest.mark.parametrize("inflation", ["circular", "linear"])
+def test_models_match_the_first_release_within_a_tolerance(name, inflation):
+    # tests/data/modeling_reference_0.1.npz: the models the code before the speed-ups made
+    # (1.5k-vertex targets, float32); a faster pipeline must build the same shapes
+    from scipy.spatial import cKDTree
+    ref = np.load(REFERENCE)
+    V0, F0 = ref[f"{name}_{inflation}_V"].astype(float), ref[f"{name}_{inflation}_F"]
+    m = creator_nb.from_strokes(example_strokes(name), target_vertices=1500, inflation=inflation)
+    size = float(np.ptp(V0, axis=0).max())
+    vol = lambda V, F: trimesh.Trimesh(V, F, process=False).volume  # noqa: E731
+    assert abs(vol(m.V, m.F) - vol(V0, F0)) <= 0.005 * abs(vol(V0, F0))
+    d1, _ = cKDTree(V0).query(m.V)
+    d2, _ = cKDTree(m.V).query(V0)
+    assert max(d1.max(), d2.max()) <= 0.01 * size
+    if len(m.V) == len(V0) and m.F.shape == F0.shape:   # the same mesh: the same vertices
+        assert np.abs(m.V - V0).max() <= 1e-5 * size

@@ -61,3 +61,35 @@ def test_content_box_and_rect_uv():
     assert content_box(np.full((5, 5, 4), 255, np.uint8)) is None
     uv = rect_uv(np.array([[30.0, 10.0], [60.0, 20.0]]), (30, 10, 60, 20))
     assert np.allclose(uv, [[0, 1], [1, 0]])   # top-left of the image is v = 1
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_smoothing_the_front_then_mirroring_equals_smoothing_the_closed_model(seed):
+    # the modeling pipeline smooths only the front (rim held) and mirrors it: that must be the
+    # same as smoothing the closed, mirrored model
+    from creator_nb.algorithms.sketch.inflate import mirror_surface
+    from creator_nb.algorithms.sketch.triangulate import triangulate_loops
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0, 2 * np.pi, 80, endpoint=False)
+    r = 100 * (1 + 0.3 * rng.uniform(-1, 1) * np.sin(3 * t + rng.uniform(0, 6)))
+    V2, F2, Eb = triangulate_loops([np.column_stack([r * np.cos(t), r * np.sin(t)])], 40.0,
+                                   return_boundary=True)
+    isb = np.zeros(len(V2), bool)
+    isb[Eb.ravel()] = True
+    front = np.column_stack([V2, np.where(isb, 0.0, rng.uniform(1, 30, len(V2)))])
+    X, G, _ = mirror_surface(front, F2, isb)
+    fixed = np.zeros(len(X), bool)
+    fixed[:len(V2)][isb] = True
+    whole = hc_smooth(X, G, iterations=6, fixed=fixed)
+    halves, _, _ = mirror_surface(hc_smooth(front, F2, iterations=6, fixed=isb), F2, isb)
+    assert np.allclose(whole, halves, atol=1e-9)
+    assert not np.allclose(whole, X)    # it did smooth
+
+
+def test_adjacency_is_symmetric_zero_one_and_matches_the_edges(noisy_sphere):
+    V, F, m = noisy_sphere
+    A = adjacency(F, len(V))
+    assert (A != A.T).nnz == 0 and set(np.unique(A.data)) == {1.0}
+    E = {tuple(e) for e in np.asarray(m.edges_unique)}
+    r, c = A.nonzero()
+    assert {(min(a, b), max(a, b)) for a, b in zip(r, c)} == E

@@ -76,3 +76,15 @@ def test_steiner_budget_bounds_the_work_and_min_angle_is_checked():
     assert len(free) > len(V)
     with pytest.raises(ModelingError):
         triangulate_loops([L], 10.0, 40.0)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_boundary_from_neighbours_is_the_counted_boundary(seed):
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0, 2 * np.pi, 90, endpoint=False)
+    r = 60 * (1 + 0.4 * np.sin(rng.integers(2, 7) * t))
+    outer = np.column_stack([r * np.cos(t), r * np.sin(t)])
+    hole = circle(0, 0, 8, 20)[::-1]
+    V, F, Eb = triangulate_loops([outer, hole], rng.uniform(5, 40), return_boundary=True)
+    ref = boundary_edges(F)
+    assert sorted(map(tuple, Eb)) == sorted(map(tuple, ref))   # same edges, same orientation

@@ -46,3 +46,16 @@ def test_points_inside_with_hole():
     hole = circle(0, 0, 1, 60)[::-1]
     inside = points_inside([[0, 0], [1.5, 0], [3, 0]], [outer, hole])
     assert inside.tolist() == [False, True, False]
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 10_000), st.integers(3, 80), st.booleans())
+def test_sweep_matches_every_pair_tested(seed, k, on_grid):
+    # the y-sweep must give exactly the dense (query x edge) count, also for queries on vertices,
+    # on edges and at the heights of horizontal edges (integer grids make those ties)
+    from creator_nb.algorithms.sketch.winding import _winding_number_dense
+    rng = np.random.default_rng(seed)
+    P = rng.integers(0, 12, (k, 2)).astype(float) if on_grid else rng.normal(size=(k, 2))
+    Q = np.vstack([rng.integers(-1, 13, (200, 2)).astype(float), P, 0.5 * (P + np.roll(P, 1, axis=0)),
+                   rng.normal(size=(40, 2))])
+    assert (winding_number(Q, P) == _winding_number_dense(Q, P)).all()

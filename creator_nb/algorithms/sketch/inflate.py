@@ -28,7 +28,7 @@ from scipy.spatial import Voronoi, cKDTree
 from creator_nb.algorithms.sketch.winding import points_inside
 
 __all__ = ["split_chords", "boundary_distance", "medial_balls", "height_field",
-           "mirror_stitch", "HEIGHT_MODES"]
+           "mirror_stitch", "mirror_surface", "HEIGHT_MODES"]
 
 HEIGHT_MODES = ("circular", "circular-global", "linear")
 
@@ -56,20 +56,23 @@ def split_chords(V: np.ndarray, F: np.ndarray, is_boundary: np.ndarray):
     is_boundary = np.asarray(is_boundary, dtype=bool)
     for _ in range(8):  # a split never creates a new chord; a few passes for safety
         E = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+        cand = np.flatnonzero(is_boundary[E[:, 0]] & is_boundary[E[:, 1]])  # few: count only these
         n = len(V)
-        key = np.minimum(E[:, 0], E[:, 1]) * n + np.maximum(E[:, 0], E[:, 1])
+        key = np.minimum(E[cand, 0], E[cand, 1]) * n + np.maximum(E[cand, 0], E[cand, 1])
         ukey, inv, cnt = np.unique(key, return_inverse=True, return_counts=True)
-        uniq = np.column_stack([ukey // n, ukey % n])
-        chord = (cnt == 2) & is_boundary[uniq[:, 0]] & is_boundary[uniq[:, 1]]
+        chord = cnt == 2
         if not chord.any():
             break
         chord_ids = np.flatnonzero(chord)
-        new_index = np.full(len(uniq), -1, dtype=np.int64)
+        uniq = np.column_stack([ukey[chord_ids] // n, ukey[chord_ids] % n])
+        new_index = np.full(len(ukey), -1, dtype=np.int64)
         new_index[chord_ids] = len(V) + np.arange(len(chord_ids))
-        V = np.vstack([V, 0.5 * (V[uniq[chord_ids, 0]] + V[uniq[chord_ids, 1]])])
+        V = np.vstack([V, 0.5 * (V[uniq[:, 0]] + V[uniq[:, 1]])])
         is_boundary = np.concatenate([is_boundary, np.zeros(len(chord_ids), dtype=bool)])
         m = len(F)
-        M = new_index[inv].reshape(3, m).T  # midpoint per face edge (01, 12, 20), -1 if none
+        Mflat = np.full(3 * m, -1, dtype=np.int64)
+        Mflat[cand] = new_index[inv.ravel()]
+        M = Mflat.reshape(3, m).T  # midpoint per face edge (01, 12, 20), -1 if none
         F = _split_faces(F, M)
     return V, F, is_boundary
 
@@ -234,14 +237,40 @@ def mirror_stitch(V: np.ndarray, F: np.ndarray, h: np.ndarray, is_boundary: np.n
     back_of : (n + n_interior,) int64 array
         For each vertex of ``X``, the index in ``V`` it was copied from.
     """
-    n = len(V)
-    interior = np.flatnonzero(~is_boundary)
     z = np.where(is_boundary, 0.0, h)
-    front = np.column_stack([V, z])
-    back = np.column_stack([V[interior], -z[interior]])
-    X = np.vstack([front, back])
+    return mirror_surface(np.column_stack([V, z]), F, is_boundary)
+
+
+def mirror_surface(Xf: np.ndarray, F: np.ndarray, is_boundary: np.ndarray):
+    """Close a front surface with its mirror image in the plane z = 0.
+
+    The same as :func:`mirror_stitch` for a front already in 3-D (for
+    example smoothed with its rim held: smoothing commutes with the mirror,
+    so smoothing the front and mirroring it equals smoothing the closed
+    model, at half the cost).
+
+    Parameters
+    ----------
+    Xf : (n, 3) float array
+        Front vertices; the boundary ones should lie at z = 0.
+    F : (m, 3) int array
+        Front triangles, positive orientation in (x, y).
+    is_boundary : (n,) bool array
+
+    Returns
+    -------
+    X, G, back_of
+        As :func:`mirror_stitch`.
+    """
+    Xf = np.asarray(Xf, dtype=float)
+    is_boundary = np.asarray(is_boundary, dtype=bool)
+    n = len(Xf)
+    interior = np.flatnonzero(~is_boundary)
+    back = Xf[interior] * np.array([1.0, 1.0, -1.0])
+    X = np.vstack([Xf, back])
     remap = np.arange(n, dtype=np.int64)
     remap[interior] = n + np.arange(len(interior))
+    F = np.asarray(F, dtype=np.int64)
     G = np.vstack([F, remap[F][:, ::-1]]).astype(np.int64)
     back_of = np.concatenate([np.arange(n), interior]).astype(np.int64)
     return X, G, back_of

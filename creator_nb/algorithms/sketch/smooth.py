@@ -29,10 +29,12 @@ def adjacency(F: np.ndarray, n: int) -> sp.csr_matrix:
     -------
     (n, n) scipy.sparse.csr_matrix of float
     """
-    i = np.concatenate([F[:, 0], F[:, 1], F[:, 2]])
-    j = np.concatenate([F[:, 1], F[:, 2], F[:, 0]])
-    A = sp.coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n)).tocsr()
-    A = A + A.T
+    F = np.asarray(F, dtype=np.int64)
+    # each edge in both directions at once; duplicates (an edge's two triangles) sum, then become 1
+    i = np.concatenate([F[:, 0], F[:, 1], F[:, 2], F[:, 1], F[:, 2], F[:, 0]])
+    j = np.concatenate([F[:, 1], F[:, 2], F[:, 0], F[:, 0], F[:, 1], F[:, 2]])
+    A = sp.csr_matrix((np.ones(len(i)), (i, j)), shape=(n, n))
+    A.sum_duplicates()
     A.data[:] = 1.0
     return A
 
@@ -91,12 +93,16 @@ def hc_smooth(V, F, iterations=10, alpha=0.0, beta=0.5, fixed=None):
     (n, 3) float array
     """
     O, A, deg, free = _setup(V, F, fixed)
-    inv_deg = 1.0 / np.maximum(deg, 1)[:, None]
+    # the umbrella operator with the fixed rows dropped (S) and with them kept as identity (T)
+    keep = sp.diags(free / np.maximum(deg, 1))
+    S = (keep @ A).tocsr()
+    T = S + sp.diags((~free).astype(float))
     P = O.copy()
+    held = ~free
     for _ in range(int(iterations)):
         Q = P
-        P = np.where(free[:, None], (A @ Q) * inv_deg, Q)
+        P = T @ Q
         Bc = P - (alpha * O + (1.0 - alpha) * Q)
-        Bc[~free] = 0.0
-        P = P - np.where(free[:, None], beta * Bc + (1.0 - beta) * (A @ Bc) * inv_deg, 0.0)
+        Bc[held] = 0.0
+        P = P - (beta * Bc + (1.0 - beta) * (S @ Bc))
     return P

@@ -58,7 +58,8 @@ def _hole_point(L: np.ndarray) -> np.ndarray | None:
     return None
 
 
-def triangulate_loops(loops, max_area: float, min_angle: float = 30.0, max_steiner: int | None = None):
+def triangulate_loops(loops, max_area: float, min_angle: float = 30.0, max_steiner: int | None = None,
+                      return_boundary: bool = False):
     """Quality triangulation of the region bounded by ``loops``.
 
     Parameters
@@ -75,6 +76,9 @@ def triangulate_loops(loops, max_area: float, min_angle: float = 30.0, max_stein
         Most Steiner points Triangle may add (its ``S`` switch): bounds the
         work and memory whatever the input; when it is reached the mesh is
         valid but some triangles miss the angle bound.
+    return_boundary : bool
+        Also return the boundary edges, read from Triangle's neighbour lists
+        (its ``n`` switch) in linear time instead of counting edge uses.
 
     Returns
     -------
@@ -83,6 +87,9 @@ def triangulate_loops(loops, max_area: float, min_angle: float = 30.0, max_stein
     F : (m, 3) int64 array
         Triangles, positive (counter-clockwise in the input frame's sense)
         orientation.
+    Eb : (b, 2) int64 array
+        Only with ``return_boundary``: the edges with no neighbouring
+        triangle, oriented as in their triangle (as :func:`boundary_edges`).
     """
     if not (0.0 <= float(min_angle) <= MAX_MIN_ANGLE):
         raise ModelingError(f"min_angle={min_angle} is out of range.",
@@ -102,7 +109,7 @@ def triangulate_loops(loops, max_area: float, min_angle: float = 30.0, max_stein
     holes = [h for h in (_hole_point(L) for L in loops if signed_area(L) < 0) if h is not None]
     if holes:
         data["holes"] = np.array(holes)
-    flags = f"pq{min_angle:g}a{max_area:.10g}Q"
+    flags = f"pq{min_angle:g}a{max_area:.10g}Q" + ("n" if return_boundary else "")
     if max_steiner is not None:
         flags += f"S{max(int(max_steiner), 0)}"
     out = triangle.triangulate(data, flags)
@@ -118,7 +125,13 @@ def triangulate_loops(loops, max_area: float, min_angle: float = 30.0, max_stein
     b = V[F[:, 2]] - V[F[:, 0]]
     neg = (a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]) < 0
     F[neg] = F[neg][:, ::-1]
-    return V, F
+    if not return_boundary:
+        return V, F
+    N = np.asarray(out["neighbors"], dtype=np.int64)
+    N[neg] = N[neg][:, ::-1]   # neighbour k is opposite vertex k; reversing swaps 0 and 2
+    t, k = np.nonzero(N < 0)
+    Eb = np.column_stack([F[t, (k + 1) % 3], F[t, (k + 2) % 3]])
+    return V, F, Eb
 
 
 def boundary_edges(F: np.ndarray) -> np.ndarray:

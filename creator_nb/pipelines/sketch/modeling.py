@@ -24,7 +24,7 @@ from creator_nb.algorithms.sketch.inflate import (
     boundary_distance,
     height_field,
     medial_balls,
-    mirror_stitch,
+    mirror_surface,
     split_chords,
 )
 from creator_nb.algorithms.sketch.smooth import hc_smooth
@@ -32,11 +32,9 @@ from creator_nb.algorithms.sketch.strokes import resample
 from creator_nb.algorithms.sketch.texture import content_box, rect_uv
 from creator_nb.algorithms.sketch.triangulate import (
     area_for_target,
-    boundary_edges,
     edge_length_for_area,
     triangulate_loops,
 )
-from creator_nb.algorithms.mesh.normals import signed_volume
 from creator_nb.algorithms.sketch.winding import signed_area
 from creator_nb.pipelines.checks import (
     Range,
@@ -102,6 +100,20 @@ class _Clock:
 def _front_vertices(area: float, max_area: float) -> float:
     """Vertices of the front face for a maximum-area constraint (inverse of ``area_for_target``)."""
     return 0.78 * float(area) / float(max_area)
+
+
+def _mirrored_volume(Vf: np.ndarray, F: np.ndarray) -> float:
+    """Signed volume of a front surface ``Vf (n, 3)``, ``F (m, 3)`` closed by its mirror in z = 0.
+
+    The mirrored back (reversed faces) encloses as much as the front, so the
+    volume is twice the prism volume under the front: ``2 * sum(area_xy * mean z)``
+    (the same as :func:`creator_nb.algorithms.mesh.normals.signed_volume` of the
+    closed mesh, from half the faces and no cross products).
+    """
+    x, y, z = Vf[:, 0], Vf[:, 1], Vf[:, 2]
+    a, b, c = F[:, 0], F[:, 1], F[:, 2]
+    area = 0.5 * ((x[b] - x[a]) * (y[c] - y[a]) - (x[c] - x[a]) * (y[b] - y[a]))
+    return float(2.0 * np.dot(area, z[a] + z[b] + z[c]) / 3.0)
 
 
 def _as_list(items, name: str) -> list:
@@ -284,11 +296,11 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
         rings.append(R)
 
     budget = 4 * _front_vertices(area, max_area) + 2 * sum(len(R) for R in rings) + 1000
-    V2, F2 = triangulate_loops(rings, max_area, min_angle=min_angle, max_steiner=budget)
+    V2, F2, Eb = triangulate_loops(rings, max_area, min_angle=min_angle, max_steiner=budget,
+                                   return_boundary=True)
     if len(F2) == 0:
         raise ModelingError("The outline could not be triangulated.",
                             "Redraw the shape with a simpler outline.")
-    Eb = boundary_edges(F2)
     is_b = np.zeros(len(V2), dtype=bool)
     is_b[Eb.ravel()] = True
     clock.done("triangulate")
@@ -302,22 +314,23 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
     if inflation == "circular":
         C, R = medial_balls(V2[is_b], rings, cell=spacing / 2.0)
     h = height_field(V2, D, inflation, C, R) * float(thickness)
-    X, G, src = mirror_stitch(V2, F2, h, is_b)
+    front = np.column_stack([V2, np.where(is_b, 0.0, h)])
     clock.done("inflate")
 
+    # the closed model is the front and its mirror image; smoothing with the rim held commutes
+    # with the mirror, so the front is smoothed alone (half the work) and then mirrored
+    Xf = hc_smooth(front, F2, iterations=smooth_iterations, fixed=is_b) if smooth_iterations else front
+    X, G, src = mirror_surface(Xf, F2, is_b)
     fixed = np.zeros(len(X), dtype=bool)
     fixed[:len(V2)][is_b] = True
-    X0 = X
-    if smooth_iterations:
-        X = hc_smooth(X, G, iterations=smooth_iterations, fixed=fixed)
     clock.done("smooth")
     if stages is not None:
         stages.update(V2s=V2, F2s=F2, is_bs=is_b, D=D, balls=None if C is None else (C, R), h=h,
-                      X=X0, G=G, fixed=fixed, Xs=X)
+                      X=mirror_surface(front, F2, is_b)[0], G=G, fixed=fixed, Xs=X)
 
     frame = frame or Frame.fit(np.vstack(rings))
     Vw = frame.to_world(X)
-    if signed_volume(Vw, G) < 0:
+    if _mirrored_volume(Vw[:len(V2)], F2) < 0:   # the pixel-to-world map may be a reflection
         G = G[:, ::-1].copy()
     P_uv = V2[src]
     lo = np.vstack(rings).min(axis=0)
