@@ -21,12 +21,13 @@ elements, and the next ``requestAnimationFrame`` after the first one.  A screens
 the viewport then confirms the model is visible.  All times are wall-clock epoch times
 on one machine, so kernel and page clocks agree.
 
-Target (from the issue): for a ~10k-vertex model the compute from strokes to a textured
-model takes at most half the time the browser needs to receive and draw it.
+Target: at every size up to 50k vertices the compute from strokes to a textured model
+takes at most half the time the browser needs to receive and draw it (compute/browser
+<= 0.5); the last table prints each step's time and that ratio per size.
 
 Run::
 
-    python benchmarks/bench_browser.py                  # sizes 3000,10000,50000
+    python benchmarks/bench_browser.py                  # sizes 3000,10000,25000,50000
     python benchmarks/bench_browser.py --sizes 10000 --repeats 9
     python benchmarks/bench_browser.py --notebooks /some/dir   # another app.ipynb
 """
@@ -133,6 +134,12 @@ def _bench_size_expr():
         return None
     return ("from creator_nb.widgets.app import DETAIL_LEVELS as _BD; "
             "app.detail.value = next(k for k, v in _BD.items() if v == {n})")
+def _bench_has_level(n):
+    try:
+        from creator_nb.widgets.app import DETAIL_LEVELS
+    except ImportError:
+        return False
+    return n in DETAIL_LEVELS.values()
 def _bench_set(n):
     t0 = _bt.time()
     app.scene.set_models([_bench[n]])
@@ -239,7 +246,7 @@ def bench(sizes: list[int], repeats: int, notebooks: Path, size_expr: str | None
                     "visible": visible,
                     "draw_count": max(counts),
                 }
-                if size_expr:
+                if size_expr and run.kernel.eval(f"_bench_has_level({n})"):
                     clicks, busy, click_steps = [], [], []
                     for _ in range(repeats):
                         run.kernel.run(size_expr.format(n=n))
@@ -308,22 +315,26 @@ def _print_tables(sizes: list[int], repeats: int, compute: dict, rows: dict) -> 
     print(
         "\ndrawn/3F = elements in the detected WebGL draw call / (3 x triangles): 1.00 = the whole model."
         "\nbrowser = set->drawn minus the kernel's own send time: transfer, deserialise, upload, draw."
-        "\ncompute/browser = kernel compute total / (set->drawn); the issue's target is <= 0.5 at ~10k vertices."
+        "\ncompute/browser = kernel compute total / (set->drawn); the target is <= 0.5 at every size up to 50k."
     )
-    near = min(sizes, key=lambda n: abs(compute[n]["nv"] - 10_000))
-    ratio = compute[near]["total"] / rows[near]["set_drawn"]
-    verdict = "met" if ratio <= 0.5 else "NOT met"
-    bottleneck = "browser" if ratio < 1 else "compute"
-    print(
-        f"target, checked at the size nearest 10k ({compute[near]['nv']} vertices): ratio {ratio:.2f}"
-        f" -> {verdict}; bottleneck there: {bottleneck}"
-    )
+    print(f"\nPer size: each step (ms), compute total, browser (set->drawn), compute/browser")
+    print(f"{'V':>7} " + " ".join(f"{s:>11}" for s in STEPS) + f" {'compute':>8} {'browser':>8} {'ratio':>6} {'<=0.5':>6}")
+    worst = 0.0
+    for n in sizes:
+        c, r = compute[n], rows[n]
+        ratio = c["total"] / r["set_drawn"] if r["set_drawn"] > 0 else float("nan")
+        if c["nv"] <= 50_000 * 1.05:
+            worst = max(worst, ratio)
+        steps = " ".join(f"{1000 * c['steps'].get(s, float('nan')):11.0f}" for s in STEPS)
+        print(f"{c['nv']:>7} {steps} {ms(c['total'])} {ms(r['set_drawn'])} {ratio:6.2f} {'yes' if ratio <= 0.5 else 'NO':>6}")
+    verdict = "met" if worst <= 0.5 else "NOT met"
+    print(f"target (compute/browser <= 0.5 at every size up to 50k vertices): worst ratio {worst:.2f} -> {verdict}")
 
 
 def main(argv: list[str] | None = None) -> None:
     """Command line entry point."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--sizes", default="3000,10000,50000", help="target vertex counts, comma-separated")
+    ap.add_argument("--sizes", default="3000,10000,25000,50000", help="target vertex counts, comma-separated")
     ap.add_argument("--repeats", type=int, default=5, help="runs per size (median printed)")
     ap.add_argument("--notebooks", type=Path, default=NOTEBOOKS_DIR, help="folder holding app.ipynb")
     ap.add_argument(

@@ -160,7 +160,8 @@ def _build_models(masks, rgb, opts, frame=None, name="drawing", start=0, kinds=N
                 Ls, rgb, holes=hl, name=f"{name}-region{region}",
                 max_area=max_area_for_region(area, opts["density"]),
                 inflation="circular" if part else opts["inflation"], thickness=opts["thickness"],
-                smooth_iterations=opts["smooth_iterations"], frame=frame, texture_rect=rect)
+                smooth_iterations=opts["smooth_iterations"], frame=frame, texture_rect=rect,
+                texture_mask=masks[i])   # the sides take the region's own colours, never the paper
         except CreatorError as exc:
             raise ModelingError(f"Region {region} could not be meshed: {exc.message}",
                                 hint=exc.hint or "Merge it with a neighbour or redraw its outline.",

@@ -16,7 +16,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from PIL import Image
+from PIL import Image, ImageDraw
 
 from creator_nb.algorithms.sketch import contour as _contour
 from creator_nb.algorithms.sketch.inflate import (
@@ -29,7 +29,14 @@ from creator_nb.algorithms.sketch.inflate import (
 )
 from creator_nb.algorithms.sketch.smooth import hc_smooth
 from creator_nb.algorithms.sketch.strokes import resample
-from creator_nb.algorithms.sketch.texture import content_box, rect_uv
+from creator_nb.algorithms.sketch.texture import (
+    SIDES,
+    content_box,
+    extend_colours,
+    mask_core,
+    nearest_inside,
+    rect_uv,
+)
 from creator_nb.algorithms.sketch.triangulate import (
     area_for_target,
     edge_length_for_area,
@@ -45,12 +52,12 @@ from creator_nb.pipelines.checks import (
     check_points,
 )
 from creator_nb.errors import CreatorError, ModelingError, OptionError, SketchError
-from creator_nb.pipelines.sketch.raster import render_strokes
+from creator_nb.pipelines.sketch.raster import PEN_WIDTH, render_strokes
 from creator_nb.model.frame import Frame
 from creator_nb.model.scene import Model, Stroke
 
 __all__ = ["Frame", "contour_spacing", "from_strokes", "model_from_loops", "STEPS", "LIMITS",
-           "MAX_TEXTURE", "MAX_STROKES", "MAX_FRONT_VERTICES"]
+           "MAX_TEXTURE", "MAX_STROKES", "MAX_FRONT_VERTICES", "SIDES", "kept_pixels", "MASK_FRINGE"]
 
 #: The pipeline's steps, in order, as named in timings and progress reports.
 STEPS = ("contour", "triangulate", "inflate", "smooth", "texture")
@@ -65,11 +72,17 @@ LIMITS = {
                                       "for minimum angles up to about 34 degrees."),
     "close_tolerance": Range(0.0, 10.0),
     "canvas_size": Range(1, 16384, integer=True),
+    "outline_width": Range(0.0, 500.0),
 }
 
 #: Longest side, in pixels, of the canvas a drawing is rendered on and of a
 #: model's texture: a bigger drawing is scaled down to it, never allocated whole.
 MAX_TEXTURE = 2048
+
+#: Depth in pixels below the edge of a segmented mask (``texture_mask``) from which a texture's
+#: colours are taken: segmentations of photos carry a fringe of paper about two pixels wide
+#: (measured by ``benchmarks/bench_texture_paper.py`` against the exact masks of the test set).
+MASK_FRINGE = 3.5
 
 #: Most strokes one call accepts.
 MAX_STROKES = 10_000
@@ -188,6 +201,40 @@ def _cap_texture(crop: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(crop).copy()
 
 
+def kept_pixels(outer, inner, rect, sides, outline_width, texture_mask):
+    """(h, w) bool in the texture crop ``rect`` (x0, y0, x1, y1): the pixels whose colours a texture keeps.
+
+    Every other texel is painted the colour of the nearest kept one
+    (:func:`creator_nb.algorithms.sketch.texture.extend_colours`).
+
+    The loops filled (holes cleared), or ``texture_mask`` cropped and cut to its core
+    (:func:`creator_nb.algorithms.sketch.texture.mask_core`, :data:`MASK_FRINGE` deep, or the
+    outline's width for ``'fill'``). The loops are the outline's
+    centre line, so the inner half of the outline's ink is inside: kept for ``sides='outline'``
+    (the nearest colour beyond the rim is the ink's), taken away with a pixel more for ``'fill'``
+    (a band ``outline_width + 2`` px wide, centred on the loops). Drawn with PIL like the
+    strokes (:func:`creator_nb.pipelines.sketch.raster.render_strokes`), so the band covers the ink.
+    """
+    x0, y0, x1, y1 = rect
+    w, h = x1 - x0, y1 - y0
+    shift = lambda L: [tuple(p) for p in (np.asarray(L, float) - [x0, y0]).tolist()]  # noqa: E731
+    if texture_mask is None:
+        img = Image.new("1", (w, h), 0)
+        draw = ImageDraw.Draw(img)
+        for group, value in ((outer, 1), (inner, 0)):
+            for L in group:
+                draw.polygon(shift(L), fill=value)
+    else:   # a segmentation: its edge holds a fringe of paper; colours come from its core
+        depth = max(float(outline_width), MASK_FRINGE) if sides == "fill" else MASK_FRINGE / 2
+        return mask_core(texture_mask[y0:y1, x0:x1], depth)
+    band = int(np.ceil(outline_width))
+    if band > 0 and sides == "fill":
+        for L in outer + inner:
+            P = shift(L)
+            draw.line(P + P[:1], fill=0, width=band + 2, joint="curve")
+    return np.asarray(img, dtype=bool)
+
+
 def _orient(loops, holes):
     outer = [L if signed_area(L) > 0 else L[::-1] for L in loops]
     inner = [L if signed_area(L) < 0 else L[::-1] for L in holes]
@@ -196,8 +243,8 @@ def _orient(loops, holes):
 
 def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertices=None,
                      max_area=None, inflation="circular", thickness=1.0, smooth_iterations=6,
-                     min_angle=30.0, frame=None, texture_rect=None, progress=None,
-                     stages=None, _clock=None):
+                     min_angle=30.0, frame=None, texture_rect=None, sides="fill",
+                     texture_mask=None, outline_width=0.0, progress=None, stages=None, _clock=None):
     """Inflate outline loops into a closed, textured model.
 
     Parameters
@@ -233,6 +280,18 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
     texture_rect : (x0, y0, x1, y1), optional
         The texture's rectangle in drawing pixels (default: the drawing's
         coloured content together with the loops' bounding box).
+    sides : {'fill', 'outline', 'drawing'}
+        What the model's sides show (:data:`SIDES`). Every texel outside the
+        character is painted the colour of the nearest texel inside it, so no
+        paper shows on the model: with ``'fill'`` the outline's ink band is
+        painted over too (the sides show the nearest fill colour), with
+        ``'outline'`` it is kept (a rim of the outline's colour); ``'drawing'``
+        keeps the drawing as it is (paper included, the first release).
+    texture_mask : (H, W) bool array, optional
+        The character's pixels in ``image`` (default: the loops filled, holes
+        cleared).
+    outline_width : float
+        Width in pixels of the outline's ink, centred on the loops (0: no band).
     progress : callable(fraction, step), optional
     stages : dict, optional
         Filled with the intermediate arrays, in drawing pixels (for figures and
@@ -241,7 +300,10 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
         edges), ``is_b``; after chord splitting ``V2s``, ``F2s``, ``is_bs``;
         ``D`` (distance to the outline), ``balls`` (``(C, R)`` or None),
         ``h`` (heights), ``X (N, 3)`` and ``G (M, 3)`` (the inflated mesh
-        before smoothing), ``fixed`` (the rim), ``Xs`` (after smoothing).
+        before smoothing), ``fixed`` (the rim), ``Xs`` (after smoothing);
+        ``texture_mask`` (the character's pixels in the texture crop, before
+        any scaling) and ``texture_source`` (for each of its pixels the flat
+        index of the crop pixel its colour comes from), or None for both.
 
     Returns
     -------
@@ -264,6 +326,14 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
         image = _image_source(image)
     if texture_rect is not None:
         texture_rect = _check_rect(texture_rect, image)
+    sides = check_choice(sides, "sides", SIDES)
+    outline_width = check_number(outline_width, "outline_width", LIMITS["outline_width"])
+    if texture_mask is not None:
+        texture_mask = np.asarray(texture_mask)
+        if image is None or texture_mask.shape != image.shape[:2] or texture_mask.dtype != bool:
+            raise OptionError(f"texture_mask must be an (H, W) bool array the size of the image"
+                              f"{'' if image is None else ' ' + str(image.shape[:2])}, not {texture_mask.dtype} "
+                              f"{texture_mask.shape}.", argument="texture_mask")
     clock = _clock or _Clock(progress, STEPS[1:])
     loops = [check_points(L, f"loop {i + 1}") for i, L in enumerate(_as_list(loops, "loops"))]
     loops = [L for L in loops if len(L) >= 3]
@@ -355,6 +425,15 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
                                 "Check that the outline lies inside the image.")
         if texture.shape[2] == 3:
             texture = np.concatenate([texture, np.full(texture.shape[:2] + (1,), 255, np.uint8)], axis=2)
+        mask = source = None
+        if sides != "drawing":
+            mask = kept_pixels(outer, inner, texture_rect, sides, outline_width, texture_mask)
+            if not mask.any() and sides == "fill":   # a part thinner than its outline: keep the ink
+                mask = kept_pixels(outer, inner, texture_rect, "outline", outline_width, texture_mask)
+            source = nearest_inside(mask)
+            texture = extend_colours(texture, mask, source)
+        if stages is not None:
+            stages.update(texture_mask=mask, texture_source=source)
         texture = _cap_texture(texture)
     else:
         texture_rect = (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
@@ -370,7 +449,8 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
         "boundary": np.flatnonzero(fixed).tolist(),
         "options": {"inflation": inflation, "thickness": float(thickness),
                     "max_area": max_area, "smooth_iterations": int(smooth_iterations),
-                    "min_angle": float(min_angle)},
+                    "min_angle": float(min_angle), "sides": sides,
+                    "outline_width": float(outline_width)},
     }
     return Model(name=name, V=Vw, F=G, UV=UV, texture=texture, meta=meta)
 
@@ -449,7 +529,8 @@ def contour_spacing(pen_strokes, target_vertices: int) -> float:
 
 def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target_vertices=3000,
                  holes=False, allow_parts=False, close_tolerance=0.5, inflation="circular",
-                 thickness=1.0, smooth_iterations=6, min_angle=30.0, progress=None, stages=None):
+                 thickness=1.0, smooth_iterations=6, min_angle=30.0, sides="fill", progress=None,
+                 stages=None):
     """Make a textured 3-D model from sketch strokes (CREATOR's modeling system).
 
     Parameters
@@ -476,6 +557,10 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
         See :func:`creator_nb.algorithms.sketch.contour.union_strokes`.
     inflation, thickness, smooth_iterations, min_angle
         See :func:`model_from_loops`.
+    sides : {'fill', 'outline', 'drawing'}
+        What the model's sides show, see :func:`model_from_loops`: the nearest
+        fill colour (default), the outline's colour as a rim, or the drawing
+        with its paper. The outline's width is the widest pen stroke's.
     progress : callable(fraction, step), optional
         Called after each of :data:`STEPS`.
     stages : dict, optional
@@ -507,6 +592,7 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
     holes, allow_parts = check_flag(holes, "holes"), check_flag(allow_parts, "allow_parts")
     inflation, thickness, smooth_iterations, min_angle = _check_shape_options(
         inflation, thickness, smooth_iterations, min_angle)
+    sides = check_choice(sides, "sides", SIDES)
     if canvas_size is not None:
         try:
             canvas_size = tuple(canvas_size)
@@ -545,11 +631,15 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
         clock.done("texture", report=False)
     if stages is not None:
         stages.update(pen=pen, contour=result, image=image, work_frame=work)
+    widths = [s.width * (work.scale if work is not None else 1.0) if isinstance(s, Stroke) else PEN_WIDTH
+              for s in items if not isinstance(s, Stroke) or s.tool == "pen"]
+    outline_width = min(max(widths, default=0.0), LIMITS["outline_width"].hi)
     try:
         model = model_from_loops(outer, image, holes=inner, name=name,
                                  target_vertices=target_vertices, inflation=inflation,
                                  thickness=thickness, smooth_iterations=smooth_iterations,
-                                 min_angle=min_angle, progress=progress, stages=stages, _clock=clock)
+                                 min_angle=min_angle, sides=sides, outline_width=outline_width,
+                                 progress=progress, stages=stages, _clock=clock)
     except CreatorError:
         raise
     except Exception as exc:  # a bug or an unforeseen degenerate case: say so plainly

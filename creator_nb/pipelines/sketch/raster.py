@@ -15,7 +15,10 @@ from creator_nb.constants import MAX_IMAGE_PIXELS
 from creator_nb.pipelines.checks import Range, check_number
 from creator_nb.errors import ImageError
 
-__all__ = ["render_strokes", "DrawingCache", "BACKGROUND"]
+__all__ = ["render_strokes", "DrawingCache", "BACKGROUND", "PEN_WIDTH"]
+
+#: Width in pixels of a stroke given as a bare (k, 2) array.
+PEN_WIDTH = 4.0
 
 #: Paper colour of an empty drawing, RGBA.
 BACKGROUND = (255, 255, 255, 255)
@@ -66,7 +69,7 @@ def render_strokes(strokes, width: int, height: int, base=None) -> np.ndarray:
     draw = ImageDraw.Draw(img)
     for s in strokes:
         if isinstance(s, (np.ndarray, list, tuple)):
-            pts, color, w, tool = np.asarray(s, float), "#222222", 4.0, "pen"
+            pts, color, w, tool = np.asarray(s, float), "#222222", PEN_WIDTH, "pen"
         else:
             pts, color, w, tool = s.points, s.color, s.width, s.tool
         if len(pts) == 0 or not np.isfinite(pts).all():
