@@ -106,7 +106,7 @@ def _bench_kwargs():
         kw['image'] = app.sketch.image()
     else:
         kw['canvas_size'] = (app.scene.canvas_width, app.scene.canvas_height)
-    for name in ('inflation', 'thickness', 'holes'):
+    for name in ('inflation', 'thickness', 'holes', 'sides'):
         if hasattr(getattr(app, name, None), 'value'):
             kw[name] = getattr(app, name).value
     return kw

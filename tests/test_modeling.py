@@ -201,3 +201,73 @@ def test_models_match_the_first_release_within_a_tolerance(name, inflation):
     assert max(d1.max(), d2.max()) <= 0.01 * size
     if len(m.V) == len(V0) and m.F.shape == F0.shape:   # the same mesh: the same vertices
         assert np.abs(m.V - V0).max() <= 1e-5 * size
+
+
+def _drawing(rng, width, fill):
+    from creator_nb.model.scene import Stroke
+    t = np.linspace(0, 2 * np.pi, 150, endpoint=False)
+    k = int(rng.integers(2, 6))
+    rr = 130 * (1 + 0.25 * np.sin(k * t + rng.uniform(0, 6)))
+    P = np.column_stack([300 + rr * np.cos(t), 230 + 0.8 * rr * np.sin(t)])
+    strokes = [Stroke(points=np.vstack([P, P[:1]]), color="#202020", width=width)]
+    if fill:
+        strokes.append(Stroke(points=np.array([[300.0, 230.0]]), color="#e08030", tool="fill"))
+    return strokes
+
+
+def _paper_and_ink(stages, model):
+    """Per texel of the model's texture: its colour came from the paper / from the outline's ink."""
+    from PIL import Image, ImageDraw
+    img = stages["image"]
+    inside = Image.new("1", img.shape[1::-1], 0)
+    ImageDraw.Draw(inside).polygon([tuple(p) for p in stages["contour"].outer[0].tolist()], fill=1)
+    inside = np.asarray(inside, bool)
+    dark = img[..., :3].max(axis=2) < 80
+    paper = ~inside & ~dark
+    x0, y0, x1, y1 = (int(v) for v in model.meta["texture_rect"])
+    src = stages["texture_source"]
+    crops = paper[y0:y1, x0:x1], dark[y0:y1, x0:x1]
+    return [c if src is None else c.ravel()[src] for c in crops]
+
+
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 100_000), st.sampled_from([1.0, 2.0, 4.0, 8.0]), st.booleans())
+def test_no_paper_on_the_sides_and_the_side_shows_what_was_chosen(seed, width, fill):
+    from creator_nb.algorithms.sketch.texture import sampled_share
+    rng = np.random.default_rng(seed)
+    strokes = _drawing(rng, width, fill)
+    shares = {}
+    for sides in ("drawing", "outline", "fill"):
+        st_ = {}
+        m = creator_nb.from_strokes(strokes, sides=sides, stages=st_, target_vertices=1500)
+        assert m.meta["options"]["sides"] == sides
+        paper, ink = _paper_and_ink(st_, m)
+        shares[sides] = (sampled_share(m.V, m.F, m.UV, paper), sampled_share(m.V, m.F, m.UV, ink))
+        if sides != "drawing":   # no texel of the texture is paper
+            assert not paper.any()
+    assert shares["outline"][0] == shares["fill"][0] == 0.0
+    # 'outline' keeps the rim of ink the drawing has; 'fill' paints it over with the fill
+    assert shares["outline"][1] >= 0.8 * shares["drawing"][1]
+    if fill:
+        assert shares["fill"][1] < 0.2 * shares["outline"][1]
+
+
+def test_a_segmented_mask_with_a_paper_fringe_gives_no_paper():
+    # a region mask two pixels wider than the character (a segmentation's fringe) must not
+    # bring the paper around it onto the model: colours come from its core
+    from scipy import ndimage as ndi
+    from creator_nb.algorithms.photo.regions import piece_loops
+    from creator_nb.algorithms.sketch.texture import sampled_share
+    from creator_nb.testsets.paper_photos import photo
+    p = photo("ballpen-lines", 3)
+    labels, _ = ndi.label(p.mask)
+    body = labels == np.argmax(np.bincount(labels.ravel())[1:]) + 1
+    region = ndi.binary_dilation(body, iterations=2)
+    loops, _ = piece_loops(region)
+    st_ = {}
+    m = model_from_loops(loops[:1], p.rgb, texture_mask=region, stages=st_, target_vertices=2000)
+    x0, y0, x1, y1 = (int(v) for v in m.meta["texture_rect"])
+    paper = ~p.mask[y0:y1, x0:x1]
+    old = sampled_share(m.V, m.F, m.UV, paper)
+    new = sampled_share(m.V, m.F, m.UV, paper.ravel()[st_["texture_source"]])
+    assert old > 0.01 and new < 0.005

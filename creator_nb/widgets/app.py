@@ -59,6 +59,12 @@ class CreatorApp(W.VBox):
         self.thickness = W.FloatSlider(value=1.0, min=0.2, max=1.5, step=0.05, description="thickness",
                                        layout=W.Layout(width="260px"))
         self.holes = W.Checkbox(value=False, description="inner loops cut holes", indent=False)
+        # what a model's sides show (creator_nb.pipelines.sketch.modeling.SIDES); kept in model.meta["options"]
+        self.sides = W.Dropdown(options=[("sides: fill colour", "fill"), ("sides: outline rim", "outline"),
+                                         ("sides: the drawing, paper too", "drawing")],
+                                value="fill", layout=W.Layout(width="210px"),
+                                tooltip="What the model's sides show beyond the drawing")
+        self.sides.add_class("creator-sides")
         self.example = W.Dropdown(options=["(example)"] + sorted(EXAMPLES), value="(example)",
                                   layout=W.Layout(width="120px"), tooltip="Load a built-in drawing")
         self.progress = W.FloatProgress(value=0.0, min=0.0, max=1.0, description="",
@@ -79,7 +85,7 @@ class CreatorApp(W.VBox):
         self._add_rig_tab()
         self._add_ar_tab()
         controls = W.HBox([self.make_button, self.undo_make_button,
-                           self.detail, self.inflation, self.thickness, self.holes,
+                           self.detail, self.inflation, self.thickness, self.holes, self.sides,
                            self.example, *self.files.widgets],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
         from creator_nb.widgets.animate.panel import AnimatePanel
@@ -277,7 +283,8 @@ class CreatorApp(W.VBox):
             model = from_strokes(self.scene.strokes, image=self.sketch.image(),
                                  target_vertices=DETAIL_LEVELS[self.detail.value],
                                  inflation=self.inflation.value, thickness=self.thickness.value,
-                                 holes=self.holes.value, progress=self._on_progress)
+                                 holes=self.holes.value, sides=self.sides.value,
+                                 progress=self._on_progress)
         except CreatorError as exc:
             self._set_status("⚠ " + html.escape(exc.user_message()), "error")
             self.sketch.mark(exc.where)   # circle the place the error points at
