@@ -231,7 +231,7 @@ def kept_pixels(outer, inner, rect, sides, outline_width, texture_mask):
     if band > 0 and sides == "fill":
         for L in outer + inner:
             P = shift(L)
-            draw.line(P + P[:1], fill=0, width=band + 2, joint="curve")
+            draw.line(P + P[:1], fill=0, width=band + 2)   # dense loops: no round joints needed
     return np.asarray(img, dtype=bool)
 
 
