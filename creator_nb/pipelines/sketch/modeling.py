@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from PIL import Image, ImageDraw
+from scipy import ndimage as ndi
 
 from creator_nb.algorithms.sketch import contour as _contour
 from creator_nb.algorithms.sketch.inflate import (
@@ -212,8 +213,8 @@ def kept_pixels(outer, inner, rect, sides, outline_width, texture_mask):
     outline's width for ``'fill'``). The loops are the outline's
     centre line, so the inner half of the outline's ink is inside: kept for ``sides='outline'``
     (the nearest colour beyond the rim is the ink's), taken away with a pixel more for ``'fill'``
-    (a band ``outline_width + 2`` px wide, centred on the loops). Drawn with PIL like the
-    strokes (:func:`creator_nb.pipelines.sketch.raster.render_strokes`), so the band covers the ink.
+    (the pixels within ``outline_width / 2 + 1.5`` px of the loops, an exact distance, so the
+    round joints :func:`creator_nb.pipelines.sketch.raster.render_strokes` draws are covered too).
     """
     x0, y0, x1, y1 = rect
     w, h = x1 - x0, y1 - y0
@@ -227,12 +228,16 @@ def kept_pixels(outer, inner, rect, sides, outline_width, texture_mask):
     else:   # a segmentation: its edge holds a fringe of paper; colours come from its core
         depth = max(float(outline_width), MASK_FRINGE) if sides == "fill" else MASK_FRINGE / 2
         return mask_core(texture_mask[y0:y1, x0:x1], depth)
-    band = int(np.ceil(outline_width))
-    if band > 0 and sides == "fill":
+    keep = np.asarray(img, dtype=bool)
+    if outline_width > 0 and sides == "fill":   # the ink band: within half the width (and a pixel) of the loops
+        lines = Image.new("1", (w, h), 0)
+        draw = ImageDraw.Draw(lines)
         for L in outer + inner:
             P = shift(L)
-            draw.line(P + P[:1], fill=0, width=band + 2)   # dense loops: no round joints needed
-    return np.asarray(img, dtype=bool)
+            draw.line(P + P[:1], fill=1, width=1)
+        near = ndi.distance_transform_edt(~np.asarray(lines, dtype=bool)) <= 0.5 * outline_width + 1.5
+        keep = keep & ~near
+    return keep
 
 
 def _orient(loops, holes):
