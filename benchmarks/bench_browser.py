@@ -90,7 +90,10 @@ DRAW_HOOK = """
     };
   }
   document.addEventListener('click', (ev) => {
-    if (ev.target.closest && ev.target.closest('.creator-make3d')) window.__clicks.push(now());
+    // count only the draws after the click (a late frame of the cleared view is not the new model)
+    if (ev.target.closest && ev.target.closest('.creator-make3d')) {
+      window.__clicks.push(now()); window.__draws = []; window.__frameAfter = null;
+    }
   }, true);
 })();
 """
