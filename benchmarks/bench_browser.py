@@ -320,7 +320,7 @@ def _print_tables(sizes: list[int], repeats: int, compute: dict, rows: dict) -> 
         "\nbrowser = set->drawn minus the kernel's own send time: transfer, deserialise, upload, draw."
         "\ncompute/browser = kernel compute total / (set->drawn); the target is <= 0.5 at every size up to 50k."
     )
-    print(f"\nPer size: each step (ms), compute total, browser (set->drawn), compute/browser")
+    print("\nPer size: each step (ms), compute total, browser (set->drawn), compute/browser")
     print(f"{'V':>7} " + " ".join(f"{s:>11}" for s in STEPS) + f" {'compute':>8} {'browser':>8} {'ratio':>6} {'<=0.5':>6}")
     worst = 0.0
     for n in sizes:
