@@ -16,7 +16,8 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from PIL import Image
+from PIL import Image, ImageDraw
+from scipy import ndimage as ndi
 
 from creator_nb.algorithms.sketch import contour as _contour
 from creator_nb.algorithms.sketch.inflate import (
@@ -24,19 +25,24 @@ from creator_nb.algorithms.sketch.inflate import (
     boundary_distance,
     height_field,
     medial_balls,
-    mirror_stitch,
+    mirror_surface,
     split_chords,
 )
 from creator_nb.algorithms.sketch.smooth import hc_smooth
 from creator_nb.algorithms.sketch.strokes import resample
-from creator_nb.algorithms.sketch.texture import content_box, rect_uv
+from creator_nb.algorithms.sketch.texture import (
+    SIDES,
+    content_box,
+    extend_colours,
+    mask_core,
+    nearest_inside,
+    rect_uv,
+)
 from creator_nb.algorithms.sketch.triangulate import (
     area_for_target,
-    boundary_edges,
     edge_length_for_area,
     triangulate_loops,
 )
-from creator_nb.algorithms.mesh.normals import signed_volume
 from creator_nb.algorithms.sketch.winding import signed_area
 from creator_nb.pipelines.checks import (
     Range,
@@ -48,12 +54,12 @@ from creator_nb.pipelines.checks import (
 )
 from creator_nb.errors import CreatorError, ModelingError, OptionError, SketchError
 from creator_nb.pipelines.sketch import parts as _parts
-from creator_nb.pipelines.sketch.raster import render_strokes
+from creator_nb.pipelines.sketch.raster import PEN_WIDTH, render_strokes
 from creator_nb.model.frame import Frame
 from creator_nb.model.scene import Model, Stroke
 
 __all__ = ["Frame", "contour_spacing", "from_strokes", "model_from_loops", "STEPS", "LIMITS",
-           "MAX_TEXTURE", "MAX_STROKES", "MAX_FRONT_VERTICES"]
+           "MAX_TEXTURE", "MAX_STROKES", "MAX_FRONT_VERTICES", "SIDES", "kept_pixels", "MASK_FRINGE"]
 
 #: The pipeline's steps, in order, as named in timings and progress reports.
 STEPS = ("contour", "triangulate", "inflate", "smooth", "texture")
@@ -68,11 +74,17 @@ LIMITS = {
                                       "for minimum angles up to about 34 degrees."),
     "close_tolerance": Range(0.0, 10.0),
     "canvas_size": Range(1, 16384, integer=True),
+    "outline_width": Range(0.0, 500.0),
 }
 
 #: Longest side, in pixels, of the canvas a drawing is rendered on and of a
 #: model's texture: a bigger drawing is scaled down to it, never allocated whole.
 MAX_TEXTURE = 2048
+
+#: Depth in pixels below the edge of a segmented mask (``texture_mask``) from which a texture's
+#: colours are taken: segmentations of photos carry a fringe of paper about two pixels wide
+#: (measured by ``benchmarks/bench_texture_paper.py`` against the exact masks of the test set).
+MASK_FRINGE = 3.5
 
 #: Most strokes one call accepts.
 MAX_STROKES = 10_000
@@ -103,6 +115,20 @@ class _Clock:
 def _front_vertices(area: float, max_area: float) -> float:
     """Vertices of the front face for a maximum-area constraint (inverse of ``area_for_target``)."""
     return 0.78 * float(area) / float(max_area)
+
+
+def _mirrored_volume(Vf: np.ndarray, F: np.ndarray) -> float:
+    """Signed volume of a front surface ``Vf (n, 3)``, ``F (m, 3)`` closed by its mirror in z = 0.
+
+    The mirrored back (reversed faces) encloses as much as the front, so the
+    volume is twice the prism volume under the front: ``2 * sum(area_xy * mean z)``
+    (the same as :func:`creator_nb.algorithms.mesh.normals.signed_volume` of the
+    closed mesh, from half the faces and no cross products).
+    """
+    x, y, z = Vf[:, 0], Vf[:, 1], Vf[:, 2]
+    a, b, c = F[:, 0], F[:, 1], F[:, 2]
+    area = 0.5 * ((x[b] - x[a]) * (y[c] - y[a]) - (x[c] - x[a]) * (y[b] - y[a]))
+    return float(2.0 * np.dot(area, z[a] + z[b] + z[c]) / 3.0)
 
 
 def _as_list(items, name: str) -> list:
@@ -177,6 +203,44 @@ def _cap_texture(crop: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(crop).copy()
 
 
+def kept_pixels(outer, inner, rect, sides, outline_width, texture_mask):
+    """(h, w) bool in the texture crop ``rect`` (x0, y0, x1, y1): the pixels whose colours a texture keeps.
+
+    Every other texel is painted the colour of the nearest kept one
+    (:func:`creator_nb.algorithms.sketch.texture.extend_colours`).
+
+    The loops filled (holes cleared), or ``texture_mask`` cropped and cut to its core
+    (:func:`creator_nb.algorithms.sketch.texture.mask_core`, :data:`MASK_FRINGE` deep, or the
+    outline's width for ``'fill'``). The loops are the outline's
+    centre line, so the inner half of the outline's ink is inside: kept for ``sides='outline'``
+    (the nearest colour beyond the rim is the ink's), taken away with a pixel more for ``'fill'``
+    (the pixels within ``outline_width / 2 + 1.5`` px of the loops, an exact distance, so the
+    round joints :func:`creator_nb.pipelines.sketch.raster.render_strokes` draws are covered too).
+    """
+    x0, y0, x1, y1 = rect
+    w, h = x1 - x0, y1 - y0
+    shift = lambda L: [tuple(p) for p in (np.asarray(L, float) - [x0, y0]).tolist()]  # noqa: E731
+    if texture_mask is None:
+        img = Image.new("1", (w, h), 0)
+        draw = ImageDraw.Draw(img)
+        for group, value in ((outer, 1), (inner, 0)):
+            for L in group:
+                draw.polygon(shift(L), fill=value)
+    else:   # a segmentation: its edge holds a fringe of paper; colours come from its core
+        depth = max(float(outline_width), MASK_FRINGE) if sides == "fill" else MASK_FRINGE / 2
+        return mask_core(texture_mask[y0:y1, x0:x1], depth)
+    keep = np.asarray(img, dtype=bool)
+    if outline_width > 0 and sides == "fill":   # the ink band: within half the width (and a pixel) of the loops
+        lines = Image.new("1", (w, h), 0)
+        draw = ImageDraw.Draw(lines)
+        for L in outer + inner:
+            P = shift(L)
+            draw.line(P + P[:1], fill=1, width=1)
+        near = ndi.distance_transform_edt(~np.asarray(lines, dtype=bool)) <= 0.5 * outline_width + 1.5
+        keep = keep & ~near
+    return keep
+
+
 def _orient(loops, holes):
     outer = [L if signed_area(L) > 0 else L[::-1] for L in loops]
     inner = [L if signed_area(L) < 0 else L[::-1] for L in holes]
@@ -185,8 +249,8 @@ def _orient(loops, holes):
 
 def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertices=None,
                      max_area=None, inflation="circular", thickness=1.0, smooth_iterations=6,
-                     min_angle=30.0, frame=None, texture_rect=None, progress=None,
-                     stages=None, _clock=None):
+                     min_angle=30.0, frame=None, texture_rect=None, sides="fill",
+                     texture_mask=None, outline_width=0.0, progress=None, stages=None, _clock=None):
     """Inflate outline loops into a closed, textured model.
 
     Parameters
@@ -222,6 +286,18 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
     texture_rect : (x0, y0, x1, y1), optional
         The texture's rectangle in drawing pixels (default: the drawing's
         coloured content together with the loops' bounding box).
+    sides : {'fill', 'outline', 'drawing'}
+        What the model's sides show (:data:`SIDES`). Every texel outside the
+        character is painted the colour of the nearest texel inside it, so no
+        paper shows on the model: with ``'fill'`` the outline's ink band is
+        painted over too (the sides show the nearest fill colour), with
+        ``'outline'`` it is kept (a rim of the outline's colour); ``'drawing'``
+        keeps the drawing as it is (paper included, the first release).
+    texture_mask : (H, W) bool array, optional
+        The character's pixels in ``image`` (default: the loops filled, holes
+        cleared).
+    outline_width : float
+        Width in pixels of the outline's ink, centred on the loops (0: no band).
     progress : callable(fraction, step), optional
     stages : dict, optional
         Filled with the intermediate arrays, in drawing pixels (for figures and
@@ -230,7 +306,10 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
         edges), ``is_b``; after chord splitting ``V2s``, ``F2s``, ``is_bs``;
         ``D`` (distance to the outline), ``balls`` (``(C, R)`` or None),
         ``h`` (heights), ``X (N, 3)`` and ``G (M, 3)`` (the inflated mesh
-        before smoothing), ``fixed`` (the rim), ``Xs`` (after smoothing).
+        before smoothing), ``fixed`` (the rim), ``Xs`` (after smoothing);
+        ``texture_mask`` (the character's pixels in the texture crop, before
+        any scaling) and ``texture_source`` (for each of its pixels the flat
+        index of the crop pixel its colour comes from), or None for both.
 
     Returns
     -------
@@ -253,6 +332,14 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
         image = _image_source(image)
     if texture_rect is not None:
         texture_rect = _check_rect(texture_rect, image)
+    sides = check_choice(sides, "sides", SIDES)
+    outline_width = check_number(outline_width, "outline_width", LIMITS["outline_width"])
+    if texture_mask is not None:
+        texture_mask = np.asarray(texture_mask)
+        if image is None or texture_mask.shape != image.shape[:2] or texture_mask.dtype != bool:
+            raise OptionError(f"texture_mask must be an (H, W) bool array the size of the image"
+                              f"{'' if image is None else ' ' + str(image.shape[:2])}, not {texture_mask.dtype} "
+                              f"{texture_mask.shape}.", argument="texture_mask")
     clock = _clock or _Clock(progress, STEPS[1:])
     loops = [check_points(L, f"loop {i + 1}") for i, L in enumerate(_as_list(loops, "loops"))]
     loops = [L for L in loops if len(L) >= 3]
@@ -285,11 +372,11 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
         rings.append(R)
 
     budget = 4 * _front_vertices(area, max_area) + 2 * sum(len(R) for R in rings) + 1000
-    V2, F2 = triangulate_loops(rings, max_area, min_angle=min_angle, max_steiner=budget)
+    V2, F2, Eb = triangulate_loops(rings, max_area, min_angle=min_angle, max_steiner=budget,
+                                   return_boundary=True)
     if len(F2) == 0:
         raise ModelingError("The outline could not be triangulated.",
                             "Redraw the shape with a simpler outline.")
-    Eb = boundary_edges(F2)
     is_b = np.zeros(len(V2), dtype=bool)
     is_b[Eb.ravel()] = True
     clock.done("triangulate")
@@ -303,22 +390,23 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
     if inflation == "circular":
         C, R = medial_balls(V2[is_b], rings, cell=spacing / 2.0)
     h = height_field(V2, D, inflation, C, R) * float(thickness)
-    X, G, src = mirror_stitch(V2, F2, h, is_b)
+    front = np.column_stack([V2, np.where(is_b, 0.0, h)])
     clock.done("inflate")
 
+    # the closed model is the front and its mirror image; smoothing with the rim held commutes
+    # with the mirror, so the front is smoothed alone (half the work) and then mirrored
+    Xf = hc_smooth(front, F2, iterations=smooth_iterations, fixed=is_b) if smooth_iterations else front
+    X, G, src = mirror_surface(Xf, F2, is_b)
     fixed = np.zeros(len(X), dtype=bool)
     fixed[:len(V2)][is_b] = True
-    X0 = X
-    if smooth_iterations:
-        X = hc_smooth(X, G, iterations=smooth_iterations, fixed=fixed)
     clock.done("smooth")
     if stages is not None:
         stages.update(V2s=V2, F2s=F2, is_bs=is_b, D=D, balls=None if C is None else (C, R), h=h,
-                      X=X0, G=G, fixed=fixed, Xs=X)
+                      X=mirror_surface(front, F2, is_b)[0], G=G, fixed=fixed, Xs=X)
 
     frame = frame or Frame.fit(np.vstack(rings))
     Vw = frame.to_world(X)
-    if signed_volume(Vw, G) < 0:
+    if _mirrored_volume(Vw[:len(V2)], F2) < 0:   # the pixel-to-world map may be a reflection
         G = G[:, ::-1].copy()
     P_uv = V2[src]
     lo = np.vstack(rings).min(axis=0)
@@ -343,6 +431,15 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
                                 "Check that the outline lies inside the image.")
         if texture.shape[2] == 3:
             texture = np.concatenate([texture, np.full(texture.shape[:2] + (1,), 255, np.uint8)], axis=2)
+        mask = source = None
+        if sides != "drawing":
+            mask = kept_pixels(outer, inner, texture_rect, sides, outline_width, texture_mask)
+            if not mask.any() and sides == "fill":   # a part thinner than its outline: keep the ink
+                mask = kept_pixels(outer, inner, texture_rect, "outline", outline_width, texture_mask)
+            source = nearest_inside(mask)
+            texture = extend_colours(texture, mask, source)
+        if stages is not None:
+            stages.update(texture_mask=mask, texture_source=source)
         texture = _cap_texture(texture)
     else:
         texture_rect = (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
@@ -358,7 +455,8 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
         "boundary": np.flatnonzero(fixed).tolist(),
         "options": {"inflation": inflation, "thickness": float(thickness),
                     "max_area": max_area, "smooth_iterations": int(smooth_iterations),
-                    "min_angle": float(min_angle)},
+                    "min_angle": float(min_angle), "sides": sides,
+                    "outline_width": float(outline_width)},
     }
     return Model(name=name, V=Vw, F=G, UV=UV, texture=texture, meta=meta)
 
@@ -437,7 +535,8 @@ def contour_spacing(pen_strokes, target_vertices: int) -> float:
 
 def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target_vertices=3000,
                  holes=False, allow_parts=False, close_tolerance=0.5, inflation="circular",
-                 thickness=1.0, smooth_iterations=6, min_angle=30.0, progress=None, stages=None):
+                 thickness=1.0, smooth_iterations=6, min_angle=30.0, sides="fill", progress=None,
+                 stages=None):
     """Make a textured 3-D model from sketch strokes (CREATOR's modeling system).
 
     Parameters
@@ -464,6 +563,10 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
         See :func:`creator_nb.algorithms.sketch.contour.union_strokes`.
     inflation, thickness, smooth_iterations, min_angle
         See :func:`model_from_loops`.
+    sides : {'fill', 'outline', 'drawing'}
+        What the model's sides show, see :func:`model_from_loops`: the nearest
+        fill colour (default), the outline's colour as a rim, or the drawing
+        with its paper. The outline's width is the widest pen stroke's.
     progress : callable(fraction, step), optional
         Called after each of :data:`STEPS`.
     stages : dict, optional
@@ -495,6 +598,7 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
     holes, allow_parts = check_flag(holes, "holes"), check_flag(allow_parts, "allow_parts")
     inflation, thickness, smooth_iterations, min_angle = _check_shape_options(
         inflation, thickness, smooth_iterations, min_angle)
+    sides = check_choice(sides, "sides", SIDES)
     if canvas_size is not None:
         try:
             canvas_size = tuple(canvas_size)
@@ -524,6 +628,9 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
                 warnings.append(f"the drawing is {float((allp.max(0) - allp.min(0)).max()):.0f} px across; "
                                 f"it was scaled by {work.scale:.3g} to fit a {MAX_TEXTURE} px texture")
     spacing = contour_spacing(pen, target_vertices)
+    widths = [s.width * (work.scale if work is not None else 1.0) if isinstance(s, Stroke) else PEN_WIDTH
+              for s in items if not isinstance(s, Stroke) or s.tool == "pen"]
+    outline_width = min(max(widths, default=0.0), LIMITS["outline_width"].hi)
     if _parts.has_parts(items):   # Monster Mash's parts: each inflated on its own, joined in depth order
         if image is None:
             image = render_strokes(_parts.depth_order(items), int(canvas_size[0]), int(canvas_size[1]))
@@ -532,7 +639,8 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
                 pen, [s for s in items if not isinstance(s, Stroke) or s.tool == "pen"], image,
                 inflate=model_from_loops, spacing=spacing, close_tolerance=close_tolerance, holes=holes, allow_parts=allow_parts,
                 name=name, target_vertices=target_vertices, inflation=inflation, thickness=thickness,
-                smooth_iterations=smooth_iterations, min_angle=min_angle, progress=progress, stages=stages)
+                smooth_iterations=smooth_iterations, min_angle=min_angle, sides=sides,
+                outline_width=outline_width, progress=progress, stages=stages)
         except CreatorError:
             raise
         except Exception as exc:
@@ -557,7 +665,8 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
         model = model_from_loops(outer, image, holes=inner, name=name,
                                  target_vertices=target_vertices, inflation=inflation,
                                  thickness=thickness, smooth_iterations=smooth_iterations,
-                                 min_angle=min_angle, progress=progress, stages=stages, _clock=clock)
+                                 min_angle=min_angle, sides=sides, outline_width=outline_width,
+                                 progress=progress, stages=stages, _clock=clock)
     except CreatorError:
         raise
     except Exception as exc:  # a bug or an unforeseen degenerate case: say so plainly
