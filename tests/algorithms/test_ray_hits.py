@@ -38,11 +38,14 @@ def test_sphere_hit_agrees_with_sampling(o, d, c, r):
         assert abs(np.linalg.norm(o + t * d - c) - r) < 1e-9 or t == 0.0
         assert ref <= t + 1e-3
     # a ray grazing the sphere may be a hit for one and a miss for the other only within the sampling step
-    if np.isfinite(ref):
-        assert np.isfinite(t) and abs(t - ref) < 2e-3
+    w = c - o
+    closest = np.linalg.norm(w - (w @ d) * d)      # the ray line's closest approach to the centre
+    if np.isfinite(ref) and not np.isfinite(t):
+        assert closest > r - 1e-9                  # only a ray that touches the sphere (rounding decides)
+    elif np.isfinite(ref):
+        assert abs(t - ref) < 2e-3
     elif np.isfinite(t):
-        w = c - o
-        assert np.linalg.norm(w - (w @ d) * d) > r - 1e-3
+        assert closest > r - 1e-3
 
 
 @settings(max_examples=60, deadline=None)
