@@ -192,7 +192,8 @@ def test_models_match_the_first_release_within_a_tolerance(name, inflation):
     from scipy.spatial import cKDTree
     ref = np.load(REFERENCE)
     V0, F0 = ref[f"{name}_{inflation}_V"].astype(float), ref[f"{name}_{inflation}_F"]
-    m = creator_nb.from_strokes(example_strokes(name), target_vertices=1500, inflation=inflation)
+    strokes = example_strokes(name, parts=False) if name == "bear" else example_strokes(name)  # one outline, as then
+    m = creator_nb.from_strokes(strokes, target_vertices=1500, inflation=inflation)
     size = float(np.ptp(V0, axis=0).max())
     vol = lambda V, F: trimesh.Trimesh(V, F, process=False).volume  # noqa: E731
     assert abs(vol(m.V, m.F) - vol(V0, F0)) <= 0.005 * abs(vol(V0, F0))
