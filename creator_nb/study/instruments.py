@@ -61,11 +61,13 @@ TLX_DESCRIPTIONS: dict[str, str] = {
     "frustration": "How insecure, discouraged, irritated, stressed, and annoyed were you?",
 }
 
-#: The two forms: the original 0-100 scale in 5-point steps (21 marks), and the
-#: 1-5 form CREATOR used ("1 - very low to 5 - very high").
-TLX_SCALES: dict[str, tuple[int, int, int]] = {
+#: The forms: the original 0-100 scale in 5-point steps (21 marks), the 1-5 form CREATOR
+#: used ("1 - very low to 5 - very high"), and a 0-10 line read to 0.1 (the scale the
+#: simulation assumes for MagicToon, whose paper prints means of 1.25-7.70 and no scale).
+TLX_SCALES: dict[str, tuple[float, float, float]] = {
     "0-100": (0, 100, 5),
     "1-5": (1, 5, 1),
+    "0-10": (0.0, 10.0, 0.1),
 }
 
 #: Text labels of the 1-5 TLX form, for reading exports that store words.

@@ -5,6 +5,11 @@ it drew on.  Means that a paper does not print (NaN) are drawn as an empty dashe
 bar marked "n/p" (not printed), and a known range without a mean (``lo``/``hi``
 only) as a hatched floating bar, so a partial reproduction never looks complete.
 
+Simulated bars can carry what the paper prints (``printed=``, a table of the printed
+values): each printed value is a black diamond on its bar, and a bar with no printed
+value is hatched and lighter ("simulated, not printed"), so every figure says which of
+its numbers come from the paper.
+
 - :func:`plot_tlx_means`: TLX mean per dimension and task (CREATOR Fig. 12, MagicToon Fig. 13).
 - :func:`plot_sus_items`: SUS item means (CREATOR Fig. 13).
 - :func:`plot_votes`: vote shares of choice questions by group (MagicToon Fig. 14).
@@ -15,6 +20,8 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 import pandas as pd
 
 from creator_nb.errors import StudyDataError
@@ -36,9 +43,38 @@ def _order(values) -> list:
     return [v for v in MAGICTOON_SYSTEMS if v in seen] + [v for v in seen if v not in MAGICTOON_SYSTEMS]
 
 
+PRINTED_LABEL = "printed in the paper"
+SIMULATED_ONLY_LABEL = "simulated, not printed"
+
+
+def _printed_lookup(printed, x, hue, value):
+    """``printed`` (a table with the x and hue columns and ``value``, NaN = not printed) as a dict."""
+    if printed is None:
+        return None
+    _need(printed, [x, hue, value], "printed values")
+    return {(a, b): float(v) for a, b, v in printed[[x, hue, value]].itertuples(index=False) if pd.notna(v)}
+
+
+def _printed_legend(lookup) -> list:
+    """Legend entries for the 'printed' diamond and the 'not printed' hatch (none without ``printed``)."""
+    if lookup is None:
+        return []
+    return [Line2D([], [], marker="D", ls="none", color="black", ms=5, label=PRINTED_LABEL),
+            Patch(facecolor="0.85", edgecolor="0.5", hatch="///", label=SIMULATED_ONLY_LABEL)]
+
+
+def _legend(ax, extra=(), **kw):
+    handles, labels = ax.get_legend_handles_labels()
+    extra = list(extra)
+    return ax.legend(handles + extra, labels + [h.get_label() for h in extra], **kw)
+
+
 def _grouped_bars(ax, data, x, hue, value, *, x_order=None, hue_order=None, x_labels=None,
-                  hue_labels=None, lo="ci_low", hi="ci_high", percent=False, annotate=False):
-    """Bars of ``value`` at each ``x`` (one per ``hue``) with error bars from lo/hi."""
+                  hue_labels=None, lo="ci_low", hi="ci_high", percent=False, annotate=False, printed=None):
+    """Bars of ``value`` at each ``x`` (one per ``hue``) with error bars from lo/hi.
+
+    ``printed``: dict (x, hue) -> the paper's value (same units as ``value``), or None.
+    """
     x_order = list(dict.fromkeys(data[x])) if x_order is None else list(x_order)
     hue_order = _order(data[hue]) if hue_order is None else list(hue_order)
     width = 0.8 / len(hue_order)
@@ -57,7 +93,13 @@ def _grouped_bars(ax, data, x, hue, value, *, x_order=None, hue_order=None, x_la
             label = (hue_labels or {}).get(h, h) if i == 0 else None
             c = colors[j % len(colors)]
             if np.isfinite(mean):
-                ax.bar(pos[i], mean, width, color=c, label=label, edgecolor="white")
+                paper = None if printed is None else printed.get((xv, h))
+                if printed is not None and paper is None:
+                    ax.bar(pos[i], mean, width, color=c, label=label, alpha=0.45, hatch="///", edgecolor=c)
+                else:
+                    ax.bar(pos[i], mean, width, color=c, label=label, edgecolor="white")
+                if paper is not None:
+                    ax.plot(pos[i], paper * scale, "D", color="black", ms=4.5, zorder=5)
                 if np.isfinite(low) and np.isfinite(high):
                     ax.errorbar(pos[i], mean, yerr=[[mean - low], [high - mean]], fmt="none",
                                 ecolor="black", capsize=3, lw=1)
@@ -86,7 +128,7 @@ def _axes(ax, size=(8, 4)):
 
 def plot_tlx_means(summary: pd.DataFrame, *, ax=None, title: str = "Mean NASA-TLX ratings",
                    scale: tuple[float, float] | None = None, task_order=None, task_labels=None,
-                   value: str = "mean"):
+                   value: str = "mean", printed: pd.DataFrame | None = None):
     """Grouped bars: mean rating per TLX dimension, one bar per task.
 
     Parameters
@@ -100,6 +142,10 @@ def plot_tlx_means(summary: pd.DataFrame, *, ax=None, title: str = "Mean NASA-TL
         y-axis limits, e.g. ``(1, 5)`` or ``(0, 100)``.
     task_order, task_labels : optional
         Order of the tasks and their display names.
+    printed : pandas.DataFrame, optional
+        The paper's means (``task``, ``dimension``, ``mean``; NaN = not printed), e.g.
+        :func:`~creator_nb.study.paper_data.magictoon_tlx_means`: black diamonds, and the
+        bars without a printed value hatched.
 
     Returns
     -------
@@ -108,14 +154,16 @@ def plot_tlx_means(summary: pd.DataFrame, *, ax=None, title: str = "Mean NASA-TL
     _need(summary, ["task", "dimension", value], "TLX summary")
     ax = _axes(ax)
     dims = [d for d in TLX_DIMENSIONS if d in set(summary["dimension"])]
+    lookup = _printed_lookup(printed, "dimension", "task", "mean")
     _grouped_bars(ax, summary, "dimension", "task", value, x_order=dims, hue_order=task_order,
-                  x_labels={d: TLX_LABELS[d].replace(" ", "\n") for d in dims}, hue_labels=task_labels)
+                  x_labels={d: TLX_LABELS[d].replace(" ", "\n") for d in dims}, hue_labels=task_labels,
+                  printed=lookup)
     if scale is not None:
         ax.set_ylim(min(0, scale[0]), scale[1] * 1.05)
     ax.set_ylabel("Mean rating" + (f" ({scale[0]:g}-{scale[1]:g})" if scale else ""))
     ax.set_xlabel("TLX dimension")
     ax.set_title(title)
-    ax.legend(title="Task", fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    _legend(ax, _printed_legend(lookup), title="Task", fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     return ax
 
 
@@ -215,7 +263,8 @@ def plot_votes(shares: pd.DataFrame, *, group: str | None = None, ax=None,
 
 
 def plot_ranking_scores(summary: pd.DataFrame, *, group: str | None = None, ax=None, option_order=None,
-                        title: str = "Mean ranking scores (3 = ranked first)", n_options: int = 3):
+                        title: str = "Mean ranking scores (3 = ranked first)", n_options: int = 3,
+                        bounds: pd.DataFrame | None = None):
     """Grouped bars: mean ranking score per option and question (MagicToon Fig. 15).
 
     Parameters
@@ -230,6 +279,9 @@ def plot_ranking_scores(summary: pd.DataFrame, *, group: str | None = None, ax=N
     title : str
     n_options : int
         Top of the score scale.
+    bounds : pandas.DataFrame, optional
+        A range each mean must lie in (``question``, [group], ``option``, ``low``, ``high``,
+        e.g. implied by printed first-rank shares): drawn as a black bracket on each bar.
 
     Returns
     -------
@@ -237,16 +289,29 @@ def plot_ranking_scores(summary: pd.DataFrame, *, group: str | None = None, ax=N
     """
     _need(summary, ["question", "option", "mean"], "ranking summary")
     ax = _axes(ax)
-    _grouped_bars(ax, _group_x(summary, group), "_x", "option", "mean", hue_order=option_order, annotate=True)
+    data = _group_x(summary, group)
+    _grouped_bars(ax, data, "_x", "option", "mean", hue_order=option_order, annotate=True)
+    extra = []
+    if bounds is not None:
+        _need(bounds, ["question", "option", "low", "high"] + ([group] if group else []), "score bounds")
+        xs = list(dict.fromkeys(data["_x"]))
+        opts = _order(data["option"]) if option_order is None else list(option_order)
+        width = 0.8 / len(opts)
+        for r in _group_x(bounds, group).itertuples():
+            if r._x in xs and r.option in opts:
+                x = xs.index(r._x) - 0.4 + width * (opts.index(r.option) + 0.5)
+                ax.plot([x, x], [r.low, r.high], "-", color="black", lw=1.2, marker="_", ms=8, zorder=5)
+        extra = [Line2D([], [], color="black", marker="_", ms=8, lw=1.2,
+                        label="range the printed first ranks allow")]
     ax.set_ylim(0, n_options + 0.3)
     ax.set_ylabel(f"Mean score (1-{n_options})")
     ax.set_title(title)
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    _legend(ax, extra, fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     return ax
 
 
 def plot_first_rank_shares(shares: pd.DataFrame, *, group: str | None = None, ax=None, option_order=None,
-                           title: str = "Share ranking each system first"):
+                           title: str = "Share ranking each system first", printed: pd.DataFrame | None = None):
     """Grouped bars: percentage of participants ranking each option first (MagicToon Fig. 16).
 
     Parameters
@@ -258,6 +323,9 @@ def plot_first_rank_shares(shares: pd.DataFrame, *, group: str | None = None, ax
     ax : matplotlib.axes.Axes, optional
     option_order : sequence, optional
     title : str
+    printed : pandas.DataFrame, optional
+        The paper's shares (``question``, [group], ``answer``, ``share`` 0-1; NaN = not
+        printed): black diamonds, the bars without one hatched.
 
     Returns
     -------
@@ -265,10 +333,12 @@ def plot_first_rank_shares(shares: pd.DataFrame, *, group: str | None = None, ax
     """
     _need(shares, ["question", "answer", "share"] + ([group] if group else []), "first-rank shares")
     ax = _axes(ax)
+    lookup = None if printed is None else _printed_lookup(_group_x(printed, group), "_x", "answer", "share")
     _grouped_bars(ax, _group_x(shares, group), "_x", "answer", "share", hue_order=option_order,
-                  percent=True, annotate=True, lo="_none", hi="_none")
+                  percent=True, annotate=True, lo="_none", hi="_none", printed=lookup)
+    extra = _printed_legend(lookup)
     ax.set_ylim(0, 100)
     ax.set_ylabel("Ranked first (%)")
     ax.set_title(title)
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    _legend(ax, extra, fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     return ax

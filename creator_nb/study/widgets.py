@@ -119,8 +119,8 @@ class TLXForm(_Form):
     ----------
     store : ResponseStore
         Where submitted responses go.
-    scale : {"0-100", "1-5"}
-        The original 0-100 form in 5-point steps (sliders), or the 1-5 form
+    scale : {"0-100", "0-10", "1-5"}
+        The original 0-100 form in 5-point steps (sliders), a 0-10 line read to 0.1 (sliders), or the 1-5 form
         CREATOR used (buttons).
     participant, task : str
         Initial participant id and task.
@@ -139,15 +139,16 @@ class TLXForm(_Form):
 
     def __init__(self, store: ResponseStore, scale: str = "0-100", **kwargs):
         if scale not in TLX_SCALES:
-            raise StudyDataError(f"Unknown TLX scale {scale!r}.", hint='Use "0-100" or "1-5".')
+            raise StudyDataError(f"Unknown TLX scale {scale!r}.", hint='Use "0-100", "0-10" or "1-5".')
         self.scale = scale
         lo, hi, step = TLX_SCALES[scale]
         self.items: dict[str, w.ValueWidget] = {}
         self._touched: set[str] = set()
         for dim in TLX_DIMENSIONS:
-            if scale == "0-100":
-                box = w.IntSlider(value=50, min=lo, max=hi, step=step, continuous_update=False,
-                                  readout=True, layout=w.Layout(width="420px"))
+            if scale != "1-5":
+                slider = w.IntSlider if scale == "0-100" else w.FloatSlider
+                box = slider(value=(lo + hi) / 2, min=lo, max=hi, step=step, continuous_update=False,
+                             readout=True, layout=w.Layout(width="420px"))
                 box.observe(lambda change, d=dim: self._touched.add(d), names="value")
             else:
                 box = w.ToggleButtons(options=[(str(v), v) for v in range(lo, hi + 1)], value=None,
@@ -157,7 +158,7 @@ class TLXForm(_Form):
         super().__init__(store, **kwargs)
 
     def _item_rows(self):
-        low, high = ("Perfect", "Failure") if self.scale == "0-100" else ("Very low", "Very high")
+        low, high = ("Perfect", "Failure") if self.scale != "1-5" else ("Very low", "Very high")
         rows = []
         for dim, box in self.items.items():
             ends = (low, high) if dim == "performance" else ("Very low", "Very high")
@@ -170,14 +171,14 @@ class TLXForm(_Form):
         for dim, box in self.items.items():
             answered = box.value is not None and (self.scale == "1-5" or dim in self._touched)
             if answered:
-                answers[dim] = int(box.value)
+                answers[dim] = int(box.value) if self.scale != "0-10" else round(float(box.value), 1)
             else:
                 missing.append(TLX_LABELS[dim])
         return answers, missing
 
     def _clear(self):
         for box in self.items.values():
-            box.value = 50 if self.scale == "0-100" else None
+            box.value = None if self.scale == "1-5" else (box.min + box.max) / 2
         self._touched.clear()
 
     def _extra_meta(self):

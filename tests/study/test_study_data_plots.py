@@ -37,7 +37,9 @@ def test_simulation_is_seeded_and_labelled():
     m = simulate.simulate_magictoon(seed=1)
     assert (m["participants"]["gender"] == "female").sum() == 25
     assert ranking_scores(m["rankings"])["score"].between(1, 3).all()  # valid permutations
-    assert m["tlx"][list(TLX_DIMENSIONS)].isin(range(0, 101, 5)).all().all()
+    lo, hi, step = paper_data.MAGICTOON_TLX_SCALE
+    vals = m["tlx"][list(TLX_DIMENSIONS)].to_numpy()
+    assert ((vals >= lo) & (vals <= hi)).all() and np.allclose(np.round(vals / step) * step, vals)
 
 
 def bar_heights(ax):
