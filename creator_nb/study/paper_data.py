@@ -30,6 +30,7 @@ import numpy as np
 import pandas as pd
 
 from creator_nb.study.instruments import MAGICTOON_SYSTEMS, MAGICTOON_TASKS, TLX_DIMENSIONS
+from creator_nb.study.scoring import BANGOR_ADJECTIVES
 
 __all__ = [
     "CREATOR_STUDY",
@@ -97,6 +98,8 @@ MAGICTOON_FIRST_RANK_SOURCE = "MagicToon section 6.4, the paragraph on Fig. 16 (
 
 #: SUS scores above this are "acceptable" (Bangor, Kortum & Miller 2008, the CREATOR report's SUS reference).
 SUS_ACCEPTABLE_ABOVE = 70.0
+#: Mean SUS of Bangor, Kortum & Miller's (2009) participants who called a system "OK" and "Good".
+SUS_OK_MEAN, SUS_GOOD_MEAN = (dict(BANGOR_ADJECTIVES)[a] for a in ("OK", "Good"))
 
 
 @dataclass(frozen=True)
@@ -215,8 +218,9 @@ CREATOR_CLAIMS: tuple[Claim, ...] = (
           < min(s["sus_contribution"][f"sus{i}"] for i in (2, 3, 8, 9, 10))),
     Claim("sus-some-issues", "However, the overall SUS result shows that our system still has some issues.",
           f"{_CR}, Fig. 13",
-          f"the mean SUS score is not 'acceptable' (at most {SUS_ACCEPTABLE_ABOVE:g}, Bangor et al. 2008)",
-          lambda s: s["sus_mean"] <= SUS_ACCEPTABLE_ABOVE),
+          f"the mean SUS score is not 'acceptable' (at most {SUS_ACCEPTABLE_ABOVE:g}, Bangor et al. 2008) "
+          f"and nearer Bangor et al.'s (2009) 'OK' ({SUS_OK_MEAN:g}) than their 'Good' ({SUS_GOOD_MEAN:g})",
+          lambda s: s["sus_mean"] <= SUS_ACCEPTABLE_ABOVE and s["sus_mean"] < (SUS_OK_MEAN + SUS_GOOD_MEAN) / 2),
 )
 
 

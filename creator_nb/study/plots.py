@@ -90,11 +90,16 @@ def _grouped_bars(ax, data, x, hue, value, *, x_order=None, hue_order=None, x_la
             mean = float(row[value]) * scale
             low = float(row[lo]) * scale if lo in row and pd.notna(row[lo]) else np.nan
             high = float(row[hi]) * scale if hi in row and pd.notna(row[hi]) else np.nan
-            label = (hue_labels or {}).get(h, h) if i == 0 else None
+            # the legend shows a hue's solid bar where it has one (a hatched one means "not printed")
+            solid_somewhere = printed is None or any((v, h) in printed for v in x_order)
+            paper = None if printed is None else printed.get((xv, h))
+            hatched = printed is not None and paper is None
+            first = i == 0 if not solid_somewhere or printed is None else \
+                xv == next(v for v in x_order if (v, h) in printed)
+            label = (hue_labels or {}).get(h, h) if first else None
             c = colors[j % len(colors)]
             if np.isfinite(mean):
-                paper = None if printed is None else printed.get((xv, h))
-                if printed is not None and paper is None:
+                if hatched:
                     ax.bar(pos[i], mean, width, color=c, label=label, alpha=0.45, hatch="///", edgecolor=c)
                 else:
                     ax.bar(pos[i], mean, width, color=c, label=label, edgecolor="white")
@@ -297,10 +302,11 @@ def plot_ranking_scores(summary: pd.DataFrame, *, group: str | None = None, ax=N
         xs = list(dict.fromkeys(data["_x"]))
         opts = _order(data["option"]) if option_order is None else list(option_order)
         width = 0.8 / len(opts)
-        for r in _group_x(bounds, group).itertuples():
-            if r._x in xs and r.option in opts:
-                x = xs.index(r._x) - 0.4 + width * (opts.index(r.option) + 0.5)
-                ax.plot([x, x], [r.low, r.high], "-", color="black", lw=1.2, marker="_", ms=8, zorder=5)
+        b = _group_x(bounds, group)
+        for xv, opt, low, high in zip(b["_x"], b["option"], b["low"], b["high"]):
+            if xv in xs and opt in opts:
+                x = xs.index(xv) - 0.4 + width * (opts.index(opt) + 0.5)
+                ax.plot([x, x], [low, high], "-", color="black", lw=1.2, marker="_", ms=8, zorder=5)
         extra = [Line2D([], [], color="black", marker="_", ms=8, lw=1.2,
                         label="range the printed first ranks allow")]
     ax.set_ylim(0, n_options + 0.3)

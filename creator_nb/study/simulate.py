@@ -60,8 +60,8 @@ CREATOR_TLX_INVENTED = {
     "T3": (3.25, 2.625, 1.875, 3.625, 3.25, 1.875),
 }
 #: CREATOR Fig. 13 item means (1-5), NOT printed: Q2, Q3, Q8, Q9, Q10 favourable, Q1, Q4, Q5 weak,
-#: which gives a SUS score of 62.8 ("marginal", not "acceptable").
-CREATOR_SUS_INVENTED = (2.75, 2.0, 4.0, 3.25, 2.875, 2.5, 3.5, 2.0, 3.875, 2.125)
+#: which gives a SUS score of 57.8 ("OK", grade D, "marginal": not "acceptable").
+CREATOR_SUS_INVENTED = (2.5, 2.125, 3.875, 3.5, 2.625, 2.875, 3.25, 2.125, 3.75, 2.25)
 #: MagicToon Fig. 13 means the paper does NOT print, on :data:`~creator_nb.study.paper_data.MAGICTOON_TLX_SCALE`
 #: (performance high = good): below RigMesh's mental demand, effort and frustration, Chromville above
 #: MagicToon in mental demand and effort, performance above RigMesh's 7.70.

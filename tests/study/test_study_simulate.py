@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from creator_nb.errors import StudyDataError
 from creator_nb.study import paper_data, simulate
 from creator_nb.study.instruments import MAGICTOON_SYSTEMS, SUS_COLUMNS, TLX_DIMENSIONS
-from creator_nb.study.scoring import ranking_score_bounds, sus_acceptability
+from creator_nb.study.scoring import ranking_score_bounds, sus_acceptability, sus_adjective
 
 seeds = st.integers(0, 2**32 - 1)
 
@@ -55,6 +55,7 @@ def test_creator_simulation_keeps_the_reports_statements(seed):
     s = simulate.summarize_creator(tables)
     assert all(c.holds for c in simulate.check_claims(s, paper_data.CREATOR_CLAIMS))
     assert sus_acceptability(s["sus_mean"]) != "acceptable"    # "still has some issues"
+    assert sus_adjective(s["sus_mean"]) not in ("Good", "Excellent", "Best imaginable")
     assert tables["tlx"][list(TLX_DIMENSIONS)].isin(range(1, 6)).all().all()
     assert tables["sus"][list(SUS_COLUMNS)].isin(range(1, 6)).all().all()
     assert len(tables["sus"]) == paper_data.CREATOR_STUDY["n"]
