@@ -15,8 +15,8 @@ scoring      SUS, raw/weighted TLX, SUS grades, ranking scores, vote shares, alp
 stats        descriptives, Friedman/Wilcoxon/paired t, between-group tests
 plots        the papers' study figures
 widgets      TLXForm, TLXPairsForm, SUSForm, PreferenceForm
-simulate     seeded SIMULATED datasets
-paper_data   the numbers the papers print
+simulate     seeded SIMULATED datasets that reproduce what the papers print
+paper_data   the numbers and statements the papers print, with their sources
 """
 from __future__ import annotations
 

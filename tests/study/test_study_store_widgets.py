@@ -88,6 +88,23 @@ def test_tlx_form_0_100_untouched_slider_and_next(db):
     assert out["raw_tlx"].tolist() == pytest.approx([(55 + 10 + 30 + 20 + 45 + 5) / 6, 60.0])
 
 
+def test_tlx_form_0_10_line_keeps_tenths_and_reverses_on_its_own_scale(db):
+    store = ResponseStore(db)
+    form = TLXForm(store, scale="0-10", participant="P-04", task="magO")
+    values = dict(mental=1.3, physical=2.7, temporal=0.4, performance=8.6, effort=1.9, frustration=1.1)
+    for d, v in values.items():
+        form.items[d].value = v
+    form.submit.click()
+    df = store.to_frame("tlx")
+    assert df.attrs["scale"] == "0-10"
+    assert [df[d].iloc[0] for d in values] == pytest.approx(list(values.values()))
+    out = tlx_scores(df, reverse_performance=True)
+    expected = (sum(values.values()) - values["performance"] + (10 - values["performance"])) / 6
+    assert out["raw_tlx"].iloc[0] == pytest.approx(expected)
+    form.reset()
+    assert form.items["mental"].value == pytest.approx(5.0)
+
+
 def test_tlx_1_to_5_and_pairs_give_weighted_score(db):
     store = ResponseStore(db)
     form = TLXForm(store, scale="1-5", participant="P-03", task="T1")
