@@ -14,6 +14,7 @@ from creator_nb.study import (  # noqa: E402
     vote_shares,
 )
 from creator_nb.study import paper_data, plots, simulate  # noqa: E402
+from creator_nb.study.scoring import ranking_score_bounds  # noqa: E402
 from creator_nb.study.instruments import SUS_COLUMNS, TLX_DIMENSIONS  # noqa: E402
 
 
@@ -73,4 +74,45 @@ def test_sus_and_share_plots():
     rs = describe(ranking_scores(m["rankings"]), "score", by=["question", "option"])
     ax = plots.plot_ranking_scores(rs)
     assert sorted(bar_heights(ax)) == pytest.approx(sorted(rs["mean"]))
+    plt.close("all")
+
+
+def _diamonds(ax):
+    return [ln for ln in ax.lines if ln.get_marker() == "D"]
+
+
+def test_printed_values_are_diamonds_and_the_rest_is_hatched():
+    sim = simulate.simulate_magictoon(seed=4)
+    paper = paper_data.magictoon_tlx_means()
+    summary = describe_items(sim["tlx"], TLX_DIMENSIONS, by="task", name="dimension")
+    ax = plots.plot_tlx_means(summary, printed=paper)
+    n_printed = int(paper["mean"].notna().sum())
+    assert len(_diamonds(ax)) == n_printed
+    assert sum(bool(p.get_hatch()) for p in ax.patches) == len(paper) - n_printed
+    # each diamond sits on its bar: the simulation reproduces the printed means
+    tops = sorted(round(p.get_height(), 2) for p in ax.patches if not p.get_hatch())
+    assert tops == pytest.approx(sorted(paper["mean"].dropna()), abs=0.005)
+    assert sorted(d.get_ydata()[0] for d in _diamonds(ax)) == pytest.approx(sorted(paper["mean"].dropna()))
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert plots.PRINTED_LABEL in legend and plots.SIMULATED_ONLY_LABEL in legend
+    fr = paper_data.magictoon_first_rank_percent()
+    printed = fr.assign(share=np.where(fr["derived"], np.nan, fr["percent"] / 100))
+    ax = plots.plot_first_rank_shares(first_rank_shares(sim["rankings"], by="gender"), group="gender",
+                                      printed=printed)
+    assert len(_diamonds(ax)) == int((~fr["derived"]).sum())
+    assert sum(bool(p.get_hatch()) for p in ax.patches) == int(fr["derived"].sum())
+    plt.close("all")
+
+
+def test_ranking_bounds_are_drawn_on_their_bars():
+    sim = simulate.simulate_magictoon(seed=4)
+    rs = describe(ranking_scores(sim["rankings"]), "score", by=["question", "gender", "option"])
+    fr = paper_data.magictoon_first_rank_percent()
+    lo, hi = ranking_score_bounds((fr["count"] / fr["n"]).to_numpy())
+    bounds = fr.assign(option=fr["answer"], low=lo, high=hi)
+    ax = plots.plot_ranking_scores(rs, group="gender", bounds=bounds)
+    brackets = [ln for ln in ax.lines if ln.get_marker() == "_" and ln.get_linestyle() == "-"]
+    assert len(brackets) == len(fr)
+    assert sorted(tuple(np.round(b.get_ydata(), 6)) for b in brackets) == \
+        sorted(zip(np.round(lo, 6), np.round(hi, 6)))
     plt.close("all")
