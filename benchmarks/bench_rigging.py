@@ -3,9 +3,13 @@
 Prints, for each mesh (spot, the libigl arm, the armadillo and a procedural
 50k-vertex tube):
 
-* bone-heat time (creator_nb) against ``igl.bbw`` on the same mesh and bones
-  (tetgen mesh with bone samples, rows normalised), the speed-up and the
-  argmax agreement of the two weightings;
+* bone-heat time (creator_nb) with Baran and Popovic's visibility test and
+  without it, side by side, against ``igl.bbw`` on the same mesh and bones
+  (tetgen mesh with bone samples, rows normalised) in the same run: the
+  speed-ups and the argmax agreement of the weightings; the solver and the ray
+  caster used; and the previous pipeline (SciPy SuperLU with its default
+  COLAMD ordering, libigl's embree ``bone_visible`` bone by bone) with the
+  largest difference of its weights from the current ones;
 * agreement with the weights libigl ships (``arm-weights.dmat``,
   ``armadillo-weights.dmat``);
 * LBS and DQS time per frame (numpy) and igl's ``lbs_matrix`` product as a reference.
@@ -25,6 +29,7 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
+import contextlib  # noqa: E402
 import multiprocessing as mp  # noqa: E402
 import platform  # noqa: E402
 import sys  # noqa: E402
@@ -37,6 +42,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from creator_nb.algorithms.rig import bone_heat as bh  # noqa: E402
+from creator_nb.algorithms.rig import heat_solver, visibility  # noqa: E402
 from creator_nb.algorithms.rig.skinning import dqs, forward_kinematics, lbs  # noqa: E402
 from creator_nb.algorithms.rig.sqem import sphere_mesh  # noqa: E402
 
@@ -58,7 +64,8 @@ def machine():
     return (f"{platform.node()} | {platform.processor() or platform.machine()} | {os.cpu_count()} cores | "
             f"load {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} | python {platform.python_version()} | "
             f"numpy {np.__version__} scipy {scipy.__version__} libigl {version('libigl')} | "
-            f"solver {'CHOLMOD' if bh._cholesky is not None else 'scipy splu (COLAMD)'} | "
+            f"solver {heat_solver.BACKEND_NAMES[heat_solver.solver_backend()]} | "
+            f"visibility rays {visibility.BACKEND_NAMES[visibility.visibility_backend()]} | "
             f"BLAS threads {os.environ.get('OPENBLAS_NUM_THREADS')}")
 
 
@@ -193,17 +200,45 @@ def agreement(Wa, Wb):
     return float((Wa.argmax(axis=1) == Wb.argmax(axis=1)).mean())
 
 
-def heat_row(name, V, F, J, P, limit, run_bbw=True, W_ref=None, ref_name=""):
+@contextlib.contextmanager
+def previous_pipeline():
+    """bone_heat as it was: SciPy's SuperLU (COLAMD, pivoting) and libigl's ``bone_visible`` bone by bone."""
+    import igl.embree
+    import scipy.sparse.linalg as spla
+
+    def solve(A, B):
+        return spla.splu(A.tocsc()).solve(B)
+
+    def vis(V, F, A, B, **_):
+        return np.column_stack([np.asarray(igl.embree.bone_visible(V, F, A[s], B[s]), bool).ravel()
+                                for s in range(len(A))])
+
+    saved = bh.solve_spd, bh.bone_visibility
+    bh.solve_spd, bh.bone_visibility = solve, vis
+    try:
+        yield
+    finally:
+        bh.solve_spd, bh.bone_visibility = saved
+
+
+def heat_row(name, V, F, J, P, limit, run_bbw=True, W_ref=None, ref_name="", previous=True):
     W = bh.bone_heat(V, F, J, P)   # the default: Baran and Popovic's visibility test
     t_heat = best_time(lambda: bh.bone_heat(V, F, J, P), repeat=3)
     W0 = bh.bone_heat(V, F, J, P, visibility=False)
     t_heat0 = best_time(lambda: bh.bone_heat(V, F, J, P, visibility=False), repeat=3)
+    t_prev = dW = None
+    if previous:
+        with previous_pipeline():
+            Wp = bh.bone_heat(V, F, J, P)
+            t_prev = best_time(lambda: bh.bone_heat(V, F, J, P), repeat=3 if len(V) < 20_000 else 1)
+        dW = float(np.abs(Wp - W).max())
     if run_bbw:
         t_bbw, Wb, note = bbw_with_limit(limit, V, F, J, P)
     else:
-        t_bbw, Wb, note = None, None, "skipped (--quick)"
+        t_bbw, Wb, note = None, None, "bbw skipped (--quick)"
     row = {"mesh": name, "n": len(V), "k": len(J), "heat_s": t_heat, "heat0_s": t_heat0, "bbw_s": t_bbw,
-           "note": note, "speedup": (t_bbw / t_heat) if t_bbw else None,
+           "prev_s": t_prev, "dW": dW, "note": note,
+           "speedup": (t_bbw / t_heat) if t_bbw else None, "speedup0": (t_bbw / t_heat0) if t_bbw else None,
            "agree_bbw": agreement(W, Wb) if Wb is not None else None,
            "agree_bbw0": agreement(W0, Wb) if Wb is not None else None,
            "agree_ref": agreement(W, W_ref) if W_ref is not None else None,
@@ -212,22 +247,33 @@ def heat_row(name, V, F, J, P, limit, run_bbw=True, W_ref=None, ref_name=""):
 
 
 def print_heat(rows):
-    print("\nBone heat (creator_nb, one factorisation, all joints; best of 3) vs igl.bbw "
+    print("\nBone heat (creator_nb: one factorisation, all joints; best of 3) vs igl.bbw "
           "(tetgen + bbw with libigl's tutorial setting max_iter=8, same bones; one run)")
-    print("heat s, speed-up and the agreements are for the default (with Baran and Popovic's visibility test);"
-          " '(no vis)' columns without it")
-    print(f"{'mesh':<12}{'verts':>8}{'joints':>7}{'heat s':>9}{'(no vis)':>9}{'bbw s':>10}{'speed-up':>10}"
-          f"{'argmax=bbw':>12}{'(no vis)':>10}  {'argmax=shipped':<30}{'(no vis)':>9}  note")
+    print(f"solver: {heat_solver.BACKEND_NAMES[heat_solver.solver_backend()]}; visibility rays: "
+          f"{visibility.BACKEND_NAMES[visibility.visibility_backend()]}; load {os.getloadavg()[0]:.2f}")
+    print("'vis': with Baran and Popovic's visibility test (the default); 'no vis': without it. "
+          "'before': the previous pipeline (SuperLU COLAMD + igl bone_visible per bone), max|dW| its "
+          "weights' largest difference from the current ones")
+    print(f"{'':<28}{'bbw':>8} | {'--------- vis ---------':^29} | {'-------- no vis --------':^29} |"
+          f" {'----- before -----':^20} |")
+    print(f"{'mesh':<12}{'verts':>8}{'joints':>8}{'s':>8} | {'heat s':>8}{'speed-up':>9}{'=bbw':>9}    |"
+          f" {'heat s':>8}{'speed-up':>9}{'=bbw':>9}    | {'heat s':>8}{'max|dW|':>10}   |"
+          f"  {'argmax=shipped (vis / no vis)':<34} note")
 
     def pc(x):
-        return f"{100 * x:.1f} %" if x is not None else "-"
+        return f"{100 * x:.1f}%" if x is not None else "-"
+
+    def sx(x):
+        return f"{x:.0f}x" if x else "-"
 
     for r in rows:
         bbw = f"{r['bbw_s']:.2f}" if r["bbw_s"] else "-"
-        sp_ = f"{r['speedup']:.0f}x" if r["speedup"] else "-"
-        ar = f"{pc(r['agree_ref'])} ({r['ref']})" if r["agree_ref"] is not None else "-"
-        print(f"{r['mesh']:<12}{r['n']:>8}{r['k']:>7}{r['heat_s']:>9.3f}{r['heat0_s']:>9.3f}{bbw:>10}{sp_:>10}"
-              f"{pc(r['agree_bbw']):>12}{pc(r['agree_bbw0']):>10}  {ar:<30}{pc(r['agree_ref0']):>9}  {r['note']}")
+        prev = f"{r['prev_s']:.3f}" if r.get("prev_s") else "-"
+        dw = f"{r['dW']:.1e}" if r.get("dW") is not None else "-"
+        ar = f"{pc(r['agree_ref'])} / {pc(r['agree_ref0'])} ({r['ref']})" if r["agree_ref"] is not None else "-"
+        print(f"{r['mesh']:<12}{r['n']:>8}{r['k']:>8}{bbw:>8} | {r['heat_s']:>8.3f}{sx(r['speedup']):>9}"
+              f"{pc(r['agree_bbw']):>9}    | {r['heat0_s']:>8.3f}{sx(r.get('speedup0')):>9}{pc(r['agree_bbw0']):>9}    |"
+              f" {prev:>8}{dw:>10}   |  {ar:<34} {r['note']}")
 
 
 def skinning_rows(cases):
@@ -292,7 +338,7 @@ def main(argv=None):
             t_heat = best_time(lambda: bh.point_heat(V, F, V[handles]), repeat=3)
             t_bbw, Wb, note = None, None, "bbw not run on the handles (time budget)"
             rows.append({"mesh": "armadillo*", "n": len(V), "k": len(handles), "heat_s": t_heat,
-                         "heat0_s": t_heat, "bbw_s": t_bbw,
+                         "heat0_s": t_heat, "bbw_s": t_bbw, "prev_s": None, "dW": None, "speedup0": None,
                          "note": note + " (*5 point handles of the shipped weights; point heat has no visibility test)",
                          "speedup": (t_bbw / t_heat) if t_bbw else None,
                          "agree_bbw": agreement(Wp, Wb) if Wb is not None else None, "agree_bbw0": None,

@@ -42,11 +42,12 @@ import warnings
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from creator_nb.constants import TINY
 from creator_nb.errors import RigError, RigWarning
 from creator_nb.algorithms.mesh.check import DEGENERATE_AREA, vertex_islands
+from creator_nb.algorithms.rig.heat_solver import solve_spd
+from creator_nb.algorithms.rig.visibility import bone_visibility, visibility_backend
 
 __all__ = ["bone_heat", "point_heat", "bone_segments", "point_segment_distances", "mesh_islands", "keep_top_k",
            "HEAT_CONSTANT"]
@@ -55,12 +56,6 @@ __all__ = ["bone_heat", "point_heat", "bone_segments", "point_segment_distances"
 HEAT_CONSTANT = 1.0
 #: Distances closer than this fraction (relative) to the smallest count as ties.
 TIE = 1e-6
-
-try:  # CHOLMOD when scikit-sparse is installed; scipy's SuperLU otherwise
-    from sksparse.cholmod import cholesky as _cholesky
-except Exception:  # pragma: no cover - optional dependency
-    _cholesky = None
-
 
 def bone_segments(J, P):
     """Bone segments and the joint whose frame carries each.
@@ -164,9 +159,7 @@ def _laplacian_and_mass(V, F, laplacian):
 
 
 def _solve(A, B):
-    if _cholesky is not None:
-        return _cholesky(sp.csc_matrix(A))(B)
-    return spla.splu(sp.csc_matrix(A)).solve(B)  # COLAMD ordering (scipy's default)
+    return solve_spd(A, B)  # one Cholesky factorisation, every column (heat_solver)
 
 
 def _island_text(labels, island, V, names, owner_of_vertex):
@@ -301,16 +294,12 @@ def _heat_weights(V, F, A, B, owner, k, *, visibility=False, top_k=None, heat=HE
         D = point_segment_distances(_flatten(V, plane_normal), _flatten(A, plane_normal), _flatten(B, plane_normal))
     count, labels = mesh_islands(n, Fg)
     reached = np.zeros(count, bool)
+    if visibility and visibility_backend() == "brute":  # pragma: no cover - no Embree at all
+        warnings.warn("libigl has no embree here, so bone heat ran without the visibility test: "
+                      "weights may reach across gaps (an arm's into the flank).", RigWarning, stacklevel=3)
+        visibility = False
     if visibility:
-        try:
-            import igl.embree
-        except ImportError:  # pragma: no cover - libigl built without embree
-            warnings.warn("libigl has no embree here, so bone heat ran without the visibility test: "
-                          "weights may reach across gaps (an arm's into the flank).", RigWarning, stacklevel=3)
-            visibility = False
-    if visibility:
-        vis = np.column_stack([np.asarray(igl.embree.bone_visible(V, Fg, A[s], B[s]), bool).ravel()
-                               for s in range(len(A))])
+        vis = bone_visibility(V, Fg, A, B, nearest_first=D)  # what the nearest-bone rule needs
         vis[:, ~vis.any(axis=0)] = True  # a bone outside the model (MagicToon allows them): by distance
         Dv = np.where(vis, D, np.inf)
         reached[np.unique(labels[np.isfinite(Dv).any(axis=1)])] = True
