@@ -79,11 +79,17 @@ def _run(backend, A, B):
     return spla.splu(A).solve(B)  # "superlu-lu"
 
 
+def _norm(X):
+    """Frobenius norm without BLAS (a threaded BLAS dot is slow on a loaded machine)."""
+    return float(np.sqrt(np.einsum("ij,ij->", X, X)))
+
+
 def _good(A, X, B):
     if X.shape != B.shape or not np.isfinite(X).all():
         return False
-    r = np.linalg.norm(A @ X - B)
-    scale = abs(A).sum(axis=0).max() * np.linalg.norm(X) + np.linalg.norm(B)
+    r = _norm(A @ X - B)
+    a = np.bincount(A.indices, weights=np.abs(A.data)).max() if A.nnz else 0.0  # ||A||_inf (A symmetric)
+    scale = a * _norm(X) + _norm(B)
     return bool(r <= BACKWARD_ERROR * scale) if scale > 0 else True
 
 
