@@ -20,7 +20,8 @@ from creator_nb.errors import RigError, RigWarning
 from creator_nb.model.skeleton import Pose, Skeleton, check_rig
 
 __all__ = ["chains_to_skeleton", "human_skeleton", "rig_model", "auto_spheres", "skeleton_to_world",
-           "joints_outside", "drawing_depth_axis", "HUMAN_JOINTS", "PLACED_JOINTS", "DRAWING_DEPTH_AXIS"]
+           "joints_outside", "drawing_depth_axis", "silhouette_mask", "HUMAN_JOINTS", "PLACED_JOINTS",
+           "DRAWING_DEPTH_AXIS", "RIG_STAGES"]
 
 HUMAN_JOINTS = _ht.JOINTS
 PLACED_JOINTS = _ht.PLACED
@@ -222,9 +223,57 @@ def human_skeleton(placed, mask=None, model=None):
                        "Place the joints apart from each other.") from None
 
 
-def _refine_on_model(J, model, resolution=400):
-    from skimage.draw import polygon
+def silhouette_mask(P, F, shape):
+    """Pixels whose centres lie in (or on the edge of) a projected triangle, all triangles at once.
 
+    The same pixels as ``skimage.draw.polygon`` filled triangle by triangle (a pixel
+    on a shared edge or on the outline counts), without a Python call per triangle.
+
+    Parameters
+    ----------
+    P : (n, 2) float64
+        Projected vertices in pixels, ``(column, row)``.
+    F : (m, 3) int64
+    shape : (h, w)
+
+    Returns
+    -------
+    mask : (h, w) bool
+    """
+    h, w = shape
+    T = np.asarray(P, float)[np.asarray(F, np.int64)]                   # (m, 3, 2)
+    a, b, c = T[:, 0], T[:, 1], T[:, 2]
+    area = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    T = T[np.abs(area) > 1e-12]
+    span = np.zeros((h, w + 1), np.int32)       # +1 at a run's first pixel, -1 after its last
+    if len(T):
+        y0 = np.maximum(np.ceil(T[:, :, 1].min(axis=1) - 1e-9), 0).astype(np.int64)
+        y1 = np.minimum(np.floor(T[:, :, 1].max(axis=1) + 1e-9), h - 1).astype(np.int64)
+        rows = np.maximum(y1 - y0 + 1, 0)
+        tri = np.repeat(np.arange(len(T)), rows)                       # one (triangle, pixel row) pair each
+        y = (y0[tri] + np.arange(int(rows.sum())) - np.repeat(np.cumsum(rows) - rows, rows)).astype(float)
+        lo = np.full(len(tri), np.inf)
+        hi = np.full(len(tri), -np.inf)
+        for i, j in ((0, 1), (1, 2), (2, 0)):   # where the row crosses each edge
+            p, q = T[tri, i], T[tri, j]
+            dy = q[:, 1] - p[:, 1]
+            flat = dy == 0
+            on = np.minimum(p[:, 1], q[:, 1]) - 1e-9 <= y
+            on &= y <= np.maximum(p[:, 1], q[:, 1]) + 1e-9
+            t = np.clip((y - p[:, 1]) / np.where(flat, 1.0, dy), 0.0, 1.0)
+            x = p[:, 0] + t * (q[:, 0] - p[:, 0])
+            lo = np.where(on, np.minimum(lo, np.where(flat, np.minimum(p[:, 0], q[:, 0]), x)), lo)
+            hi = np.where(on, np.maximum(hi, np.where(flat, np.maximum(p[:, 0], q[:, 0]), x)), hi)
+        x0 = np.maximum(np.ceil(lo - 1e-9), 0)
+        x1 = np.minimum(np.floor(hi + 1e-9), w - 1)
+        keep = np.isfinite(lo) & (x0 <= x1)
+        yi, x0, x1 = y[keep].astype(np.int64), x0[keep].astype(np.int64), x1[keep].astype(np.int64)
+        np.add.at(span, (yi, x0), 1)
+        np.add.at(span, (yi, x1 + 1), -1)
+    return np.cumsum(span, axis=1)[:, :w] > 0
+
+
+def _refine_on_model(J, model, resolution=400):
     V, F = _mesh_of(model)
     lo, hi = V[:, :2].min(axis=0), V[:, :2].max(axis=0)
     lo = np.minimum(lo, J[:, :2].min(axis=0))
@@ -237,11 +286,7 @@ def _refine_on_model(J, model, resolution=400):
 
     h = int(np.ceil((hi[1] - lo[1]) * s)) + 2 * pad + 1
     w = int(np.ceil((hi[0] - lo[0]) * s)) + 2 * pad + 1
-    mask = np.zeros((h, w), bool)
-    Vp = to_px(V)
-    for tri in F:
-        rr, cc = polygon(Vp[tri, 1], Vp[tri, 0], shape=mask.shape)
-        mask[rr, cc] = True
+    mask = silhouette_mask(to_px(V), F, (h, w))
     Jp = np.column_stack([to_px(J), np.zeros(len(J))])
     Jr, _ = _ht.refine_on_mask(Jp, mask)
     Jr, report = _ht.pull_inside(Jr, mask)
@@ -338,8 +383,12 @@ def drawing_depth_axis(model):
     return DRAWING_DEPTH_AXIS if "px_per_unit" in meta and "origin_px" in meta else None
 
 
+#: The named stages of :func:`rig_model` and where the progress bar stands at each.
+RIG_STAGES = {"weights": 0.3, "drawing the rig": 0.8}
+
+
 def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, laplacian="cotan",
-              in_plane=None):
+              in_plane=None, progress=None):
     """Rig a model: bone-heat weights for ``skeleton``, attached with the rest pose.
 
     Parameters
@@ -363,6 +412,10 @@ def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, 
         of :func:`~creator_nb.algorithms.rig.bone_heat.bone_heat`). Default: for
         models inflated from a drawing (:func:`drawing_depth_axis`), whose
         depth is made up; 3-D distances for other meshes.
+    progress : callable(fraction, stage), optional
+        Told each stage of :data:`RIG_STAGES` as it starts ("weights", then
+        "drawing the rig": the views that follow the model redraw it when the
+        rig is attached).
 
     Returns
     -------
@@ -395,6 +448,8 @@ def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, 
                             + ", ".join(repr(skeleton.names[j]) for j in out[:6])
                             + (" ..." if out.size > 6 else "")
                             + ". Their bones still move the nearest parts; move them inside if that looks wrong.")
+    if progress is not None:
+        progress(RIG_STAGES["weights"], "weights")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RigWarning)
         axis = drawing_depth_axis(model)
@@ -405,6 +460,8 @@ def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, 
                       plane_normal=axis if in_plane or in_plane is None else None)
     messages.extend(str(w.message) for w in caught if issubclass(w.category, RigWarning))
     pose = Pose.identity(skeleton.k)
+    if progress is not None:
+        progress(RIG_STAGES["drawing the rig"], "drawing the rig")
     with model.hold_trait_notifications():
         model.skeleton = skeleton
         model.W = W

@@ -73,6 +73,7 @@ class RigPanel(W.VBox):
         self.last_message = ""
         self.last_kind = "info"
         self.warnings: list[str] = []
+        self.last_timing: dict = {}            # the last Rig's stages in ms (rig())
         self.method = W.ToggleButtons(options=[("human template (MagicToon)", "template"),
                                                ("auto-rig with spheres (CREATOR)", "spheres")],
                                       value="template", style={"button_width": "250px"})
@@ -273,35 +274,51 @@ class RigPanel(W.VBox):
         return chains_to_skeleton(self.linker.spheres, self.linker.chains)
 
     def rig(self) -> bool:
-        """Make the skeleton, compute the weights, attach them; True on success."""
+        """Make the skeleton, compute the weights, attach them; True on success.
+
+        The progress bar names each stage: "skeleton", "weights" (bone heat),
+        "drawing the rig" (the viewport builds the skinned mesh, bones and joint
+        handles); the status line gives the weights' time and the whole step's.
+        """
         t0 = time.perf_counter()
         self.warnings = []
+        times = {}
+
+        def stage(fraction, name):
+            times[name] = time.perf_counter()
+            self._progress(fraction, name)
+
         try:
             m = self.need_model()
+            stage(0.05, "skeleton")
             with warnings.catch_warnings(record=True) as caught:   # joints outside the model, named
                 warnings.simplefilter("always", RigWarning)
                 sk = self.skeleton()
             notes = [str(w.message) for w in caught if issubclass(w.category, RigWarning)]
-            self._progress(0.2, "weights")
             self.say("Computing the weights (bone heat)…")
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RigWarning)   # rig_model returns them
-                self.warnings = notes + list(rig_model(m, sk) or [])
+                self.warnings = notes + list(rig_model(m, sk, progress=stage) or [])
+            if self.method.value == "spheres":
+                self.linker.set_spheres(None, rigged=True)
+            else:
+                self.ensure_draft().rigged = True
+            self.refresh()
+            self.viewport.mode.value = "edit"
         except CreatorError as exc:
             self.error(exc)
             return False
         finally:
             self._progress(None, "")
-        if self.method.value == "spheres":
-            self.linker.set_spheres(None, rigged=True)
-        else:
-            self.ensure_draft().rigged = True
-        self.refresh()
-        self.viewport.mode.value = "edit"
+        t1 = time.perf_counter()
+        t_w = times.get("drawing the rig", t1) - times.get("weights", t0)
+        self.last_timing = {"total_ms": 1000 * (t1 - t0), "weights_ms": 1000 * t_w,
+                            "skeleton_ms": 1000 * (times.get("weights", t0) - times.get("skeleton", t0)),
+                            "drawing_ms": 1000 * (t1 - times.get("drawing the rig", t1))}
         note = (" Note: " + html.escape(" ".join(self.warnings))) if self.warnings else ""
-        self.say(f"Rigged {html.escape(m.name)}: {sk.k} joints, weights in "
-                  f"{1000 * (time.perf_counter() - t0):.0f} ms. Drag the joints in the 3-D view "
-                  f"(edit mode); <b>orbit</b> turns the view.{note}", "warn" if self.warnings else "ok")
+        self.say(f"Rigged {html.escape(m.name)}: {sk.k} joints, weights in {1000 * t_w:.0f} ms "
+                 f"(all of it {1000 * (t1 - t0):.0f} ms). Drag the joints in the 3-D view "
+                 f"(edit mode); <b>orbit</b> turns the view.{note}", "warn" if self.warnings else "ok")
         return True
 
     def _progress(self, fraction, step):

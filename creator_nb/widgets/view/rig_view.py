@@ -22,6 +22,13 @@ Display modes: the texture, the selected bone's weights as per-vertex colours
 normals (as colours, ``0.5 n + 0.5`` of the posed normals, refreshed when a
 drag ends). All of them keep ``skinning=True`` (a material cannot be switched to
 skinning later in three r97, so each mode makes a new material).
+
+Every widget is a message to the browser and an object it must make, so a rig
+is built from few: the joint spheres share one geometry and one material per
+colour (a recolour swaps the material), the rods share one unit-height tapered
+geometry (stretched by their scale) and one material, and a rig rebuilt with
+the skeleton and weights it already shows (the viewport rebuilds on each of
+them when *Rig* sets both) is the one already built.
 """
 from __future__ import annotations
 
@@ -29,6 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pythreejs as p3
+from scipy.spatial.transform import Rotation
 
 from creator_nb.model.scene import Model
 from creator_nb.model.skeleton import Pose
@@ -40,7 +48,6 @@ from creator_nb.widgets.three import (
     handle_material,
     hover_color,
     rest_bones,
-    rod,
     skinned_geometry,
     surface_material,
 )
@@ -52,6 +59,8 @@ _JOINT = "#ff7a00"
 _JOINT_SELECTED = "#00a2ff"
 _JOINT_FIXED = "#7a7a7a"
 _BONE = "#ffd400"
+#: The rods' tapered unit cylinder: radii at its top and bottom in joint-sphere radii.
+_ROD_TOP, _ROD_BOTTOM = 0.25, 0.55
 
 
 @dataclass
@@ -65,6 +74,7 @@ class _Rig:
     start: Pose | None = None     # the pose a drag started from
     pose_obj: Pose | None = None  # the Pose instance whose traits are observed
     pose_fn: object = None        # its observer
+    built_for: tuple = ()         # the (skeleton, W) objects it shows
 
 
 class RigView:
@@ -89,6 +99,11 @@ class RigView:
         if renderer is not None:
             renderer._view_count = 0
             renderer.observe(self._on_view_count, "_view_count")
+        self._parked: _Rig | None = None   # the rig forgotten last, until it is built again or dropped
+        self._materials: dict = {}         # shared handle materials, by colour (and "bone")
+        self._rod_geometry = None
+        self._spheres: dict = {}           # shared joint-sphere geometries, by radius
+        viewport.scene.observe(self._drop_parked_if_gone, "models")
         self.selected: tuple[int, int] | None = None   # (id(model), joint)
         self.hovered: tuple[int, int] | None = None    # (id(model), joint) under the pointer, edit mode
         self.bar = PoseBar(viewport.scene, self._target)   # shown once a model is rigged
@@ -128,18 +143,46 @@ class RigView:
         return [r.model for r in self._rigs.values()]
 
     # -- building ---------------------------------------------------------------------
+    @staticmethod
+    def _key(model: Model) -> tuple:
+        return (model.skeleton, model.W)
+
+    def _handle_material(self, color: str):
+        """The shared always-visible material of colour ``color`` (``"bone"``: the rods')."""
+        mat = self._materials.get(color)
+        if mat is None:
+            mat = (handle_material(_BONE, opacity=0.9, side="BackSide") if color == "bone"
+                   else handle_material(color))
+            self._materials[color] = mat
+        return mat
+
+    def _sphere(self, radius: float):
+        geo = self._spheres.get(radius)
+        if geo is None:
+            geo = self._spheres[radius] = p3.SphereBufferGeometry(radius=radius, widthSegments=12,
+                                                                  heightSegments=8)
+        return geo
+
     def build(self, model: Model) -> p3.SkinnedMesh:
         """The three.js object of a rigged model (bones bound in the rest pose, then posed)."""
+        parked = self._parked
+        if parked is not None and parked.model is model and parked.built_for \
+                and all(a is b for a, b in zip(parked.built_for, self._key(model))):
+            self._parked = None      # the same rig again (the viewport rebuilds on skeleton, then on W)
+            self._rigs[id(model)] = parked
+            self._attach(parked)
+            return parked.mesh
         self.forget(model)
+        self._drop_parked()
         sk = model.skeleton
         J, P = np.asarray(sk.J), np.asarray(sk.P)
         size = float(np.ptp(np.asarray(model.V), axis=0).max()) or 1.0
         radius = 0.022 * size
-        sphere = p3.SphereBufferGeometry(radius=radius, widthSegments=12, heightSegments=8)
+        sphere = self._sphere(radius)
         handles = []
         for j, name in enumerate(sk.names):
             color = _JOINT_FIXED if P[j] < 0 and not self.move_root.value else _JOINT
-            h = p3.Mesh(sphere, handle_material(color), name=f"joint:{name}")
+            h = p3.Mesh(sphere, self._handle_material(color), name=f"joint:{name}")
             h.renderOrder = HANDLE_RENDER_ORDER + 1
             handles.append(h)
         # each bone holds its joint's sphere and the rods to its children, then the child bones
@@ -159,43 +202,72 @@ class RigView:
             position_of=lambda j, m=model: joint_positions(m.skeleton, m.pose)[j],
             can_grab=lambda j, p, m=model: self.refusal(m, j) is None,
             on_hover=lambda j, m=model: self._hover(m, j))
-        rig = _Rig(model, mesh, bones, handles, controller)
+        rig = _Rig(model, mesh, bones, handles, controller, built_for=self._key(model))
         self._rigs[id(model)] = rig
+        self._attach(rig)
+        return mesh
+
+    def _attach(self, rig: _Rig) -> None:
+        """Follow the model's pose (observers), pose the bones, show the pose buttons."""
+        model = rig.model
 
         def on_pose(change, rig=rig):
             self._watch_pose(rig)
             self.sync(rig.model)
 
         model.observe(on_pose, "pose")
-        rig.observers.append((model, on_pose, "pose"))
+        rig.observers = [(model, on_pose, "pose")]
+        rig.pose_obj = rig.pose_fn = None
         self._watch_pose(rig)
         self.sync(model)
         self._show_buttons()
-        return mesh
 
-    @staticmethod
-    def _bone_shape(offset, radius, name):
+    def _bone_shape(self, offset, radius, name):
         """A thin tapered rod from the joint to a child at ``offset`` (in the joint's frame).
 
         Only its back faces count (``side='BackSide'``): a ray meets them after it
         entered the joint spheres at the rod's ends, so the press picker finds the
         joint, not the rod. (Lines would not do: three r97 picks lines within one
-        world unit whatever the picker's ``lineThreshold``.)
+        world unit whatever the picker's ``lineThreshold``.) Every rod is the one
+        shared unit cylinder, scaled to its length and radius.
         """
-        return rod((0.0, 0.0, 0.0), offset, 0.25 * radius, 0.55 * radius,
-                   handle_material(_BONE, opacity=0.9, side="BackSide"), name=name)
+        offset = np.asarray(offset, float)
+        length = float(np.linalg.norm(offset)) or 1e-6
+        if self._rod_geometry is None:
+            self._rod_geometry = p3.CylinderBufferGeometry(radiusTop=_ROD_TOP, radiusBottom=_ROD_BOTTOM,
+                                                           height=1.0, radialSegments=6)
+        turn = Rotation.align_vectors([offset / length], [[0.0, 1.0, 0.0]])[0]
+        mesh = p3.Mesh(self._rod_geometry, self._handle_material("bone"), name=name,
+                       position=tuple(float(v) for v in offset / 2),
+                       quaternion=tuple(float(v) for v in turn.as_quat()),
+                       scale=(float(radius), length, float(radius)))
+        mesh.renderOrder = HANDLE_RENDER_ORDER
+        return mesh
 
     def forget(self, model: Model) -> None:
-        """Drop what :meth:`build` made for ``model`` (observers, pickers)."""
+        """Drop what :meth:`build` made for ``model`` (observers; its pickers go once it is not built again)."""
         rig = self._rigs.pop(id(model), None)
         if rig is None:
             return
         for obj, fn, name in rig.observers:
             obj.unobserve(fn, name)
-        rig.controller.close()
+        rig.observers = []
+        if rig.pose_obj is not None:
+            rig.pose_obj = rig.pose_fn = None
+        self._drop_parked()
+        self._parked = rig       # kept: the viewport may build the very same rig next
         if self.selected and self.selected[0] == id(model):
             self.selected = None
         self._show_buttons()
+
+    def _drop_parked(self) -> None:
+        rig, self._parked = self._parked, None
+        if rig is not None:
+            rig.controller.close()
+
+    def _drop_parked_if_gone(self, change=None) -> None:
+        if self._parked is not None and not any(m is self._parked.model for m in self.viewport.scene.models):
+            self._drop_parked()
 
     def _watch_pose(self, rig: _Rig) -> None:
         """Follow in-place changes of the model's Pose object too (an animation may set its traits)."""
@@ -355,7 +427,7 @@ class RigView:
                 if self.hovered == (id(rig.model), j):
                     color = hover_color(color)
                 if h.material.color != color:
-                    h.material.color = color
+                    h.material = self._handle_material(color)
 
     def weight_column(self, model: Model) -> int | None:
         """The weight column shown for the selected joint: its own frame, or its parent's for a leaf."""
