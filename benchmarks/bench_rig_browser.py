@@ -1,4 +1,12 @@
-"""Benchmark (prints figures, asserts nothing): posing reaches the browser as bones, not vertices.
+"""Benchmark (prints figures, asserts nothing): the Rig click to the rigged model drawn, and posing as bones.
+
+**Rig click** (first): the app's example model (the bear) with the nine template joints
+placed, the *Rig* button clicked in the page; it reports the time from the click to the
+last draw of the rigged model in the page (the page's WebGL hook, below), beside the
+kernel's stages as the Rig handler times them (skeleton, weights, drawing the rig) and the
+rest (messages and the browser's work). ``--rig-runs`` clicks (unrigged again between them).
+
+**Posing**:
 
 A tube of ~10k and ~50k vertices with a three-joint chain (distance-based weights; the
 weights do not matter for the transport) is shown in the app's viewport, in a real
@@ -23,8 +31,9 @@ For each it measures
 
 Run::
 
-    python benchmarks/bench_rig_browser.py                 # 10k and 50k vertices
+    python benchmarks/bench_rig_browser.py                 # the Rig click; posing at 10k and 50k vertices
     python benchmarks/bench_rig_browser.py --sizes 10000 --updates 100
+    python benchmarks/bench_rig_browser.py --sizes ''      # the Rig click only
 """
 from __future__ import annotations
 
@@ -134,6 +143,36 @@ def _bench_ndc(p):
     t = _np.tan(_np.radians(c.fov / 2))
     return [float(q[0] / (-q[2] * t * c.aspect)), float(q[1] / (-q[2] * t))]
 
+def _bench_wrap_rig():
+    panel = app.rig_panel
+    if getattr(panel, '_bench_wrapped', False):
+        return
+    plain = panel.rig
+    def timed():
+        _bench['rig_start'] = _bt.time()
+        try:
+            return plain()
+        finally:
+            _bench['rig_end'] = _bt.time()
+    panel.rig = timed
+    panel._bench_wrapped = True
+
+def _bench_unrig():
+    _bench_wrap_rig()
+    m = app.scene.models[0]
+    with m.hold_trait_notifications():
+        m.skeleton, m.pose, m.W = None, None, None
+    app.rig_panel.clear_placed()
+    app.rig_panel.method.value = 'template'
+    app.show_tab('Rig')
+    app.viewport.mode.value = 'edit'
+    app.rig_panel.placing.value = True
+    from tests.widgets.rig.test_panel import _click_point
+    from creator_nb.pipelines.rig.rigging import PLACED_JOINTS
+    for name in PLACED_JOINTS:
+        app.rig_panel.on_model_click(_click_point(m, name))
+    return {'nv': int(len(m.V)), 'nf': int(len(m.F)), 'placed': len(app.rig_panel.placed)}
+
 def _bench_top_ndc():
     pose = _bench['m'].pose if _bench['rigged'] else _bench['pose']
     return _bench_ndc(_jp(_bench['sk'], pose)[2])
@@ -210,12 +249,40 @@ def measure(run, page, n: int, rigged: bool, updates: int, drag_seconds: float) 
             "moves_s": moves / dt, "lag": lag, "mouse_s": steps / dt, "bytes": per_update}
 
 
+def measure_rig_click(run, page, runs: int) -> list[dict]:
+    """Click *Rig* ``runs`` times (unrigged and the joints placed again between): click -> last draw."""
+    k = run.kernel
+    out = []
+    for _ in range(runs):
+        info = k.eval("_bench_unrig()", timeout=300)
+        wait_until(lambda: k.eval("type(app.viewport.mesh_of(app.scene.models[0])).__name__ == 'Mesh'"),
+                   60, 0.2, "the model unrigged")
+        _wait_quiet(page, 1.5)
+        page.evaluate("(m) => { window.__drawMin = m; window.__draws = []; }", 0.8 * 3 * info["nf"])
+        button = on_screen(page, ".creator-rig")
+        t_click = page.evaluate("() => performance.timeOrigin + performance.now()") / 1000
+        button.click()
+        wait_until(lambda: k.eval("app.scene.models[0].is_rigged and type(app.viewport.mesh_of("
+                                  "app.scene.models[0])).__name__ == 'SkinnedMesh'"), 600, 0.2, "the rig")
+        last = _wait_quiet(page, 2.0, timeout=600)
+        timing = k.eval("app.rig_panel.last_timing")
+        k0, k1 = k.eval("[_bench['rig_start'], _bench['rig_end']]")
+        draws = _draws(page, k1 * 1000)
+        out.append({"nv": info["nv"], "click_to_drawn": last - t_click, "to_kernel": k0 - t_click,
+                    "kernel": k1 - k0, "to_first_draw": (draws[0] / 1000 - k1) if draws else float("nan"),
+                    "draws": len(draws), **{a.replace("_ms", "_s"): b / 1000 for a, b in timing.items()}})
+        print(f"# Rig click: {out[-1]['click_to_drawn']:.2f} s to drawn", flush=True)
+    return out
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--sizes", default="10000,50000")
     ap.add_argument("--updates", type=int, default=60, help="drag steps per burst")
     ap.add_argument("--drag-seconds", type=float, default=4.0)
+    ap.add_argument("--rig-runs", type=int, default=2, help="Rig clicks to time (0: none)")
     a = ap.parse_args(argv)
+    clicks = []
     chromium = find_chromium()
     if not chromium:
         sys.exit("chromium not found: run scripts/ensure_chromium.sh")
@@ -230,7 +297,9 @@ def main(argv=None) -> None:
             la = " ".join(f"{x:.1f}" for x in os.getloadavg())
             print(f"# {platform.platform()}; {os.cpu_count()} cores; load average {la}; chromium {chromium}",
                   flush=True)
-            for n in [int(s) for s in a.sizes.split(",")]:
+            if a.rig_runs:
+                clicks = measure_rig_click(run, page, a.rig_runs)
+            for n in [int(s) for s in a.sizes.split(",") if s.strip()]:
                 for rigged in (True, False):
                     r = measure(run, page, n, rigged, a.updates, a.drag_seconds)
                     r["how"] = "bones" if rigged else "vertices"
@@ -241,6 +310,26 @@ def main(argv=None) -> None:
             with contextlib.suppress(Exception):
                 context.close()
     la = " ".join(f"{x:.1f}" for x in os.getloadavg())
+    if clicks:
+        print(f"\nRig click to the rigged model drawn in the page (the app's bear; load average at the end {la})")
+        print(f"{'V':>7} {'click->drawn s':>15} {'weights s':>10} {'skeleton s':>11} {'drawing (kernel) s':>19}"
+              f" {'Rig handler s':>14} {'rest s':>8} {'rest/weights':>13} {'rest/handler':>13} |"
+              f" {'click->kernel':>14} {'kernel->1st draw':>17} {'draws':>6}")
+        for r in clicks:
+            rest = r["click_to_drawn"] - r["weights_s"]
+            rest_h = r["click_to_drawn"] - r["total_s"]
+            print(f"{r['nv']:>7} {r['click_to_drawn']:>15.2f} {r['weights_s']:>10.2f} {r['skeleton_s']:>11.2f}"
+                  f" {r['drawing_s']:>19.2f} {r['total_s']:>14.2f} {rest:>8.2f} {rest / max(r['weights_s'], 1e-9):>13.2f}"
+                  f" {rest_h / max(r['total_s'], 1e-9):>13.2f} | {r['to_kernel']:>14.2f} {r['to_first_draw']:>17.2f}"
+                  f" {r['draws']:>6}")
+        print("weights: bone heat (rig_model's 'weights' stage); Rig handler: the kernel's whole Rig (skeleton,"
+              " weights, building the skinned mesh, bones and joints); rest: click -> last draw minus weights"
+              " (rest/handler: minus the handler); click->kernel: the click reaching the handler;"
+              " kernel->1st draw: handler done -> the model's next draw in the page; draws: the model's draws since.")
+    if not rows:
+        if errors.page_errors:
+            print("\npage errors:", *errors.page_errors, sep="\n  ")
+        return
     print(f"\nPose updates reaching the browser (load average at the end {la})")
     print(f"{'V':>7} {'sent as':>9} {'bytes/upd':>10} {'kernel/s':>9} {'burst upd/s':>12} {'draws':>6}"
           f" {'mouse ev/s':>10} {'drag steps/s':>13} {'lag (ms)':>9}")

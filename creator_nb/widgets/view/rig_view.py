@@ -47,7 +47,6 @@ from creator_nb.widgets.three import (
     HANDLE_RENDER_ORDER,
     handle_material,
     hover_color,
-    rest_bones,
     skinned_geometry,
     surface_material,
 )
@@ -61,6 +60,27 @@ _JOINT_FIXED = "#7a7a7a"
 _BONE = "#ffd400"
 #: The rods' tapered unit cylinder: radii at its top and bottom in joint-sphere radii.
 _ROD_TOP, _ROD_BOTTOM = 0.25, 0.55
+
+
+def _rest_bones(skeleton, extras) -> list:
+    """:func:`creator_nb.widgets.three.rest_bones`, each bone made with its children (leaves first).
+
+    A bone's children are in its first state, so building the tree sends no update message
+    per bone (three.js makes the bones the same way).
+    """
+    J, P = np.asarray(skeleton.J), np.asarray(skeleton.P)
+    depth = np.zeros(len(P), np.int64)
+    for j in range(len(P)):
+        p = P[j]
+        while p >= 0:
+            depth[j] += 1
+            p = P[p]
+    bones = [None] * len(P)
+    for j in np.argsort(-depth, kind="stable"):
+        bones[j] = p3.Bone(name=skeleton.names[j],
+                           position=tuple(float(v) for v in (J[j] if P[j] < 0 else J[j] - J[P[j]])),
+                           children=tuple(extras(j)) + tuple(bones[c] for c in np.flatnonzero(P == j)))
+    return bones
 
 
 @dataclass
@@ -182,11 +202,11 @@ class RigView:
         handles = []
         for j, name in enumerate(sk.names):
             color = _JOINT_FIXED if P[j] < 0 and not self.move_root.value else _JOINT
-            h = p3.Mesh(sphere, self._handle_material(color), name=f"joint:{name}")
-            h.renderOrder = HANDLE_RENDER_ORDER + 1
+            h = p3.Mesh(sphere, self._handle_material(color), name=f"joint:{name}",
+                        renderOrder=HANDLE_RENDER_ORDER + 1)   # in the widget's first state: no update message
             handles.append(h)
         # each bone holds its joint's sphere and the rods to its children, then the child bones
-        bones = rest_bones(sk, extras=lambda j: [handles[j]] + [
+        bones = _rest_bones(sk, extras=lambda j: [handles[j]] + [
             self._bone_shape(J[c] - J[j], radius, f"bone:{sk.names[j]}-{sk.names[c]}")
             for c in np.flatnonzero(P == j)])
         root = bones[sk.root]
@@ -240,8 +260,7 @@ class RigView:
         mesh = p3.Mesh(self._rod_geometry, self._handle_material("bone"), name=name,
                        position=tuple(float(v) for v in offset / 2),
                        quaternion=tuple(float(v) for v in turn.as_quat()),
-                       scale=(float(radius), length, float(radius)))
-        mesh.renderOrder = HANDLE_RENDER_ORDER
+                       scale=(float(radius), length, float(radius)), renderOrder=HANDLE_RENDER_ORDER)
         return mesh
 
     def forget(self, model: Model) -> None:
