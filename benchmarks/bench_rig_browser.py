@@ -271,7 +271,8 @@ def measure_rig_click(run, page, runs: int) -> list[dict]:
         out.append({"nv": info["nv"], "click_to_drawn": last - t_click, "to_kernel": k0 - t_click,
                     "kernel": k1 - k0, "to_first_draw": (draws[0] / 1000 - k1) if draws else float("nan"),
                     "draws": len(draws), **{a.replace("_ms", "_s"): b / 1000 for a, b in timing.items()}})
-        print(f"# Rig click: {out[-1]['click_to_drawn']:.2f} s to drawn", flush=True)
+        print(f"# Rig click: {out[-1]['click_to_drawn']:.2f} s to drawn; the model's draws at (s after the click) "
+              + " ".join(f"{d / 1000 - t_click:.1f}" for d in _draws(page, t_click * 1000)), flush=True)
     return out
 
 

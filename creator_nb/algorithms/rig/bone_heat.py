@@ -15,7 +15,8 @@ the weights independent of the model's scale (``L`` is scale free, ``M`` and
 
 Baran and Popovic's visibility test is on by default: a vertex heats up only
 from bones it can see (the segment to the bone's nearest point stays inside
-the model; libigl's embree ``bone_visible``). Without it an arm hanging beside
+the model; :mod:`creator_nb.algorithms.rig.visibility`, about one ray per
+vertex against one BVH of the model). Without it an arm hanging beside
 the body with a gap below the shoulder is nearest to the flank, and posing the
 arm drags the belly along. MagicToon ("MagicToon: a 2D-to-3D creative cartoon
 modeling system with mobile AR") turned the test off, for its cost on phones
@@ -23,9 +24,9 @@ and because no vertex can see a bone outside the volume (its template allows
 joints outside the model); here a bone no vertex sees is tested by distance
 alone instead, so outside bones still get weights (and a vertex's own surface
 faces it, so a bone leaving the model is seen from the part it leaves). The
-test makes bone heat five to eight times slower (about 0.1 s more on a
-3k-vertex model, 4 s more at 50k, measured on a loaded 2-core machine);
-``visibility=False`` skips it.
+test makes bone heat about 1.5 times slower (``benchmarks/bench_rigging.py``);
+``visibility=False`` skips it. The linear solve is
+:func:`creator_nb.algorithms.rig.heat_solver.solve_spd` (a sparse Cholesky).
 
 ``plane_normal`` measures the distances to bones in a plane: models inflated
 from a drawing are as deep as their outline is wide, so a fat belly is about
@@ -189,7 +190,7 @@ def bone_heat(V, F, J, P, *, visibility=True, top_k=None, heat=HEAT_CONSTANT,
         Parents, ``-1`` for the root.
     visibility : bool
         Only let a vertex heat up from bones it can see (Baran and Popovic's
-        test, libigl's embree ``bone_visible``); a bone no vertex sees (one
+        test, :func:`~creator_nb.algorithms.rig.visibility.bone_visibility`); a bone no vertex sees (one
         outside the model) counts by distance alone. On by default.
     top_k : int, optional
         Keep this many largest weights per row (4 for GPU skinning).
