@@ -28,7 +28,6 @@ Handlers take plain values (:meth:`place`, :meth:`on_model_click`,
 """
 from __future__ import annotations
 
-import contextlib
 import html
 import time
 import warnings
@@ -297,9 +296,7 @@ class RigPanel(W.VBox):
                 sk = self.skeleton()
             notes = [str(w.message) for w in caught if issubclass(w.category, RigWarning)]
             self.say("Computing the weights (bone heat)…")
-            renderer = getattr(self.viewport, "renderer", None)
-            hold = renderer.hold() if hasattr(renderer, "hold") else contextlib.nullcontext()
-            with warnings.catch_warnings(), hold:   # the page draws the new rig once, not per part
+            with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RigWarning)   # rig_model returns them
                 self.warnings = notes + list(rig_model(m, sk, progress=stage) or [])
             if self.method.value == "spheres":
