@@ -6,9 +6,9 @@ strongest joints (``skinIndex`` / ``skinWeight``), and a pose reaches the
 browser as bone quaternions only, one small message per bone that changed:
 the GPU skins the vertices ("send bones, not vertices").
 
-Joints are small spheres parented to their bones and bones are thin rods
-parented to the bone they hang from, so both follow the pose in the browser
-with no extra messages; they are drawn without depth test after everything
+Joints are small spheres parented to their bones and bones are thin rods in one
+skinned mesh on the same skeleton (each rod weighted to the joint it hangs from),
+so both follow the pose in the browser with no extra messages; they are drawn without depth test after everything
 else, so they show through the model. In the viewport's *edit* mode a joint is
 dragged with the mouse (:class:`~creator_nb.widgets.view.drag.DragController`);
 the drag becomes a pose by CREATOR's joint kinds (:func:`creator_nb.pipelines.rig.posing.drag_joint`),
@@ -25,8 +25,8 @@ skinning later in three r97, so each mode makes a new material).
 
 Every widget is a message to the browser and an object it must make, so a rig
 is built from few: the joint spheres share one geometry and one material per
-colour (a recolour swaps the material), the rods share one unit-height tapered
-geometry (stretched by their scale) and one material, and a rig rebuilt with
+colour (a recolour swaps the material), the bones' rods are one skinned mesh on
+the same skeleton (each rod weighted to its joint), and a rig rebuilt with
 the skeleton and weights it already shows (the viewport rebuilds on each of
 them when *Rig* sets both) is the one already built.
 """
@@ -36,7 +36,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pythreejs as p3
-from scipy.spatial.transform import Rotation
 
 from creator_nb.model.scene import Model
 from creator_nb.model.skeleton import Pose
@@ -95,6 +94,7 @@ class _Rig:
     pose_obj: Pose | None = None  # the Pose instance whose traits are observed
     pose_fn: object = None        # its observer
     built_for: tuple = ()         # the (skeleton, W) objects it shows
+    rods: object = None           # the bones drawn as rods: one SkinnedMesh on the same skeleton
 
 
 class RigView:
@@ -121,7 +121,6 @@ class RigView:
             renderer.observe(self._on_view_count, "_view_count")
         self._parked: _Rig | None = None   # the rig forgotten last, until it is built again or dropped
         self._materials: dict = {}         # shared handle materials, by colour (and "bone")
-        self._rod_geometry = None
         self._spheres: dict = {}           # shared joint-sphere geometries, by radius
         viewport.scene.observe(self._drop_parked_if_gone, "models")
         self.selected: tuple[int, int] | None = None   # (id(model), joint)
@@ -171,7 +170,7 @@ class RigView:
         """The shared always-visible material of colour ``color`` (``"bone"``: the rods')."""
         mat = self._materials.get(color)
         if mat is None:
-            mat = (handle_material(_BONE, opacity=0.9, side="BackSide") if color == "bone"
+            mat = (handle_material(_BONE, opacity=0.9, side="BackSide", skinning=True) if color == "bone"
                    else handle_material(color))
             self._materials[color] = mat
         return mat
@@ -205,14 +204,15 @@ class RigView:
             h = p3.Mesh(sphere, self._handle_material(color), name=f"joint:{name}",
                         renderOrder=HANDLE_RENDER_ORDER + 1)   # in the widget's first state: no update message
             handles.append(h)
-        # each bone holds its joint's sphere and the rods to its children, then the child bones
-        bones = _rest_bones(sk, extras=lambda j: [handles[j]] + [
-            self._bone_shape(J[c] - J[j], radius, f"bone:{sk.names[j]}-{sk.names[c]}")
-            for c in np.flatnonzero(P == j)])
+        # each bone holds its joint's sphere, then the child bones; the rods are one skinned mesh
+        bones = _rest_bones(sk, extras=lambda j: [handles[j]])
         root = bones[sk.root]
-        mesh = p3.SkinnedMesh(skinned_geometry(model), self._material(model), children=[root],
+        rods = self._rods(J, P, radius, f"bones:{model.name}")
+        mesh = p3.SkinnedMesh(skinned_geometry(model), self._material(model), children=[root, rods],
                               frustumCulled=False, name=model.name)
-        mesh.skeleton = p3.Skeleton(bones=bones)   # binds with the bones at rest
+        skeleton = p3.Skeleton(bones=bones)
+        mesh.skeleton = skeleton   # binds with the bones at rest
+        rods.skeleton = skeleton
         controller = DragController(
             self.viewport, handles, root=root,
             on_drag=lambda j, p, m=model: self._on_drag(m, j, p),
@@ -222,7 +222,7 @@ class RigView:
             position_of=lambda j, m=model: joint_positions(m.skeleton, m.pose)[j],
             can_grab=lambda j, p, m=model: self.refusal(m, j) is None,
             on_hover=lambda j, m=model: self._hover(m, j))
-        rig = _Rig(model, mesh, bones, handles, controller, built_for=self._key(model))
+        rig = _Rig(model, mesh, bones, handles, controller, built_for=self._key(model), rods=rods)
         self._rigs[id(model)] = rig
         self._attach(rig)
         return mesh
@@ -242,26 +242,47 @@ class RigView:
         self.sync(model)
         self._show_buttons()
 
-    def _bone_shape(self, offset, radius, name):
-        """A thin tapered rod from the joint to a child at ``offset`` (in the joint's frame).
+    def _rods(self, J, P, radius, name, sides=6):
+        """Every bone as a thin tapered rod, all in one SkinnedMesh that each rod's joint moves.
 
-        Only its back faces count (``side='BackSide'``): a ray meets them after it
-        entered the joint spheres at the rod's ends, so the press picker finds the
-        joint, not the rod. (Lines would not do: three r97 picks lines within one
-        world unit whatever the picker's ``lineThreshold``.) Every rod is the one
-        shared unit cylinder, scaled to its length and radius.
+        A rod runs from joint ``j`` (radius ``_ROD_BOTTOM * radius``) to each child
+        (``_ROD_TOP * radius``), weighted wholly to ``j``: it follows the pose on the GPU as
+        a rod parented to the bone did, from one widget instead of one per bone. It is not
+        under the bones, so the joint picker never meets it; only its back faces are drawn
+        (as the joint spheres, it shows through the model).
         """
-        offset = np.asarray(offset, float)
-        length = float(np.linalg.norm(offset)) or 1e-6
-        if self._rod_geometry is None:
-            self._rod_geometry = p3.CylinderBufferGeometry(radiusTop=_ROD_TOP, radiusBottom=_ROD_BOTTOM,
-                                                           height=1.0, radialSegments=6)
-        turn = Rotation.align_vectors([offset / length], [[0.0, 1.0, 0.0]])[0]
-        mesh = p3.Mesh(self._rod_geometry, self._handle_material("bone"), name=name,
-                       position=tuple(float(v) for v in offset / 2),
-                       quaternion=tuple(float(v) for v in turn.as_quat()),
-                       scale=(float(radius), length, float(radius)), renderOrder=HANDLE_RENDER_ORDER)
-        return mesh
+        J, P = np.asarray(J, float), np.asarray(P)
+        kids = np.flatnonzero(P >= 0)
+        a = np.linspace(0, 2 * np.pi, sides, endpoint=False)
+        pos, idx, own = [], [], []
+        for n, c in enumerate(kids):
+            j = int(P[c])
+            d = J[c] - J[j]
+            L = float(np.linalg.norm(d)) or 1e-6
+            axis = d / L
+            u = np.cross(axis, [1.0, 0, 0] if abs(axis[0]) < 0.9 else [0, 1.0, 0])
+            u /= np.linalg.norm(u)
+            v = np.cross(axis, u)
+            ring = np.cos(a)[:, None] * u + np.sin(a)[:, None] * v          # (sides, 3)
+            pos.append(np.vstack([J[j] + _ROD_BOTTOM * radius * ring, J[c] + _ROD_TOP * radius * ring]))
+            i0 = np.arange(sides) + 2 * sides * n
+            i1 = (np.arange(sides) + 1) % sides + 2 * sides * n
+            quads = np.stack([i0, i1, i1 + sides, i0, i1 + sides, i0 + sides], axis=1).reshape(-1, 3)
+            idx.append(quads)   # counter-clockwise seen from outside (u x v = axis)
+            own.append(np.full(2 * sides, j))
+        pos = np.vstack(pos) if pos else np.zeros((0, 3))
+        idx = np.vstack(idx) if idx else np.zeros((0, 3), np.int64)
+        own = np.concatenate(own) if own else np.zeros(0, np.int64)
+        skin_index = np.zeros((len(own), 4))
+        skin_index[:, 0] = own
+        skin_weight = np.zeros((len(own), 4))
+        skin_weight[:, 0] = 1.0
+        geometry = p3.BufferGeometry(
+            index=p3.BufferAttribute(np.ascontiguousarray(idx.ravel(), np.uint32), normalized=False),
+            attributes={k: p3.BufferAttribute(np.ascontiguousarray(x, np.float32), normalized=False)
+                        for k, x in (("position", pos), ("skinIndex", skin_index), ("skinWeight", skin_weight))})
+        return p3.SkinnedMesh(geometry, self._handle_material("bone"), name=name, frustumCulled=False,
+                              renderOrder=HANDLE_RENDER_ORDER)
 
     def forget(self, model: Model) -> None:
         """Drop what :meth:`build` made for ``model`` (observers; its pickers go once it is not built again)."""
@@ -274,7 +295,10 @@ class RigView:
         if rig.pose_obj is not None:
             rig.pose_obj = rig.pose_fn = None
         self._drop_parked()
-        self._parked = rig       # kept: the viewport may build the very same rig next
+        if self.wants(model) and any(m is model for m in self.viewport.scene.models):
+            self._parked = rig   # kept: the viewport may build the very same rig next
+        else:                    # unrigged or gone: nothing will build it again
+            rig.controller.close()
         if self.selected and self.selected[0] == id(model):
             self.selected = None
         self._show_buttons()
@@ -324,6 +348,8 @@ class RigView:
                 bone.quaternion = (0.0, 0.0, 0.0, 1.0)
             rig.bones[sk.root].position = tuple(float(v) for v in sk.J[sk.root])
             rig.mesh.skeleton = p3.Skeleton(bones=rig.bones)
+            if rig.rods is not None:
+                rig.rods.skeleton = rig.mesh.skeleton
             self.sync(rig.model)
 
     # -- pose -> bones --------------------------------------------------------------

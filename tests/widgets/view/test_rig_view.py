@@ -31,7 +31,14 @@ def test_rigged_model_is_a_skinned_mesh_bound_at_rest(view):
     bones = vp.rig.bones_of(model)
     assert [b.name for b in bones] == model.skeleton.names
     assert list(mesh.skeleton.bones) == bones
-    assert mesh.children == (bones[0],)   # the root bone hangs from the mesh
+    root, rods = mesh.children            # the root bone hangs from the mesh, beside the bones' rods
+    assert root is bones[0]
+    # the rods: one skinned mesh on the same skeleton, each rod's vertices wholly its parent joint's
+    assert isinstance(rods, p3.SkinnedMesh) and rods.skeleton is mesh.skeleton and rods.material.skinning
+    ri, rw = rods.geometry.attributes["skinIndex"].array, rods.geometry.attributes["skinWeight"].array
+    parents = model.skeleton.P
+    assert set(ri[:, 0].astype(int)) == {int(p) for p in parents if p >= 0}
+    assert (rw[:, 0] == 1).all() and (rw[:, 1:] == 0).all()
     # bones at rest: offsets from the parent, identity quaternions
     np.testing.assert_allclose(bones[1].position, model.skeleton.J[1] - model.skeleton.J[0])
     assert all(tuple(b.quaternion) == (0, 0, 0, 1) for b in bones)
@@ -228,3 +235,35 @@ def test_the_rig_bar_shows_only_for_a_rigged_model_and_forgets_old_messages():
     assert vp.rig.info.value == "" and vp.rig.bar.layout.display != "none"
     scene.set_models([])
     assert vp.rig.bar.layout.display == "none"
+
+
+def test_rigging_builds_the_rig_once_and_unrigging_drops_its_joints():
+    import trimesh
+
+    from creator_nb.model.scene import Model, Scene
+    from creator_nb.model.skeleton import Pose, Skeleton
+    from creator_nb.widgets.view import rig_view
+    from creator_nb.widgets.view.viewport import Viewport
+
+    m = trimesh.creation.capsule(height=2.0, radius=0.4, count=[10, 10])
+    model = Model(name="c", V=np.asarray(m.vertices, float), F=np.asarray(m.faces, np.int64))
+    scene = Scene()
+    scene.set_models([model])
+    vp = Viewport(scene)
+    built = []
+    plain = rig_view._rest_bones
+    rig_view._rest_bones = lambda *a, **k: built.append(1) or plain(*a, **k)
+    try:
+        sk = Skeleton(np.array([[0, 0, -1.0], [0, 0, 0], [0, 0, 1.0]]), np.array([-1, 0, 1]))
+        W = np.zeros((model.n_vertices, 3))
+        W[:, 0] = 1
+        with model.hold_trait_notifications():   # skeleton and W: the viewport rebuilds on each
+            model.skeleton, model.W, model.pose = sk, W, Pose.identity(sk)
+    finally:
+        rig_view._rest_bones = plain
+    assert len(built) == 1 and isinstance(vp.mesh_of(model), p3.SkinnedMesh)
+    ctl = vp.rig.controller_of(model)
+    with model.hold_trait_notifications():
+        model.skeleton, model.W, model.pose = None, None, None
+    assert vp.rig.controller_of(model) is None and vp.rig._parked is None
+    assert not any(c is ctl.surface for c in vp.three.children)   # its drag surface left the view
