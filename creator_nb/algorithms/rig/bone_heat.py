@@ -15,7 +15,8 @@ the weights independent of the model's scale (``L`` is scale free, ``M`` and
 
 Baran and Popovic's visibility test is on by default: a vertex heats up only
 from bones it can see (the segment to the bone's nearest point stays inside
-the model; libigl's embree ``bone_visible``). Without it an arm hanging beside
+the model; :mod:`creator_nb.algorithms.rig.visibility`, about one ray per
+vertex against one BVH of the model). Without it an arm hanging beside
 the body with a gap below the shoulder is nearest to the flank, and posing the
 arm drags the belly along. MagicToon ("MagicToon: a 2D-to-3D creative cartoon
 modeling system with mobile AR") turned the test off, for its cost on phones
@@ -23,9 +24,9 @@ and because no vertex can see a bone outside the volume (its template allows
 joints outside the model); here a bone no vertex sees is tested by distance
 alone instead, so outside bones still get weights (and a vertex's own surface
 faces it, so a bone leaving the model is seen from the part it leaves). The
-test makes bone heat five to eight times slower (about 0.1 s more on a
-3k-vertex model, 4 s more at 50k, measured on a loaded 2-core machine);
-``visibility=False`` skips it.
+test makes bone heat about 1.5 times slower (``benchmarks/bench_rigging.py``);
+``visibility=False`` skips it. The linear solve is
+:func:`creator_nb.algorithms.rig.heat_solver.solve_spd` (a sparse Cholesky).
 
 ``plane_normal`` measures the distances to bones in a plane: models inflated
 from a drawing are as deep as their outline is wide, so a fat belly is about
@@ -42,11 +43,12 @@ import warnings
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from creator_nb.constants import TINY
 from creator_nb.errors import RigError, RigWarning
 from creator_nb.algorithms.mesh.check import DEGENERATE_AREA, vertex_islands
+from creator_nb.algorithms.rig.heat_solver import solve_spd
+from creator_nb.algorithms.rig.visibility import bone_visibility, visibility_backend
 
 __all__ = ["bone_heat", "point_heat", "bone_segments", "point_segment_distances", "mesh_islands", "keep_top_k",
            "HEAT_CONSTANT"]
@@ -55,12 +57,6 @@ __all__ = ["bone_heat", "point_heat", "bone_segments", "point_segment_distances"
 HEAT_CONSTANT = 1.0
 #: Distances closer than this fraction (relative) to the smallest count as ties.
 TIE = 1e-6
-
-try:  # CHOLMOD when scikit-sparse is installed; scipy's SuperLU otherwise
-    from sksparse.cholmod import cholesky as _cholesky
-except Exception:  # pragma: no cover - optional dependency
-    _cholesky = None
-
 
 def bone_segments(J, P):
     """Bone segments and the joint whose frame carries each.
@@ -164,9 +160,7 @@ def _laplacian_and_mass(V, F, laplacian):
 
 
 def _solve(A, B):
-    if _cholesky is not None:
-        return _cholesky(sp.csc_matrix(A))(B)
-    return spla.splu(sp.csc_matrix(A)).solve(B)  # COLAMD ordering (scipy's default)
+    return solve_spd(A, B)  # one Cholesky factorisation, every column (heat_solver)
 
 
 def _island_text(labels, island, V, names, owner_of_vertex):
@@ -196,7 +190,7 @@ def bone_heat(V, F, J, P, *, visibility=True, top_k=None, heat=HEAT_CONSTANT,
         Parents, ``-1`` for the root.
     visibility : bool
         Only let a vertex heat up from bones it can see (Baran and Popovic's
-        test, libigl's embree ``bone_visible``); a bone no vertex sees (one
+        test, :func:`~creator_nb.algorithms.rig.visibility.bone_visibility`); a bone no vertex sees (one
         outside the model) counts by distance alone. On by default.
     top_k : int, optional
         Keep this many largest weights per row (4 for GPU skinning).
@@ -319,16 +313,12 @@ def _heat_weights(V, F, A, B, owner, k, *, visibility=False, top_k=None, heat=HE
         D = np.where(allowed, D, np.inf)
     count, labels = mesh_islands(n, Fg)
     reached = np.zeros(count, bool)
+    if visibility and visibility_backend() == "brute":  # pragma: no cover - no Embree at all
+        warnings.warn("libigl has no embree here, so bone heat ran without the visibility test: "
+                      "weights may reach across gaps (an arm's into the flank).", RigWarning, stacklevel=3)
+        visibility = False
     if visibility:
-        try:
-            import igl.embree
-        except ImportError:  # pragma: no cover - libigl built without embree
-            warnings.warn("libigl has no embree here, so bone heat ran without the visibility test: "
-                          "weights may reach across gaps (an arm's into the flank).", RigWarning, stacklevel=3)
-            visibility = False
-    if visibility:
-        vis = np.column_stack([np.asarray(igl.embree.bone_visible(V, Fg, A[s], B[s]), bool).ravel()
-                               for s in range(len(A))])
+        vis = bone_visibility(V, Fg, A, B, nearest_first=D)  # what the nearest-bone rule needs
         vis[:, ~vis.any(axis=0)] = True  # a bone outside the model (MagicToon allows them): by distance
         Dv = np.where(vis, D, np.inf)
         reached[np.unique(labels[np.isfinite(Dv).any(axis=1)])] = True

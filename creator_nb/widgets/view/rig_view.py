@@ -6,9 +6,9 @@ strongest joints (``skinIndex`` / ``skinWeight``), and a pose reaches the
 browser as bone quaternions only, one small message per bone that changed:
 the GPU skins the vertices ("send bones, not vertices").
 
-Joints are small spheres parented to their bones and bones are thin rods
-parented to the bone they hang from, so both follow the pose in the browser
-with no extra messages; they are drawn without depth test after everything
+Joints are small spheres parented to their bones and bones are thin rods in one
+skinned mesh on the same skeleton (each rod weighted to the joint it hangs from),
+so both follow the pose in the browser with no extra messages; they are drawn without depth test after everything
 else, so they show through the model. In the viewport's *edit* mode a joint is
 dragged with the mouse (:class:`~creator_nb.widgets.view.drag.DragController`);
 the drag becomes a pose by CREATOR's joint kinds (:func:`creator_nb.pipelines.rig.posing.drag_joint`),
@@ -22,6 +22,13 @@ Display modes: the texture, the selected bone's weights as per-vertex colours
 normals (as colours, ``0.5 n + 0.5`` of the posed normals, refreshed when a
 drag ends). All of them keep ``skinning=True`` (a material cannot be switched to
 skinning later in three r97, so each mode makes a new material).
+
+Every widget is a message to the browser and an object it must make, so a rig
+is built from few: the joint spheres share one geometry and one material per
+colour (a recolour swaps the material), the bones' rods are one skinned mesh on
+the same skeleton (each rod weighted to its joint), and a rig rebuilt with
+the skeleton and weights it already shows (the viewport rebuilds on each of
+them when *Rig* sets both) is the one already built.
 """
 from __future__ import annotations
 
@@ -39,8 +46,6 @@ from creator_nb.widgets.three import (
     HANDLE_RENDER_ORDER,
     handle_material,
     hover_color,
-    rest_bones,
-    rod,
     skinned_geometry,
     surface_material,
 )
@@ -52,6 +57,29 @@ _JOINT = "#ff7a00"
 _JOINT_SELECTED = "#00a2ff"
 _JOINT_FIXED = "#7a7a7a"
 _BONE = "#ffd400"
+#: The rods' tapered unit cylinder: radii at its top and bottom in joint-sphere radii.
+_ROD_TOP, _ROD_BOTTOM = 0.25, 0.55
+
+
+def _rest_bones(skeleton, extras) -> list:
+    """:func:`creator_nb.widgets.three.rest_bones`, each bone made with its children (leaves first).
+
+    A bone's children are in its first state, so building the tree sends no update message
+    per bone (three.js makes the bones the same way).
+    """
+    J, P = np.asarray(skeleton.J), np.asarray(skeleton.P)
+    depth = np.zeros(len(P), np.int64)
+    for j in range(len(P)):
+        p = P[j]
+        while p >= 0:
+            depth[j] += 1
+            p = P[p]
+    bones = [None] * len(P)
+    for j in np.argsort(-depth, kind="stable"):
+        bones[j] = p3.Bone(name=skeleton.names[j],
+                           position=tuple(float(v) for v in (J[j] if P[j] < 0 else J[j] - J[P[j]])),
+                           children=tuple(extras(j)) + tuple(bones[c] for c in np.flatnonzero(P == j)))
+    return bones
 
 
 @dataclass
@@ -65,6 +93,8 @@ class _Rig:
     start: Pose | None = None     # the pose a drag started from
     pose_obj: Pose | None = None  # the Pose instance whose traits are observed
     pose_fn: object = None        # its observer
+    built_for: tuple = ()         # the (skeleton, W) objects it shows
+    rods: object = None           # the bones drawn as rods: one SkinnedMesh on the same skeleton
 
 
 class RigView:
@@ -89,6 +119,10 @@ class RigView:
         if renderer is not None:
             renderer._view_count = 0
             renderer.observe(self._on_view_count, "_view_count")
+        self._parked: _Rig | None = None   # the rig forgotten last, until it is built again or dropped
+        self._materials: dict = {}         # shared handle materials, by colour (and "bone")
+        self._spheres: dict = {}           # shared joint-sphere geometries, by radius
+        viewport.scene.observe(self._drop_parked_if_gone, "models")
         self.selected: tuple[int, int] | None = None   # (id(model), joint)
         self.hovered: tuple[int, int] | None = None    # (id(model), joint) under the pointer, edit mode
         self.bar = PoseBar(viewport.scene, self._target)   # shown once a model is rigged
@@ -128,28 +162,57 @@ class RigView:
         return [r.model for r in self._rigs.values()]
 
     # -- building ---------------------------------------------------------------------
+    @staticmethod
+    def _key(model: Model) -> tuple:
+        return (model.skeleton, model.W)
+
+    def _handle_material(self, color: str):
+        """The shared always-visible material of colour ``color`` (``"bone"``: the rods')."""
+        mat = self._materials.get(color)
+        if mat is None:
+            mat = (handle_material(_BONE, opacity=0.9, side="BackSide", skinning=True) if color == "bone"
+                   else handle_material(color))
+            self._materials[color] = mat
+        return mat
+
+    def _sphere(self, radius: float):
+        geo = self._spheres.get(radius)
+        if geo is None:
+            geo = self._spheres[radius] = p3.SphereBufferGeometry(radius=radius, widthSegments=12,
+                                                                  heightSegments=8)
+        return geo
+
     def build(self, model: Model) -> p3.SkinnedMesh:
         """The three.js object of a rigged model (bones bound in the rest pose, then posed)."""
+        parked = self._parked
+        if parked is not None and parked.model is model and parked.built_for \
+                and all(a is b for a, b in zip(parked.built_for, self._key(model))):
+            self._parked = None      # the same rig again (the viewport rebuilds on skeleton, then on W)
+            self._rigs[id(model)] = parked
+            self._attach(parked)
+            return parked.mesh
         self.forget(model)
+        self._drop_parked()
         sk = model.skeleton
         J, P = np.asarray(sk.J), np.asarray(sk.P)
         size = float(np.ptp(np.asarray(model.V), axis=0).max()) or 1.0
         radius = 0.022 * size
-        sphere = p3.SphereBufferGeometry(radius=radius, widthSegments=12, heightSegments=8)
+        sphere = self._sphere(radius)
         handles = []
         for j, name in enumerate(sk.names):
             color = _JOINT_FIXED if P[j] < 0 and not self.move_root.value else _JOINT
-            h = p3.Mesh(sphere, handle_material(color), name=f"joint:{name}")
-            h.renderOrder = HANDLE_RENDER_ORDER + 1
+            h = p3.Mesh(sphere, self._handle_material(color), name=f"joint:{name}",
+                        renderOrder=HANDLE_RENDER_ORDER + 1)   # in the widget's first state: no update message
             handles.append(h)
-        # each bone holds its joint's sphere and the rods to its children, then the child bones
-        bones = rest_bones(sk, extras=lambda j: [handles[j]] + [
-            self._bone_shape(J[c] - J[j], radius, f"bone:{sk.names[j]}-{sk.names[c]}")
-            for c in np.flatnonzero(P == j)])
+        # each bone holds its joint's sphere, then the child bones; the rods are one skinned mesh
+        bones = _rest_bones(sk, extras=lambda j: [handles[j]])
         root = bones[sk.root]
-        mesh = p3.SkinnedMesh(skinned_geometry(model), self._material(model), children=[root],
+        rods = self._rods(J, P, radius, f"bones:{model.name}")
+        mesh = p3.SkinnedMesh(skinned_geometry(model), self._material(model), children=[root, rods],
                               frustumCulled=False, name=model.name)
-        mesh.skeleton = p3.Skeleton(bones=bones)   # binds with the bones at rest
+        skeleton = p3.Skeleton(bones=bones)
+        mesh.skeleton = skeleton   # binds with the bones at rest
+        rods.skeleton = skeleton
         controller = DragController(
             self.viewport, handles, root=root,
             on_drag=lambda j, p, m=model: self._on_drag(m, j, p),
@@ -159,43 +222,95 @@ class RigView:
             position_of=lambda j, m=model: joint_positions(m.skeleton, m.pose)[j],
             can_grab=lambda j, p, m=model: self.refusal(m, j) is None,
             on_hover=lambda j, m=model: self._hover(m, j))
-        rig = _Rig(model, mesh, bones, handles, controller)
+        rig = _Rig(model, mesh, bones, handles, controller, built_for=self._key(model), rods=rods)
         self._rigs[id(model)] = rig
+        self._attach(rig)
+        return mesh
+
+    def _attach(self, rig: _Rig) -> None:
+        """Follow the model's pose (observers), pose the bones, show the pose buttons."""
+        model = rig.model
 
         def on_pose(change, rig=rig):
             self._watch_pose(rig)
             self.sync(rig.model)
 
         model.observe(on_pose, "pose")
-        rig.observers.append((model, on_pose, "pose"))
+        rig.observers = [(model, on_pose, "pose")]
+        rig.pose_obj = rig.pose_fn = None
         self._watch_pose(rig)
         self.sync(model)
         self._show_buttons()
-        return mesh
 
-    @staticmethod
-    def _bone_shape(offset, radius, name):
-        """A thin tapered rod from the joint to a child at ``offset`` (in the joint's frame).
+    def _rods(self, J, P, radius, name, sides=6):
+        """Every bone as a thin tapered rod, all in one SkinnedMesh that each rod's joint moves.
 
-        Only its back faces count (``side='BackSide'``): a ray meets them after it
-        entered the joint spheres at the rod's ends, so the press picker finds the
-        joint, not the rod. (Lines would not do: three r97 picks lines within one
-        world unit whatever the picker's ``lineThreshold``.)
+        A rod runs from joint ``j`` (radius ``_ROD_BOTTOM * radius``) to each child
+        (``_ROD_TOP * radius``), weighted wholly to ``j``: it follows the pose on the GPU as
+        a rod parented to the bone did, from one widget instead of one per bone. It is not
+        under the bones, so the joint picker never meets it; only its back faces are drawn
+        (as the joint spheres, it shows through the model).
         """
-        return rod((0.0, 0.0, 0.0), offset, 0.25 * radius, 0.55 * radius,
-                   handle_material(_BONE, opacity=0.9, side="BackSide"), name=name)
+        J, P = np.asarray(J, float), np.asarray(P)
+        kids = np.flatnonzero(P >= 0)
+        a = np.linspace(0, 2 * np.pi, sides, endpoint=False)
+        pos, idx, own = [], [], []
+        for n, c in enumerate(kids):
+            j = int(P[c])
+            d = J[c] - J[j]
+            L = float(np.linalg.norm(d)) or 1e-6
+            axis = d / L
+            u = np.cross(axis, [1.0, 0, 0] if abs(axis[0]) < 0.9 else [0, 1.0, 0])
+            u /= np.linalg.norm(u)
+            v = np.cross(axis, u)
+            ring = np.cos(a)[:, None] * u + np.sin(a)[:, None] * v          # (sides, 3)
+            pos.append(np.vstack([J[j] + _ROD_BOTTOM * radius * ring, J[c] + _ROD_TOP * radius * ring]))
+            i0 = np.arange(sides) + 2 * sides * n
+            i1 = (np.arange(sides) + 1) % sides + 2 * sides * n
+            quads = np.stack([i0, i1, i1 + sides, i0, i1 + sides, i0 + sides], axis=1).reshape(-1, 3)
+            idx.append(quads)   # counter-clockwise seen from outside (u x v = axis)
+            own.append(np.full(2 * sides, j))
+        pos = np.vstack(pos) if pos else np.zeros((0, 3))
+        idx = np.vstack(idx) if idx else np.zeros((0, 3), np.int64)
+        own = np.concatenate(own) if own else np.zeros(0, np.int64)
+        skin_index = np.zeros((len(own), 4))
+        skin_index[:, 0] = own
+        skin_weight = np.zeros((len(own), 4))
+        skin_weight[:, 0] = 1.0
+        geometry = p3.BufferGeometry(
+            index=p3.BufferAttribute(np.ascontiguousarray(idx.ravel(), np.uint32), normalized=False),
+            attributes={k: p3.BufferAttribute(np.ascontiguousarray(x, np.float32), normalized=False)
+                        for k, x in (("position", pos), ("skinIndex", skin_index), ("skinWeight", skin_weight))})
+        return p3.SkinnedMesh(geometry, self._handle_material("bone"), name=name, frustumCulled=False,
+                              renderOrder=HANDLE_RENDER_ORDER)
 
     def forget(self, model: Model) -> None:
-        """Drop what :meth:`build` made for ``model`` (observers, pickers)."""
+        """Drop what :meth:`build` made for ``model`` (observers; its pickers go once it is not built again)."""
         rig = self._rigs.pop(id(model), None)
         if rig is None:
             return
         for obj, fn, name in rig.observers:
             obj.unobserve(fn, name)
-        rig.controller.close()
+        rig.observers = []
+        if rig.pose_obj is not None:
+            rig.pose_obj = rig.pose_fn = None
+        self._drop_parked()
+        if self.wants(model) and any(m is model for m in self.viewport.scene.models):
+            self._parked = rig   # kept: the viewport may build the very same rig next
+        else:                    # unrigged or gone: nothing will build it again
+            rig.controller.close()
         if self.selected and self.selected[0] == id(model):
             self.selected = None
         self._show_buttons()
+
+    def _drop_parked(self) -> None:
+        rig, self._parked = self._parked, None
+        if rig is not None:
+            rig.controller.close()
+
+    def _drop_parked_if_gone(self, change=None) -> None:
+        if self._parked is not None and not any(m is self._parked.model for m in self.viewport.scene.models):
+            self._drop_parked()
 
     def _watch_pose(self, rig: _Rig) -> None:
         """Follow in-place changes of the model's Pose object too (an animation may set its traits)."""
@@ -233,6 +348,8 @@ class RigView:
                 bone.quaternion = (0.0, 0.0, 0.0, 1.0)
             rig.bones[sk.root].position = tuple(float(v) for v in sk.J[sk.root])
             rig.mesh.skeleton = p3.Skeleton(bones=rig.bones)
+            if rig.rods is not None:
+                rig.rods.skeleton = rig.mesh.skeleton
             self.sync(rig.model)
 
     # -- pose -> bones --------------------------------------------------------------
@@ -355,7 +472,7 @@ class RigView:
                 if self.hovered == (id(rig.model), j):
                     color = hover_color(color)
                 if h.material.color != color:
-                    h.material.color = color
+                    h.material = self._handle_material(color)
 
     def weight_column(self, model: Model) -> int | None:
         """The weight column shown for the selected joint: its own frame, or its parent's for a leaf."""
