@@ -41,8 +41,10 @@ BACKEND_NAMES = {
     "libigl-embree": "Embree inside libigl, one ray per call",
     "brute": "numpy, every segment against every triangle",
 }
-#: The segment stops this far (relative to the model's bounding-box diagonal) before the vertex.
-END_GAP = 1e-5
+#: The segment stops this far (relative to the model's bounding-box diagonal) before the vertex: far
+#: enough that a single-precision ray (Embree) grazing the faces around the vertex stops short of
+#: them (at 1e-5, hypothesis found rays on a coarse torus that Embree saw hit those faces).
+END_GAP = 1e-3
 #: Relative slack on the distance ties bone heat takes (wider than its own tie rule: testing more is harmless).
 SLACK = 1e-3
 

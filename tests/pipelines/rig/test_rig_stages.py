@@ -29,7 +29,19 @@ def test_silhouette_is_the_union_of_triangles_skimage_fills(seed, on_grid):
     if on_grid:   # vertices on pixel centres and half-way: edges through pixel centres
         P = np.round(P * 2) / 2
     F = rng.integers(0, n, (int(rng.integers(1, 40)), 3))
-    np.testing.assert_array_equal(silhouette_mask(P, F, shape), _per_triangle(P, F, shape))
+    got, ref = silhouette_mask(P, F, shape), _per_triangle(P, F, shape)
+    # the same pixels, but for a pixel centre exactly on a triangle's edge (which side gets it is rounding)
+    for r, c in np.argwhere(got != ref):
+        assert _edge_distance(np.array([c, r], float), P, F) < 1e-9, (r, c)
+
+
+def _edge_distance(q, P, F):
+    """Distance from the point ``q`` (2,) to the nearest edge of the triangles ``P[F]``."""
+    A = P[F].reshape(-1, 2)
+    B = P[np.roll(F, -1, axis=1)].reshape(-1, 2)
+    d = B - A
+    t = np.clip(np.einsum("ij,ij->i", q - A, d) / np.maximum(np.einsum("ij,ij->i", d, d), 1e-300), 0, 1)
+    return float(np.linalg.norm(A + t[:, None] * d - q, axis=1).min())
 
 
 def test_rig_model_names_its_stages_in_order():
