@@ -160,6 +160,7 @@ class CreatorApp(W.VBox):
         from creator_nb.widgets.anima import AnimaPanel
         self.anima = AnimaPanel(self.viewport)
         self.anima.on_replace = self._replaced   # opening a mesh is undone like Make 3D
+        self.anima.on_status = self._set_status  # its errors show in the app's status line too
         self._add_tab("Open mesh", self.anima)
         self.anima.active = self.selected_panel is self.anima   # its picks only while its tab is open
         self.inputs.observe(lambda c: setattr(self.anima, "active", self._tab_panel(c["new"]) is self.anima),

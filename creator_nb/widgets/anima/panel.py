@@ -3,8 +3,10 @@
 ANIMA (Lean and Setiadi) in the viewport:
 
 * **Open mesh**: a file upload or a path (OBJ, PLY, STL, OFF, GLB), read with
-  :func:`creator_nb.load_mesh`; its report is shown and repairs are offered, never run
-  silently.
+  :func:`creator_nb.load_mesh`, or one of the built-in example meshes by name
+  (:data:`EXAMPLE_MESHES`: the ANIMA example person and the sketch examples, made by the
+  project, nothing downloaded); its report is shown and repairs are offered, never run
+  silently. Its errors also reach the app's status line (``on_status``).
 * **Pick**: double-click the mesh (single clicks and drags orbit the view) to pick the
   vertex nearest the click on the picked triangle; with a brush radius above zero, every
   vertex within that distance joins. Or turn *lasso* on and draw around a region in the
@@ -61,7 +63,35 @@ from creator_nb.widgets.view.drag import DragController
 from creator_nb.widgets.view.gizmo import TranslateGizmo
 from creator_nb.widgets.view.lasso import LassoTool
 
-__all__ = ["AnimaPanel"]
+__all__ = ["AnimaPanel", "EXAMPLE_MESHES", "example_mesh"]
+
+
+def _person():
+    from creator_nb.pipelines.anima.examples import person_model
+    return person_model()
+
+
+def _sketch(name):
+    def make():
+        from creator_nb.pipelines.sketch.examples import example_strokes
+        from creator_nb.pipelines.sketch.modeling import from_strokes
+        return from_strokes(example_strokes(name), name=name)
+    return make
+
+
+#: The meshes the package makes itself, by the name the Open mesh tab offers them under
+#: (typed into its path box or chosen from its menu).
+EXAMPLE_MESHES = {"person": _person, "bear": _sketch("bear"), "fish": _sketch("fish"), "star": _sketch("star")}
+
+
+def example_mesh(name: str):
+    """The built-in example mesh ``name`` (one of :data:`EXAMPLE_MESHES`), a new ``Model``."""
+    from creator_nb.errors import MeshFileError
+    key = str(name).strip().lower()
+    if key not in EXAMPLE_MESHES:
+        raise MeshFileError(f"There is no example mesh called {name!r}.",
+                            hint=f"The examples are {', '.join(EXAMPLE_MESHES)}; or give a mesh file's path.")
+    return EXAMPLE_MESHES[key]()
 
 
 class AnimaPanel(PickingMixin, HandlesMixin, PlayingMixin, DisplayMixin, W.VBox):
@@ -89,7 +119,13 @@ class AnimaPanel(PickingMixin, HandlesMixin, PlayingMixin, DisplayMixin, W.VBox)
         # -- open ----------------------------------------------------------------
         self.upload = W.FileUpload(accept=",".join("." + f for f in MESH_FORMATS), multiple=False,
                                    description="Open mesh", layout=W.Layout(width="130px"))
-        self.path = W.Text(placeholder="or a path: meshes/spot.obj", layout=W.Layout(width="240px"))
+        self.path = W.Text(placeholder="or a path, or an example: " + ", ".join(EXAMPLE_MESHES),
+                           layout=W.Layout(width="240px"))
+        self.example = W.Dropdown(options=[("example…", "")] + [(k, k) for k in EXAMPLE_MESHES], value="",
+                                  description="", tooltip="Open a built-in example mesh",
+                                  layout=W.Layout(width="120px"))
+        #: Called with ``(html text, kind)`` for the tab's errors and warnings (the app's status line); None: nobody.
+        self.on_status = None
         self.open_button = W.Button(description="Open", icon="folder-open", layout=W.Layout(width="80px"))
         self.repair_button = W.Button(description="Repair…", icon="wrench", layout=W.Layout(width="90px", display="none"),
                                       tooltip="Fill holes, drop degenerate triangles, merge duplicate vertices")
@@ -160,6 +196,7 @@ class AnimaPanel(PickingMixin, HandlesMixin, PlayingMixin, DisplayMixin, W.VBox)
         # -- wiring -------------------------------------------------------------------
         self.upload.observe(lambda c: self.handle({"type": "upload", "value": c["new"]}), "value")
         self.open_button.on_click(lambda _: self.handle({"type": "open", "path": self.path.value}))
+        self.example.observe(self._on_example, "value")
         self.repair_button.on_click(lambda _: self.repair())
         self.add_button.on_click(lambda _: self.add_handle())
         self.clear_button.on_click(lambda _: self.clear_selection())
@@ -177,7 +214,7 @@ class AnimaPanel(PickingMixin, HandlesMixin, PlayingMixin, DisplayMixin, W.VBox)
         self._on_models()
         row = lambda *c: W.HBox(list(c), layout=W.Layout(flex_flow="row wrap", align_items="center"))
         super().__init__([
-            row(self.upload, self.path, self.open_button, self.repair_button), self.report,
+            row(self.upload, self.path, self.open_button, self.example, self.repair_button), self.report,
             W.HTML("<b>Handles</b>: double-click the mesh to pick (or turn <i>lasso</i> on and draw around a "
                    "region), type a label, <i>Add handle</i>; "
                    "drag the coloured markers in <i>edit</i> mode."),
@@ -239,8 +276,35 @@ class AnimaPanel(PickingMixin, HandlesMixin, PlayingMixin, DisplayMixin, W.VBox)
         return clip if getattr(clip, "n_vertex_frames", 0) else None
 
     def _set_status(self, text: str, kind: str = "info") -> None:
+        import html
         self.status_text = text
         self.status.value = status_html(text, kind)
+        if self.on_status is not None and kind in ("error", "warn"):
+            self.on_status(("⚠ " if not text.startswith("⚠") else "") + html.escape(text), kind)
+
+    # -- built-in examples ----------------------------------------------------------
+    def _on_example(self, change) -> None:
+        if change["new"]:
+            self.open_example(change["new"])
+            self.example.value = ""
+
+    def open_example(self, name: str) -> bool:
+        """Open the built-in example mesh ``name`` (:data:`EXAMPLE_MESHES`) as the scene's model."""
+        from creator_nb.errors import CreatorError
+        from creator_nb.pipelines.remake import replace_models
+        try:
+            model = example_mesh(name)
+        except CreatorError as exc:
+            self._set_status("⚠ " + exc.user_message(), "error")
+            return False
+        record = replace_models(self.scene, model, action="Open mesh", carry_rig=False)
+        self._show_report(model)
+        said = record.describe()
+        if said:
+            self._set_status(f"{self.status_text} {said}", "warn" if record.detached or record.waiting else "ok")
+        if self.on_replace is not None:
+            self.on_replace(record)
+        return True
 
     def _on_models(self, change=None) -> None:
         m = self.model
@@ -280,8 +344,11 @@ class AnimaPanel(PickingMixin, HandlesMixin, PlayingMixin, DisplayMixin, W.VBox)
         elif kind == "open":
             path = (event.get("path") or "").strip()
             if not path:
-                self._set_status("Type the path of a mesh file, or use Open mesh.", "warn")
+                self._set_status("Type the path of a mesh file (or an example's name: "
+                                 f"{', '.join(EXAMPLE_MESHES)}), or use Open mesh.", "warn")
                 return False
+            if path.lower() in EXAMPLE_MESHES:
+                return self.open_example(path)
             return self.open_mesh(path)
         elif kind == "pick":
             return self.pick(event.get("object"), event.get("point"), event.get("face"))
