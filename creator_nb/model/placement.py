@@ -32,7 +32,8 @@ from creator_nb.errors import PhotoARError
 from creator_nb.model.stored import Stored
 from creator_nb.model.traits import Array
 
-__all__ = ["ARPlane", "Placement", "ARScene", "PlaneHits", "model_base", "GRID_MARGIN", "PLANE_DEPTH_TOLERANCE"]
+__all__ = ["ARPlane", "Placement", "ARScene", "PlaneHits", "model_base", "reading_height", "GRID_MARGIN",
+           "PLANE_DEPTH_TOLERANCE", "READING_FRACTION", "LOOK_DOWN_COS", "LYING"]
 
 #: A plane found from clicks or a sheet extends this many times its rectangle (MagicToon's
 #: virtual grid plane is larger than the card); a depth plane extends 50% beyond its inliers
@@ -43,6 +44,27 @@ NEAR = 0.02
 #: A depth pixel within this fraction of the distance to the plane along its ray lies on the plane;
 #: nearer than that, a real object stands in front of the plane (hides it, its grid and shadows).
 PLANE_DEPTH_TOLERANCE = 0.03
+#: A newly placed model spans about this fraction of the photo's height (seen at the middle of the
+#: plane's rectangle), so it reads in the photo whatever the camera's distance.
+READING_FRACTION = 1 / 3
+#: A camera whose optical axis is within ~30 degrees of straight down (the cosine of that angle)
+#: looks down on the plane: a model standing upright would show it only its top (a flat disc of
+#: the mirrored back texture), so new models lie on the plane, front up, head towards the top of
+#: the photo, as a drawing lies on its sheet of paper (MagicToon's image target).
+LOOK_DOWN_COS = float(np.cos(np.radians(30)))
+#: The tilt of a model lying on its back on the plane (radians about its x axis).
+LYING = -np.pi / 2
+
+
+def reading_height(K, image_height, camera_pose, point) -> float:
+    """World height (metres) of a model that spans :data:`READING_FRACTION` of a photo's height at
+    world ``point (3,)`` (on the plane), for intrinsics ``K (3, 3)`` and the camera-to-world pose
+    ``camera_pose (4, 4)``: ``fraction * H * depth / fy``."""
+    T = np.asarray(camera_pose, float)
+    depth = float(-(np.linalg.inv(T) @ np.append(np.asarray(point, float), 1.0))[2])
+    if not np.isfinite(depth) or depth <= 0:
+        depth = float(T[1, 3])
+    return READING_FRACTION * float(image_height) * depth / float(np.asarray(K)[1, 1])
 
 
 class PlaneHits(NamedTuple):
@@ -67,14 +89,24 @@ class PlaneHits(NamedTuple):
     in_front: np.ndarray
 
 
-def model_base(V) -> np.ndarray:
+def _tilt_matrix(tilt) -> np.ndarray:
+    c, s = np.cos(tilt), np.sin(tilt)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def model_base(V, tilt=0.0) -> np.ndarray:
     """The point of a model that stands on the plane: footprint centre (x, z of the bounding
-    box's centre) at the lowest y. ``V (n, 3)`` -> ``(3,)``."""
+    box's centre) at the lowest y, once the model is tilted by ``tilt`` radians about its x axis
+    (:attr:`Placement.tilt`; for a model lying on its back, the centre of its back). ``V (n, 3)``
+    -> ``(3,)`` in the model's own frame."""
     V = np.asarray(V, dtype=np.float64)
     if V.ndim != 2 or V.shape[1] != 3 or len(V) == 0:
         raise PhotoARError("The model has no vertices to stand on the plane.", hint="Make or load a model first.")
-    lo, hi = V.min(axis=0), V.max(axis=0)
-    return np.array([(lo[0] + hi[0]) / 2, lo[1], (lo[2] + hi[2]) / 2])
+    R = _tilt_matrix(tilt)
+    U = V @ R.T if tilt else V
+    lo, hi = U.min(axis=0), U.max(axis=0)
+    b = np.array([(lo[0] + hi[0]) / 2, lo[1], (lo[2] + hi[2]) / 2])
+    return R.T @ b if tilt else b
 
 
 class ARPlane(Stored):
@@ -92,6 +124,8 @@ class ARPlane(Stored):
     name = Unicode("", help="The photo's name (its file name when it was read from one).").tag(stored=True)
     focal_source = Unicode("intrinsics", help="Where the focal length came from: 'intrinsics', 'exif' or "
                                               "'default fov'.").tag(stored=True)
+    fill_holes = Bool(True, help="Fill the depth map's enclosed holes from their neighbourhood before it hides "
+                                 "models (creator_nb.algorithms.camera.holes); False: the depth as measured.").tag(stored=True)
 
     @traitlets.validate("camera_pose")
     def _valid_pose(self, proposal):
@@ -123,11 +157,9 @@ class ARPlane(Stored):
         c = corners.mean(axis=0)
         grid = c + GRID_MARGIN.get(fit.source, 1.0) * (corners - c)
         rgba = np.dstack([photo.rgb, np.full(photo.rgb.shape[:2], 255, np.uint8)])
-        if fit.source == "sheet":
-            height = 0.6 * float(max(np.linalg.norm(corners[1] - corners[0]), np.linalg.norm(corners[3] - corners[0])))
-        else:
-            height = 0.25 * float(fit.offset)
-        height = min(height, 0.5 * float(fit.offset))  # never up to the camera
+        height = reading_height(photo.K, photo.rgb.shape[0], cam_pose, corners.mean(axis=0))
+        if cam_pose[1, 2] <= LOOK_DOWN_COS:   # a standing model: never up to the camera
+            height = min(height, 0.5 * float(fit.offset))
         info = {k: (float(v) if isinstance(v, (np.floating, float)) else int(v) if isinstance(v, (np.integer, int)) else v)
                 for k, v in fit.info.items() if isinstance(v, (str, int, float, np.floating, np.integer))}
         return cls(photo=rgba, depth=None if photo.depth is None else photo.depth.astype(np.float32), K=photo.K,
@@ -136,6 +168,23 @@ class ARPlane(Stored):
                    focal_source=str(getattr(photo, "focal_source", "intrinsics") or "intrinsics"))
 
     # -- geometry -------------------------------------------------------------
+    @property
+    def occluder_depth(self):
+        """``(H, W)`` float64 metres the occluders are made of: the depth map with its enclosed holes
+        filled (:func:`creator_nb.algorithms.camera.holes.fill_depth_holes`) unless :attr:`fill_holes`
+        is off; None without a depth map. Cached per depth map."""
+        if self.depth is None:
+            return None
+        cached = getattr(self, "_filled", None)
+        if cached is not None and cached[0] is self.depth and cached[1] == self.fill_holes:
+            return cached[2]
+        depth = np.asarray(self.depth, np.float64)
+        if self.fill_holes:
+            from creator_nb.algorithms.camera.holes import fill_depth_holes
+            depth = fill_depth_holes(depth)[0]
+        self._filled = (self.depth, self.fill_holes, depth)
+        return depth
+
     @property
     def size(self):
         """``(width, height)`` of the photo in pixels."""
@@ -204,7 +253,7 @@ class ARPlane(Stored):
         if self.depth is None:
             none = np.zeros((h, w), bool)
             return PlaneHits(X, t, none, none.copy())
-        depth = np.asarray(self.depth, np.float64)
+        depth = self.occluder_depth
         seen = np.isfinite(depth) & (depth > 0) & np.isfinite(t)
         with np.errstate(invalid="ignore"):
             on = seen & (np.abs(depth - t) <= PLANE_DEPTH_TOLERANCE * t)
@@ -224,14 +273,19 @@ class ARPlane(Stored):
 class Placement(Stored):
     """One instance of a scene model standing on the plane.
 
-    The model-to-world matrix is ``T(position) R_y(yaw) S(scale) T(-base)`` with ``base`` the
-    model's :func:`model_base`: its lowest point on the plane, footprint centred at ``position``.
+    The model-to-world matrix is ``T(position) R_y(yaw) R_x(tilt) S(scale) T(-base)`` with ``base``
+    the model's :func:`model_base` (for its tilt): its lowest point on the plane, footprint centred
+    at ``position``. A model stands upright (``tilt = 0``) facing the camera, or, in a photo taken
+    looking down on the plane, lies on its back (``tilt =`` :data:`LYING`) with its front up, as a
+    drawing lies on its sheet (:meth:`ARScene.facing`).
     """
 
     model = Int(0, help="Index into scene.models of the model this is an instance of.").tag(stored=True)
     position = Array(dtype=np.float64, shape=(3,), default_value=np.zeros(3),
                      help="Where the model's base stands, world metres (y = 0: on the plane).").tag(stored=True)
     yaw = Float(0.0, help="Rotation about the plane's normal, radians (counter-clockwise from above).").tag(stored=True)
+    tilt = Float(0.0, help="Rotation about the model's own x axis before the yaw, radians: 0 stands upright, "
+                           "-pi/2 lies on its back, front up (a camera looking down on the plane).").tag(stored=True)
     scale = Float(1.0, help="World metres per model unit.").tag(stored=True)
     base = Array(dtype=np.float64, shape=(3,), allow_none=True,
                  help="The model point standing at position (model units); None: the model's own "
@@ -270,13 +324,21 @@ class Placement(Stored):
             raise PhotoARError("A placement refers to a model by its index in the scene (>= 0).", hint="")
         return proposal["value"]
 
+    def rotation(self) -> np.ndarray:
+        """``(3, 3)``: ``R_y(yaw) R_x(tilt)``."""
+        c, s = np.cos(self.yaw), np.sin(self.yaw)
+        Ry = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+        return Ry @ _tilt_matrix(self.tilt)
+
+    def base_point(self, V) -> np.ndarray:
+        """``(3,)`` model point standing at :attr:`position`: :attr:`base`, else :func:`model_base`."""
+        return model_base(V, self.tilt) if self.base is None else np.asarray(self.base, float)
+
     def matrix(self, V) -> np.ndarray:
         """Model-to-world ``(4, 4)`` for the model's rest vertices ``V (n, 3)``."""
-        from scipy.spatial.transform import Rotation
-
         M = np.eye(4)
-        M[:3, :3] = Rotation.from_rotvec([0.0, self.yaw, 0.0]).as_matrix() * self.scale
-        M[:3, 3] = self.position - M[:3, :3] @ (model_base(V) if self.base is None else self.base)
+        M[:3, :3] = self.rotation() * self.scale
+        M[:3, 3] = self.position - M[:3, :3] @ self.base_point(V)
         return M
 
     def world_vertices(self, V) -> np.ndarray:
@@ -285,8 +347,19 @@ class Placement(Stored):
         return np.asarray(V, float) @ M[:3, :3].T + M[:3, 3]
 
     def quaternion(self) -> np.ndarray:
-        """Rotation as ``(x, y, z, w)``."""
-        return np.array([0.0, np.sin(self.yaw / 2), 0.0, np.cos(self.yaw / 2)])
+        """Rotation (:meth:`rotation`) as ``(x, y, z, w)``."""
+        qy = np.array([0.0, np.sin(self.yaw / 2), 0.0, np.cos(self.yaw / 2)])
+        if not self.tilt:
+            return qy
+        return _qmul(qy, np.array([np.sin(self.tilt / 2), 0.0, 0.0, np.cos(self.tilt / 2)]))
+
+
+def _qmul(a, b) -> np.ndarray:
+    """Hamilton product of quaternions ``(x, y, z, w)``: rotation ``b`` then ``a``."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return np.array([aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz])
 
 
 class ARScene(Stored):
@@ -336,14 +409,30 @@ class ARScene(Stored):
             raise PhotoARError("The model would be behind the camera (or touch it).",
                                hint="Place it in front of the camera, on the grid, or make it smaller.")
 
+    def facing(self, position) -> tuple:
+        """``(yaw, tilt)`` of a new model at world ``position`` (on the plane), so that the camera
+        sees its front: upright, turned towards the camera; when the camera looks down on the
+        plane (:data:`LOOK_DOWN_COS`), lying on its back, head towards the top of the photo."""
+        T = self.require_plane().camera_pose
+        if T[1, 2] > LOOK_DOWN_COS:
+            up = T[:3, 1]                  # the photo's up, on the plane
+            return float(np.arctan2(-up[0], -up[2])), LYING
+        d = T[:3, 3] - np.asarray(position, float)
+        if np.hypot(d[0], d[2]) < 1e-9:
+            return 0.0, 0.0
+        return float(np.arctan2(d[0], d[2])), 0.0
+
     def default_scale(self, V) -> float:
         """Scale giving a model of vertices ``V`` the plane's :attr:`ARPlane.model_height`."""
         h = float(np.ptp(np.asarray(V)[:, 1]))
         return self.require_plane().model_height / (h if h > 0 else 1.0)
 
-    def add(self, model_index, V, position, *, yaw=0.0, scale=None, select=True) -> Placement:
-        """Place a new instance of model ``model_index`` (rest vertices ``V``) at ``position``."""
-        p = Placement(model=int(model_index), position=np.asarray(position, float), yaw=float(yaw),
+    def add(self, model_index, V, position, *, yaw=None, tilt=None, scale=None, select=True) -> Placement:
+        """Place a new instance of model ``model_index`` (rest vertices ``V``) at ``position``;
+        ``yaw`` and ``tilt`` default to :meth:`facing` the camera."""
+        yaw0, tilt0 = self.facing(position)
+        p = Placement(model=int(model_index), position=np.asarray(position, float),
+                      yaw=yaw0 if yaw is None else float(yaw), tilt=tilt0 if tilt is None else float(tilt),
                       scale=self.default_scale(V) if scale is None else float(scale))
         self._check(p, V)
         self.placements = self.placements + [p]
@@ -351,14 +440,16 @@ class ARScene(Stored):
             self.selected = len(self.placements) - 1
         return p
 
-    def add_group(self, model_indices, Vs, position, *, yaw=0.0, scale=None) -> list:
+    def add_group(self, model_indices, Vs, position, *, yaw=None, tilt=None, scale=None) -> list:
         """Place several models as one (the pieces of a drawing): they share a base, the lowest
         point and footprint centre of all of them, and move together only when updated together."""
         Vall = np.concatenate([np.asarray(V, float) for V in Vs])
-        base = model_base(Vall)
+        yaw0, tilt0 = self.facing(position)
+        yaw, tilt = (yaw0 if yaw is None else float(yaw)), (tilt0 if tilt is None else float(tilt))
+        base = model_base(Vall, tilt)
         scale = self.default_scale(Vall) if scale is None else float(scale)
-        group = [Placement(model=int(i), position=np.asarray(position, float), yaw=float(yaw), scale=scale, base=base)
-                 for i in model_indices]
+        group = [Placement(model=int(i), position=np.asarray(position, float), yaw=yaw, tilt=tilt, scale=scale,
+                           base=base) for i in model_indices]
         for p, V in zip(group, Vs):
             self._check(p, V)
         self.placements = self.placements + group
@@ -372,7 +463,7 @@ class ARScene(Stored):
         p = self.placements[index]
         trial = Placement(model=p.model, position=p.position if position is None else np.asarray(position, float),
                           yaw=p.yaw if yaw is None else float(yaw), scale=p.scale if scale is None else float(scale),
-                          base=p.base)
+                          base=p.base, tilt=p.tilt)
         self._check(trial, V)
         with p.hold_trait_notifications():  # observers of the placement's traits redraw
             p.position, p.yaw, p.scale = trial.position, trial.yaw, trial.scale
@@ -392,7 +483,8 @@ class ARScene(Stored):
                     self.selected = i
                     return self.update(i, V, position=X)
         like = self.placements[sel] if copy and 0 <= sel < len(self.placements) and self.placements[sel].model == model_index else None
-        return self.add(model_index, V, X, yaw=like.yaw if like else 0.0, scale=like.scale if like else None)
+        return self.add(model_index, V, X, yaw=like.yaw if like else None, tilt=like.tilt if like else None,
+                        scale=like.scale if like else None)
 
     def remove(self, index) -> None:
         if not 0 <= index < len(self.placements):

@@ -30,7 +30,6 @@ from PIL import Image
 
 from creator_nb.constants import FPS
 from creator_nb.errors import PhotoARError
-from creator_nb.model.placement import model_base
 from creator_nb.io.atomic import write_atomic
 
 
@@ -61,7 +60,7 @@ def export_png(ar, models, path, *, walk_time=None, **compose_options) -> Path:
     return path
 
 
-def _walk_keys(clip, fps=FPS):
+def _walk_keys(clip, fps=FPS, tilt=0.0):
     """Key times ``(k,)``, positions on the plane ``(k, 3)`` (``y = 0``) and rotations about the
     normal ``(k, 4)`` xyzw of a walk clip, as :func:`creator_nb.pipelines.ar.walk.placement_at` poses the
     model: the keys themselves for a linear clip, else the clip sampled at ``fps``."""
@@ -80,6 +79,9 @@ def _walk_keys(clip, fps=FPS):
     q = np.zeros((len(rot), 4))
     q[:, 1], q[:, 3] = rot[:, 1], rot[:, 3]  # the turn about the plane's normal (placement_at's yaw)
     q /= np.linalg.norm(q, axis=1, keepdims=True)
+    if tilt:   # a model lying on the plane keeps lying as it turns (placement_at keeps its tilt)
+        from creator_nb.model.placement import Placement
+        q = np.array([Placement(yaw=float(2 * np.arctan2(r[1], r[3])), tilt=float(tilt)).quaternion() for r in q])
     return times, pos, q
 
 
@@ -163,7 +165,7 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
                                 material=add_material(b, m), mode=4)
             b.g.meshes.append(gl.Mesh(name=getattr(m, "name", "") or f"model{p.model}", primitives=[prim]))
             meshes[p.model] = len(b.g.meshes) - 1
-        base = model_base(V) if p.base is None else np.asarray(p.base, float)
+        base = p.base_point(V)
         child = b.node(name=f"model {p.model} of placement {i}", translation=[float(x) for x in -p.scale * base],
                        scale=[float(p.scale)] * 3)
         under = child
@@ -211,7 +213,7 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
                       rotation=[float(x) for x in p.quaternion()])
         b.g.scenes[0].nodes.append(node)
         if i in walks:
-            times, pos, rot = _walk_keys(walks[i])
+            times, pos, rot = _walk_keys(walks[i], tilt=p.tilt)
             ti = b.accessor(times.astype(np.float32), "SCALAR", minmax=True)
             for path, values in (("translation", pos), ("rotation", rot)):
                 out = b.accessor(values.astype(np.float32), f"VEC{values.shape[1]}")

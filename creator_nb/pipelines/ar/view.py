@@ -77,7 +77,7 @@ def occluder_mesh(plane, step=2):
     if plane.depth is None:
         return None
     hits = plane.pixel_hits()
-    Vc, F = depth_mesh(np.asarray(plane.depth, np.float64), plane.K, step=step, exclude=hits.on_plane)
+    Vc, F = depth_mesh(plane.occluder_depth, plane.K, step=step, exclude=hits.on_plane)
     T = plane.camera_pose
     return (Vc @ T[:3, :3].T + T[:3, 3]).astype(np.float32), np.asarray(F, np.uint32)
 

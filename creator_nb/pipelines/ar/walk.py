@@ -45,7 +45,7 @@ def placement_at(p: Placement, clip, t) -> Placement:
     pos, rot, _ = clip.sample_transform(t)
     yaw = 2.0 * np.arctan2(rot[1], rot[3])
     return Placement(model=p.model, position=np.array([pos[0], 0.0, pos[2]]), yaw=float(yaw),
-                     scale=p.scale, base=p.base)
+                     scale=p.scale, base=p.base, tilt=p.tilt)
 
 
 def walking_at(ar, t, walks=None, *, loop=True):

@@ -63,6 +63,9 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.occlusion = W.ToggleButton(value=occlusion, description="Occlusion", tooltip="Hide model parts behind real objects")
         self.shadows = W.ToggleButton(value=shadows, description="Shadows")
         self.grid = W.ToggleButton(value=grid, description="Grid")
+        self.fill_holes = W.ToggleButton(value=True, description="Fill depth holes",
+                                         tooltip="Fill the holes of the depth map from their neighbourhood before it "
+                                                 "hides the models (a chair's seat with no depth hides them too)")
         self.yaw = W.FloatSlider(value=0.0, min=-180, max=180, step=5, description="Turn", continuous_update=False)
         self.size = W.FloatLogSlider(value=1.0, base=2, min=-3, max=3, step=0.1, description="Size", continuous_update=False)
         self.remove = W.Button(description="Remove", tooltip="Remove the selected placed model")
@@ -90,6 +93,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self._corners = None  # collecting four corner clicks on the scene's photo: {"clicks", "options"}
         for t in (self.occlusion, self.shadows, self.grid):
             t.observe(lambda ch: self._rebuild(), "value")
+        self.fill_holes.observe(self._on_fill_holes, "value")
         self.yaw.observe(self._on_yaw, "value")
         self.size.observe(self._on_size, "value")
         self.remove.on_click(lambda b: self._remove_selected())
@@ -97,7 +101,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.walk_button.on_click(lambda b: self.start_walk())
         self.stop_button.on_click(lambda b: self.stop_walks())
         self.clear_walks_button.on_click(lambda b: self.stop_walks(clear=True))
-        bar = W.HBox([self.occlusion, self.shadows, self.grid, self.remove, self.path_mode,
+        bar = W.HBox([self.occlusion, self.fill_holes, self.shadows, self.grid, self.remove, self.path_mode,
                       self.walk_button, self.stop_button, self.clear_walks_button],
                      layout=W.Layout(flex_flow="row wrap"))
         rows = [bar, W.HBox([self.yaw, self.size]), self.renderer, self.status]
@@ -181,6 +185,13 @@ class ARView(Placing, Posing, Exports, W.VBox):
     def _on_ar_change(self, change=None):
         self._rebuild()
 
+    def _on_fill_holes(self, change):
+        """The toggle sets the plane's ``fill_holes`` (stored with the scene) and redraws the occluder."""
+        if self._syncing or self.ar is None or self.ar.plane is None:
+            return
+        self.ar.plane.fill_holes = bool(change["new"])
+        self._rebuild()
+
     def _on_models(self, change=None):
         alive = {id(m) for m in self.scene.models}
         self._geometries = {k: v for k, v in self._geometries.items() if k in alive}
@@ -260,6 +271,11 @@ class ARView(Placing, Posing, Exports, W.VBox):
             self._photo = None
             self.status.value = "Load a photo and find its plane to place models in it."
             return
+        self._syncing = True
+        try:
+            self.fill_holes.value = bool(plane.fill_holes)
+        finally:
+            self._syncing = False
         c = camera_setup(plane, self.width)
         self.renderer.height = c["height"]
         self.camera.fov, self.camera.aspect, self.camera.near, self.camera.far = c["fov"], c["aspect"], c["near"], c["far"]

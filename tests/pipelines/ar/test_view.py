@@ -76,7 +76,7 @@ def test_a_shadow_covers_the_footprint_of_the_shape_shown():
     c0, r0 = drawn.shadow_footprint(p, V)
     assert np.allclose(c0, p.position[[0, 2]]) and np.all(r0 > 0)
     c1, r1 = drawn.shadow_footprint(p, V, V + [1.0, 0.0, 0.0])   # moved a unit by its clip
-    assert np.allclose(c1 - c0, [p.scale, 0.0]) and np.allclose(r1, r0)
+    assert np.allclose(c1 - c0, (p.scale * p.rotation() @ [1.0, 0.0, 0.0])[[0, 2]]) and np.allclose(r1, r0)
 
 
 def test_walk_keys_move_the_mesh_along_the_walk():

@@ -316,6 +316,7 @@ def test_the_png_export_shows_the_pose_the_view_shows(tmp_path):
     sc, fig = _posed_scene()
     sc.clips = [builtin_motion("jump", fig.skeleton).aim_at(fig)]
     view = ARView(sc, width=320)
+    view.shadows.value = False              # the shadow stays on the ground as the figure jumps
     Timeline(sc)
     rest = np.asarray(Image.open(view.export_png(tmp_path / "rest.png")))
     sc.current_time = 0.75                  # in the air
