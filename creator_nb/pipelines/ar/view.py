@@ -21,7 +21,7 @@ from creator_nb.algorithms.camera import pinhole as cam
 from creator_nb.algorithms.camera.occluder import depth_mesh, shadow_disc
 from creator_nb.pictures.ar_render import shadow_footprint as picture_footprint
 
-__all__ = ["PHOTO_DISTANCE", "camera_setup", "grid_segments", "occluder_mesh", "path_segments",
+__all__ = ["PHOTO_DISTANCE", "camera_setup", "view_to_photo", "grid_segments", "occluder_mesh", "path_segments",
            "shadow_texture", "shadow_footprint", "walk_keys", "LIFT"]
 
 #: Distance of the photo rectangle from the camera, as a fraction of the far plane.
@@ -52,7 +52,23 @@ def camera_setup(plane, width) -> dict:
             "position": np.asarray(pos, float), "quaternion": np.asarray(quat, float),
             "height": int(round(int(width) * h / w)), "photo_size": (float(sx), float(sy)),
             "photo_position": np.asarray(pos, float) + plane.camera_pose[:3, :3] @ local,
+            "photo_offset": (float(local[0]), float(local[1])), "distance": float(D), "width": int(width),
             "exact": bool(c["exact"]), "offset_px": np.asarray(c["offset_px"], float)}
+
+
+def view_to_photo(plane, setup, x, y) -> tuple:
+    """The photo pixel ``(u, v)`` (pixel centres at integers) under view pixel ``(x, y)`` (CSS pixels
+    from the view's top-left corner, as a DOM mouse event's ``relativeX``/``relativeY`` give them),
+    for the camera and photo rectangle ``setup`` of :func:`camera_setup`."""
+    w, h = plane.size
+    vw, vh = float(setup["width"]), float(setup["height"])
+    t = np.tan(np.radians(setup["fov"]) / 2)
+    D = setup["distance"]
+    X = (2.0 * float(x) / vw - 1.0) * D * t * setup["aspect"]
+    Y = (1.0 - 2.0 * float(y) / vh) * D * t
+    sx, sy = setup["photo_size"]
+    ox, oy = setup["photo_offset"]
+    return (float(((X - ox) / sx + 0.5) * w - 0.5), float((0.5 - (Y - oy) / sy) * h - 0.5))
 
 
 def grid_segments(plane, lines=6) -> np.ndarray:

@@ -15,7 +15,8 @@ same scene, a saved and reopened scene, and the exports all show the same thing.
 * the clicks, sliders and buttons (:mod:`creator_nb.widgets.ar.placing`), the pose at the scene's
   time (:mod:`creator_nb.widgets.ar.posing`) and the exports (:mod:`creator_nb.widgets.ar.exports`).
 
-Browser events reach :meth:`ARView.handle_event` as one payload (``{"type": "click" | "dblclick",
+Clicks and double clicks on the view come as DOM events (:mod:`ipyevents`, one message per click,
+never merged while the kernel is busy) and reach :meth:`ARView.handle_event` as one payload (``{"type": "click" | "dblclick",
 "pixel": (u, v)}``), so tests drive the view without a browser.
 """
 from __future__ import annotations
@@ -23,6 +24,7 @@ from __future__ import annotations
 import ipywidgets as W
 import numpy as np
 import pythreejs as p3
+from ipyevents import Event
 
 from creator_nb.errors import CreatorError, PhotoARError
 from creator_nb.model.placement import ARScene
@@ -85,7 +87,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
                                     height=int(self.width * 3 / 4), antialias=True)
         self.renderer.add_class("creator-ar-view")
         self._photo = None
-        self._pickers = []
+        self._setup = None   # camera_setup of the photo shown (maps view pixels to photo pixels)
         self._geometries = {}  # id(model) -> (model, geometry, material): shared by its instances
         self._watched = []
         self._syncing = False
@@ -111,6 +113,9 @@ class ARView(Placing, Posing, Exports, W.VBox):
             if isinstance(b, (W.Button, W.ToggleButton, W.FileUpload)):
                 b.layout.width = "auto"   # whole labels in a narrow tab (the bar wraps instead)
         super().__init__(rows, **kwargs)
+        # clicks on the view, each its own message (not a Picker's state: see _on_dom)
+        self.clicks = Event(source=self.renderer, watched_events=["click", "dblclick"])
+        self.clicks.on_dom_event(self._on_dom)
         self.scene.observe(self._on_ar, "ar")
         self.scene.observe(self._on_models, "models")   # a new model (Make 3D, Open) is drawn in its place
         self._init_posing()
@@ -174,10 +179,12 @@ class ARView(Placing, Posing, Exports, W.VBox):
 
     def _on_ar(self, change=None):
         if change is not None and change["old"] is not None:
-            change["old"].unobserve(self._on_ar_change, ["placements", "path", "walking"])
+            change["old"].unobserve(self._on_ar_change, ["placements", "walking"])
+            change["old"].unobserve(self._redraw_path, "path")
             change["old"].unobserve(self._on_selected, "selected")
         if self.ar is not None:
-            self.ar.observe(self._on_ar_change, ["placements", "path", "walking"])
+            self.ar.observe(self._on_ar_change, ["placements", "walking"])
+            self.ar.observe(self._redraw_path, "path")   # a path click only redraws the path
             self.ar.observe(self._on_selected, "selected")
         self._setup_photo()
         self._rebuild()
@@ -255,20 +262,33 @@ class ARView(Placing, Posing, Exports, W.VBox):
                 sh = three.shadow_mesh(disc, f"shadow {i}")
                 three.place_shadow(sh, p, model.V, self.shown_vertices(model))
                 children.append(sh)
-        if self.path_mode.value and ar.path:
-            children.append(three.path_lines(plane, ar.path))
+        path = self._path_object()
+        if path is not None:
+            children.append(path)
         self.root.children = tuple(children)
         for a in self.actions.values():   # on objects the page has: an action on others does not run
             a.play()
         if self.scene.playing:
             self._start_play()
 
+    def _path_object(self):
+        ar = self.ar
+        if ar is None or ar.plane is None or not self.path_mode.value or not ar.path:
+            return None
+        return three.path_lines(ar.plane, ar.path)
+
+    def _redraw_path(self, change=None):
+        """Only the drawn path's line changes (a click while drawing must stay cheap: none is lost)."""
+        kept = tuple(c for c in self.root.children if getattr(c, "name", "") != "path")
+        path = self._path_object()
+        self.root.children = kept + ((path,) if path is not None else ())
+
     # -- the photo, camera and pickers ------------------------------------------
     def _setup_photo(self):
         plane = self.ar.plane if self.ar is not None else None
         if plane is None:
             self.three.children = (self.root, self.camera, *self._lights)
-            self._photo = None
+            self._photo = self._setup = None
             self.status.value = "Load a photo and find its plane to place models in it."
             return
         self._syncing = True
@@ -282,20 +302,25 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.camera.position, self.camera.quaternion = tuple(c["position"]), tuple(c["quaternion"])
         photo = self._photo = three.photo_mesh(plane, c)
         self.three.children = (photo, self.root, self.camera, *self._lights)
-        # clicks on the photo rectangle give its uv, hence the pixel
-        self._pickers = [p3.Picker(controlling=photo, event=ev) for ev in ("click", "dblclick")]
-        for pk, ev in zip(self._pickers, ("click", "dblclick")):
-            pk.observe(lambda ch, ev=ev, pk=pk: self._on_pick(ev, pk), "uv")
-        self.renderer.controls = list(self._pickers)
+        self._setup = c
         if not c["exact"]:
             self.status.value = (f"The photo's principal point is {np.round(c['offset_px'], 1).tolist()} px off centre: "
                                  "the photo is shifted to match, leaving a thin border.")
         else:
             self.status.value = "Click on the plane to place the selected model; double-click for a copy."
 
-    def _on_pick(self, kind, picker):
-        uv = picker.uv
-        if uv is None or len(uv) < 2 or self.ar is None:
-            return
-        w, h = self.ar.plane.size
-        self.handle_event({"type": kind, "pixel": (uv[0] * w - 0.5, (1.0 - uv[1]) * h - 0.5)})
+    def _on_dom(self, raw: dict):
+        """A DOM click or double click on the view (:mod:`ipyevents`): the photo pixel under it.
+
+        Each click is a message of its own, sent at once: a pythreejs Picker's ``uv`` is a model
+        state, which ipywidgets holds back while the kernel is busy (only the last of several
+        clicks arrives) and which does not change for a second click on the same pixel, so path
+        clicks were lost. The browser's time stamp times a double click, whatever the kernel's load."""
+        kind = raw.get("type") or raw.get("event")
+        if kind not in ("click", "dblclick") or self.ar is None or self.ar.plane is None or self._setup is None:
+            return None
+        from creator_nb.pipelines.ar.view import view_to_photo
+        u, v = view_to_photo(self.ar.plane, self._setup, raw.get("relativeX", 0.0), raw.get("relativeY", 0.0))
+        stamp = raw.get("timeStamp")
+        return self.handle_event({"type": kind, "pixel": (u, v),
+                                  "time": None if stamp is None else float(stamp) / 1000.0})

@@ -55,10 +55,10 @@ def test_click_then_double_click_places_instances_sharing_geometry():
     assert "grid" in names and "occluder" in names and sum(n.startswith("shadow") for n in names) == 3
 
 
-def test_picker_uv_becomes_a_pixel():
+def test_a_dom_click_becomes_a_pixel():
     sc = make_scene()
     view = ARView(sc, width=320)
-    view._pickers[0].uv = [0.5, 1.0 - (200 + 0.5) / H]
+    view._on_dom({"type": "click", "relativeX": 0.5 * W, "relativeY": 200 + 0.5, "timeStamp": 1000.0})
     p = sc.ar.placements[0]
     uv, _ = sc.ar.plane.project(p.position[None])
     assert np.allclose(uv[0], [(0.5 * W) - 0.5, 200], atol=1e-6)
