@@ -11,7 +11,8 @@ pipeline: the threshold works on a slightly smoothed darkest channel with a cont
 scaled to the paper's noise (pencil, blue ball pen, crayon, marker all darken the darkest
 channel), the dilation that bridges gaps is taken back after the fill (so lines keep their
 width and stick limbs stay thin), and separate parts near the main one (a halo, a detached
-hand) are kept. A page with no drawing, pure noise, or a blurred photo raises
+hand) are kept, as is every other character on the sheet (any part of a page-relative size,
+:mod:`.characters`; specks are not). A page with no drawing, pure noise, or a blurred photo raises
 :class:`~creator_nb.algorithms.photo.masks.SegmentationFailure`.
 
 Pure numpy / scipy.ndimage / scikit-image.
@@ -24,6 +25,7 @@ from skimage.filters import threshold_local
 from skimage.morphology import closing, dilation, footprint_rectangle
 
 from creator_nb.algorithms.photo.masks import SegmentationFailure, close, dilate, erode, fill_holes
+from creator_nb.algorithms.photo.characters import CHARACTER_FRACTION, significant_parts
 
 __all__ = ["darkest_channel", "animated_drawings_mask", "ink_map", "character_mask", "blur_ratio",
            "check_sharp", "NOT_A_DRAWING", "BLUR_LIMIT"]
@@ -146,7 +148,7 @@ def ink_map(rgb, *, block_size=None, contrast=None, smooth=1.0):
 
 
 def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radius=1,
-                   min_fraction=0.002, keep_near=0.25, keep_fraction=0.02):
+                   min_fraction=0.002, keep_near=0.25, keep_fraction=0.02, character_fraction=CHARACTER_FRACTION):
     """The character as a person sees it: enclosed areas, the lines and open strokes.
 
     Parameters
@@ -166,6 +168,9 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
         Besides the largest part, keep parts within ``keep_near`` x the picture height of it
         and of at least ``keep_fraction`` of its area (a halo above a head, a detached hand),
         unless they run off the picture (the table or the paper's edge).
+    character_fraction : float
+        Every other part of at least this fraction of the picture is kept too, wherever it is:
+        another character on the sheet (:mod:`.characters`; specks are smaller).
 
     Returns
     -------
@@ -221,6 +226,9 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
         ok[i] = (b[0].start < mb[0].stop + d and b[0].stop > mb[0].start - d
                  and b[1].start < mb[1].stop + d and b[1].stop > mb[1].start - d)
     ok &= sizes >= keep_fraction * sizes[main]
+    # and every other character on the sheet, wherever it is (a sun beside the house): a part of
+    # at least a page-relative size (specks stay out)
+    ok |= significant_parts(lab, n, fraction=character_fraction)
     ok[0] = False
     ok[main] = True
     border = np.unique(np.concatenate([lab[0], lab[-1], lab[:, 0], lab[:, -1]]))

@@ -30,6 +30,7 @@ import numpy as np
 from PIL import Image, ImageDraw
 
 from creator_nb.algorithms.photo import character_regions as _character
+from creator_nb.algorithms.photo.characters import group_characters
 from creator_nb.algorithms.photo import foreground as _fgmod
 from creator_nb.algorithms.photo import regions as _regions
 from creator_nb.algorithms.photo import segment as _segment
@@ -39,7 +40,7 @@ from creator_nb.io.image import DrawingImage, load_drawing
 from creator_nb.pipelines.sketch.modeling import Frame, model_from_loops
 from creator_nb.model.drawing import TABLE2_STEPS, DrawingResult
 
-__all__ = ["from_drawing", "merge", "max_area_for_region", "synthetic_drawing", "METHODS"]
+__all__ = ["from_drawing", "merge", "max_area_for_region", "synthetic_drawing", "characters_of", "METHODS"]
 
 #: The columns of the paper's Table 2.
 
@@ -348,6 +349,10 @@ def from_drawing(image, *, method="character", holes=False, enlarge=None, densit
     if not models:
         raise SegmentationError("No region is large enough to make a model.",
                                 hint="Draw bigger closed shapes, or photograph the drawing closer.")
+    _tag_characters(models, [seg.masks[i] for i in keep], seg.foreground)
+    n_chars = len(characters_of(models))
+    if n_chars > 1:
+        notes.append(f"{n_chars} characters were found on the sheet; each is its own set of models.")
     if progress:
         progress(0.9, "models")
     fg = _foreground(loops, hole_loops, img)
@@ -360,6 +365,24 @@ def from_drawing(image, *, method="character", holes=False, enlarge=None, densit
                          holes=hole_loops, image=img, segmentation=seg, frame=frame, timings=timings,
                          warnings=notes, options={**opts, **seg_opts, "method": method},
                          kinds=[kinds[i] for i in keep])
+
+
+def _tag_characters(models, masks, silhouette):
+    """Number each model's character (``meta["character"]``, 1 the largest): the drawn parts close
+    together on the sheet (:func:`creator_nb.algorithms.photo.characters.group_characters`)."""
+    labels, _ = group_characters(silhouette)
+    for model, mask in zip(models, masks):
+        ids = labels[mask & (labels > 0)]
+        model.meta = {**model.meta, "character": int(np.bincount(ids).argmax()) if len(ids) else 1}
+
+
+def characters_of(models) -> dict:
+    """``{character number: [model indices]}`` of a drawing's models (``meta["character"]``; a model
+    without one is character 1)."""
+    out: dict = {}
+    for i, m in enumerate(models):
+        out.setdefault(int((getattr(m, "meta", None) or {}).get("character", 1)), []).append(i)
+    return dict(sorted(out.items()))
 
 
 def _with_region(model, region):
@@ -455,6 +478,7 @@ def merge(result: DrawingResult, regions=None, *, path=None) -> DrawingResult:
                                                start=first)
     if not models:
         raise SegmentationError("The merged region could not be traced.", hint="Try merging other regions.")
+    models[0].meta = {**models[0].meta, "character": int(result.models[first].meta.get("character", 1))}
     drop = {i - 1 for i in ids}
     kinds = result.kinds or [_character.REGION] * n
     new_models, new_masks, new_loops, new_holes, new_kinds = [], [], [], [], []

@@ -23,6 +23,17 @@ _PALETTE = np.array([[230, 25, 75], [60, 180, 75], [255, 225, 25], [0, 130, 200]
                      [0, 128, 128], [220, 190, 255]], np.uint8)
 
 
+def _found(models) -> str:
+    """What the status says was found: the characters on the sheet and their regions."""
+    from creator_nb.pipelines.photo.drawing import characters_of
+    chars = characters_of(models)
+    regions = f"{len(models)} region{'s' if len(models) != 1 else ''}"
+    if len(chars) == 1:
+        return f"1 character, {regions}."
+    return f"{len(chars)} characters on the sheet, {regions} (" + ", ".join(
+        f"{len(ix)}" for ix in chars.values()) + " per character)."
+
+
 class PhotoPanel(W.VBox):
     """Upload a photo of a drawing, see its regions, drag across regions to merge them.
 
@@ -91,8 +102,8 @@ class PhotoPanel(W.VBox):
         except CreatorError as exc:
             self._say(exc.user_message(), error=True)
             return None
-        note = " ".join(result.warnings)
-        said = f"{len(result.models)} regions. Drag across regions to merge them. {note}"
+        note = " ".join(w for w in result.warnings if "characters were found" not in w)
+        said = f"{_found(result.models)} Drag across regions to merge them. {note}"
         if self.auto_send:
             self._replace(result, said)
         else:
@@ -131,7 +142,7 @@ class PhotoPanel(W.VBox):
         except CreatorError as exc:
             self._say(exc.user_message(), error=True)
             return None
-        said = f"Merged: {len(merged.models)} regions now."
+        said = f"Merged: {_found(merged.models)}"
         if self.auto_send:
             self._replace(merged, said)
         else:
