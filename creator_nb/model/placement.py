@@ -290,6 +290,10 @@ class Placement(Stored):
     base = Array(dtype=np.float64, shape=(3,), allow_none=True,
                  help="The model point standing at position (model units); None: the model's own "
                       "lowest point (model_base). Pieces of one drawing share their group's base.").tag(stored=True)
+    clip = Unicode(None, allow_none=True,
+                   help="The name of the scene clip this instance plays (one of scene.clips animating its model; "
+                        "MagicToon's copies, each animated on its own); None: the scene's playing clip, as the "
+                        "3-D view; '': none, it stands still.").tag(stored=True)
     walk = Instance("creator_nb.model.clip.Clip", allow_none=True,
                     help="The motion path this instance walks (a creator_nb.model.clip.Clip of whole-model keys "
                          "in the plane's world frame, CREATOR's motion path), or None. It belongs to the "

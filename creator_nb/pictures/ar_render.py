@@ -101,20 +101,27 @@ def to_render(plane, Xw) -> np.ndarray:
     return (Xw - T[:3, 3]) @ A.T + T[:3, 3]
 
 
-def instance_models(ar, models, shapes=None):
+def instance_models(ar, models, shapes=None, instance_shapes=None):
     """One light model-like object per placement, in world coordinates (the renderer's input).
 
     Copies share their model's faces, UVs and texture arrays (not duplicated). ``shapes`` (one
     ``(n, 3)`` array or None per model, e.g. :func:`creator_nb.pipelines.animate.playback.shown_vertices`) draws a
     model posed or moved: it is placed by its rest vertices, so a pose moves the model and not
-    where it stands."""
+    where it stands. ``instance_shapes`` (one ``(n, 3)`` array or None per placement) draws a copy
+    playing a clip of its own (:func:`creator_nb.pipelines.ar.clips.placement_shapes`); None falls
+    back to its model's shape."""
     out = []
+    if instance_shapes is not None and len(instance_shapes) != len(ar.placements):
+        raise PhotoARError(f"{len(instance_shapes)} shapes were given for {len(ar.placements)} placed models.",
+                           hint="Give one (n, 3) array or None per placement, in order.")
     for i, p in enumerate(ar.placements):
         if not 0 <= p.model < len(models):
             raise PhotoARError(f"Placed model {i} refers to model {p.model}, but the scene has {len(models)}.",
                                hint="Remove that placement or add the model back.")
         m = models[p.model]
         U = None if shapes is None else shapes[p.model]
+        if instance_shapes is not None and instance_shapes[i] is not None:
+            U = instance_shapes[i]
         if U is None:
             Vw = p.world_vertices(m.V)
         else:
@@ -154,7 +161,7 @@ def plane_overlay(plane, rgb=None, *, spacing=None, color=(0.35, 0.85, 1.0), opa
 
 
 def compose(ar, models, *, occlusion=True, shadows=True, grid=False, supersample=2, step=2,
-            background=None, occluder_margin=0.0, shapes=None):
+            background=None, occluder_margin=0.0, shapes=None, instance_shapes=None):
     """The photo with the placed models, as the AR view shows it.
 
     Parameters
@@ -177,6 +184,8 @@ def compose(ar, models, *, occlusion=True, shadows=True, grid=False, supersample
     shapes : list of ((n, 3) array or None), optional
         Each model's vertices as shown (posed, moved by its clip; see :func:`instance_models`);
         None: the rest shapes.
+    instance_shapes : list of ((n, 3) array or None), optional
+        One per placement: a copy playing its own clip (see :func:`instance_models`).
 
     Returns
     -------
@@ -191,7 +200,7 @@ def compose(ar, models, *, occlusion=True, shadows=True, grid=False, supersample
     img = (plane.photo[..., :3] if background is None else background).astype(np.float64) / 255.0
     if grid:
         img = plane_overlay(plane, np.round(img * 255).astype(np.uint8)).astype(np.float64) / 255.0
-    inst = instance_models(ar, models, shapes)
+    inst = instance_models(ar, models, shapes, instance_shapes)
     if not inst:
         return np.round(img * 255).astype(np.uint8)
     if shadows:

@@ -85,7 +85,7 @@ def _walk_keys(clip, fps=FPS, tilt=0.0):
     return times, pos, q
 
 
-def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> bytes:
+def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None, clips=None) -> bytes:
     """The placed models as a binary glTF (see the module docstring), as the AR view shows them.
 
     Parameters
@@ -108,6 +108,10 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
     poses : list of Pose or None, optional
         One per model: the pose it shows (a pose being edited); default the clip's pose at
         ``time`` for the models it plays on, else ``model.pose``.
+    clips : list of (Clip or None), optional
+        One per placement: the clip each copy plays (:func:`creator_nb.pipelines.ar.clips.placement_clip`),
+        instead of ``clip`` for all. Each clip becomes a glTF animation of its own name with the
+        channels of the copies playing it; the ``walk`` animation plays each walking copy's own.
 
     Each placement is a node on the plane (translation = where its base stands, rotation about
     the normal) with a child node scaling and shifting the model so its base is at the parent's
@@ -127,24 +131,32 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
     if poses is not None and len(poses) != len(models):
         raise PhotoARError(f"{len(poses)} poses were given for {len(models)} models.",
                            hint="Give one pose (or None) per model, in the scene's order.")
+    shared = clip
+    if clips is None:
+        clips = [clip] * len(ar.placements)
+    elif len(clips) != len(ar.placements):
+        raise PhotoARError(f"{len(clips)} clips were given for {len(ar.placements)} placed models.",
+                           hint="Give one clip (or None) per placement, in order.")
     b = GlbBuilder()
     b.g.asset.generator = "creator_nb AR"
     meshes = {}
     samplers, channels = [], []
-    clip_samplers, clip_channels = [], []
-    in_walk = []    # (node, "bones" | "motion", skeleton) the walk animation also plays the clip on
-
-    def clip_channel(node, path, times, values):
-        if not len(times):
-            return
-        ti = b.accessor(np.asarray(times, np.float32), "SCALAR", minmax=True)
-        vals = np.asarray(values, np.float32)
-        clip_samplers.append(gl.AnimationSampler(input=ti, output=b.accessor(vals, f"VEC{vals.shape[-1]}"),
-                                                 interpolation="LINEAR"))
-        clip_channels.append(gl.AnimationChannel(sampler=len(clip_samplers) - 1,
-                                                 target=gl.AnimationChannelTarget(node=node, path=path)))
+    by_clip = {}    # id(clip) -> (clip, samplers, channels) of its glTF animation
+    in_walk = []    # (node, "bones" | "motion", skeleton, clip) the walk animation also plays the clip on
 
     for i, p in enumerate(ar.placements):
+        clip = clips[i]
+
+        def clip_channel(node, path, times, values, clip=clip):
+            if not len(times):
+                return
+            ti = b.accessor(np.asarray(times, np.float32), "SCALAR", minmax=True)
+            vals = np.asarray(values, np.float32)
+            _, cs, cc = by_clip.setdefault(id(clip), (clip, [], []))
+            cs.append(gl.AnimationSampler(input=ti, output=b.accessor(vals, f"VEC{vals.shape[-1]}"),
+                                          interpolation="LINEAR"))
+            cc.append(gl.AnimationChannel(sampler=len(cs) - 1, target=gl.AnimationChannelTarget(node=node, path=path)))
+
         if not 0 <= p.model < len(models):
             raise PhotoARError(f"Placed model {i} refers to model {p.model}, but the scene has {len(models)}.",
                                hint="Remove that placement or add the model back.")
@@ -180,10 +192,10 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
             clip_channel(under, "translation", mt, c + mp - Rotation.from_quat(mr).apply(c[None] * ms))
             clip_channel(under, "rotation", mt, mr)
             clip_channel(under, "scale", mt, ms)
-            in_walk.append((under, "motion", None))
+            in_walk.append((under, "motion", None, clip, i))
         if rigged:
             skel = m.skeleton
-            pose = poses[p.model] if poses is not None else None
+            pose = poses[p.model] if poses is not None and clip is shared else None  # a copy's own clip: its pose
             if pose is None:
                 pose = clip.sample(time) if bones else m.pose
             joints = _joint_nodes(b, skel, pose, f" of placement {i}")
@@ -201,7 +213,7 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
                     clip_channel(joints[j], "rotation", times, rots[:, j])
                 clip_channel(joints[skel.root], "translation", times,
                              np.asarray(skel.J, float)[skel.root][None] + roots)
-                in_walk.append((joints, "bones", skel))
+                in_walk.append((joints, "bones", skel, clip, i))
         else:
             mesh_node = b.node(name=f"{getattr(m, 'name', '') or 'model'} mesh of placement {i}",
                                mesh=meshes[p.model]) if moves else None
@@ -221,13 +233,20 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None) -> byt
                 channels.append(gl.AnimationChannel(sampler=len(samplers) - 1,
                                                     target=gl.AnimationChannelTarget(node=node, path=path)))
     if channels and in_walk:
-        # a viewer plays one animation at a time: the walk also plays the clip (as the photo's GIF does)
-        _clip_during_walk(b, clip, max(float(w.end_time) for w in walks.values()), in_walk, samplers, channels)
+        # a viewer plays one animation at a time: the walk also plays each copy's clip (as the GIF does)
+        duration = max(float(w.end_time) for w in walks.values())
+        for cid in dict.fromkeys(id(t[3]) for t in in_walk):
+            group = [t[:3] for t in in_walk if id(t[3]) == cid]
+            _clip_during_walk(b, next(t[3] for t in in_walk if id(t[3]) == cid), duration, group, samplers, channels)
     if channels:
         b.g.animations.append(gl.Animation(name=WALK_ANIMATION, samplers=samplers, channels=channels))
-    if clip_channels:
-        b.g.animations.append(gl.Animation(name=clip_animation_name(clip), samplers=clip_samplers,
-                                           channels=clip_channels,
+    names = set()
+    for clip, cs, cc in by_clip.values():
+        name = clip_animation_name(clip)
+        while name in names:      # two clips of one name: the animations stay apart
+            name += "'"
+        names.add(name)
+        b.g.animations.append(gl.Animation(name=name, samplers=cs, channels=cc,
                                            extras={"loop": bool(clip.loop), "fps": float(clip.fps)}))
     return b.finish()
 
@@ -346,7 +365,8 @@ _PAGE = """<!doctype html>
 
 
 def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_viewer_js=None,
-                        poster=True, walks=None, clip=None, time=0.0, poses=None) -> Path:
+                        poster=True, walks=None, clip=None, time=0.0, poses=None, clips=None,
+                        instance_shapes=None) -> Path:
     """Write a page that shows the placed models with Google's model-viewer, offline.
 
     Parameters
@@ -376,7 +396,7 @@ def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_v
                            hint="Run `npm install @google/model-viewer` here, or pass model_viewer_js= its path "
                                 "(node_modules/@google/model-viewer/dist/model-viewer.min.js).")
     walks = dict(ar.walks if walks is None else walks)
-    data = glb_bytes(ar, models, walks, clip=clip, time=time, poses=poses)  # refusals come before anything is written
+    data = glb_bytes(ar, models, walks, clip=clip, time=time, poses=poses, clips=clips)  # refusals first
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     write_atomic(folder / "scene.glb", data, PhotoARError)
@@ -387,7 +407,7 @@ def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_v
             from creator_nb.pipelines.animate.playback import vertices_at
             shapes = [vertices_at(m, clip if clip is not None and not clip.is_empty and clip.animates(m) else None,
                                   time, pose=None if poses is None else poses[k]) for k, m in enumerate(models)]
-            export_png(ar, models, folder / "poster.png", shapes=shapes)
+            export_png(ar, models, folder / "poster.png", shapes=shapes, instance_shapes=instance_shapes)
             poster_name = "poster.png"
         except PhotoARError:
             poster_name = ""

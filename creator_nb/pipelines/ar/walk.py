@@ -45,7 +45,7 @@ def placement_at(p: Placement, clip, t) -> Placement:
     pos, rot, _ = clip.sample_transform(t)
     yaw = 2.0 * np.arctan2(rot[1], rot[3])
     return Placement(model=p.model, position=np.array([pos[0], 0.0, pos[2]]), yaw=float(yaw),
-                     scale=p.scale, base=p.base, tilt=p.tilt)
+                     scale=p.scale, base=p.base, tilt=p.tilt, clip=p.clip)
 
 
 def walking_at(ar, t, walks=None, *, loop=True):
@@ -78,12 +78,14 @@ def walk_frames(ar, models, walks=None, *, fps=PREVIEW_FPS, duration=None, progr
     T = max(c.end_time for c in walks.values()) if duration is None else float(duration)
     n = max(2, int(round(T * fps)) + 1)
     shapes = compose_options.pop("shapes", None)
+    own = compose_options.pop("instance_shapes", None)
     frames = []
     for k, t in enumerate(np.linspace(0.0, T, n)):
         frame = walking_at(ar, t, walks, loop=False)
-        # shapes: one per model, or a function of the time giving them (the models' own clips playing)
+        # shapes: one per model, or a function of the time giving them (the models' own clips playing);
+        # instance_shapes: the same per placement (copies playing clips of their own)
         frames.append(compose(frame, models, shapes=shapes(t) if callable(shapes) else shapes,
-                              **compose_options))
+                              instance_shapes=own(t) if callable(own) else own, **compose_options))
         if progress is not None:
             progress((k + 1) / n)
     return frames

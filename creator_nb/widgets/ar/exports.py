@@ -21,7 +21,9 @@ class Exports:
         with the reason in the status line."""
         from creator_nb.pipelines.ar.export import export_model_viewer
 
+        from creator_nb.pipelines.ar.clips import placement_shapes
         page = self._export(lambda: export_model_viewer(self._need_ar(), self.scene.models, folder,
+                                                       instance_shapes=placement_shapes(self.scene),
                                                        **self._shown_now(), **options))
         if page is not None:
             self.status.value = f"Exported {page.parent}: serve it over HTTP and open index.html."
@@ -39,8 +41,11 @@ class Exports:
         """What the photo shows, for the GLB exports: the playing clip, the scene's time, and each
         model's pose (the one being edited, else the clip's at that time or the model's own)."""
         from creator_nb.pipelines.animate.playback import active_clip
+        from creator_nb.pipelines.ar.clips import placement_clip
+        placements = self.ar.placements if self.ar is not None else []
         return {"clip": active_clip(self.scene), "time": float(self.scene.current_time),
-                "poses": [self.shown_pose(m) for m in self.scene.models]}
+                "poses": [self.shown_pose(m) for m in self.scene.models],
+                "clips": [placement_clip(self.scene, p) for p in placements]}
 
     def export_png(self, path, **options):
         """Write the photo with the placed models as shown now (their pose at the scene's time;
@@ -52,8 +57,10 @@ class Exports:
         walking = self.ar is not None and self.ar.walking
         opts = {"occlusion": self.occlusion.value, "shadows": self.shadows.value,
                 "walk_time": float(self.scene.current_time) if walking else None, **options}
+        from creator_nb.pipelines.ar.clips import placement_shapes
         return self._export(lambda: export_png(self._need_ar(), self.scene.models, path,
-                                               shapes=[self.shown_vertices(m) for m in self.scene.models], **opts))
+                                               shapes=[self.shown_vertices(m) for m in self.scene.models],
+                                               instance_shapes=placement_shapes(self.scene), **opts))
 
     def export_gif(self, path, **options):
         """Write the walks as an animated GIF (:func:`creator_nb.pipelines.ar.walk.export_gif`), the
@@ -67,8 +74,10 @@ class Exports:
         def shapes(t):
             return [shown_vertices(self.scene, m, t, pose=m.pose if id(m) in self._edited else None)
                     for m in models]
+        from creator_nb.pipelines.ar.clips import placement_shapes
         opts = {"occlusion": self.occlusion.value, "shadows": self.shadows.value, **options}
-        return self._export(lambda: export_gif(self._need_ar(), models, None, path, shapes=shapes, **opts))
+        return self._export(lambda: export_gif(self._need_ar(), models, None, path, shapes=shapes,
+                                               instance_shapes=lambda t: placement_shapes(self.scene, t), **opts))
 
     def _export(self, write):
         """Run ``write()``; its result, said in the status line, or None with the reason there."""

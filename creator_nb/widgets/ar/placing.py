@@ -188,6 +188,7 @@ class Placing:
 
     def _on_selected(self, change=None):
         p = self._selected()
+        self._sync_clip_menu()
         if p is None:
             return
         self._syncing = True
@@ -197,6 +198,48 @@ class Placing:
             self.size.value = float(np.clip(p.scale / base, 2 ** -3, 2 ** 3))
         finally:
             self._syncing = False
+
+    # -- each copy's clip ------------------------------------------------------------
+    def _sync_clip_menu(self):
+        """The clip menu lists the selected placement's model's clips and shows its choice."""
+        from creator_nb.pipelines.ar.clips import clip_choices
+        from creator_nb.widgets.ar.view import _FOLLOW, _FOLLOW_LABEL, _STILL, _STILL_LABEL
+        p = self._selected()
+        names = clip_choices(self.scene, self._model_of(p)) if p is not None and 0 <= p.model < len(self.scene.models) else []
+        value = _FOLLOW if p is None or p.clip is None else _STILL if p.clip == "" else p.clip
+        options = [(_FOLLOW_LABEL, _FOLLOW), (_STILL_LABEL, _STILL)] + [(n, n) for n in names]
+        if value not in [v for _, v in options]:
+            options.append((f"{value} (gone)", value))
+        self._syncing = True
+        try:
+            self.clip_menu.options = options
+            self.clip_menu.value = value
+            self.clip_menu.disabled = p is None
+        finally:
+            self._syncing = False
+
+    def choose_clip(self, name, index=None):
+        """Placement ``index`` (default the selected one) plays the clip called ``name`` (None: as the
+        3-D view plays, '': none); returns the placement, or None with the reason in the status line."""
+        from creator_nb.pipelines.ar.clips import set_placement_clip
+        index = self.ar.selected if index is None and self.ar is not None else index
+        try:
+            p = set_placement_clip(self.scene, -1 if index is None else index, name)
+        except CreatorError as exc:
+            self._say_error(exc)
+            self._sync_clip_menu()
+            return None
+        what = "plays as the 3-D view does" if name is None else "stands still" if name == "" else f"plays {name!r}"
+        self.status.value = f"Placed model {index + 1} {what}."
+        self._sync_clip_menu()
+        return p
+
+    def _on_clip_menu(self, change):
+        from creator_nb.widgets.ar.view import _FOLLOW, _STILL
+        if self._syncing or self._selected() is None:
+            return
+        v = change["new"]
+        self.choose_clip(None if v == _FOLLOW else "" if v == _STILL else v)
 
 
 def _ar_scene(plane):

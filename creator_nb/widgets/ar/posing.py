@@ -60,6 +60,7 @@ class Posing:
         self._posed_clips = [c for c in self.scene.clips if isinstance(c, Clip)]
         for c in self._posed_clips:
             c.observe(self._on_time, CLIP_TRAITS)
+        self._sync_clip_menu()
         self._on_time()
 
     def _on_pose(self, change):
@@ -99,6 +100,12 @@ class Posing:
         ar = self.ar
         if ar is None or ar.plane is None:
             return
+        own = {}
+        for p in ar.placements:     # copies playing clips of their own, at the scene's time
+            key = (id(self._model_of(p)), p.clip) if 0 <= p.model < len(self.scene.models) else None
+            if key in self._own and key not in own:
+                own[key] = self._own_vertices(p, self._own[key][0])
+                three.set_shape(self._own[key][1], own[key], self._own[key][0].F)
         for c in self.root.children:
             name = getattr(c, "name", "")
             if name.startswith("shadow "):
@@ -106,7 +113,7 @@ class Posing:
                 if i < len(ar.placements) and 0 <= ar.placements[i].model < len(self.scene.models):
                     p = ar.placements[i]
                     m = self._model_of(p)
-                    three.place_shadow(c, p, m.V, shown.get(id(m)))
+                    three.place_shadow(c, p, m.V, shown.get(id(m)) if p.clip is None else own.get((id(m), p.clip)))
 
     # -- playing in the browser, with the 3-D view -----------------------------------
     def _on_playing(self, change=None):
@@ -120,18 +127,23 @@ class Posing:
         return {i: group.children[0] for i, (group, _, _) in self._playing.items()}
 
     def _start_play(self):
-        from creator_nb.pipelines.animate.playback import active_clip, clip_for, play_position, vertices_at
+        from creator_nb.pipelines.animate.playback import play_position, vertices_at
         from creator_nb.widgets.mixer import clip_action, skinned_copy
 
+        from creator_nb.pipelines.ar.clips import placement_clip
+
         ar = self.ar
-        clip = active_clip(self.scene)
-        if ar is None or ar.plane is None or clip is None:
+        if ar is None or ar.plane is None:
             return
-        t = float(clip.local_time(play_position(self.scene)))
+        now = play_position(self.scene)
         static = {c.name: c for c in self.instance_meshes()}
+        starts = {}
         for i, p in enumerate(ar.placements):
             mesh = static.get(f"placement {i}")
-            if mesh is None or p.walk is not None or clip_for(self.scene, self._model_of(p)) is None:
+            if mesh is None or p.walk is not None or not 0 <= p.model < len(self.scene.models):
+                continue
+            clip = placement_clip(self.scene, p)    # each copy its own clip, or the scene's
+            if clip is None:
                 continue
             model = self._model_of(p)
             _, mat = self._shared(model)
@@ -145,6 +157,7 @@ class Posing:
             made = clip_action(child, model, clip)
             if made is None:
                 continue
+            starts[i] = float(clip.local_time(now))
             group = p3.Group(children=[child], name=f"playing {i}", position=mesh.position,
                              quaternion=mesh.quaternion, scale=mesh.scale)
             mesh.visible = False
@@ -152,8 +165,8 @@ class Posing:
         if self._playing:
             # in the scene first: an action played on objects the page has not drawn yet does not run
             self.root.children = tuple(self.root.children) + tuple(g for g, _, _ in self._playing.values())
-            for _, action, _ in self._playing.values():
-                action.time, action.timeScale = t, 1.0
+            for i, (_, action, _) in self._playing.items():
+                action.time, action.timeScale = starts[i], 1.0
                 action.play()
 
     def _stop_play(self):

@@ -39,7 +39,10 @@ from creator_nb.widgets.three import model_geometry
 __all__ = ["ARView", "PHOTO_DISTANCE", "DOUBLE_CLICK_S"]
 
 #: Placement traits whose change redraws it.
-_PLACEMENT_TRAITS = ["position", "yaw", "scale", "base", "model", "walk"]
+_PLACEMENT_TRAITS = ["position", "yaw", "tilt", "scale", "base", "model", "walk", "clip"]
+#: The clip menu's entries that name no clip (``Placement.clip`` None and "").
+_FOLLOW, _STILL = "\x00scene", "\x00still"
+_FOLLOW_LABEL, _STILL_LABEL = "as the 3-D view plays", "none (stands still)"
 
 
 class ARView(Placing, Posing, Exports, W.VBox):
@@ -70,6 +73,9 @@ class ARView(Placing, Posing, Exports, W.VBox):
                                                  "hides the models (a chair's seat with no depth hides them too)")
         self.yaw = W.FloatSlider(value=0.0, min=-180, max=180, step=5, description="Turn", continuous_update=False)
         self.size = W.FloatLogSlider(value=1.0, base=2, min=-3, max=3, step=0.1, description="Size", continuous_update=False)
+        self.clip_menu = W.Dropdown(options=[(_FOLLOW_LABEL, _FOLLOW)], value=_FOLLOW, description="Clip",
+                                    tooltip="The clip the selected placed model plays (each copy its own)",
+                                    layout=W.Layout(width="260px"))
         self.remove = W.Button(description="Remove", tooltip="Remove the selected placed model")
         self.path_mode = W.ToggleButton(value=False, description="Draw path",
                                         tooltip="Clicks on the plane draw a motion path for the selected model")
@@ -89,6 +95,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self._photo = None
         self._setup = None   # camera_setup of the photo shown (maps view pixels to photo pixels)
         self._geometries = {}  # id(model) -> (model, geometry, material): shared by its instances
+        self._own = {}         # (id(model), clip name) -> (model, geometry): copies playing a clip of their own
         self._watched = []
         self._syncing = False
         self._undo_click = None  # (placement, position, time) before the first click of a double click
@@ -98,6 +105,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.fill_holes.observe(self._on_fill_holes, "value")
         self.yaw.observe(self._on_yaw, "value")
         self.size.observe(self._on_size, "value")
+        self.clip_menu.observe(self._on_clip_menu, "value")
         self.remove.on_click(lambda b: self._remove_selected())
         self.path_mode.observe(self._on_path_mode, "value")
         self.walk_button.on_click(lambda b: self.start_walk())
@@ -106,7 +114,8 @@ class ARView(Placing, Posing, Exports, W.VBox):
         bar = W.HBox([self.occlusion, self.fill_holes, self.shadows, self.grid, self.remove, self.path_mode,
                       self.walk_button, self.stop_button, self.clear_walks_button],
                      layout=W.Layout(flex_flow="row wrap"))
-        rows = [bar, W.HBox([self.yaw, self.size]), self.renderer, self.status]
+        rows = [bar, W.HBox([self.yaw, self.size, self.clip_menu], layout=W.Layout(flex_flow="row wrap")),
+                self.renderer, self.status]
         if upload:
             rows.insert(0, self._upload_row())
         for b in bar.children + (rows[0].children if upload else ()):
@@ -202,6 +211,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
     def _on_models(self, change=None):
         alive = {id(m) for m in self.scene.models}
         self._geometries = {k: v for k, v in self._geometries.items() if k in alive}
+        self._own = {k: v for k, v in self._own.items() if k[0] in alive}
         self._edited &= alive
         self._watch_poses()
         self._rebuild()
@@ -215,6 +225,29 @@ class ARView(Placing, Posing, Exports, W.VBox):
             self._geometries[key] = (model, geom, three.model_look(model))
             three.set_shape(geom, self.shown_vertices(model), model.F)
         return self._geometries[key][1:]
+
+    def _geometry_of(self, p, model):
+        """The geometry and material placement ``p`` is drawn with: its model's shared ones, or,
+        for a copy playing a clip of its own (``p.clip``), a geometry shared by the copies of that
+        model playing that clip."""
+        geom, mat = self._shared(model)
+        if p.clip is None:
+            return geom, mat
+        key = (id(model), p.clip)
+        if key not in self._own or self._own[key][0] is not model:
+            own = model_geometry(model)
+            self._own[key] = (model, own)
+            three.set_shape(own, self._own_vertices(p, model), model.F)
+        return self._own[key][1], mat
+
+    def _own_vertices(self, p, model):
+        """``(n, 3)`` vertices of a copy playing its own clip at the scene's time."""
+        from creator_nb.pipelines.animate.playback import vertices_at
+        from creator_nb.pipelines.ar.clips import placement_clip
+        clip = placement_clip(self.scene, p)
+        t = float(self.scene.current_time)
+        return vertices_at(model, clip, float(clip.local_time(t)) if clip is not None else t,
+                           pose=None if clip is not None else model.pose)
 
     def instance_meshes(self):
         """The pythreejs meshes of the placements, in order (shared geometry per model)."""
@@ -249,7 +282,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
             if not 0 <= p.model < len(self.scene.models):
                 continue
             model = self.scene.models[p.model]
-            geom, mat = self._shared(model)
+            geom, mat = self._geometry_of(p, model)
             M = p.matrix(model.V)
             mesh = p3.Mesh(geom, mat, name=f"placement {i}", position=tuple(M[:3, 3]),
                            quaternion=tuple(p.quaternion()), scale=(p.scale,) * 3)
