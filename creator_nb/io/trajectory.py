@@ -20,19 +20,39 @@ __all__ = ["read_trajectory_csv", "write_trajectory_csv"]
 _SPLIT = re.compile(r"[,;\t ]+")
 
 
-def read_trajectory_csv(path):
+def read_trajectory_csv(path, *, name=None):
     """Read a ``t, x, y, z`` trajectory.
+
+    Parameters
+    ----------
+    path : path, or bytes / str of the file's content (an upload)
+    name : str, optional
+        The file's name in messages (default the path's).
 
     Returns
     -------
     times : (k,) float64
     P : (k, 3) float64
     """
-    path = Path(path)
-    try:
-        lines = path.read_text(encoding="utf-8-sig").splitlines()
-    except OSError as exc:
-        raise MotionFileError(f"cannot read {path}: {exc.strerror or exc}.", "Check the file name.") from None
+    if isinstance(path, (bytes, bytearray, memoryview)):
+        try:
+            text = bytes(path).decode("utf-8-sig")
+        except UnicodeDecodeError:
+            raise MotionFileError(f"{name or 'The path file'} is not a text file of t, x, y, z rows.",
+                                  "Save the trajectory as CSV text.") from None
+        lines = text.splitlines()
+        path = Path(name or "path.csv")
+    else:
+        path = Path(path)
+        try:
+            lines = path.read_text(encoding="utf-8-sig").splitlines()
+        except OSError as exc:
+            raise MotionFileError(f"cannot read {path}: {exc.strerror or exc}.", "Check the file name.") from None
+        except UnicodeDecodeError:
+            raise MotionFileError(f"{path.name} is not a text file of t, x, y, z rows.",
+                                  "Save the trajectory as CSV text.") from None
+    if name:
+        path = Path(name)
     rows = []
     for no, line in enumerate(lines, start=1):
         text = line.strip()

@@ -209,6 +209,34 @@ class ARPlane(Stored):
         d = cam.pixel_ray(np.asarray(uv, float), self.K)
         return self.camera_pose[:3, 3].copy(), self.camera_pose[:3, :3] @ d
 
+    def hit_at_height(self, uv, height, *, on_grid=True) -> np.ndarray:
+        """The point ``height`` metres above the plane seen at pixel ``uv``: where its ray meets the
+        level plane ``y = height`` (a motion path in the air, CREATOR's recorded trajectory). With
+        ``on_grid``, the point below it must be on the grid.
+
+        Raises
+        ------
+        PhotoARError
+            As :meth:`hit`, or the height is not below the camera, or the ray never gets that low.
+        """
+        h = float(height)
+        if not np.isfinite(h) or h < 0:
+            raise PhotoARError(f"A path point's height must be 0 or more metres, not {height}.", hint="Set the height >= 0.")
+        if h == 0:
+            return self.hit(uv, on_grid=on_grid)
+        cam_h = float(self.camera_pose[1, 3])
+        if h >= cam_h:
+            raise PhotoARError(f"{h:.2f} m is not below the camera ({cam_h:.2f} m above the plane).",
+                               hint="Lower the path's height.")
+        self.hit(uv, on_grid=False)      # the same checks of the pixel (inside the photo, below the horizon)
+        o, d = self.ray(uv)
+        X = o - ((o[1] - h) / d[1]) * d
+        X[1] = h
+        if on_grid and not self.on_grid(X):
+            raise PhotoARError("The point under that one is off the plane (outside the detected floor/table).",
+                               hint="Click inside the grid, or lower the height.", where=np.asarray(uv, float))
+        return X
+
     def hit(self, uv, *, on_grid=True) -> np.ndarray:
         """Where the ray through pixel ``uv`` meets the plane (world, ``y = 0``).
 
@@ -294,6 +322,10 @@ class Placement(Stored):
                    help="The name of the scene clip this instance plays (one of scene.clips animating its model; "
                         "MagicToon's copies, each animated on its own); None: the scene's playing clip, as the "
                         "3-D view; '': none, it stands still.").tag(stored=True)
+    walk_path = List(help="The drawn path (photo pixels [u, v] or [u, v, height]) its walk was made from, so "
+                          "a change of the smoothing remakes it; empty for a recorded one.").tag(stored=True)
+    lift = Float(0.0, help="Metres above the plane (a motion path in the air carries it there); 0 stands on it."
+                 ).tag(stored=True)
     walk = Instance("creator_nb.model.clip.Clip", allow_none=True,
                     help="The motion path this instance walks (a creator_nb.model.clip.Clip of whole-model keys "
                          "in the plane's world frame, CREATOR's motion path), or None. It belongs to the "
@@ -313,6 +345,13 @@ class Placement(Stored):
             raise PhotoARError(f"A placed model stands on the plane (y = 0), not at height {p[1]:.3g}.",
                                hint="Place it by clicking on the plane.")
         return p
+
+    @traitlets.validate("lift")
+    def _valid_lift(self, proposal):
+        h = proposal["value"]
+        if not (np.isfinite(h) and h >= 0):
+            raise PhotoARError(f"A placed model is on or above the plane, not {h} m.", hint="Give a height >= 0.")
+        return h
 
     @traitlets.validate("walk")
     def _valid_walk(self, proposal):
@@ -343,6 +382,7 @@ class Placement(Stored):
         M = np.eye(4)
         M[:3, :3] = self.rotation() * self.scale
         M[:3, 3] = self.position - M[:3, :3] @ self.base_point(V)
+        M[1, 3] += self.lift
         return M
 
     def world_vertices(self, V) -> np.ndarray:
@@ -372,10 +412,20 @@ class ARScene(Stored):
     plane = Instance(ARPlane, allow_none=True, help="The photo, camera and plane.").tag(stored=True)
     placements = List(Instance(Placement), help="Instances of scene models on the plane.").tag(stored=True)
     selected = Int(-1, help="Index of the selected placement, -1 for none.").tag(stored=True)
-    path = List(help="The motion path being drawn: clicked photo pixels [u, v], in order (Walk makes the "
-                     "selected placement's walk of it).").tag(stored=True)
+    path = List(help="The motion path being drawn: clicked photo pixels [u, v], or [u, v, height] for a point "
+                     "height metres above the plane (in the air), in order (Walk makes the selected "
+                     "placement's walk of it).").tag(stored=True)
+    path_smoothing = Int(3, help="Mid-point (Chaikin) smoothing passes a drawn or loaded motion path gets "
+                                 "(CREATOR's motion path), 0 to 8.").tag(stored=True)
     walking = Bool(False, help="True while the walks play (every view of the photo shows it; not stored: "
                                "a scene opens with its models standing).")
+
+    @traitlets.validate("path_smoothing")
+    def _valid_smoothing(self, proposal):
+        k = proposal["value"]
+        if not 0 <= k <= 8:
+            raise PhotoARError(f"Smoothing takes 0 to 8 passes, not {k}.", hint="Choose 0 to 8.")
+        return k
 
     @property
     def walks(self) -> dict:

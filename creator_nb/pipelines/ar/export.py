@@ -75,7 +75,7 @@ def _walk_keys(clip, fps=FPS, tilt=0.0):
         samples = [clip.sample_transform(t) for t in times]
         pos, rot = np.array([s[0] for s in samples]), np.array([s[1] for s in samples])
     pos = pos.copy()
-    pos[:, 1] = 0.0  # the model walks on the plane
+    pos[:, 1] = np.maximum(pos[:, 1], 0.0)  # on the plane, or over it (a path in the air)
     q = np.zeros((len(rot), 4))
     q[:, 1], q[:, 3] = rot[:, 1], rot[:, 3]  # the turn about the plane's normal (placement_at's yaw)
     q /= np.linalg.norm(q, axis=1, keepdims=True)

@@ -21,7 +21,7 @@ from creator_nb.algorithms.camera import pinhole as cam
 from creator_nb.algorithms.camera.occluder import depth_mesh, shadow_disc
 from creator_nb.pictures.ar_render import shadow_footprint as picture_footprint
 
-__all__ = ["PHOTO_DISTANCE", "camera_setup", "view_to_photo", "grid_segments", "occluder_mesh", "path_segments",
+__all__ = ["PHOTO_DISTANCE", "camera_setup", "view_to_photo", "grid_segments", "occluder_mesh", "path_segments", "path_points", "walk_segments",
            "shadow_texture", "shadow_footprint", "walk_keys", "LIFT"]
 
 #: Distance of the photo rectangle from the camera, as a fraction of the far plane.
@@ -98,15 +98,46 @@ def occluder_mesh(plane, step=2):
     return (Vc @ T[:3, :3].T + T[:3, 3]).astype(np.float32), np.asarray(F, np.uint32)
 
 
+def path_points(plane, pixels) -> np.ndarray:
+    """World points ``(k, 3)`` of the drawn path's clicks (``[u, v]`` on the plane, ``[u, v, height]``
+    above it), anywhere on the plane (the grid's bounds are checked when the path is walked)."""
+    return np.array([plane.hit_at_height(uv[:2], uv[2], on_grid=False) if len(uv) == 3 else
+                     plane.hit(uv, on_grid=False) for uv in pixels], float).reshape(-1, 3)
+
+
 def path_segments(plane, pixels) -> np.ndarray | None:
     """The drawn motion path as line segments ``(2k, 3) float32`` just above the plane (None for no
-    clicks); a single click is a zero-length segment."""
+    clicks); a single click is a zero-length segment. A point above the plane (a path in the air)
+    also gets a vertical drop line to the plane, so its height reads in the photo."""
     if not len(pixels):
         return None
-    X = np.array([plane.hit(uv, on_grid=False) for uv in pixels], np.float32) + np.float32([0, LIFT["path"], 0])
+    X = path_points(plane, pixels).astype(np.float32) + np.float32([0, LIFT["path"], 0])
     if len(X) == 1:
         X = np.vstack([X, X])
-    return np.repeat(X, 2, axis=0)[1:-1]
+    seg = [np.repeat(X, 2, axis=0)[1:-1]]
+    up = X[:, 1] > 2 * LIFT["path"]
+    if up.any():
+        foot = X[up].copy()
+        foot[:, 1] = LIFT["path"]
+        seg.append(np.stack([X[up], foot], axis=1).reshape(-1, 3))
+    return np.concatenate(seg).astype(np.float32)
+
+
+def walk_segments(p) -> np.ndarray | None:
+    """Placement ``p``'s walk as line segments ``(2k, 3) float32`` (its path as walked: smoothed, at
+    its heights), with drop lines from the points in the air; None without a walk."""
+    clip = p.walk
+    if clip is None or len(clip.model_times) < 2:
+        return None
+    P = np.asarray(clip.model_position, float).copy()
+    P[:, 1] = np.maximum(P[:, 1], 0.0) + LIFT["path"]
+    seg = [np.repeat(P, 2, axis=0)[1:-1]]
+    up = np.flatnonzero(P[:, 1] > 2 * LIFT["path"])[::max(1, len(P) // 12)]
+    if len(up):
+        foot = P[up].copy()
+        foot[:, 1] = LIFT["path"]
+        seg.append(np.stack([P[up], foot], axis=1).reshape(-1, 3))
+    return np.concatenate(seg).astype(np.float32)
 
 
 def shadow_texture(size=64) -> np.ndarray:

@@ -13,25 +13,31 @@ from creator_nb.constants import PREVIEW_FPS
 from creator_nb.errors import CreatorError, PhotoARError
 from creator_nb.model.placement import Placement
 
-__all__ = ["path_on_plane", "walk_clip", "placement_at", "walking_at", "walk_frames", "export_gif"]
+__all__ = ["path_on_plane", "walk_clip", "trajectory_walk", "placement_at", "walking_at", "walk_frames", "export_gif"]
 
 
 def path_on_plane(ar, pixels) -> np.ndarray:
-    """World points ``(k, 3)`` (``y = 0``) where the rays through ``pixels (k, 2)`` meet the plane."""
-    px = np.asarray(pixels, dtype=float).reshape(-1, 2)
-    if len(px) < 2:
+    """World points ``(k, 3)`` of a clicked path: ``pixels`` holds ``[u, v]`` (where the ray meets
+    the plane, ``y = 0``) or ``[u, v, height]`` (the point ``height`` metres above the plane seen
+    there, :meth:`~creator_nb.model.placement.ARPlane.hit_at_height`: a path in the air)."""
+    rows = [list(map(float, uv)) for uv in pixels]
+    if len(rows) < 2:
         raise PhotoARError("A motion path needs at least two clicks on the plane.",
                            hint="Click two or more points on the grid, then press Walk.")
+    if any(len(r) not in (2, 3) for r in rows):
+        raise PhotoARError("A path point is a pixel [u, v] or [u, v, height].", hint="Draw the path again.")
     plane = ar.require_plane()
-    return np.array([plane.hit(uv) for uv in px])
+    return np.array([plane.hit_at_height(r[:2], r[2]) if len(r) == 3 else plane.hit(r) for r in rows])
 
 
-def walk_clip(ar, pixels, *, duration=4.0, smooth=3, name="walk"):
+def walk_clip(ar, pixels, *, duration=4.0, smooth=None, name="walk"):
     """An :class:`creator_nb.model.clip.Clip` moving a model along the clicked path (whole-model
-    keys in the plane's world frame; the model's forward is +z)."""
+    keys in the plane's world frame; the model's forward is +z); ``smooth`` mid-point smoothing
+    passes (default the scene's ``ar.path_smoothing``)."""
     from creator_nb.pipelines.animate.clips import path_clip
 
     P = path_on_plane(ar, pixels)
+    smooth = ar.path_smoothing if smooth is None else int(smooth)
     try:
         return path_clip(P, duration=duration, smooth=smooth, name=name)
     except CreatorError as exc:
@@ -40,12 +46,34 @@ def walk_clip(ar, pixels, *, duration=4.0, smooth=3, name="walk"):
 
 
 def placement_at(p: Placement, clip, t) -> Placement:
-    """A copy of placement ``p`` where the clip puts it at time ``t`` (on the plane, facing along
-    the path)."""
+    """A copy of placement ``p`` where the clip puts it at time ``t`` (over the plane at the path's
+    height, facing along the path)."""
     pos, rot, _ = clip.sample_transform(t)
     yaw = 2.0 * np.arctan2(rot[1], rot[3])
     return Placement(model=p.model, position=np.array([pos[0], 0.0, pos[2]]), yaw=float(yaw),
-                     scale=p.scale, base=p.base, tilt=p.tilt, clip=p.clip)
+                     scale=p.scale, base=p.base, tilt=p.tilt, clip=p.clip, lift=max(float(pos[1]), 0.0))
+
+
+def trajectory_walk(ar, index, times, P, *, smooth=None, name="recorded path"):
+    """A walk for placement ``index`` from a recorded trajectory (CREATOR records the phone's
+    positions; :func:`creator_nb.io.trajectory.read_trajectory_csv`): ``times (k,)`` seconds and
+    ``P (k, 3)`` metres, y up. The path starts where the placement stands: it is moved so that its
+    first point is the placement's position, heights measured from the first sample (never below
+    the plane); the recording's timing is kept. Returns the clip (not yet set as the walk)."""
+    from creator_nb.pipelines.animate.clips import path_clip
+
+    if not 0 <= index < len(ar.placements):
+        raise PhotoARError("No placed model is selected to follow the recorded path.",
+                           hint="Place a model and select it, then load the path file.")
+    P = np.asarray(P, float).reshape(-1, 3)
+    Q = P - P[0] + ar.placements[index].position
+    Q[:, 1] = np.maximum(P[:, 1] - P[0, 1], 0.0) + ar.placements[index].lift
+    smooth = ar.path_smoothing if smooth is None else int(smooth)
+    try:
+        return path_clip(Q, smooth=smooth, name=name, times=times)
+    except CreatorError as exc:
+        raise PhotoARError(f"That recorded path cannot be walked: {exc.message}",
+                           hint=exc.hint or "Record a path that moves, with increasing times.") from None
 
 
 def walking_at(ar, t, walks=None, *, loop=True):

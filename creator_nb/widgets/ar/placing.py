@@ -115,15 +115,65 @@ class Placing:
         self._rebuild()
 
     def _path_click(self, uv):
+        """A path point where the click's ray meets the plane, or, with a height set, the point that
+        high above the plane seen there (a path in the air)."""
+        h = float(self.path_height.value)
         try:
             if self.ar is None:
                 raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
-            self.ar.require_plane().hit(uv)
+            self.ar.require_plane().hit_at_height(uv, h)
         except CreatorError as exc:
             self._say_error(exc)
             return
-        self.ar.path = list(self.ar.path) + [[float(x) for x in uv]]
-        self.status.value = f"Path: {len(self.ar.path)} points. Press Walk when done."
+        point = [float(x) for x in uv] + ([h] if h > 0 else [])
+        self.ar.path = list(self.ar.path) + [point]
+        up = sum(len(q) == 3 for q in self.ar.path)
+        self.status.value = (f"Path: {len(self.ar.path)} points" + (f", {up} in the air" if up else "")
+                             + ". Press Walk when done.")
+
+    def _on_smoothing(self, change):
+        """The smoothing passes are the scene's (``ar.path_smoothing``); a drawn walk is redone with them."""
+        if self._syncing or self.ar is None:
+            return
+        self.ar.path_smoothing = int(change["new"])
+        p = self._selected()
+        if p is not None and p.walk is not None and len(p.walk_path) >= 2:
+            from creator_nb.pipelines.ar.walk import walk_clip
+            try:
+                clip = walk_clip(self.ar, p.walk_path, duration=float(p.walk.end_time) or 4.0)
+            except CreatorError as exc:
+                self._say_error(exc)
+                return
+            self.ar.set_walk(self.ar.selected, clip)
+            self.status.value = f"The path is smoothed {self.ar.path_smoothing} time(s)."
+
+    def load_path_file(self, source, name="path"):
+        """The selected placed model follows a recorded trajectory (``t, x, y, z`` rows, metres, y up;
+        :func:`creator_nb.io.trajectory.read_trajectory_csv`), from its own position, with its heights
+        and timing; the walks play. Returns the walk, or None with the reason in the status line."""
+        from creator_nb.io.trajectory import read_trajectory_csv
+        from creator_nb.pipelines.ar.walk import trajectory_walk
+        try:
+            if self._selected() is None:
+                raise PhotoARError("No placed model is selected.", hint="Place a model, select it, then load the path.")
+            times, P = read_trajectory_csv(source, name=name)
+            clip = trajectory_walk(self.ar, self.ar.selected, times, P)
+            self.ar.set_walk(self.ar.selected, clip)
+            self.ar.placements[self.ar.selected].walk_path = []
+        except CreatorError as exc:
+            self._say_error(exc)
+            return None
+        self.ar.walking = True
+        top = float(np.max(np.asarray(clip.model_position)[:, 1]))
+        self.status.value = (f"{name}: {len(times)} samples over {clip.end_time:.1f} s"
+                             + (f", up to {top:.2f} m above the plane" if top > 1e-3 else "") + ". Walking.")
+        return clip
+
+    def _on_path_file(self, change):
+        files = change["new"] or ()
+        if files:
+            item = files[0]
+            self.load_path_file(bytes(item["content"]), name=item.get("name", "path"))
 
     def start_walk(self, duration=4.0):
         """The selected placement walks the drawn path (stored as its walk), and every walk plays in
@@ -138,6 +188,7 @@ class Placing:
                 clip = walk_clip(self.ar, self.ar.path, duration=duration)
                 with self.ar.hold_trait_notifications():
                     self.ar.set_walk(self.ar.selected, clip)
+                    self.ar.placements[self.ar.selected].walk_path = [list(q) for q in self.ar.path]
                     self.ar.path = []
         except CreatorError as exc:
             self._say_error(exc)

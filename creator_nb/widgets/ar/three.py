@@ -14,7 +14,7 @@ from creator_nb.pipelines.ar import view as drawn
 from creator_nb.widgets.three import model_geometry, model_texture, set_surface
 
 __all__ = ["model_look", "shown_geometry", "set_shape", "grid_lines", "occluder", "shadow_mesh", "place_shadow",
-           "path_lines", "photo_mesh", "walk_action", "shadow_map"]
+           "path_lines", "walk_lines", "photo_mesh", "walk_action", "shadow_map"]
 
 #: Quaternion (xyzw) laying a three.js plane (in its x-y) on the floor (x-z), facing up.
 _FLAT = (-np.sqrt(0.5), 0.0, 0.0, np.sqrt(0.5))
@@ -91,6 +91,15 @@ def path_lines(plane, pixels) -> p3.LineSegments | None:
         return None
     return p3.LineSegments(p3.BufferGeometry(attributes={"position": p3.BufferAttribute(seg, normalized=False)}),
                            p3.LineBasicMaterial(color="#ffcc33"), name="path")
+
+
+def walk_lines(p, name) -> p3.LineSegments | None:
+    """Placement ``p``'s walk as a line (its path as walked, over the plane at its heights)."""
+    seg = drawn.walk_segments(p)
+    if seg is None:
+        return None
+    return p3.LineSegments(p3.BufferGeometry(attributes={"position": p3.BufferAttribute(seg, normalized=False)}),
+                           p3.LineBasicMaterial(color="#ff8a3d", transparent=True, opacity=0.8), name=name)
 
 
 def photo_mesh(plane, setup) -> p3.Mesh:

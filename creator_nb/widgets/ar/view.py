@@ -82,6 +82,13 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.walk_button = W.Button(description="Walk", tooltip="The selected model walks the drawn path (in the browser)")
         self.stop_button = W.Button(description="Stop", tooltip="The models stop walking (their paths are kept)")
         self.clear_walks_button = W.Button(description="Clear paths", tooltip="No model walks a path any more")
+        self.path_height = W.FloatSlider(value=0.0, min=0.0, max=1.0, step=0.01, description="Height (m)",
+                                         tooltip="Path clicks put points this high above the plane (a path in the air)",
+                                         continuous_update=False, style={"description_width": "initial"})
+        self.smoothing = W.IntSlider(value=3, min=0, max=8, description="Smooth",
+                                     tooltip="Mid-point smoothing passes of the motion path", continuous_update=False)
+        self.path_file = W.FileUpload(accept=".csv,.txt", description="Path file", multiple=False,
+                                      tooltip="A recorded trajectory (t, x, y, z rows) the selected model follows")
         self.actions = {}       # placement index -> pythreejs AnimationAction playing its walk (a cache)
         self.camera = p3.PerspectiveCamera(position=[0, 1, 0], fov=50, aspect=4 / 3, near=0.01, far=100.0)
         self.root = p3.Group()
@@ -106,6 +113,8 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.yaw.observe(self._on_yaw, "value")
         self.size.observe(self._on_size, "value")
         self.clip_menu.observe(self._on_clip_menu, "value")
+        self.smoothing.observe(self._on_smoothing, "value")
+        self.path_file.observe(self._on_path_file, "value")
         self.remove.on_click(lambda b: self._remove_selected())
         self.path_mode.observe(self._on_path_mode, "value")
         self.walk_button.on_click(lambda b: self.start_walk())
@@ -115,6 +124,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
                       self.walk_button, self.stop_button, self.clear_walks_button],
                      layout=W.Layout(flex_flow="row wrap"))
         rows = [bar, W.HBox([self.yaw, self.size, self.clip_menu], layout=W.Layout(flex_flow="row wrap")),
+                W.HBox([self.path_height, self.smoothing, self.path_file], layout=W.Layout(flex_flow="row wrap")),
                 self.renderer, self.status]
         if upload:
             rows.insert(0, self._upload_row())
@@ -295,6 +305,10 @@ class ARView(Placing, Posing, Exports, W.VBox):
                 sh = three.shadow_mesh(disc, f"shadow {i}")
                 three.place_shadow(sh, p, model.V, self.shown_vertices(model))
                 children.append(sh)
+        for i, p in enumerate(ar.placements):   # each walk's path, in the air where it flies
+            line = three.walk_lines(p, f"walk path {i}")
+            if line is not None:
+                children.append(line)
         path = self._path_object()
         if path is not None:
             children.append(path)
@@ -327,6 +341,9 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self._syncing = True
         try:
             self.fill_holes.value = bool(plane.fill_holes)
+            self.smoothing.value = int(self.ar.path_smoothing)
+            self.path_height.max = round(max(0.05, 0.9 * float(plane.camera_pose[1, 3])), 2)
+            self.path_height.step = max(0.005, round(self.path_height.max / 100, 3))
         finally:
             self._syncing = False
         c = camera_setup(plane, self.width)
