@@ -196,6 +196,7 @@ class AnimaPanel(PickingMixin, HandlesMixin, PlayingMixin, DisplayMixin, W.VBox)
         # -- wiring -------------------------------------------------------------------
         self.upload.observe(lambda c: self.handle({"type": "upload", "value": c["new"]}), "value")
         self.open_button.on_click(lambda _: self.handle({"type": "open", "path": self.path.value}))
+        self.example.add_class("anima-example")
         self.example.observe(self._on_example, "value")
         self.repair_button.on_click(lambda _: self.repair())
         self.add_button.on_click(lambda _: self.add_handle())

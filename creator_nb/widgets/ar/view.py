@@ -65,6 +65,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.scene = scene if scene is not None else Scene()
         self.width = int(width)
         self.status = W.HTML("")
+        self.status.add_class("creator-ar-status")
         self.occlusion = W.ToggleButton(value=occlusion, description="Occlusion", tooltip="Hide model parts behind real objects")
         self.shadows = W.ToggleButton(value=shadows, description="Shadows")
         self.grid = W.ToggleButton(value=grid, description="Grid")
@@ -112,6 +113,10 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.fill_holes.observe(self._on_fill_holes, "value")
         self.yaw.observe(self._on_yaw, "value")
         self.size.observe(self._on_size, "value")
+        for w, name in ((self.clip_menu, "clip"), (self.path_height, "height"), (self.smoothing, "smooth"),
+                        (self.path_file, "path-file"), (self.fill_holes, "fill-holes"), (self.path_mode, "draw-path"),
+                        (self.walk_button, "walk")):
+            w.add_class(f"creator-ar-{name}")   # for a person's eye nothing; for the browser tests a handle
         self.clip_menu.observe(self._on_clip_menu, "value")
         self.smoothing.observe(self._on_smoothing, "value")
         self.path_file.observe(self._on_path_file, "value")

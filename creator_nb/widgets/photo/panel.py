@@ -56,6 +56,7 @@ class PhotoPanel(W.VBox):
         self.on_replace = None
         self._path = None
         self.upload = W.FileUpload(accept="image/*", multiple=False, description="Photo")
+        self.upload.add_class("creator-photo-upload")
         self.canvas = Canvas(width=600, height=600, layout=W.Layout(width="100%", max_width="600px"))
         self.send = W.Button(description="Send to scene", disabled=True, icon="cube")
         self.status = W.HTML("Upload a photo of a drawing with closed outlines.")
