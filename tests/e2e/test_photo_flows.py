@@ -88,10 +88,12 @@ def test_open_mesh_offers_examples_and_its_errors_reach_the_status_line(app_run:
     menu.select_option(label="person")
     wait_until(lambda: kernel.eval("app.scene.selected is not None and app.scene.selected.name == 'person'"),
                90, 0.3, "the example person to open")
-    box = on_screen(page, ".creator-anima input[type=text]")
+    box = on_screen(page, ".creator-anima input[placeholder*='example']")
     box.click()
     box.fill("meshes/spot.obj")
-    on_screen(page, ".creator-anima button", has_text="Open").click()
+    box.press("Enter")   # the text is sent on Enter (or when the box loses focus)
+    wait_until(lambda: kernel.eval("app.anima.path.value") == "meshes/spot.obj", 30, 0.2, "the typed path")
+    page.locator(".creator-anima").get_by_role("button", name="Open", exact=True).filter(visible=True).first.click()
     wait_until(lambda: "spot.obj" in _status(app_run), 30, 0.3, "the error in the app's status line")
     assert on_screen(page, ".creator-status [data-kind=error]").count() == 1
     assert kernel.eval("app.scene.selected.name") == "person"     # the open mesh stays

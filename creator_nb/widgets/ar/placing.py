@@ -19,6 +19,9 @@ __all__ = ["Placing", "DOUBLE_CLICK_S"]
 
 #: Seconds within which a click followed by a double click counts as one double click.
 DOUBLE_CLICK_S = 0.8
+#: The clip menu's entries that name no clip (``Placement.clip`` None and "").
+_FOLLOW, _STILL = "\x00scene", "\x00still"
+_FOLLOW_LABEL, _STILL_LABEL = "as the 3-D view plays", "none (stands still)"
 
 
 class Placing:
@@ -254,7 +257,6 @@ class Placing:
     def _sync_clip_menu(self):
         """The clip menu lists the selected placement's model's clips and shows its choice."""
         from creator_nb.pipelines.ar.clips import clip_choices
-        from creator_nb.widgets.ar.view import _FOLLOW, _FOLLOW_LABEL, _STILL, _STILL_LABEL
         p = self._selected()
         names = clip_choices(self.scene, self._model_of(p)) if p is not None and 0 <= p.model < len(self.scene.models) else []
         value = _FOLLOW if p is None or p.clip is None else _STILL if p.clip == "" else p.clip
@@ -286,7 +288,6 @@ class Placing:
         return p
 
     def _on_clip_menu(self, change):
-        from creator_nb.widgets.ar.view import _FOLLOW, _STILL
         if self._syncing or self._selected() is None:
             return
         v = change["new"]

@@ -32,7 +32,7 @@ from creator_nb.model.scene import Scene
 from creator_nb.pipelines.ar.view import PHOTO_DISTANCE, camera_setup
 from creator_nb.widgets.ar import three
 from creator_nb.widgets.ar.exports import Exports
-from creator_nb.widgets.ar.placing import DOUBLE_CLICK_S, Placing
+from creator_nb.widgets.ar.placing import _FOLLOW, _FOLLOW_LABEL, DOUBLE_CLICK_S, Placing
 from creator_nb.widgets.ar.posing import Posing
 from creator_nb.widgets.three import model_geometry
 
@@ -40,9 +40,7 @@ __all__ = ["ARView", "PHOTO_DISTANCE", "DOUBLE_CLICK_S"]
 
 #: Placement traits whose change redraws it.
 _PLACEMENT_TRAITS = ["position", "yaw", "tilt", "scale", "base", "model", "walk", "clip"]
-#: The clip menu's entries that name no clip (``Placement.clip`` None and "").
-_FOLLOW, _STILL = "\x00scene", "\x00still"
-_FOLLOW_LABEL, _STILL_LABEL = "as the 3-D view plays", "none (stands still)"
+
 
 
 class ARView(Placing, Posing, Exports, W.VBox):
