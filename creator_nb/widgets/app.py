@@ -190,7 +190,7 @@ class CreatorApp(W.VBox):
     def _add_ar_tab(self) -> None:
         """Models placed in a photo of a real place (CREATOR's AR plane, MagicToon's copies)."""
         from creator_nb.widgets.ar import ARView
-        self.ar_view = ARView(self.scene, width=520, upload=True)
+        self.ar_view = ARView(self.scene, width=520, upload=True, viewport=self.viewport)  # walks shown in 3-D too
         self._add_tab("In a photo", self.ar_view)
 
     # -- tabs -----------------------------------------------------------------

@@ -21,7 +21,7 @@ from creator_nb.algorithms.camera import pinhole as cam
 from creator_nb.algorithms.camera.occluder import depth_mesh, shadow_disc
 from creator_nb.pictures.ar_render import shadow_footprint as picture_footprint
 
-__all__ = ["PHOTO_DISTANCE", "camera_setup", "view_to_photo", "grid_segments", "occluder_mesh", "path_segments", "path_points", "walk_segments",
+__all__ = ["PHOTO_DISTANCE", "camera_setup", "view_to_photo", "grid_segments", "occluder_mesh", "path_segments", "path_points", "walk_segments", "walk_in_model_frame",
            "shadow_texture", "shadow_footprint", "walk_keys", "LIFT"]
 
 #: Distance of the photo rectangle from the camera, as a fraction of the far plane.
@@ -121,6 +121,20 @@ def path_segments(plane, pixels) -> np.ndarray | None:
         foot[:, 1] = LIFT["path"]
         seg.append(np.stack([X[up], foot], axis=1).reshape(-1, 3))
     return np.concatenate(seg).astype(np.float32)
+
+
+def walk_in_model_frame(p, V) -> np.ndarray | None:
+    """Placement ``p``'s walk in its model's own frame (rest vertices ``V (n, 3)``): line segments
+    ``(2k, 3) float32`` of where the model's base goes, relative to where it stands, at the path's
+    heights, as the 3-D view draws the path around the model; None without a walk."""
+    clip = p.walk
+    if clip is None or len(clip.model_times) < 2:
+        return None
+    P = np.asarray(clip.model_position, float).copy()
+    P[:, 1] = np.maximum(P[:, 1], 0.0)
+    Minv = np.linalg.inv(p.matrix(V))
+    Q = P @ Minv[:3, :3].T + Minv[:3, 3]
+    return np.repeat(Q, 2, axis=0)[1:-1].astype(np.float32)
 
 
 def walk_segments(p) -> np.ndarray | None:

@@ -243,6 +243,7 @@ class Placing:
     def _on_selected(self, change=None):
         p = self._selected()
         self._sync_clip_menu()
+        self._show_path_in_viewport()
         if p is None:
             return
         self._syncing = True

@@ -56,12 +56,17 @@ class ARView(Placing, Posing, Exports, W.VBox):
         Initial state of the toggles.
     upload : bool
         Show the photo and depth-map upload row.
+    viewport : creator_nb.widgets.view.viewport.Viewport, optional
+        The 3-D view of the same scene: the selected placement's motion path is drawn there too,
+        around its model (in the model's frame).
     """
 
     def __init__(self, scene: Scene | None = None, width: int = 560, *, occlusion=True, shadows=True,
-                 grid=True, upload=False, **kwargs):
+                 grid=True, upload=False, viewport=None, **kwargs):
         self.scene = scene if scene is not None else Scene()
         self.width = int(width)
+        self.viewport = viewport
+        self._view_path = None   # the line of the selected walk in the 3-D view (a cache)
         self.status = W.HTML("")
         self.status.add_class("creator-ar-status")
         self.occlusion = W.ToggleButton(value=occlusion, description="Occlusion", tooltip="Hide model parts behind real objects")
@@ -316,10 +321,33 @@ class ARView(Placing, Posing, Exports, W.VBox):
         if path is not None:
             children.append(path)
         self.root.children = tuple(children)
+        self._show_path_in_viewport()
         for a in self.actions.values():   # on objects the page has: an action on others does not run
             a.play()
         if self.scene.playing:
             self._start_play()
+
+    def _show_path_in_viewport(self):
+        """The selected placement's walk as a line around its model in the 3-D view (if there is one)."""
+        vp = self.viewport
+        if vp is None:
+            return
+        from creator_nb.pipelines.ar.view import walk_in_model_frame
+        old = self._view_path
+        self._view_path = None
+        p = self._selected()
+        seg = None
+        if p is not None and 0 <= p.model < len(self.scene.models):
+            model = self._model_of(p)
+            seg = walk_in_model_frame(p, model.V)
+            mesh = vp.mesh_of(model)
+        if seg is not None and mesh is not None:
+            line = p3.LineSegments(p3.BufferGeometry(attributes={"position": p3.BufferAttribute(seg, normalized=False)}),
+                                   p3.LineBasicMaterial(color="#ff8a3d"), name="walk path")
+            self._view_path = p3.Group(children=[line], name="ar walk path", position=mesh.position,
+                                       scale=mesh.scale, quaternion=mesh.quaternion)
+        kept = tuple(c for c in vp.three.children if c is not old)
+        vp.three.children = kept + ((self._view_path,) if self._view_path is not None else ())
 
     def _path_object(self):
         ar = self.ar

@@ -103,3 +103,25 @@ def test_a_recorded_trajectory_file_flies_the_selected_model_from_where_it_stand
     assert np.allclose(back.ar.placements[0].walk.model_position, P)
     view.path_file.value = _upload("t,x,y\n0,1,2\n")
     assert "expected t, x, y, z" in view.status.value or "not four numbers" in view.status.value
+
+
+def test_the_selected_walk_is_drawn_around_its_model_in_the_3d_view():
+    from creator_nb.widgets.view.viewport import Viewport
+    sc = make_scene(depth=False)
+    vp = Viewport(sc)
+    view = ARView(sc, width=320, viewport=vp)
+    view.handle_event({"type": "click", "pixel": (160, 200)})
+    view.path_mode.value = True
+    view.path_height.value = 0.3
+    for uv in [(150, 170), (190, 165), (230, 172)]:
+        view.handle_event({"type": "click", "pixel": uv})
+    view.start_walk()
+    groups = [c for c in vp.three.children if getattr(c, "name", "") == "ar walk path"]
+    assert len(groups) == 1
+    seg = np.asarray(groups[0].children[0].geometry.attributes["position"].array, float)
+    p = sc.ar.placements[0]
+    world = seg @ p.matrix(sc.models[0].V)[:3, :3].T + p.matrix(sc.models[0].V)[:3, 3]
+    walked = np.asarray(p.walk.model_position)
+    assert np.allclose(world[0], walked[0], atol=1e-5) and np.allclose(world[-1], walked[-1], atol=1e-5)
+    view.stop_walks(clear=True)
+    assert not [c for c in vp.three.children if getattr(c, "name", "") == "ar walk path"]
