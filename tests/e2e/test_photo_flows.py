@@ -142,6 +142,8 @@ def test_a_path_in_the_air_drawn_by_clicks_at_a_typed_height(app_run: NotebookRu
     heights = kernel.eval("app.scene.ar.placements[app.scene.ar.selected].walk.model_position[:, 1].tolist()")
     assert np.allclose(heights, 0.4, atol=1e-6)
     assert kernel.eval("any(c.name.startswith('walk path') for c in app.ar_view.root.children)")
+    on_screen(page, ".creator-ar-stop").click()      # a still picture: the line stays
+    wait_until(lambda: not kernel.eval("app.scene.ar.walking"), 30, 0.2, "the walks to stop")
     img = screenshot(page, AR, screenshot_dir / "air-path.png")
     orange = (img[..., 0] > 200) & (img[..., 1] > 100) & (img[..., 1] < 170) & (img[..., 2] < 110)
     assert orange.sum() > 20, "the walk's line is drawn in the photo"

@@ -118,7 +118,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.size.observe(self._on_size, "value")
         for w, name in ((self.clip_menu, "clip"), (self.path_height, "height"), (self.smoothing, "smooth"),
                         (self.path_file, "path-file"), (self.fill_holes, "fill-holes"), (self.path_mode, "draw-path"),
-                        (self.walk_button, "walk")):
+                        (self.walk_button, "walk"), (self.stop_button, "stop")):
             w.add_class(f"creator-ar-{name}")   # for a person's eye nothing; for the browser tests a handle
         self.clip_menu.observe(self._on_clip_menu, "value")
         self.smoothing.observe(self._on_smoothing, "value")
