@@ -61,7 +61,7 @@ def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
 
 
 def _tab(page: Any, title: str) -> None:
-    page.locator(".creator-app .lm-TabBar-tab").filter(has_text=title).filter(visible=True).first.click()
+    page.locator(".creator-app .lm-TabBar-tab").filter(has_text=title).filter(visible=True).first.click(no_wait_after=True)
 
 
 def _status(run: NotebookRun) -> str:
@@ -166,10 +166,16 @@ def test_a_recorded_trajectory_file_flies_the_selected_model(app_run: NotebookRu
     rows = "".join(f"{a:.3f},{0.2 * np.sin(a):.4f},{1.0 + 0.3 * a:.4f},{-0.1 * a:.4f}\n" for a in t)
     csv = tmp_path / "phone.csv"
     csv.write_text("t,x,y,z\n" + rows)
-    page.locator(".creator-ar-path-file input[type=file]").first.set_input_files(str(csv))
+    if kernel.eval("app.scene.ar is None or not app.scene.ar.placements"):   # run on its own
+        kernel.run(SETUP_PHOTO + "\napp.ar_view.handle_event({'type': 'click', 'pixel': (200, 300)})")
+    with page.expect_file_chooser(timeout=30_000) as chooser:
+        on_screen(page, ".creator-ar-path-file").click()
+    chooser.value.set_files(str(csv))
     wait_until(lambda: "phone.csv" in on_screen(page, ".creator-ar-status").inner_text(), 30, 0.3, "the file's status")
     top = kernel.eval("float(app.scene.ar.placements[app.scene.ar.selected].walk.model_position[:, 1].max())")
     assert abs(top - 0.6) < 0.05
+    on_screen(page, ".creator-ar-stop").click()      # software WebGL: a page playing walks is slow to use
+    wait_until(lambda: not kernel.eval("app.scene.ar.walking"), 30, 0.2, "the walks to stop")
 
 
 def test_a_sheet_with_two_characters_makes_models_of_both(app_run: NotebookRun, tmp_path: Path) -> None:
@@ -181,7 +187,9 @@ def test_a_sheet_with_two_characters_makes_models_of_both(app_run: NotebookRun, 
     path = tmp_path / "two.png"
     Image.fromarray(rgb).save(path)
     _tab(page, "From photo")
-    page.locator(".creator-photo-upload input[type=file]").first.set_input_files(str(path))
+    with page.expect_file_chooser(timeout=30_000) as chooser:
+        on_screen(page, ".creator-photo-upload").click()
+    chooser.value.set_files(str(path))
     wait_until(lambda: kernel.eval("len({m.meta.get('character') for m in app.scene.models})") == 2, 120, 0.5,
                "models of both characters")
     wait_until(lambda: "2 characters on the sheet" in page.locator(".creator-app").inner_text(), 30, 0.3,
