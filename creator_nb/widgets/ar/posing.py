@@ -3,7 +3,9 @@
 A mixin of :class:`creator_nb.widgets.ar.view.ARView`: the models' shared geometries take the
 shape :func:`creator_nb.pipelines.animate.playback.shown_vertices` gives them (a pose being edited by
 hand, else the playing clip's at ``scene.current_time``), and while the scene plays, the placed
-models the clip moves play in the browser too (an AnimationMixer on a copy of each).
+models the clip moves play in the browser too (an AnimationMixer on a copy of each). A copy that
+plays a clip of its own (``Placement.clip``, :mod:`creator_nb.pipelines.ar.clips`) is drawn with a
+geometry of its own showing that clip, and plays it.
 """
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ import pythreejs as p3
 
 from creator_nb.pictures.view_setup import PLAIN_COLOR
 from creator_nb.widgets.ar import three
+from creator_nb.widgets.three import model_geometry
 
 __all__ = ["Posing"]
 
@@ -90,6 +93,29 @@ class Posing:
         """``(n, 3)`` vertices of ``model`` as drawn in the photo: the 3-D view's pose at the scene's time."""
         from creator_nb.pipelines.animate.playback import shown_vertices
         return shown_vertices(self.scene, model, pose=model.pose if id(model) in self._edited else None)
+
+    def _geometry_of(self, p, model):
+        """The geometry and material placement ``p`` is drawn with: its model's shared ones, or,
+        for a copy playing a clip of its own (``p.clip``), a geometry shared by the copies of that
+        model playing that clip."""
+        geom, mat = self._shared(model)
+        if p.clip is None:
+            return geom, mat
+        key = (id(model), p.clip)
+        if key not in self._own or self._own[key][0] is not model:
+            own = model_geometry(model)
+            self._own[key] = (model, own)
+            three.set_shape(own, self._own_vertices(p, model), model.F)
+        return self._own[key][1], mat
+
+    def _own_vertices(self, p, model):
+        """``(n, 3)`` vertices of a copy playing its own clip at the scene's time."""
+        from creator_nb.pipelines.animate.playback import vertices_at
+        from creator_nb.pipelines.ar.clips import placement_clip
+        clip = placement_clip(self.scene, p)
+        t = float(self.scene.current_time)
+        return vertices_at(model, clip, float(clip.local_time(t)) if clip is not None else t,
+                           pose=None if clip is not None else model.pose)
 
     def _repose(self):
         """Put the shown poses into the shared geometries (in place) and move the shadows."""

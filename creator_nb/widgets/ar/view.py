@@ -244,29 +244,6 @@ class ARView(Placing, Posing, Exports, W.VBox):
             three.set_shape(geom, self.shown_vertices(model), model.F)
         return self._geometries[key][1:]
 
-    def _geometry_of(self, p, model):
-        """The geometry and material placement ``p`` is drawn with: its model's shared ones, or,
-        for a copy playing a clip of its own (``p.clip``), a geometry shared by the copies of that
-        model playing that clip."""
-        geom, mat = self._shared(model)
-        if p.clip is None:
-            return geom, mat
-        key = (id(model), p.clip)
-        if key not in self._own or self._own[key][0] is not model:
-            own = model_geometry(model)
-            self._own[key] = (model, own)
-            three.set_shape(own, self._own_vertices(p, model), model.F)
-        return self._own[key][1], mat
-
-    def _own_vertices(self, p, model):
-        """``(n, 3)`` vertices of a copy playing its own clip at the scene's time."""
-        from creator_nb.pipelines.animate.playback import vertices_at
-        from creator_nb.pipelines.ar.clips import placement_clip
-        clip = placement_clip(self.scene, p)
-        t = float(self.scene.current_time)
-        return vertices_at(model, clip, float(clip.local_time(t)) if clip is not None else t,
-                           pose=None if clip is not None else model.pose)
-
     def instance_meshes(self):
         """The pythreejs meshes of the placements, in order (shared geometry per model)."""
         return [c for c in self.root.children if getattr(c, "name", "").startswith("placement")]
