@@ -224,7 +224,8 @@ def compose(ar, models, *, occlusion=True, shadows=True, grid=False, supersample
         box = np.zeros((h, w), bool)
         box[max(ys.min() - pad, 0):ys.max() + pad + 1, max(xs.min() - pad, 0):xs.max() + pad + 1] = True
         far = max(float(np.max(-plane.to_camera(m.V)[:, 2])) for m in inst)
-        Vc, Fo = depth_mesh(np.where(box, plane.occluder_depth, 0.0), plane.K, step=step, max_depth=far)
+        Vc, Fo = depth_mesh(np.where(box, plane.occluder_depth, 0.0), plane.K, step=step,
+                            max_depth=far)   # the depth with its holes filled (ARPlane.fill_holes)
         if len(Fo):
             if occluder_margin:
                 Vc = Vc * (1 + occluder_margin / np.maximum(np.linalg.norm(Vc, axis=1, keepdims=True), 1e-9))

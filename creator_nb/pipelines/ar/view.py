@@ -21,8 +21,8 @@ from creator_nb.algorithms.camera import pinhole as cam
 from creator_nb.algorithms.camera.occluder import depth_mesh, shadow_disc
 from creator_nb.pictures.ar_render import shadow_footprint as picture_footprint
 
-__all__ = ["PHOTO_DISTANCE", "camera_setup", "view_to_photo", "grid_segments", "occluder_mesh", "path_segments", "path_points", "walk_segments", "walk_in_model_frame",
-           "shadow_texture", "shadow_footprint", "walk_keys", "LIFT"]
+__all__ = ["PHOTO_DISTANCE", "camera_setup", "view_to_photo", "grid_segments", "occluder_mesh", "path_segments",
+           "path_points", "walk_segments", "walk_in_model_frame", "shadow_texture", "shadow_footprint", "walk_keys", "LIFT"]
 
 #: Distance of the photo rectangle from the camera, as a fraction of the far plane.
 PHOTO_DISTANCE = 0.9
