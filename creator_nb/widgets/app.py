@@ -166,6 +166,7 @@ class CreatorApp(W.VBox):
         from creator_nb.widgets.anima import AnimaPanel
         self.anima = AnimaPanel(self.viewport)
         self.anima.on_replace = self._replaced   # opening a mesh is undone like Make 3D
+        self.anima.on_status = self._set_status  # its errors show in the app's status line too
         self._add_tab("Open mesh", self.anima)
         self.anima.active = self.selected_panel is self.anima   # its picks only while its tab is open
         self.inputs.observe(lambda c: setattr(self.anima, "active", self._tab_panel(c["new"]) is self.anima),
@@ -195,7 +196,7 @@ class CreatorApp(W.VBox):
     def _add_ar_tab(self) -> None:
         """Models placed in a photo of a real place (CREATOR's AR plane, MagicToon's copies)."""
         from creator_nb.widgets.ar import ARView
-        self.ar_view = ARView(self.scene, width=520, upload=True)
+        self.ar_view = ARView(self.scene, width=520, upload=True, viewport=self.viewport)  # walks shown in 3-D too
         self._add_tab("In a photo", self.ar_view)
 
     # -- tabs -----------------------------------------------------------------

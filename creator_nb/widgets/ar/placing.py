@@ -19,6 +19,9 @@ __all__ = ["Placing", "DOUBLE_CLICK_S"]
 
 #: Seconds within which a click followed by a double click counts as one double click.
 DOUBLE_CLICK_S = 0.8
+#: The clip menu's entries that name no clip (``Placement.clip`` None and "").
+_FOLLOW, _STILL = "\x00scene", "\x00still"
+_FOLLOW_LABEL, _STILL_LABEL = "as the 3-D view plays", "none (stands still)"
 
 
 class Placing:
@@ -115,15 +118,65 @@ class Placing:
         self._rebuild()
 
     def _path_click(self, uv):
+        """A path point where the click's ray meets the plane, or, with a height set, the point that
+        high above the plane seen there (a path in the air)."""
+        h = float(self.path_height.value)
         try:
             if self.ar is None:
                 raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
-            self.ar.require_plane().hit(uv)
+            self.ar.require_plane().hit_at_height(uv, h)
         except CreatorError as exc:
             self._say_error(exc)
             return
-        self.ar.path = list(self.ar.path) + [[float(x) for x in uv]]
-        self.status.value = f"Path: {len(self.ar.path)} points. Press Walk when done."
+        point = [float(x) for x in uv] + ([h] if h > 0 else [])
+        self.ar.path = list(self.ar.path) + [point]
+        up = sum(len(q) == 3 for q in self.ar.path)
+        self.status.value = (f"Path: {len(self.ar.path)} points" + (f", {up} in the air" if up else "")
+                             + ". Press Walk when done.")
+
+    def _on_smoothing(self, change):
+        """The smoothing passes are the scene's (``ar.path_smoothing``); a drawn walk is redone with them."""
+        if self._syncing or self.ar is None:
+            return
+        self.ar.path_smoothing = int(change["new"])
+        p = self._selected()
+        if p is not None and p.walk is not None and len(p.walk_path) >= 2:
+            from creator_nb.pipelines.ar.walk import walk_clip
+            try:
+                clip = walk_clip(self.ar, p.walk_path, duration=float(p.walk.end_time) or 4.0)
+            except CreatorError as exc:
+                self._say_error(exc)
+                return
+            self.ar.set_walk(self.ar.selected, clip)
+            self.status.value = f"The path is smoothed {self.ar.path_smoothing} time(s)."
+
+    def load_path_file(self, source, name="path"):
+        """The selected placed model follows a recorded trajectory (``t, x, y, z`` rows, metres, y up;
+        :func:`creator_nb.io.trajectory.read_trajectory_csv`), from its own position, with its heights
+        and timing; the walks play. Returns the walk, or None with the reason in the status line."""
+        from creator_nb.io.trajectory import read_trajectory_csv
+        from creator_nb.pipelines.ar.walk import trajectory_walk
+        try:
+            if self._selected() is None:
+                raise PhotoARError("No placed model is selected.", hint="Place a model, select it, then load the path.")
+            times, P = read_trajectory_csv(source, name=name)
+            clip = trajectory_walk(self.ar, self.ar.selected, times, P)
+            self.ar.set_walk(self.ar.selected, clip)
+            self.ar.placements[self.ar.selected].walk_path = []
+        except CreatorError as exc:
+            self._say_error(exc)
+            return None
+        self.ar.walking = True
+        top = float(np.max(np.asarray(clip.model_position)[:, 1]))
+        self.status.value = (f"{name}: {len(times)} samples over {clip.end_time:.1f} s"
+                             + (f", up to {top:.2f} m above the plane" if top > 1e-3 else "") + ". Walking.")
+        return clip
+
+    def _on_path_file(self, change):
+        files = change["new"] or ()
+        if files:
+            item = files[0]
+            self.load_path_file(bytes(item["content"]), name=item.get("name", "path"))
 
     def start_walk(self, duration=4.0):
         """The selected placement walks the drawn path (stored as its walk), and every walk plays in
@@ -138,6 +191,7 @@ class Placing:
                 clip = walk_clip(self.ar, self.ar.path, duration=duration)
                 with self.ar.hold_trait_notifications():
                     self.ar.set_walk(self.ar.selected, clip)
+                    self.ar.placements[self.ar.selected].walk_path = [list(q) for q in self.ar.path]
                     self.ar.path = []
         except CreatorError as exc:
             self._say_error(exc)
@@ -188,6 +242,8 @@ class Placing:
 
     def _on_selected(self, change=None):
         p = self._selected()
+        self._sync_clip_menu()
+        self._show_path_in_viewport()
         if p is None:
             return
         self._syncing = True
@@ -197,6 +253,46 @@ class Placing:
             self.size.value = float(np.clip(p.scale / base, 2 ** -3, 2 ** 3))
         finally:
             self._syncing = False
+
+    # -- each copy's clip ------------------------------------------------------------
+    def _sync_clip_menu(self):
+        """The clip menu lists the selected placement's model's clips and shows its choice."""
+        from creator_nb.pipelines.ar.clips import clip_choices
+        p = self._selected()
+        names = clip_choices(self.scene, self._model_of(p)) if p is not None and 0 <= p.model < len(self.scene.models) else []
+        value = _FOLLOW if p is None or p.clip is None else _STILL if p.clip == "" else p.clip
+        options = [(_FOLLOW_LABEL, _FOLLOW), (_STILL_LABEL, _STILL)] + [(n, n) for n in names]
+        if value not in [v for _, v in options]:
+            options.append((f"{value} (gone)", value))
+        self._syncing = True
+        try:
+            self.clip_menu.options = options
+            self.clip_menu.value = value
+            self.clip_menu.disabled = p is None
+        finally:
+            self._syncing = False
+
+    def choose_clip(self, name, index=None):
+        """Placement ``index`` (default the selected one) plays the clip called ``name`` (None: as the
+        3-D view plays, '': none); returns the placement, or None with the reason in the status line."""
+        from creator_nb.pipelines.ar.clips import set_placement_clip
+        index = self.ar.selected if index is None and self.ar is not None else index
+        try:
+            p = set_placement_clip(self.scene, -1 if index is None else index, name)
+        except CreatorError as exc:
+            self._say_error(exc)
+            self._sync_clip_menu()
+            return None
+        what = "plays as the 3-D view does" if name is None else "stands still" if name == "" else f"plays {name!r}"
+        self.status.value = f"Placed model {index + 1} {what}."
+        self._sync_clip_menu()
+        return p
+
+    def _on_clip_menu(self, change):
+        if self._syncing or self._selected() is None:
+            return
+        v = change["new"]
+        self.choose_clip(None if v == _FOLLOW else "" if v == _STILL else v)
 
 
 def _ar_scene(plane):

@@ -15,7 +15,8 @@ same scene, a saved and reopened scene, and the exports all show the same thing.
 * the clicks, sliders and buttons (:mod:`creator_nb.widgets.ar.placing`), the pose at the scene's
   time (:mod:`creator_nb.widgets.ar.posing`) and the exports (:mod:`creator_nb.widgets.ar.exports`).
 
-Browser events reach :meth:`ARView.handle_event` as one payload (``{"type": "click" | "dblclick",
+Clicks and double clicks on the view come as DOM events (:mod:`ipyevents`, one message per click,
+never merged while the kernel is busy) and reach :meth:`ARView.handle_event` as one payload (``{"type": "click" | "dblclick",
 "pixel": (u, v)}``), so tests drive the view without a browser.
 """
 from __future__ import annotations
@@ -23,6 +24,7 @@ from __future__ import annotations
 import ipywidgets as W
 import numpy as np
 import pythreejs as p3
+from ipyevents import Event
 
 from creator_nb.errors import CreatorError, PhotoARError
 from creator_nb.model.placement import ARScene
@@ -30,14 +32,15 @@ from creator_nb.model.scene import Scene
 from creator_nb.pipelines.ar.view import PHOTO_DISTANCE, camera_setup
 from creator_nb.widgets.ar import three
 from creator_nb.widgets.ar.exports import Exports
-from creator_nb.widgets.ar.placing import DOUBLE_CLICK_S, Placing
+from creator_nb.widgets.ar.placing import _FOLLOW, _FOLLOW_LABEL, DOUBLE_CLICK_S, Placing
 from creator_nb.widgets.ar.posing import Posing
 from creator_nb.widgets.three import model_geometry
 
 __all__ = ["ARView", "PHOTO_DISTANCE", "DOUBLE_CLICK_S"]
 
 #: Placement traits whose change redraws it.
-_PLACEMENT_TRAITS = ["position", "yaw", "scale", "base", "model", "walk"]
+_PLACEMENT_TRAITS = ["position", "yaw", "tilt", "scale", "base", "model", "walk", "clip"]
+
 
 
 class ARView(Placing, Posing, Exports, W.VBox):
@@ -53,24 +56,43 @@ class ARView(Placing, Posing, Exports, W.VBox):
         Initial state of the toggles.
     upload : bool
         Show the photo and depth-map upload row.
+    viewport : creator_nb.widgets.view.viewport.Viewport, optional
+        The 3-D view of the same scene: the selected placement's motion path is drawn there too,
+        around its model (in the model's frame).
     """
 
     def __init__(self, scene: Scene | None = None, width: int = 560, *, occlusion=True, shadows=True,
-                 grid=True, upload=False, **kwargs):
+                 grid=True, upload=False, viewport=None, **kwargs):
         self.scene = scene if scene is not None else Scene()
         self.width = int(width)
+        self.viewport = viewport
+        self._view_path = None   # the line of the selected walk in the 3-D view (a cache)
         self.status = W.HTML("")
+        self.status.add_class("creator-ar-status")
         self.occlusion = W.ToggleButton(value=occlusion, description="Occlusion", tooltip="Hide model parts behind real objects")
         self.shadows = W.ToggleButton(value=shadows, description="Shadows")
         self.grid = W.ToggleButton(value=grid, description="Grid")
+        self.fill_holes = W.ToggleButton(value=True, description="Fill depth holes",
+                                         tooltip="Fill the holes of the depth map from their neighbourhood before it "
+                                                 "hides the models (a chair's seat with no depth hides them too)")
         self.yaw = W.FloatSlider(value=0.0, min=-180, max=180, step=5, description="Turn", continuous_update=False)
         self.size = W.FloatLogSlider(value=1.0, base=2, min=-3, max=3, step=0.1, description="Size", continuous_update=False)
+        self.clip_menu = W.Dropdown(options=[(_FOLLOW_LABEL, _FOLLOW)], value=_FOLLOW, description="Clip",
+                                    tooltip="The clip the selected placed model plays (each copy its own)",
+                                    layout=W.Layout(width="260px"))
         self.remove = W.Button(description="Remove", tooltip="Remove the selected placed model")
         self.path_mode = W.ToggleButton(value=False, description="Draw path",
                                         tooltip="Clicks on the plane draw a motion path for the selected model")
         self.walk_button = W.Button(description="Walk", tooltip="The selected model walks the drawn path (in the browser)")
         self.stop_button = W.Button(description="Stop", tooltip="The models stop walking (their paths are kept)")
         self.clear_walks_button = W.Button(description="Clear paths", tooltip="No model walks a path any more")
+        self.path_height = W.FloatSlider(value=0.0, min=0.0, max=1.0, step=0.01, description="Height (m)",
+                                         tooltip="Path clicks put points this high above the plane (a path in the air)",
+                                         continuous_update=False, style={"description_width": "initial"})
+        self.smoothing = W.IntSlider(value=3, min=0, max=8, description="Smooth",
+                                     tooltip="Mid-point smoothing passes of the motion path", continuous_update=False)
+        self.path_file = W.FileUpload(accept=".csv,.txt", description="Path file", multiple=False,
+                                      tooltip="A recorded trajectory (t, x, y, z rows) the selected model follows")
         self.actions = {}       # placement index -> pythreejs AnimationAction playing its walk (a cache)
         self.camera = p3.PerspectiveCamera(position=[0, 1, 0], fov=50, aspect=4 / 3, near=0.01, far=100.0)
         self.root = p3.Group()
@@ -82,31 +104,45 @@ class ARView(Placing, Posing, Exports, W.VBox):
                                     height=int(self.width * 3 / 4), antialias=True)
         self.renderer.add_class("creator-ar-view")
         self._photo = None
-        self._pickers = []
+        self._setup = None   # camera_setup of the photo shown (maps view pixels to photo pixels)
         self._geometries = {}  # id(model) -> (model, geometry, material): shared by its instances
+        self._own = {}         # (id(model), clip name) -> (model, geometry): copies playing a clip of their own
         self._watched = []
         self._syncing = False
         self._undo_click = None  # (placement, position, time) before the first click of a double click
         self._corners = None  # collecting four corner clicks on the scene's photo: {"clicks", "options"}
         for t in (self.occlusion, self.shadows, self.grid):
             t.observe(lambda ch: self._rebuild(), "value")
+        self.fill_holes.observe(self._on_fill_holes, "value")
         self.yaw.observe(self._on_yaw, "value")
         self.size.observe(self._on_size, "value")
+        for w, name in ((self.clip_menu, "clip"), (self.path_height, "height"), (self.smoothing, "smooth"),
+                        (self.path_file, "path-file"), (self.fill_holes, "fill-holes"), (self.path_mode, "draw-path"),
+                        (self.walk_button, "walk"), (self.stop_button, "stop")):
+            w.add_class(f"creator-ar-{name}")   # for a person's eye nothing; for the browser tests a handle
+        self.clip_menu.observe(self._on_clip_menu, "value")
+        self.smoothing.observe(self._on_smoothing, "value")
+        self.path_file.observe(self._on_path_file, "value")
         self.remove.on_click(lambda b: self._remove_selected())
         self.path_mode.observe(self._on_path_mode, "value")
         self.walk_button.on_click(lambda b: self.start_walk())
         self.stop_button.on_click(lambda b: self.stop_walks())
         self.clear_walks_button.on_click(lambda b: self.stop_walks(clear=True))
-        bar = W.HBox([self.occlusion, self.shadows, self.grid, self.remove, self.path_mode,
+        bar = W.HBox([self.occlusion, self.fill_holes, self.shadows, self.grid, self.remove, self.path_mode,
                       self.walk_button, self.stop_button, self.clear_walks_button],
                      layout=W.Layout(flex_flow="row wrap"))
-        rows = [bar, W.HBox([self.yaw, self.size]), self.renderer, self.status]
+        rows = [bar, W.HBox([self.yaw, self.size, self.clip_menu], layout=W.Layout(flex_flow="row wrap")),
+                W.HBox([self.path_height, self.smoothing, self.path_file], layout=W.Layout(flex_flow="row wrap")),
+                self.renderer, self.status]
         if upload:
             rows.insert(0, self._upload_row())
         for b in bar.children + (rows[0].children if upload else ()):
             if isinstance(b, (W.Button, W.ToggleButton, W.FileUpload)):
                 b.layout.width = "auto"   # whole labels in a narrow tab (the bar wraps instead)
         super().__init__(rows, **kwargs)
+        # clicks on the view, each its own message (not a Picker's state: see _on_dom)
+        self.clicks = Event(source=self.renderer, watched_events=["click", "dblclick"])
+        self.clicks.on_dom_event(self._on_dom)
         self.scene.observe(self._on_ar, "ar")
         self.scene.observe(self._on_models, "models")   # a new model (Make 3D, Open) is drawn in its place
         self._init_posing()
@@ -170,10 +206,12 @@ class ARView(Placing, Posing, Exports, W.VBox):
 
     def _on_ar(self, change=None):
         if change is not None and change["old"] is not None:
-            change["old"].unobserve(self._on_ar_change, ["placements", "path", "walking"])
+            change["old"].unobserve(self._on_ar_change, ["placements", "walking"])
+            change["old"].unobserve(self._redraw_path, "path")
             change["old"].unobserve(self._on_selected, "selected")
         if self.ar is not None:
-            self.ar.observe(self._on_ar_change, ["placements", "path", "walking"])
+            self.ar.observe(self._on_ar_change, ["placements", "walking"])
+            self.ar.observe(self._redraw_path, "path")   # a path click only redraws the path
             self.ar.observe(self._on_selected, "selected")
         self._setup_photo()
         self._rebuild()
@@ -181,9 +219,17 @@ class ARView(Placing, Posing, Exports, W.VBox):
     def _on_ar_change(self, change=None):
         self._rebuild()
 
+    def _on_fill_holes(self, change):
+        """The toggle sets the plane's ``fill_holes`` (stored with the scene) and redraws the occluder."""
+        if self._syncing or self.ar is None or self.ar.plane is None:
+            return
+        self.ar.plane.fill_holes = bool(change["new"])
+        self._rebuild()
+
     def _on_models(self, change=None):
         alive = {id(m) for m in self.scene.models}
         self._geometries = {k: v for k, v in self._geometries.items() if k in alive}
+        self._own = {k: v for k, v in self._own.items() if k[0] in alive}
         self._edited &= alive
         self._watch_poses()
         self._rebuild()
@@ -231,7 +277,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
             if not 0 <= p.model < len(self.scene.models):
                 continue
             model = self.scene.models[p.model]
-            geom, mat = self._shared(model)
+            geom, mat = self._geometry_of(p, model)
             M = p.matrix(model.V)
             mesh = p3.Mesh(geom, mat, name=f"placement {i}", position=tuple(M[:3, 3]),
                            quaternion=tuple(p.quaternion()), scale=(p.scale,) * 3)
@@ -244,42 +290,95 @@ class ARView(Placing, Posing, Exports, W.VBox):
                 sh = three.shadow_mesh(disc, f"shadow {i}")
                 three.place_shadow(sh, p, model.V, self.shown_vertices(model))
                 children.append(sh)
-        if self.path_mode.value and ar.path:
-            children.append(three.path_lines(plane, ar.path))
+        for i, p in enumerate(ar.placements):   # each walk's path, in the air where it flies
+            line = three.walk_lines(p, f"walk path {i}")
+            if line is not None:
+                children.append(line)
+        path = self._path_object()
+        if path is not None:
+            children.append(path)
         self.root.children = tuple(children)
+        self._show_path_in_viewport()
         for a in self.actions.values():   # on objects the page has: an action on others does not run
             a.play()
         if self.scene.playing:
             self._start_play()
+
+    def _show_path_in_viewport(self):
+        """The selected placement's walk as a line around its model in the 3-D view (if there is one)."""
+        vp = self.viewport
+        if vp is None:
+            return
+        from creator_nb.pipelines.ar.view import walk_in_model_frame
+        old = self._view_path
+        self._view_path = None
+        p = self._selected()
+        seg = None
+        if p is not None and 0 <= p.model < len(self.scene.models):
+            model = self._model_of(p)
+            seg = walk_in_model_frame(p, model.V)
+            mesh = vp.mesh_of(model)
+        if seg is not None and mesh is not None:
+            line = p3.LineSegments(p3.BufferGeometry(attributes={"position": p3.BufferAttribute(seg, normalized=False)}),
+                                   p3.LineBasicMaterial(color="#ff8a3d"), name="walk path")
+            self._view_path = p3.Group(children=[line], name="ar walk path", position=mesh.position,
+                                       scale=mesh.scale, quaternion=mesh.quaternion)
+        kept = tuple(c for c in vp.three.children if c is not old)
+        vp.three.children = kept + ((self._view_path,) if self._view_path is not None else ())
+
+    def _path_object(self):
+        ar = self.ar
+        if ar is None or ar.plane is None or not self.path_mode.value or not ar.path:
+            return None
+        return three.path_lines(ar.plane, ar.path)
+
+    def _redraw_path(self, change=None):
+        """Only the drawn path's line changes (a click while drawing must stay cheap: none is lost)."""
+        kept = tuple(c for c in self.root.children if getattr(c, "name", "") != "path")
+        path = self._path_object()
+        self.root.children = kept + ((path,) if path is not None else ())
 
     # -- the photo, camera and pickers ------------------------------------------
     def _setup_photo(self):
         plane = self.ar.plane if self.ar is not None else None
         if plane is None:
             self.three.children = (self.root, self.camera, *self._lights)
-            self._photo = None
+            self._photo = self._setup = None
             self.status.value = "Load a photo and find its plane to place models in it."
             return
+        self._syncing = True
+        try:
+            self.fill_holes.value = bool(plane.fill_holes)
+            self.smoothing.value = int(self.ar.path_smoothing)
+            self.path_height.max = round(max(0.05, 0.9 * float(plane.camera_pose[1, 3])), 2)
+            self.path_height.step = max(0.005, round(self.path_height.max / 100, 3))
+        finally:
+            self._syncing = False
         c = camera_setup(plane, self.width)
         self.renderer.height = c["height"]
         self.camera.fov, self.camera.aspect, self.camera.near, self.camera.far = c["fov"], c["aspect"], c["near"], c["far"]
         self.camera.position, self.camera.quaternion = tuple(c["position"]), tuple(c["quaternion"])
         photo = self._photo = three.photo_mesh(plane, c)
         self.three.children = (photo, self.root, self.camera, *self._lights)
-        # clicks on the photo rectangle give its uv, hence the pixel
-        self._pickers = [p3.Picker(controlling=photo, event=ev) for ev in ("click", "dblclick")]
-        for pk, ev in zip(self._pickers, ("click", "dblclick")):
-            pk.observe(lambda ch, ev=ev, pk=pk: self._on_pick(ev, pk), "uv")
-        self.renderer.controls = list(self._pickers)
+        self._setup = c
         if not c["exact"]:
             self.status.value = (f"The photo's principal point is {np.round(c['offset_px'], 1).tolist()} px off centre: "
                                  "the photo is shifted to match, leaving a thin border.")
         else:
             self.status.value = "Click on the plane to place the selected model; double-click for a copy."
 
-    def _on_pick(self, kind, picker):
-        uv = picker.uv
-        if uv is None or len(uv) < 2 or self.ar is None:
-            return
-        w, h = self.ar.plane.size
-        self.handle_event({"type": kind, "pixel": (uv[0] * w - 0.5, (1.0 - uv[1]) * h - 0.5)})
+    def _on_dom(self, raw: dict):
+        """A DOM click or double click on the view (:mod:`ipyevents`): the photo pixel under it.
+
+        Each click is a message of its own, sent at once: a pythreejs Picker's ``uv`` is a model
+        state, which ipywidgets holds back while the kernel is busy (only the last of several
+        clicks arrives) and which does not change for a second click on the same pixel, so path
+        clicks were lost. The browser's time stamp times a double click, whatever the kernel's load."""
+        kind = raw.get("type") or raw.get("event")
+        if kind not in ("click", "dblclick") or self.ar is None or self.ar.plane is None or self._setup is None:
+            return None
+        from creator_nb.pipelines.ar.view import view_to_photo
+        u, v = view_to_photo(self.ar.plane, self._setup, raw.get("relativeX", 0.0), raw.get("relativeY", 0.0))
+        stamp = raw.get("timeStamp")
+        return self.handle_event({"type": kind, "pixel": (u, v),
+                                  "time": None if stamp is None else float(stamp) / 1000.0})
