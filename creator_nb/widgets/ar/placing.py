@@ -20,8 +20,8 @@ __all__ = ["Placing", "DOUBLE_CLICK_S"]
 #: Seconds within which a click followed by a double click counts as one double click.
 DOUBLE_CLICK_S = 0.8
 #: The clip menu's entries that name no clip (``Placement.clip`` None and "").
-_FOLLOW, _STILL = "\x00scene", "\x00still"
-_FOLLOW_LABEL, _STILL_LABEL = "as the 3-D view plays", "none (stands still)"
+FOLLOW, STILL = "\x00scene", "\x00still"
+FOLLOW_LABEL, STILL_LABEL = "as the 3-D view plays", "none (stands still)"
 
 
 class Placing:
@@ -260,8 +260,8 @@ class Placing:
         from creator_nb.pipelines.ar.clips import clip_choices
         p = self._selected()
         names = clip_choices(self.scene, self._model_of(p)) if p is not None and 0 <= p.model < len(self.scene.models) else []
-        value = _FOLLOW if p is None or p.clip is None else _STILL if p.clip == "" else p.clip
-        options = [(_FOLLOW_LABEL, _FOLLOW), (_STILL_LABEL, _STILL)] + [(n, n) for n in names]
+        value = FOLLOW if p is None or p.clip is None else STILL if p.clip == "" else p.clip
+        options = [(FOLLOW_LABEL, FOLLOW), (STILL_LABEL, STILL)] + [(n, n) for n in names]
         if value not in [v for _, v in options]:
             options.append((f"{value} (gone)", value))
         self._syncing = True
@@ -292,7 +292,7 @@ class Placing:
         if self._syncing or self._selected() is None:
             return
         v = change["new"]
-        self.choose_clip(None if v == _FOLLOW else "" if v == _STILL else v)
+        self.choose_clip(None if v == FOLLOW else "" if v == STILL else v)
 
 
 def _ar_scene(plane):

@@ -32,7 +32,7 @@ from creator_nb.model.scene import Scene
 from creator_nb.pipelines.ar.view import PHOTO_DISTANCE, camera_setup
 from creator_nb.widgets.ar import three
 from creator_nb.widgets.ar.exports import Exports
-from creator_nb.widgets.ar.placing import _FOLLOW, _FOLLOW_LABEL, DOUBLE_CLICK_S, Placing
+from creator_nb.widgets.ar.placing import FOLLOW, FOLLOW_LABEL, DOUBLE_CLICK_S, Placing
 from creator_nb.widgets.ar.posing import Posing
 from creator_nb.widgets.three import model_geometry
 
@@ -77,7 +77,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
                                                  "hides the models (a chair's seat with no depth hides them too)")
         self.yaw = W.FloatSlider(value=0.0, min=-180, max=180, step=5, description="Turn", continuous_update=False)
         self.size = W.FloatLogSlider(value=1.0, base=2, min=-3, max=3, step=0.1, description="Size", continuous_update=False)
-        self.clip_menu = W.Dropdown(options=[(_FOLLOW_LABEL, _FOLLOW)], value=_FOLLOW, description="Clip",
+        self.clip_menu = W.Dropdown(options=[(FOLLOW_LABEL, FOLLOW)], value=FOLLOW, description="Clip",
                                     tooltip="The clip the selected placed model plays (each copy its own)",
                                     layout=W.Layout(width="260px"))
         self.remove = W.Button(description="Remove", tooltip="Remove the selected placed model")
