@@ -101,6 +101,8 @@ class Clip(Stored):
     interpolation : {'linear', 'catmull_rom'}
     slots : int
         Number of key slots the keyframe UI shows (CREATOR: 6).
+    speed : float
+        The speed the keys were retimed to (1: as made); informational, the keys carry it.
     """
 
     name = Unicode("clip").tag(stored=True)
@@ -120,6 +122,8 @@ class Clip(Stored):
     loop = Bool(True).tag(stored=True)
     interpolation = Unicode("linear").tag(stored=True)
     slots = Int(6).tag(stored=True)
+    speed = Float(1.0, help="How fast the clip plays compared with how it was made (its keys are retimed by "
+                  "creator_nb.pipelines.animate.motion_files.set_speed; this remembers the factor).").tag(stored=True)
 
     _KEY_TRAITS = ("joint_names", "times", "rotations", "root_translation", "model_times",
                    "model_position", "model_rotation", "model_scale", "interpolation", "fps")

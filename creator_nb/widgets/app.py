@@ -86,6 +86,7 @@ class CreatorApp(W.VBox):
         from creator_nb.widgets.timeline import Timeline
         self.timeline = Timeline(self.scene, self.viewport)   # animation: play, scrub, keys
         self.animate_panel = AnimatePanel(self.scene, self.viewport, self.timeline)  # two endpoints, paths
+        self.animate_panel.motions.progress = self._on_rig_progress   # moves, motion files, video: the progress bar
         right = W.VBox([self.viewport] + ([self.region_picker] if self.region_picker else [])
                        + [self.timeline, self.animate_panel])
         self.scene.observe(lambda c: self._show_undo_make(), "models")

@@ -32,8 +32,8 @@ from creator_nb.model.clip import Clip
 from creator_nb.errors import AnimationError, MotionFileError
 from creator_nb.model.motion import Motion
 
-__all__ = ["retarget", "bone_map", "read_retarget_config", "detect_family", "FAMILIES",
-           "TARGET_ALIASES"]
+__all__ = ["retarget", "bone_map", "read_retarget_config", "parse_retarget_config", "detect_family",
+           "FAMILIES", "FAMILY_LABELS", "TARGET_ALIASES", "missing_joints"]
 
 #: Built-in source skeleton families: canonical joint -> candidate source names.
 FAMILIES = {
@@ -57,7 +57,20 @@ FAMILIES = {
         "right_hip": ["RightUpLeg", "RightThigh"], "right_knee": ["RightLeg", "RightShin"],
         "right_foot": ["RightFoot"], "right_toe": ["RightToeBase", "RightToe"],
     },
+    # AnimatedDrawings' character joint names (char_cfg.yaml), which a BVH made from such a rig (or
+    # from the human template) uses
+    "animated_drawings": {
+        "pelvis": ["hip", "pelvis"], "spine": ["spine"], "chest": ["torso", "chest"], "neck": ["neck"],
+        "head": ["head"],
+        "left_shoulder": ["left_shoulder"], "left_elbow": ["left_elbow"], "left_hand": ["left_hand"],
+        "right_shoulder": ["right_shoulder"], "right_elbow": ["right_elbow"], "right_hand": ["right_hand"],
+        "left_hip": ["left_hip"], "left_knee": ["left_knee"], "left_foot": ["left_foot"],
+        "right_hip": ["right_hip"], "right_knee": ["right_knee"], "right_foot": ["right_foot"],
+    },
 }
+
+#: What the status line calls each family.
+FAMILY_LABELS = {"cmu": "CMU", "mixamo": "Mixamo/Rokoko", "animated_drawings": "AnimatedDrawings"}
 
 #: Target joint names that mean a canonical joint (AnimatedDrawings' char_cfg names and common variants).
 TARGET_ALIASES = {
@@ -84,11 +97,44 @@ def detect_family(names):
     return best if score >= 6 else None
 
 
+def missing_joints(names) -> str:
+    """What the nearest built-in family misses among a motion's joint ``names`` (for a message)."""
+    have = {_strip(n).lower() for n in names}
+    best, lacks = None, None
+    for fam, canon in FAMILIES.items():
+        miss = [cands[0] for cands in canon.values() if not any(c.lower() in have for c in cands)]
+        if lacks is None or len(miss) < len(lacks):
+            best, lacks = fam, miss
+    return (f"nearest is {FAMILY_LABELS[best]} naming, but the motion has no joint "
+            + ", ".join(lacks) + ".")
+
+
 def read_retarget_config(path) -> dict:
     """AnimatedDrawings' retarget config: ``{char joint: (bvh joint from, bvh joint to)}``.
 
     Reads ``char_joint_bvh_joints_mapping`` (tuples tagged ``!!python/tuple``
-    are read as pairs, without executing anything).
+    are read as pairs, without executing anything). See :func:`parse_retarget_config`.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise MotionFileError(f"cannot read {path}: {exc.strerror or exc}.") from None
+    except UnicodeDecodeError:
+        raise MotionFileError(f"{path.name} is not a text file.",
+                              "Use an AnimatedDrawings retarget config (e.g. cmu1_pfp.yaml).") from None
+    return parse_retarget_config(text, path.name)
+
+
+def parse_retarget_config(text: str, name: str = "retarget file") -> dict:
+    """The ``{char joint: (bvh joint from, bvh joint to)}`` pairs of an AnimatedDrawings retarget config's text.
+
+    Parameters
+    ----------
+    text : str
+        YAML with a ``char_joint_bvh_joints_mapping`` (e.g. an upload's content).
+    name : str
+        What messages call the file.
     """
     import yaml
 
@@ -97,23 +143,20 @@ def read_retarget_config(path) -> dict:
 
     Loader.add_constructor("tag:yaml.org,2002:python/tuple",
                            lambda loader, node: tuple(loader.construct_sequence(node)))
-    path = Path(path)
     try:
-        doc = yaml.load(path.read_text(encoding="utf-8"), Loader=Loader)
-    except OSError as exc:
-        raise MotionFileError(f"cannot read {path}: {exc.strerror or exc}.") from None
+        doc = yaml.load(text, Loader=Loader)
     except yaml.YAMLError as exc:
         line = getattr(getattr(exc, "problem_mark", None), "line", None)
-        raise MotionFileError(f"{path.name}" + (f", line {line + 1}" if line is not None else "")
+        raise MotionFileError(f"{name}" + (f", line {line + 1}" if line is not None else "")
                               + f": not valid YAML ({getattr(exc, 'problem', exc)}).") from None
     mapping = (doc or {}).get("char_joint_bvh_joints_mapping") if isinstance(doc, dict) else None
     if not isinstance(mapping, dict) or not mapping:
-        raise MotionFileError(f"{path.name} has no 'char_joint_bvh_joints_mapping'.",
+        raise MotionFileError(f"{name} has no 'char_joint_bvh_joints_mapping'.",
                               "Use an AnimatedDrawings retarget config (e.g. cmu1_pfp.yaml).")
     out = {}
     for k, v in mapping.items():
         if not isinstance(v, (list, tuple)) or len(v) != 2 or not all(isinstance(x, str) for x in v):
-            raise MotionFileError(f"{path.name}: joint {k!r} maps to {v!r}, not a pair of BVH joints.")
+            raise MotionFileError(f"{name}: joint {k!r} maps to {v!r}, not a pair of BVH joints.")
         out[str(k)] = (v[0], v[1])
     return out
 
@@ -147,8 +190,9 @@ def bone_map(skeleton, source_names, joint_map=None):
     if joint_map is None:
         fam = detect_family(src)
         if fam is None:
-            raise AnimationError("the motion's joint names are not a known skeleton (CMU, Mixamo, "
-                                 "Rokoko).", "Pass joint_map={target joint: source joint}.")
+            raise AnimationError("the motion's joint names are not a known skeleton (CMU, Mixamo/Rokoko, "
+                                 "AnimatedDrawings): " + missing_joints(src),
+                                 "Pass joint_map={target joint: source joint}, or a retarget file.")
         table = FAMILIES[fam]
         joint_map = {}
         for t in names:

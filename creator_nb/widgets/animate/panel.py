@@ -5,6 +5,7 @@
   viewport's edit mode (or sets its offset, turn and scale with the sliders),
   and the model animates between itself and the copy (a clip with two
   whole-model keys, turning and scaling about the model's centre).
+* **Moves, motion files, speed, video**: :class:`~creator_nb.widgets.animate.motions.MotionPanel`.
 * **Draw path** (CREATOR, Zhou et al., "Motion Path", Fig. 8): in edit mode the
   mouse draws on the ground plane; on release the path is smoothed (mid-point
   smoothing), and a clip moves the model along it at constant speed, facing
@@ -103,8 +104,11 @@ class AnimatePanel(W.VBox):
         # two sliders a row: the panel stays as narrow as the timeline above it
         self.end_box = W.HBox([self.dx, self.dy, self.turn, self.grow],
                               layout=W.Layout(display="none", flex_flow="row wrap", max_width="480px"))
+        # MagicToon's and AnimatedDrawings' motions, the clip's speed, the video export
+        from creator_nb.widgets.animate.motions import MotionPanel
+        self.motions = MotionPanel(scene, timeline)
         super().__init__([W.HBox([self.animate_button, self.draw_button, self.status],
-                                 layout=W.Layout(align_items="center")), self.end_box], **kwargs)
+                                 layout=W.Layout(align_items="center")), self.end_box, self.motions], **kwargs)
         self.add_class("creator-animate-panel")
         scene.observe(self._on_scene_change, ["models", "clips"])
 
