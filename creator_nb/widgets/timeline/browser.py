@@ -15,8 +15,11 @@ class BrowserMixin:
         self._ticked = -1.0
         self._setting = True
         try:
+            # recording beats at the frame rate (a key a frame); playing, ten times a second (the label)
+            beat = max(int(round(1000.0 / self.scene.fps)), 1) if self._recording else TICK_MS
             with self.ticker.hold_sync():
-                self.ticker.max = max(int(round(self.length * 1000)), TICK_MS)
+                self.ticker.interval, self.ticker.step = beat, beat
+                self.ticker.max = max(int(round(self.length * 1000)), beat)
                 self.ticker.repeat = bool(clip is not None and clip.loop)
                 self.ticker.value = int(round(self.play_position() * 1000)) % (self.ticker.max + 1)
                 self.ticker.playing = True
@@ -41,6 +44,8 @@ class BrowserMixin:
             self._setting = False
         self._label(t)
         self.messages += 2
+        if self._recording:
+            self._record_tick(t)
 
     # ------------------------------------------------------------ browser playback
     def _browser_ready(self) -> bool:
@@ -85,6 +90,13 @@ class BrowserMixin:
         clip = self.clip
         for mixer, action, _, _ in self._actions.values():
             action.loop = "LoopRepeat" if clip.loop else "LoopOnce"
+
+    def _stop_actions_only(self):
+        """Stop the browser's actions without stopping the scene (the kernel plays on)."""
+        actions, self._actions = self._actions, {}
+        for mixer, action, _, _ in actions.values():
+            action.stop()
+            self.messages += 1
 
     def _stop_browser(self):
         actions, self._actions = self._actions, {}

@@ -87,6 +87,8 @@ class ClipsMixin:
         self._label()
         self.markers.value = self._markers_svg()
         self._refresh_slots()
+        if not self.playing:
+            self._sync_model_sliders()
 
     def _label(self, t=None):
         """Show time ``t`` (default: the scene's current time) in the label."""

@@ -24,26 +24,44 @@ class KeysMixin:
         return sel
 
     def set_key(self) -> int:
-        """Key the current pose of the clip's (first) model at the current time.
+        """Key the model at the current time: the pose of the clip's (first) model's bones and, when
+        the whole-model sliders say something (or the clip has whole-model keys), its transform.
 
-        Makes a clip for the selected rigged model when the scene has none.
+        Makes a clip for the selected model when the scene has none (rigged, or moved by the sliders).
+
+        Returns
+        -------
+        int
+            The bone key's index (the whole-model key's when only that was keyed).
         """
         clip = self.clip
+        m = self._key_model()
+        if m is None:
+            raise AnimationError("There is no model to key.", "Make a 3D model first.")
         if clip is None:
-            m = self._key_model()
-            if m is None or m.skeleton is None:
-                raise AnimationError("There is no rigged model to key.", "Rig a model first.")
-            clip = Clip(name=f"{m.name} keys", target=m.name, joint_names=list(m.skeleton.names),
+            if m.skeleton is None and not self._slider_state()[1]:
+                raise AnimationError("There is no rigged model to key.",
+                                     "Rig a model first, or move it with x, y, z, turn or size.")
+            clip = Clip(name=f"{m.name} keys", target=m.name,
+                        joint_names=list(m.skeleton.names) if m.skeleton is not None else [],
                         fps=self.scene.fps).aim_at(m)
             self.scene.clips = list(self.scene.clips) + [clip]
             self._select_clip(len([c for c in self.scene.clips if isinstance(c, Clip)]) - 1)
-        m = self._key_model()
-        if m is None or m.pose is None:
-            raise AnimationError("The model has no pose to key.", "Rig the model first.")
-        pose = self._current_pose(m, clip)
-        i = clip.set_key(self.scene.current_time, pose)
+        bone = m.skeleton is not None and m.pose is not None and \
+            (not clip.joint_names or list(clip.joint_names) == list(m.skeleton.names))
+        state = self._slider_state()          # before a bone key refreshes the sliders
+        i = None
+        if bone:
+            pose = self._current_pose(m, clip)
+            i = clip.set_key(self.scene.current_time, pose)
+        keyed_model = self._key_model_transform(clip, m, state)
+        if i is None and not keyed_model:
+            raise AnimationError("The model has no pose to key.", "Rig the model, or move it with the sliders.")
+        if i is None:
+            i = int(np.argmin(np.abs(clip.model_times - self.scene.current_time)))
         self._after_edit()
-        self._say(f"Key {i + 1} set at {clip.times[i]:.2f} s.")
+        what = " and ".join(w for w, on in (("pose", bone), ("place, turn and size", keyed_model)) if on)
+        self._say(f"Key {i + 1} set at {clip.snap(self.scene.current_time):.2f} s ({what}).")
         return i
 
     def _current_pose(self, m, clip):
@@ -73,6 +91,9 @@ class KeysMixin:
     def _on_pose(self, change):
         if self._setting:
             return
+        if self.recording_live:
+            self._record_drag(change["old"], change["new"])   # keyed at the next frames (recording.py)
+            return
         # the user moved a joint: the kernel drives the bones until the next play or scrub
         self._stop_browser()
         self._editing = True
@@ -94,6 +115,9 @@ class KeysMixin:
     def _on_handles_edit(self, change):
         """A handle was dragged (ANIMA): the live shape shows, so morph playback lets go of the mesh."""
         if self._setting:
+            return
+        if self.recording_live:
+            self._record_shape_drag()
             return
         if any(has_morphs(entry[3]) for entry in self._actions.values()):
             self._stop_browser()        # stopped actions give the morph weights back (all 0)

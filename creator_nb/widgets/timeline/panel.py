@@ -37,11 +37,13 @@ from creator_nb.errors import CreatorError
 from creator_nb.widgets.timeline.browser import BrowserMixin
 from creator_nb.widgets.timeline.clips import ClipsMixin
 from creator_nb.widgets.timeline.keys import KeysMixin
+from creator_nb.widgets.timeline.model_keys import ModelKeysMixin
+from creator_nb.widgets.timeline.recording import RecordingMixin
 
 __all__ = ["Timeline", "KEYING_LENGTH", "TICK_MS"]
 
 
-class Timeline(KeysMixin, ClipsMixin, BrowserMixin, W.VBox):
+class Timeline(KeysMixin, ModelKeysMixin, RecordingMixin, ClipsMixin, BrowserMixin, W.VBox):
     """Transport and keyframe controls bound to a scene.
 
     Parameters
@@ -58,6 +60,7 @@ class Timeline(KeysMixin, ClipsMixin, BrowserMixin, W.VBox):
         self._setting = False              # we are writing scene/model traits
         self._editing = False              # the user changed a pose: the kernel drives bones
         self._recording = False
+        self._init_recording()
         self.messages = 0                  # widget messages sent for the animation (benchmarks)
         self.play_button = W.ToggleButton(value=False, description="play", icon="play",
                                           layout=W.Layout(width="90px"), tooltip="Play / pause")
@@ -76,7 +79,8 @@ class Timeline(KeysMixin, ClipsMixin, BrowserMixin, W.VBox):
                                           tooltip="Delete the key at the current time")
         self.record_button = W.ToggleButton(value=False, description="record", icon="circle",
                                             layout=W.Layout(width="90px"),
-                                            tooltip="While on, every joint drag becomes a key at the current time")
+                                            tooltip="Monster Mash's recording: with play on, what you drag (a joint, "
+                                                    "a handle) is keyed at every frame; paused, a drag is one key")
         # CREATOR's key positions: one button per slot; a filled dot marks a slot with a key
         self.slots = W.ToggleButtons(options=[], value=None, style={"button_width": "50px"},
                                      tooltips=[], layout=W.Layout(width="auto"))
@@ -109,13 +113,14 @@ class Timeline(KeysMixin, ClipsMixin, BrowserMixin, W.VBox):
         scene.observe(self._on_clip_index, "clip_index")
         scene.observe(self._on_playing, "playing")
         self._watched_models = []
+        model_keys = self._build_model_keys()
         self._on_clips()
         bar = W.HBox([self.play_button, self.loop, self.slider, self.time_label, self.ticker],
                      layout=W.Layout(align_items="center"))
         keys = W.HBox([self.clip_menu, self.set_key_button, self.delete_key_button, self.record_button,
                        self.fps], layout=W.Layout(flex_flow="row wrap", align_items="center"))
         super().__init__([bar, W.HBox([self.slots, self.markers], layout=W.Layout(align_items="center")),
-                          keys, self.status], **kwargs)
+                          model_keys, keys, self.status], **kwargs)
         self.add_class("creator-timeline")
         if scene.playing:                  # a timeline made while the scene plays plays too
             self._on_playing()
@@ -224,9 +229,14 @@ class Timeline(KeysMixin, ClipsMixin, BrowserMixin, W.VBox):
                 if self.record_button.value != self._recording:
                     self.record_button.value = self._recording
                 if self._recording:
+                    was_playing = self.playing
                     self._stop_browser()
-                    self._say("Recording: drag joints; each drag becomes a key at the current time.")
+                    if was_playing:              # record from here on: the kernel plays, drags are keyed
+                        self.play()
+                    self._say("Recording: press play and drag a joint (or a handle): it is keyed at every "
+                              "frame. Paused, each drag is one key at the current time.")
                 else:
+                    self._finish_recording()
                     self._say("")
         except CreatorError as exc:
             self._say(exc.user_message(), "error")
@@ -252,6 +262,7 @@ class Timeline(KeysMixin, ClipsMixin, BrowserMixin, W.VBox):
         self._refresh_slots()
         if not self.playing:
             self.apply(t)
+            self._sync_model_sliders()
 
     def apply(self, t: float) -> None:
         """Show time ``t``: in the browser (action.time) or by setting the models' poses."""
@@ -284,8 +295,10 @@ class Timeline(KeysMixin, ClipsMixin, BrowserMixin, W.VBox):
     def play(self) -> None:
         """Start playing from the current time, in every view of the scene (in the browser where
         a timeline has a viewport)."""
+        if self._recording and not self.playing:
+            self._record_clip()              # recording fills a clip, even an empty one
         clip = self.clip
-        if clip is None or clip.is_empty:
+        if clip is None or (clip.is_empty and not self._recording):
             self._say("There is no clip with keys to play.", "error")
             self._set_button(False)
             return
@@ -316,7 +329,13 @@ class Timeline(KeysMixin, ClipsMixin, BrowserMixin, W.VBox):
             self._set_button(True)
             self._editing = False
             clip = self.clip
-            if clip is not None and not clip.is_empty and self._build_actions():
+            if self._recording:
+                # the kernel plays (a drag must show and be keyed), beating at the frame rate
+                self._stop_actions_only()
+                self._editing = True
+                self._start_recording_pass()
+                self._say("Recording: drag a joint or a handle while it plays.")
+            elif clip is not None and not clip.is_empty and self._build_actions():
                 t = self.play_position()
                 for mixer, action, _, _ in self._actions.values():
                     action.time = float(clip.local_time(t))
@@ -331,6 +350,8 @@ class Timeline(KeysMixin, ClipsMixin, BrowserMixin, W.VBox):
         else:
             self._set_button(False)
             self._stop_ticker()
+            if self._recording:
+                self._finish_recording()
             for mixer, action, _, _ in self._actions.values():
                 action.timeScale = 0.0
                 self.messages += 1
