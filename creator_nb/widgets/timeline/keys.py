@@ -38,8 +38,9 @@ class KeysMixin:
         m = self._key_model()
         if m is None:
             raise AnimationError("There is no model to key.", "Make a 3D model first.")
+        state = self._slider_state()          # before a new clip or a bone key refreshes the sliders
         if clip is None:
-            if m.skeleton is None and not self._slider_state()[1]:
+            if m.skeleton is None and not state[1]:
                 raise AnimationError("There is no rigged model to key.",
                                      "Rig a model first, or move it with x, y, z, turn or size.")
             clip = Clip(name=f"{m.name} keys", target=m.name,
@@ -49,7 +50,6 @@ class KeysMixin:
             self._select_clip(len([c for c in self.scene.clips if isinstance(c, Clip)]) - 1)
         bone = m.skeleton is not None and m.pose is not None and \
             (not clip.joint_names or list(clip.joint_names) == list(m.skeleton.names))
-        state = self._slider_state()          # before a bone key refreshes the sliders
         i = None
         if bone:
             pose = self._current_pose(m, clip)
