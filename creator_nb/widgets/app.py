@@ -85,6 +85,7 @@ class CreatorApp(W.VBox):
         from creator_nb.widgets.animate.panel import AnimatePanel
         from creator_nb.widgets.timeline import Timeline
         self.timeline = Timeline(self.scene, self.viewport)   # animation: play, scrub, keys
+        self.timeline.live_shape = lambda m: self.anima.U if self.anima.model is m else None   # recording handle drags
         self.animate_panel = AnimatePanel(self.scene, self.viewport, self.timeline)  # two endpoints, paths
         self.animate_panel.motions.progress = self._on_rig_progress   # moves, motion files, video: the progress bar
         right = W.VBox([self.viewport] + ([self.region_picker] if self.region_picker else [])

@@ -21,7 +21,8 @@ from creator_nb.errors import AnimationError
 from creator_nb.pipelines.animate.retarget import TARGET_ALIASES
 from creator_nb.model.skeleton import Skeleton
 
-__all__ = ["MOTIONS", "builtin_motion", "default_human", "stick_figure"]
+__all__ = ["MOTIONS", "builtin_motion", "default_human", "stick_figure", "tube_model", "four_legged",
+           "FOUR_LEGGED_CMU", "retarget_yaml"]
 
 #: Where :func:`default_human` places the template's nine joints (a 2-unit figure, feet at y=0).
 _PLACED = {"head": (0, 1.85, 0), "neck": (0, 1.62, 0), "pelvis": (0, 1.0, 0),
@@ -198,13 +199,31 @@ def stick_figure(height=2.0, detail=8, name="figure"):
         bone to its neighbours, carried by the bone's parent joint) and the
         rest pose.
     """
+    return tube_model(default_human(height), radius=0.045 * height, detail=detail, name=name)
+
+
+def tube_model(skel, radius, detail=8, name="figure"):
+    """A rigged model of a tube around every bone of ``skel`` (see :func:`stick_figure`).
+
+    Parameters
+    ----------
+    skel : Skeleton
+    radius : float
+        The tubes' radius.
+    detail : int
+    name : str
+
+    Returns
+    -------
+    Model
+        With ``skeleton``, smooth weights ``W (n, k)`` carried by each bone's parent joint, the rest pose.
+    """
     from creator_nb.model.scene import Model
     from creator_nb.model.skeleton import Pose
 
-    skel = default_human(height)
     J = skel.J
     bones = skel.bones()
-    r = 0.045 * height
+    r = float(radius)
     rings = around = max(int(detail), 3)
     Vs, Fs, off = [], [], 0
     ang = np.linspace(0, 2 * np.pi, around, endpoint=False)
@@ -249,3 +268,56 @@ def stick_figure(height=2.0, detail=8, name="figure"):
         m.skeleton = skel
         m.pose = Pose.identity(skel)
     return m
+
+
+#: A four-legged figure's joints (x: its left, y: up, z: forward; 2 units nose to tail), AnimatedDrawings-style names.
+_FOUR_LEGGED = [
+    ("hip", -1, (0.0, 1.0, -0.6)), ("torso", 0, (0.0, 1.05, 0.5)), ("neck", 1, (0.0, 1.35, 0.8)),
+    ("head", 2, (0.0, 1.5, 1.05)), ("tail", 0, (0.0, 1.15, -1.0)),
+    ("left_front_shoulder", 1, (0.25, 1.0, 0.5)), ("left_front_knee", 5, (0.27, 0.55, 0.52)),
+    ("left_front_paw", 6, (0.27, 0.05, 0.55)),
+    ("right_front_shoulder", 1, (-0.25, 1.0, 0.5)), ("right_front_knee", 8, (-0.27, 0.55, 0.52)),
+    ("right_front_paw", 9, (-0.27, 0.05, 0.55)),
+    ("left_back_hip", 0, (0.25, 0.95, -0.6)), ("left_back_knee", 11, (0.27, 0.5, -0.55)),
+    ("left_back_paw", 12, (0.27, 0.05, -0.62)),
+    ("right_back_hip", 0, (-0.25, 0.95, -0.6)), ("right_back_knee", 14, (-0.27, 0.5, -0.55)),
+    ("right_back_paw", 15, (-0.27, 0.05, -0.62)),
+]
+
+#: An AnimatedDrawings retarget mapping that lets a human (CMU-named) motion drive :func:`four_legged`:
+#: the front legs follow the arms, the back legs the legs, the neck the head (the back stays level).
+FOUR_LEGGED_CMU = {
+    "left_front_knee": ("LeftShoulder", "LeftElbow"), "left_front_paw": ("LeftElbow", "LeftWrist"),
+    "right_front_knee": ("RightShoulder", "RightElbow"), "right_front_paw": ("RightElbow", "RightWrist"),
+    "left_back_knee": ("LeftHip", "LeftKnee"), "left_back_paw": ("LeftKnee", "LeftAnkle"),
+    "right_back_knee": ("RightHip", "RightKnee"), "right_back_paw": ("RightKnee", "RightAnkle"),
+}
+
+
+def four_legged(length=2.0, detail=8, name="animal"):
+    """A rigged four-legged figure (a character that is not a person), tubes around its bones.
+
+    Parameters
+    ----------
+    length : float
+        Nose to tail.
+    detail : int
+    name : str
+
+    Returns
+    -------
+    Model
+        Joints named as :data:`FOUR_LEGGED_CMU` expects (``hip``, ``torso``, ``left_front_knee``...).
+    """
+    names = [n for n, _, _ in _FOUR_LEGGED]
+    P = np.array([p for _, p, _ in _FOUR_LEGGED])
+    J = np.array([x for _, _, x in _FOUR_LEGGED], float) * (length / 2.0)
+    return tube_model(Skeleton(J, P, names=names), radius=0.05 * length, detail=detail, name=name)
+
+
+def retarget_yaml(mapping) -> str:
+    """An AnimatedDrawings retarget file's text for ``{char joint: (bvh joint, bvh joint)}`` pairs."""
+    lines = ["char_joint_bvh_joints_mapping:"]
+    for k, (a, b) in mapping.items():
+        lines += [f"  {k}: !!python/tuple", f"  - {a}", f"  - {b}"]
+    return "\n".join(lines) + "\n"

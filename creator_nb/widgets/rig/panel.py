@@ -270,7 +270,7 @@ class RigPanel(W.VBox):
         if not self.linker.chains or max(len(c) for c in self.linker.chains) < 2:
             raise RigError("No bones yet: link at least two spheres.",
                            "In edit mode, drag from one sphere across the next ones.")
-        return chains_to_skeleton(self.linker.spheres, self.linker.chains)
+        return self.linker.named(chains_to_skeleton(self.linker.spheres, self.linker.chains))   # its names box
 
     def rig(self) -> bool:
         """Make the skeleton, compute the weights, attach them; True on success."""

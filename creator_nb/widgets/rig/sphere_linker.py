@@ -23,6 +23,7 @@ import ipywidgets as W
 import numpy as np
 import pythreejs as p3
 
+from creator_nb.errors import RigError
 from creator_nb.model.rig_draft import RigDraft
 from creator_nb.pipelines.pick import sphere_aimed_at
 from creator_nb.widgets.three import HANDLE_RENDER_ORDER, handle_material, rod
@@ -56,11 +57,19 @@ class SphereLinker(W.VBox):
                                          tooltip="The next sphere you press starts a branch")
         self.undo_button = W.Button(description="unlink last", icon="undo")
         self.clear_button = W.Button(description="clear links", icon="times")
+        # the joints' names, for a motion's retarget file (AnimatedDrawings' char joints): in link order
+        self.names = W.Text(value="", description="names", placeholder="hip, torso, left_front_knee, …",
+                            layout=W.Layout(width="330px"), continuous_update=False,
+                            tooltip="Name the joints (AnimatedDrawings' joint names, for a retarget file): "
+                                    "one name per linked sphere, in the order they were linked, commas between")
+        self.names.add_class("creator-sphere-names")
+        self.names.observe(lambda c: self._show(), "value")
         self.status = W.HTML("")
         self.new_chain_button.on_click(lambda _: self.new_chain())
         self.undo_button.on_click(lambda _: self.unlink_last())
         self.clear_button.on_click(lambda _: self.clear())
-        super().__init__([W.HBox([self.new_chain_button, self.undo_button, self.clear_button]), self.status])
+        super().__init__([W.HBox([self.new_chain_button, self.undo_button, self.clear_button]), self.names,
+                          self.status])
         self._make_meshes()
 
     # -- state: the draft's ------------------------------------------------------------
@@ -169,6 +178,55 @@ class SphereLinker(W.VBox):
         if i is not None:
             self.link(i)
 
+    # -- names -----------------------------------------------------------------------
+    def linked_order(self) -> list:
+        """The linked spheres, each once, in the order they were first linked."""
+        out = []
+        for ch in self.chains:
+            for i in ch:
+                if i not in out:
+                    out.append(int(i))
+        return out
+
+    def joint_names(self) -> dict:
+        """``{sphere index: name}`` from the names box (spheres without a name are left out).
+
+        Raises
+        ------
+        RigError
+            More names than linked spheres, or a name given twice.
+        """
+        given = [n.strip() for n in self.names.value.split(",")]
+        while given and not given[-1]:
+            given.pop()
+        order = self.linked_order()
+        if len(given) > len(order):
+            raise RigError(f"{len(given)} names for {len(order)} linked spheres.",
+                           "Give one name per linked sphere, in the order you linked them.")
+        named = {i: n for i, n in zip(order, given) if n}
+        seen = set()
+        for n in named.values():
+            if n in seen:
+                raise RigError(f"The name {n!r} is given twice.", "Give each joint its own name.")
+            seen.add(n)
+        return named
+
+    def named(self, skeleton):
+        """``skeleton`` (made from the chains, joints named ``sphere<i>``) with the names box's names."""
+        named = self.joint_names()
+        if not named:
+            return skeleton
+        names = []
+        for n in skeleton.names:
+            i = int(n[len("sphere"):]) if n.startswith("sphere") and n[len("sphere"):].isdigit() else None
+            names.append(named.get(i, n))
+        clash = sorted({n for n in names if names.count(n) > 1})
+        if clash:
+            raise RigError(f"The name {clash[0]!r} is also a sphere's own name.", "Choose another name.")
+        out = skeleton.copy()
+        out.names = names
+        return out
+
     # -- view ------------------------------------------------------------------------
     def _show(self) -> None:
         linked = {i for ch in self.chains for i in ch}
@@ -194,7 +252,16 @@ class SphereLinker(W.VBox):
             text = ("In <b>edit</b> mode, drag across spheres (or click them in order) to link them into "
                     "a chain; <b>new chain</b> starts a branch at a linked sphere.")
         else:
-            text = "Chains: " + "; ".join(" → ".join(map(str, ch)) for ch in self.chains) + \
-                   (" (next press starts a new chain)" if self._new_chain else "")
+            try:
+                named = self.joint_names()
+            except RigError as exc:
+                named = {}
+                self._names_error = exc.user_message()
+            else:
+                self._names_error = ""
+            label = lambda i: f"{i}={named[i]}" if i in named else str(i)  # noqa: E731
+            text = "Chains: " + "; ".join(" → ".join(map(label, ch)) for ch in self.chains) + \
+                   (" (next press starts a new chain)" if self._new_chain else "") + \
+                   (f" ⚠ {self._names_error}" if self._names_error else "")
         self.status.value = text if "<b>" in text else html.escape(text)
 
