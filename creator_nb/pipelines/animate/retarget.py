@@ -33,7 +33,7 @@ from creator_nb.errors import AnimationError, MotionFileError
 from creator_nb.model.motion import Motion
 
 __all__ = ["retarget", "bone_map", "read_retarget_config", "parse_retarget_config", "detect_family",
-           "FAMILIES", "FAMILY_LABELS", "TARGET_ALIASES", "missing_joints"]
+           "FAMILIES", "FAMILY_LABELS", "TARGET_ALIASES", "missing_joints", "family_names"]
 
 #: Built-in source skeleton families: canonical joint -> candidate source names.
 FAMILIES = {
@@ -95,6 +95,13 @@ def detect_family(names):
         if s > score:
             best, score = fam, s
     return best if score >= 6 else None
+
+
+def family_names(family) -> dict:
+    """``{human template joint: the family's name for it}`` (the first of the family's candidates)."""
+    if family not in FAMILIES:
+        raise AnimationError(f"there is no joint naming {family!r}.", f"Use one of: {', '.join(FAMILIES)}.")
+    return {canon: cands[0] for canon, cands in FAMILIES[family].items()}
 
 
 def missing_joints(names) -> str:
