@@ -350,12 +350,12 @@ class Timeline(KeysMixin, ModelKeysMixin, RecordingMixin, ClipsMixin, BrowserMix
         else:
             self._set_button(False)
             self._stop_ticker()
-            if self._recording:
-                self._finish_recording()
             for mixer, action, _, _ in self._actions.values():
                 action.timeScale = 0.0
                 self.messages += 1
             self._say("")
+            if self._recording:
+                self._finish_recording()     # says what it recorded
 
     def _on_slider(self, change):
         if self._setting:
