@@ -257,7 +257,7 @@ class MotionPanel(W.VBox):
         """Film the scene's animation as the menu's ``choice`` says; the file goes to ``path``
         (default ``animation.mp4`` / ``animation.gif`` beside the notebook) and a download link
         shows in the status line."""
-        from creator_nb.pipelines.animate.video import export_video
+        from creator_nb.pipelines.video import export_video
 
         if choice not in VIDEO_CHOICES:
             raise AnimationError(f"there is no video kind {choice!r}.", f"Choose one of: {', '.join(VIDEO_CHOICES)}.")
