@@ -15,7 +15,8 @@ from dataclasses import dataclass
 from creator_nb.errors import AnimationError, MotionFileError
 
 __all__ = ["MotionResult", "motion_from_bytes", "retarget_config_from_bytes", "motion_clip", "builtin_clip",
-           "set_speed", "clip_speed", "clip_motion"]
+           "set_speed", "clip_speed", "clip_motion",
+           "joint_file_skeleton", "JOINT_FILE_SUFFIXES"]
 
 #: BVH and retarget uploads larger than this are refused before decoding (a BVH of an hour at 120 fps is ~60 MB).
 MAX_MOTION_BYTES = 64 << 20
@@ -209,3 +210,58 @@ def clip_motion(clip, skeleton, rename=None):
     names = [rename.get(skeleton.names[j], skeleton.names[j]) for j in order]
     return Motion(names=names, parents=parents, offsets=offsets, frame_time=1.0 / clip.fps,
                   rotations=np.asarray(clip.rotations)[:, order], root_translation=np.asarray(clip.root_translation))
+
+
+#: Joint files the app rigs a model from: AnimatedDrawings' character file, libigl's TGF skeleton.
+JOINT_FILE_SUFFIXES = (".yaml", ".yml", ".tgf")
+
+
+def joint_file_skeleton(model, data, name="char_cfg.yaml", scale=1.0):
+    """The skeleton of an uploaded joint file, in ``model``'s coordinates.
+
+    Parameters
+    ----------
+    model : Model
+        The model to rig; a ``char_cfg.yaml`` needs its drawing's pixel frame (``meta['origin_px']``,
+        ``meta['px_per_unit']``: models made from a sketch or a photo have them).
+    data : bytes
+        The file's content.
+    name : str
+        Its name: ``*.yaml`` / ``*.yml`` is AnimatedDrawings' ``char_cfg.yaml`` (joints in the drawing's
+        pixels, named), ``*.tgf`` a libigl TGF skeleton (joints in the model's units).
+    scale : float
+        Working pixels per file pixel (a photo the app shrank: ``scene.drawing.image.scale``).
+
+    Returns
+    -------
+    Skeleton
+    """
+    import os
+    import tempfile
+
+    import numpy as np
+
+    from creator_nb.io.rig_files import read_char_cfg, read_tgf
+    from creator_nb.model.skeleton import Skeleton
+    from creator_nb.pipelines.rig.rigging import skeleton_to_world
+
+    suffix = os.path.splitext(name)[1].lower()
+    if suffix not in JOINT_FILE_SUFFIXES:
+        raise MotionFileError(f"{name} is not a joint file.",
+                              "Upload AnimatedDrawings' char_cfg.yaml or a TGF skeleton (.tgf).")
+    _text(data, name, "joint file")          # size and text checks before it is parsed
+    fd, tmp = tempfile.mkstemp(suffix=suffix)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(bytes(data))
+        if suffix == ".tgf":
+            return read_tgf(tmp)
+        px, _ = read_char_cfg(tmp)
+    finally:
+        os.unlink(tmp)
+    J = np.asarray(px.J, float).copy()
+    J[:, :2] *= float(scale)
+    sk = skeleton_to_world(Skeleton(J, px.P.copy(), list(px.names), list(px.kinds)), model)
+    V = np.asarray(model.V, float)
+    z = 0.5 * (V[:, 2].min() + V[:, 2].max())          # joints in the drawing's plane: half-way through
+    return Skeleton(sk.J + [0.0, 0.0, z], sk.P.copy(), list(sk.names), list(sk.kinds))

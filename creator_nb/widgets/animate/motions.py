@@ -8,7 +8,9 @@
   the character): an uploaded BVH file, its joint map detected from its names
   (CMU, Mixamo/Rokoko, AnimatedDrawings naming; the status says which), or given
   by an uploaded **joint map** (AnimatedDrawings' retarget YAML), which also
-  drives figures that are not people (four legs, more arms).
+  drives figures that are not people (four legs, more arms). A **joint file**
+  (AnimatedDrawings' ``char_cfg.yaml``, or a TGF skeleton) rigs the model with
+  named joints first.
 * **Speed** retimes the clip the timeline plays (its keys: every view, the
   scene file and the GLB play it so); *loop* is the timeline's.
 * **Export video**: the 3-D view's animation (MP4, or GIF with a see-through
@@ -43,7 +45,7 @@ VIDEO_CHOICES = {"MP4 of the 3-D view": (".mp4", "view", False),
 #: Videos up to this size also get a download link (Voila: the file is on the server).
 DOWNLOAD_LINK_BYTES = 20 << 20
 
-EVENTS = ("move", "bvh", "joint_map", "forget_map", "speed", "video")
+EVENTS = ("move", "bvh", "joint_map", "forget_map", "speed", "video", "joint_file")
 
 
 def _upload_item(value):
@@ -91,6 +93,11 @@ class MotionPanel(W.VBox):
                                                "which motion joints move which rig joints, for animals and "
                                                "figures with more arms")
         self.map_upload.add_class("creator-map-upload")
+        self.joint_upload = W.FileUpload(accept=".yaml,.yml,.tgf", multiple=False, description="Joint file",
+                                         layout=lay(width="125px"),
+                                         tooltip="Rig the model from a joint file: AnimatedDrawings' char_cfg.yaml "
+                                                 "(joints on the drawing, named) or a TGF skeleton")
+        self.joint_upload.add_class("creator-joint-upload")
         self.forget_button = W.Button(description="", icon="times", layout=lay(width="34px", display="none"),
                                       tooltip="Forget the joint map: match joints by their names again")
         self.speed = W.FloatLogSlider(value=1.0, base=2, min=-2, max=2, step=0.25, description="speed",
@@ -109,11 +116,13 @@ class MotionPanel(W.VBox):
         self.add_button.on_click(lambda _: self.handle({"type": "move", "value": self.move.value}))
         self.bvh_upload.observe(self._on_bvh_upload, "value")
         self.map_upload.observe(self._on_map_upload, "value")
+        self.joint_upload.observe(self._on_joint_upload, "value")
         self.forget_button.on_click(lambda _: self.handle({"type": "forget_map"}))
         self.speed.observe(lambda c: self._quiet or self.handle({"type": "speed", "value": c["new"]}), "value")
         self.video_button.on_click(lambda _: self.handle({"type": "video", "value": self.video_kind.value}))
         row = lambda *ws: W.HBox(list(ws), layout=lay(flex_flow="row wrap", align_items="center"))  # noqa: E731
-        super().__init__([row(self.move, self.add_button, self.bvh_upload, self.map_upload, self.forget_button),
+        super().__init__([row(self.move, self.add_button, self.bvh_upload, self.map_upload, self.forget_button,
+                              self.joint_upload),
                           row(self.speed, self.video_kind, self.video_button), self.status], **kwargs)
         self.add_class("creator-motion-panel")
         scene.observe(self._show_speed, ["clips", "clip_index"])
@@ -177,6 +186,8 @@ class MotionPanel(W.VBox):
                 return None
             if kind == "speed":
                 return self.set_speed(float(event["value"]))
+            if kind == "joint_file":
+                return self.rig_from_file(event["name"], event["content"])
             if kind == "video":
                 return self.export_video(event.get("value", self.video_kind.value), event.get("path"))
         except CreatorError as exc:
@@ -229,6 +240,45 @@ class MotionPanel(W.VBox):
             self.timeline._after_edit()
         self._show_speed()
         self._say(f"{html.escape(clip.name)} plays at ×{speed:.2f}: {clip.end_time:.2f} s.", "ok")
+
+    def rig_from_file(self, name, content) -> bool:
+        """Rig the selected model from an uploaded joint file (AnimatedDrawings' char_cfg.yaml or TGF):
+        its joints, with their names, and bone-heat weights; True when rigged."""
+        import warnings
+
+        from creator_nb.errors import RigWarning
+        from creator_nb.pipelines.animate.motion_files import joint_file_skeleton
+        from creator_nb.pipelines.rig.rigging import rig_model
+
+        s = self.scene
+        m = s.models[s.selection] if 0 <= s.selection < len(s.models) else (s.models[0] if len(s.models) == 1
+                                                                            else None)
+        if m is None or m.V is None:
+            raise AnimationError("There is no model to rig." if not s.models else "Several models: select one.",
+                                 "Make a 3D model first." if not s.models else "Click it in the 3-D view.")
+        drawing = getattr(s, "drawing", None)
+        scale = float(getattr(getattr(drawing, "image", None), "scale", 1.0) or 1.0)
+        sk = joint_file_skeleton(m, content, name, scale=scale)
+        self._progress(0.3, "weights")
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RigWarning)
+                notes = rig_model(m, sk, allow_outside=True) or []
+        finally:
+            self._progress(None, "")
+        note = (" Note: " + html.escape(" ".join(map(str, notes)))) if notes else ""
+        self._say(f"Rigged {html.escape(m.name)} from {html.escape(name)}: {sk.k} joints "
+                  f"({html.escape(', '.join(sk.names[:6]))}{'…' if sk.k > 6 else ''}).{note}", "ok")
+        return True
+
+    def _on_joint_upload(self, change):
+        item = _upload_item(change["new"])
+        if item is None:
+            return
+        try:
+            self.handle({"type": "joint_file", "name": item[0], "content": item[1]})
+        finally:
+            self.joint_upload.value = ()
 
     def _on_bvh_upload(self, change):
         item = _upload_item(change["new"])

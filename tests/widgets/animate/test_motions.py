@@ -164,3 +164,45 @@ def test_names_box_refuses_duplicates_and_too_many():
     assert "3 names for 2" in L.status.value
     L.names.value = "tip, "
     assert L.joint_names() == {2: "tip"} and "2=tip" in L.status.value
+
+
+def test_a_joint_file_rigs_the_model_with_its_named_joints(tmp_path):
+    from creator_nb.model.frame import Frame
+    s = Scene()
+    fig = stick_figure(detail=4)
+    sk = fig.skeleton
+    fig.skeleton = None
+    frame = Frame((300.0, 250.0), 120.0)
+    fig.meta["origin_px"], fig.meta["px_per_unit"] = list(frame.origin_px), frame.px_per_unit
+    s.models = [fig]
+    s.selection = 0
+    tl = Timeline(s)
+    panel = MotionPanel(s, tl)
+    px = frame.to_pixels(sk.J)
+    lines = ["width: 600", "height: 500", "skeleton:"]
+    for j, n in enumerate(sk.names):
+        parent = "null" if sk.P[j] < 0 else sk.names[sk.P[j]]
+        lines += [f"- name: {n}", f"  parent: {parent}", f"  loc: [{px[j, 0]:.3f}, {px[j, 1]:.3f}]"]
+    upload(panel.joint_upload, "char_cfg.yaml", ("\n".join(lines) + "\n").encode())
+    assert fig.skeleton is not None and list(fig.skeleton.names) == list(sk.names), panel.status.value
+    assert np.allclose(fig.skeleton.J[:, :2], sk.J[:, :2], atol=1e-3)
+    assert "Rigged figure from char_cfg.yaml" in panel.status.value
+    panel.handle({"type": "move", "value": "jump"})          # the named rig takes a built-in move
+    assert s.clips and tl.clip.drives(fig) and tl.clip.n_keys
+    upload(panel.joint_upload, "bones.txt", b"1 0 0 0\n#\n#\n")
+    assert "not a joint file" in panel.status.value
+
+
+def test_a_tgf_joint_file_rigs_a_four_legged_figure(tmp_path):
+    from creator_nb.io.rig_files import write_tgf
+    s = Scene()
+    animal = four_legged(detail=4)
+    sk = animal.skeleton
+    animal.skeleton = None
+    s.models = [animal]
+    s.selection = 0
+    panel = MotionPanel(s)
+    write_tgf(tmp_path / "animal.tgf", sk)
+    upload(panel.joint_upload, "animal.tgf", (tmp_path / "animal.tgf").read_bytes())
+    assert animal.skeleton is not None and np.allclose(animal.skeleton.J, sk.J), panel.status.value
+    assert np.allclose(animal.W.sum(axis=1), 1)
