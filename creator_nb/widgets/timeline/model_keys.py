@@ -28,7 +28,7 @@ class ModelKeysMixin:
     """Whole-model keys (a part of :class:`~creator_nb.widgets.timeline.panel.Timeline`)."""
 
     def _build_model_keys(self):
-        lay = W.Layout(width="190px")
+        lay = W.Layout(width="230px")
         tip = ("CREATOR's whole-model keys: {}. Set key keys it with the pose, at the current time.")
         self.move_x = W.FloatSlider(value=0.0, min=-3, max=3, step=0.01, description="x", layout=lay,
                                     continuous_update=True, tooltip=tip.format("move the whole model left / right"))
@@ -45,7 +45,9 @@ class ModelKeysMixin:
             s.add_class("creator-model-key")
             s.observe(self._on_model_slider, "value")
         self._model_moved = False      # the sliders were moved since the last key or time change
-        box = W.HBox(list(self.model_sliders), layout=W.Layout(flex_flow="row wrap", align_items="center"))
+        # two or three sliders a row: the timeline stays as narrow as the 3-D view above it
+        box = W.HBox(list(self.model_sliders), layout=W.Layout(flex_flow="row wrap", align_items="center",
+                                                               max_width="480px"))
         box.add_class("creator-timeline-model-keys")
         return box
 

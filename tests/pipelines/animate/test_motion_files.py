@@ -115,3 +115,12 @@ def test_speed_must_be_positive(figure):
     for bad in (0, -1, float("nan")):
         with pytest.raises(AnimationError):
             set_speed(clip, bad)
+
+
+def test_an_upload_too_big_is_refused_before_it_is_parsed(monkeypatch):
+    import creator_nb.pipelines.animate.motion_files as mf
+    monkeypatch.setattr(mf, "MAX_MOTION_BYTES", 100)
+    with pytest.raises(MotionFileError, match="MB"):
+        motion_from_bytes(b"HIERARCHY\n" + b" " * 200, "big.bvh")
+    with pytest.raises(MotionFileError, match="MB"):
+        retarget_config_from_bytes(b"#" * 200, "big.yaml")
