@@ -235,9 +235,14 @@ class Timeline(KeysMixin, ModelKeysMixin, RecordingMixin, ClipsMixin, BrowserMix
                         self.play()
                     self._say("Recording: press play and drag a joint (or a handle): it is keyed at every "
                               "frame. Paused, each drag is one key at the current time.")
-                else:
-                    self._finish_recording()
+                else:                            # playing on, in the browser again
+                    was_playing = self.playing
+                    if was_playing:
+                        self.pause()
                     self._say("")
+                    self._finish_recording()
+                    if was_playing:
+                        self.play()
         except CreatorError as exc:
             self._say(exc.user_message(), "error")
         return None

@@ -129,3 +129,13 @@ def test_a_handle_dragged_while_recording_becomes_a_clip_of_shapes(clock):
     deform = s.clips[-1]
     assert getattr(deform, "n_vertex_frames", 0) >= 4 and deform.drives(m)
     assert tl.clip is deform and "Recorded 4 frames" in tl.status.value
+
+
+def test_record_off_while_playing_plays_on_in_the_browser(clock):
+    s, m, tl = setup()
+    tl.handle({"type": "record", "value": True})
+    tl.handle({"type": "play"})
+    assert tl.recording_live and not tl._actions
+    tl.handle({"type": "record", "value": False})
+    assert tl.playing and not tl.recording_live and len(tl._actions) == 1
+    assert tl.ticker.interval == tl.ticker.step and tl.ticker.interval != round(1000 / s.fps)
