@@ -7,7 +7,6 @@ model never leaves the picture and the camera does not jump.
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 

@@ -121,7 +121,7 @@ class MotionPanel(W.VBox):
         self.speed.observe(lambda c: self._quiet or self.handle({"type": "speed", "value": c["new"]}), "value")
         self.video_button.on_click(lambda _: self.handle({"type": "video", "value": self.video_kind.value}))
         # rows wrap: the panel stays as narrow as the 3-D view above it
-        row = lambda *ws: W.HBox(list(ws), layout=lay(flex_flow="row wrap", align_items="center",  # noqa: E731
+        row = lambda *ws: W.HBox(list(ws), layout=lay(flex_flow="row wrap", align_items="center",
                                                       max_width="480px"))
         super().__init__([row(self.move, self.add_button, self.bvh_upload, self.map_upload, self.forget_button,
                               self.joint_upload),

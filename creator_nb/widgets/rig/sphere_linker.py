@@ -259,7 +259,7 @@ class SphereLinker(W.VBox):
                 self._names_error = exc.user_message()
             else:
                 self._names_error = ""
-            label = lambda i: f"{i}={named[i]}" if i in named else str(i)  # noqa: E731
+            label = lambda i: f"{i}={named[i]}" if i in named else str(i)
             text = "Chains: " + "; ".join(" → ".join(map(label, ch)) for ch in self.chains) + \
                    (" (next press starts a new chain)" if self._new_chain else "") + \
                    (f" ⚠ {self._names_error}" if self._names_error else "")

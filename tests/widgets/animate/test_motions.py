@@ -111,7 +111,7 @@ def test_video_without_a_clip_or_photo_says_why(app_parts, tmp_path):
 def test_four_legged_figure_rigged_with_named_spheres_walks_by_a_retarget_file(tmp_path):
     s = Scene()
     animal = four_legged(detail=5)
-    J, P, names = animal.skeleton.J, animal.skeleton.P, list(animal.skeleton.names)
+    J, names = animal.skeleton.J, list(animal.skeleton.names)
     animal.skeleton = None
     s.models = [animal]
     s.selection = 0
