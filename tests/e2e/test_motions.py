@@ -19,7 +19,7 @@ from typing import Any, Iterator
 
 import pytest
 
-from .conftest import NotebookRun, changed_fraction, notebook_session, on_screen, screenshot, wait_until
+from .conftest import NotebookRun, changed_fraction, notebook_session, on_screen, screenshot, wait_until, wait_visible
 
 pytestmark = pytest.mark.e2e
 
@@ -225,9 +225,10 @@ def test_four_legged_figure_takes_a_motion_through_a_retarget_file(run: Notebook
     page, kernel = run.page, run.kernel
     kernel.run(FOUR_LEGS)
     names = kernel.eval("_names")
-    box = on_screen(page, ".creator-sphere-names input")
+    box = wait_visible(page, ".creator-sphere-names input", timeout=60)
+    box.scroll_into_view_if_needed()
     box.click()
-    box.fill("")
+    page.keyboard.press("Control+A")
     page.keyboard.type(", ".join(names))
     page.keyboard.press("Enter")
     wait_until(lambda: kernel.eval("app.rig_panel.linker.names.value.count(',') == %d" % (len(names) - 1)), 20, 0.2,
