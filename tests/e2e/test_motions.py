@@ -225,15 +225,17 @@ def test_four_legged_figure_takes_a_motion_through_a_retarget_file(run: Notebook
     page, kernel = run.page, run.kernel
     kernel.run(FOUR_LEGS)
     names = kernel.eval("_names")
+    # typed with the keyboard (the page may still be settling after the earlier flows: focus, not a click)
     box = wait_visible(page, ".creator-sphere-names input", timeout=60)
-    box.scroll_into_view_if_needed()
-    box.click()
+    box.focus()
     page.keyboard.press("Control+A")
     page.keyboard.type(", ".join(names))
     page.keyboard.press("Enter")
     wait_until(lambda: kernel.eval("app.rig_panel.linker.names.value.count(',') == %d" % (len(names) - 1)), 20, 0.2,
                "the names typed")
-    on_screen(page, ".creator-rig").click()
+    rig_button = on_screen(page, ".creator-rig")
+    rig_button.focus()
+    page.keyboard.press("Enter")                # the Rig button, pressed from the keyboard
     wait_until(lambda: kernel.eval("_a.skeleton is not None"), 120, 0.5, "the rig")
     assert kernel.eval("list(_a.skeleton.names)") == names
     yaml_path = tmp_path / "four_legs.yaml"
