@@ -68,10 +68,16 @@ def run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
         yield r
 
 
-def _choose_file(page: Any, selector: str, path: Path) -> None:
-    """Click an upload button and pick ``path`` in the file chooser it opens."""
+def _choose_file(page: Any, selector: str, path: Path, keyboard: bool = False) -> None:
+    """Press an upload button (a click, or Enter on it when ``keyboard``) and pick ``path`` in the
+    file chooser it opens."""
+    button = on_screen(page, selector)
     with page.expect_file_chooser(timeout=30_000) as chooser:
-        on_screen(page, selector).click()
+        if keyboard:
+            button.focus()
+            page.keyboard.press("Enter")
+        else:
+            button.click()
     chooser.value.set_files(str(path))
 
 
@@ -240,10 +246,10 @@ def test_four_legged_figure_takes_a_motion_through_a_retarget_file(run: Notebook
     assert kernel.eval("list(_a.skeleton.names)") == names
     yaml_path = tmp_path / "four_legs.yaml"
     yaml_path.write_text(retarget_yaml(FOUR_LEGGED_CMU))
-    on_screen(page, ".creator-motion-panel").scroll_into_view_if_needed()
-    _choose_file(page, ".creator-map-upload", yaml_path)
+    # (after the rig the page may still be moving: the uploads are pressed from the keyboard)
+    _choose_file(page, ".creator-map-upload", yaml_path, keyboard=True)
     wait_until(lambda: "Now upload a motion file" in _status(kernel), 30, 0.2, "the joint map held")
-    _choose_file(page, ".creator-bvh-upload", _bvh(tmp_path, "cmu"))
+    _choose_file(page, ".creator-bvh-upload", _bvh(tmp_path, "cmu"), keyboard=True)
     wait_until(lambda: kernel.eval("len(app.scene.clips) == 1"), 60, 0.3, "the animal's clip")
     assert "retarget file four_legs.yaml" in _status(kernel)
     assert kernel.eval("bool(_np.ptp(app.timeline.clip.rotations[:, _names.index('left_back_hip'), 0]) > 0.05)")
