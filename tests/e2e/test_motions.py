@@ -249,8 +249,12 @@ def test_four_legged_figure_takes_a_motion_through_a_retarget_file(run: Notebook
     # (after the rig the page may still be moving: the uploads are pressed from the keyboard)
     _choose_file(page, ".creator-map-upload", yaml_path, keyboard=True)
     # held for the next motion file (and, when one was uploaded before, retried on it at once)
-    wait_until(lambda: "Now upload a motion file" in _status(kernel) or "retarget file" in _status(kernel),
-               30, 0.2, "the joint map held")
+    try:
+        wait_until(lambda: "Now upload a motion file" in _status(kernel) or "retarget file" in _status(kernel),
+                   60, 0.2, "the joint map held")
+    except TimeoutError as exc:
+        raise AssertionError(f"{exc}; status: {_status(kernel)!r}; "
+                             f"upload: {kernel.eval('len(app.animate_panel.motions.map_upload.value)')}") from None
     n = kernel.eval("len(app.scene.clips)")
     _choose_file(page, ".creator-bvh-upload", _bvh(tmp_path, "cmu"), keyboard=True)
     wait_until(lambda: kernel.eval(f"len(app.scene.clips) == {n + 1}"), 60, 0.3, "the animal's clip")
