@@ -248,10 +248,10 @@ def test_four_legged_figure_takes_a_motion_through_a_retarget_file(run: Notebook
     yaml_path.write_text(retarget_yaml(FOUR_LEGGED_CMU))
     # (after the rig the page may still be moving: the uploads are pressed from the keyboard)
     _choose_file(page, ".creator-map-upload", yaml_path, keyboard=True)
-    # held for the next motion file (and, when one was uploaded before, retried on it at once)
+    # held for the next motion file (and, when one was uploaded before, tried on it at once: here the
+    # Mixamo walk of the first flow, which this CMU map does not fit; the status says so)
     try:
-        wait_until(lambda: "Now upload a motion file" in _status(kernel) or "retarget file" in _status(kernel),
-                   60, 0.2, "the joint map held")
+        wait_until(lambda: "four_legs.yaml" in _status(kernel), 60, 0.2, "the joint map held")
     except TimeoutError as exc:
         raise AssertionError(f"{exc}; status: {_status(kernel)!r}; "
                              f"upload: {kernel.eval('len(app.animate_panel.motions.map_upload.value)')}") from None

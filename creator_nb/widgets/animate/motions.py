@@ -227,7 +227,12 @@ class MotionPanel(W.VBox):
         self.config = (name, retarget_config_from_bytes(content, name))
         self.forget_button.layout.display = None
         if self._motion is not None:
-            return self._retarget()
+            try:
+                return self._retarget()
+            except CreatorError as exc:      # the map is kept for the next motion file
+                self._say(f"Joint map {html.escape(name)} kept, but it does not fit the last motion file "
+                          f"({html.escape(exc.user_message())}). Now upload a motion file for it.", "error")
+                return None
         self._say(f"Joint map {html.escape(name)}: {len(self.config[1])} rig joints. Now upload a motion file.",
                   "ok")
         return None

@@ -142,6 +142,14 @@ def test_four_legged_figure_rigged_with_named_spheres_walks_by_a_retarget_file(t
     for leg in ("left_front_shoulder", "right_front_shoulder", "left_back_hip", "right_back_hip"):
         assert np.ptp(clip.rotations[:, names.index(leg), 0]) > 0.05
     assert np.allclose(clip.rotations[:, names.index("torso")], clip.rotations[0, names.index("torso")])
+    # a map that does not fit the last motion file is kept for the next one, and the status says so
+    upload(panel.bvh_upload, "walk_mixamo.bvh", bvh_of(tmp_path, "walk", "mixamo"))
+    assert "data-kind='error'" in panel.status.value and "LeftShoulder" in panel.status.value
+    upload(panel.map_upload, "four_legs.yaml", retarget_yaml(FOUR_LEGGED_CMU).encode())
+    assert "four_legs.yaml kept" in panel.status.value and panel.config[0] == "four_legs.yaml"
+    n = len(s.clips)
+    upload(panel.bvh_upload, "walk.bvh", bvh_of(tmp_path, "walk"))
+    assert len(s.clips) == n + 1 and "retarget file four_legs.yaml" in panel.status.value
     # a joint map naming joints the rig lacks is refused with their names
     upload(panel.map_upload, "bad.yaml", retarget_yaml({"tentacle_3": ("LeftHip", "LeftKnee")}).encode())
     assert "tentacle_3" in panel.status.value and "data-kind='error'" in panel.status.value
