@@ -74,8 +74,9 @@ def blob(rng, cx=300.0, cy=240.0, r=150.0, n=160):
 
 def sketch_cases(seeds):
     """(kind, strokes) pairs: the examples, and blobs drawn with several pens, filled or not."""
-    for name in EXAMPLES:
-        yield f"sketch: {name} example (pen + fills)", example_strokes(name)
+    for name in EXAMPLES:   # drawn as one outline: the measure reads the one contour's stages
+        strokes = example_strokes(name, parts=False) if name == "bear" else example_strokes(name)
+        yield f"sketch: {name} example (pen + fills)", strokes
     for seed in seeds:
         rng = np.random.default_rng(seed)
         for width in (1.0, 2.0, 4.0, 8.0):
