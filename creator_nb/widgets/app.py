@@ -26,6 +26,46 @@ log = logging.getLogger(__name__)
 DETAIL_LEVELS = {"coarse (1k)": 1000, "normal (3k)": 3000, "fine (10k)": 10000, "very fine (50k)": 50000}
 
 
+#: The app's style sheet (an HTML widget of the app carries it, so JupyterLab and Voila both get it;
+#: it only touches elements inside ``.creator-app``). Whole words on every control: buttons,
+#: menus, labels and tab titles take the width their text needs and rows wrap instead of
+#: cutting a label to "Rest po…"; the status line wraps; the two columns (tools | 3-D view and
+#: timeline) stay side by side and only stack in a container narrower than a 1024 px window's
+#: notebook cell (a phone).
+APP_CSS = """<style>
+.creator-app .widget-hbox { flex-wrap: wrap; }
+.creator-app .creator-panes { flex-wrap: nowrap; }
+.creator-app .jupyter-button, .creator-app .widget-button, .creator-app .widget-toggle-button,
+.creator-app .widget-upload {
+  width: auto !important; min-width: max-content; max-width: 100%; }
+.creator-app .widget-toggle-buttons .widget-toggle-button { min-width: 0; }
+.creator-app .widget-dropdown { width: auto !important; max-width: 100%; }
+.creator-app .widget-dropdown > select { flex: 0 1 auto; width: auto; min-width: 0; }
+.creator-app .widget-inline-hbox > .widget-label {
+  width: auto !important; min-width: 0; max-width: none; overflow: visible; padding-right: 4px; }
+.creator-app .widget-inline-hbox > .widget-label:empty { display: none; }
+.creator-app .widget-checkbox { width: auto !important; }
+.creator-app .widget-checkbox > .widget-label { width: auto !important; overflow: visible; }
+.creator-app .widget-html, .creator-app .widget-html-content { white-space: normal; height: auto; }
+.creator-app .creator-status { flex: 1 1 0px; min-width: 0; }
+.creator-app .creator-status .widget-html-content { white-space: normal; overflow-wrap: anywhere; }
+.creator-app .creator-inputs > .lm-TabBar, .creator-app .creator-inputs > .p-TabBar {
+  min-height: max-content; overflow: visible; }
+.creator-app .creator-inputs > .lm-TabBar .lm-TabBar-content { flex-wrap: wrap; min-width: 0; }
+.creator-app .creator-inputs > .lm-TabBar .lm-TabBar-tab {
+  flex: 0 0 auto; min-width: max-content; max-width: none; }
+.creator-app .creator-inputs > .lm-TabBar .lm-TabBar-tabLabel { overflow: visible; text-overflow: clip; }
+.creator-app .creator-inputs > .widget-tab-contents, .creator-app .creator-inputs > .lm-StackedPanel {
+  min-height: 480px; overflow-x: auto; }
+.creator-app .creator-inputs { overflow-anchor: none; }
+@container creator-app (max-width: 760px) {
+  .creator-app .creator-panes { flex-wrap: wrap; }
+  .creator-app .creator-right { width: auto !important; }
+}
+.creator-app { container: creator-app / inline-size; }
+</style>"""
+
+
 class CreatorApp(W.VBox):
     """The creator_nb app: draw, press *Make 3D*, look at the model.
 
@@ -71,33 +111,33 @@ class CreatorApp(W.VBox):
         self.make_button.on_click(lambda _: self.make_3d())
         self.example.observe(self._on_example, "value")
         self._set_status("Draw a closed outline (or pick an example), then press <b>Make 3D</b>.")
-        self.inputs = W.Tab(children=[self.sketch])
-        self.inputs.set_title(0, "Sketch")
-        self.region_picker = None
-        self._add_photo_tab()
-        self._add_anima_tab()
-        self._add_rig_tab()
-        self._add_ar_tab()
         controls = W.HBox([self.make_button, self.undo_make_button,
                            self.detail, self.inflation, self.thickness, self.holes,
                            self.example, *self.files.widgets],
                           layout=W.Layout(flex_flow="row wrap", align_items="center"))
-        from creator_nb.widgets.animate.panel import AnimatePanel
+        controls.add_class("creator-controls")
         from creator_nb.widgets.timeline import Timeline
         self.timeline = Timeline(self.scene, self.viewport)   # animation: play, scrub, keys
-        self.animate_panel = AnimatePanel(self.scene, self.viewport, self.timeline)  # two endpoints, paths
-        right = W.VBox([self.viewport] + ([self.region_picker] if self.region_picker else [])
-                       + [self.timeline, self.animate_panel])
+        self.timeline.add_class("creator-app-timeline")
+        # the 3-D view and the timeline: one column that keeps its size beside the tools
+        self.right = W.VBox([self.viewport, self.timeline])
+        self.right.add_class("creator-right")
+        # the input tabs; every tab but the drawing is built when it is first opened (or asked for)
+        self._built: dict[str, W.Widget] = {}
+        self.inputs = W.Tab(children=[self.sketch] + [self._placeholder(t) for t in self.LAZY_TABS])
+        for i, title in enumerate(["Sketch", *self.LAZY_TABS]):
+            self.inputs.set_title(i, title)
+        self.inputs.add_class("creator-inputs")
+        self.inputs.observe(self._on_tab, "selected_index")
         self.scene.observe(lambda c: self._show_undo_make(), "models")
-        super().__init__([controls, self._panes(self.inputs, right),
+        super().__init__([W.HTML(APP_CSS, layout=W.Layout(display="none")), controls,
+                          self._panes(self.inputs, self.right),
                           W.HBox([self.progress, self.status_line], layout=W.Layout(align_items="center"))],
                          **kwargs)
         self.add_class("creator-app")
 
     # -- layout ----------------------------------------------------------------
-    #: Below this width (px) of the drawing pane, the 3-D view moves under the drawing.
-    SIDE_BY_SIDE_WIDTH = 420
-    #: The drawing pane never gets narrower than this (px).
+    #: The drawing pane never gets narrower than this (px); below it (a phone), the 3-D view goes under.
     MIN_SKETCH_WIDTH = 300
     #: Tab borders and padding around the drawing (px).
     TAB_CHROME = 34
@@ -105,22 +145,25 @@ class CreatorApp(W.VBox):
     TOOLBAR_WIDTH = 650
 
     def _panes(self, left: W.Widget, right: W.Widget) -> W.Box:
-        """The input tabs and the 3-D view side by side where the cell is wide enough, else stacked.
+        """The tools (input tabs) on the left, the 3-D view and the timeline on the right, side by side.
 
-        The drawing canvas scales down with its pane (ipycanvas maps pointer
-        positions back to canvas pixels, so strokes land where they are drawn);
-        the 3-D view keeps its size and moves under the drawing when both do not
-        fit, so nothing is cut off in a narrow notebook cell or in Voila.
+        The two columns never wrap while the tools get at least :attr:`MIN_SKETCH_WIDTH` px
+        (a 1024 px window, in JupyterLab or Voila): the right column keeps its size, the left
+        one takes the rest and its drawing canvas scales down with it (ipycanvas maps pointer
+        positions back to canvas pixels, so strokes land where they are drawn). A panel that
+        grows (the photo preview, the animation sliders) grows the left column downwards, never
+        pushing the 3-D view away. Narrower than that (a phone), the CSS in :data:`APP_CSS`
+        lets the 3-D view go under the tools.
         """
         w = self.scene.canvas_width
         canvas = self.sketch.canvas.layout
         canvas.width, canvas.height, canvas.max_width = "100%", "auto", f"{w}px"
-        left.layout = W.Layout(flex=f"1 1 {min(w + self.TAB_CHROME, self.SIDE_BY_SIDE_WIDTH)}px",
-                               min_width=f"{self.MIN_SKETCH_WIDTH}px",
+        left.layout = W.Layout(flex="1 1 0px", min_width=f"{self.MIN_SKETCH_WIDTH}px",
                                max_width=f"{max(w, self.TOOLBAR_WIDTH) + self.TAB_CHROME}px",
                                margin="0 12px 8px 0")
-        right.layout = W.Layout(flex="0 0 auto", max_width="100%", margin="0 0 8px 0")
-        panes = W.Box([left, right], layout=W.Layout(display="flex", flex_flow="row wrap",
+        view = self.viewport.renderer.width
+        right.layout = W.Layout(flex="0 0 auto", width=f"{view + 4}px", max_width="100%", margin="0 0 8px 0")
+        panes = W.Box([left, right], layout=W.Layout(display="flex", flex_flow="row nowrap",
                                                       align_items="flex-start", width="100%"))
         panes.add_class("creator-panes")
         return panes
@@ -134,72 +177,142 @@ class CreatorApp(W.VBox):
             app.make_3d()
         return app
 
-    # -- photo path (MagicToon), when available ------------------------------
-    def _add_photo_tab(self) -> None:
+    # -- lazy tabs ------------------------------------------------------------
+    #: The tabs after *Sketch*, in order: each is built the first time it is opened, or the first
+    #: time code asks for its panel (``app.rig_panel``), so a page starts with a quarter of the
+    #: widgets (a classroom's Voila server starts a kernel per student). The panel object is made
+    #: then, whole: panels that gain controls need nothing here.
+    LAZY_TABS = ("From photo", "Open mesh", "Rig", "Animate", "In a photo")
+
+    def _placeholder(self, title: str) -> W.Widget:
+        box = W.VBox([W.HTML(f"<i>Opening {html.escape(title)}…</i>")])
+        box.add_class("creator-tab-placeholder")
+        return box
+
+    def _panel(self, title: str):
+        """The panel of tab ``title``, built (and put into its tab) if it was not yet."""
+        if title in self._built:
+            return self._built[title]
+        build = {"From photo": self._build_photo, "Open mesh": self._build_anima, "Rig": self._build_rig,
+                 "Animate": self._build_animate, "In a photo": self._build_ar}[title]
+        self._built[title] = None         # a builder that asks for its own tab gets None, not a loop
+        panel = build()
+        self._built[title] = panel
+        index = 1 + self.LAZY_TABS.index(title)
+        children = list(self.inputs.children)
+        children[index] = panel if panel is not None else W.HTML("This part is not installed.")
+        selected = self.inputs.selected_index
+        with self.inputs.hold_trait_notifications():
+            self.inputs.children = children
+            self.inputs.set_title(index, title)
+        if self.inputs.selected_index != selected:   # the Tab widget resets it when children change
+            self.inputs.selected_index = selected
+        self._on_tab_shown(self._tab_title(self.inputs.selected_index))
+        return panel
+
+    def _tab_title(self, index):
+        return self.inputs.get_title(index) if index is not None and 0 <= index < len(self.inputs.children) else None
+
+    def _on_tab(self, change) -> None:
+        title = self._tab_title(change["new"])
+        if title in self.LAZY_TABS and title not in self._built:
+            self._panel(title)            # calls _on_tab_shown once it is in place
+        else:
+            self._on_tab_shown(title)
+
+    def _on_tab_shown(self, title) -> None:
+        """What the open tab changes in the 3-D view (only for the panels already built)."""
+        photo, anima, rig = (self._built.get(t) for t in ("From photo", "Open mesh", "Rig"))
+        if self.__dict__.get("_region_picker") is not None:
+            self._region_picker.layout.display = "flex" if title == "From photo" else "none"
+        if anima is not None:
+            anima.active = title == "Open mesh"      # its picks only while its tab is open
+        if rig is not None:
+            if title == "Rig":
+                rig.start_placing()
+            else:   # on the Sketch tab clicks on the model must not place joints; on the photo they may
+                rig.placing.value = rig.placing.value and title == "From photo"
+
+    @property
+    def photo(self):
+        """The *From photo* panel (MagicToon), or None when its dependencies are missing."""
+        return self._panel("From photo")
+
+    @property
+    def region_picker(self):
+        """Merging photo regions by double-clicking their models; shown while the photo tab is open."""
+        self._panel("From photo")
+        return self.__dict__.get("_region_picker")
+
+    @property
+    def anima(self):
+        """The *Open mesh* panel (ANIMA: handles, ARAP, prompts)."""
+        return self._panel("Open mesh")
+
+    @property
+    def rig_panel(self):
+        """The *Rig* panel."""
+        return self._panel("Rig")
+
+    @property
+    def animate_panel(self):
+        """The *Animate* panel (two endpoints, motion paths)."""
+        return self._panel("Animate")
+
+    @property
+    def ar_view(self):
+        """The *In a photo* panel (CREATOR's AR plane, MagicToon's copies)."""
+        return self._panel("In a photo")
+
+    def _build_photo(self):
         try:
             from creator_nb.widgets.photo.panel import PhotoPanel
         except ImportError:
-            self.photo = None
-            return
+            return None
         from creator_nb.widgets.photo.region_picker import RegionPicker
-        self.photo = PhotoPanel(self.scene)
-        self.photo.on_replace = self._replaced   # its photos and merges are undone like Make 3D
-        self._add_tab("From photo", self.photo)
-        # merging regions by double-clicking their models (single clicks orbit the view);
-        # shown while the photo tab is open
-        self.region_picker = RegionPicker(self.viewport, self.photo, event="dblclick")
-        self.region_picker.layout.display = "none"
+        panel = PhotoPanel(self.scene)
+        panel.on_replace = self._replaced   # its photos and merges are undone like Make 3D
+        # merging regions by double-clicking their models (single clicks orbit the view)
+        self._region_picker = RegionPicker(self.viewport, panel, event="dblclick")
+        self._region_picker.layout.display = "none"
+        self.right.children = tuple(self.right.children) + (self._region_picker,)
+        return panel
 
-        def on_tab(change):
-            self.region_picker.layout.display = "flex" if self._tab_panel(change["new"]) is self.photo else "none"
-
-        self.inputs.observe(on_tab, "selected_index")
-
-    # -- imported meshes (ANIMA): handles, ARAP, prompts ----------------------
-    def _add_anima_tab(self) -> None:
+    def _build_anima(self):
         from creator_nb.widgets.anima import AnimaPanel
-        self.anima = AnimaPanel(self.viewport)
-        self.anima.on_replace = self._replaced   # opening a mesh is undone like Make 3D
-        self._add_tab("Open mesh", self.anima)
-        self.anima.active = self.selected_panel is self.anima   # its picks only while its tab is open
-        self.inputs.observe(lambda c: setattr(self.anima, "active", self._tab_panel(c["new"]) is self.anima),
-                            "selected_index")
+        panel = AnimaPanel(self.viewport)
+        panel.on_replace = self._replaced   # opening a mesh is undone like Make 3D
+        panel.active = False                # until its tab is shown (_on_tab_shown)
+        return panel
 
-    # -- rig step (after Make 3D / From photo) ---------------------------------
-    def _add_rig_tab(self) -> None:
+    def _build_rig(self):
         from creator_nb.widgets.rig.panel import RigPanel
-        self.rig_panel = RigPanel(self.scene, self.viewport, photo=self.photo, say=self._set_status,
-                                  progress=self._on_rig_progress)
-        self._add_tab("Rig", self.rig_panel)
+        return RigPanel(self.scene, self.viewport, photo=self.photo, say=self._set_status,
+                        progress=self._on_rig_progress)
 
-        def on_tab(change):
-            panel = self._tab_panel(change["new"])
-            if panel is self.rig_panel:
-                self.rig_panel.start_placing()
-            else:   # on the Sketch tab clicks on the model must not place joints; on the photo they may
-                self.rig_panel.placing.value = self.rig_panel.placing.value and panel is self.photo
+    def _build_animate(self):
+        from creator_nb.widgets.animate.panel import AnimatePanel
+        return AnimatePanel(self.scene, self.viewport, self.timeline)
 
-        self.inputs.observe(on_tab, "selected_index")
+    def _build_ar(self):
+        """Models placed in a photo of a real place (CREATOR's AR plane, MagicToon's copies)."""
+        from creator_nb.widgets.ar import ARView
+        return ARView(self.scene, width=self.AR_WIDTH, upload=True)
+
+    #: The photo view's width (px) in the *In a photo* tab: it fits the tools' column at 1024 px.
+    AR_WIDTH = 400
 
     def _on_rig_progress(self, fraction, step) -> None:
         self.progress.layout.visibility = "hidden" if fraction is None else "visible"
         if fraction is not None:
             self._on_progress(fraction, step)
 
-    def _add_ar_tab(self) -> None:
-        """Models placed in a photo of a real place (CREATOR's AR plane, MagicToon's copies)."""
-        from creator_nb.widgets.ar import ARView
-        self.ar_view = ARView(self.scene, width=520, upload=True)
-        self._add_tab("In a photo", self.ar_view)
-
     # -- tabs -----------------------------------------------------------------
-    def _add_tab(self, title: str, panel) -> None:
-        self.inputs.children = tuple(self.inputs.children) + (panel,)
-        self.inputs.set_title(len(self.inputs.children) - 1, title)
-
     def _tab_panel(self, index):
-        children = self.inputs.children
-        return children[index] if index is not None and 0 <= index < len(children) else None
+        title = self._tab_title(index)
+        if title is None:
+            return None
+        return self.sketch if title == "Sketch" else self._panel(title)
 
     @property
     def tab_titles(self) -> list[str]:
