@@ -38,7 +38,8 @@ APP_CSS = """<style>
 .creator-app .jupyter-button, .creator-app .widget-button, .creator-app .widget-toggle-button,
 .creator-app .widget-upload {
   width: auto !important; min-width: max-content; max-width: 100%; }
-.creator-app .widget-toggle-buttons .widget-toggle-button { min-width: 0; }
+.creator-app .widget-toggle-buttons { width: auto !important; flex-wrap: wrap; }
+.creator-app .widget-toggle-buttons .widget-toggle-button { width: auto !important; min-width: max-content; }
 .creator-app .widget-dropdown { width: auto !important; max-width: 100%; }
 .creator-app .widget-dropdown > select { flex: 0 1 auto; width: auto; min-width: 0; }
 .creator-app .widget-inline-hbox > .widget-label {

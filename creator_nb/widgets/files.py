@@ -41,9 +41,11 @@ class SceneFiles:
         self.scene, self.say, self.on_opened = scene, say, on_opened
         self.file_name = W.Text(value="my_sketch.creator.zip", layout=W.Layout(width="200px"),
                                 tooltip="File name to save the scene (drawing and models) to")
-        self.save_button = W.Button(description="Save", icon="save", layout=W.Layout(width="80px"))
-        self.open_upload = W.FileUpload(accept=".zip", multiple=False, description="Open",
-                                        layout=W.Layout(width="90px"))
+        self.save_button = W.Button(description="Save", icon="save", layout=W.Layout(width="80px"),
+                                      tooltip="Save the scene (drawing, models, rigs, clips) to the file named on the left")
+        self.open_upload = W.FileUpload(accept=".zip", multiple=False, description="Open scene",
+                                        tooltip="Open a saved scene (.creator.zip); undo brings the current drawing back",
+                                        layout=W.Layout(width="120px"))
         self.export_button = W.Button(description="Export GLB", icon="download", layout=W.Layout(width="120px"),
                                       tooltip="Write the models (with rig and animations) as a .glb file "
                                               "for Blender, three.js or a phone's AR viewer")

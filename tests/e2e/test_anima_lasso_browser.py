@@ -171,7 +171,7 @@ def test_lasso_after_an_orbit_selects_the_visible_end(lasso_run: NotebookRun, sc
     assert "visible only" in kernel.eval("_panel.status_text")
 
     # through: the hidden side too
-    page.get_by_text("through", exact=True).filter(visible=True).first.click()
+    page.get_by_text("also the hidden side", exact=True).filter(visible=True).first.click()
     wait_until(lambda: kernel.eval("_panel.lasso.through.value"), 20, 0.2, "the through box")
     _draw(page, box, outline)
     wait_until(lambda: kernel.eval(f"len(_panel.selection) > {len(sel)}"), 30, 0.2, "the lasso through")

@@ -52,9 +52,9 @@ def _label_time(page) -> float:
 def test_a_prompt_animation_plays_in_the_browser(play_run: NotebookRun, screenshot_dir: Path) -> None:
     page, kernel = play_run.page, play_run.kernel
     canvas = ".creator-viewport canvas"
-    # the person types a prompt and presses Animate (offline planner)
+    # the person types a prompt and presses Act it out (offline planner)
     on_screen(page, ".creator-anima textarea").fill("nod the head and wave the right hand")
-    on_screen(page, ".creator-anima button", has_text="Animate").click()
+    on_screen(page, ".creator-anima button", has_text="Act it out").click()
     wait_until(lambda: kernel.eval("any(isinstance(c, _DC) for c in app.scene.clips)"), 120, 0.3,
                "the prompt's frames to be solved into a clip")
     status = kernel.eval("_panel.status_text")

@@ -96,10 +96,12 @@ def test_the_end_copy_is_in_view_and_labelled(two_views: NotebookRun, screenshot
 
     page, kernel = two_views.page, two_views.kernel
     canvas = ".creator-panes .creator-viewport canvas"
-    on_screen(page, ".creator-animate-panel").scroll_into_view_if_needed()
+    on_screen(page, ".creator-app .lm-TabBar-tab", has_text="Animate").click()   # its tab is built when opened
+    wait_visible(page, ".creator-animate-panel", timeout=60)
+    on_screen(page, ".creator-panes .creator-viewport canvas").scroll_into_view_if_needed()
     page.wait_for_timeout(1200)
     before = screenshot(page, canvas, screenshot_dir / "animate-before.png")
-    on_screen(page, ".creator-animate-panel button", has_text="Animate").click()
+    on_screen(page, ".creator-animate-panel button", has_text="Make it move").click()
     wait_until(lambda: kernel.eval("app.animate_panel.clip is not None"), 30, 0.2, "the end copy")
     page.wait_for_timeout(1500)
     after = screenshot(page, canvas, screenshot_dir / "animate-after.png")

@@ -9,7 +9,8 @@ from creator_nb.widgets import CreatorApp
 
 
 def _widget_count() -> int:
-    return len(W.Widget._active_widgets if hasattr(W.Widget, "_active_widgets") else W.Widget.widgets)
+    from ipywidgets.widgets.widget import _instances   # every live widget (what a page must load)
+    return len(_instances)
 
 
 def test_the_tools_and_the_3d_view_stay_side_by_side_and_the_canvas_scales():

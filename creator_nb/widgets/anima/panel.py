@@ -88,47 +88,60 @@ class AnimaPanel(PickingMixin, HandlesMixin, PlayingMixin, DisplayMixin, W.VBox)
         self._worker: threading.Thread | None = None
         # -- open ----------------------------------------------------------------
         self.upload = W.FileUpload(accept=",".join("." + f for f in MESH_FORMATS), multiple=False,
-                                   description="Open mesh", layout=W.Layout(width="130px"))
+                                   description="Open mesh", layout=W.Layout(width="130px"),
+                                   tooltip="A mesh file from your computer (.obj .ply .stl .off .glb .gltf)")
         self.path = W.Text(placeholder="or a path: meshes/spot.obj", layout=W.Layout(width="240px"))
-        self.open_button = W.Button(description="Open", icon="folder-open", layout=W.Layout(width="80px"))
+        self.open_button = W.Button(description="Load path", icon="folder-open", layout=W.Layout(width="80px"),
+                                      tooltip="Open the mesh file at the path typed on the left")
         self.repair_button = W.Button(description="Repair…", icon="wrench", layout=W.Layout(width="90px", display="none"),
                                       tooltip="Fill holes, drop degenerate triangles, merge duplicate vertices")
         self.report = W.HTML()
         # -- pick -----------------------------------------------------------------
-        self.brush = W.FloatSlider(value=0.0, min=0.0, max=0.3, step=0.01, description="brush",
-                                   tooltip="Radius (world units) of the region a pick selects; 0 picks one vertex",
+        self.brush = W.FloatSlider(value=0.0, min=0.0, max=0.3, step=0.01, description="pick size",
+                                   tooltip="Brush radius (world units) of the region a pick selects; 0 picks one vertex",
                                    layout=W.Layout(width="230px"))
         self.label = W.Text(placeholder="label, e.g. left hand", layout=W.Layout(width="170px"))
-        self.add_button = W.Button(description="Add handle", icon="plus", layout=W.Layout(width="110px"))
-        self.clear_button = W.Button(description="Clear pick", icon="times", layout=W.Layout(width="100px"))
+        self.add_button = W.Button(description="Add handle", icon="plus", layout=W.Layout(width="110px"),
+                                     tooltip="Make the picked vertices a handle with the label typed on the left")
+        self.clear_button = W.Button(description="Clear pick", icon="times", layout=W.Layout(width="100px"),
+                                       tooltip="Forget the picked vertices")
         self.handle_list = W.Select(options=[], rows=5, layout=W.Layout(width="220px"))
-        self.remove_button = W.Button(description="Remove", icon="trash", layout=W.Layout(width="90px"))
-        self.reset_button = W.Button(description="Rest pose", icon="undo", layout=W.Layout(width="100px"))
+        self.remove_button = W.Button(description="Remove handle", icon="trash", layout=W.Layout(width="90px"),
+                                        tooltip="Remove the handle chosen in the list")
+        self.reset_button = W.Button(description="Reset handles", icon="undo", layout=W.Layout(width="100px"),
+                                       tooltip="Put every handle back: the mesh in its rest pose, as opened")
         # -- view -----------------------------------------------------------------
-        self.visual = W.Dropdown(options=list(VISUAL_MODES), value="texture", description="show",
+        self.visual = W.Dropdown(options=[("colours" if m == "texture" else "stretch (ARAP energy)" if m == "energy" else m, m) for m in VISUAL_MODES],
+                                 value="texture", description="show", tooltip="What the mesh shows: its colours, normals, handle influence, wireframe, or the ARAP energy per vertex",
                                  layout=W.Layout(width="190px"))
-        self.arap_mode = W.Dropdown(options=["iterative", "linear"], value=mode, description="ARAP",
+        self.arap_mode = W.Dropdown(options=[("careful (ARAP, iterative)", "iterative"), ("quick (ARAP, linear)", "linear")], value=mode,
+                                    description="bending", tooltip="How the mesh bends when you drag a handle: as-rigid-as-possible (Sorkine and Alexa), solved iteratively (careful) or in one linear step (quick)",
                                     layout=W.Layout(width="170px"))
-        self.energy = W.HTML("<span class='anima-energy'>energy: –</span>")
+        self.energy = W.HTML("<span class='anima-energy'>energy: –</span>",
+                             tooltip="Stretch: the ARAP energy, how far the mesh is bent away from its rest shape")
         # -- keys and prompt --------------------------------------------------------
-        self.key_button = W.Button(description="Set key", icon="key", layout=W.Layout(width="90px"),
-                                   tooltip="Store the handles' positions at the scene's current time")
-        self.solve_button = W.Button(description="Solve clip", icon="film", layout=W.Layout(width="100px"),
-                                     tooltip="Solve every frame of the keys into a clip the timeline plays")
+        self.key_button = W.Button(description="Keep this pose", icon="key", layout=W.Layout(width="90px"),
+                                   tooltip="Set a key: store the handles' positions at the scene's current time")
+        self.solve_button = W.Button(description="Make the clip", icon="film", layout=W.Layout(width="100px"),
+                                     tooltip="Solve every frame between the keys into a clip the timeline plays (ARAP per frame)")
         self.keys_info = W.HTML()
         self.prompt = W.Textarea(placeholder="make the model's hands clap while having his left leg move "
                                              "forward and right leg move backwards",
                                  layout=W.Layout(width="420px", height="54px"))
         self.planner = W.Dropdown(options=[("offline", "offline"), ("LLM (OpenAI-compatible)", "llm")],
-                                  value="offline", description="planner", layout=W.Layout(width="260px"))
-        self.fallback = W.Checkbox(value=True, description="fall back to offline", indent=False)
+                                  value="offline", description="helper", layout=W.Layout(width="260px"),
+                                    tooltip="Who turns your words into keyframes: built-in rules (offline) or a language model server (ANIMA's planner)")
+        self.fallback = W.Checkbox(value=True, description="if the server fails, use built-in rules", indent=False,
+                                  tooltip="Fall back to the offline planner when the language model server does not answer")
         self.llm_url = W.Text(placeholder="server: $OPENAI_BASE_URL", layout=W.Layout(width="230px"),
                               tooltip="Base URL of an OpenAI-compatible server (empty: OPENAI_BASE_URL)")
         self.llm_model = W.Text(placeholder="model: $CREATOR_NB_LLM_MODEL", layout=W.Layout(width="200px"),
                                 tooltip="Model name (empty: CREATOR_NB_LLM_MODEL, else gpt-4.1)")
-        self.animate_button = W.Button(description="Animate", icon="magic", button_style="primary",
-                                       layout=W.Layout(width="100px"))
-        self.cancel_button = W.Button(description="Cancel", icon="stop", disabled=True, layout=W.Layout(width="90px"))
+        self.animate_button = W.Button(description="Act it out", icon="magic", button_style="primary",
+                                       layout=W.Layout(width="100px"),
+                                       tooltip="Turn the words above into an animation of the labelled handles (ANIMA)")
+        self.cancel_button = W.Button(description="Cancel", icon="stop", disabled=True, layout=W.Layout(width="90px"),
+                                      tooltip="Stop making the animation")
         self.progress = W.FloatProgress(value=0.0, min=0.0, max=1.0, layout=W.Layout(width="160px"))
         self.status = W.HTML()
         self.status.add_class("anima-status")

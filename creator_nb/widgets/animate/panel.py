@@ -70,17 +70,17 @@ class AnimatePanel(W.VBox):
         self.path_points: list = []
         self.drawing = False
         self.path_line = None
-        self.animate_button = W.Button(description="Animate", icon="forward", layout=W.Layout(width="100px"),
-                                       tooltip="Place an end copy of the model; the model animates to it")
-        self.dx = W.FloatSlider(value=0.0, min=-3, max=3, step=0.05, description="end x",
+        self.animate_button = W.Button(description="Make it move", icon="forward", layout=W.Layout(width="100px"),
+                                       tooltip="Place an end copy of the model; the model moves to it (a two-endpoint clip, CREATOR)")
+        self.dx = W.FloatSlider(value=0.0, min=-3, max=3, step=0.05, description="end: right", tooltip="Where the end copy stands: left (-) or right (+)",
                                 layout=W.Layout(width="220px"))
-        self.dy = W.FloatSlider(value=0.0, min=-3, max=3, step=0.05, description="end y",
+        self.dy = W.FloatSlider(value=0.0, min=-3, max=3, step=0.05, description="end: up", tooltip="Where the end copy stands: down (-) or up (+)",
                                 layout=W.Layout(width="220px"))
-        self.turn = W.FloatSlider(value=0.0, min=-180, max=180, step=5, description="turn",
+        self.turn = W.FloatSlider(value=0.0, min=-180, max=180, step=5, description="end: turn", tooltip="How far the end copy is turned (degrees)",
                                   layout=W.Layout(width="220px"))
-        self.grow = W.FloatLogSlider(value=1.0, base=2, min=-2, max=2, step=0.1, description="scale",
+        self.grow = W.FloatLogSlider(value=1.0, base=2, min=-2, max=2, step=0.1, description="end: size", tooltip="How big the end copy is (x times the model)",
                                      layout=W.Layout(width="220px"))
-        self.draw_button = W.ToggleButton(value=False, description="draw path", icon="pencil",
+        self.draw_button = W.ToggleButton(value=False, description="Draw a path", icon="pencil",
                                           layout=W.Layout(width="110px"),
                                           tooltip="Draw the model's path on the ground (edit mode)")
         self.status = W.HTML()

@@ -61,12 +61,12 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.width = int(width)
         self.status = W.HTML("")
         self.occlusion = W.ToggleButton(value=occlusion, description="Occlusion", tooltip="Hide model parts behind real objects")
-        self.shadows = W.ToggleButton(value=shadows, description="Shadows")
-        self.grid = W.ToggleButton(value=grid, description="Grid")
+        self.shadows = W.ToggleButton(value=shadows, description="Shadows", tooltip="Shadows of the models on the ground plane")
+        self.grid = W.ToggleButton(value=grid, description="Grid", tooltip="Show the ground plane as a grid")
         self.yaw = W.FloatSlider(value=0.0, min=-180, max=180, step=5, description="Turn", continuous_update=False)
         self.size = W.FloatLogSlider(value=1.0, base=2, min=-3, max=3, step=0.1, description="Size", continuous_update=False)
-        self.remove = W.Button(description="Remove", tooltip="Remove the selected placed model")
-        self.path_mode = W.ToggleButton(value=False, description="Draw path",
+        self.remove = W.Button(description="Remove model", tooltip="Remove the selected placed model (copy) from the photo")
+        self.path_mode = W.ToggleButton(value=False, description="Draw walk path",
                                         tooltip="Clicks on the plane draw a motion path for the selected model")
         self.walk_button = W.Button(description="Walk", tooltip="The selected model walks the drawn path (in the browser)")
         self.stop_button = W.Button(description="Stop", tooltip="The models stop walking (their paths are kept)")
@@ -114,11 +114,15 @@ class ARView(Placing, Posing, Exports, W.VBox):
 
     def _upload_row(self):
         """A photo, optionally its 16-bit depth map (registered, same size), and Open."""
-        self.photo_upload = W.FileUpload(accept="image/*", description="Photo")
-        self.depth_upload = W.FileUpload(accept=".png", description="Depth (16-bit)")
-        self.depth_scale = W.Dropdown(options=[("mm (Kinect, ICL)", 1000.0), ("TUM (1/5000 m)", 5000.0)],
-                                      value=1000.0, description="Depth unit", style={"description_width": "initial"})
-        self.open_button = W.Button(description="Open", button_style="primary")
+        self.photo_upload = W.FileUpload(accept="image/*", description="Photo of a room",
+                                         tooltip="A photo of a real place to put the models in")
+        self.depth_upload = W.FileUpload(accept=".png", description="Depth photo (optional)",
+                                         tooltip="A 16-bit depth map (PNG), registered to the photo and the same size: hides models behind real things")
+        self.depth_scale = W.Dropdown(options=[("millimetres (Kinect)", 1000.0), ("fifths of a mm (TUM)", 5000.0)],
+                                      value=1000.0, description="depth steps", style={"description_width": "initial"},
+                                      tooltip="What one step of the depth photo means: 1 mm (Kinect, ICL-NUIM) or 1/5000 m (TUM RGB-D)")
+        self.open_button = W.Button(description="Use this photo", button_style="primary",
+                                     tooltip="Show the chosen photo (and depth) and find its ground plane")
         self.open_button.on_click(lambda b: self.open_uploads())
         return W.HBox([self.photo_upload, self.depth_upload, self.depth_scale, self.open_button],
                       layout=W.Layout(flex_flow="row wrap"))

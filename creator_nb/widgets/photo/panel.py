@@ -44,9 +44,11 @@ class PhotoPanel(W.VBox):
         #: scene's models (the app keeps it for its undo button); None: nobody listens.
         self.on_replace = None
         self._path = None
-        self.upload = W.FileUpload(accept="image/*", multiple=False, description="Photo")
+        self.upload = W.FileUpload(accept="image/*", multiple=False, description="Photo of a drawing",
+                                   tooltip="A photo of a drawing on paper with closed outlines (MagicToon)")
         self.canvas = Canvas(width=600, height=600, layout=W.Layout(width="100%", max_width="600px"))
-        self.send = W.Button(description="Send to scene", disabled=True, icon="cube")
+        self.send = W.Button(description="Send to scene", disabled=True, icon="cube",
+                              tooltip="Make 3-D models of the photo's regions and put them in the scene")
         self.status = W.HTML("Upload a photo of a drawing with closed outlines.")
         self.upload.observe(self._on_upload, names="value")
         self.send.on_click(lambda _b: self.send_to_scene())

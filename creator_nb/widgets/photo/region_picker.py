@@ -41,8 +41,10 @@ class RegionPicker(W.HBox):
         self.picked = []            # region numbers (1-based) of panel.result, in picking order
         self.picker = p3.Picker(controlling=viewport.root, event=event, all=False)
         viewport.renderer.controls = list(viewport.renderer.controls) + [self.picker]
-        self.merge_button = W.Button(description="Merge picked", icon="object-group", disabled=True)
-        self.clear_button = W.Button(description="Clear", icon="times")
+        self.merge_button = W.Button(description="Merge picked", icon="object-group", disabled=True,
+                                       tooltip="Join the picked regions into one model (MagicToon's region merge)")
+        self.clear_button = W.Button(description="Clear picks", icon="times",
+                                       tooltip="Forget the regions picked for merging")
         self.status = W.HTML("Click models in the 3-D view to pick regions to merge.")
         # one click sets object and point together; the point changes on every click, so it is
         # the one observed (object is already up to date when its notification fires)

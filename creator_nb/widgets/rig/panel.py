@@ -79,14 +79,15 @@ class RigPanel(W.VBox):
         # spheres
         self.n_spheres = W.IntSlider(value=12, min=3, max=60, description="spheres",
                                      layout=W.Layout(width="300px"))
-        self.spheres_button = W.Button(description="Make spheres", icon="circle-o")
+        self.spheres_button = W.Button(description="Make spheres", icon="circle-o",
+                                     tooltip="Fill the model with spheres; link them into bones (CREATOR's sphere skeleton)")
         self.spheres_button.on_click(lambda _: self.make_spheres())
         self.linker = SphereLinker(viewport)
         self.spheres_box = W.VBox([W.HBox([self.n_spheres, self.spheres_button]), self.linker],
                                   layout=W.Layout(display="none"))
         # rig
         self.rig_button = W.Button(description="Rig", icon="male", button_style="primary",
-                                   tooltip="Compute the weights and make the joints draggable")
+                                   tooltip="Give the model its skeleton: compute how the skin follows each bone (bone heat weights) and make the joints draggable")
         self.rig_button.add_class("creator-rig")
         self.rig_button.on_click(lambda _: self.rig())
         self.method.observe(self._on_method, "value")
@@ -283,7 +284,7 @@ class RigPanel(W.VBox):
                 sk = self.skeleton()
             notes = [str(w.message) for w in caught if issubclass(w.category, RigWarning)]
             self._progress(0.2, "weights")
-            self.say("Computing the weights (bone heat)…")
+            self.say("Working out how the skin follows each bone (bone heat weights)…")
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RigWarning)   # rig_model returns them
                 self.warnings = notes + list(rig_model(m, sk) or [])

@@ -58,7 +58,7 @@ class SketchCanvas(W.VBox):
                                    layout=W.Layout(width="160px"))
         self.undo_button = W.Button(icon="undo", tooltip="Undo", layout=W.Layout(width="40px"))
         self.redo_button = W.Button(icon="repeat", tooltip="Redo", layout=W.Layout(width="40px"))
-        self.clear_button = W.Button(description="Clear", icon="trash",
+        self.clear_button = W.Button(description="Clear drawing", icon="trash",
                                      tooltip="Remove every stroke (undo brings them back)",
                                      layout=W.Layout(width="80px"))
         self.undo_button.add_class("creator-undo")

@@ -62,13 +62,15 @@ class Timeline(KeysMixin, ClipsMixin, BrowserMixin, W.VBox):
         self.play_button = W.ToggleButton(value=False, description="play", icon="play",
                                           layout=W.Layout(width="90px"), tooltip="Play / pause")
         self.play_button.add_class("creator-timeline-play")
-        self.loop = W.Checkbox(value=True, description="loop", indent=False, layout=W.Layout(width="70px"))
+        self.loop = W.Checkbox(value=True, description="loop", indent=False, layout=W.Layout(width="70px"),
+                                tooltip="Start again at the end")
         self.slider = W.FloatSlider(value=0.0, min=0.0, max=1.0, step=1 / 24, readout=False,
                                     continuous_update=True, layout=W.Layout(width="320px"))
         self.slider.add_class("creator-timeline-slider")
-        self.fps = W.BoundedIntText(value=int(round(scene.fps)), min=1, max=240, description="fps",
+        self.fps = W.BoundedIntText(value=int(round(scene.fps)), min=1, max=240, description="speed", tooltip="Frames per second",
                                     layout=W.Layout(width="130px"))
-        self.clip_menu = W.Dropdown(options=[], description="clip", layout=W.Layout(width="200px"))
+        self.clip_menu = W.Dropdown(options=[], description="clip", layout=W.Layout(width="200px"),
+                                    tooltip="Which animation plays")
         self.set_key_button = W.Button(description="set key", icon="key", layout=W.Layout(width="95px"),
                                        tooltip="Key the current pose at the current time")
         self.delete_key_button = W.Button(description="delete key", icon="trash",

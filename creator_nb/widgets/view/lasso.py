@@ -132,8 +132,8 @@ class LassoTool(W.HBox):
                                               "Remove the lasso's vertices (or hold Ctrl / Alt)"],
                                     style={"button_width": "68px"})
         self.mode.add_class("creator-lasso-mode")
-        self.through = W.Checkbox(value=False, description="through", indent=False,
-                                  tooltip="Also select vertices hidden behind the mesh",
+        self.through = W.Checkbox(value=False, description="also the hidden side", indent=False,
+                                  tooltip="See-through lasso: also select vertices hidden behind the mesh",
                                   layout=W.Layout(width="80px"))
         self.line = p3.LineLoop(
             line_geometry(np.zeros((_OUTLINE_POINTS, 3))),

@@ -35,11 +35,14 @@ class PoseBar(W.HBox):
         self.target = target
         self.display = W.Dropdown(options=list(DISPLAY_MODES), value="texture", description="show",
                                   layout=W.Layout(width="190px"))
-        self.move_root = W.Checkbox(value=False, indent=False, description="dragging the root moves the model",
-                                    tooltip="CREATOR keeps the root fixed; tick to translate the whole model")
-        self.undo_button = W.Button(description="undo pose", icon="undo", layout=W.Layout(width="110px"))
-        self.redo_button = W.Button(description="redo pose", icon="repeat", layout=W.Layout(width="110px"))
-        self.rest_button = W.Button(description="rest pose", icon="male", layout=W.Layout(width="110px"))
+        self.move_root = W.Checkbox(value=False, indent=False, description="dragging the hips moves the whole model",
+                                    tooltip="The root joint: CREATOR keeps it fixed; tick to translate the whole model by dragging it")
+        self.undo_button = W.Button(description="undo pose", icon="undo", layout=W.Layout(width="110px"),
+                                      tooltip="Undo the last joint drag")
+        self.redo_button = W.Button(description="redo pose", icon="repeat", layout=W.Layout(width="110px"),
+                                      tooltip="Redo the joint drag you undid")
+        self.rest_button = W.Button(description="stand straight", icon="male", layout=W.Layout(width="110px"),
+                                      tooltip="Back to the rest pose (every joint as rigged)")
         self.info = W.HTML("")
         #: Also called with every message (text, kind), e.g. the app's status line.
         self.on_message = None
