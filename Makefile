@@ -16,9 +16,15 @@ app: install-app
 	$(PYTHON) -m jupyter lab notebooks/app.ipynb --port=$(PORT) --ip=127.0.0.1 \
 	    $$( [ "$$(id -u)" = 0 ] && echo --allow-root )
 
-## The same app for a classroom, without code cells (Voila).
+## The same app for a classroom, without code cells (Voila): preheated kernels, kernels of closed tabs
+## shut down, idle ones culled, nothing fetched from the internet (classroom/README.md, classroom/voila.json).
+## VOILA_IP=0.0.0.0 serves the class's network.
+VOILA_IP ?= 127.0.0.1
+VOILA_CMD = JUPYTER_PATH=$(CURDIR)/classroom/jupyter$${JUPYTER_PATH:+:$$JUPYTER_PATH} \
+	$(PYTHON) -m voila notebooks/classroom.ipynb --port=$(PORT) --Voila.ip=$(VOILA_IP) --no-browser \
+	--Voila.config_file_paths=$(CURDIR)/classroom
 voila: install-app
-	$(PYTHON) -m voila notebooks/classroom.ipynb --port=$(PORT) --Voila.ip=127.0.0.1 --no-browser
+	$(VOILA_CMD)
 
 ## The import-linter contracts (pyproject.toml), then every test: unit, property, widget, notebooks (nbval) and the browser end-to-end tests.
 test: install

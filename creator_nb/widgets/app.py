@@ -49,6 +49,7 @@ APP_CSS = """<style>
 .creator-app .widget-checkbox > .widget-label { width: auto !important; overflow: visible; }
 .creator-app .widget-html, .creator-app .widget-html-content { white-space: normal; height: auto; }
 .creator-app .creator-status { flex: 1 1 0px; min-width: 0; }
+.creator-app .creator-progress[style*="visibility: hidden"] { display: none; }
 .creator-app .creator-status .widget-html-content { white-space: normal; overflow-wrap: anywhere; }
 .creator-app .creator-inputs > .lm-TabBar, .creator-app .creator-inputs > .p-TabBar {
   min-height: max-content; overflow: visible; }
@@ -104,6 +105,7 @@ class CreatorApp(W.VBox):
                                   layout=W.Layout(width="120px"), tooltip="Load a built-in drawing")
         self.progress = W.FloatProgress(value=0.0, min=0.0, max=1.0, description="",
                                         layout=W.Layout(width="160px", visibility="hidden"))
+        self.progress.add_class("creator-progress")
         self.status_line = W.HTML()
         self.status_line.add_class("creator-status")
         self.files = SceneFiles(self.scene, self._set_status, on_opened=self._on_opened)
@@ -112,11 +114,12 @@ class CreatorApp(W.VBox):
         self.make_button.on_click(lambda _: self.make_3d())
         self.example.observe(self._on_example, "value")
         self._set_status("Draw a closed outline (or pick an example), then press <b>Make 3D</b>.")
-        controls = W.HBox([self.make_button, self.undo_make_button,
-                           self.detail, self.inflation, self.thickness, self.holes,
-                           self.example, *self.files.widgets],
-                          layout=W.Layout(flex_flow="row wrap", align_items="center"))
+        row = dict(layout=W.Layout(flex_flow="row wrap", align_items="center"))
+        controls = W.VBox([W.HBox([self.make_button, self.undo_make_button, self.example], **row),
+                           W.HBox([self.detail, self.inflation, self.thickness, self.holes], **row),
+                           W.HBox(self.files.widgets, **row)])
         controls.add_class("creator-controls")
+        status = W.HBox([self.progress, self.status_line], layout=W.Layout(align_items="center"))
         from creator_nb.widgets.timeline import Timeline
         self.timeline = Timeline(self.scene, self.viewport)   # animation: play, scrub, keys
         self.timeline.add_class("creator-app-timeline")
@@ -131,9 +134,10 @@ class CreatorApp(W.VBox):
         self.inputs.add_class("creator-inputs")
         self.inputs.observe(self._on_tab, "selected_index")
         self.scene.observe(lambda c: self._show_undo_make(), "models")
-        super().__init__([W.HTML(APP_CSS, layout=W.Layout(display="none")), controls,
-                          self._panes(self.inputs, self.right),
-                          W.HBox([self.progress, self.status_line], layout=W.Layout(align_items="center"))],
+        # the tools: what to press, what happened, then the tabs
+        self.left = W.VBox([controls, status, self.inputs])
+        self.left.add_class("creator-left")
+        super().__init__([W.HTML(APP_CSS, layout=W.Layout(display="none")), self._panes(self.left, self.right)],
                          **kwargs)
         self.add_class("creator-app")
 
@@ -146,7 +150,8 @@ class CreatorApp(W.VBox):
     TOOLBAR_WIDTH = 650
 
     def _panes(self, left: W.Widget, right: W.Widget) -> W.Box:
-        """The tools (input tabs) on the left, the 3-D view and the timeline on the right, side by side.
+        """The tools (buttons, status line, input tabs) on the left, the 3-D view and the timeline on the
+        right, side by side, both starting at the app's top (so the timeline fits a 768 px high window).
 
         The two columns never wrap while the tools get at least :attr:`MIN_SKETCH_WIDTH` px
         (a 1024 px window, in JupyterLab or Voila): the right column keeps its size, the left

@@ -557,7 +557,65 @@ def new_page(
         context.add_init_script(script)
     page = context.new_page()
     errors = PageErrors().attach(page)
+    watch_requests(page)
     return context, page, errors
+
+
+# --------------------------------------------------------------------------- requests
+
+#: Hosts a page may talk to: the test's own servers. Anything else is a request leaving the
+#: machine (a CDN font, a news feed), which fails offline, in a classroom without internet.
+LOOPBACK_HOSTS = {"127.0.0.1", "localhost", "[::1]", "::1"}
+
+#: Every bad request any page saw, in order: "<what>: <method> <url>". The autouse fixture
+#: :func:`no_bad_requests` fails the test during which new ones arrived, with the list.
+BAD_REQUESTS: list[str] = []
+
+
+def watch_requests(page: Any, sink: list[str] | None = None) -> list[str]:
+    """Record ``page``'s failed requests, its responses >= 400 and its requests to non-loopback hosts.
+
+    A request the page itself cancels (``net::ERR_ABORTED``: a poll cut short when the page or a
+    widget goes away) is not a failure. ``sink`` (default :data:`BAD_REQUESTS`) receives one line each.
+    """
+    from urllib.parse import urlsplit
+
+    out = BAD_REQUESTS if sink is None else sink
+
+    def add(kind, request, detail=""):
+        out.append(f"{kind}: {request.method} {request.url}" + (f" ({detail})" if detail else ""))
+
+    def on_request(request):
+        url = urlsplit(request.url)
+        if url.scheme in ("http", "https", "ws", "wss") and url.hostname not in LOOPBACK_HOSTS:
+            add("leaves 127.0.0.1", request)
+
+    def on_failed(request):
+        failure = request.failure or ""
+        if "ERR_ABORTED" not in failure:
+            add("failed", request, failure)
+
+    def on_response(response):
+        if response.status >= 400:
+            add(f"HTTP {response.status}", response.request)
+
+    page.on("request", on_request)
+    page.on("requestfailed", on_failed)
+    page.on("response", on_response)
+    return out
+
+
+_REPORTED = [0]   # how many of BAD_REQUESTS a test has already reported
+
+
+@pytest.fixture(autouse=True)
+def no_bad_requests() -> Iterator[None]:
+    """Fail the test if a page failed a request, got a response >= 400 or left 127.0.0.1 (since the last test)."""
+    yield
+    # since the previous test's end: the pages a module's fixture opened for this test count too
+    bad, _REPORTED[0] = BAD_REQUESTS[_REPORTED[0]:], len(BAD_REQUESTS)
+    if bad:
+        pytest.fail("the page made bad requests:\n" + "\n".join(dict.fromkeys(bad)), pytrace=False)
 
 
 # --------------------------------------------------------------------------- notebook

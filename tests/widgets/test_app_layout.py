@@ -20,7 +20,7 @@ def test_the_tools_and_the_3d_view_stay_side_by_side_and_the_canvas_scales():
     box = panes[0]
     assert box.layout.flex_flow == "row nowrap"
     left, right = box.children
-    assert left is app.inputs and app.viewport in right.children and app.timeline in right.children
+    assert left is app.left and app.inputs in left.children and app.viewport in right.children and app.timeline in right.children
     assert left.layout.max_width == f"{max(640, app.TOOLBAR_WIDTH) + app.TAB_CHROME}px"
     assert right.layout.flex == "0 0 auto"
     assert right.layout.width == f"{app.viewport.renderer.width + 4}px"

@@ -1,0 +1,233 @@
+"""End-to-end: the classroom app in Voila at 1024 x 768, driven by real mouse events, and its layout in JupyterLab.
+
+In Voila (served as `make voila` serves it: classroom/voila.json, the creator template), a
+person clears the example, draws an outline with the mouse, presses *Make 3D*, opens *Rig*,
+clicks the nine template joints on the model, presses *Rig*, opens *Animate*, presses
+*Make it move* and *play*: the model moves in the 3-D view. All along, the 3-D view and the
+timeline stay inside the 1024 x 768 window, beside the tools, and no button, label, menu or
+tab title is cut off (an element whose text is wider than its box: scrollWidth > clientWidth).
+The same layout checks run in JupyterLab at 1024 px. The page's requests are checked by the
+harness (conftest.no_bad_requests): none fails, none leaves 127.0.0.1.
+"""
+from __future__ import annotations
+
+import contextlib
+import json
+from pathlib import Path
+from typing import Any, Iterator
+
+import numpy as np
+import pytest
+
+from .conftest import (
+    KernelProbe,
+    NotebookRun,
+    changed_fraction,
+    draw_stroke,
+    new_page,
+    notebook_session,
+    on_screen,
+    screenshot,
+    wait_until,
+    wait_visible,
+)
+from .voila_server import VoilaServer
+
+pytestmark = pytest.mark.e2e
+
+WIDTH, HEIGHT = 1024, 768
+VIEW = ".creator-viewport canvas"
+
+#: Every visible box of the app, and the elements whose text does not fit their box.
+JS_LAYOUT = """
+() => {
+  const box = (sel) => { const e = [...document.querySelectorAll(sel)].find(x => x.offsetParent !== null);
+                         if (!e) return null; const b = e.getBoundingClientRect();
+                         return {left: b.left, right: b.right, top: b.top, bottom: b.bottom}; };
+  const cut = [...document.querySelectorAll(
+      '.creator-app button, .creator-app .widget-label, .creator-app label, .creator-app select,' +
+      ' .creator-app .lm-TabBar-tabLabel, .creator-app .widget-html-content')]
+    .filter(e => e.offsetParent !== null && e.clientWidth > 0 && e.scrollWidth > e.clientWidth + 1)
+    .map(e => `${e.tagName.toLowerCase()}.${String(e.className).split(' ')[0]}: "${(e.textContent || '').trim().slice(0, 40)}"` +
+              ` (${e.scrollWidth} > ${e.clientWidth} px)`);
+  return {view: box('.creator-viewport canvas'), timeline: box('.creator-timeline'),
+          tools: box('.creator-left'), tabs: box('.creator-inputs'),
+          window: {width: window.innerWidth, height: window.innerHeight}, cut};
+}
+"""
+
+
+def check_layout(page: Any, where: str, vertical: bool = True) -> dict:
+    """Assert the 3-D view and the timeline are in the window beside the tools and nothing is cut off."""
+    b = page.evaluate(JS_LAYOUT)
+    print(f"\n{where}: {json.dumps({k: v for k, v in b.items() if k != 'cut'})}")
+    win = b["window"]
+    for name in ("view", "timeline"):
+        r = b[name]
+        assert r is not None, f"{where}: the {name} is not on the page"
+        assert r["left"] >= -0.5 and r["right"] <= win["width"] + 0.5, f"{where}: the {name} sticks out sideways: {r}"
+        if vertical:
+            assert r["top"] >= -0.5 and r["bottom"] <= win["height"] + 0.5, \
+                f"{where}: the {name} is not in the window ({win}): {r}"
+        assert r["left"] >= b["tools"]["right"] - 0.5, f"{where}: the {name} is not beside the tools: {r}, {b['tools']}"
+    assert not b["cut"], f"{where}: text cut off in: " + "; ".join(b["cut"])
+    return b
+
+
+# --------------------------------------------------------------------------- Voila
+
+
+@pytest.fixture(scope="module")
+def voila() -> Iterator[VoilaServer]:
+    pytest.importorskip("voila")
+    server = VoilaServer(extra=("--VoilaConfiguration.default_pool_size=1",))
+    server.start()
+    try:
+        yield server
+    finally:
+        server.stop()
+
+
+def page_kernel(page: Any, server: VoilaServer) -> KernelProbe:
+    """A probe on the kernel of the Voila page (its id is in the page's config)."""
+    kid = page.evaluate("JSON.parse(document.getElementById('jupyter-config-data').textContent).kernelId")
+    files = wait_until(lambda: list(server.connections.glob(f"*/kernel-{kid}.json")), 30, 0.2,
+                       "the page's kernel connection file")
+    return KernelProbe(files[0])
+
+
+#: Kernel code: where (normalised device coordinates of the 3-D view) the nine template joints of
+#: a drawn figure are, the fractions of its box that tests/widgets/rig use for the bear.
+PROJECT = """
+import numpy as _np
+from scipy.spatial.transform import Rotation as _Rot
+from tests.widgets.rig.test_panel import BEAR_CLICKS as _CLICKS
+
+def _ndc(p):
+    c = app.viewport.camera
+    R = _Rot.from_quat(c.quaternion).as_matrix()
+    q = R.T @ (_np.asarray(p, float) - _np.asarray(c.position, float))
+    t = _np.tan(_np.radians(c.fov / 2))
+    return [float(q[0] / (-q[2] * t * c.aspect)), float(q[1] / (-q[2] * t))]
+
+def _joint_ndc(name):
+    V = app.scene.models[0].V
+    c, h = (V.max(0) + V.min(0)) / 2, (V.max(0) - V.min(0)) / 2
+    fx, fy = _CLICKS[name]
+    return _ndc([c[0] + fx * h[0], c[1] + fy * h[1], V[:, 2].max()])
+"""
+
+JOINTS = ("head", "neck", "pelvis", "left_shoulder", "right_shoulder", "left_hand", "right_hand",
+          "left_foot", "right_foot")
+
+
+def _page_xy(box: dict, ndc) -> tuple[float, float]:
+    return box["x"] + (ndc[0] + 1) / 2 * box["width"], box["y"] + (1 - ndc[1]) / 2 * box["height"]
+
+
+def test_the_classroom_flow_in_voila_at_1024(browser: Any, voila: VoilaServer, screenshot_dir: Path) -> None:
+    context, page, errors = new_page(browser, width=WIDTH, height=HEIGHT)
+    kernel = None
+    try:
+        page.goto(voila.url, timeout=300_000)
+        wait_visible(page, VIEW, timeout=300)
+        wait_visible(page, ".creator-sketch", timeout=60)
+        kernel = page_kernel(page, voila)
+        kernel.run(PROJECT)
+        page.wait_for_timeout(1000)
+        check_layout(page, "voila, at start")
+
+        # clear the example and draw a figure with the mouse (the canvas is scaled to its pane)
+        on_screen(page, "button", has_text="Clear drawing").click()
+        wait_until(lambda: kernel.eval("len(app.scene.strokes)") == 0, 30, 0.2, "the cleared drawing")
+        box = on_screen(page, ".creator-sketch").bounding_box()
+        scale = box["width"] / kernel.eval("app.scene.canvas_width")
+        t = np.linspace(0, 2 * np.pi, 90)
+        pts = np.column_stack([300 + 110 * np.cos(t), 230 + 150 * np.sin(t)]) * scale
+        draw_stroke(page, ".creator-sketch", [tuple(p) for p in pts])
+        wait_until(lambda: kernel.eval("len(app.scene.strokes)") == 1, 30, 0.2, "the drawn stroke in the kernel")
+
+        # Make 3D: the status line says so, whole, and the view is still beside the tools
+        on_screen(page, "button", has_text="Make 3D").click()
+        wait_until(lambda: "Made a model" in (on_screen(page, ".creator-status").text_content() or ""),
+                   180, 0.5, "Make 3D's status line")
+        page.wait_for_timeout(800)
+        check_layout(page, "voila, after Make 3D")
+
+        # Rig: the tab is built when opened; nine clicks on the model place the template's joints
+        on_screen(page, ".lm-TabBar-tab", has_text="Rig").click()
+        wait_visible(page, ".creator-rig-panel", timeout=60)
+        wait_until(lambda: kernel.eval("app.rig_panel.next_joint") == "head", 30, 0.2, "the template to wait for the head")
+        check_layout(page, "voila, Rig tab")
+        mode = page.locator(".creator-viewport-mode >> visible=true")
+        if mode.count():
+            mode.get_by_text("edit", exact=True).click()
+        for k, name in enumerate(JOINTS):
+            view = on_screen(page, VIEW).bounding_box()
+            x, y = _page_xy(view, kernel.eval(f"_joint_ndc({name!r})"))
+            page.mouse.click(x, y)
+            wait_until(lambda: kernel.eval("len(app.rig_panel.placed)") >= k + 1, 30, 0.2, f"the {name} joint")
+        on_screen(page, ".creator-rig").click()
+        wait_until(lambda: kernel.eval("app.scene.models[0].skeleton is not None and app.scene.models[0].W is not None"),
+                   240, 0.5, "the rig (bone heat weights)")
+
+        # Animate: its tab, Make it move (an end copy), then play on the timeline
+        on_screen(page, ".lm-TabBar-tab", has_text="Animate").click()
+        wait_visible(page, ".creator-animate-panel", timeout=60)
+        on_screen(page, ".creator-animate-panel button", has_text="Make it move").click()
+        wait_until(lambda: kernel.eval("app.animate_panel.clip is not None"), 60, 0.2, "the two-endpoint clip")
+        page.wait_for_timeout(1000)
+        check_layout(page, "voila, after Make it move")
+        on_screen(page, ".creator-timeline-play").click()
+        wait_until(lambda: kernel.eval("app.scene.playing"), 30, 0.2, "the scene to play")
+        page.wait_for_timeout(500)
+        a = screenshot(page, VIEW)
+        page.wait_for_timeout(700)
+        b = screenshot(page, VIEW, screenshot_dir / "voila-1024-playing.png")
+        moved = changed_fraction(a, b)
+        print(f"playing: {moved:.1%} of the view changed in 0.7 s")
+        assert moved > 0.002, "the model does not move in the 3-D view while playing"
+        check_layout(page, "voila, playing")
+        page.screenshot(path=str(screenshot_dir / "voila-1024x768.png"))
+        errors.check()
+        tracebacks = kernel.errors()
+        assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+        assert not page.locator("#creator-watchdog >> visible=true").count(), "the page says the app did not start"
+    finally:
+        if kernel is not None:
+            kernel.close()
+        with contextlib.suppress(Exception):
+            context.close()
+
+
+# --------------------------------------------------------------------------- JupyterLab
+
+
+@pytest.fixture(scope="module")
+def lab_app(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
+    with notebook_session(browser, lab_server, "app.ipynb", width=WIDTH, height=HEIGHT) as run:
+        yield run
+
+
+def test_the_layout_holds_in_jupyterlab_at_1024(lab_app: NotebookRun, screenshot_dir: Path) -> None:
+    page, kernel = lab_app.page, lab_app.kernel
+    page.evaluate("""() => { const r = document.querySelector('.creator-right');
+                             r.scrollIntoView({block: 'start'}); }""")
+    page.wait_for_timeout(600)
+    check_layout(page, "lab, at start")
+    kernel.run("app.make_3d()")
+    page.wait_for_timeout(800)
+    check_layout(page, "lab, after Make 3D")
+    for title in ("From photo", "Open mesh", "Rig", "Animate", "In a photo", "Sketch"):
+        y0 = page.evaluate("() => document.querySelector('.creator-right').getBoundingClientRect().top")
+        on_screen(page, ".creator-app .lm-TabBar-tab", has_text=title).click()
+        wait_until(lambda: kernel.eval(f"app.tab_titles[app.inputs.selected_index] == {title!r}"
+                                       " and 'creator-tab-placeholder' not in app.selected_panel._dom_classes"),
+                   60, 0.2, f"the {title} tab")
+        page.wait_for_timeout(800)
+        y1 = page.evaluate("() => document.querySelector('.creator-right').getBoundingClientRect().top")
+        assert abs(y1 - y0) < 2, f"the notebook scrolled when the {title} tab opened ({y0:.0f} -> {y1:.0f} px)"
+        # a tab's own wide views (the photo, the mesh) may scroll inside the tab; the right column holds still
+        check_layout(page, f"lab, {title} tab")
+    page.screenshot(path=str(screenshot_dir / "lab-1024x768.png"))
+    lab_app.errors.check()
