@@ -128,7 +128,7 @@ class CreatorApp(W.VBox):
         self.right.add_class("creator-right")
         # the input tabs; every tab but the drawing is built when it is first opened (or asked for)
         self._built: dict[str, W.Widget] = {}
-        self.inputs = W.Tab(children=[self.sketch] + [self._placeholder(t) for t in self.LAZY_TABS])
+        self.inputs = W.Tab(children=[self.sketch] + [self._slot(t) for t in self.LAZY_TABS])
         for i, title in enumerate(["Sketch", *self.LAZY_TABS]):
             self.inputs.set_title(i, title)
         self.inputs.add_class("creator-inputs")
@@ -190,9 +190,15 @@ class CreatorApp(W.VBox):
     #: then, whole: panels that gain controls need nothing here.
     LAZY_TABS = ("From photo", "Open mesh", "Rig", "Animate", "In a photo")
 
-    def _placeholder(self, title: str) -> W.Widget:
-        box = W.VBox([W.HTML(f"<i>Opening {html.escape(title)}…</i>")])
-        box.add_class("creator-tab-placeholder")
+    def _slot(self, title: str) -> W.Box:
+        """The tab's box: it holds a placeholder until the tab's panel is built, then the panel.
+
+        The Tab widget's children never change (replacing one makes the browser's tab bar move its
+        selection, and the page jump); only the box's content does."""
+        hint = W.HTML(f"<i>Opening {html.escape(title)}…</i>")
+        hint.add_class("creator-tab-placeholder")
+        box = W.VBox([hint])
+        box.add_class("creator-tab-slot")
         return box
 
     def _panel(self, title: str):
@@ -204,15 +210,8 @@ class CreatorApp(W.VBox):
         self._built[title] = None         # a builder that asks for its own tab gets None, not a loop
         panel = build()
         self._built[title] = panel
-        index = 1 + self.LAZY_TABS.index(title)
-        children = list(self.inputs.children)
-        children[index] = panel if panel is not None else W.HTML("This part is not installed.")
-        selected = self.inputs.selected_index
-        with self.inputs.hold_trait_notifications():
-            self.inputs.children = children
-            self.inputs.set_title(index, title)
-        if self.inputs.selected_index != selected:   # the Tab widget resets it when children change
-            self.inputs.selected_index = selected
+        slot = self.inputs.children[1 + self.LAZY_TABS.index(title)]
+        slot.children = (panel if panel is not None else W.HTML("This part is not installed."),)
         self._on_tab_shown(self._tab_title(self.inputs.selected_index))
         return panel
 

@@ -222,7 +222,7 @@ def test_the_layout_holds_in_jupyterlab_at_1024(lab_app: NotebookRun, screenshot
         y0 = page.evaluate("() => document.querySelector('.creator-right').getBoundingClientRect().top")
         on_screen(page, ".creator-app .lm-TabBar-tab", has_text=title).click()
         wait_until(lambda: kernel.eval(f"app.tab_titles[app.inputs.selected_index] == {title!r}"
-                                       " and 'creator-tab-placeholder' not in app.selected_panel._dom_classes"),
+                                       " and app.selected_panel is not None"),
                    60, 0.2, f"the {title} tab")
         page.wait_for_timeout(800)
         y1 = page.evaluate("() => document.querySelector('.creator-right').getBoundingClientRect().top")

@@ -34,14 +34,15 @@ def test_tabs_are_built_when_first_opened():
     app = CreatorApp()
     at_start = _widget_count() - before
     assert app._built == {}
-    placeholders = [c for c in app.inputs.children if "creator-tab-placeholder" in c._dom_classes]
-    assert len(placeholders) == len(app.LAZY_TABS)
+    slots = app.inputs.children[1:]
+    assert len(slots) == len(app.LAZY_TABS)
+    assert all("creator-tab-placeholder" in s.children[0]._dom_classes for s in slots)
     for title in app.LAZY_TABS:
         app.show_tab(title)
         panel = app.selected_panel
         assert app.tab_titles[app.inputs.selected_index] == title
-        assert "creator-tab-placeholder" not in panel._dom_classes
-        assert app.inputs.children[app.inputs.selected_index] is panel
+        assert app.inputs.children[app.inputs.selected_index].children == (panel,)
+    assert tuple(app.inputs.children[1:]) == tuple(slots)   # the tabs' boxes stay: only their content changes
     built = _widget_count() - before
     assert built > 2 * at_start, (at_start, built)   # most widgets live in the lazy tabs
     assert app.tab_titles == ["Sketch", *app.LAZY_TABS]
@@ -51,7 +52,7 @@ def test_a_panel_asked_for_by_code_is_built_into_its_tab_without_opening_it():
     app = CreatorApp()
     rig = app.rig_panel
     assert app.inputs.selected_index == 0
-    assert app.inputs.children[app.tab_titles.index("Rig")] is rig
+    assert app.inputs.children[app.tab_titles.index("Rig")].children == (rig,)
     assert app.rig_panel is rig                       # built once
     assert app.region_picker is not None and app.region_picker in app.right.children
     assert app.region_picker.layout.display == "none"
