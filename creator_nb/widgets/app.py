@@ -50,6 +50,8 @@ APP_CSS = """<style>
 .creator-app .widget-html, .creator-app .widget-html-content { white-space: normal; height: auto; }
 .creator-app .creator-status { flex: 1 1 0px; min-width: 0; }
 .creator-app .creator-progress[style*="visibility: hidden"] { display: none; }
+.creator-app .creator-timeline .widget-text { width: auto !important; }
+.creator-app .creator-timeline .widget-text input { width: 4em; flex: 0 0 auto; }
 .creator-app .creator-status .widget-html-content { white-space: normal; overflow-wrap: anywhere; }
 .creator-app .creator-inputs > .lm-TabBar, .creator-app .creator-inputs > .p-TabBar {
   min-height: max-content; overflow: visible; }

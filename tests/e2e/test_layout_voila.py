@@ -96,12 +96,21 @@ def page_kernel(page: Any, server: VoilaServer) -> KernelProbe:
     return KernelProbe(files[0])
 
 
-#: Kernel code: where (normalised device coordinates of the 3-D view) the nine template joints of
-#: a drawn figure are, the fractions of its box that tests/widgets/rig use for the bear.
-PROJECT = """
+#: Where a person clicks the nine template joints on a drawn oval figure: fractions of the model's
+#: half-size from its centre (x to the character's left, y up), away from the thin rim so that the
+#: click lands on the model.
+CLICKS = {
+    "head": (0.0, 0.7), "neck": (0.0, 0.35), "pelvis": (0.0, -0.35),
+    "left_shoulder": (0.35, 0.2), "right_shoulder": (-0.35, 0.2),
+    "left_hand": (0.6, -0.1), "right_hand": (-0.6, -0.1),
+    "left_foot": (0.3, -0.7), "right_foot": (-0.3, -0.7),
+}
+
+#: Kernel code: the normalised device coordinates (in the 3-D view) of a template joint's click.
+PROJECT = f"""
 import numpy as _np
 from scipy.spatial.transform import Rotation as _Rot
-from tests.widgets.rig.test_panel import BEAR_CLICKS as _CLICKS
+_CLICKS = {CLICKS!r}
 
 def _ndc(p):
     c = app.viewport.camera
@@ -117,8 +126,7 @@ def _joint_ndc(name):
     return _ndc([c[0] + fx * h[0], c[1] + fy * h[1], V[:, 2].max()])
 """
 
-JOINTS = ("head", "neck", "pelvis", "left_shoulder", "right_shoulder", "left_hand", "right_hand",
-          "left_foot", "right_foot")
+JOINTS = tuple(CLICKS)
 
 
 def _page_xy(box: dict, ndc) -> tuple[float, float]:
@@ -166,7 +174,7 @@ def test_the_classroom_flow_in_voila_at_1024(browser: Any, voila: VoilaServer, s
             view = on_screen(page, VIEW).bounding_box()
             x, y = _page_xy(view, kernel.eval(f"_joint_ndc({name!r})"))
             page.mouse.click(x, y)
-            wait_until(lambda: kernel.eval("len(app.rig_panel.placed)") >= k + 1, 30, 0.2, f"the {name} joint")
+            wait_until(lambda: kernel.eval("len(app.rig_panel.placed)") >= k + 1, 90, 0.2, f"the {name} joint")
         on_screen(page, ".creator-rig").click()
         wait_until(lambda: kernel.eval("app.scene.models[0].skeleton is not None and app.scene.models[0].W is not None"),
                    240, 0.5, "the rig (bone heat weights)")

@@ -25,16 +25,19 @@ CLASSROOM = REPO_ROOT / "classroom"
 NOTEBOOK = REPO_ROOT / "notebooks" / "classroom.ipynb"
 
 
-def voila_command(port: int, notebook: Path = NOTEBOOK, ip: str = "127.0.0.1", extra: tuple = ()) -> list[str]:
-    """The Makefile's ``voila`` command (the same flags) for ``port``."""
+def voila_command(port: int, notebook: Path = NOTEBOOK, ip: str = "127.0.0.1", extra: tuple = (),
+                  classroom: bool = True) -> list[str]:
+    """The Makefile's ``voila`` command (the same flags) for ``port``; without ``classroom``, Voila's stock one."""
+    config = [f"--Voila.config_file_paths={CLASSROOM}"] if classroom else []
     return [sys.executable, "-m", "voila", str(notebook), f"--port={port}", f"--Voila.ip={ip}", "--no-browser",
-            f"--Voila.config_file_paths={CLASSROOM}", *extra]
+            *config, *extra]
 
 
-def voila_env(runtime: Path) -> dict:
+def voila_env(runtime: Path, classroom: bool = True) -> dict:
     """The environment `make voila` gives Voila: the classroom template on JUPYTER_PATH, the repo importable."""
     env = dict(os.environ)
-    env["JUPYTER_PATH"] = os.pathsep.join(p for p in (str(CLASSROOM / "jupyter"), env.get("JUPYTER_PATH", "")) if p)
+    if classroom:
+        env["JUPYTER_PATH"] = os.pathsep.join(p for p in (str(CLASSROOM / "jupyter"), env.get("JUPYTER_PATH", "")) if p)
     env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO_ROOT), env.get("PYTHONPATH", "")) if p)
     env["JUPYTER_RUNTIME_DIR"] = str(runtime)
     env["MPLBACKEND"] = "Agg"
@@ -80,9 +83,12 @@ class VoilaServer:
         More command-line flags (e.g. ``--VoilaConfiguration.default_pool_size=10``).
     workdir : Path, optional
         Where the log, runtime dir and kernels' connection files go (a new temp dir by default).
+    classroom : bool
+        With the classroom's configuration and template (as `make voila`); False: stock Voila.
     """
 
-    def __init__(self, extra: tuple = (), workdir: Path | None = None):
+    def __init__(self, extra: tuple = (), workdir: Path | None = None, classroom: bool = True):
+        self.classroom = classroom
         self.workdir = Path(workdir or tempfile.mkdtemp(prefix="creator-voila-"))
         self.connections = self.workdir / "connections"
         self.connections.mkdir(parents=True, exist_ok=True)
@@ -99,8 +105,8 @@ class VoilaServer:
 
     def start(self, timeout: float = 120) -> "VoilaServer":
         self._log = open(self.log_path, "wb")  # noqa: SIM115 - closed in stop()
-        self.proc = subprocess.Popen(voila_command(self.port, extra=self.extra), cwd=REPO_ROOT,
-                                     env=voila_env(self.workdir / "runtime"), stdout=self._log,
+        self.proc = subprocess.Popen(voila_command(self.port, extra=self.extra, classroom=self.classroom),
+                                     cwd=REPO_ROOT, env=voila_env(self.workdir / "runtime", self.classroom), stdout=self._log,
                                      stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
         deadline = time.monotonic() + timeout
         while True:
