@@ -57,9 +57,11 @@ JS_LAYOUT = """
 """
 
 
-def check_layout(page: Any, where: str, vertical: bool = True) -> dict:
+def check_layout(page: Any, where: str, vertical: bool = True, shots: Path | None = None) -> dict:
     """Assert the 3-D view and the timeline are in the window beside the tools and nothing is cut off."""
     b = page.evaluate(JS_LAYOUT)
+    if shots is not None:
+        page.screenshot(path=str(shots / f"layout-{where.replace(' ', '_').replace(',', '')}.png"))
     print(f"\n{where}: {json.dumps({k: v for k, v in b.items() if k != 'cut'})}")
     win = b["window"]
     for name in ("view", "timeline"):
@@ -143,7 +145,7 @@ def test_the_classroom_flow_in_voila_at_1024(browser: Any, voila: VoilaServer, s
         kernel = page_kernel(page, voila)
         kernel.run(PROJECT)
         page.wait_for_timeout(1000)
-        check_layout(page, "voila, at start")
+        check_layout(page, shots=screenshot_dir, where="voila, at start")
 
         # clear the example and draw a figure with the mouse (the canvas is scaled to its pane)
         on_screen(page, "button", has_text="Clear drawing").click()
@@ -160,13 +162,13 @@ def test_the_classroom_flow_in_voila_at_1024(browser: Any, voila: VoilaServer, s
         wait_until(lambda: "Made a model" in (on_screen(page, ".creator-status").text_content() or ""),
                    180, 0.5, "Make 3D's status line")
         page.wait_for_timeout(800)
-        check_layout(page, "voila, after Make 3D")
+        check_layout(page, shots=screenshot_dir, where="voila, after Make 3D")
 
         # Rig: the tab is built when opened; nine clicks on the model place the template's joints
         on_screen(page, ".lm-TabBar-tab", has_text="Rig").click()
         wait_visible(page, ".creator-rig-panel", timeout=60)
         wait_until(lambda: kernel.eval("app.rig_panel.next_joint") == "head", 30, 0.2, "the template to wait for the head")
-        check_layout(page, "voila, Rig tab")
+        check_layout(page, shots=screenshot_dir, where="voila, Rig tab")
         mode = page.locator(".creator-viewport-mode >> visible=true")
         if mode.count():
             mode.get_by_text("edit", exact=True).click()
@@ -185,7 +187,7 @@ def test_the_classroom_flow_in_voila_at_1024(browser: Any, voila: VoilaServer, s
         on_screen(page, ".creator-animate-panel button", has_text="Make it move").click()
         wait_until(lambda: kernel.eval("app.animate_panel.clip is not None"), 60, 0.2, "the two-endpoint clip")
         page.wait_for_timeout(1000)
-        check_layout(page, "voila, after Make it move")
+        check_layout(page, shots=screenshot_dir, where="voila, after Make it move")
         on_screen(page, ".creator-timeline-play").click()
         wait_until(lambda: kernel.eval("app.scene.playing"), 30, 0.2, "the scene to play")
         page.wait_for_timeout(500)
@@ -195,7 +197,7 @@ def test_the_classroom_flow_in_voila_at_1024(browser: Any, voila: VoilaServer, s
         moved = changed_fraction(a, b)
         print(f"playing: {moved:.1%} of the view changed in 0.7 s")
         assert moved > 0.002, "the model does not move in the 3-D view while playing"
-        check_layout(page, "voila, playing")
+        check_layout(page, shots=screenshot_dir, where="voila, playing")
         page.screenshot(path=str(screenshot_dir / "voila-1024x768.png"))
         errors.check()
         tracebacks = kernel.errors()
@@ -222,10 +224,10 @@ def test_the_layout_holds_in_jupyterlab_at_1024(lab_app: NotebookRun, screenshot
     page.evaluate("""() => { const r = document.querySelector('.creator-right');
                              r.scrollIntoView({block: 'start'}); }""")
     page.wait_for_timeout(600)
-    check_layout(page, "lab, at start")
+    check_layout(page, shots=screenshot_dir, where="lab, at start")
     kernel.run("app.make_3d()")
     page.wait_for_timeout(800)
-    check_layout(page, "lab, after Make 3D")
+    check_layout(page, shots=screenshot_dir, where="lab, after Make 3D")
     for title in ("From photo", "Open mesh", "Rig", "Animate", "In a photo", "Sketch"):
         y0 = page.evaluate("() => document.querySelector('.creator-right').getBoundingClientRect().top")
         on_screen(page, ".creator-app .lm-TabBar-tab", has_text=title).click()
@@ -236,6 +238,6 @@ def test_the_layout_holds_in_jupyterlab_at_1024(lab_app: NotebookRun, screenshot
         y1 = page.evaluate("() => document.querySelector('.creator-right').getBoundingClientRect().top")
         assert abs(y1 - y0) < 2, f"the notebook scrolled when the {title} tab opened ({y0:.0f} -> {y1:.0f} px)"
         # a tab's own wide views (the photo, the mesh) may scroll inside the tab; the right column holds still
-        check_layout(page, f"lab, {title} tab")
+        check_layout(page, f"lab, {title} tab", shots=screenshot_dir)
     page.screenshot(path=str(screenshot_dir / "lab-1024x768.png"))
     lab_app.errors.check()
