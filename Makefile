@@ -17,12 +17,14 @@ app: install-app
 	    $$( [ "$$(id -u)" = 0 ] && echo --allow-root )
 
 ## The same app for a classroom, without code cells (Voila): preheated kernels, kernels of closed tabs
-## shut down, idle ones culled, nothing fetched from the internet (classroom/README.md, classroom/voila.json).
-## VOILA_IP=0.0.0.0 serves the class's network.
+## shut down, idle ones culled, nothing fetched from the internet (README: A class on one server).
+## VOILA_IP=0.0.0.0 serves the class's network; CLASS_SIZE=N preheats N kernels (default: classroom/voila.json's 30).
 VOILA_IP ?= 127.0.0.1
+CLASS_SIZE ?=
 VOILA_CMD = JUPYTER_PATH=$(CURDIR)/classroom/jupyter$${JUPYTER_PATH:+:$$JUPYTER_PATH} \
 	$(PYTHON) -m voila notebooks/classroom.ipynb --port=$(PORT) --Voila.ip=$(VOILA_IP) --no-browser \
-	--Voila.config_file_paths=$(CURDIR)/classroom
+	--Voila.config_file_paths=$(CURDIR)/classroom \
+	$(if $(CLASS_SIZE),--VoilaConfiguration.default_pool_size=$(CLASS_SIZE))
 voila: install-app
 	$(VOILA_CMD)
 
