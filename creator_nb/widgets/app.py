@@ -52,7 +52,7 @@ APP_CSS = """<style>
 .creator-app .creator-progress[style*="visibility: hidden"] { display: none; }
 .creator-app .creator-right { position: relative; }
 .creator-app .creator-right > .widget-vbox:first-child > .widget-hbox:first-child > .widget-html:has(.creator-viewport-info) {
-  position: absolute; top: 38px; right: 8px; z-index: 1; pointer-events: none; margin: 0;
+  position: absolute; top: 38px; right: 8px; z-index: 10; pointer-events: none; margin: 0;
   padding: 0 4px; background: rgba(255, 255, 255, 0.7); border-radius: 3px; font-size: 11px; }
 .creator-app .creator-timeline .widget-text { width: auto !important; }
 .creator-app .creator-timeline .widget-text input { width: 4em; flex: 0 0 auto; }

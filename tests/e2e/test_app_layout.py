@@ -10,22 +10,15 @@ Screenshots land in the pytest tmp dir (or ``$CREATOR_E2E_SCREENSHOTS``).
 from __future__ import annotations
 
 import contextlib
-import os
-import socket
-import subprocess
-import sys
 import time
 from pathlib import Path
 from typing import Any, Iterator
 
 import numpy as np
 import pytest
-import requests
 
 from .conftest import (
-    NOTEBOOKS_DIR,
     NotebookRun,
-    REPO_ROOT,
     draw_stroke,
     new_page,
     notebook_session,
@@ -37,7 +30,6 @@ from .conftest import (
 pytestmark = pytest.mark.e2e
 
 NOTEBOOK = "app.ipynb"
-VOILA_NOTEBOOK = "classroom.ipynb"   # what `make voila` serves
 TOL = 0.5   # px of rounding in bounding boxes
 
 _JS_BOXES = """
@@ -132,35 +124,13 @@ def test_stroke_on_a_scaled_canvas_lands_where_it_is_drawn(lab_run: NotebookRun)
 
 
 @pytest.fixture(scope="module")
-def voila_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+def voila_url() -> Iterator[str]:
+    """The classroom server as `make voila` starts it (tests/e2e/voila_server.py), one preheated kernel."""
     pytest.importorskip("voila")
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    path = os.pathsep.join(p for p in (str(REPO_ROOT), os.environ.get("PYTHONPATH", "")) if p)
-    env = dict(os.environ, PYTHONPATH=path,
-               MPLBACKEND="Agg", JUPYTER_RUNTIME_DIR=str(tmp_path_factory.mktemp("voila-runtime")))
-    work = tmp_path_factory.mktemp("voila-root")
-    (work / VOILA_NOTEBOOK).write_bytes((NOTEBOOKS_DIR / VOILA_NOTEBOOK).read_bytes())
-    log = open(work / "voila.log", "wb")  # noqa: SIM115 - closed below
-    proc = subprocess.Popen([sys.executable, "-m", "voila", VOILA_NOTEBOOK, f"--port={port}", "--Voila.ip=127.0.0.1",
-                             "--no-browser"], cwd=work, stdout=log, stderr=subprocess.STDOUT, env=env)
-    def answering() -> bool:
-        if proc.poll() is not None:
-            raise RuntimeError(f"voila exited with {proc.returncode}; see {work / 'voila.log'}")
-        return requests.get(f"http://127.0.0.1:{port}/api", timeout=2).status_code < 500
+    from .voila_server import VoilaServer
 
-    try:
-        wait_until(answering, 60, 0.5, "voila to answer")
-        yield f"http://127.0.0.1:{port}/"
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(10)
-        log.close()
+    with VoilaServer(extra=("--VoilaConfiguration.default_pool_size=1",)) as server:
+        yield server.url
 
 
 def test_app_fits_voila_at_1024(browser: Any, voila_url: str, screenshot_dir: Path) -> None:

@@ -239,5 +239,15 @@ def test_the_layout_holds_in_jupyterlab_at_1024(lab_app: NotebookRun, screenshot
         assert abs(y1 - y0) < 2, f"the notebook scrolled when the {title} tab opened ({y0:.0f} -> {y1:.0f} px)"
         # a tab's own wide views (the photo, the mesh) may scroll inside the tab; the right column holds still
         check_layout(page, f"lab, {title} tab", shots=screenshot_dir)
+    # Open (a saved scene replaces everything the views show): the notebook holds still
+    y0 = page.evaluate("() => document.querySelector('.creator-right').getBoundingClientRect().top")
+    kernel.run("import tempfile as _tf, os as _os\n"
+               "_p = _os.path.join(_tf.mkdtemp(), 'class.creator.zip')\n"
+               "assert app.save_scene(_p), app.status\n"
+               "assert app.open_scene(_p), app.status")
+    page.wait_for_timeout(1500)
+    y1 = page.evaluate("() => document.querySelector('.creator-right').getBoundingClientRect().top")
+    assert abs(y1 - y0) < 2, f"the notebook scrolled when a scene was opened ({y0:.0f} -> {y1:.0f} px)"
+    check_layout(page, "lab, after Open", shots=screenshot_dir)
     page.screenshot(path=str(screenshot_dir / "lab-1024x768.png"))
     lab_app.errors.check()
