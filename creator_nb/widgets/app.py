@@ -99,14 +99,20 @@ class CreatorApp(W.VBox):
         self.undo_make_button.on_click(lambda _: self.undo_make_3d())
         self._remakes = []   # creator_nb.pipelines.remake.Remake records, the last Make 3D last
         self.detail = W.Dropdown(options=list(DETAIL_LEVELS), value="normal (3k)", description="detail",
-                                 layout=W.Layout(width="210px"))
-        self.inflation = W.Dropdown(options=[("round (local radius)", "circular"),
-                                             ("round (MagicToon, one radius)", "circular-global"),
-                                             ("pointed (CREATOR, linear)", "linear")],
-                                    value="circular", description="shape", layout=W.Layout(width="290px"))
+                                 layout=W.Layout(width="210px"),
+                                 tooltip="How many points (vertices) the model is made of: more is smoother, slower")
+        self.inflation = W.Dropdown(options=[("round", "circular"), ("evenly round", "circular-global"),
+                                             ("pointy", "linear")],
+                                    value="circular", description="shape", layout=W.Layout(width="290px"),
+                                    tooltip="How the drawing is puffed up: round (circular inflation, local "
+                                            "radius: thicker where the drawing is wider), evenly round "
+                                            "(MagicToon: circular, one radius), pointy (CREATOR: linear in the "
+                                            "distance to the outline)")
         self.thickness = W.FloatSlider(value=1.0, min=0.2, max=1.5, step=0.05, description="thickness",
-                                       layout=W.Layout(width="260px"))
-        self.holes = W.Checkbox(value=False, description="inner loops cut holes", indent=False)
+                                       layout=W.Layout(width="260px"), tooltip="How fat the model is")
+        self.holes = W.Checkbox(value=False, description="loops inside make holes", indent=False,
+                                tooltip="Inner closed loops cut holes through the model (CREATOR's contour by "
+                                        "winding number); off: they are drawn on it")
         self.example = W.Dropdown(options=["(example)"] + sorted(EXAMPLES), value="(example)",
                                   layout=W.Layout(width="120px"), tooltip="Load a built-in drawing")
         self.progress = W.FloatProgress(value=0.0, min=0.0, max=1.0, description="",
