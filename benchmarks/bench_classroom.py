@@ -267,8 +267,8 @@ def report(r: dict) -> str:
         f"{sum(k.values()):.0f} MB (median kernel {statistics.median(k.values()) if k else 0:.0f} MB)",
         f"  after closing   {r['kernels_left']} kernels left ({r['shutdowns']} shut down by their pages, "
         f"{r['refused']} shutdown requests refused); memory {r['memory_closed']['total']:.0f} MB",
-        f"  CPU (share of the machine, {s['wall']:.0f} s): browser {s['browser']:.0%}, kernels {s['kernels']:.0%}, "
-        f"voila server {s['server']:.0%}",
+        f"  CPU over {s['wall']:.0f} s (share of the machine's {os.cpu_count()} cores): browser {s['browser']:.1%}, "
+        f"kernels {s['kernels']:.1%}, voila server {s['server']:.1%}; the rest went to other processes",
     ]
     return "\n".join(lines)
 

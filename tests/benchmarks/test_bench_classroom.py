@@ -26,7 +26,7 @@ def test_report_names_failures_and_bad_requests(bench):
     text = bench.report(r)
     assert "failures        1 of 2" in text and "did not start" in text
     assert "bad requests    1" in text and "cdn.example" in text
-    assert "browser 50%" in text and "2 kernels left" in text
+    assert "browser 50.0%" in text and "2 kernels left" in text
 
 
 @pytest.mark.e2e

@@ -15,6 +15,9 @@ session-scoped pytest fixtures that wrap them:
   :class:`NotebookRun` holding a :class:`KernelProbe`: a second
   ``jupyter_client.BlockingKernelClient`` on the same kernel, to read kernel state.
 - :class:`PageErrors` records uncaught page errors and console errors.
+- :func:`watch_requests` (on every page :func:`new_page` makes) records failed requests, responses
+  >= 400 and requests to hosts other than 127.0.0.1; the autouse fixture :func:`no_bad_requests`
+  fails the test during which any arrived, with the list (an offline classroom has no CDN).
 
 Every wait is bounded by a timeout so nothing hangs CI; teardown shuts the server and
 its kernels down and kills, by pid, any of our processes still alive.
