@@ -137,19 +137,22 @@ async def student(browser, url: str, i: int, cap: float, first_model: bool, bad:
     page.on("request", on_request)
     page.on("requestfailed", lambda r: "ERR_ABORTED" in (r.failure or "") or bad.append(f"page {i}: failed: {r.url} {r.failure}"))
     page.on("response", lambda r: r.status >= 400 and bad.append(f"page {i}: HTTP {r.status} {r.url}"))
-    out = {"page": i, "usable": None, "first_model": None, "failure": None, "ctx": ctx, "page_obj": page}
+    out = {"page": i, "usable": None, "first_model": None, "failure": None, "warned": False, "ctx": ctx,
+           "page_obj": page}
     t0 = time.monotonic()
     try:
         await page.goto(url, timeout=cap * 1000, wait_until="commit")
-        app = page.wait_for_selector(f"{VIEW} >> visible=true", timeout=cap * 1000)
-        notice = page.wait_for_selector("#creator-watchdog >> visible=true", timeout=cap * 1000)
-        done, pending = await asyncio.wait([asyncio.ensure_future(app), asyncio.ensure_future(notice)],
-                                           return_when=asyncio.FIRST_COMPLETED)
-        for p in pending:
-            p.cancel()
-        if await page.locator("#creator-watchdog >> visible=true").count():
-            out["failure"] = "the page says: " + (await page.locator("#creator-watchdog").text_content()).strip()
+        # the app, or the page's notice that it will not come (a "slow" notice is only a warning)
+        app = asyncio.ensure_future(page.wait_for_selector(f"{VIEW} >> visible=true", timeout=cap * 1000))
+        failed = asyncio.ensure_future(page.wait_for_selector("#creator-watchdog[data-kind=failed] >> visible=true",
+                                                              timeout=cap * 1000))
+        await asyncio.wait([app, failed], return_when=asyncio.FIRST_COMPLETED)
+        for task in (app, failed):
+            task.cancel()
+        if await page.locator("#creator-watchdog[data-kind=failed] >> visible=true").count():
+            out["failure"] = "the page says: " + (await page.locator(".creator-watchdog-text").text_content()).strip()
             return out
+        out["warned"] = await page.evaluate("() => !!document.querySelector('#creator-watchdog[data-kind=slow]')")
         await page.wait_for_selector(f"{SKETCH} >> visible=true", timeout=cap * 1000)
         out["usable"] = time.monotonic() - t0
         if not first_model:
@@ -214,17 +217,26 @@ async def _class(url: str, n: int, server: VoilaServer, first_model: bool, cap: 
     return {"results": results, "bad": bad, "memory_open": memory_open, "shares": shares}
 
 
-def _idle_kernels(server: VoilaServer, want: int, quiet: float = 4.0, cap: float = 900.0) -> float:
-    """Wait until ``want`` kernels exist and none used CPU for ``quiet`` s (the pool ran the notebook)."""
-    t0 = time.monotonic()
-    last, still = None, time.monotonic()
-    while time.monotonic() - t0 < cap:
-        pids = server.kernel_pids()
-        cpu = round(sum(_cpu(p) for p in pids), 1)
-        if (len(pids), cpu) != last:
-            last, still = (len(pids), cpu), time.monotonic()
-        elif len(pids) >= want and time.monotonic() - still > quiet:
-            return time.monotonic() - t0
+def _ready_kernels(server: VoilaServer, want: int, cap: float = 1800.0) -> float:
+    """Wait until ``want`` kernels exist and each answers on its shell channel (Voila's run of the
+    notebook, queued before, has finished: the pool is warm); return the seconds waited."""
+    from jupyter_client import BlockingKernelClient
+
+    t0, done = time.monotonic(), set()
+    while time.monotonic() - t0 < cap and len(done) < want:
+        for f in server.connections.glob("*/kernel-*.json"):
+            if f in done:
+                continue
+            kc = BlockingKernelClient(connection_file=str(f))
+            try:
+                kc.load_connection_file()
+                kc.start_channels()
+                kc.execute("", silent=True, store_history=False, reply=True, timeout=cap)
+                done.add(f)
+            except Exception:  # noqa: BLE001 - not started yet: try again
+                pass
+            finally:
+                kc.stop_channels()
         time.sleep(0.5)
     return time.monotonic() - t0
 
@@ -238,7 +250,7 @@ def run_class(n: int, reference: bool = False, first_model: bool = True, cap: fl
     else:
         server = VoilaServer(extra=(f"--VoilaConfiguration.default_pool_size={pool if pool is not None else n}",))
     with server:
-        warm = _idle_kernels(server, 0 if reference else (pool if pool is not None else n))
+        warm = _ready_kernels(server, 0 if reference else (pool if pool is not None else n))
         before = len(server.kernel_pids())
         out = asyncio.run(_class(server.url, n, server, first_model, cap))
         left = len(server.kernel_pids())
@@ -261,7 +273,8 @@ def report(r: dict) -> str:
         + ("" if r["reference"] else f", pool warmed in {r['warm_s']:.0f} s with {r['pooled_before']} kernels"),
         f"  usable app      median {med(usable)}",
         f"  first model     median {med(model)}",
-        f"  failures        {len(r['results']) - len(ok)} of {len(r['results'])}" + ("".join(f"\n    {f}" for f in fails)),
+        f"  failures        {len(r['results']) - len(ok)} of {len(r['results'])}" + ("".join(f"\n    {f}" for f in fails))
+        + f"; {sum(bool(x.get('warned')) for x in r['results'])} pages said 'taking very long' before the app came",
         f"  bad requests    {len(r['bad'])}" + "".join(f"\n    {b}" for b in sorted(set(r["bad"]))[:8]),
         f"  memory, open    server {r['memory_open']['server']:.0f} MB + {len(k)} kernels "
         f"{sum(k.values()):.0f} MB (median kernel {statistics.median(k.values()) if k else 0:.0f} MB)",
@@ -282,7 +295,7 @@ def flow_memory() -> dict:
     from tests.e2e.test_layout_voila import JOINTS, PROJECT, _page_xy, page_kernel
 
     with VoilaServer(extra=("--VoilaConfiguration.default_pool_size=1",)) as server, launch_chromium() as browser:
-        _idle_kernels(server, 1)
+        _ready_kernels(server, 1)
         ctx, page, _ = new_page(browser, width=1024, height=768)
         page.goto(server.url, timeout=CAP * 1000)
         wait_visible(page, VIEW, timeout=CAP)
@@ -325,6 +338,7 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, nargs="*", default=[1, 5, 10], help="class sizes (default 1 5 10)")
     ap.add_argument("--reference", action="store_true", help="also the stock Voila server, same N")
+    ap.add_argument("--reference-only", action="store_true", help="only the stock Voila server")
     ap.add_argument("--pool", type=int, default=None, help="preheated kernels (default: N, the class)")
     ap.add_argument("--usable-only", action="store_true", help="do not draw and Make 3D")
     ap.add_argument("--flow", action="store_true", help="one student's full flow and its kernel's memory")
@@ -333,9 +347,9 @@ def main(argv=None) -> None:
     ns = [1] if a.quick else a.n
     print(f"# {machine()}")
     for n in ns:
-        r = run_class(n, first_model=not a.usable_only, pool=a.pool)
-        print(report(r), flush=True)
-        if a.reference:
+        if not a.reference_only:
+            print(report(run_class(n, first_model=not a.usable_only, pool=a.pool)), flush=True)
+        if a.reference or a.reference_only:
             print(report(run_class(n, reference=True, first_model=not a.usable_only)), flush=True)
         print(f"# {machine()}", flush=True)
     if a.flow:
