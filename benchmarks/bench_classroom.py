@@ -218,8 +218,8 @@ async def _class(url: str, n: int, server: VoilaServer, first_model: bool, cap: 
 
 
 def _ready_kernels(server: VoilaServer, want: int, cap: float = 1800.0) -> float:
-    """Wait until ``want`` kernels exist and each answers on its shell channel (Voila's run of the
-    notebook, queued before, has finished: the pool is warm); return the seconds waited."""
+    """Wait until ``want`` kernels hold the notebook's ``app`` (Voila ran the notebook in each: the pool
+    is warm); return the seconds waited."""
     from jupyter_client import BlockingKernelClient
 
     t0, done = time.monotonic(), set()
@@ -231,8 +231,10 @@ def _ready_kernels(server: VoilaServer, want: int, cap: float = 1800.0) -> float
             try:
                 kc.load_connection_file()
                 kc.start_channels()
-                kc.execute("", silent=True, store_history=False, reply=True, timeout=cap)
-                done.add(f)
+                reply = kc.execute("", silent=True, store_history=False, reply=True, timeout=cap,
+                                   user_expressions={"app": "'app' in globals()"})
+                if reply["content"]["user_expressions"]["app"].get("data", {}).get("text/plain") == "True":
+                    done.add(f)   # the notebook's cell has run (a probe may reach a new kernel before Voila)
             except Exception:  # noqa: BLE001 - not started yet: try again
                 pass
             finally:
