@@ -26,6 +26,54 @@ log = logging.getLogger(__name__)
 DETAIL_LEVELS = {"coarse (1k)": 1000, "normal (3k)": 3000, "fine (10k)": 10000, "very fine (50k)": 50000}
 
 
+#: The app's style sheet (an HTML widget of the app carries it, so JupyterLab and Voila both get it;
+#: it only touches elements inside ``.creator-app``). Whole words on every control: buttons,
+#: menus, labels and tab titles take the width their text needs and rows wrap instead of
+#: cutting a label to "Rest po…"; the status line wraps; the two columns (tools | 3-D view and
+#: timeline) stay side by side and only stack in a container narrower than a 1024 px window's
+#: notebook cell (a phone).
+APP_CSS = """<style>
+.creator-app .widget-hbox { flex-wrap: wrap; }
+.creator-app .creator-panes { flex-wrap: nowrap; }
+.creator-app .jupyter-button, .creator-app .widget-button, .creator-app .widget-toggle-button,
+.creator-app .widget-upload {
+  width: auto !important; min-width: max-content; max-width: 100%; }
+.creator-app .widget-toggle-buttons { width: auto !important; flex-wrap: wrap; }
+.creator-app .widget-toggle-buttons .widget-toggle-button { width: auto !important; min-width: max-content; }
+.creator-app .widget-dropdown { width: auto !important; max-width: 100%; }
+.creator-app .widget-dropdown > select { flex: 0 1 auto; width: auto; min-width: 0; }
+.creator-app .widget-inline-hbox > .widget-label {
+  width: auto !important; min-width: 0; max-width: none; overflow: visible; padding-right: 4px; }
+.creator-app .widget-inline-hbox > .widget-label:empty { display: none; }
+.creator-app .widget-checkbox { width: auto !important; }
+.creator-app .widget-checkbox > .widget-label { width: auto !important; overflow: visible; }
+.creator-app .widget-html, .creator-app .widget-html-content { white-space: normal; height: auto; }
+.creator-app .creator-status { flex: 1 1 0px; min-width: 0; }
+.creator-app .creator-progress[style*="visibility: hidden"] { display: none; }
+.creator-app .creator-right { position: relative; }
+.creator-app .creator-right > .widget-vbox:first-child > .widget-hbox:first-child > .widget-html:has(.creator-viewport-info) {
+  position: absolute; top: 38px; right: 8px; z-index: 10; pointer-events: none; margin: 0;
+  padding: 0 4px; background: rgba(255, 255, 255, 0.7); border-radius: 3px; font-size: 11px; }
+.creator-app .creator-timeline .widget-text { width: auto !important; }
+.creator-app .creator-timeline .widget-text input { width: 4em; flex: 0 0 auto; }
+.creator-app .creator-status .widget-html-content { white-space: normal; overflow-wrap: anywhere; }
+.creator-app .creator-inputs > .lm-TabBar, .creator-app .creator-inputs > .p-TabBar {
+  min-height: max-content; overflow: visible; }
+.creator-app .creator-inputs > .lm-TabBar .lm-TabBar-content { flex-wrap: wrap; min-width: 0; }
+.creator-app .creator-inputs > .lm-TabBar .lm-TabBar-tab {
+  flex: 0 0 auto; min-width: max-content; max-width: none; }
+.creator-app .creator-inputs > .lm-TabBar .lm-TabBar-tabLabel { overflow: visible; text-overflow: clip; }
+.creator-app .creator-inputs > .widget-tab-contents, .creator-app .creator-inputs > .lm-StackedPanel {
+  min-height: 480px; overflow-x: auto; }
+.creator-app .creator-inputs { overflow-anchor: none; }
+@container creator-app (max-width: 760px) {
+  .creator-app .creator-panes { flex-wrap: wrap; }
+  .creator-app .creator-right { width: auto !important; }
+}
+.creator-app { container: creator-app / inline-size; }
+</style>"""
+
+
 class CreatorApp(W.VBox):
     """The creator_nb app: draw, press *Make 3D*, look at the model.
 
@@ -51,24 +99,32 @@ class CreatorApp(W.VBox):
         self.undo_make_button.on_click(lambda _: self.undo_make_3d())
         self._remakes = []   # creator_nb.pipelines.remake.Remake records, the last Make 3D last
         self.detail = W.Dropdown(options=list(DETAIL_LEVELS), value="normal (3k)", description="detail",
-                                 layout=W.Layout(width="210px"))
-        self.inflation = W.Dropdown(options=[("round (local radius)", "circular"),
-                                             ("round (MagicToon, one radius)", "circular-global"),
-                                             ("pointed (CREATOR, linear)", "linear")],
-                                    value="circular", description="shape", layout=W.Layout(width="290px"))
+                                 layout=W.Layout(width="210px"),
+                                 tooltip="How many points (vertices) the model is made of: more is smoother, slower")
+        self.inflation = W.Dropdown(options=[("round", "circular"), ("evenly round", "circular-global"),
+                                             ("pointy", "linear")],
+                                    value="circular", description="shape", layout=W.Layout(width="290px"),
+                                    tooltip="How the drawing is puffed up: round (circular inflation, local "
+                                            "radius: thicker where the drawing is wider), evenly round "
+                                            "(MagicToon: circular, one radius), pointy (CREATOR: linear in the "
+                                            "distance to the outline)")
         self.thickness = W.FloatSlider(value=1.0, min=0.2, max=1.5, step=0.05, description="thickness",
-                                       layout=W.Layout(width="260px"))
-        self.holes = W.Checkbox(value=False, description="inner loops cut holes", indent=False)
+                                       layout=W.Layout(width="260px"), tooltip="How fat the model is")
+        self.holes = W.Checkbox(value=False, description="loops inside make holes", indent=False,
+                                tooltip="Inner closed loops cut holes through the model (CREATOR's contour by "
+                                        "winding number); off: they are drawn on it")
         # what a model's sides show (creator_nb.pipelines.sketch.modeling.SIDES); kept in model.meta["options"]
         self.sides = W.Dropdown(options=[("sides: fill colour", "fill"), ("sides: outline rim", "outline"),
                                          ("sides: the drawing, paper too", "drawing")],
                                 value="fill", layout=W.Layout(width="210px"),
-                                tooltip="What the model's sides show beyond the drawing")
+                                tooltip="What the model's sides show beyond the drawing: the nearest fill "
+                                        "colour, a rim of the outline's colour, or the drawing as it is")
         self.sides.add_class("creator-sides")
         self.example = W.Dropdown(options=["(example)"] + sorted(EXAMPLES), value="(example)",
                                   layout=W.Layout(width="120px"), tooltip="Load a built-in drawing")
         self.progress = W.FloatProgress(value=0.0, min=0.0, max=1.0, description="",
                                         layout=W.Layout(width="160px", visibility="hidden"))
+        self.progress.add_class("creator-progress")
         self.status_line = W.HTML()
         self.status_line.add_class("creator-status")
         self.files = SceneFiles(self.scene, self._set_status, on_opened=self._on_opened)
@@ -77,35 +133,38 @@ class CreatorApp(W.VBox):
         self.make_button.on_click(lambda _: self.make_3d())
         self.example.observe(self._on_example, "value")
         self._set_status("Draw a closed outline (or pick an example), then press <b>Make 3D</b>.")
-        self.inputs = W.Tab(children=[self.sketch])
-        self.inputs.set_title(0, "Sketch")
-        self.region_picker = None
-        self._add_photo_tab()
-        self._add_anima_tab()
-        self._add_rig_tab()
-        self._add_ar_tab()
-        controls = W.HBox([self.make_button, self.undo_make_button,
-                           self.detail, self.inflation, self.thickness, self.holes, self.sides,
-                           self.example, *self.files.widgets],
-                          layout=W.Layout(flex_flow="row wrap", align_items="center"))
-        from creator_nb.widgets.animate.panel import AnimatePanel
+        row = dict(layout=W.Layout(flex_flow="row wrap", align_items="center"))
+        controls = W.VBox([W.HBox([self.make_button, self.undo_make_button, self.example], **row),
+                           W.HBox([self.detail, self.inflation, self.thickness, self.holes, self.sides], **row),
+                           W.HBox(self.files.widgets, **row)])
+        controls.add_class("creator-controls")
+        status = W.HBox([self.progress, self.status_line], layout=W.Layout(align_items="center"))
         from creator_nb.widgets.timeline import Timeline
         self.timeline = Timeline(self.scene, self.viewport)   # animation: play, scrub, keys
-        self.timeline.live_shape = lambda m: self.anima.U if self.anima.model is m else None   # recording handle drags
-        self.animate_panel = AnimatePanel(self.scene, self.viewport, self.timeline)  # two endpoints, paths
-        self.animate_panel.motions.progress = self._on_rig_progress   # moves, motion files, video: the progress bar
-        right = W.VBox([self.viewport] + ([self.region_picker] if self.region_picker else [])
-                       + [self.timeline, self.animate_panel])
+        self.timeline.add_class("creator-app-timeline")
+        # recording handle drags while playing: the Open mesh tab's live shape, if that tab was built
+        self.timeline.live_shape = lambda m: (
+            p.U if (p := self._built.get("Open mesh")) is not None and p.model is m else None)
+        # the 3-D view and the timeline: one column that keeps its size beside the tools
+        self.right = W.VBox([self.viewport, self.timeline])
+        self.right.add_class("creator-right")
+        # the input tabs; every tab but the drawing is built when it is first opened (or asked for)
+        self._built: dict[str, W.Widget] = {}
+        self.inputs = W.Tab(children=[self.sketch] + [self._slot(t) for t in self.LAZY_TABS])
+        for i, title in enumerate(["Sketch", *self.LAZY_TABS]):
+            self.inputs.set_title(i, title)
+        self.inputs.add_class("creator-inputs")
+        self.inputs.observe(self._on_tab, "selected_index")
         self.scene.observe(lambda c: self._show_undo_make(), "models")
-        super().__init__([controls, self._panes(self.inputs, right),
-                          W.HBox([self.progress, self.status_line], layout=W.Layout(align_items="center"))],
+        # the tools: what to press, what happened, then the tabs
+        self.left = W.VBox([controls, status, self.inputs])
+        self.left.add_class("creator-left")
+        super().__init__([W.HTML(APP_CSS, layout=W.Layout(display="none")), self._panes(self.left, self.right)],
                          **kwargs)
         self.add_class("creator-app")
 
     # -- layout ----------------------------------------------------------------
-    #: Below this width (px) of the drawing pane, the 3-D view moves under the drawing.
-    SIDE_BY_SIDE_WIDTH = 420
-    #: The drawing pane never gets narrower than this (px).
+    #: The drawing pane never gets narrower than this (px); below it (a phone), the 3-D view goes under.
     MIN_SKETCH_WIDTH = 300
     #: Tab borders and padding around the drawing (px).
     TAB_CHROME = 34
@@ -113,22 +172,26 @@ class CreatorApp(W.VBox):
     TOOLBAR_WIDTH = 650
 
     def _panes(self, left: W.Widget, right: W.Widget) -> W.Box:
-        """The input tabs and the 3-D view side by side where the cell is wide enough, else stacked.
+        """The tools (buttons, status line, input tabs) on the left, the 3-D view and the timeline on the
+        right, side by side, both starting at the app's top (so the timeline fits a 768 px high window).
 
-        The drawing canvas scales down with its pane (ipycanvas maps pointer
-        positions back to canvas pixels, so strokes land where they are drawn);
-        the 3-D view keeps its size and moves under the drawing when both do not
-        fit, so nothing is cut off in a narrow notebook cell or in Voila.
+        The two columns never wrap while the tools get at least :attr:`MIN_SKETCH_WIDTH` px
+        (a 1024 px window, in JupyterLab or Voila): the right column keeps its size, the left
+        one takes the rest and its drawing canvas scales down with it (ipycanvas maps pointer
+        positions back to canvas pixels, so strokes land where they are drawn). A panel that
+        grows (the photo preview, the animation sliders) grows the left column downwards, never
+        pushing the 3-D view away. Narrower than that (a phone), the CSS in :data:`APP_CSS`
+        lets the 3-D view go under the tools.
         """
         w = self.scene.canvas_width
         canvas = self.sketch.canvas.layout
         canvas.width, canvas.height, canvas.max_width = "100%", "auto", f"{w}px"
-        left.layout = W.Layout(flex=f"1 1 {min(w + self.TAB_CHROME, self.SIDE_BY_SIDE_WIDTH)}px",
-                               min_width=f"{self.MIN_SKETCH_WIDTH}px",
+        left.layout = W.Layout(flex="1 1 0px", min_width=f"{self.MIN_SKETCH_WIDTH}px",
                                max_width=f"{max(w, self.TOOLBAR_WIDTH) + self.TAB_CHROME}px",
                                margin="0 12px 8px 0")
-        right.layout = W.Layout(flex="0 0 auto", max_width="100%", margin="0 0 8px 0")
-        panes = W.Box([left, right], layout=W.Layout(display="flex", flex_flow="row wrap",
+        view = self.viewport.renderer.width
+        right.layout = W.Layout(flex="0 0 auto", width=f"{view + 4}px", max_width="100%", margin="0 0 8px 0")
+        panes = W.Box([left, right], layout=W.Layout(display="flex", flex_flow="row nowrap",
                                                       align_items="flex-start", width="100%"))
         panes.add_class("creator-panes")
         return panes
@@ -142,73 +205,144 @@ class CreatorApp(W.VBox):
             app.make_3d()
         return app
 
-    # -- photo path (MagicToon), when available ------------------------------
-    def _add_photo_tab(self) -> None:
+    # -- lazy tabs ------------------------------------------------------------
+    #: The tabs after *Sketch*, in order: each is built the first time it is opened, or the first
+    #: time code asks for its panel (``app.rig_panel``), so a page starts with a quarter of the
+    #: widgets (a classroom's Voila server starts a kernel per student). The panel object is made
+    #: then, whole: panels that gain controls need nothing here.
+    LAZY_TABS = ("From photo", "Open mesh", "Rig", "Animate", "In a photo")
+
+    def _slot(self, title: str) -> W.Box:
+        """The tab's box: it holds a placeholder until the tab's panel is built, then the panel.
+
+        The Tab widget's children never change (replacing one makes the browser's tab bar move its
+        selection, and the page jump); only the box's content does."""
+        hint = W.HTML(f"<i>Opening {html.escape(title)}…</i>")
+        hint.add_class("creator-tab-placeholder")
+        box = W.VBox([hint])
+        box.add_class("creator-tab-slot")
+        return box
+
+    def _panel(self, title: str):
+        """The panel of tab ``title``, built (and put into its tab) if it was not yet."""
+        if title in self._built:
+            return self._built[title]
+        build = {"From photo": self._build_photo, "Open mesh": self._build_anima, "Rig": self._build_rig,
+                 "Animate": self._build_animate, "In a photo": self._build_ar}[title]
+        self._built[title] = None         # a builder that asks for its own tab gets None, not a loop
+        panel = build()
+        self._built[title] = panel
+        slot = self.inputs.children[1 + self.LAZY_TABS.index(title)]
+        slot.children = (panel if panel is not None else W.HTML("This part is not installed."),)
+        self._on_tab_shown(self._tab_title(self.inputs.selected_index))
+        return panel
+
+    def _tab_title(self, index):
+        return self.inputs.get_title(index) if index is not None and 0 <= index < len(self.inputs.children) else None
+
+    def _on_tab(self, change) -> None:
+        title = self._tab_title(change["new"])
+        if title in self.LAZY_TABS and title not in self._built:
+            self._panel(title)            # calls _on_tab_shown once it is in place
+        else:
+            self._on_tab_shown(title)
+
+    def _on_tab_shown(self, title) -> None:
+        """What the open tab changes in the 3-D view (only for the panels already built)."""
+        photo, anima, rig = (self._built.get(t) for t in ("From photo", "Open mesh", "Rig"))
+        if self.__dict__.get("_region_picker") is not None:
+            self._region_picker.layout.display = "flex" if title == "From photo" else "none"
+        if anima is not None:
+            anima.active = title == "Open mesh"      # its picks only while its tab is open
+        if rig is not None:
+            if title == "Rig":
+                rig.start_placing()
+            else:   # on the Sketch tab clicks on the model must not place joints; on the photo they may
+                rig.placing.value = rig.placing.value and title == "From photo"
+
+    @property
+    def photo(self):
+        """The *From photo* panel (MagicToon), or None when its dependencies are missing."""
+        return self._panel("From photo")
+
+    @property
+    def region_picker(self):
+        """Merging photo regions by double-clicking their models; shown while the photo tab is open."""
+        self._panel("From photo")
+        return self.__dict__.get("_region_picker")
+
+    @property
+    def anima(self):
+        """The *Open mesh* panel (ANIMA: handles, ARAP, prompts)."""
+        return self._panel("Open mesh")
+
+    @property
+    def rig_panel(self):
+        """The *Rig* panel."""
+        return self._panel("Rig")
+
+    @property
+    def animate_panel(self):
+        """The *Animate* panel (two endpoints, motion paths)."""
+        return self._panel("Animate")
+
+    @property
+    def ar_view(self):
+        """The *In a photo* panel (CREATOR's AR plane, MagicToon's copies)."""
+        return self._panel("In a photo")
+
+    def _build_photo(self):
         try:
             from creator_nb.widgets.photo.panel import PhotoPanel
         except ImportError:
-            self.photo = None
-            return
+            return None
         from creator_nb.widgets.photo.region_picker import RegionPicker
-        self.photo = PhotoPanel(self.scene)
-        self.photo.on_replace = self._replaced   # its photos and merges are undone like Make 3D
-        self._add_tab("From photo", self.photo)
-        # merging regions by double-clicking their models (single clicks orbit the view);
-        # shown while the photo tab is open
-        self.region_picker = RegionPicker(self.viewport, self.photo, event="dblclick")
-        self.region_picker.layout.display = "none"
+        panel = PhotoPanel(self.scene)
+        panel.on_replace = self._replaced   # its photos and merges are undone like Make 3D
+        # merging regions by double-clicking their models (single clicks orbit the view)
+        self._region_picker = RegionPicker(self.viewport, panel, event="dblclick")
+        self._region_picker.layout.display = "none"
+        self.right.children = tuple(self.right.children) + (self._region_picker,)
+        return panel
 
-        def on_tab(change):
-            self.region_picker.layout.display = "flex" if self._tab_panel(change["new"]) is self.photo else "none"
-
-        self.inputs.observe(on_tab, "selected_index")
-
-    # -- imported meshes (ANIMA): handles, ARAP, prompts ----------------------
-    def _add_anima_tab(self) -> None:
+    def _build_anima(self):
         from creator_nb.widgets.anima import AnimaPanel
-        self.anima = AnimaPanel(self.viewport)
-        self.anima.on_replace = self._replaced   # opening a mesh is undone like Make 3D
-        self.anima.on_status = self._set_status  # its errors show in the app's status line too
-        self._add_tab("Open mesh", self.anima)
-        self.anima.active = self.selected_panel is self.anima   # its picks only while its tab is open
-        self.inputs.observe(lambda c: setattr(self.anima, "active", self._tab_panel(c["new"]) is self.anima),
-                            "selected_index")
+        panel = AnimaPanel(self.viewport)
+        panel.on_replace = self._replaced   # opening a mesh is undone like Make 3D
+        panel.on_status = self._set_status  # its errors show in the app's status line too
+        panel.active = False                # until its tab is shown (_on_tab_shown)
+        return panel
 
-    # -- rig step (after Make 3D / From photo) ---------------------------------
-    def _add_rig_tab(self) -> None:
+    def _build_rig(self):
         from creator_nb.widgets.rig.panel import RigPanel
-        self.rig_panel = RigPanel(self.scene, self.viewport, photo=self.photo, say=self._set_status,
-                                  progress=self._on_rig_progress)
-        self._add_tab("Rig", self.rig_panel)
+        return RigPanel(self.scene, self.viewport, photo=self.photo, say=self._set_status,
+                        progress=self._on_rig_progress)
 
-        def on_tab(change):
-            panel = self._tab_panel(change["new"])
-            if panel is self.rig_panel:
-                self.rig_panel.start_placing()
-            else:   # on the Sketch tab clicks on the model must not place joints; on the photo they may
-                self.rig_panel.placing.value = self.rig_panel.placing.value and panel is self.photo
+    def _build_animate(self):
+        from creator_nb.widgets.animate.panel import AnimatePanel
+        panel = AnimatePanel(self.scene, self.viewport, self.timeline)
+        panel.motions.progress = self._on_rig_progress   # moves, motion files, video: the progress bar
+        return panel
 
-        self.inputs.observe(on_tab, "selected_index")
+    def _build_ar(self):
+        """Models placed in a photo of a real place (CREATOR's AR plane, MagicToon's copies)."""
+        from creator_nb.widgets.ar import ARView
+        return ARView(self.scene, width=self.AR_WIDTH, upload=True, viewport=self.viewport)  # walks shown in 3-D too
+
+    #: The photo view's width (px) in the *In a photo* tab: it fits the tools' column at 1024 px.
+    AR_WIDTH = 400
 
     def _on_rig_progress(self, fraction, step) -> None:
         self.progress.layout.visibility = "hidden" if fraction is None else "visible"
         if fraction is not None:
             self._on_progress(fraction, step)
 
-    def _add_ar_tab(self) -> None:
-        """Models placed in a photo of a real place (CREATOR's AR plane, MagicToon's copies)."""
-        from creator_nb.widgets.ar import ARView
-        self.ar_view = ARView(self.scene, width=520, upload=True, viewport=self.viewport)  # walks shown in 3-D too
-        self._add_tab("In a photo", self.ar_view)
-
     # -- tabs -----------------------------------------------------------------
-    def _add_tab(self, title: str, panel) -> None:
-        self.inputs.children = tuple(self.inputs.children) + (panel,)
-        self.inputs.set_title(len(self.inputs.children) - 1, title)
-
     def _tab_panel(self, index):
-        children = self.inputs.children
-        return children[index] if index is not None and 0 <= index < len(children) else None
+        title = self._tab_title(index)
+        if title is None:
+            return None
+        return self.sketch if title == "Sketch" else self._panel(title)
 
     @property
     def tab_titles(self) -> list[str]:
