@@ -38,6 +38,7 @@ __all__ = [
     "RemakeError",
     "ClipTargetError",
     "SelectionError",
+    "BatchError",
 ]
 
 
@@ -183,3 +184,8 @@ class ClipTargetError(AnimationError, TraitError):
     assignment leaves the scene's clips as they were."""
 class SelectionError(CreatorError):
     """A selection on the screen (a lasso) that selects nothing: too few points, no area."""
+
+
+class BatchError(CreatorError):
+    """A batch run cannot start: no inputs, outputs that would collide, an output folder that
+    cannot be written, a scheduler that does not answer, options that do not fit together."""

@@ -110,10 +110,12 @@ def animate_drawing(image, motion="jump", joints=None, *, joint_map=None, progre
     motion : str, path, Motion or Clip
         A built-in motion (``'jump'``, ``'run'``, ``'walk'``, ``'wave'``), a BVH
         file, a :class:`~creator_nb.model.motion.Motion` or a clip of the rig's joints.
-    joints : path or dict, optional
+    joints : path, dict or callable, optional
         An AnimatedDrawings ``char_cfg.yaml`` (joints in the image's pixels),
-        or the nine template joints ``{name: (x, y)}`` in image pixels. By
-        default a ``char_cfg.yaml`` beside the image.
+        or the nine template joints ``{name: (x, y)}`` in image pixels, or a
+        callable taking the :class:`~creator_nb.model.drawing.DrawingResult` and
+        returning one of those (e.g. :func:`creator_nb.batch.joints.auto_joints`
+        on its foreground). By default a ``char_cfg.yaml`` beside the image.
     joint_map : dict or path, optional
         How a BVH's joints drive the rig (see :func:`creator_nb.pipelines.animate.retarget.retarget`);
         e.g. AnimatedDrawings' retarget config.
@@ -141,6 +143,8 @@ def animate_drawing(image, motion="jump", joints=None, *, joint_map=None, progre
     result = from_drawing(image, **drawing_options)
     say(0.4, "skeleton")
     scale = result.image.scale
+    if callable(joints):                           # joints found from the drawing itself
+        joints = joints(result)
     mask = None
     if isinstance(joints, dict):
         mask = result.foreground
