@@ -29,7 +29,7 @@ from creator_nb.constants import PREVIEW_FPS
 from creator_nb.errors import BatchError, CreatorError, ExportError
 from creator_nb.io.atomic import write_atomic
 
-__all__ = ["Job", "Options", "FORMATS", "MOTIONS", "STAGES", "SIDECAR", "run_job", "job_key", "finished",
+__all__ = ["Job", "Options", "blank_record", "FORMATS", "MOTIONS", "STAGES", "SIDECAR", "run_job", "job_key", "finished",
            "options_from"]
 
 #: Output formats: glTF binary (mesh, texture, skin, the clip), animated GIF and MP4 of the clip,
@@ -204,7 +204,8 @@ def finished(job: Job, options: Options) -> dict | None:
         return None
 
 
-def _record(job, **kw) -> dict:
+def blank_record(job, **kw) -> dict:
+    """A record of ``job`` that has not succeeded (``status="failed"``, zero times); ``kw`` overrides fields."""
     rec = dict(input=job.image, name=job.name, status="failed", seconds=0.0,
                stages={s: 0.0 for s in STAGES}, outputs={}, sizes={}, input_bytes=None, models=0,
                vertices=0, joints="", error="", message="", hint="", warnings=[], attempts=1)
@@ -278,7 +279,7 @@ def run_job(job: Job, options: Options, key: str | None = None) -> dict:
 
     t0 = time.perf_counter()
     marks = {}
-    rec = _record(job)
+    rec = blank_record(job)
     try:
         try:
             rec["input_bytes"] = os.path.getsize(job.image)

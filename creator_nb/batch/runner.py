@@ -105,9 +105,9 @@ def _task(job: Job, options: Options) -> dict:
 
 
 def _unexpected(job, exc, attempts, seconds=0.0) -> dict:
-    from creator_nb.batch.job import _record
+    from creator_nb.batch.job import blank_record
 
-    return _record(job, error=type(exc).__name__, message=f"unexpected error: {exc}"[:500], hint=_BUG,
+    return blank_record(job, error=type(exc).__name__, message=f"unexpected error: {exc}"[:500], hint=_BUG,
                    attempts=attempts, seconds=seconds)
 
 
@@ -168,7 +168,7 @@ def connect(address: str, timeout: float = CONNECT_TIMEOUT):
 
 
 def _killed_record(job, client) -> dict:
-    from creator_nb.batch.job import _record
+    from creator_nb.batch.job import blank_record
 
     try:
         lims = {w.get("memory_limit") for w in client.scheduler_info().get("workers", {}).values()}
@@ -177,7 +177,7 @@ def _killed_record(job, client) -> dict:
     except Exception:   # the scheduler is gone too: say it without the limit
         limit = ""
     msg, hint = _KILLED
-    return _record(job, error="KilledWorker", message=msg.format(n=2, limit=limit), hint=hint, attempts=2)
+    return blank_record(job, error="KilledWorker", message=msg.format(n=2, limit=limit), hint=hint, attempts=2)
 
 
 def _dask(jobs, options, client, on_record):
@@ -350,10 +350,10 @@ def run_batch(jobs, options: Options, out_dir, *, resume=False, workers=0, sched
         _clean_temporaries(jobs)
         res.seconds = time.perf_counter() - t0
         if any(r is None for r in records):      # interrupted: what did not run says so
-            from creator_nb.batch.job import _record
+            from creator_nb.batch.job import blank_record
             for i, r in enumerate(records):
                 if r is None:
-                    records[i] = _record(jobs[i], status="not run", message="the run was interrupted",
+                    records[i] = blank_record(jobs[i], status="not run", message="the run was interrupted",
                                          hint="Run again with --resume to do what is left.")
         if summary:
             write_summary(res, out_dir, options)
