@@ -97,9 +97,9 @@ def _peak_mb() -> float:
     return kb / 1024.0 if platform.system() != "Darwin" else kb / 2**20
 
 
-def _task(job: Job, options: Options) -> dict:
+def _task(job: Job, options: Options, task=None) -> dict:
     """A job on a worker: its record plus the worker's peak memory."""
-    rec = run_job(job, options)
+    rec = (task or run_job)(job, options)
     rec["peak_mb"] = _peak_mb()
     return rec
 
@@ -111,11 +111,11 @@ def _unexpected(job, exc, attempts, seconds=0.0) -> dict:
                    attempts=attempts, seconds=seconds)
 
 
-def _serial(job, options):
+def _serial(job, options, task=None):
     t0 = time.perf_counter()
     for attempt in (1, 2):
         try:
-            rec = _task(job, options)
+            rec = _task(job, options, task)
             rec["attempts"] = attempt
             return rec
         except Exception as exc:   # a bug: retried once, then reported (never stops the run)
@@ -180,13 +180,13 @@ def _killed_record(job, client) -> dict:
     return blank_record(job, error="KilledWorker", message=msg.format(n=2, limit=limit), hint=hint, attempts=2)
 
 
-def _dask(jobs, options, client, on_record):
+def _dask(jobs, options, client, on_record, task=None):
     from distributed import as_completed
     from distributed.client import FutureCancelledError
 
     futures = {}
     for i, job in enumerate(jobs):
-        f = client.submit(_task, job, options, key=f"creator-nb-{i}-{os.getpid()}-{time.time_ns()}",
+        f = client.submit(_task, job, options, task, key=f"creator-nb-{i}-{os.getpid()}-{time.time_ns()}",
                           pure=False, retries=1)
         futures[f] = i
     for f in as_completed(list(futures)):
@@ -261,7 +261,7 @@ def _progress_bar(total):
 
 
 def run_batch(jobs, options: Options, out_dir, *, resume=False, workers=0, scheduler=None, client=None,
-              memory_limit="auto", progress=True, summary=True) -> Summary:
+              memory_limit="auto", progress=True, summary=True, task=None) -> Summary:
     """Convert every job's photo; one bad input never stops the run.
 
     Parameters
@@ -288,6 +288,9 @@ def run_batch(jobs, options: Options, out_dir, *, resume=False, workers=0, sched
         ``counts`` is ``{"done", "skipped", "failed", "left"}``.
     summary : bool
         Write ``summary.csv`` and ``summary.json`` in ``out_dir``.
+    task : callable(job, options) -> dict, optional
+        What each job runs (default :func:`creator_nb.batch.job.run_job`); it must return such
+        a record and be importable (or picklable) on the workers.
 
     Returns
     -------
@@ -333,13 +336,13 @@ def run_batch(jobs, options: Options, out_dir, *, resume=False, workers=0, sched
                 client = own = connect(scheduler) if scheduler else local_cluster(workers, memory_limit)
             res.dashboard = client.dashboard_link or ""
             sub = [jobs[i] for i in todo]
-            _dask(sub, options, client, lambda k, rec: on_record(todo[k], rec))
+            _dask(sub, options, client, lambda k, rec: on_record(todo[k], rec), task)
             peaks = client.run(_peak_mb)
             res.worker_peak_mb = [float(v) for v in peaks.values()]
             res.workers = len(peaks)
         else:
             for i in todo:
-                on_record(i, _serial(jobs[i], options))
+                on_record(i, _serial(jobs[i], options, task))
             res.worker_peak_mb = [_peak_mb()]
     finally:
         if own is not None:
