@@ -145,7 +145,16 @@ def local_cluster(workers: int, memory_limit="auto"):
 
     if int(workers) < 1:
         raise BatchError(f"--workers {workers} is not a number of workers.", "Use --workers 1 or more.")
-    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+    import distributed  # noqa: F401  (loads its configuration)
+
+    # Dask sets MALLOC_TRIM_THRESHOLD_=65536 in its workers: glibc then hands every freed block
+    # back to the system, and the pipeline's large temporary arrays are paged in again at each
+    # step (a job ran 1.4x slower than in this process); the thread limits (one BLAS thread per
+    # worker process) stay.
+    environ = {k: v for k, v in dask.config.get("distributed.nanny.pre-spawn-environ", {}).items()
+               if k != "MALLOC_TRIM_THRESHOLD_"}
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1,
+                          "distributed.nanny.pre-spawn-environ": environ}):
         cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
                                memory_limit=memory_limit, dashboard_address=":0",
                                silence_logs=logging.ERROR)
