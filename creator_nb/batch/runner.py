@@ -339,10 +339,10 @@ def run_batch(jobs, options: Options, out_dir, *, resume=False, workers=0, sched
             todo.append(i)
     res = Summary(records=records)
     own = None
+    if todo and (workers or scheduler) and client is None:   # a start error: nothing has run
+        client = own = connect(scheduler) if scheduler else local_cluster(workers, memory_limit)
     try:
-        if todo and (workers or scheduler or client is not None):
-            if client is None:
-                client = own = connect(scheduler) if scheduler else local_cluster(workers, memory_limit)
+        if todo and client is not None:
             res.dashboard = client.dashboard_link or ""
             sub = [jobs[i] for i in todo]
             _dask(sub, options, client, lambda k, rec: on_record(todo[k], rec), task)
