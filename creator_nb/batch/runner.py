@@ -35,7 +35,7 @@ from creator_nb.batch.job import FORMATS, STAGES, Job, Options, finished, run_jo
 from creator_nb.errors import BatchError, ExportError
 from creator_nb.io.atomic import write_atomic
 
-__all__ = ["run_batch", "Summary", "local_cluster", "connect", "SUMMARY_COLUMNS", "CONNECT_TIMEOUT",
+__all__ = ["run_batch", "Summary", "local_cluster", "connect", "measured_job", "SUMMARY_COLUMNS", "CONNECT_TIMEOUT",
            "write_summary"]
 
 #: Seconds to wait for a scheduler to answer before giving up.
@@ -66,6 +66,9 @@ class Summary:
         Processes that ran jobs (1 for a serial run).
     worker_peak_mb : list of float
         Peak resident memory of each worker process (of this process for a serial run).
+    cpu_seconds : float
+        CPU time (user + system) the processes running jobs spent during the run: on a shared
+        machine, where the wall time depends on what else runs, this is the cost of the work.
     dashboard : str
         The Dask dashboard's address ('' for a serial run).
     csv_path, json_path : pathlib.Path or None
@@ -76,6 +79,7 @@ class Summary:
     seconds: float = 0.0
     workers: int = 1
     worker_peak_mb: list = field(default_factory=list)
+    cpu_seconds: float = 0.0
     dashboard: str = ""
     csv_path: Path | None = None
     json_path: Path | None = None
@@ -92,13 +96,19 @@ class Summary:
                 f"{self.count('failed')} failed, {self.seconds:.1f} s on {self.workers} worker(s))")
 
 
+def _cpu_s() -> float:
+    """CPU seconds (user + system) this process has used."""
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
 def _peak_mb() -> float:
     kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return kb / 1024.0 if platform.system() != "Darwin" else kb / 2**20
 
 
-def _task(job: Job, options: Options, task=None) -> dict:
-    """A job on a worker: its record plus the worker's peak memory."""
+def measured_job(job: Job, options: Options, task=None) -> dict:
+    """:func:`~creator_nb.batch.job.run_job` (or ``task``), its record with ``peak_mb``: the process's peak resident memory so far."""
     rec = (task or run_job)(job, options)
     rec["peak_mb"] = _peak_mb()
     return rec
@@ -115,7 +125,7 @@ def _serial(job, options, task=None):
     t0 = time.perf_counter()
     for attempt in (1, 2):
         try:
-            rec = _task(job, options, task)
+            rec = measured_job(job, options, task)
             rec["attempts"] = attempt
             return rec
         except Exception as exc:   # a bug: retried once, then reported (never stops the run)
@@ -195,7 +205,7 @@ def _dask(jobs, options, client, on_record, task=None):
 
     futures = {}
     for i, job in enumerate(jobs):
-        f = client.submit(_task, job, options, task, key=f"creator-nb-{i}-{os.getpid()}-{time.time_ns()}",
+        f = client.submit(measured_job, job, options, task, key=f"creator-nb-{i}-{os.getpid()}-{time.time_ns()}",
                           pure=False, retries=1)
         futures[f] = i
     for f in as_completed(list(futures)):
@@ -247,6 +257,7 @@ def write_summary(summary: Summary, out_dir, options: Options | None = None) -> 
         w.writerow(_row(rec))
     summary.csv_path = write_atomic(out / "summary.csv", buf.getvalue(), ExportError)
     doc = dict(options=options.as_dict() if options else None, seconds=summary.seconds, workers=summary.workers,
+               cpu_seconds=summary.cpu_seconds,
                worker_peak_mb=summary.worker_peak_mb,
                counts={s: summary.count(s) for s in ("done", "skipped", "failed")}, records=summary.records)
     summary.json_path = write_atomic(out / "summary.json", json.dumps(doc, indent=1, default=str), ExportError)
@@ -345,13 +356,18 @@ def run_batch(jobs, options: Options, out_dir, *, resume=False, workers=0, sched
         if todo and client is not None:
             res.dashboard = client.dashboard_link or ""
             sub = [jobs[i] for i in todo]
+            cpu0 = client.run(_cpu_s)
             _dask(sub, options, client, lambda k, rec: on_record(todo[k], rec), task)
+            cpu1 = client.run(_cpu_s)
+            res.cpu_seconds = float(sum(v - cpu0.get(w, 0.0) for w, v in cpu1.items() if v >= cpu0.get(w, 0.0)))
             peaks = client.run(_peak_mb)
             res.worker_peak_mb = [float(v) for v in peaks.values()]
             res.workers = len(peaks)
         else:
+            cpu0 = _cpu_s()
             for i in todo:
                 on_record(i, _serial(jobs[i], options, task))
+            res.cpu_seconds = _cpu_s() - cpu0
             res.worker_peak_mb = [_peak_mb()]
     finally:
         if own is not None:
