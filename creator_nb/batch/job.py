@@ -64,7 +64,7 @@ class Options:
     size : int
         Width and height of GIF/MP4 frames in pixels.
     transparent : bool
-        GIF background transparent (else the viewport's colour).
+        GIF background transparent (else white, as MP4).
     """
 
     formats: tuple = ("glb",)
