@@ -270,9 +270,9 @@ def _progress_bar(total):
     bar = tqdm(total=total, unit="file", desc="convert", dynamic_ncols=True)
 
     def show(rec, counts):
-        bar.update(1)
         bar.set_postfix(done=counts["done"] + counts["skipped"], failed=counts["failed"], left=counts["left"],
                         refresh=False)
+        bar.update(1)
         if rec["status"] == "failed":
             bar.write(f"failed: {rec['input']}: {rec['message']}")
         if counts["left"] == 0:

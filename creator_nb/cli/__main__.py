@@ -3,4 +3,5 @@ import sys
 
 from creator_nb.cli.main import main
 
-sys.exit(main())
+if __name__ == "__main__":   # Dask's spawned workers import this module again
+    sys.exit(main())
