@@ -45,7 +45,7 @@ SUMMARY_COLUMNS = ("input", "name", "status", "seconds", *[f"{s}_s" for s in STA
                    "joints", "input_bytes", *[f"{f}_bytes" for f in FORMATS], "error", "message", "hint",
                    "attempts")
 #: The message of a task whose worker died each time it ran it.
-_KILLED = ("the worker process running it died {n} times (killed, or over its memory limit{limit}).",
+_KILLED = ("the worker process running it died each time it ran it (killed, or over its memory limit{limit}).",
            "Run it alone (creator-nb convert FILE OUT) to see whether it needs more memory; "
            "raise --memory-limit, or shrink the photo.")
 _BUG = "This is a bug in creator_nb, not a problem of the photo: please report it with the photo."
@@ -196,7 +196,7 @@ def _killed_record(job, client) -> dict:
     except Exception:   # the scheduler is gone too: say it without the limit
         limit = ""
     msg, hint = _KILLED
-    return blank_record(job, error="KilledWorker", message=msg.format(n=2, limit=limit), hint=hint, attempts=2)
+    return blank_record(job, error="KilledWorker", message=msg.format(limit=limit), hint=hint, attempts=2)
 
 
 def _dask(jobs, options, client, on_record, task=None):

@@ -151,7 +151,7 @@ def test_a_task_that_kills_its_worker_twice_is_reported(drawings, tmp_path, clus
         cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
     (rec,) = s.records
     assert rec["status"] == "failed" and rec["error"] == "KilledWorker"
-    assert "died 2 times" in rec["message"] and "memory" in rec["hint"]
+    assert "died each time" in rec["message"] and "memory" in rec["hint"]
     rows, _ = read_summary(out)
     assert rows[0]["error"] == "KilledWorker"
 
@@ -192,3 +192,11 @@ def test_a_worker_killed_mid_run_loses_nothing(drawings, drawing_bytes, tmp_path
     for p in out.glob("*.glb"):                           # no output without its sidecar
         assert (out / f"{p.stem}{SIDECAR}").exists()
     assert s.count("done") == len(jobs)                   # the killed task ran again elsewhere
+
+
+def test_a_running_cluster_is_reached_by_its_address(drawings, tmp_path, cluster):
+    out = tmp_path / "out"
+    jobs = find_inputs(drawings, out)[:1]
+    s = run_batch(jobs, options_from("obj"), out, scheduler=cluster.scheduler.address, progress=False)
+    assert s.count("done") == 1 and s.workers == 2 and (out / f"{jobs[0].name}.obj").stat().st_size > 0
+    assert cluster.status.name == "running"              # the run closed its own client, not the cluster
