@@ -106,7 +106,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     n = 4 if args.quick else args.n
     heights = [600, 900] if args.quick else [int(h) for h in args.sizes.split(",")]
-    kinds = ["pencil-stick-figure"] if args.quick else ["pencil-stick-figure", "ballpen-lines", "marker-colour"]
+    kinds = ["pencil-stick-figure"] if args.quick else ["pencil-stick-figure", "ballpen-lines"]
     print(f"machine: {os.cpu_count()} cores; load average before {load()}")
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(args.keep or tmp)

@@ -9,7 +9,7 @@ same either way (each job is deterministic and alone writes its files).
 * One bad input never stops the run: its record says ``failed`` with the error's message and
   hint. An unexpected error (a bug) is retried once, then reported.
 * A worker that dies mid-task (killed, or over its memory limit) loses nothing: its task runs
-  again on another worker; a task that kills a second worker is reported as failed. Every
+  again on another worker; a task whose workers keep dying (:data:`WORKER_DEATHS`) is reported. Every
   output is written atomically and its sidecar last, so an interrupted job leaves no half file
   (temporary files left by a killed process are removed at the end of the run).
 * ``resume=True`` skips inputs whose outputs are already there for the same input bytes and
@@ -35,9 +35,14 @@ from creator_nb.batch.job import FORMATS, STAGES, Job, Options, finished, run_jo
 from creator_nb.errors import BatchError, ExportError
 from creator_nb.io.atomic import write_atomic
 
-__all__ = ["run_batch", "Summary", "local_cluster", "connect", "measured_job", "SUMMARY_COLUMNS", "CONNECT_TIMEOUT",
+__all__ = ["run_batch", "Summary", "local_cluster", "connect", "measured_job", "WORKER_DEATHS", "SUMMARY_COLUMNS",
+           "CONNECT_TIMEOUT",
            "write_summary"]
 
+#: Worker deaths a task survives on a local cluster (it runs again on another worker); one more
+#: and it is reported. Two, not one: Dask may close the nanny of a killed worker's replacement
+#: too (seen under heavy load), which counts as a second death for the tasks it held.
+WORKER_DEATHS = 2
 #: Seconds to wait for a scheduler to answer before giving up.
 CONNECT_TIMEOUT = 5.0
 #: Columns of summary.csv (summary.json holds the full records).
@@ -136,7 +141,8 @@ def _serial(job, options, task=None):
 def local_cluster(workers: int, memory_limit="auto"):
     """A local ``dask.distributed`` cluster of ``workers`` processes with one thread each, and its client.
 
-    A task whose worker dies is run again once (``distributed.scheduler.allowed-failures`` = 1).
+    A task whose worker dies runs again on another, up to :data:`WORKER_DEATHS` times
+    (``distributed.scheduler.allowed-failures``).
 
     Parameters
     ----------
@@ -163,7 +169,7 @@ def local_cluster(workers: int, memory_limit="auto"):
     # worker process) stay.
     environ = {k: v for k, v in dask.config.get("distributed.nanny.pre-spawn-environ", {}).items()
                if k != "MALLOC_TRIM_THRESHOLD_"}
-    with dask.config.set({"distributed.scheduler.allowed-failures": 1,
+    with dask.config.set({"distributed.scheduler.allowed-failures": WORKER_DEATHS,
                           "distributed.nanny.pre-spawn-environ": environ}):
         cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
                                memory_limit=memory_limit, dashboard_address=":0",
@@ -196,7 +202,8 @@ def _killed_record(job, client) -> dict:
     except Exception:   # the scheduler is gone too: say it without the limit
         limit = ""
     msg, hint = _KILLED
-    return blank_record(job, error="KilledWorker", message=msg.format(limit=limit), hint=hint, attempts=2)
+    return blank_record(job, error="KilledWorker", message=msg.format(limit=limit), hint=hint,
+                        attempts=WORKER_DEATHS + 1)
 
 
 def _dask(jobs, options, client, on_record, task=None):

@@ -161,7 +161,7 @@ def build_parser() -> argparse.ArgumentParser:
                           f"{CONNECT_TIMEOUT:g} s if it does not answer)")
     run.add_argument("--memory-limit", default="auto", metavar="SIZE",
                      help="memory limit of each local worker, e.g. 2GB (default auto: the machine's memory "
-                          "shared between them); a worker over it is restarted and its file run again once")
+                          "shared between them); a worker over it is restarted and its file run again on another")
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar and no table at the end")
 
     a = sub.add_parser("app", help="open the app in JupyterLab (or the classroom app in Voila)",

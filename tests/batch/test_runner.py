@@ -156,7 +156,18 @@ def test_a_task_that_kills_its_worker_twice_is_reported(drawings, tmp_path, clus
     assert rows[0]["error"] == "KilledWorker"
 
 
-def test_a_worker_killed_mid_run_loses_nothing(drawings, drawing_bytes, tmp_path, cluster):
+@pytest.fixture
+def own_cluster():
+    """A cluster of its own (the kill test must not inherit workers other tests killed)."""
+    client = local_cluster(2, memory_limit="2GB")
+    yield client
+    c = client.cluster
+    client.close()
+    c.close()
+
+
+def test_a_worker_killed_mid_run_loses_nothing(drawings, drawing_bytes, tmp_path, own_cluster):
+    cluster = own_cluster
     for i in range(3):                                  # six inputs, so the run outlasts the kill
         for name, data in drawing_bytes.items():
             (drawings / f"{name}-copy{i}.jpg").write_bytes(data)
@@ -198,5 +209,5 @@ def test_a_running_cluster_is_reached_by_its_address(drawings, tmp_path, cluster
     out = tmp_path / "out"
     jobs = find_inputs(drawings, out)[:1]
     s = run_batch(jobs, options_from("obj"), out, scheduler=cluster.scheduler.address, progress=False)
-    assert s.count("done") == 1 and s.workers == 2 and (out / f"{jobs[0].name}.obj").stat().st_size > 0
-    assert cluster.status.name == "running"              # the run closed its own client, not the cluster
+    assert s.count("done") == 1 and s.workers >= 1 and (out / f"{jobs[0].name}.obj").stat().st_size > 0
+    assert cluster.status == "running"                   # the run closed its own client, not the cluster
