@@ -634,24 +634,13 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
     if _parts.has_parts(items):   # Monster Mash's parts: each inflated on its own, joined in depth order
         if image is None:
             image = render_strokes(_parts.depth_order(items), int(canvas_size[0]), int(canvas_size[1]))
-        try:
-            model, result = _parts.model_from_parts(
-                pen, [s for s in items if not isinstance(s, Stroke) or s.tool == "pen"], image,
-                inflate=model_from_loops, spacing=spacing, close_tolerance=close_tolerance, holes=holes, allow_parts=allow_parts,
-                name=name, target_vertices=target_vertices, inflation=inflation, thickness=thickness,
-                smooth_iterations=smooth_iterations, min_angle=min_angle, sides=sides,
-                outline_width=outline_width, progress=progress, stages=stages)
-        except CreatorError:
-            raise
-        except Exception as exc:
-            raise ModelingError(f"Building the model failed ({type(exc).__name__}: {exc}).",
-                                "Try redrawing the outline more simply; your drawing is kept.") from exc
-        meta = dict(model.meta)
-        if work is not None:
-            work.unmap_frame(meta)
-        meta["warnings"] = warnings + list(result.warnings)
-        model.meta = meta
-        return model
+        model, result = _guarded(lambda: _parts.model_from_parts(
+            pen, [s for s in items if not isinstance(s, Stroke) or s.tool == "pen"], image,
+            inflate=model_from_loops, spacing=spacing, close_tolerance=close_tolerance, holes=holes,
+            allow_parts=allow_parts, name=name, target_vertices=target_vertices, inflation=inflation, thickness=thickness,
+            smooth_iterations=smooth_iterations, min_angle=min_angle, sides=sides,
+            outline_width=outline_width, progress=progress, stages=stages))
+        return _with_meta(model, work, warnings + list(result.warnings))
     result = _contour.union_strokes(pen, spacing=spacing, close_tolerance=close_tolerance,
                                     holes=holes, allow_parts=allow_parts)
     clock.done("contour")
@@ -661,21 +650,31 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
         clock.done("texture", report=False)
     if stages is not None:
         stages.update(pen=pen, contour=result, image=image, work_frame=work)
+    model = _guarded(lambda: model_from_loops(
+        outer, image, holes=inner, name=name, target_vertices=target_vertices, inflation=inflation,
+        thickness=thickness, smooth_iterations=smooth_iterations, min_angle=min_angle, sides=sides,
+        outline_width=outline_width, progress=progress, stages=stages, _clock=clock))
+    return _with_meta(model, work, warnings + list(result.warnings), timings=dict(clock.timings))
+
+
+def _guarded(build):
+    """``build()``; a failure nobody foresaw becomes a :class:`ModelingError` that keeps the drawing."""
     try:
-        model = model_from_loops(outer, image, holes=inner, name=name,
-                                 target_vertices=target_vertices, inflation=inflation,
-                                 thickness=thickness, smooth_iterations=smooth_iterations,
-                                 min_angle=min_angle, sides=sides, outline_width=outline_width,
-                                 progress=progress, stages=stages, _clock=clock)
+        return build()
     except CreatorError:
         raise
     except Exception as exc:  # a bug or an unforeseen degenerate case: say so plainly
         raise ModelingError(f"Building the model failed ({type(exc).__name__}: {exc}).",
                             "Try redrawing the outline more simply; your drawing is kept.") from exc
+
+
+def _with_meta(model, work, warnings, timings=None):
+    """Put the drawing's frame (undoing the working box), the warnings and the timings into ``model.meta``."""
     meta = dict(model.meta)
     if work is not None:
         work.unmap_frame(meta)
-    meta["warnings"] = warnings + list(result.warnings)
-    meta["timings"] = dict(clock.timings)
+    meta["warnings"] = warnings
+    if timings is not None:
+        meta["timings"] = timings
     model.meta = meta
     return model
