@@ -150,13 +150,6 @@ def _area(L):
 
 def _texture_rect(image, lo, hi):
     """The texture rectangle every part shares: the drawing's content and all outlines."""
-    from creator_nb.algorithms.sketch.texture import content_box
+    from creator_nb.pipelines.sketch.modeling import texture_rect_for   # modeling imports this module
 
-    H, W = image.shape[:2]
-    box = content_box(image)
-    x0, y0 = np.floor(lo).astype(int)
-    x1, y1 = np.ceil(hi).astype(int) + 1
-    if box is not None:
-        x0, y0 = min(x0, box[0]), min(y0, box[1])
-        x1, y1 = max(x1, box[2]), max(y1, box[3])
-    return (max(int(x0), 0), max(int(y0), 0), min(int(x1), W), min(int(y1), H))
+    return texture_rect_for(image, lo, hi)
