@@ -36,6 +36,7 @@ _m.skeleton = _m.skeleton.transformed(offset=(0.0, -0.8, 0.0))
 app.scene.models = [_m]
 app.scene.selection = 0
 app.scene.clips = []
+app.show_tab("Animate")   # moves, motion files, video: the Animate tab
 
 def _ndc(p):
     c = app.viewport.camera
@@ -247,6 +248,8 @@ def test_four_legged_figure_takes_a_motion_through_a_retarget_file(run: Notebook
     yaml_path = tmp_path / "four_legs.yaml"
     yaml_path.write_text(retarget_yaml(FOUR_LEGGED_CMU))
     # (after the rig the page may still be moving: the uploads are pressed from the keyboard)
+    kernel.run("app.show_tab('Animate')")       # the joint map and motion file uploads are in its tab
+    wait_visible(page, ".creator-map-upload", timeout=60)
     _choose_file(page, ".creator-map-upload", yaml_path, keyboard=True)
     # held for the next motion file (and, when one was uploaded before, tried on it at once: here the
     # Mixamo walk of the first flow, which this CMU map does not fit; the status says so)
