@@ -67,7 +67,7 @@ APP_CSS = """<style>
   min-height: 480px; overflow-x: auto; }
 .creator-app .creator-inputs { overflow-anchor: none; }
 @container creator-app (max-width: 760px) {
-  .creator-app .creator-panes { flex-wrap: wrap; }
+  .creator-app .creator-panes { flex-wrap: wrap !important; }
   .creator-app .creator-right { width: auto !important; }
 }
 .creator-app { container: creator-app / inline-size; }

@@ -155,6 +155,8 @@ def test_whole_model_keys_and_recording(run: NotebookRun, screenshot_dir: Path) 
     # slot 4, the x slider dragged right with the mouse, set key
     timeline.locator(".creator-timeline-slots button").nth(3).click()
     wait_until(lambda: kernel.eval("abs(app.scene.current_time - 1.5) < 1e-6"), 20, 0.2, "slot 4")
+    on_screen(page, ".creator-model-keys-toggle").click()    # the whole-model sliders show on demand
+    wait_visible(page, ".creator-model-key .noUi-handle", timeout=30)
     handle = on_screen(page, ".creator-model-key .noUi-handle")
     box = handle.bounding_box()
     page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)

@@ -94,7 +94,7 @@ def test_open_mesh_offers_examples_and_its_errors_reach_the_status_line(app_run:
     box.fill("meshes/spot.obj")
     box.press("Enter")   # the text is sent on Enter (or when the box loses focus)
     wait_until(lambda: kernel.eval("app.anima.path.value") == "meshes/spot.obj", 30, 0.2, "the typed path")
-    page.locator(".creator-anima button").filter(has_text=re.compile(r"^\s*Open\s*$")).filter(visible=True).first.click()
+    page.locator(".creator-anima button").filter(has_text=re.compile(r"^\s*Load path\s*$")).filter(visible=True).first.click()
     wait_until(lambda: "spot.obj" in _status(app_run), 30, 0.3, "the error in the app's status line")
     assert on_screen(page, ".creator-status [data-kind=error]").count() == 1
     assert kernel.eval("app.scene.selected.name") == "person"     # the open mesh stays

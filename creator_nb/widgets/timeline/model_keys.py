@@ -49,6 +49,15 @@ class ModelKeysMixin:
         box = W.HBox(list(self.model_sliders), layout=W.Layout(flex_flow="row wrap", align_items="center",
                                                                max_width="480px"))
         box.add_class("creator-timeline-model-keys")
+        # shown on demand: the timeline stays short enough to fit under the 3-D view in a 768 px window
+        box.layout.display = "none"
+        self.model_keys_toggle = W.ToggleButton(
+            value=False, description="move model", icon="arrows",
+            tooltip="Move, turn or grow the whole model for a key (CREATOR's whole-model keys: "
+                    "translation, rotation and scale keyed with the pose)")
+        self.model_keys_toggle.add_class("creator-model-keys-toggle")
+        self.model_keys_toggle.observe(
+            lambda c: setattr(box.layout, "display", "flex" if c["new"] else "none"), "value")
         return box
 
     # ------------------------------------------------------------ state

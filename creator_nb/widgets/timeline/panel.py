@@ -120,7 +120,7 @@ class Timeline(KeysMixin, ModelKeysMixin, RecordingMixin, ClipsMixin, BrowserMix
         bar = W.HBox([self.play_button, self.loop, self.slider, self.time_label, self.ticker],
                      layout=W.Layout(align_items="center"))
         keys = W.HBox([self.clip_menu, self.set_key_button, self.delete_key_button, self.record_button,
-                       self.fps], layout=W.Layout(flex_flow="row wrap", align_items="center"))
+                       self.model_keys_toggle, self.fps], layout=W.Layout(flex_flow="row wrap", align_items="center"))
         super().__init__([bar, W.HBox([self.slots, self.markers], layout=W.Layout(align_items="center")),
                           model_keys, keys, self.status], **kwargs)
         self.add_class("creator-timeline")
