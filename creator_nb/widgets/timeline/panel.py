@@ -97,7 +97,7 @@ class Timeline(KeysMixin, ModelKeysMixin, RecordingMixin, ClipsMixin, BrowserMix
         self.ticker.observe(self._on_tick, "value")
         self.ticks = 0                     # ticks received while playing (benchmarks)
         self.markers = W.HTML()
-        self.status = W.HTML()
+        self.status = W.HTML(layout=W.Layout(display="none"))   # shown while it says something
         self.play_button.observe(lambda c: self.handle({"type": "play" if c["new"] else "pause"}), "value")
         self.loop.observe(lambda c: self._setting or self.handle({"type": "loop", "value": c["new"]}),
                           "value")
@@ -177,6 +177,7 @@ class Timeline(KeysMixin, ModelKeysMixin, RecordingMixin, ClipsMixin, BrowserMix
     def _say(self, text, kind="info"):
         color = {"info": "#555", "error": "#b00020"}[kind]
         self.status.value = f"<span style='color:{color}'>{text}</span>" if text else ""
+        self.status.layout.display = "block" if text else "none"   # no empty line under the timeline
 
     # ------------------------------------------------------------ events
     def handle(self, event: dict):
