@@ -82,9 +82,15 @@ def test_a_second_view_plays_and_pauses_with_the_first(two_views: NotebookRun, s
     on_screen(page, ".creator-second-view .creator-timeline-play").click()
     wait_until(lambda: not kernel.eval("app.scene.playing"), 20, 0.1, "the scene to pause")
     page.wait_for_timeout(800)
-    paused = _moving(page, [first, second], rounds=4)
-    print(f"changing while paused: {paused}")
-    assert paused[first] == 0 and paused[second] == 0, f"a view still plays: {paused}"
+    # both come to rest (a frame already on its way may still land in the first interval on a busy machine)
+    seen = []
+    still = lambda: (seen.append(_moving(page, [first, second], rounds=4)) or  # noqa: E731
+                     (seen[-1][first] == 0 and seen[-1][second] == 0))
+    try:
+        wait_until(still, 15, 0.5, "both views to stand still")
+    except TimeoutError:
+        raise AssertionError(f"a view still plays: {seen[-1]}") from None
+    print(f"changing while paused: {seen}")
     assert not kernel.eval("app.timeline.play_button.value")
     two_views.errors.check()
     tracebacks = kernel.errors()

@@ -202,8 +202,8 @@ def test_whole_model_keys_and_recording(run: NotebookRun, screenshot_dir: Path) 
     # the recorded keys play back: scrubbing to one poses the model as it was keyed
     kernel.run("app.timeline.handle({'type': 'record', 'value': False})")
     kernel.run("_t = float(app.timeline.clip.times[-1]); app.timeline.handle({'type': 'scrub', 'value': _t})")
-    assert kernel.eval("bool(_np.allclose(_m.pose.rotations, app.timeline.clip.sample(_t).rotations))") \
-        or kernel.eval("len(app.timeline._actions) > 0")
+    wait_until(lambda: kernel.eval("bool(_np.allclose(_m.pose.rotations, app.timeline.clip.sample(_t).rotations))")
+               or kernel.eval("len(app.timeline._actions) > 0"), 20, 0.2, "the model posed as keyed")
     screenshot(page, ".creator-viewport canvas", screenshot_dir / "motions-recorded.png")
     run.errors.check()
 

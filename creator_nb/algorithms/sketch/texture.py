@@ -212,3 +212,23 @@ def sampled_share(V: np.ndarray, F: np.ndarray, UV: np.ndarray, flag: np.ndarray
                + (flag[yj, xi] * (1 - fx) + flag[yj, xj] * fx) * fy)
         got += float(np.dot(area, val))
     return got / (total * len(_BARY))
+
+
+def texture_rect(image, lo, hi):
+    """The texture's rectangle ``(x0, y0, x1, y1)`` in ``image`` px: the drawing's content
+    (:func:`content_box`) and the outlines' box ``lo``..``hi`` (2,) together, clipped to the image.
+
+    Parameters
+    ----------
+    image : (H, W, 3 or 4) uint8
+    lo, hi : (2,) float
+        The outlines' bounding box, px.
+    """
+    H, W = image.shape[:2]
+    box = content_box(image)
+    x0, y0 = np.floor(lo).astype(int)
+    x1, y1 = np.ceil(hi).astype(int) + 1
+    if box is not None:
+        x0, y0 = min(x0, box[0]), min(y0, box[1])
+        x1, y1 = max(x1, box[2]), max(y1, box[3])
+    return (max(int(x0), 0), max(int(y0), 0), min(int(x1), W), min(int(y1), H))

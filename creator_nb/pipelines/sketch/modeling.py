@@ -20,6 +20,7 @@ from PIL import Image, ImageDraw
 from scipy import ndimage as ndi
 
 from creator_nb.algorithms.sketch import contour as _contour
+from creator_nb.algorithms.sketch import texture as _texture
 from creator_nb.algorithms.sketch.inflate import (
     HEIGHT_MODES,
     boundary_distance,
@@ -415,7 +416,7 @@ def model_from_loops(loops, image=None, *, holes=(), name="model", target_vertic
         img = image
         H, W = img.shape[:2]
         if texture_rect is None:
-            texture_rect = texture_rect_for(img, lo, hi)
+            texture_rect = _texture.texture_rect(img, lo, hi)
         x0, y0, x1, y1 = (int(v) for v in texture_rect)
         x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, W), min(y1, H)
         texture_rect = (x0, y0, x1, y1)
@@ -649,19 +650,6 @@ def from_strokes(strokes, *, image=None, canvas_size=None, name="sketch", target
         thickness=thickness, smooth_iterations=smooth_iterations, min_angle=min_angle, sides=sides,
         outline_width=outline_width, progress=progress, stages=stages, _clock=clock))
     return _with_meta(model, work, warnings + list(result.warnings), timings=dict(clock.timings))
-
-
-def texture_rect_for(image, lo, hi):
-    """The texture's rectangle (x0, y0, x1, y1) in ``image`` px: the drawing's content and the outlines'
-    box ``lo``..``hi`` (2,) together, clipped to the image."""
-    H, W = image.shape[:2]
-    box = content_box(image)
-    x0, y0 = np.floor(lo).astype(int)
-    x1, y1 = np.ceil(hi).astype(int) + 1
-    if box is not None:
-        x0, y0 = min(x0, box[0]), min(y0, box[1])
-        x1, y1 = max(x1, box[2]), max(y1, box[3])
-    return (max(int(x0), 0), max(int(y0), 0), min(int(x1), W), min(int(y1), H))
 
 
 def _guarded(build):

@@ -150,6 +150,6 @@ def _area(L):
 
 def _texture_rect(image, lo, hi):
     """The texture rectangle every part shares: the drawing's content and all outlines."""
-    from creator_nb.pipelines.sketch.modeling import texture_rect_for   # modeling imports this module
+    from creator_nb.algorithms.sketch.texture import texture_rect
 
-    return texture_rect_for(image, lo, hi)
+    return texture_rect(image, lo, hi)
