@@ -304,21 +304,7 @@ class AnimaPanel(PickingMixin, HandlesMixin, PlayingMixin, DisplayMixin, W.VBox)
 
     def open_example(self, name: str) -> bool:
         """Open the built-in example mesh ``name`` (:data:`EXAMPLE_MESHES`) as the scene's model."""
-        from creator_nb.errors import CreatorError
-        from creator_nb.pipelines.remake import replace_models
-        try:
-            model = example_mesh(name)
-        except CreatorError as exc:
-            self._set_status("⚠ " + exc.user_message(), "error")
-            return False
-        record = replace_models(self.scene, model, action="Open mesh", carry_rig=False)
-        self._show_report(model)
-        said = record.describe()
-        if said:
-            self._set_status(f"{self.status_text} {said}", "warn" if record.detached or record.waiting else "ok")
-        if self.on_replace is not None:
-            self.on_replace(record)
-        return True
+        return self._open_model(example_mesh, name)
 
     def _on_models(self, change=None) -> None:
         m = self.model

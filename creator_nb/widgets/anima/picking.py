@@ -22,12 +22,16 @@ class PickingMixin:
     # -- open -------------------------------------------------------------------------
     def open_mesh(self, source) -> bool:
         """Load a mesh (path or upload item) as the scene's model; report what is wrong with it."""
+        return self._open_model(load_mesh, source)
+
+    def _open_model(self, load, source) -> bool:
+        """Put ``load(source)`` in place of the scene's models, as Make 3D does (whole-model clips follow,
+        undoable); its errors and what it is missing go to the status line."""
         try:
-            model = load_mesh(source)
+            model = load(source)
         except CreatorError as exc:
             self._set_status("⚠ " + exc.user_message(), "error")
             return False
-        # in place of the scene's models as Make 3D does: whole-model clips follow, undoable
         from creator_nb.pipelines.remake import replace_models
         record = replace_models(self.scene, model, action="Open mesh", carry_rig=False)
         self._show_report(model)
