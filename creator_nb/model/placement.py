@@ -33,7 +33,8 @@ from creator_nb.model.stored import Stored
 from creator_nb.model.traits import Array
 
 __all__ = ["ARPlane", "Placement", "ARScene", "PlaneHits", "model_base", "reading_height", "GRID_MARGIN",
-           "PLANE_DEPTH_TOLERANCE", "READING_FRACTION", "LOOK_DOWN_COS", "LYING"]
+           "PLANE_DEPTH_TOLERANCE", "READING_FRACTION", "LOOK_DOWN_COS", "LYING",
+           "UPRIGHT_MIN_LEVEL"]
 
 #: A plane found from clicks or a sheet extends this many times its rectangle (MagicToon's
 #: virtual grid plane is larger than the card); a depth plane extends 50% beyond its inliers
@@ -54,6 +55,10 @@ READING_FRACTION = 1 / 3
 LOOK_DOWN_COS = float(np.cos(np.radians(30)))
 #: The tilt of a model lying on its back on the plane (radians about its x axis).
 LYING = -np.pi / 2
+#: The level part of the camera's backward axis must be at least this long (the camera at most
+#: ~78 degrees from level) for clicks on an upright plane facing it to give heights
+#: (:meth:`ARPlane.hit_upright`).
+UPRIGHT_MIN_LEVEL = 0.2
 
 
 def reading_height(K, image_height, camera_pose, point) -> float:
@@ -236,6 +241,49 @@ class ARPlane(Stored):
             raise PhotoARError("The point under that one is off the plane (outside the detected floor/table).",
                                hint="Click inside the grid, or lower the height.", where=np.asarray(uv, float))
         return X
+
+    def upright_normal(self) -> np.ndarray:
+        """``(3,)`` unit normal of the upright (vertical) planes that face the camera: the level part
+        of the camera's backward axis.
+
+        Raises
+        ------
+        PhotoARError
+            The camera looks nearly straight down (:data:`UPRIGHT_MIN_LEVEL`): an upright plane is
+            seen edge on, so clicks on it cannot say a height.
+        """
+        back = np.asarray(self.camera_pose, float)[:3, 2].copy()
+        back[1] = 0.0
+        n = float(np.linalg.norm(back))
+        if n < UPRIGHT_MIN_LEVEL:
+            raise PhotoARError("The photo looks down on the plane: a path in the air cannot be drawn on it by clicks.",
+                               hint="Use the Height slider with Draw walk path instead, or load a path file.")
+        return back / n
+
+    def hit_upright(self, uv, through) -> np.ndarray:
+        """Where the ray through pixel ``uv`` meets the upright plane through world point ``through
+        (3,)`` that faces the camera (:meth:`upright_normal`): a point of a motion path drawn in the
+        air in front of a placed model (CREATOR draws it by moving the phone in space). Its ``y``
+        is its height above the plane, negative below it.
+
+        Raises
+        ------
+        PhotoARError
+            The pixel is outside the photo, the camera looks straight down, or the point would be
+            behind the camera.
+        """
+        uv = np.asarray(uv, float).reshape(2)
+        w, h = self.size
+        if not (np.all(np.isfinite(uv)) and -0.5 <= uv[0] <= w - 0.5 and -0.5 <= uv[1] <= h - 0.5):
+            raise PhotoARError(f"The click ({uv[0]:.0f}, {uv[1]:.0f}) is outside the {w}x{h} photo.",
+                               hint="Click in the photo.", where=uv if np.all(np.isfinite(uv)) else None)
+        n = self.upright_normal()
+        o, d = self.ray(uv)
+        den = float(d @ n)
+        t = float((np.asarray(through, float) - o) @ n) / den if abs(den) > 1e-12 else -1.0
+        if not t > 0:
+            raise PhotoARError("That point would be behind the camera.", hint="Click nearer the model.", where=uv)
+        return o + t * d
 
     def hit(self, uv, *, on_grid=True) -> np.ndarray:
         """Where the ray through pixel ``uv`` meets the plane (world, ``y = 0``).

@@ -33,13 +33,15 @@ def path_on_plane(ar, pixels) -> np.ndarray:
 def walk_clip(ar, pixels, *, duration=4.0, smooth=None, name="walk"):
     """An :class:`creator_nb.model.clip.Clip` moving a model along the clicked path (whole-model
     keys in the plane's world frame; the model's forward is +z); ``smooth`` mid-point smoothing
-    passes (default the scene's ``ar.path_smoothing``)."""
+    passes (default the scene's ``ar.path_smoothing``). A path on the plane may not cross itself;
+    one in the air may cross its own shadow (drawn on an upright plane facing the camera, as
+    :meth:`~creator_nb.model.placement.ARPlane.hit_upright`, it goes up and down over one line)."""
     from creator_nb.pipelines.animate.clips import path_clip
 
     P = path_on_plane(ar, pixels)
     smooth = ar.path_smoothing if smooth is None else int(smooth)
     try:
-        return path_clip(P, duration=duration, smooth=smooth, name=name)
+        return path_clip(P, duration=duration, smooth=smooth, name=name, allow_loops=bool(np.any(P[:, 1] > 0)))
     except CreatorError as exc:
         raise PhotoARError(f"That motion path cannot be walked: {exc.message}", hint=exc.hint or
                            "Click points further apart, without going back over the path.") from None

@@ -112,18 +112,40 @@ class Placing:
         return self.ar.walks if self.ar is not None else {}
 
     def _on_path_mode(self, change):
+        if not change["new"]:
+            self.path_air.value = False
         if change["new"] and self.ar is not None:
             self.ar.path = []
             self.status.value = "Click points on the plane for the selected model's path, then press Walk."
         self._rebuild()
 
+    def _on_path_air(self, change):
+        """*Draw in the air* draws a path: it turns *Draw walk path* on (and says how)."""
+        if change["new"]:
+            if not self.path_mode.value:
+                self.path_mode.value = True
+            self.status.value = ("Click above the model to fly up, lower to come down, below its feet to walk; "
+                                 "then press Walk.")
+
+    def _air_height(self, uv) -> float:
+        """The height of the path point drawn in the air at pixel ``uv``: where its ray meets the
+        upright plane through the selected placed model facing the camera
+        (:meth:`~creator_nb.model.placement.ARPlane.hit_upright`); 0 below the model's feet."""
+        p = self._selected()
+        if p is None:
+            raise PhotoARError("No placed model is selected to draw its path in the air.",
+                               hint="Place a model (click on the plane), then draw its path.")
+        X = self.ar.require_plane().hit_upright(uv, p.position)
+        return round(float(X[1]), 4) if X[1] > 1e-3 else 0.0
+
     def _path_click(self, uv):
         """A path point where the click's ray meets the plane, or, with a height set, the point that
-        high above the plane seen there (a path in the air)."""
-        h = float(self.path_height.value)
+        high above the plane seen there (a path in the air); with *Draw in the air*, the height is
+        where the click lands on the upright plane through the model facing the camera."""
         try:
             if self.ar is None:
                 raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
+            h = self._air_height(uv) if self.path_air.value else float(self.path_height.value)
             self.ar.require_plane().hit_at_height(uv, h)
         except CreatorError as exc:
             self._say_error(exc)
@@ -197,6 +219,7 @@ class Placing:
             self._say_error(exc)
             return None
         self.path_mode.value = False
+        self.path_air.value = False
         self.ar.walking = True
         self.status.value = f"Walking: {len(self.ar.walks)} model(s) on their paths."
         return self._selected().walk

@@ -89,6 +89,10 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.path_height = W.FloatSlider(value=0.0, min=0.0, max=1.0, step=0.01, description="Height (m)",
                                          tooltip="Path clicks put points this high above the plane (a path in the air)",
                                          continuous_update=False, style={"description_width": "initial"})
+        self.path_air = W.ToggleButton(value=False, description="Draw in the air", icon="paper-plane",
+                                       tooltip="CREATOR's motion path in the air: your path clicks land on an upright "
+                                               "glass wall through the model, facing you. Click above the model to "
+                                               "fly up, lower to come down, below its feet to walk on the ground.")
         self.smoothing = W.IntSlider(value=3, min=0, max=8, description="Smooth",
                                      tooltip="Mid-point smoothing passes of the motion path", continuous_update=False)
         self.path_file = W.FileUpload(accept=".csv,.txt", description="Path file", multiple=False,
@@ -117,7 +121,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.yaw.observe(self._on_yaw, "value")
         self.size.observe(self._on_size, "value")
         for w, name in ((self.clip_menu, "clip"), (self.path_height, "height"), (self.smoothing, "smooth"),
-                        (self.path_file, "path-file"), (self.fill_holes, "fill-holes"), (self.path_mode, "draw-path"),
+                        (self.path_file, "path-file"), (self.fill_holes, "fill-holes"), (self.path_mode, "draw-path"), (self.path_air, "air"),
                         (self.walk_button, "walk"), (self.stop_button, "stop")):
             w.add_class(f"creator-ar-{name}")   # for a person's eye nothing; for the browser tests a handle
         self.clip_menu.observe(self._on_clip_menu, "value")
@@ -125,11 +129,12 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.path_file.observe(self._on_path_file, "value")
         self.remove.on_click(lambda b: self._remove_selected())
         self.path_mode.observe(self._on_path_mode, "value")
+        self.path_air.observe(self._on_path_air, "value")
         self.walk_button.on_click(lambda b: self.start_walk())
         self.stop_button.on_click(lambda b: self.stop_walks())
         self.clear_walks_button.on_click(lambda b: self.stop_walks(clear=True))
         bar = W.HBox([self.occlusion, self.fill_holes, self.shadows, self.grid, self.remove, self.path_mode,
-                      self.walk_button, self.stop_button, self.clear_walks_button],
+                      self.path_air, self.walk_button, self.stop_button, self.clear_walks_button],
                      layout=W.Layout(flex_flow="row wrap"))
         rows = [bar, W.HBox([self.yaw, self.size, self.clip_menu], layout=W.Layout(flex_flow="row wrap")),
                 W.HBox([self.path_height, self.smoothing, self.path_file], layout=W.Layout(flex_flow="row wrap")),

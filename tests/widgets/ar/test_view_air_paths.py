@@ -125,3 +125,56 @@ def test_the_selected_walk_is_drawn_around_its_model_in_the_3d_view():
     assert np.allclose(world[0], walked[0], atol=1e-5) and np.allclose(world[-1], walked[-1], atol=1e-5)
     view.stop_walks(clear=True)
     assert not [c for c in vp.three.children if getattr(c, "name", "") == "ar walk path"]
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_path_drawn_in_the_air_lands_on_the_upright_plane_through_the_model(tmp_path, seed):
+    """Draw in the air: each click's point is on the upright plane through the placed model facing the
+    camera, seen at the clicked pixel; higher clicks fly higher; below its feet is the ground."""
+    sc, view = _placed()
+    p = sc.ar.placements[0]
+    plane = sc.ar.plane
+    feet = plane.project(p.position[None])[0][0]
+    view.path_air.value = True
+    assert view.path_mode.value, "drawing in the air draws a path"
+    rng = np.random.default_rng(seed)
+    ups = np.sort(rng.uniform(10, 80, 4))[::-1]          # pixels above the feet, rising then
+    clicks = [(feet[0] - 60 + 40 * k + rng.uniform(-5, 5), feet[1] - up) for k, up in enumerate(ups)]
+    clicks.append((feet[0] + 110, feet[1] + 10))         # below the feet: back on the ground
+    for uv in clicks:
+        view.handle_event({"type": "click", "pixel": uv})
+    path = sc.ar.path
+    assert [len(q) for q in path] == [3, 3, 3, 3, 2], view.status.value
+    heights = [q[2] for q in path[:4]]
+    assert all(np.diff(heights) < 0) and min(heights) > 0       # higher on the photo, higher in the air
+    n = plane.upright_normal()
+    for q in path[:4]:
+        X = plane.hit_at_height(q[:2], q[2])
+        assert abs((X - p.position) @ n) < 1e-3                  # on the upright plane through the model
+        assert np.allclose(plane.project(X[None])[0][0], q[:2], atol=1e-6)
+    clip = view.start_walk()
+    assert not view.path_air.value and not view.path_mode.value
+    P = np.asarray(clip.model_position)
+    assert P[:, 1].max() > 0.5 * max(heights) and P[-1, 1] == pytest.approx(0.0, abs=1e-6)
+    # kept in the saved scene (the drawn path and its walk) and in the GLB's walk
+    sc.save(tmp_path / "air.creator.zip")
+    back = Scene.load(tmp_path / "air.creator.zip").ar.placements[0]
+    assert [list(q) for q in back.walk_path] == [list(q) for q in path]
+    assert np.allclose(back.walk.model_position, P)
+    from creator_nb.io.gltf import read_glb
+    doc = read_glb(view.export_glb(tmp_path / "air.glb"))
+    values = next(v for _, path_, _, v in doc["animations"][WALK_ANIMATION] if path_ == "translation")
+    assert np.asarray(values).reshape(-1, 3)[:, 1].max() == pytest.approx(P[:, 1].max(), abs=1e-3)
+
+
+def test_drawing_in_the_air_needs_a_placed_model_and_a_camera_not_looking_straight_down():
+    sc = make_scene(depth=False)
+    view = ARView(sc, width=320)
+    view.path_air.value = True
+    view.handle_event({"type": "click", "pixel": (160, 150)})
+    assert sc.ar.path == [] and "No placed model" in view.status.value
+    from creator_nb.algorithms.camera import pinhole as cam
+    T = cam.look_at_pose([0, 1.5, 0], [0.0, 0.0, -0.05])        # nearly straight down
+    sc.ar.plane.camera_pose = T
+    with pytest.raises(PhotoARError, match="looks down"):
+        sc.ar.plane.upright_normal()
