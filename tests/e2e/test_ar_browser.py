@@ -110,3 +110,38 @@ def test_the_model_walks_its_path_in_the_browser(ar_run: NotebookRun, screenshot
     # it moves (left to right along the path, looping) without any kernel message
     assert np.ptp(centres) > 20, centres
     run.kernel.run("view.stop_walks()\nview.occlusion.value = True")
+
+
+def test_a_path_drawn_in_the_air_with_the_mouse(ar_run: NotebookRun, screenshot_dir: Path) -> None:
+    """Draw in the air: real clicks above the placed model draw CREATOR's motion path in the air, on
+    the upright plane through the model facing the camera; Walk flies it, higher where clicked higher."""
+    run, page = ar_run, ar_run.page
+    run.kernel.run("view.stop_walks(clear=True)\nview.occlusion.value = False\nscene.ar.placements = []")
+    w, h = run.kernel.eval("scene.ar.plane.size")
+    box = on_screen(page, CANVAS).bounding_box()
+
+    def at(u, v):
+        return {"x": (u + 0.5) * box["width"] / w, "y": (v + 0.5) * box["height"] / h}
+    canvas = on_screen(page, CANVAS)
+    canvas.click(position=at(200, 300))
+    wait_until(lambda: run.kernel.eval("len(scene.ar.placements)") == 1, 30, 0.2, "a placement")
+    on_screen(page, ".creator-ar-air").click()
+    wait_until(lambda: run.kernel.eval("view.path_air.value and view.path_mode.value"), 30, 0.2, "air mode")
+    clicks = [(200, 250), (250, 200), (300, 160), (350, 220), (390, 320)]   # up, over, down to the ground
+    for u, v in clicks:
+        canvas.click(position=at(u, v))
+        page.wait_for_timeout(150)
+    wait_until(lambda: run.kernel.eval("len(scene.ar.path)") == len(clicks), 30, 0.2, "five path points")
+    path = run.kernel.eval("[list(q) for q in scene.ar.path]")
+    heights = [q[2] if len(q) == 3 else 0.0 for q in path]
+    assert heights[0] < heights[1] < heights[2] > heights[3] > heights[4] == 0.0, heights
+    on_screen(page, ".creator-ar-walk").click()
+    wait_until(lambda: run.kernel.eval("scene.ar.placements[0].walk is not None"), 30, 0.2, "the walk")
+    top = run.kernel.eval("float(scene.ar.placements[0].walk.model_position[:, 1].max())")
+    assert 0.5 * heights[2] < top <= heights[2] + 1e-6
+    assert run.kernel.eval("[list(q) for q in scene.ar.placements[0].walk_path]") == path   # the scene keeps it
+    img = wait_red(run, more_than=50)
+    shot(run, screenshot_dir / "ar_air_path.png")
+    assert run.kernel.eval("any(c.name == 'walk path 0' for c in view.root.children)")
+    assert img is not None and not run.kernel.errors()
+    run.kernel.run("view.stop_walks(clear=True)\nview.occlusion.value = True")
