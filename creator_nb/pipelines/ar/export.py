@@ -85,7 +85,7 @@ def _walk_keys(clip, fps=FPS, tilt=0.0):
     return times, pos, q
 
 
-def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None, clips=None) -> bytes:
+def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None, clips=None, more_clips=()) -> bytes:
     """The placed models as a binary glTF (see the module docstring), as the AR view shows them.
 
     Parameters
@@ -112,6 +112,12 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None, clips=
         One per placement: the clip each copy plays (:func:`creator_nb.pipelines.ar.clips.placement_clip`),
         instead of ``clip`` for all. Each clip becomes a glTF animation of its own name with the
         channels of the copies playing it; the ``walk`` animation plays each walking copy's own.
+    more_clips : sequence of Clip, optional
+        Further clips (e.g. all of ``scene.clips``): each placed model also carries every one of them
+        that animates it, as a glTF animation of its own name, so a viewer can pick any of them
+        (a model with *jump* and *run* has both). Every animation sets all the channels of the
+        models it moves (a clip without whole-model keys holds them where they stand, one without
+        bone keys holds the rest pose), so switching animations leaves nothing of the previous one.
 
     Each placement is a node on the plane (translation = where its base stands, rotation about
     the normal) with a child node scaling and shifting the model so its base is at the parent's
@@ -147,7 +153,7 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None, clips=
     for i, p in enumerate(ar.placements):
         clip = clips[i]
 
-        def clip_channel(node, path, times, values, clip=clip):
+        def clip_channel(node, path, times, values, clip):
             if not len(times):
                 return
             ti = b.accessor(np.asarray(times, np.float32), "SCALAR", minmax=True)
@@ -166,6 +172,11 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None, clips=
         plays = clip is not None and not clip.is_empty and clip.animates(m)
         bones = plays and rigged and clip.n_keys > 0
         moves = plays and len(clip.model_times) > 0
+        # the clip it plays, then every other clip of its model (a viewer picks one by name)
+        carried = ([clip] if plays else []) + [c for c in dict.fromkeys(more_clips)
+                                               if c is not clip and not c.is_empty and c.animates(m)]
+        any_moves = any(len(c.model_times) for c in carried)
+        any_bones = rigged and any(c.n_keys for c in carried)
         if p.model not in meshes:  # one mesh per model, shared by its copies
             F = np.asarray(m.F)
             attrs = _mesh_attributes(b, V, F, m.UV)
@@ -181,18 +192,27 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None, clips=
         child = b.node(name=f"model {p.model} of placement {i}", translation=[float(x) for x in -p.scale * base],
                        scale=[float(p.scale)] * 3)
         under = child
-        if moves:   # the clip's whole-model transform, about the origin of the model's frame
-            tr, rot, sc = clip.node_transform(time)
-            under = b.node(name=f"{clip.name} motion of placement {i}", translation=[float(x) for x in tr],
-                           rotation=[float(x) for x in rot], scale=[float(x) for x in sc])
+        if any_moves:   # the clips' whole-model transform, about the origin of the model's frame
+            tr, rot, sc = clip.node_transform(time) if moves else ((0.0,) * 3, (0.0, 0.0, 0.0, 1.0), (1.0,) * 3)
+            under = b.node(name=f"{clip.name if moves else 'clips'} motion of placement {i}",
+                           translation=[float(x) for x in tr], rotation=[float(x) for x in rot],
+                           scale=[float(x) for x in sc])
             b.g.nodes[child].children = [under]
-            _, _, _, mt, mp, mr, ms = key_arrays(clip)
-            c = np.asarray(clip.pivot, float)
-            from scipy.spatial.transform import Rotation
-            clip_channel(under, "translation", mt, c + mp - Rotation.from_quat(mr).apply(c[None] * ms))
-            clip_channel(under, "rotation", mt, mr)
-            clip_channel(under, "scale", mt, ms)
-            in_walk.append((under, "motion", None, clip, i))
+            for c in carried:
+                end = [0.0, max(float(c.end_time), 1e-3)]
+                if len(c.model_times):
+                    _, _, _, mt, mp, mr, ms = key_arrays(c)
+                    piv = np.asarray(c.pivot, float)
+                    from scipy.spatial.transform import Rotation
+                    clip_channel(under, "translation", mt, piv + mp - Rotation.from_quat(mr).apply(piv[None] * ms), c)
+                    clip_channel(under, "rotation", mt, mr, c)
+                    clip_channel(under, "scale", mt, ms, c)
+                else:   # a clip that does not move the model puts it back where it stands
+                    clip_channel(under, "translation", end, np.zeros((2, 3)), c)
+                    clip_channel(under, "rotation", end, np.tile([0.0, 0.0, 0.0, 1.0], (2, 1)), c)
+                    clip_channel(under, "scale", end, np.ones((2, 3)), c)
+            if moves:
+                in_walk.append((under, "motion", None, clip, i))
         if rigged:
             skel = m.skeleton
             pose = poses[p.model] if poses is not None and clip is shared else None  # a copy's own clip: its pose
@@ -207,16 +227,22 @@ def glb_bytes(ar, models, walks=None, *, clip=None, time=0.0, poses=None, clips=
                                      skeleton=joints[skel.root], inverseBindMatrices=ibm_acc))
             b.g.scenes[0].nodes.append(b.node(name=f"{m.name} of placement {i}", mesh=meshes[p.model],
                                               skin=len(b.g.skins) - 1))
-            if bones:
-                times, rots, roots = key_arrays(clip)[:3]
+            for c in (carried if any_bones else ()):
+                if c.n_keys:
+                    times, rots, roots = key_arrays(c)[:3]
+                else:   # a clip without bone keys plays the rest pose
+                    times = [0.0, max(float(c.end_time), 1e-3)]
+                    rots = np.tile([0.0, 0.0, 0.0, 1.0], (2, skel.k, 1))
+                    roots = np.zeros((2, 3))
                 for j in range(skel.k):
-                    clip_channel(joints[j], "rotation", times, rots[:, j])
+                    clip_channel(joints[j], "rotation", times, np.asarray(rots)[:, j], c)
                 clip_channel(joints[skel.root], "translation", times,
-                             np.asarray(skel.J, float)[skel.root][None] + roots)
+                             np.asarray(skel.J, float)[skel.root][None] + roots, c)
+            if bones:
                 in_walk.append((joints, "bones", skel, clip, i))
         else:
             mesh_node = b.node(name=f"{getattr(m, 'name', '') or 'model'} mesh of placement {i}",
-                               mesh=meshes[p.model]) if moves else None
+                               mesh=meshes[p.model]) if any_moves else None
             if mesh_node is None:
                 b.g.nodes[child].mesh = meshes[p.model]
             else:
@@ -357,16 +383,30 @@ _PAGE = """<!doctype html>
 <body>
 <model-viewer src="{glb}" alt="{title}" camera-controls touch-action="pan-y" shadow-intensity="1"{anim}
   ar ar-modes="webxr scene-viewer quick-look" ar-placement="floor" poster="{poster}"></model-viewer>
-<p>{title}: {n} placed model(s) in metres{walking}. Serve this folder over HTTP (for example
+{picker}<p>{title}: {n} placed model(s) in metres{walking}. Serve this folder over HTTP (for example
 <code>python -m http.server</code>) and open it; on a phone, the AR button puts them on your floor.</p>
-</body>
+{picker_js}</body>
 </html>
+"""
+
+#: The page's clip menu (when the GLB has several animations): model-viewer's ``animation-name``.
+_PICKER = """<p><label>Animation: <select id="animation" class="creator-animation">{options}</select></label></p>
+"""
+_PICKER_JS = """<script>
+  const viewer = document.querySelector('model-viewer');
+  document.getElementById('animation').addEventListener('change', (e) => {{
+    if (!e.target.value) {{ viewer.pause(); viewer.currentTime = 0; return; }}
+    viewer.animationName = e.target.value;
+    viewer.currentTime = 0;
+    viewer.play();
+  }});
+</script>
 """
 
 
 def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_viewer_js=None,
                         poster=True, walks=None, clip=None, time=0.0, poses=None, clips=None,
-                        instance_shapes=None) -> Path:
+                        instance_shapes=None, more_clips=()) -> Path:
     """Write a page that shows the placed models with Google's model-viewer, offline.
 
     Parameters
@@ -381,9 +421,11 @@ def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_v
     walks : dict, optional
         ``{placement index: Clip}``: those models walk their paths, looping (see :func:`glb_bytes`);
         default the scene's (``ar.walks``).
-    clip, time, poses
-        The playing clip, the scene's time and the poses shown (see :func:`glb_bytes`); the page
-        plays the walk when there is one, else the clip.
+    clip, time, poses, clips, more_clips
+        The playing clip, the scene's time, the poses shown, each copy's clip and the other clips
+        the GLB carries (see :func:`glb_bytes`); the page plays the walk when there is one, else
+        the clip, and with several animations offers a menu of them (model-viewer's
+        ``animation-name``), so each clip of a model (jump, run, ...) can be watched.
 
     Raises
     ------
@@ -396,7 +438,8 @@ def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_v
                            hint="Run `npm install @google/model-viewer` here, or pass model_viewer_js= its path "
                                 "(node_modules/@google/model-viewer/dist/model-viewer.min.js).")
     walks = dict(ar.walks if walks is None else walks)
-    data = glb_bytes(ar, models, walks, clip=clip, time=time, poses=poses, clips=clips)  # refusals first
+    data = glb_bytes(ar, models, walks, clip=clip, time=time, poses=poses, clips=clips,
+                     more_clips=more_clips)  # refusals first
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     write_atomic(folder / "scene.glb", data, PhotoARError)
@@ -411,15 +454,22 @@ def export_model_viewer(ar, models, folder, *, title="creator_nb scene", model_v
             poster_name = "poster.png"
         except PhotoARError:
             poster_name = ""
+    names = [a.name for a in gl.GLTF2.load_from_bytes(data).animations]
     played = WALK_ANIMATION if walks else None
     if played is None and clip is not None:
-        import pygltflib
-        doc = pygltflib.GLTF2.load_from_bytes(data)
         name = clip_animation_name(clip)
-        played = name if any(a.name == name for a in doc.animations) else None
+        played = name if name in names else None
     anim = f' autoplay animation-name="{html.escape(played)}"' if played else ""
+    if played is None and names:     # still until one is picked from the menu
+        anim = f' animation-name="{html.escape(names[0])}"'
+        names = ["", *names]
+    picker = picker_js = ""
+    if len(names) > 1:
+        options = "".join(f'<option value="{html.escape(n)}"{" selected" if n == played else ""}>'
+                          f'{html.escape(n) if n else "(still)"}</option>' for n in names)
+        picker, picker_js = _PICKER.format(options=options), _PICKER_JS.format()
     walking = f", {len(walks)} of them walking their paths" if walks else ""
     page = _PAGE.format(title=html.escape(title), glb="scene.glb", poster=poster_name, n=len(ar.placements),
-                        anim=anim, walking=walking)
+                        anim=anim, walking=walking, picker=picker, picker_js=picker_js)
     (folder / "index.html").write_text(page, encoding="utf-8")
     return folder / "index.html"

@@ -7,13 +7,62 @@ shadows). Each refusal is said in the status line, and nothing is written then.
 """
 from __future__ import annotations
 
+import base64
+import html
+from pathlib import Path
+
 from creator_nb.errors import CreatorError, PhotoARError
 
-__all__ = ["Exports"]
+__all__ = ["Exports", "EXPORT_CHOICES"]
+
+#: The export menu: label -> (method, file or folder name, MIME type of the download link or None).
+EXPORT_CHOICES = {
+    "Picture (PNG)": ("export_png", "in_a_photo.png", "image/png"),
+    "Walk (GIF)": ("export_gif", "in_a_photo.gif", "image/gif"),
+    "AR model (GLB)": ("export_glb", "in_a_photo.glb", "model/gltf-binary"),
+    "Page for phones (model-viewer)": ("export_model_viewer", "in_a_photo_page", None),
+}
+#: Files up to this size get a download link in the status line (Voila: the file is on the server).
+DOWNLOAD_LINK_BYTES = 20 << 20
 
 
 class Exports:
     """Exports of the AR view (needs ``scene``, ``ar``, ``status``, ``occlusion``, ``shadows``)."""
+
+    def _export_row(self):
+        """The export menu and its button (``export_kind``, ``export_button``)."""
+        import ipywidgets as W
+        self.export_kind = W.Dropdown(options=list(EXPORT_CHOICES), value="Picture (PNG)", description="Export",
+                                      tooltip="What to write: the photo with the models, the walk as a GIF, the AR "
+                                              "model for a phone (GLB, every clip), or a page that shows it",
+                                      layout=W.Layout(width="300px"))
+        self.export_button = W.Button(description="Export", icon="download", tooltip="Write the chosen export")
+        self.export_button.on_click(lambda b: self.export_chosen())
+        self.export_kind.add_class("creator-ar-export-kind")
+        self.export_button.add_class("creator-ar-export")
+        return W.HBox([self.export_kind, self.export_button], layout=W.Layout(flex_flow="row wrap"))
+
+    def export_chosen(self, choice=None, path=None):
+        """The *Export* button: write what the export menu names (:data:`EXPORT_CHOICES`) to ``path``
+        (default its name in the current folder) and offer a file for download in the status line;
+        returns the path written, or None with the reason in the status line."""
+        choice = self.export_kind.value if choice is None else choice
+        if choice not in EXPORT_CHOICES:
+            self._say_error(PhotoARError(f"There is no export {choice!r}.", hint=f"Choose one of {list(EXPORT_CHOICES)}."))
+            return None
+        method, name, mime = EXPORT_CHOICES[choice]
+        out = getattr(self, method)(Path(name if path is None else path))
+        if out is None:
+            return None
+        out = Path(out)
+        link = ""
+        if mime is not None and out.is_file() and out.stat().st_size <= DOWNLOAD_LINK_BYTES:
+            data = base64.b64encode(out.read_bytes()).decode("ascii")
+            link = (f" <a download='{html.escape(out.name)}' href='data:{mime};base64,{data}' "
+                    "class='creator-download'>Download it</a>.")
+        self.status.value = (f"Exported {html.escape(str(out))}"
+                             + (" (serve its folder over HTTP and open index.html)" if mime is None else "") + f".{link}")
+        return out
 
     def export_model_viewer(self, folder, **options):
         """Write the placed models, walking their walks, as an AR GLB and an offline model-viewer page
@@ -43,9 +92,11 @@ class Exports:
         from creator_nb.pipelines.animate.playback import active_clip
         from creator_nb.pipelines.ar.clips import placement_clip
         placements = self.ar.placements if self.ar is not None else []
+        from creator_nb.model.clip import Clip
         return {"clip": active_clip(self.scene), "time": float(self.scene.current_time),
                 "poses": [self.shown_pose(m) for m in self.scene.models],
-                "clips": [placement_clip(self.scene, p) for p in placements]}
+                "clips": [placement_clip(self.scene, p) for p in placements],
+                "more_clips": [c for c in self.scene.clips if isinstance(c, Clip)]}   # every clip, to pick from
 
     def export_png(self, path, **options):
         """Write the photo with the placed models as shown now (their pose at the scene's time;

@@ -138,7 +138,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
                      layout=W.Layout(flex_flow="row wrap"))
         rows = [bar, W.HBox([self.yaw, self.size, self.clip_menu], layout=W.Layout(flex_flow="row wrap")),
                 W.HBox([self.path_height, self.smoothing, self.path_file], layout=W.Layout(flex_flow="row wrap")),
-                self.renderer, self.status]
+                self.renderer, self._export_row(), self.status]
         if upload:
             rows.insert(0, self._upload_row())
         for b in bar.children + (rows[0].children if upload else ()):

@@ -467,3 +467,22 @@ def test_the_ar_view_imports_no_algorithms():
                      else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
             assert not any(n.startswith("creator_nb.algorithms") for n in names), (f.name, names)
         assert len(f.read_text().splitlines()) < 400, f.name
+
+
+@pytest.mark.parametrize("choice", ["Picture (PNG)", "AR model (GLB)", "Walk (GIF)"])
+def test_the_export_button_writes_the_chosen_export_and_offers_it(tmp_path, monkeypatch, choice):
+    from creator_nb.widgets.ar.exports import EXPORT_CHOICES
+    monkeypatch.chdir(tmp_path)
+    sc = make_scene(depth=False)
+    view = ARView(sc, width=320)
+    view.export_kind.value = choice
+    if choice != "Picture (PNG)":      # the photo alone is a picture; nothing to animate is refused
+        view.export_button.click()
+        assert "color:#b00" in view.status.value and not (tmp_path / EXPORT_CHOICES[choice][1]).exists()
+    view.handle_event({"type": "click", "pixel": (160, 200)})
+    view.path_pixels = [(120, 200), (160, 190), (200, 200)]
+    view.start_walk(duration=0.5)
+    view.export_button.click()
+    out = tmp_path / EXPORT_CHOICES[choice][1]
+    assert out.is_file() and out.stat().st_size > 100, view.status.value
+    assert "creator-download" in view.status.value
