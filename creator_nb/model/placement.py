@@ -366,6 +366,8 @@ class Placement(Stored):
     base = Array(dtype=np.float64, shape=(3,), allow_none=True,
                  help="The model point standing at position (model units); None: the model's own "
                       "lowest point (model_base). Pieces of one drawing share their group's base.").tag(stored=True)
+    group = Int(-1, help="Placements of one group (the pieces of one character of a drawing) share this number "
+                         "(>= 0) and move, turn, scale, walk and go together; -1: on its own.").tag(stored=True)
     clip = Unicode(None, allow_none=True,
                    help="The name of the scene clip this instance plays (one of scene.clips animating its model; "
                         "MagicToon's copies, each animated on its own); None: the scene's playing clip, as the "
@@ -484,8 +486,19 @@ class ARScene(Stored):
         """Make ``clip`` (None: no walk) the walk of placement ``index``."""
         if not 0 <= index < len(self.placements):
             raise PhotoARError(f"There is no placed model {index} to walk.", hint="Select a placed model first.")
-        self.placements[index].walk = clip
+        for j in self.members(index):    # a character's pieces walk together
+            self.placements[j].walk = clip
         return self.placements[index]
+
+    def members(self, index) -> list:
+        """Indices of the placements that go with placement ``index``: its group's (in order), or
+        itself alone (``group`` -1)."""
+        g = self.placements[index].group
+        return [index] if g < 0 else [j for j, q in enumerate(self.placements) if q.group == g]
+
+    def new_group(self) -> int:
+        """A group number no placement has yet."""
+        return 1 + max([q.group for q in self.placements], default=-1)
 
     def clear_walks(self) -> None:
         """No placement walks any more (and none plays)."""
@@ -544,14 +557,16 @@ class ARScene(Stored):
 
     def add_group(self, model_indices, Vs, position, *, yaw=None, tilt=None, scale=None) -> list:
         """Place several models as one (the pieces of a drawing): they share a base, the lowest
-        point and footprint centre of all of them, and move together only when updated together."""
+        point and footprint centre of all of them, and a group number (:attr:`Placement.group`):
+        moving, turning or scaling one moves them all (:meth:`update`), and they walk together."""
         Vall = np.concatenate([np.asarray(V, float) for V in Vs])
         yaw0, tilt0 = self.facing(position)
         yaw, tilt = (yaw0 if yaw is None else float(yaw)), (tilt0 if tilt is None else float(tilt))
         base = model_base(Vall, tilt)
         scale = self.default_scale(Vall) if scale is None else float(scale)
+        g = self.new_group()
         group = [Placement(model=int(i), position=np.asarray(position, float), yaw=yaw, tilt=tilt, scale=scale,
-                           base=base) for i in model_indices]
+                           base=base, group=g) for i in model_indices]
         for p, V in zip(group, Vs):
             self._check(p, V)
         self.placements = self.placements + group
@@ -559,7 +574,8 @@ class ARScene(Stored):
         return group
 
     def update(self, index, V, *, position=None, yaw=None, scale=None) -> Placement:
-        """Move / rotate / scale placement ``index``; a refused change leaves it as it was."""
+        """Move / rotate / scale placement ``index`` (rest vertices ``V``), and the rest of its group
+        with it; a refused change leaves them as they were."""
         if not 0 <= index < len(self.placements):
             raise PhotoARError(f"There is no placed model {index}.", hint="Select a placed model first.")
         p = self.placements[index]
@@ -567,8 +583,10 @@ class ARScene(Stored):
                           yaw=p.yaw if yaw is None else float(yaw), scale=p.scale if scale is None else float(scale),
                           base=p.base, tilt=p.tilt)
         self._check(trial, V)
-        with p.hold_trait_notifications():  # observers of the placement's traits redraw
-            p.position, p.yaw, p.scale = trial.position, trial.yaw, trial.scale
+        for j in self.members(index):
+            q = self.placements[j]
+            with q.hold_trait_notifications():  # observers of the placement's traits redraw
+                q.position, q.yaw, q.scale = trial.position, trial.yaw, trial.scale
         return p
 
     def click(self, uv, model_index, V, *, copy=False) -> Placement:
@@ -589,7 +607,9 @@ class ARScene(Stored):
                         scale=like.scale if like else None)
 
     def remove(self, index) -> None:
+        """Remove placement ``index`` and the rest of its group."""
         if not 0 <= index < len(self.placements):
             raise PhotoARError(f"There is no placed model {index}.", hint="")
-        self.placements = [p for i, p in enumerate(self.placements) if i != index]
+        gone = set(self.members(index))
+        self.placements = [p for i, p in enumerate(self.placements) if i not in gone]
         self.selected = min(self.selected, len(self.placements) - 1)

@@ -123,3 +123,32 @@ def test_the_walk_animation_plays(mv_page, screenshot_dir: Path) -> None:
     assert (a != b).sum() > 0.1 * a.sum()                      # ... one of them elsewhere
     assert not outside
     errors.check()
+
+
+def test_the_page_s_menu_plays_each_clip(browser: Any, tmp_path: Path) -> None:
+    """A model with two clips: the GLB holds both, and picking one in the page's menu plays it."""
+    from creator_nb.pipelines.animate.clips import two_endpoint_clip
+    sc = make_scene()
+    tex = np.zeros((4, 4, 4), np.uint8)
+    tex[...] = (230, 20, 20, 255)
+    sc.models[0].texture = tex
+    sc.ar.click((160, 200), 0, sc.models[0].V)
+    slide = two_endpoint_clip((0.8, 0, 0), model=sc.models[0], name="slide")
+    hop = two_endpoint_clip((0, 0.8, 0), model=sc.models[0], name="hop")
+    export_model_viewer(sc.ar, sc.models, tmp_path, clip=slide, more_clips=[slide, hop])
+    with serve_folder(tmp_path) as (base, failed):
+        context, page, errors = new_page(browser, width=800, height=600)
+        try:
+            page.goto(base + "index.html", timeout=60_000)
+            wait_until(lambda: (state(page) or {}).get("loaded"), 120, 0.5, "model-viewer to load the GLB")
+            assert sorted(state(page)["animations"]) == ["hop", "slide"]
+            name = "() => document.querySelector('model-viewer').animationName"
+            assert page.evaluate(name) == "slide"
+            page.select_option("#animation", "hop")        # a real choice in the page's menu
+            wait_until(lambda: page.evaluate(name) == "hop" and not state(page)["paused"], 30, 0.2, "hop to play")
+            t0 = state(page)["time"]
+            wait_until(lambda: state(page)["time"] != t0, 30, 0.1, "hop's time to advance")
+            errors.check()
+        finally:
+            with contextlib.suppress(Exception):
+                context.close()

@@ -53,7 +53,7 @@ def placement_at(p: Placement, clip, t) -> Placement:
     pos, rot, _ = clip.sample_transform(t)
     yaw = 2.0 * np.arctan2(rot[1], rot[3])
     return Placement(model=p.model, position=np.array([pos[0], 0.0, pos[2]]), yaw=float(yaw),
-                     scale=p.scale, base=p.base, tilt=p.tilt, clip=p.clip, lift=max(float(pos[1]), 0.0))
+                     scale=p.scale, base=p.base, tilt=p.tilt, clip=p.clip, group=p.group, lift=max(float(pos[1]), 0.0))
 
 
 def trajectory_walk(ar, index, times, P, *, smooth=None, name="recorded path"):

@@ -80,6 +80,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.clip_menu = W.Dropdown(options=[(FOLLOW_LABEL, FOLLOW)], value=FOLLOW, description="Clip",
                                     tooltip="The clip the selected placed model plays (each copy its own)",
                                     layout=W.Layout(width="260px"))
+        self.place_drawing_button = self._drawing_button()
         self.remove = W.Button(description="Remove model", tooltip="Remove the selected placed model (copy) from the photo")
         self.path_mode = W.ToggleButton(value=False, description="Draw walk path",
                                         tooltip="Clicks on the plane draw a motion path for the selected model")
@@ -133,7 +134,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.walk_button.on_click(lambda b: self.start_walk())
         self.stop_button.on_click(lambda b: self.stop_walks())
         self.clear_walks_button.on_click(lambda b: self.stop_walks(clear=True))
-        bar = W.HBox([self.occlusion, self.fill_holes, self.shadows, self.grid, self.remove, self.path_mode,
+        bar = W.HBox([self.occlusion, self.fill_holes, self.shadows, self.grid, self.place_drawing_button, self.remove, self.path_mode,
                       self.path_air, self.walk_button, self.stop_button, self.clear_walks_button],
                      layout=W.Layout(flex_flow="row wrap"))
         rows = [bar, W.HBox([self.yaw, self.size, self.clip_menu], layout=W.Layout(flex_flow="row wrap")),
@@ -195,6 +196,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
                                  "rectangle on the floor or table, in order around it.")
             return False
         self.set_ar(ARScene(plane=ARPlane.from_fit(photo, fit)))
+        self._drawing_on_new_photo()
         return True
 
     def open_uploads(self) -> bool:

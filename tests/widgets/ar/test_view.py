@@ -486,3 +486,21 @@ def test_the_export_button_writes_the_chosen_export_and_offers_it(tmp_path, monk
     out = tmp_path / EXPORT_CHOICES[choice][1]
     assert out.is_file() and out.stat().st_size > 100, view.status.value
     assert "creator-download" in view.status.value
+
+
+def test_a_drawing_s_characters_are_placed_as_groups_from_the_view():
+    from tests.pipelines.ar.test_drawing import sheet_scene
+    sc, boxes = sheet_scene()
+    view = ARView(sc, width=320)
+    sc.selection = 1                              # a part of character 1
+    view.handle_event({"type": "click", "pixel": (160, 200)})
+    assert [p.model for p in sc.ar.placements] == [0, 1] and len({p.group for p in sc.ar.placements}) == 1
+    view.handle_event({"type": "click", "pixel": (150, 190)})       # moves the character, still one group
+    assert len(sc.ar.placements) == 2
+    assert np.allclose(sc.ar.placements[0].position, sc.ar.placements[1].position)
+    view.handle_event({"type": "dblclick", "pixel": (120, 200)})    # a copy of the character
+    assert [p.model for p in sc.ar.placements] == [0, 1, 0, 1] and len({p.group for p in sc.ar.placements}) == 2
+    view.place_drawing_button.click()             # the whole sheet, over the drawing
+    assert "over the drawing" in view.status.value, view.status.value
+    assert [p.model for p in sc.ar.placements] == [0, 1, 2] and len({p.group for p in sc.ar.placements}) == 2
+    assert len(view.instance_meshes()) == 3
