@@ -145,3 +145,48 @@ def test_a_path_drawn_in_the_air_with_the_mouse(ar_run: NotebookRun, screenshot_
     assert run.kernel.eval("any(c.name == 'walk path 0' for c in view.root.children)")
     assert img is not None and not run.kernel.errors()
     run.kernel.run("view.stop_walks(clear=True)\nview.occlusion.value = True")
+
+
+def test_a_sheet_s_characters_are_placed_over_the_drawing_and_moved_one_by_one(ar_run: NotebookRun,
+                                                                               screenshot_dir: Path) -> None:
+    """The drawing's own photo (a sheet seen from above, two characters drawn on it): *Place drawing*
+    lays each character over its drawing, at its size, as a group of its own; a click moves the
+    selected character only (MagicToon's models registered on the card, each moved on its own)."""
+    run, page = ar_run, ar_run.page
+    repo = str(Path(__file__).resolve().parents[2])
+    run.kernel.run(f"import sys as _sys\n_sys.path.insert(0, {repo!r})\n"
+                   "from tests.pipelines.ar.test_drawing import sheet_scene as _sheet\n"
+                   "_sc, _boxes = _sheet(80.0, 0.0, 0)\n"
+                   "scene.set_models(list(_sc.models))\nscene.drawing = _sc.drawing\nscene.ar = _sc.ar\n"
+                   "view.occlusion.value = False")
+    before = shot(run)
+    on_screen(page, ".creator-ar-place-drawing").click()
+    wait_until(lambda: run.kernel.eval("len(scene.ar.placements)") == 3, 30, 0.2, "the characters placed")
+    assert run.kernel.eval("sorted({p.group for p in scene.ar.placements})") == [0, 1]
+    assert "over the drawing" in run.kernel.eval("view.status.value")
+    w, h = run.kernel.eval("scene.ar.plane.size")
+    sx, sy = before.shape[1] / w, before.shape[0] / h
+
+    def changed_in_boxes(img):
+        out = []
+        for _, (cu, cv), (bw, bh) in run.kernel.eval("[(c, list(map(float, x)), list(map(float, s))) "
+                                                     "for c, x, s in _boxes]"):
+            ys = slice(int((cv - bh / 4) * sy), int((cv + bh / 4) * sy))
+            xs = slice(int((cu - bw / 4) * sx), int((cu + bw / 4) * sx))
+            out.append(float(np.abs(img[ys, xs].astype(int) - before[ys, xs].astype(int)).max(axis=2).mean()))
+        return out
+    placed = wait_until(lambda: (lambda im: (im,) if min(changed_in_boxes(im)) > 20 else None)(shot(run)),
+                        45, 0.5, "the models drawn over each drawing")[0]
+    shot(run, screenshot_dir / "ar_sheet_characters.png")
+    assert placed is not None
+    # the second character selected (its only model): a real click moves its group, not the first
+    run.kernel.run("scene.selection = 2")
+    first = run.kernel.eval("[p.position.tolist() for p in scene.ar.placements[:2]]")
+    box = on_screen(page, CANVAS).bounding_box()
+    u, v = 250, 200
+    on_screen(page, CANVAS).click(position={"x": (u + 0.5) * box["width"] / w, "y": (v + 0.5) * box["height"] / h})
+    wait_until(lambda: run.kernel.eval(f"float(np.linalg.norm(scene.ar.placements[2].position - "
+                                       f"scene.ar.plane.hit(({u}, {v}), on_grid=False)))") < 0.01,
+               30, 0.2, "the second character moved")
+    assert run.kernel.eval("[p.position.tolist() for p in scene.ar.placements[:2]]") == first
+    assert not run.kernel.errors()
