@@ -292,6 +292,11 @@ class Placing:
             return None
         return self.ar.placements[self.ar.selected]
 
+    def _group_vertices(self):
+        """The rest vertices of the selected placement's models (its group's), stacked: what *Size* is relative to."""
+        return np.concatenate([np.asarray(self._model_of(self.ar.placements[j]).V, float)
+                               for j in self.ar.members(self.ar.selected)])
+
     def _model_of(self, p):
         return self.scene.models[p.model]
 
@@ -304,7 +309,7 @@ class Placing:
         p = self._selected()
         if p is None or self._syncing:
             return
-        self._apply(scale=self.ar.default_scale(self._model_of(p).V) * change["new"])
+        self._apply(scale=self.ar.default_scale(self._group_vertices()) * change["new"])
 
     def _apply(self, **kw):
         p = self._selected()
@@ -326,7 +331,7 @@ class Placing:
         self._syncing = True
         try:
             self.yaw.value = float(np.degrees(p.yaw))
-            base = self.ar.default_scale(self._model_of(p).V)
+            base = self.ar.default_scale(self._group_vertices())
             self.size.value = float(np.clip(p.scale / base, 2 ** -3, 2 ** 3))
         finally:
             self._syncing = False

@@ -504,3 +504,15 @@ def test_a_drawing_s_characters_are_placed_as_groups_from_the_view():
     assert "over the drawing" in view.status.value, view.status.value
     assert [p.model for p in sc.ar.placements] == [0, 1, 2] and len({p.group for p in sc.ar.placements}) == 2
     assert len(view.instance_meshes()) == 3
+
+
+def test_the_size_slider_scales_a_character_as_a_whole():
+    from tests.pipelines.ar.test_drawing import sheet_scene
+    sc, _ = sheet_scene()
+    view = ARView(sc, width=320)
+    view.place_drawing()
+    sc.ar.selected = 1
+    s0 = sc.ar.placements[1].scale
+    view.size.value = 2 * view.size.value
+    assert sc.ar.placements[0].scale == pytest.approx(sc.ar.placements[1].scale) == pytest.approx(2 * s0, rel=1e-6)
+    assert sc.ar.placements[2].scale != pytest.approx(2 * s0)
