@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from creator_nb.errors import PhotoARError
-from creator_nb.model.placement import LYING, Placement
+from creator_nb.model.placement import LYING, Placement, model_base
 
 __all__ = ["character_of", "characters", "drawing_on_photo", "fit_over_drawing", "place_character",
            "place_drawing", "SAME_PHOTO_CORRELATION"]
@@ -124,15 +124,10 @@ def fit_over_drawing(scene, indices) -> dict:
     s = float(np.trace(np.diag(S) @ Dm) / max((qc ** 2).sum(), 1e-12))
     yaw = float(-np.arctan2(R[1, 0], R[0, 0]))        # R_y(yaw) turns (X, Z) by -yaw
     trial = Placement(position=np.zeros(3), yaw=yaw, tilt=LYING, scale=s,
-                      base=_group_base(V, LYING))
+                      base=model_base(V, LYING))
     W = trial.world_vertices(V[ok])
     off = (p - W[:, [0, 2]]).mean(0)
     return {"position": np.array([off[0], 0.0, off[1]]), "yaw": yaw, "tilt": LYING, "scale": s}
-
-
-def _group_base(V, tilt):
-    from creator_nb.model.placement import model_base
-    return model_base(V, tilt)
 
 
 def place_character(scene, index, position=None, *, like=None) -> list:
@@ -159,7 +154,7 @@ def place_drawing(scene) -> list:
     ar = scene.ar
     if ar is None or ar.plane is None:
         raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
-    chars = [c for c in characters(scene) if len(scene.models)]
+    chars = characters(scene)
     if not chars:
         raise PhotoARError("The scene has no models to place.", hint="Make a model from a drawing first.")
     mine = {i for c in chars for i in c}

@@ -48,7 +48,7 @@ def _targets(anim):
 
 
 def test_every_clip_is_an_animation_setting_all_the_channels_of_the_models_it_moves(clips_scene, tmp_path):
-    sc, fig, clips = clips_scene
+    sc, _, clips = clips_scene
     view = ARView(sc, width=320)
     view.choose_clip("jump", 0)
     path = view.export_glb(tmp_path / "clips.glb")
@@ -70,7 +70,7 @@ def test_every_clip_is_an_animation_setting_all_the_channels_of_the_models_it_mo
 def test_the_page_offers_each_clip_by_name(clips_scene, tmp_path):
     if find_model_viewer_js() is None:
         pytest.fail("the npm package @google/model-viewer is missing: run `make install` (npm ci)")
-    sc, fig, clips = clips_scene
+    sc, _, clips = clips_scene
     view = ARView(sc, width=320)
     view.choose_clip("run", 1)
     page = view.export_model_viewer(tmp_path / "site")
@@ -85,7 +85,7 @@ def test_the_page_offers_each_clip_by_name(clips_scene, tmp_path):
 def test_with_a_walk_the_page_plays_the_walk_and_still_offers_the_clips(clips_scene, tmp_path):
     if find_model_viewer_js() is None:
         pytest.fail("the npm package @google/model-viewer is missing: run `make install` (npm ci)")
-    sc, fig, clips = clips_scene
+    sc, _, clips = clips_scene
     walks = {0: walk_clip(sc.ar, [(80, 215), (140, 205), (200, 215)], duration=2.0)}
     page = export_model_viewer(sc.ar, sc.models, tmp_path / "walk", walks=walks, more_clips=clips)
     text = page.read_text()
