@@ -22,7 +22,7 @@ from creator_nb.errors import PhotoARError
 from creator_nb.model.placement import LYING, Placement, model_base
 
 __all__ = ["character_of", "characters", "drawing_on_photo", "fit_over_drawing", "place_character",
-           "place_drawing", "SAME_PHOTO_CORRELATION"]
+           "place_drawing", "drawing_photo", "SAME_PHOTO_CORRELATION"]
 
 #: The AR photo is the drawing's photo when, at the drawing's working size, their pixels correlate
 #: at least this well (a sheet is mostly blank paper: a mean difference says little).
@@ -57,13 +57,15 @@ def characters(scene) -> list:
 def drawing_on_photo(scene) -> bool:
     """Whether the AR photo is the drawing's own photo: the scene has a drawing, the AR plane was
     found from a sheet of paper, and the photo, at the drawing's working size, is the drawing's
-    picture (:data:`SAME_PHOTO_CORRELATION`)."""
+    picture (:data:`SAME_PHOTO_CORRELATION`). The AR photo may be a smaller or larger copy (a photo
+    is shrunk when it is read, :func:`creator_nb.io.rgbd.load_photo`)."""
     d, ar = getattr(scene, "drawing", None), scene.ar
     if d is None or ar is None or ar.plane is None or d.picture is None or not len(d.input_size) \
             or ar.plane.source != "sheet":
         return False
     photo = ar.plane.photo[..., :3]
-    if tuple(int(v) for v in d.input_size) != (photo.shape[1], photo.shape[0]):
+    w0, h0 = (float(v) for v in d.input_size)
+    if abs(photo.shape[1] / photo.shape[0] - w0 / h0) > 0.01 * w0 / h0:    # another shape: another photo
         return False
     from PIL import Image
     h, w = d.picture.shape[:2]
@@ -75,9 +77,11 @@ def drawing_on_photo(scene) -> bool:
 
 
 def _photo_pixels(scene, V) -> np.ndarray:
-    """Photo pixels ``(n, 2)`` of model points ``V (n, 3)`` (their place in the drawing)."""
+    """AR photo pixels ``(n, 2)`` of model points ``V (n, 3)`` (their place in the drawing; the AR
+    photo is the drawing's input photo, perhaps resized)."""
     d = scene.drawing
-    return d.image.to_input(d.frame.to_pixels(np.asarray(V, float)))
+    k = scene.ar.plane.photo.shape[1] / float(d.input_size[0])
+    return k * d.image.to_input(d.frame.to_pixels(np.asarray(V, float)))
 
 
 def _rays_on_plane(plane, uv) -> np.ndarray:
@@ -174,3 +178,21 @@ def place_drawing(scene) -> list:
         ar.placements = before
         raise
     return groups
+
+
+def drawing_photo(scene):
+    """The scene's drawing's photo, as the AR view takes photos (an :class:`~creator_nb.io.rgbd.ARPhoto`
+    at the drawing's working size, the focal length of a default field of view): to find its sheet
+    and lay the characters over the drawing without uploading the photo again.
+
+    Raises
+    ------
+    PhotoARError
+        The scene has no drawing (its models were not made from a photo).
+    """
+    d = getattr(scene, "drawing", None)
+    if d is None or d.picture is None:
+        raise PhotoARError("The scene has no drawing made from a photo.",
+                           hint="Make the models from a photo of the drawing first (From photo).")
+    from creator_nb.io.rgbd import load_photo
+    return load_photo(np.ascontiguousarray(d.picture), name=(d.source or "drawing"))

@@ -31,6 +31,7 @@ from creator_nb.model.placement import ARScene
 from creator_nb.model.scene import Scene
 from creator_nb.pipelines.ar.view import PHOTO_DISTANCE, camera_setup
 from creator_nb.widgets.ar import three
+from creator_nb.widgets.ar.drawing import DrawingPlacing
 from creator_nb.widgets.ar.exports import Exports
 from creator_nb.widgets.ar.placing import FOLLOW, FOLLOW_LABEL, DOUBLE_CLICK_S, Placing
 from creator_nb.widgets.ar.posing import Posing
@@ -43,7 +44,7 @@ _PLACEMENT_TRAITS = ["position", "yaw", "tilt", "scale", "base", "model", "walk"
 
 
 
-class ARView(Placing, Posing, Exports, W.VBox):
+class ARView(Placing, Posing, Exports, DrawingPlacing, W.VBox):
     """Models placed in the scene's AR photo.
 
     Parameters
@@ -166,7 +167,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.open_button = W.Button(description="Use this photo", button_style="primary",
                                      tooltip="Show the chosen photo (and depth) and find its ground plane")
         self.open_button.on_click(lambda b: self.open_uploads())
-        return W.HBox([self.photo_upload, self.depth_upload, self.depth_scale, self.open_button],
+        return W.HBox([self.photo_upload, self.depth_upload, self.depth_scale, self.open_button, self._drawing_photo_button()],
                       layout=W.Layout(flex_flow="row wrap"))
 
     # -- scene binding --------------------------------------------------------
