@@ -51,6 +51,7 @@ class DrawingPlacing:
                              "and the characters lie over their drawing")
         b.on_click(lambda _: self.use_drawing_photo())
         b.add_class("creator-ar-drawing-photo")
+        self.drawing_photo_button = b
         return b
 
     def use_drawing_photo(self) -> bool:

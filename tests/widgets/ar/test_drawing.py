@@ -47,7 +47,7 @@ def drawn_sheet(seed):
 def test_the_drawing_s_photo_lays_each_character_over_its_drawing(seed):
     sc, parts = drawn_sheet(seed)
     view = ARView(sc, width=320, upload=True)
-    view.use_drawing_photo()
+    view.drawing_photo_button.click()
     plane = sc.ar.plane
     assert plane is not None and plane.source == "sheet", view.status.value
     assert "over the drawing" in view.status.value
