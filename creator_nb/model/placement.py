@@ -33,7 +33,8 @@ from creator_nb.model.stored import Stored
 from creator_nb.model.traits import Array
 
 __all__ = ["ARPlane", "Placement", "ARScene", "PlaneHits", "model_base", "reading_height", "GRID_MARGIN",
-           "PLANE_DEPTH_TOLERANCE", "READING_FRACTION", "LOOK_DOWN_COS", "LYING"]
+           "PLANE_DEPTH_TOLERANCE", "READING_FRACTION", "LOOK_DOWN_COS", "LYING",
+           "UPRIGHT_MIN_LEVEL"]
 
 #: A plane found from clicks or a sheet extends this many times its rectangle (MagicToon's
 #: virtual grid plane is larger than the card); a depth plane extends 50% beyond its inliers
@@ -54,6 +55,10 @@ READING_FRACTION = 1 / 3
 LOOK_DOWN_COS = float(np.cos(np.radians(30)))
 #: The tilt of a model lying on its back on the plane (radians about its x axis).
 LYING = -np.pi / 2
+#: The level part of the camera's backward axis must be at least this long (the camera at most
+#: ~78 degrees from level) for clicks on an upright plane facing it to give heights
+#: (:meth:`ARPlane.hit_upright`).
+UPRIGHT_MIN_LEVEL = 0.2
 
 
 def reading_height(K, image_height, camera_pose, point) -> float:
@@ -237,6 +242,49 @@ class ARPlane(Stored):
                                hint="Click inside the grid, or lower the height.", where=np.asarray(uv, float))
         return X
 
+    def upright_normal(self) -> np.ndarray:
+        """``(3,)`` unit normal of the upright (vertical) planes that face the camera: the level part
+        of the camera's backward axis.
+
+        Raises
+        ------
+        PhotoARError
+            The camera looks nearly straight down (:data:`UPRIGHT_MIN_LEVEL`): an upright plane is
+            seen edge on, so clicks on it cannot say a height.
+        """
+        back = np.asarray(self.camera_pose, float)[:3, 2].copy()
+        back[1] = 0.0
+        n = float(np.linalg.norm(back))
+        if n < UPRIGHT_MIN_LEVEL:
+            raise PhotoARError("The photo looks down on the plane: a path in the air cannot be drawn on it by clicks.",
+                               hint="Use the Height slider with Draw walk path instead, or load a path file.")
+        return back / n
+
+    def hit_upright(self, uv, through) -> np.ndarray:
+        """Where the ray through pixel ``uv`` meets the upright plane through world point ``through
+        (3,)`` that faces the camera (:meth:`upright_normal`): a point of a motion path drawn in the
+        air in front of a placed model (CREATOR draws it by moving the phone in space). Its ``y``
+        is its height above the plane, negative below it.
+
+        Raises
+        ------
+        PhotoARError
+            The pixel is outside the photo, the camera looks straight down, or the point would be
+            behind the camera.
+        """
+        uv = np.asarray(uv, float).reshape(2)
+        w, h = self.size
+        if not (np.all(np.isfinite(uv)) and -0.5 <= uv[0] <= w - 0.5 and -0.5 <= uv[1] <= h - 0.5):
+            raise PhotoARError(f"The click ({uv[0]:.0f}, {uv[1]:.0f}) is outside the {w}x{h} photo.",
+                               hint="Click in the photo.", where=uv if np.all(np.isfinite(uv)) else None)
+        n = self.upright_normal()
+        o, d = self.ray(uv)
+        den = float(d @ n)
+        t = float((np.asarray(through, float) - o) @ n) / den if abs(den) > 1e-12 else -1.0
+        if not t > 0:
+            raise PhotoARError("That point would be behind the camera.", hint="Click nearer the model.", where=uv)
+        return o + t * d
+
     def hit(self, uv, *, on_grid=True) -> np.ndarray:
         """Where the ray through pixel ``uv`` meets the plane (world, ``y = 0``).
 
@@ -318,6 +366,8 @@ class Placement(Stored):
     base = Array(dtype=np.float64, shape=(3,), allow_none=True,
                  help="The model point standing at position (model units); None: the model's own "
                       "lowest point (model_base). Pieces of one drawing share their group's base.").tag(stored=True)
+    group = Int(-1, help="Placements of one group (the pieces of one character of a drawing) share this number "
+                         "(>= 0) and move, turn, scale, walk and go together; -1: on its own.").tag(stored=True)
     clip = Unicode(None, allow_none=True,
                    help="The name of the scene clip this instance plays (one of scene.clips animating its model; "
                         "MagicToon's copies, each animated on its own); None: the scene's playing clip, as the "
@@ -436,8 +486,19 @@ class ARScene(Stored):
         """Make ``clip`` (None: no walk) the walk of placement ``index``."""
         if not 0 <= index < len(self.placements):
             raise PhotoARError(f"There is no placed model {index} to walk.", hint="Select a placed model first.")
-        self.placements[index].walk = clip
+        for j in self.members(index):    # a character's pieces walk together
+            self.placements[j].walk = clip
         return self.placements[index]
+
+    def members(self, index) -> list:
+        """Indices of the placements that go with placement ``index``: its group's (in order), or
+        itself alone (``group`` -1)."""
+        g = self.placements[index].group
+        return [index] if g < 0 else [j for j, q in enumerate(self.placements) if q.group == g]
+
+    def new_group(self) -> int:
+        """A group number no placement has yet."""
+        return 1 + max([q.group for q in self.placements], default=-1)
 
     def clear_walks(self) -> None:
         """No placement walks any more (and none plays)."""
@@ -496,14 +557,16 @@ class ARScene(Stored):
 
     def add_group(self, model_indices, Vs, position, *, yaw=None, tilt=None, scale=None) -> list:
         """Place several models as one (the pieces of a drawing): they share a base, the lowest
-        point and footprint centre of all of them, and move together only when updated together."""
+        point and footprint centre of all of them, and a group number (:attr:`Placement.group`):
+        moving, turning or scaling one moves them all (:meth:`update`), and they walk together."""
         Vall = np.concatenate([np.asarray(V, float) for V in Vs])
         yaw0, tilt0 = self.facing(position)
         yaw, tilt = (yaw0 if yaw is None else float(yaw)), (tilt0 if tilt is None else float(tilt))
         base = model_base(Vall, tilt)
         scale = self.default_scale(Vall) if scale is None else float(scale)
+        g = self.new_group()
         group = [Placement(model=int(i), position=np.asarray(position, float), yaw=yaw, tilt=tilt, scale=scale,
-                           base=base) for i in model_indices]
+                           base=base, group=g) for i in model_indices]
         for p, V in zip(group, Vs):
             self._check(p, V)
         self.placements = self.placements + group
@@ -511,7 +574,8 @@ class ARScene(Stored):
         return group
 
     def update(self, index, V, *, position=None, yaw=None, scale=None) -> Placement:
-        """Move / rotate / scale placement ``index``; a refused change leaves it as it was."""
+        """Move / rotate / scale placement ``index`` (rest vertices ``V``), and the rest of its group
+        with it; a refused change leaves them as they were."""
         if not 0 <= index < len(self.placements):
             raise PhotoARError(f"There is no placed model {index}.", hint="Select a placed model first.")
         p = self.placements[index]
@@ -519,8 +583,10 @@ class ARScene(Stored):
                           yaw=p.yaw if yaw is None else float(yaw), scale=p.scale if scale is None else float(scale),
                           base=p.base, tilt=p.tilt)
         self._check(trial, V)
-        with p.hold_trait_notifications():  # observers of the placement's traits redraw
-            p.position, p.yaw, p.scale = trial.position, trial.yaw, trial.scale
+        for j in self.members(index):
+            q = self.placements[j]
+            with q.hold_trait_notifications():  # observers of the placement's traits redraw
+                q.position, q.yaw, q.scale = trial.position, trial.yaw, trial.scale
         return p
 
     def click(self, uv, model_index, V, *, copy=False) -> Placement:
@@ -541,7 +607,9 @@ class ARScene(Stored):
                         scale=like.scale if like else None)
 
     def remove(self, index) -> None:
+        """Remove placement ``index`` and the rest of its group."""
         if not 0 <= index < len(self.placements):
             raise PhotoARError(f"There is no placed model {index}.", hint="")
-        self.placements = [p for i, p in enumerate(self.placements) if i != index]
+        gone = set(self.members(index))
+        self.placements = [p for i, p in enumerate(self.placements) if i not in gone]
         self.selected = min(self.selected, len(self.placements) - 1)

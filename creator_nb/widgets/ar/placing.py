@@ -67,7 +67,9 @@ class Placing:
                 sel = self.ar.selected
                 self._undo_click = ((sel, self.ar.placements[sel].position.copy(), now)
                                     if 0 <= sel < len(self.ar.placements) else None)
-            p = self.ar.click(event["pixel"], self.scene.selection, model.V, copy=(kind == "dblclick"))
+            p = self._place_character(event["pixel"], copy=(kind == "dblclick"))
+            if p is None:
+                p = self.ar.click(event["pixel"], self.scene.selection, model.V, copy=(kind == "dblclick"))
         except CreatorError as exc:
             self._say_error(exc)
             return None
@@ -112,18 +114,40 @@ class Placing:
         return self.ar.walks if self.ar is not None else {}
 
     def _on_path_mode(self, change):
+        if not change["new"]:
+            self.path_air.value = False
         if change["new"] and self.ar is not None:
             self.ar.path = []
             self.status.value = "Click points on the plane for the selected model's path, then press Walk."
         self._rebuild()
 
+    def _on_path_air(self, change):
+        """*Draw in the air* draws a path: it turns *Draw walk path* on (and says how)."""
+        if change["new"]:
+            if not self.path_mode.value:
+                self.path_mode.value = True
+            self.status.value = ("Click above the model to fly up, lower to come down, below its feet to walk; "
+                                 "then press Walk.")
+
+    def _air_height(self, uv) -> float:
+        """The height of the path point drawn in the air at pixel ``uv``: where its ray meets the
+        upright plane through the selected placed model facing the camera
+        (:meth:`~creator_nb.model.placement.ARPlane.hit_upright`); 0 below the model's feet."""
+        p = self._selected()
+        if p is None:
+            raise PhotoARError("No placed model is selected to draw its path in the air.",
+                               hint="Place a model (click on the plane), then draw its path.")
+        X = self.ar.require_plane().hit_upright(uv, p.position)
+        return round(float(X[1]), 4) if X[1] > 1e-3 else 0.0
+
     def _path_click(self, uv):
         """A path point where the click's ray meets the plane, or, with a height set, the point that
-        high above the plane seen there (a path in the air)."""
-        h = float(self.path_height.value)
+        high above the plane seen there (a path in the air); with *Draw in the air*, the height is
+        where the click lands on the upright plane through the model facing the camera."""
         try:
             if self.ar is None:
                 raise PhotoARError("There is no photo with a plane yet.", hint="Load a photo first.")
+            h = self._air_height(uv) if self.path_air.value else float(self.path_height.value)
             self.ar.require_plane().hit_at_height(uv, h)
         except CreatorError as exc:
             self._say_error(exc)
@@ -191,12 +215,14 @@ class Placing:
                 clip = walk_clip(self.ar, self.ar.path, duration=duration)
                 with self.ar.hold_trait_notifications():
                     self.ar.set_walk(self.ar.selected, clip)
-                    self.ar.placements[self.ar.selected].walk_path = [list(q) for q in self.ar.path]
+                    for j in self.ar.members(self.ar.selected):   # a character's pieces walk together
+                        self.ar.placements[j].walk_path = [list(q) for q in self.ar.path]
                     self.ar.path = []
         except CreatorError as exc:
             self._say_error(exc)
             return None
         self.path_mode.value = False
+        self.path_air.value = False
         self.ar.walking = True
         self.status.value = f"Walking: {len(self.ar.walks)} model(s) on their paths."
         return self._selected().walk
@@ -215,6 +241,11 @@ class Placing:
             return None
         return self.ar.placements[self.ar.selected]
 
+    def _group_vertices(self):
+        """The rest vertices of the selected placement's models (its group's), stacked: what *Size* is relative to."""
+        return np.concatenate([np.asarray(self._model_of(self.ar.placements[j]).V, float)
+                               for j in self.ar.members(self.ar.selected)])
+
     def _model_of(self, p):
         return self.scene.models[p.model]
 
@@ -227,7 +258,7 @@ class Placing:
         p = self._selected()
         if p is None or self._syncing:
             return
-        self._apply(scale=self.ar.default_scale(self._model_of(p).V) * change["new"])
+        self._apply(scale=self.ar.default_scale(self._group_vertices()) * change["new"])
 
     def _apply(self, **kw):
         p = self._selected()
@@ -249,7 +280,7 @@ class Placing:
         self._syncing = True
         try:
             self.yaw.value = float(np.degrees(p.yaw))
-            base = self.ar.default_scale(self._model_of(p).V)
+            base = self.ar.default_scale(self._group_vertices())
             self.size.value = float(np.clip(p.scale / base, 2 ** -3, 2 ** 3))
         finally:
             self._syncing = False

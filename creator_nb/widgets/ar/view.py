@@ -31,6 +31,7 @@ from creator_nb.model.placement import ARScene
 from creator_nb.model.scene import Scene
 from creator_nb.pipelines.ar.view import PHOTO_DISTANCE, camera_setup
 from creator_nb.widgets.ar import three
+from creator_nb.widgets.ar.drawing import DrawingPlacing
 from creator_nb.widgets.ar.exports import Exports
 from creator_nb.widgets.ar.placing import FOLLOW, FOLLOW_LABEL, DOUBLE_CLICK_S, Placing
 from creator_nb.widgets.ar.posing import Posing
@@ -43,7 +44,7 @@ _PLACEMENT_TRAITS = ["position", "yaw", "tilt", "scale", "base", "model", "walk"
 
 
 
-class ARView(Placing, Posing, Exports, W.VBox):
+class ARView(Placing, Posing, Exports, DrawingPlacing, W.VBox):
     """Models placed in the scene's AR photo.
 
     Parameters
@@ -80,6 +81,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.clip_menu = W.Dropdown(options=[(FOLLOW_LABEL, FOLLOW)], value=FOLLOW, description="Clip",
                                     tooltip="The clip the selected placed model plays (each copy its own)",
                                     layout=W.Layout(width="260px"))
+        self.place_drawing_button = self._drawing_button()
         self.remove = W.Button(description="Remove model", tooltip="Remove the selected placed model (copy) from the photo")
         self.path_mode = W.ToggleButton(value=False, description="Draw walk path",
                                         tooltip="Clicks on the plane draw a motion path for the selected model")
@@ -89,6 +91,10 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.path_height = W.FloatSlider(value=0.0, min=0.0, max=1.0, step=0.01, description="Height (m)",
                                          tooltip="Path clicks put points this high above the plane (a path in the air)",
                                          continuous_update=False, style={"description_width": "initial"})
+        self.path_air = W.ToggleButton(value=False, description="Draw in the air", icon="paper-plane",
+                                       tooltip="CREATOR's motion path in the air: your path clicks land on an upright "
+                                               "glass wall through the model, facing you. Click above the model to "
+                                               "fly up, lower to come down, below its feet to walk on the ground.")
         self.smoothing = W.IntSlider(value=3, min=0, max=8, description="Smooth",
                                      tooltip="Mid-point smoothing passes of the motion path", continuous_update=False)
         self.path_file = W.FileUpload(accept=".csv,.txt", description="Path file", multiple=False,
@@ -117,7 +123,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.yaw.observe(self._on_yaw, "value")
         self.size.observe(self._on_size, "value")
         for w, name in ((self.clip_menu, "clip"), (self.path_height, "height"), (self.smoothing, "smooth"),
-                        (self.path_file, "path-file"), (self.fill_holes, "fill-holes"), (self.path_mode, "draw-path"),
+                        (self.path_file, "path-file"), (self.fill_holes, "fill-holes"), (self.path_mode, "draw-path"), (self.path_air, "air"),
                         (self.walk_button, "walk"), (self.stop_button, "stop")):
             w.add_class(f"creator-ar-{name}")   # for a person's eye nothing; for the browser tests a handle
         self.clip_menu.observe(self._on_clip_menu, "value")
@@ -125,15 +131,16 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.path_file.observe(self._on_path_file, "value")
         self.remove.on_click(lambda b: self._remove_selected())
         self.path_mode.observe(self._on_path_mode, "value")
+        self.path_air.observe(self._on_path_air, "value")
         self.walk_button.on_click(lambda b: self.start_walk())
         self.stop_button.on_click(lambda b: self.stop_walks())
         self.clear_walks_button.on_click(lambda b: self.stop_walks(clear=True))
-        bar = W.HBox([self.occlusion, self.fill_holes, self.shadows, self.grid, self.remove, self.path_mode,
-                      self.walk_button, self.stop_button, self.clear_walks_button],
+        bar = W.HBox([self.occlusion, self.fill_holes, self.shadows, self.grid, self.place_drawing_button, self.remove, self.path_mode,
+                      self.path_air, self.walk_button, self.stop_button, self.clear_walks_button],
                      layout=W.Layout(flex_flow="row wrap"))
         rows = [bar, W.HBox([self.yaw, self.size, self.clip_menu], layout=W.Layout(flex_flow="row wrap")),
                 W.HBox([self.path_height, self.smoothing, self.path_file], layout=W.Layout(flex_flow="row wrap")),
-                self.renderer, self.status]
+                self.renderer, self._export_row(), self.status]
         if upload:
             rows.insert(0, self._upload_row())
         for b in bar.children + (rows[0].children if upload else ()):
@@ -160,7 +167,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
         self.open_button = W.Button(description="Use this photo", button_style="primary",
                                      tooltip="Show the chosen photo (and depth) and find its ground plane")
         self.open_button.on_click(lambda b: self.open_uploads())
-        return W.HBox([self.photo_upload, self.depth_upload, self.depth_scale, self.open_button],
+        return W.HBox([self.photo_upload, self.depth_upload, self.depth_scale, self.open_button, self._drawing_photo_button()],
                       layout=W.Layout(flex_flow="row wrap"))
 
     # -- scene binding --------------------------------------------------------
@@ -190,6 +197,7 @@ class ARView(Placing, Posing, Exports, W.VBox):
                                  "rectangle on the floor or table, in order around it.")
             return False
         self.set_ar(ARScene(plane=ARPlane.from_fit(photo, fit)))
+        self._drawing_on_new_photo()
         return True
 
     def open_uploads(self) -> bool:

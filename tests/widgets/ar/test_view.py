@@ -467,3 +467,52 @@ def test_the_ar_view_imports_no_algorithms():
                      else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
             assert not any(n.startswith("creator_nb.algorithms") for n in names), (f.name, names)
         assert len(f.read_text().splitlines()) < 400, f.name
+
+
+@pytest.mark.parametrize("choice", ["Picture (PNG)", "AR model (GLB)", "Walk (GIF)"])
+def test_the_export_button_writes_the_chosen_export_and_offers_it(tmp_path, monkeypatch, choice):
+    from creator_nb.widgets.ar.exports import EXPORT_CHOICES
+    monkeypatch.chdir(tmp_path)
+    sc = make_scene(depth=False)
+    view = ARView(sc, width=320)
+    view.export_kind.value = choice
+    if choice != "Picture (PNG)":      # the photo alone is a picture; nothing to animate is refused
+        view.export_button.click()
+        assert "color:#b00" in view.status.value and not (tmp_path / EXPORT_CHOICES[choice][1]).exists()
+    view.handle_event({"type": "click", "pixel": (160, 200)})
+    view.path_pixels = [(120, 200), (160, 190), (200, 200)]
+    view.start_walk(duration=0.5)
+    view.export_button.click()
+    out = tmp_path / EXPORT_CHOICES[choice][1]
+    assert out.is_file() and out.stat().st_size > 100, view.status.value
+    assert "creator-download" in view.status.value
+
+
+def test_a_drawing_s_characters_are_placed_as_groups_from_the_view():
+    from tests.pipelines.ar.test_drawing import sheet_scene
+    sc, boxes = sheet_scene()
+    view = ARView(sc, width=320)
+    sc.selection = 1                              # a part of character 1
+    view.handle_event({"type": "click", "pixel": (160, 200)})
+    assert [p.model for p in sc.ar.placements] == [0, 1] and len({p.group for p in sc.ar.placements}) == 1
+    view.handle_event({"type": "click", "pixel": (150, 190)})       # moves the character, still one group
+    assert len(sc.ar.placements) == 2
+    assert np.allclose(sc.ar.placements[0].position, sc.ar.placements[1].position)
+    view.handle_event({"type": "dblclick", "pixel": (120, 200)})    # a copy of the character
+    assert [p.model for p in sc.ar.placements] == [0, 1, 0, 1] and len({p.group for p in sc.ar.placements}) == 2
+    view.place_drawing_button.click()             # the whole sheet, over the drawing
+    assert "over the drawing" in view.status.value, view.status.value
+    assert [p.model for p in sc.ar.placements] == [0, 1, 2] and len({p.group for p in sc.ar.placements}) == 2
+    assert len(view.instance_meshes()) == 3
+
+
+def test_the_size_slider_scales_a_character_as_a_whole():
+    from tests.pipelines.ar.test_drawing import sheet_scene
+    sc, _ = sheet_scene()
+    view = ARView(sc, width=320)
+    view.place_drawing()
+    sc.ar.selected = 1
+    s0 = sc.ar.placements[1].scale
+    view.size.value = 2 * view.size.value
+    assert sc.ar.placements[0].scale == pytest.approx(sc.ar.placements[1].scale) == pytest.approx(2 * s0, rel=1e-6)
+    assert sc.ar.placements[2].scale != pytest.approx(2 * s0)
