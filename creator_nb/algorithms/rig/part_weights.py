@@ -14,6 +14,13 @@ part's chain hangs from (the chest for an arm, the pelvis for a leg).
 :func:`joint_parts` assigns the joints, :func:`allowed_joints` gives the
 ``(n, k)`` mask bone heat takes (``allowed=``), and :func:`confine` applies the
 same mask to weights made another way (renormalised rows).
+
+A drawing may also leave a limb without an outline of its own: a
+photographed child's drawing often draws the arms in one line with the torso,
+so one region holds the trunk's bones and an arm's. :func:`limb_chains` names
+each joint's limb (the chain a side's joints form) and :func:`split_chains`
+gives such a region's vertices nearest a limb's bones (in the drawing's
+plane) a part of their own, so the limb's weights stay on it.
 """
 from __future__ import annotations
 
@@ -21,10 +28,20 @@ import numpy as np
 
 from creator_nb.algorithms.sketch.parts import footprint_contains
 
-__all__ = ["joint_parts", "part_joint_mask", "allowed_joints", "confine", "SAMPLES"]
+__all__ = ["joint_parts", "part_joint_mask", "allowed_joints", "confine", "limb_chains", "split_chains",
+           "SAMPLES", "CHAIN_SHARE", "MIN_SPLIT"]
 
 #: Points sampled along each bone to find the part it runs through.
 SAMPLES = 9
+
+#: Share of a limb's bone samples that must lie on a part for the part to be split at that limb.
+CHAIN_SHARE = 0.3
+
+#: Smallest share of a part's vertices split off as a limb of their own (fewer stay in the part).
+MIN_SPLIT = 0.02
+
+#: Words that make a joint's name one side's.
+_SIDES = (("left", "l_", "_l", ".l"), ("right", "r_", "_r", ".r"))
 
 
 def joint_parts(V, F, labels, J, P, body=None):
@@ -125,7 +142,9 @@ def part_joint_mask(parts, joint_part, P, body=None):
     -------
     (p, k) bool
         Row ``i`` for ``parts[i]``. A part no bone belongs to (an ear drawn
-        as a part, a boneless tail) follows the body: it gets the body's row.
+        as a part, a boneless tail) follows the body: it gets the body's row
+        (:func:`allowed_joints` then gives it the row of the part whose bones
+        are nearest it).
     """
     parts = np.asarray(parts, dtype=np.int64)
     joint_part = np.asarray(joint_part, dtype=np.int64)
@@ -167,7 +186,37 @@ def allowed_joints(V, F, labels, J, P, body=None):
     joint_part = joint_parts(V, F, labels, J, P, body=body)
     parts, inverse = np.unique(labels, return_inverse=True)
     mask = part_joint_mask(parts, joint_part, P, body=body)
+    _follow_nearest(mask, parts, labels, joint_part, V, J, P)
     return mask[inverse], joint_part
+
+
+def _follow_nearest(mask, parts, labels, joint_part, V, J, P):
+    """A part no bone belongs to takes the row of the part whose bones are nearest it (in place).
+
+    Most of its vertices' nearest bones (in the drawing's plane) decide: a hand
+    drawn as a region of its own, at the end of the forearm's bone, moves with
+    the arm; an ear beside the head moves with the head's part.
+    """
+    from creator_nb.algorithms.rig.bone_heat import bone_segments, point_segment_distances
+
+    V = np.asarray(V, dtype=float)
+    P = np.asarray(P, dtype=np.int64)
+    has_bone = np.isin(np.arange(len(P)), P[P >= 0])
+    own = (joint_part[None, :] == parts[:, None]) & has_bone[None, :]
+    boneless = ~own.any(axis=1)
+    if not boneless.any() or boneless.all():
+        return
+    A, B, owner = bone_segments(J, P)
+    flat = np.array([1.0, 1.0, 0.0])
+    row = {int(p): i for i, p in enumerate(parts)}
+    rows = mask.copy()
+    for i in np.flatnonzero(boneless):
+        X = V[labels == parts[i]]
+        D = point_segment_distances(X * flat, np.asarray(A) * flat, np.asarray(B) * flat)
+        votes = np.bincount(np.argmin(D, axis=1), minlength=len(A))
+        target = row.get(int(joint_part[owner[int(np.argmax(votes))]]))
+        if target is not None and not boneless[target]:
+            mask[i] = rows[target]
 
 
 def confine(W, allowed):
@@ -192,3 +241,114 @@ def confine(W, allowed):
         W[empty] = np.asarray(allowed, float)[empty]
         s = W.sum(axis=1, keepdims=True)
     return W / np.maximum(s, 1e-300)
+
+
+def _side(name):
+    low = str(name).lower()
+    for k, words in enumerate(_SIDES):
+        if words[0] in low or low.startswith(words[1]) or low.endswith(words[2]) or low.endswith(words[3]):
+            return k
+    return -1
+
+
+def limb_chains(names, P):
+    """Each joint's limb: the chain of one side's joints it is in (-1 for the trunk).
+
+    Parameters
+    ----------
+    names : list of str
+        Joint names (``left_elbow``, ``r_knee``, ``Hand.L``, ...).
+    P : (k,) int64
+        Parents.
+
+    Returns
+    -------
+    (k,) int64
+        For a joint whose name names a side, the index of its topmost
+        ancestor (itself included) that names the same side (a shoulder for
+        the arm, a hip for the leg); -1 for the others (spine, neck, head).
+    """
+    P = np.asarray(P, dtype=np.int64)
+    side = np.array([_side(n) for n in names], dtype=np.int64)
+    out = np.full(len(P), -1, dtype=np.int64)
+    for j in range(len(P)):
+        if side[j] < 0:
+            continue
+        top = j
+        while P[top] >= 0 and side[P[top]] == side[j]:
+            top = P[top]
+        out[j] = top
+    return out
+
+
+def split_chains(V, F, labels, J, P, chains, *, share=CHAIN_SHARE, min_split=MIN_SPLIT):
+    """Split each part that holds several limbs' bones: a limb's nearest vertices become a part.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        The drawing in the x-y plane.
+    F : (m, 3) int64
+    labels : (n,) int64
+        Each vertex's part.
+    J : (k, 3) float64
+    P : (k,) int64
+    chains : (k,) int64
+        From :func:`limb_chains` (a bone belongs to its parent joint's limb).
+    share : float
+        A limb is in a part when at least this share of its bones' samples
+        lie on the part's footprint.
+    min_split : float
+        A limb taking fewer than this share of the part's vertices leaves
+        them in the part.
+
+    Returns
+    -------
+    labels : (n,) int64
+        New part numbers (after the largest given) for the split-off limbs;
+        the rest of a split part keeps its number.
+    split : dict
+        ``{new part: (part split, limb)}``.
+    """
+    from creator_nb.algorithms.rig.bone_heat import bone_segments, point_segment_distances
+
+    V = np.asarray(V, dtype=float)
+    F = np.asarray(F, dtype=np.int64)
+    labels = np.asarray(labels, dtype=np.int64).copy()
+    J = np.asarray(J, dtype=float)
+    P = np.asarray(P, dtype=np.int64)
+    chains = np.asarray(chains, dtype=np.int64)
+    A, B, owner = bone_segments(J, P)
+    if not len(A):
+        return labels, {}
+    bone_chain = chains[owner]
+    t = np.linspace(0.0, 1.0, SAMPLES)[1:]
+    face_part = labels[F[:, 0]]
+    flat = np.array([1.0, 1.0, 0.0])
+    nxt = int(labels.max()) + 1
+    split = {}
+    for p in np.unique(labels):
+        present = []
+        for c in np.unique(bone_chain):
+            sel = bone_chain == c
+            S = (A[sel][:, None, :] + t[None, :, None] * (B[sel] - A[sel])[:, None, :]).reshape(-1, 3)
+            if footprint_contains(V, F[face_part == p], S).mean() >= share:
+                present.append(int(c))
+        limbs = [c for c in present if c >= 0]
+        if not limbs or len(present) < 2:
+            continue          # the part is one limb's, or the trunk's alone
+        on = np.flatnonzero(labels == p)
+        sel = np.isin(bone_chain, present)
+        D = point_segment_distances(V[on] * flat, A[sel] * flat, B[sel] * flat)
+        nearest = bone_chain[sel][np.argmin(D, axis=1)]
+        keep = int(present[0]) if -1 not in present else -1     # the trunk keeps the part's number
+        for c in limbs:
+            if c == keep:
+                continue
+            mine = on[nearest == c]
+            if len(mine) < max(min_split * len(on), 3):
+                continue
+            labels[mine] = nxt
+            split[nxt] = (int(p), int(c))
+            nxt += 1
+    return labels, split

@@ -7,8 +7,9 @@ AnimatedDrawings (Smith et al., *A method for animating children's drawings of
 the human figure*) does the same with a joint file and BVH motion capture.
 :func:`animate_drawing` chains the pieces: :func:`creator_nb.from_drawing`,
 the human template (:func:`creator_nb.human_skeleton`) or an AnimatedDrawings
-``char_cfg.yaml``, bone-heat rigging, and a built-in motion or a retargeted
-BVH file.
+``char_cfg.yaml``, the regions as the parts of one model
+(:mod:`creator_nb.pipelines.photo.parts`), bone-heat rigging that keeps each
+bone's weight on its parts, and a built-in motion or a retargeted BVH file.
 """
 from __future__ import annotations
 
@@ -126,10 +127,16 @@ def animate_drawing(image, motion="jump", joints=None, *, joint_map=None, progre
     Returns
     -------
     Scene
-        Every region of the drawing as a model rigged with the same skeleton,
-        and one clip (``scene.clips[0]``) that animates them all.
+        One model per character on the sheet, its regions as parts
+        (:func:`creator_nb.pipelines.photo.parts.character_model`: the body
+        and the parts drawn over it or behind it), rigged with the same
+        skeleton, its weights kept on the parts each bone's chain runs through;
+        one clip (``scene.clips[0]``) that animates them all; ``scene.drawing``
+        the :class:`~creator_nb.model.drawing.DrawingResult` with the
+        per-region models (to merge regions).
     """
     from creator_nb.pipelines.photo.drawing import from_drawing
+    from creator_nb.pipelines.photo.parts import character_models
     from creator_nb.pipelines.rig.rigging import rig_model, skeleton_to_world
     from creator_nb.model.scene import Scene
     from creator_nb.model.skeleton import Skeleton
@@ -157,20 +164,23 @@ def animate_drawing(image, motion="jump", joints=None, *, joint_map=None, progre
     zs = np.concatenate([m.V[:, 2] for m in result.models])
     skel = Skeleton(skel.J + [0.0, 0.0, 0.5 * (zs.min() + zs.max())], skel.P.copy(), list(skel.names),
                     list(skel.kinds))
+    # the regions are the parts of one model per character (a limb drawn over the body keeps
+    # its bones' weights to itself), as the sketch's parts are
+    models = character_models(result, skeleton=skel)
     warnings = []
-    for i, model in enumerate(result.models):
-        say(0.4 + 0.5 * i / max(len(result.models), 1), f"rigging {model.name}")
+    for i, model in enumerate(models):
+        say(0.4 + 0.5 * i / max(len(models), 1), f"rigging {model.name}")
         try:
             warnings += rig_model(model, skel.copy(), allow_outside=True)
         except RigError:
-            # a small detached region (an eye, a button) far from every bone: it moves
-            # rigidly with the nearest bone
+            # a small detached character (a doodle beside the figure) far from every bone: it
+            # moves rigidly with the nearest bone
             _rig_rigidly(model, skel.copy())
             warnings.append(f"{model.name} follows its nearest bone rigidly.")
     say(0.9, "motion")
     clip = clip_for(motion, skel, joint_map)
     scene = Scene()
-    scene.models = list(result.models)
+    scene.models = models
     scene.selection = 0
     scene.clips = [clip]
     scene.drawing = result
