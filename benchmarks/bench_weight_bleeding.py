@@ -20,11 +20,20 @@ Characters: the built-in bear (arms and feet drawn over the body); the
 animation notebook's mannequin (:func:`creator_nb.pipelines.animate.motions.stick_figure`:
 its shipped Gaussian weights and bone heat); AnimatedDrawings' ``char1`` from
 ``../shared/data`` (when present); and procedural figures with arms drawn over
-the body (seeded). Weightings: "fused" is the drawing as one outline (CREATOR's
+the body (seeded), drawn and photographed (:func:`photographed`: the arms
+drawn over the body hide its outline; their limbs from the shape on top).
+Weightings: "fused" is the drawing as one outline (CREATOR's
 union) with :func:`creator_nb.pipelines.rig.rigging.rig_model`'s bone heat
 (visibility test on, distances in the drawing's plane); "parts" draws the
 limbs as parts in front of the body (Monster Mash) and keeps each bone's
 weight on its chain's parts (``rig_model``'s default ``by_part=True``).
+For photographed drawings (:func:`creator_nb.animate_drawing`): "regions"
+rigs each region's model on its own (MagicToon's per-region models, the photo
+path before its regions became parts: the worst region is shown), "one
+surface" the character's model without parts, "parts" the model as
+``animate_drawing`` makes it (its regions as parts, a region holding an arm
+drawn in one line with the torso split at the limb). char1's limbs are known
+only from its nearest bone (:func:`truth_by_nearest`).
 Reproduce: ``python benchmarks/bench_weight_bleeding.py``.
 """
 from __future__ import annotations
@@ -312,17 +321,125 @@ def mannequin(weights):
     return m, truth, time.perf_counter() - t0
 
 
-def char1(data, by_part):
-    """AnimatedDrawings' char1: its joints file, bone heat on the photographed drawing's models."""
+def _plain(model):
+    """An unrigged copy of a model (its mesh, texture, parts)."""
+    from creator_nb.model.scene import Model
+
+    return Model(name=model.name, V=model.V, F=model.F, UV=model.UV, texture=model.texture,
+                 meta=dict(model.meta), parts=model.parts, part_sides=dict(model.part_sides))
+
+
+def _photo_rows(label, scene, truth_of, joint_limbs_of=None):
+    """Rows for a photographed drawing: "regions" (each region's model rigged on its own: MagicToon's
+    models, as the photo path did before), "one surface" (the character model, plain bone heat) and
+    "parts" (the character model as animate_drawing makes it: its weights follow the parts)."""
+    out = []
+    sk = scene.models[0].skeleton
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        regions = []
+        t0 = time.perf_counter()
+        for m in scene.drawing.models:
+            m = _plain(m)
+            try:
+                rig_model(m, sk.copy(), allow_outside=True)
+            except Exception:       # a region far from every bone (the old path moved it rigidly)
+                continue
+            regions.append(m)
+        sec = time.perf_counter() - t0
+    worst = None
+    for m in regions:
+        lk = leak(m, truth_of(m), joint_limbs=None if joint_limbs_of is None else joint_limbs_of(m))
+        if worst is None or lk["max"] > worst[0]["max"]:
+            worst = (lk, m)
+    count = sum(leak(m, truth_of(m), joint_limbs=None if joint_limbs_of is None else joint_limbs_of(m))["count"]
+                for m in regions)
+    lk = dict(worst[0], count=count)
+    out.append((label, "regions", sum(m.n_vertices for m in regions), 1000 * sec, lk,
+                trunk_moved(worst[1], truth_of(worst[1]))))
+    for how in ("one surface", "parts"):
+        m = _plain(scene.models[0])
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            t0 = time.perf_counter()
+            rig_model(m, sk.copy(), allow_outside=True, by_part=how == "parts")
+            sec = time.perf_counter() - t0
+        truth = truth_of(m)
+        out.append((label, how, m.n_vertices, 1000 * sec,
+                    leak(m, truth, joint_limbs=None if joint_limbs_of is None else joint_limbs_of(m)),
+                    trunk_moved(m, truth)))
+    return out
+
+
+def char1(data):
+    """AnimatedDrawings' char1: its joints file, the photographed drawing's regions; limbs from the nearest bone."""
     d = data / "drawings" / "char1"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        t0 = time.perf_counter()
         scene = creator_nb.animate_drawing(d / "texture.png", "jump", joints=d / "char_cfg.yaml")
-        if not by_part:
-            for m in scene.models:
-                rig_model(m, m.skeleton.copy(), allow_outside=True, by_part=False)
-    return scene.models, time.perf_counter() - t0
+    return _photo_rows("char1", scene, truth_by_nearest)
+
+
+#: Ink and paper of the photographed figures.
+INK, PAPER = (40, 40, 120), (244, 241, 232)
+
+
+def photographed(drawn, size=(600, 600), line=5):
+    """A photo of ``drawn`` drawn on paper: the legs, then the body and head, then the arms over them
+    (each shape filled with the paper, so it hides the outlines under it); (H, W, 3) uint8."""
+    from PIL import Image, ImageDraw
+
+    H, W = size
+    img = Image.new("RGB", (W, H), PAPER)
+    draw = ImageDraw.Draw(img)
+    for c, r, a, limb in layered(drawn):
+        P = ellipse(c, r, a)
+        draw.polygon([tuple(p) for p in P.tolist()], fill=PAPER, outline=INK, width=line)
+    rng = np.random.default_rng(len(drawn.name))
+    arr = np.asarray(img, float) + rng.normal(0, 3.0, (H, W, 3))
+    return np.clip(arr, 0, 255).astype(np.uint8)
+
+
+def layered(drawn):
+    """The shapes in drawing order, last on top: legs, the trunk's shapes, arms."""
+    rank = {"leg": 0, "arm": 2}
+    return sorted(drawn.shapes, key=lambda s: rank.get(s[3].split()[-1], 1))
+
+
+def photo_truth(drawn, frame, size=(600, 600), line=5):
+    """Each vertex's limb on a photographed figure: the shape on top at its pixel (what the photo
+    shows), unknown within two line widths of any drawn line (the ink is either side's)."""
+    from PIL import Image, ImageDraw
+    from scipy import ndimage
+
+    H, W = size
+    shapes = layered(drawn)
+    top = Image.new("I", (W, H), 0)
+    ink = Image.new("1", (W, H), 0)
+    dt, di = ImageDraw.Draw(top), ImageDraw.Draw(ink)
+    for k, (c, r, a, _limb) in enumerate(shapes):
+        pts = [tuple(p) for p in ellipse(c, r, a).tolist()]
+        dt.polygon(pts, fill=k + 1)
+        di.polygon(pts, fill=0, outline=1, width=line)
+    label = np.asarray(top, np.int64)
+    far = ndimage.distance_transform_edt(~np.asarray(ink, bool)) >= 2 * line
+    names = np.array([UNKNOWN] + [s[3] for s in shapes], dtype=object)
+
+    def truth(model):
+        X = np.rint(frame.to_pixels(model.V)[:, :2]).astype(int)
+        x, y = np.clip(X[:, 0], 0, W - 1), np.clip(X[:, 1], 0, H - 1)
+        return np.where(far[y, x], names[label[y, x]], UNKNOWN).astype(str)
+    return truth
+
+
+def photo_figure(seed):
+    """A procedural figure with its arms drawn over the body, photographed; its nine joints placed."""
+    drawn = figure(seed)
+    img = photographed(drawn)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        scene = creator_nb.animate_drawing(img, "jump", joints=dict(drawn.placed))
+    return _photo_rows(f"photo figure {seed}", scene, photo_truth(drawn, scene.drawing.frame))
 
 
 def truth_by_nearest(model, margin=0.6):
@@ -361,14 +478,11 @@ def rows(seeds=(1, 2, 3, 4), data=None):
     for weights in ("shipped", "bone heat", "parts"):
         m, truth, sec = mannequin(weights)
         out.append(("mannequin", weights, m.n_vertices, 1000 * sec, leak(m, truth), trunk_moved(m, truth)))
+    for s in seeds:
+        out += photo_figure(s)
     data = shared_data() if data is None else data
     if (data / "drawings" / "char1" / "texture.png").exists():
-        for by_part in (False, True):
-            models, sec = char1(data, by_part)
-            for m in models:
-                truth = truth_by_nearest(m)
-                out.append((f"char1 {m.name}"[:22], "parts" if by_part else "one surface", m.n_vertices,
-                            1000 * sec, leak(m, truth), trunk_moved(m, truth)))
+        out += char1(data)
     return out
 
 

@@ -55,6 +55,25 @@ def _skeleton_in_pixels(joints, image_path, mask):
                          f"{type(joints).__name__}.")
 
 
+def _fit_on_parts(skel, model):
+    """The human template refitted on a model in parts from its nine placed joints (world frame).
+
+    :func:`creator_nb.pipelines.rig.rigging.human_skeleton` with the model puts an
+    elbow or knee onto the medial axis of the part its hand or foot lies in (an arm
+    drawn over the body), not onto the silhouette's; ``skel`` when that fails.
+    """
+    from creator_nb.pipelines.rig.rigging import PLACED_JOINTS, human_skeleton
+
+    names = list(skel.names)
+    if not set(PLACED_JOINTS) <= set(names):
+        return skel
+    placed = {n: np.asarray(skel.J[names.index(n)], float) for n in PLACED_JOINTS}
+    try:
+        return human_skeleton(placed, model=model)
+    except RigError:
+        return skel
+
+
 def _rig_rigidly(model, skel):
     """Weights 1 for the joint carrying the bone nearest to the model's centre."""
     from creator_nb.model.skeleton import Pose
@@ -136,7 +155,7 @@ def animate_drawing(image, motion="jump", joints=None, *, joint_map=None, progre
         per-region models (to merge regions).
     """
     from creator_nb.pipelines.photo.drawing import from_drawing
-    from creator_nb.pipelines.photo.parts import character_models
+    from creator_nb.pipelines.photo.parts import character_models, split_limbs
     from creator_nb.pipelines.rig.rigging import rig_model, skeleton_to_world
     from creator_nb.model.scene import Scene
     from creator_nb.model.skeleton import Skeleton
@@ -166,7 +185,11 @@ def animate_drawing(image, motion="jump", joints=None, *, joint_map=None, progre
                     list(skel.kinds))
     # the regions are the parts of one model per character (a limb drawn over the body keeps
     # its bones' weights to itself), as the sketch's parts are
-    models = character_models(result, skeleton=skel)
+    models = character_models(result)
+    if isinstance(joints, dict):
+        skel = _fit_on_parts(skel, models[0])
+    for model in models:
+        split_limbs(model, skel)          # an arm drawn in one line with the torso: a part of its own
     warnings = []
     for i, model in enumerate(models):
         say(0.4 + 0.5 * i / max(len(models), 1), f"rigging {model.name}")

@@ -28,7 +28,7 @@ from creator_nb.algorithms.rig import part_weights as _pw
 from creator_nb.errors import ModelingError
 from creator_nb.model.scene import BODY_PART, MAX_PARTS, Model
 
-__all__ = ["character_model", "character_models", "region_layers"]
+__all__ = ["character_model", "character_models", "region_layers", "split_limbs"]
 
 
 def region_layers(masks):
@@ -97,12 +97,6 @@ def character_model(result, indices=None, *, skeleton=None, name=None) -> Model:
     UV = np.vstack([_layers.atlas_uv(m.UV, places[k], atlas.shape) for k, m in enumerate(ms)])
     labels = np.concatenate([np.full(len(m.V), number[k], np.int64) for k, m in enumerate(ms)])
     part_sides = {str(number[k]): region_sides[k] for k in range(len(ms)) if k != body}
-    split = {}
-    if skeleton is not None:
-        labels, split = _pw.split_chains(V, F, labels, skeleton.J, skeleton.P,
-                                         _pw.limb_chains(list(skeleton.names), skeleton.P))
-        for new, (part, _limb) in split.items():
-            part_sides[str(new)] = part_sides.get(str(part), "front")
     meta = dict(ms[0].meta)
     meta.pop("region", None)
     meta.pop("region_area_px", None)
@@ -110,8 +104,7 @@ def character_model(result, indices=None, *, skeleton=None, name=None) -> Model:
     meta["regions"] = [{"region": int(m.meta.get("region", indices[k] + 1)), "part": int(number[k]),
                         "side": region_sides[k], "start": int(starts[k]), "stop": int(starts[k + 1])}
                        for k, m in enumerate(ms)]
-    meta["split"] = [{"part": int(new), "from_part": int(p), "limb": str(skeleton.names[c])}
-                     for new, (p, c) in split.items()]
+    meta["split"] = []
     meta["kind"] = "character"
     timings = {}
     for m in ms:
@@ -120,7 +113,46 @@ def character_model(result, indices=None, *, skeleton=None, name=None) -> Model:
     meta["timings"] = timings
     if name is None:
         name = str(result.options.get("name", "drawing"))
-    return Model(name=name, V=V, F=F, UV=UV, texture=atlas, meta=meta, parts=labels, part_sides=part_sides)
+    model = Model(name=name, V=V, F=F, UV=UV, texture=atlas, meta=meta, parts=labels, part_sides=part_sides)
+    if skeleton is not None:
+        split_limbs(model, skeleton)
+    return model
+
+
+def split_limbs(model, skeleton):
+    """Give the limbs drawn in one region with the trunk parts of their own (in place).
+
+    :func:`~creator_nb.algorithms.rig.part_weights.split_chains` on the
+    model's parts: a part holding the bones of the trunk and of a limb (an arm
+    drawn in one line with the torso) gives the limb's nearest vertices a new
+    part on the split part's side.
+
+    Parameters
+    ----------
+    model : Model
+        With ``parts`` (from :func:`character_model`).
+    skeleton : Skeleton
+        In the model's world frame.
+
+    Returns
+    -------
+    list of dict
+        ``meta['split']``: each new part, the part it came from and the limb's first joint.
+    """
+    labels, split = _pw.split_chains(model.V, model.F, model.parts, skeleton.J, skeleton.P,
+                                     _pw.limb_chains(list(skeleton.names), skeleton.P))
+    if not split:
+        return []
+    sides = dict(model.part_sides)
+    for new, (part, _limb) in split.items():
+        sides[str(new)] = sides.get(str(part), "front")
+    done = list(model.meta.get("split", [])) + [
+        {"part": int(new), "from_part": int(p), "limb": str(skeleton.names[c])} for new, (p, c) in split.items()]
+    with model.hold_trait_notifications():
+        model.parts = labels
+        model.part_sides = sides
+        model.meta = {**model.meta, "split": done}
+    return done
 
 
 def character_models(result, *, skeleton=None):
