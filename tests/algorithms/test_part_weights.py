@@ -113,3 +113,78 @@ def test_one_surface_is_not_masked():
     F = np.array([[0, 1, 2]])
     allowed, jp = allowed_joints(V, F, np.zeros(20, np.int64), np.eye(3), np.array([-1, 0, 1]))
     assert allowed.all() and (jp == 0).all()
+
+
+def test_limb_chains_name_each_sides_chain_by_its_first_joint():
+    from creator_nb.algorithms.rig.part_weights import limb_chains
+    from creator_nb.algorithms.rig.human_template import JOINTS, PARENTS
+
+    names = list(JOINTS)
+    chains = limb_chains(names, PARENTS)
+    for j, n in enumerate(names):
+        if "left" in n or "right" in n:
+            top = names[chains[j]]
+            assert top.split("_")[0] == n.split("_")[0]           # the same side
+            p = PARENTS[chains[j]]
+            assert p < 0 or ("left" not in names[p] and "right" not in names[p])   # the chain's first joint
+        else:
+            assert chains[j] == -1
+    assert limb_chains(["hips", "Arm.L", "Hand.L", "Arm.R"], [-1, 0, 1, 0]).tolist() == [-1, 1, 1, 3]
+
+
+def _grid(x0, x1, y0, y1, step):
+    xs, ys = np.arange(x0, x1 + 1e-9, step), np.arange(y0, y1 + 1e-9, step)
+    X, Y = np.meshgrid(xs, ys)
+    V = np.column_stack([X.ravel(), Y.ravel(), np.zeros(X.size)])
+    nx = len(xs)
+    F = []
+    for r in range(len(ys) - 1):
+        for c in range(nx - 1):
+            a = r * nx + c
+            F += [[a, a + 1, a + nx + 1], [a, a + nx + 1, a + nx]]
+    return V, np.array(F, np.int64)
+
+
+@settings(max_examples=12, deadline=None)
+@given(st.floats(2.0, 6.0), st.floats(-1.0, 1.0))
+def test_a_region_holding_an_arm_and_the_trunk_is_split_at_the_arm(arm_length, tilt):
+    from creator_nb.algorithms.rig.part_weights import limb_chains, split_chains
+
+    # one region: a torso [0, 4] x [0, 6] and an arm reaching right from it, as one surface
+    Vt, Ft = _grid(0, 4, 0, 6, 0.5)
+    Va, Fa = _grid(4.5, 4 + arm_length, 4 + tilt * 0.5, 5 + tilt * 0.5, 0.25)
+    V = np.vstack([Vt, Va])
+    F = np.vstack([Ft, Fa + len(Vt)])
+    names = ["pelvis", "chest", "left_shoulder", "left_elbow", "left_hand"]
+    J = np.array([[2, 0.5, 0], [2, 5, 0], [4.2, 4.5 + tilt * 0.5, 0],
+                  [4 + arm_length / 2, 4.5 + tilt * 0.5, 0], [3.9 + arm_length, 4.5 + tilt * 0.5, 0]])
+    P = np.array([-1, 0, 1, 2, 3])
+    labels, split = split_chains(V, F, np.zeros(len(V), np.int64), J, P, limb_chains(names, P))
+    assert list(split.values()) == [(0, 2)]
+    new = next(iter(split))
+    arm = np.arange(len(Vt), len(V))
+    far_arm = arm[V[arm, 0] > 4.2 + 0.5]
+    assert (labels[far_arm] == new).all()                     # the arm beyond its shoulder is the limb's
+    assert (labels[np.flatnonzero(V[:, 0] < 3.5)] == 0).all()  # the torso keeps its part
+    # weights then follow: the torso takes nothing from the arm's joints
+    allowed, _ = allowed_joints(V, F, labels, J, P, body=0)
+    assert not allowed[labels == 0][:, 2:].any()
+    # a part that holds one limb only is not split
+    again, more = split_chains(V, F, labels, J, P, limb_chains(names, P))
+    assert not more and (again == labels).all()
+
+
+def test_a_boneless_part_follows_the_part_of_its_nearest_bones():
+    # body [0, 4] x [0, 6] (part 0), arm (part 1) with its bones, a hand (part 2) at the arm's end, no bone
+    Vb, Fb = _grid(0, 4, 0, 6, 0.5)
+    Va, Fa = _grid(4.5, 8, 4, 5, 0.25)
+    Vh, Fh = _grid(8.2, 9.2, 3.8, 5.2, 0.2)
+    V = np.vstack([Vb, Va, Vh])
+    F = np.vstack([Fb, Fa + len(Vb), Fh + len(Vb) + len(Va)])
+    labels = np.concatenate([np.zeros(len(Vb)), np.ones(len(Va)), np.full(len(Vh), 2)]).astype(np.int64)
+    J = np.array([[2, 0.5, 0], [2, 5, 0], [4.6, 4.5, 0], [6.5, 4.5, 0], [8.6, 4.5, 0]])
+    P = np.array([-1, 0, 1, 2, 3])
+    allowed, joint_part = allowed_joints(V, F, labels, J, P, body=0)
+    assert joint_part[2] == 1 and joint_part[3] == 1
+    hand, arm = allowed[labels == 2], allowed[labels == 1]
+    assert (hand == arm[0]).all()                     # the hand moves with the arm, not the body

@@ -30,3 +30,15 @@ def test_the_mannequin_tubes_have_limbs(bench):
     assert len(truth) == m.n_vertices
     lk = bench.leak(m, truth)
     assert np.isfinite(lk["max"])
+
+
+def test_a_photographed_figure_has_its_limbs_known_and_no_leak_in_parts(bench):
+    rows = bench.photo_figure(2)
+    assert [r[1] for r in rows] == ["regions", "one surface", "parts"]
+    drawn = bench.figure(2)
+    img = bench.photographed(drawn)
+    assert img.shape == (600, 600, 3) and (img.min(axis=2) < 100).any()      # ink on paper
+    parts = rows[-1]
+    assert parts[4]["count"] == 0, parts[4]["worst"]
+    measured = parts[4]["measured"]
+    assert measured.sum() > 0.2 * parts[2]

@@ -44,7 +44,7 @@ MIN_SPLIT = 0.02
 _SIDES = (("left", "l_", "_l", ".l"), ("right", "r_", "_r", ".r"))
 
 
-def joint_parts(V, F, labels, J, P, body=None):
+def joint_parts(V, F, labels, J, P, body=None, chains=None):
     """The part each joint's bones run through.
 
     Parameters
@@ -60,6 +60,10 @@ def joint_parts(V, F, labels, J, P, body=None):
     body : int, optional
         The part the others are joined to (default: the part with the most
         vertices).
+    chains : (k,) int64, optional
+        Each joint's limb (:func:`limb_chains`, -1 for the trunk). With it, a
+        trunk joint never goes to a part a limb's joint went to (a spine
+        running under arms drawn across the belly stays the body's).
 
     Returns
     -------
@@ -80,22 +84,29 @@ def joint_parts(V, F, labels, J, P, body=None):
     t = np.linspace(0.0, 1.0, SAMPLES)[1:]          # not the bone's start: that is the join
     face_part = labels[F[:, 0]]
     out = np.full(k, body, dtype=np.int64)
-    has_bone = np.zeros(k, bool)
-    for j in range(k):
-        kids = np.flatnonzero(P == j)
-        if not len(kids):
-            continue
-        has_bone[j] = True
-        S = (J[j][None, None, :] + t[None, :, None] * (J[kids] - J[j])[:, None, :]).reshape(-1, 3)
+    has_bone = np.array([bool((P == j).any()) for j in range(k)])
+
+    def samples(js):
+        S = [J[j][None, :] + t[:, None] * (J[c] - J[j])[None, :] for j in js for c in np.flatnonzero(P == j)]
+        return np.vstack(S) if S else np.zeros((0, 3))
+
+    def best_part(S, skip=()):
         best, best_count = body, 0
         for p in parts:
-            if p == body:
+            if p == body or int(p) in skip:
                 continue
             count = int(footprint_contains(V, F[face_part == p], S).sum())
             if count > best_count:
                 best, best_count = int(p), count
         # a bone mostly off every drawn-over part belongs to the body
-        out[j] = best if best_count * 2 >= len(S) else body
+        return best if len(S) and best_count * 2 >= len(S) else body
+
+    limb = np.zeros(k, bool) if chains is None else np.asarray(chains, dtype=np.int64) >= 0
+    for j in np.flatnonzero(has_bone & limb):
+        out[j] = best_part(samples([j]))
+    claimed = {int(p) for p in out[has_bone & limb] if p != body}     # the limbs' parts
+    for j in np.flatnonzero(has_bone & ~limb):
+        out[j] = best_part(samples([j]), skip=claimed)
     order = _topological(P)
     for j in order:     # leaves (no bones of their own) follow their parent
         if not has_bone[j] and P[j] >= 0:
@@ -168,12 +179,12 @@ def part_joint_mask(parts, joint_part, P, body=None):
     return mask
 
 
-def allowed_joints(V, F, labels, J, P, body=None):
+def allowed_joints(V, F, labels, J, P, body=None, chains=None):
     """The ``(n, k)`` mask of joints each vertex may take weight from (bone heat's ``allowed``).
 
     Parameters
     ----------
-    V, F, labels, J, P, body
+    V, F, labels, J, P, body, chains
         As for :func:`joint_parts`.
 
     Returns
@@ -183,7 +194,7 @@ def allowed_joints(V, F, labels, J, P, body=None):
     """
     labels = np.asarray(labels, dtype=np.int64)
     body = _body(labels, body)
-    joint_part = joint_parts(V, F, labels, J, P, body=body)
+    joint_part = joint_parts(V, F, labels, J, P, body=body, chains=chains)
     parts, inverse = np.unique(labels, return_inverse=True)
     mask = part_joint_mask(parts, joint_part, P, body=body)
     _follow_nearest(mask, parts, labels, joint_part, V, J, P)
@@ -281,7 +292,7 @@ def limb_chains(names, P):
     return out
 
 
-def split_chains(V, F, labels, J, P, chains, *, share=CHAIN_SHARE, min_split=MIN_SPLIT):
+def split_chains(V, F, labels, J, P, chains, *, body=None, share=CHAIN_SHARE, min_split=MIN_SPLIT):
     """Split each part that holds several limbs' bones: a limb's nearest vertices become a part.
 
     Parameters
@@ -295,9 +306,13 @@ def split_chains(V, F, labels, J, P, chains, *, share=CHAIN_SHARE, min_split=MIN
     P : (k,) int64
     chains : (k,) int64
         From :func:`limb_chains` (a bone belongs to its parent joint's limb).
+    body : int, optional
+        As for :func:`joint_parts`.
     share : float
         A limb is in a part when at least this share of its bones' samples
-        lie on the part's footprint.
+        lie on the part's footprint and no part drawn over it holds the limb
+        (most of its samples): an arm drawn over the body is the arm's part's,
+        even where the body's surface runs on under it.
     min_split : float
         A limb taking fewer than this share of the part's vertices leaves
         them in the part.
@@ -327,13 +342,22 @@ def split_chains(V, F, labels, J, P, chains, *, share=CHAIN_SHARE, min_split=MIN
     flat = np.array([1.0, 1.0, 0.0])
     nxt = int(labels.max()) + 1
     split = {}
-    for p in np.unique(labels):
-        present = []
-        for c in np.unique(bone_chain):
-            sel = bone_chain == c
-            S = (A[sel][:, None, :] + t[None, :, None] * (B[sel] - A[sel])[:, None, :]).reshape(-1, 3)
-            if footprint_contains(V, F[face_part == p], S).mean() >= share:
-                present.append(int(c))
+    parts = np.unique(labels)
+    body = _body(labels, body)
+    on_part = {}                    # (limb, part) -> share of the limb's bone samples on the part
+    for c in np.unique(bone_chain):
+        sel = bone_chain == c
+        S = (A[sel][:, None, :] + t[None, :, None] * (B[sel] - A[sel])[:, None, :]).reshape(-1, 3)
+        for p in parts:
+            on_part[int(c), int(p)] = float(footprint_contains(V, F[face_part == p], S).mean())
+    home = {}                       # each limb's part, as joint_parts gives it (a part drawn over wins)
+    for c in np.unique(bone_chain[bone_chain >= 0]):
+        over = [(on_part[int(c), int(p)], int(p)) for p in parts if p != body]
+        best = max(over) if over else (0.0, body)
+        home[int(c)] = best[1] if best[0] >= 0.5 else max((on_part[int(c), int(p)], int(p)) for p in parts)[1]
+    for p in parts:
+        present = [int(c) for c in np.unique(bone_chain)
+                   if on_part[int(c), int(p)] >= share and (c < 0 or home[int(c)] == p)]
         limbs = [c for c in present if c >= 0]
         if not limbs or len(present) < 2:
             continue          # the part is one limb's, or the trunk's alone

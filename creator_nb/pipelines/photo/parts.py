@@ -140,7 +140,7 @@ def split_limbs(model, skeleton):
         ``meta['split']``: each new part, the part it came from and the limb's first joint.
     """
     labels, split = _pw.split_chains(model.V, model.F, model.parts, skeleton.J, skeleton.P,
-                                     _pw.limb_chains(list(skeleton.names), skeleton.P))
+                                     _pw.limb_chains(list(skeleton.names), skeleton.P), body=BODY_PART)
     if not split:
         return []
     sides = dict(model.part_sides)

@@ -464,8 +464,10 @@ def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, 
         Keep each bone's weight on the parts its chain runs through, with a
         blend at the joins (:mod:`creator_nb.algorithms.rig.part_weights`): the
         parts drawn over the body (``model.parts``, Dvorožňák et al.'s Monster
-        Mash), or the mesh's separate islands. On by default; no effect on a
-        model that is one surface.
+        Mash), or the mesh's separate islands; the trunk's joints (those not
+        named by side, :func:`~creator_nb.algorithms.rig.part_weights.limb_chains`)
+        never go to a limb's part. On by default; no effect on a model that
+        is one surface.
     progress : callable(fraction, stage), optional
         Told each stage of :data:`RIG_STAGES` as it starts ("weights", then
         "drawing the rig": the views that follow the model redraw it when the
@@ -512,9 +514,11 @@ def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, 
         labels = vertex_parts(model) if by_part else None
         allowed = None
         if labels is not None:
-            from creator_nb.algorithms.rig.part_weights import allowed_joints
+            from creator_nb.algorithms.rig.part_weights import allowed_joints, limb_chains
             body = 0 if getattr(model, "parts", None) is not None and (labels == 0).any() else None
-            allowed, _ = allowed_joints(V, F, labels, J, skeleton.P, body=body)
+            # the trunk's joints never go to a limb's part (a spine under arms drawn across the belly)
+            allowed, _ = allowed_joints(V, F, labels, J, skeleton.P, body=body,
+                                        chains=limb_chains(list(skeleton.names), skeleton.P))
         W = bone_heat(V, F, J, skeleton.P, visibility=visibility, top_k=top_k,
                       laplacian=laplacian, names=list(skeleton.names),
                       plane_normal=axis if in_plane or in_plane is None else None, allowed=allowed)
