@@ -13,6 +13,7 @@ from creator_nb.pipelines.sketch.examples import EXAMPLES, example_strokes
 from creator_nb.pipelines.sketch.modeling import from_strokes
 from creator_nb.model.scene import Scene
 from creator_nb.widgets.files import SceneFiles
+from creator_nb.widgets.sides import sides_dropdown
 from creator_nb.widgets.sketch.canvas import SketchCanvas
 from creator_nb.widgets.view.viewport import Viewport
 
@@ -113,13 +114,8 @@ class CreatorApp(W.VBox):
         self.holes = W.Checkbox(value=False, description="loops inside make holes", indent=False,
                                 tooltip="Inner closed loops cut holes through the model (CREATOR's contour by "
                                         "winding number); off: they are drawn on it")
-        # what a model's sides show (creator_nb.pipelines.sketch.modeling.SIDES); kept in model.meta["options"]
-        self.sides = W.Dropdown(options=[("sides: fill colour", "fill"), ("sides: outline rim", "outline"),
-                                         ("sides: the drawing, paper too", "drawing")],
-                                value="fill", layout=W.Layout(width="210px"),
-                                tooltip="What the model's sides show beyond the drawing: the nearest fill "
-                                        "colour, a rim of the outline's colour, or the drawing as it is")
-        self.sides.add_class("creator-sides")
+        # what a model's sides show (creator_nb.widgets.sides, shared with From photo); kept in model.meta["options"]
+        self.sides = sides_dropdown()
         self.example = W.Dropdown(options=["(example)"] + sorted(EXAMPLES), value="(example)",
                                   layout=W.Layout(width="120px"), tooltip="Load a built-in drawing")
         self.progress = W.FloatProgress(value=0.0, min=0.0, max=1.0, description="",

@@ -37,7 +37,7 @@ from creator_nb.algorithms.photo import segment as _segment
 from creator_nb.algorithms.photo.merge import merge_regions as _merge_regions
 from creator_nb.errors import CreatorError, ModelingError, SegmentationError
 from creator_nb.io.image import DrawingImage, load_drawing
-from creator_nb.pipelines.sketch.modeling import Frame, model_from_loops
+from creator_nb.pipelines.sketch.modeling import SIDES, Frame, model_from_loops
 from creator_nb.model.drawing import TABLE2_STEPS, DrawingResult
 
 __all__ = ["from_drawing", "merge", "max_area_for_region", "synthetic_drawing", "characters_of", "METHODS"]
@@ -162,6 +162,7 @@ def _build_models(masks, rgb, opts, frame=None, name="drawing", start=0, kinds=N
                 max_area=max_area_for_region(area, opts["density"]),
                 inflation="circular" if part else opts["inflation"], thickness=opts["thickness"],
                 smooth_iterations=opts["smooth_iterations"], frame=frame, texture_rect=rect,
+                sides=opts.get("sides", "fill"),
                 texture_mask=masks[i])   # the sides take the region's own colours, never the paper
         except CreatorError as exc:
             raise ModelingError(f"Region {region} could not be meshed: {exc.message}",
@@ -218,7 +219,7 @@ def _timings_ms(seg_s, t, load_s):
 
 
 def _check_args(method, holes, enlarge, density, inflation, thickness, smooth_iterations, height,
-                name, progress, segment_options):
+                name, progress, segment_options, sides="fill"):
     """The checked pipeline options; a CreatorError naming the argument otherwise."""
     if not isinstance(method, str) or method not in METHODS:
         raise CreatorError(f"from_drawing: method={method!r} is not valid.", hint=f"Use one of {list(METHODS)}.")
@@ -238,6 +239,7 @@ def _check_args(method, holes, enlarge, density, inflation, thickness, smooth_it
         thickness=_check_option("thickness", thickness, ("float", 0.05, 10.0)),
         smooth_iterations=_check_option("smooth_iterations", smooth_iterations, ("int", 0, 100)),
         height=_check_option("height", height, ("int", 64, 4000)),
+        sides=_check_option("sides", sides, ("choice", SIDES)),
         name=name if isinstance(name, str) else None)
     if opts["name"] is None:
         raise CreatorError(f"from_drawing: name={name!r} is not valid.", hint="Give the models' name as text.")
@@ -256,7 +258,7 @@ def _too_many_specks(masks, shape):
 
 
 def from_drawing(image, *, method="character", holes=False, enlarge=None, density=3.0, inflation="circular",
-                 thickness=1.0, smooth_iterations=6, height=600, name="drawing",
+                 thickness=1.0, smooth_iterations=6, height=600, name="drawing", sides="fill",
                  progress=None, **segment_options) -> DrawingResult:
     """Textured 3D models of a paper drawing's regions (MagicToon Sec. 4.1-4.2).
 
@@ -289,6 +291,12 @@ def from_drawing(image, *, method="character", holes=False, enlarge=None, densit
         Working height (paper: 600 px).
     name : str
         Models are named ``f"{name}-region{i}"``.
+    sides : {"fill", "outline", "drawing"}
+        What the models' sides show beyond the drawing, as for the sketch
+        (:data:`creator_nb.pipelines.sketch.modeling.SIDES`): the region's
+        nearest fill colour, a rim of the outline's colour, or the photo as it
+        is (paper too). Kept in each model's ``meta["options"]`` and in the
+        result's ``options`` (a merge uses it).
     progress : callable(fraction, step), optional
     **segment_options
         MagicToon's segmentation options, passed to :func:`creator_nb.algorithms.photo.segment.segment`
@@ -311,7 +319,7 @@ def from_drawing(image, *, method="character", holes=False, enlarge=None, densit
         outline (``where`` points at the gap, in the input's pixels).
     """
     opts, seg_opts = _check_args(method, holes, enlarge, density, inflation, thickness, smooth_iterations,
-                                 height, name, progress, segment_options)
+                                 height, name, progress, segment_options, sides)
     t0 = time.perf_counter()
     img = load_drawing(image, height=opts["height"])
     t1 = time.perf_counter()
@@ -415,7 +423,7 @@ def _region_ids(regions, n):
     return ids
 
 
-def merge(result: DrawingResult, regions=None, *, path=None) -> DrawingResult:
+def merge(result: DrawingResult, regions=None, *, path=None, sides=None) -> DrawingResult:
     """Merge regions into one region and one model (MagicToon Sec. 4.3, Fig. 3 e-h).
 
     Regions that do not touch become one model with several pieces.
@@ -428,6 +436,8 @@ def merge(result: DrawingResult, regions=None, *, path=None) -> DrawingResult:
         1-based region numbers (``result.labels`` values; model ``i`` is region ``i + 1``).
     path : (k, 2) float array, optional
         A drag path in the working picture's pixels; the regions it crosses are merged.
+    sides : {"fill", "outline", "drawing"}, optional
+        What the merged model's sides show (default: as the result was made, ``options["sides"]``).
 
     Returns
     -------
@@ -473,6 +483,8 @@ def merge(result: DrawingResult, regions=None, *, path=None) -> DrawingResult:
     t1 = time.perf_counter()
     opts = dict(result.options)
     opts.setdefault("min_area", 50)
+    if sides is not None:
+        opts["sides"] = _check_option("sides", sides, ("choice", SIDES))
     first = min(ids) - 1
     _, loops, hl, models, _, t = _build_models([mm.region], result.image.rgb, opts,
                                                frame=result.frame, name=opts.get("name", "drawing"),

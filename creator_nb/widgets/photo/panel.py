@@ -15,6 +15,7 @@ from ipycanvas import Canvas, hold_canvas
 
 from creator_nb.pipelines.photo.drawing import from_drawing, merge
 from creator_nb.errors import CreatorError
+from creator_nb.widgets.sides import SIDES_CHOICES, sides_dropdown
 
 __all__ = ["PhotoPanel"]
 
@@ -44,12 +45,14 @@ class PhotoPanel(W.VBox):
         once when ``auto_send`` is true.
     auto_send : bool
     **options
-        Passed to :func:`creator_nb.pipelines.photo.drawing.from_drawing`.
+        Passed to :func:`creator_nb.pipelines.photo.drawing.from_drawing`; ``sides``
+        is the dropdown's first value (:mod:`creator_nb.widgets.sides`, as the
+        sketch's), which the photo's models (and merged regions) are then made with.
     """
 
     def __init__(self, scene, *, auto_send=True, **options):
         self.scene = scene
-        self.options = options
+        self.options = dict(options)
         self.auto_send = auto_send
         #: Called with the :class:`~creator_nb.pipelines.remake.Remake` record whenever the panel replaces the
         #: scene's models (the app keeps it for its undo button); None: nobody listens.
@@ -62,12 +65,22 @@ class PhotoPanel(W.VBox):
         self.send = W.Button(description="Send to scene", disabled=True, icon="cube",
                               tooltip="Make 3-D models of the photo's regions and put them in the scene")
         self.status = W.HTML("Upload a photo of a drawing with closed outlines.")
+        # what the models' sides show, the sketch's choice (kept in each model's meta["options"])
+        self.sides = sides_dropdown(self.options.pop("sides", "fill"), css_class="creator-photo-sides",
+                                    tooltip="What the photo's models show on their sides beyond the drawing: "
+                                            "the region's nearest fill colour, a rim of the outline's colour, "
+                                            "or the photo as it is (paper too). Remakes this photo's models.")
+        self._image = None        # the photo the panel made the result from (remade when sides change)
+        self._showing = False     # the dropdown is showing the scene's choice, not being changed
+        self.sides.observe(self._on_sides, names="value")
         self.upload.observe(self._on_upload, names="value")
         self.send.on_click(lambda _b: self.send_to_scene())
         self.canvas.on_mouse_down(self.on_mouse_down)
         self.canvas.on_mouse_move(self.on_mouse_move)
         self.canvas.on_mouse_up(self.on_mouse_up)
-        super().__init__([W.HBox([self.upload, self.send]), self.canvas, self.status])
+        super().__init__([W.HBox([self.upload, self.sides, self.send],
+                                 layout=W.Layout(flex_flow="row wrap", align_items="center")),
+                          self.canvas, self.status])
         # the preview follows scene.drawing, whoever sets it (this panel, another one, Make 3D, a file)
         self.scene.observe(self._on_drawing, "drawing")
         self._on_drawing()
@@ -86,7 +99,25 @@ class PhotoPanel(W.VBox):
         if change["new"]:
             self.load(change["new"])
 
+    def _on_sides(self, change):
+        """New sides: remake the photo's models with them, if the result is this panel's photo unmerged
+        (a merge or a photo from elsewhere keeps its models: the choice applies to the next photo or merge)."""
+        r = self.result
+        if self._showing or r is None or r.options.get("sides", "fill") == change["new"]:
+            return
+        if self._image is not None and self._image[0] is r and r.merge_maps is None:
+            self.load(self._image[1])
+        else:
+            self._say(f"New photos and merges get sides: {change['new']}.")
+
     def _on_drawing(self, change=None):
+        r = self.result
+        if r is not None and r.options.get("sides") in [v for _, v in SIDES_CHOICES]:
+            self._showing = True
+            try:
+                self.sides.value = r.options["sides"]         # a reopened scene shows its photo's choice
+            finally:
+                self._showing = False
         if self.result is None:
             self.send.disabled = True
             with hold_canvas():
@@ -101,10 +132,11 @@ class PhotoPanel(W.VBox):
         On an error the photo shown before (and its regions) stays.
         """
         try:
-            result = from_drawing(image, **self.options)
+            result = from_drawing(image, **{**self.options, "sides": self.sides.value})
         except CreatorError as exc:
             self._say(exc.user_message(), error=True)
             return None
+        self._image = (result, image)
         note = " ".join(w for w in result.warnings if "characters were found" not in w)
         said = f"{_found(result.models)} Drag across regions to merge them. {note}"
         if self.auto_send:
@@ -141,7 +173,7 @@ class PhotoPanel(W.VBox):
         for m in self.result.models:
             model_uid(m)           # the regions the merge renumbers stay the same models (clips, undo)
         try:
-            merged = merge(self.result, regions, path=path)
+            merged = merge(self.result, regions, path=path, sides=self.sides.value)
         except CreatorError as exc:
             self._say(exc.user_message(), error=True)
             return None

@@ -54,3 +54,36 @@ def test_panels_follow_scene_drawing():
     assert (second.canvas.width, second.canvas.height) == (first.canvas.width, first.canvas.height)
     scene.drawing = None                     # e.g. Make 3D from the sketch: no stale preview is left
     assert first.send.disabled and second.send.disabled
+
+
+def test_the_sides_choice_is_the_sketchs_and_goes_into_the_photos_models(tmp_path):
+    import numpy as np
+
+    from creator_nb.model.archive import load_scene, save_scene
+    from creator_nb.widgets.app import CreatorApp
+    from creator_nb.widgets.sides import SIDES_CHOICES
+
+    app = CreatorApp()
+    panel = app.photo
+    assert list(panel.sides.options) == list(app.sides.options) == list(SIDES_CHOICES)   # one declaration
+    scene = panel.scene
+    rgb, _ = synthetic_drawing(0)
+    panel.upload.value = _upload_value(rgb)
+    made = {m.meta["options"]["sides"] for m in scene.models}
+    assert made == {"fill"} and panel.result.options["sides"] == "fill"
+    fill_textures = [m.texture.copy() for m in scene.models]
+    panel.sides.value = "drawing"                     # remakes this photo's models with the new sides
+    assert {m.meta["options"]["sides"] for m in scene.models} == {"drawing"}
+    assert panel.result.options["sides"] == "drawing"
+    assert any(a.shape != b.texture.shape or (a != b.texture).any() for a, b in zip(fill_textures, scene.models))
+    panel.sides.value = "outline"
+    n = len(scene.models)
+    panel.merge([1, 2])                               # a merged region is made with the choice too
+    assert len(scene.models) == n - 1 and scene.models[0].meta["options"]["sides"] == "outline"
+    # saved and reopened: the scene keeps it, and a panel on the reopened scene shows it
+    back = load_scene(save_scene(scene, tmp_path / "photo.creator"))
+    assert back.drawing.options["sides"] == "outline"
+    assert {m.meta["options"]["sides"] for m in back.models} == {"outline"}
+    again = PhotoPanel(back)
+    assert again.sides.value == "outline"
+    assert np.isfinite(back.models[0].V).all()
