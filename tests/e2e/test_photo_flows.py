@@ -6,8 +6,9 @@ error reaches the app's status line; in the *In a photo* tab, clicks on the phot
 double click a copy, the Clip menu gives the copy a clip of its own; *Draw path* with a *Height*
 typed into its slider draws a path in the air that *Walk* walks (its line is drawn in the photo);
 *Fill depth holes* is the scene's; a recorded trajectory chosen with *Path file* flies the selected
-model; and a sheet with two characters chosen in *From photo* makes models of both, the status
-saying so. One notebook run (``app.ipynb``) serves the module; the kernel only sets things up
+model; a sheet with two characters chosen in *From photo* makes models of both, the status
+saying so; and *From photo*'s sides menu (the sketch's choices) makes the photo's models with the
+chosen sides, before the photo is chosen and after. One notebook run (``app.ipynb``) serves the module; the kernel only sets things up
 (a photo, clips) and reads the scene back.
 """
 from __future__ import annotations
@@ -194,3 +195,26 @@ def test_a_sheet_with_two_characters_makes_models_of_both(app_run: NotebookRun, 
                "models of both characters")
     wait_until(lambda: "2 characters on the sheet" in page.locator(".creator-app").inner_text(), 30, 0.3,
                "the status to say how many")
+
+
+def test_the_sides_menu_of_from_photo_makes_the_photos_models(app_run: NotebookRun, tmp_path: Path) -> None:
+    from PIL import Image
+
+    from creator_nb.pipelines.photo.drawing import synthetic_drawing
+    page, kernel = app_run.page, app_run.kernel
+    path = tmp_path / "drawing.png"
+    Image.fromarray(synthetic_drawing(0)[0]).save(path)
+    _tab(page, "From photo")
+    menu = wait_visible(page, ".creator-photo-sides select", timeout=30)
+    menu.select_option(label="sides: outline rim")            # chosen before the photo: its models get it
+    wait_until(lambda: kernel.eval("app.photo.sides.value") == "outline", 30, 0.2, "the choice")
+    with page.expect_file_chooser(timeout=30_000) as chooser:
+        on_screen(page, ".creator-photo-upload").click()
+    chooser.value.set_files(str(path))
+    sides = "sorted({m.meta['options']['sides'] for m in app.scene.models})"
+    wait_until(lambda: kernel.eval("len(app.scene.models)") >= 5 and kernel.eval(sides) == ["outline"],
+               120, 0.5, "the photo's models, with outline rims")
+    menu.select_option(label="sides: the drawing, paper too")  # after it: the photo's models are remade
+    wait_until(lambda: kernel.eval(sides) == ["drawing"], 120, 0.5, "the models remade with the drawing's sides")
+    assert kernel.eval("app.scene.drawing.options['sides']") == "drawing"
+    assert kernel.eval("app.sides.value") == "fill"           # the sketch's own choice is its own
