@@ -514,8 +514,13 @@ def rig_model(model, skeleton, *, top_k=4, visibility=True, allow_outside=None, 
         labels = vertex_parts(model) if by_part else None
         allowed = None
         if labels is not None:
-            from creator_nb.algorithms.rig.part_weights import allowed_joints, limb_chains
+            from creator_nb.algorithms.rig.part_weights import allowed_joints, limb_chains, split_chains
             body = 0 if getattr(model, "parts", None) is not None and (labels == 0).any() else None
+            if (getattr(model, "meta", None) or {}).get("kind") == "character":
+                # a photographed character in parts: a limb drawn in one line with the torso (one region)
+                # keeps its weights as if it were a part (creator_nb.pipelines.photo.parts.split_limbs)
+                labels, _ = split_chains(V, F, labels, J, skeleton.P, limb_chains(list(skeleton.names), skeleton.P),
+                                         body=body)
             # the trunk's joints never go to a limb's part (a spine under arms drawn across the belly)
             allowed, _ = allowed_joints(V, F, labels, J, skeleton.P, body=body,
                                         chains=limb_chains(list(skeleton.names), skeleton.P))

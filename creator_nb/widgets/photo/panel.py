@@ -64,6 +64,12 @@ class PhotoPanel(W.VBox):
         self.canvas = Canvas(width=600, height=600, layout=W.Layout(width="100%", max_width="600px"))
         self.send = W.Button(description="Send to scene", disabled=True, icon="cube",
                               tooltip="Make 3-D models of the photo's regions and put them in the scene")
+        self.one_model = W.Button(description="One model", icon="user", disabled=True,
+                                  tooltip="Make the character's regions the parts of one model, to rig it as one "
+                                          "(each bone then moves only the parts it runs through); "
+                                          "Send to scene brings the regions back")
+        self.one_model.add_class("creator-photo-one-model")
+        self.one_model.on_click(lambda _b: self.send_character())
         self.status = W.HTML("Upload a photo of a drawing with closed outlines.")
         # what the models' sides show, the sketch's choice (kept in each model's meta["options"])
         self.sides = sides_dropdown(self.options.pop("sides", "fill"), css_class="creator-photo-sides",
@@ -78,7 +84,7 @@ class PhotoPanel(W.VBox):
         self.canvas.on_mouse_down(self.on_mouse_down)
         self.canvas.on_mouse_move(self.on_mouse_move)
         self.canvas.on_mouse_up(self.on_mouse_up)
-        super().__init__([W.HBox([self.upload, self.sides, self.send],
+        super().__init__([W.HBox([self.upload, self.sides, self.send, self.one_model],
                                  layout=W.Layout(flex_flow="row wrap", align_items="center")),
                           self.canvas, self.status])
         # the preview follows scene.drawing, whoever sets it (this panel, another one, Make 3D, a file)
@@ -119,11 +125,11 @@ class PhotoPanel(W.VBox):
             finally:
                 self._showing = False
         if self.result is None:
-            self.send.disabled = True
+            self.send.disabled = self.one_model.disabled = True
             with hold_canvas():
                 self.canvas.clear()
         else:
-            self.send.disabled = False
+            self.send.disabled = self.one_model.disabled = False
             self.draw()
 
     def load(self, image):
@@ -190,6 +196,27 @@ class PhotoPanel(W.VBox):
         if self.result is not None:
             return self._replace(self.result, f"Sent {len(self.result.models)} regions to the scene.")
         return None
+
+    def send_character(self):
+        """Put one model per character in the scene, its regions as parts
+        (:func:`creator_nb.pipelines.photo.parts.character_models`): rigged, each bone's weights stay on
+        the parts its chain runs through. Undoable; the drawing keeps its regions (Send to scene, merge)."""
+        if self.result is None:
+            return None
+        from creator_nb.pipelines.photo.parts import character_models
+        from creator_nb.pipelines.remake import replace_models
+        try:
+            models = character_models(self.result)
+        except CreatorError as exc:
+            self._say(exc.user_message(), error=True)
+            return None
+        record = replace_models(self.scene, models, drawing=self.result, action="One model")
+        parts = sum(len(m.meta.get("regions", [])) for m in models)
+        self._say(f"{len(models)} model{'s' if len(models) != 1 else ''} of {parts} parts (the regions). "
+                  f"{record.describe()}".strip())
+        if self.on_replace is not None:
+            self.on_replace(record)
+        return record
 
     def _replace(self, result, said):
         """Make ``result`` the scene's drawing and its models the scene's, as Make 3D does

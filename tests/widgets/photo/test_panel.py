@@ -87,3 +87,22 @@ def test_the_sides_choice_is_the_sketchs_and_goes_into_the_photos_models(tmp_pat
     again = PhotoPanel(back)
     assert again.sides.value == "outline"
     assert np.isfinite(back.models[0].V).all()
+
+
+def test_one_model_puts_the_regions_as_parts_of_one_model_and_send_brings_them_back():
+    import numpy as np
+
+    scene = Scene()
+    panel = PhotoPanel(scene)
+    assert panel.one_model.disabled
+    rgb, _ = synthetic_drawing(1)
+    panel.upload.value = _upload_value(rgb)
+    regions = list(scene.models)
+    assert not panel.one_model.disabled
+    panel.one_model.click()
+    assert len(scene.models) == 1 and scene.drawing is panel.result
+    m = scene.models[0]
+    assert sorted(np.unique(m.parts)) == list(range(len(regions)))
+    assert m.n_vertices == sum(r.n_vertices for r in regions) and "parts" in panel.status.value
+    panel.send.click()                        # the regions again, for merging
+    assert [x.name for x in scene.models] == [r.name for r in regions]
