@@ -59,16 +59,28 @@ class RegionPicker(W.HBox):
         obj = self.picker.object
         if obj is None:
             return
-        self.pick(self.region_of(obj))
+        self.pick(self.region_of(obj, self.picker.faceIndex))
 
-    def region_of(self, mesh):
-        """1-based region number of the model a pythreejs Mesh shows (None if not the panel's)."""
+    def region_of(self, mesh, face=None):
+        """1-based region number of the model a pythreejs Mesh shows (None if not the panel's).
+
+        On a model whose parts are the drawing's regions (*One model*, ``animate_drawing``), the
+        picked triangle ``face`` says which region (``meta["regions"]``' vertex ranges).
+        """
         r = self.panel.result
         if r is None:
             return None
         for i, m in enumerate(r.models):
             if self.viewport.mesh_of(m) is mesh:
                 return i + 1
+        for m in self.viewport.scene.models:
+            ranges = (m.meta or {}).get("regions")
+            if not ranges or face is None or self.viewport.mesh_of(m) is not mesh or not 0 <= int(face) < m.n_faces:
+                continue
+            v = int(m.F[int(face), 0])
+            for rg in ranges:
+                if rg["start"] <= v < rg["stop"] and 1 <= int(rg["region"]) <= len(r.models):
+                    return int(rg["region"])
         return None
 
     def pick(self, region):

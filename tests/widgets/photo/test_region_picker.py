@@ -42,3 +42,25 @@ def test_pick_two_models_and_merge():
     _click(rp.picker, m0)
     _click(rp.picker, m0, point=(0.2, 0.2, 0.2))
     assert rp.picked == []
+
+
+def test_regions_are_picked_on_the_model_in_parts_by_the_picked_triangle():
+    scene = Scene()
+    panel = PhotoPanel(scene)
+    view = Viewport(scene)
+    rp = RegionPicker(view, panel)
+    panel.load(synthetic_drawing(0)[0])
+    n = len(scene.models)
+    panel.send_character()                               # one model whose parts are the regions
+    m = scene.models[0]
+    mesh = view.mesh_of(m)
+    first_face = {}
+    for rg in m.meta["regions"]:
+        first_face[rg["region"]] = int(next(f for f, tri in enumerate(m.F) if rg["start"] <= tri[0] < rg["stop"]))
+    a, b = sorted(first_face)[:2]
+    for region, point in ((a, (0.1, 0.2, 0.3)), (b, (0.0, -0.3, 0.2))):
+        rp.picker.set_state({"object": f"IPY_MODEL_{mesh.model_id}", "faceIndex": first_face[region],
+                             "point": list(point)})
+    assert rp.picked == [a, b]
+    rp.merge_button.click()                              # merged: the regions' models again, one fewer
+    assert len(scene.models) == n - 1 and len(panel.result.models) == n - 1
