@@ -292,7 +292,8 @@ def limb_chains(names, P):
     return out
 
 
-def split_chains(V, F, labels, J, P, chains, *, body=None, share=CHAIN_SHARE, min_split=MIN_SPLIT):
+def split_chains(V, F, labels, J, P, chains, *, body=None, share=CHAIN_SHARE, min_split=MIN_SPLIT,
+                 max_parts=None):
     """Split each part that holds several limbs' bones: a limb's nearest vertices become a part.
 
     Parameters
@@ -316,6 +317,8 @@ def split_chains(V, F, labels, J, P, chains, *, body=None, share=CHAIN_SHARE, mi
     min_split : float
         A limb taking fewer than this share of the part's vertices leaves
         them in the part.
+    max_parts : int, optional
+        Part numbers stay below it (no split once it is reached).
 
     Returns
     -------
@@ -370,7 +373,7 @@ def split_chains(V, F, labels, J, P, chains, *, body=None, share=CHAIN_SHARE, mi
             if c == keep:
                 continue
             mine = on[nearest == c]
-            if len(mine) < max(min_split * len(on), 3):
+            if len(mine) < max(min_split * len(on), 3) or (max_parts is not None and nxt >= max_parts):
                 continue
             labels[mine] = nxt
             split[nxt] = (int(p), int(c))

@@ -28,7 +28,10 @@ from creator_nb.algorithms.rig import part_weights as _pw
 from creator_nb.errors import ModelingError
 from creator_nb.model.scene import BODY_PART, MAX_PARTS, Model
 
-__all__ = ["character_model", "character_models", "region_layers", "split_limbs"]
+__all__ = ["character_model", "character_models", "region_layers", "split_limbs", "SPARE_PARTS"]
+
+#: Part numbers left free for limbs split off a region (:func:`split_limbs`).
+SPARE_PARTS = 8
 
 
 def region_layers(masks):
@@ -74,7 +77,8 @@ def character_model(result, indices=None, *, skeleton=None, name=None) -> Model:
     Returns
     -------
     Model
-        ``parts`` (n,) each vertex's part (0 the body), ``part_sides`` the
+        ``parts`` (n,) each vertex's part (0 the body; past
+        ``MAX_PARTS - SPARE_PARTS`` regions the smallest ones are the body's too), ``part_sides`` the
         others' sides, ``meta['regions']`` each region's vertex range, part
         and number, ``meta['split']`` the limbs split off a region; the
         regions' textures packed into one.
@@ -83,20 +87,23 @@ def character_model(result, indices=None, *, skeleton=None, name=None) -> Model:
     indices = list(range(len(models))) if indices is None else [int(i) for i in indices]
     if not indices:
         raise ModelingError("There is no region to make the character of.", hint="Upload a photo of a drawing.")
-    if len(indices) > MAX_PARTS:
-        raise ModelingError(f"The character has {len(indices)} regions, more than {MAX_PARTS} parts.",
-                            hint="Merge small regions (drag across them) first.")
     ms = [models[i] for i in indices]
     body, region_sides, _ = region_layers([result.masks[i] for i in indices])
     order = [body] + [k for k in range(len(ms)) if k != body]       # the body is part 0
     number = {k: BODY_PART + order.index(k) for k in range(len(ms))}
+    if len(ms) > MAX_PARTS - SPARE_PARTS:     # a speckled photo: its smallest regions go with the body
+        area = [int(np.asarray(result.masks[i]).sum()) for i in indices]
+        keep = set(sorted(order[1:], key=lambda k: -area[k])[:MAX_PARTS - SPARE_PARTS - 1])
+        small = [k for k in order[1:] if k not in keep]
+        kept = [k for k in order[1:] if k in keep]
+        number = {body: BODY_PART, **{k: 1 + i for i, k in enumerate(kept)}, **{k: BODY_PART for k in small}}
     atlas, places = _layers.pack_textures([m.texture for m in ms])
     starts = np.cumsum([0] + [len(m.V) for m in ms])
     V = np.vstack([m.V for m in ms])
     F = np.vstack([np.asarray(m.F) + starts[k] for k, m in enumerate(ms)])
     UV = np.vstack([_layers.atlas_uv(m.UV, places[k], atlas.shape) for k, m in enumerate(ms)])
     labels = np.concatenate([np.full(len(m.V), number[k], np.int64) for k, m in enumerate(ms)])
-    part_sides = {str(number[k]): region_sides[k] for k in range(len(ms)) if k != body}
+    part_sides = {str(number[k]): region_sides[k] for k in range(len(ms)) if number[k] != BODY_PART}
     meta = dict(ms[0].meta)
     meta.pop("region", None)
     meta.pop("region_area_px", None)
@@ -140,7 +147,8 @@ def split_limbs(model, skeleton):
         ``meta['split']``: each new part, the part it came from and the limb's first joint.
     """
     labels, split = _pw.split_chains(model.V, model.F, model.parts, skeleton.J, skeleton.P,
-                                     _pw.limb_chains(list(skeleton.names), skeleton.P), body=BODY_PART)
+                                     _pw.limb_chains(list(skeleton.names), skeleton.P), body=BODY_PART,
+                                     max_parts=MAX_PARTS)
     if not split:
         return []
     sides = dict(model.part_sides)

@@ -111,3 +111,23 @@ def test_the_character_model_is_saved_and_exported(tmp_path):
     assert len(back.drawing.models) == len(scene.drawing.models)
     doc = read_glb(creator_nb.export_glb(scene, tmp_path / "photo.glb"))
     assert [x["name"] for x in doc["meshes"]] == [m.name]
+
+
+def test_a_speckled_drawing_keeps_its_part_numbers_in_range():
+    from creator_nb.model.drawing import DrawingResult
+    from creator_nb.model.scene import MAX_PARTS, Model
+    from creator_nb.pipelines.photo.parts import SPARE_PARTS
+
+    rng = np.random.default_rng(0)
+    models, masks = [], []
+    for i in range(MAX_PARTS + 10):                   # more regions than parts
+        x, y, s = rng.uniform(0, 180), rng.uniform(0, 180), 2 + (30 if i == 0 else rng.uniform(1, 8))
+        V = np.array([[x, y, 0], [x + s, y, 0], [x, y + s, 0]], float)
+        models.append(Model(name=f"r{i}", V=V, F=np.array([[0, 1, 2]]), UV=np.array([[0, 0], [1, 0], [0, 1.0]]),
+                            texture=np.full((2, 2, 4), 200, np.uint8), meta={"region": i + 1}))
+        m = np.zeros((200, 200), bool)
+        m[int(y):int(y + s), int(x):int(x + s)] = True
+        masks.append(m)
+    model = character_model(DrawingResult(models=models, masks=masks, options={"name": "specks"}))
+    assert model.parts.max() < MAX_PARTS - SPARE_PARTS and model.n_vertices == 3 * len(models)
+    assert len(np.unique(model.parts)) == MAX_PARTS - SPARE_PARTS
