@@ -48,6 +48,7 @@ from creator_nb.constants import TINY
 from creator_nb.errors import RigError, RigWarning
 from creator_nb.algorithms.mesh.check import DEGENERATE_AREA, vertex_islands
 from creator_nb.algorithms.rig.heat_solver import solve_spd
+from creator_nb.algorithms.rig.segments import bone_segments, point_segment_distances
 from creator_nb.algorithms.rig.visibility import bone_visibility, visibility_backend
 
 __all__ = ["bone_heat", "point_heat", "bone_segments", "point_segment_distances", "mesh_islands", "keep_top_k",
@@ -57,44 +58,6 @@ __all__ = ["bone_heat", "point_heat", "bone_segments", "point_segment_distances"
 HEAT_CONSTANT = 1.0
 #: Distances closer than this fraction (relative) to the smallest count as ties.
 TIE = 1e-6
-
-def bone_segments(J, P):
-    """Bone segments and the joint whose frame carries each.
-
-    Returns
-    -------
-    A, B : (b, 3) float64
-        Segment ends, from a joint to one of its children.
-    owner : (b,) int64
-        The joint each segment belongs to (the segment's parent end).
-    """
-    J = np.asarray(J, dtype=float)
-    P = np.asarray(P, dtype=np.int64)
-    child = np.flatnonzero(P >= 0)
-    return J[P[child]], J[child], P[child].astype(np.int64)
-
-
-def point_segment_distances(X, A, B):
-    """Distances from points to segments.
-
-    Parameters
-    ----------
-    X : (n, 3) float64
-    A, B : (b, 3) float64
-
-    Returns
-    -------
-    D : (n, b) float64
-    """
-    AB = B - A
-    L2 = np.maximum(np.einsum("ij,ij->i", AB, AB), TINY)
-    D = np.empty((len(X), len(A)))
-    for s in range(len(A)):  # one segment at a time keeps memory at (n, 3)
-        AX = X - A[s]
-        t = np.clip(AX @ AB[s] / L2[s], 0.0, 1.0)
-        D[:, s] = np.linalg.norm(AX - t[:, None] * AB[s], axis=1)
-    return D
-
 
 def mesh_islands(n, F):
     """Connected components of a triangle mesh (isolated vertices are islands too).

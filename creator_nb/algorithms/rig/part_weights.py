@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from creator_nb.algorithms.rig.segments import bone_segments, point_segment_distances
 from creator_nb.algorithms.sketch.parts import footprint_contains
 
 __all__ = ["joint_parts", "part_joint_mask", "allowed_joints", "confine", "limb_chains", "split_chains",
@@ -208,8 +209,6 @@ def _follow_nearest(mask, parts, labels, joint_part, V, J, P):
     drawn as a region of its own, at the end of the forearm's bone, moves with
     the arm; an ear beside the head moves with the head's part.
     """
-    from creator_nb.algorithms.rig.bone_heat import bone_segments, point_segment_distances
-
     V = np.asarray(V, dtype=float)
     P = np.asarray(P, dtype=np.int64)
     has_bone = np.isin(np.arange(len(P)), P[P >= 0])
@@ -328,8 +327,6 @@ def split_chains(V, F, labels, J, P, chains, *, body=None, share=CHAIN_SHARE, mi
     split : dict
         ``{new part: (part split, limb)}``.
     """
-    from creator_nb.algorithms.rig.bone_heat import bone_segments, point_segment_distances
-
     V = np.asarray(V, dtype=float)
     F = np.asarray(F, dtype=np.int64)
     labels = np.asarray(labels, dtype=np.int64).copy()
