@@ -8,7 +8,8 @@ typed into its slider draws a path in the air that *Walk* walks (its line is dra
 *Fill depth holes* is the scene's; a recorded trajectory chosen with *Path file* flies the selected
 model; a sheet with two characters chosen in *From photo* makes models of both, the status
 saying so; and *From photo*'s sides menu (the sketch's choices) makes the photo's models with the
-chosen sides, before the photo is chosen and after. One notebook run (``app.ipynb``) serves the module; the kernel only sets things up
+chosen sides, before the photo is chosen and after; its *One model* button makes the regions the parts
+of one model. One notebook run (``app.ipynb``) serves the module; the kernel only sets things up
 (a photo, clips) and reads the scene back.
 """
 from __future__ import annotations
@@ -218,3 +219,17 @@ def test_the_sides_menu_of_from_photo_makes_the_photos_models(app_run: NotebookR
     wait_until(lambda: kernel.eval(sides) == ["drawing"], 120, 0.5, "the models remade with the drawing's sides")
     assert kernel.eval("app.scene.drawing.options['sides']") == "drawing"
     assert kernel.eval("app.sides.value") == "fill"           # the sketch's own choice is its own
+
+
+def test_one_model_makes_the_photos_regions_the_parts_of_one_model(app_run: NotebookRun, tmp_path: Path) -> None:
+    page, kernel = app_run.page, app_run.kernel
+    if kernel.eval("app.scene.drawing is None"):          # run on its own
+        kernel.run("from creator_nb.pipelines.photo.drawing import synthetic_drawing as _sd\n"
+                   "app.photo.load(_sd(0)[0])")
+    regions = kernel.eval("len(app.scene.drawing.models)")
+    _tab(page, "From photo")
+    on_screen(page, ".creator-photo-one-model").click()
+    wait_until(lambda: kernel.eval("len(app.scene.models)") == 1, 60, 0.3, "one model")
+    assert kernel.eval("len(set(app.scene.models[0].parts.tolist()))") == regions
+    wait_until(lambda: "parts" in page.locator(".creator-app").inner_text(), 30, 0.3, "the status to say so")
+    wait_visible(page, VIEW, timeout=30)
