@@ -32,7 +32,7 @@ def spheres(n=8):
 
 def test_chains_become_a_tree_rooted_at_the_first_sphere():
     sm = spheres()
-    s = chains_to_skeleton(sm, [[0, 1, 2, 3], [1, 4, 5], [7, 6, 2]])  # the last one read backwards
+    s = chains_to_skeleton(sm, [[0, 1, 2, 3], [1, 4, 5], [7, 6, 2]], hang=False)  # the last one read backwards
     assert s.names == ["sphere0", "sphere1", "sphere2", "sphere3", "sphere4", "sphere5", "sphere6", "sphere7"]
     parent = {s.names[j]: (s.names[p] if p >= 0 else None) for j, p in enumerate(s.P)}
     assert parent == {"sphere0": None, "sphere1": "sphere0", "sphere2": "sphere1", "sphere3": "sphere2",
@@ -42,14 +42,14 @@ def test_chains_become_a_tree_rooted_at_the_first_sphere():
 
 
 def test_chains_may_retrace_bones_and_branch_from_their_middle():
-    s = chains_to_skeleton(spheres(), [[0, 1, 2], [0, 1, 3], [4, 2, 5]])
+    s = chains_to_skeleton(spheres(), [[0, 1, 2], [0, 1, 3], [4, 2, 5]], hang=False)
     parent = {s.names[j]: (s.names[p] if p >= 0 else None) for j, p in enumerate(s.P)}
     assert parent == {"sphere0": None, "sphere1": "sphere0", "sphere2": "sphere1", "sphere3": "sphere1",
                       "sphere5": "sphere2", "sphere4": "sphere2"}
 
 
 def test_chains_with_another_root():
-    s = chains_to_skeleton(spheres(), [[0, 1, 2, 3], [1, 4]], root=2)
+    s = chains_to_skeleton(spheres(), [[0, 1, 2, 3], [1, 4]], root=2, hang=False)
     assert s.names[s.root] == "sphere2"
     parent = {s.names[j]: (s.names[p] if p >= 0 else None) for j, p in enumerate(s.P)}
     assert parent["sphere1"] == "sphere2" and parent["sphere0"] == "sphere1" and parent["sphere4"] == "sphere1"

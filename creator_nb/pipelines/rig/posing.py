@@ -26,7 +26,7 @@ from creator_nb.constants import ROUNDING, TINY
 from creator_nb.algorithms.rig.skinning import forward_kinematics
 from creator_nb.model.skeleton import Pose, Skeleton
 
-__all__ = ["joint_positions", "aim_bone", "drag_joint", "DEFAULT_CHAIN"]
+__all__ = ["joint_positions", "aim_bone", "drag_joint", "fixed_joints", "DEFAULT_CHAIN"]
 
 #: How many bones a child joint's drag may bend (CCD), at most.
 DEFAULT_CHAIN = 3
@@ -58,6 +58,19 @@ def joint_positions(skeleton: Skeleton, pose: Pose | None = None) -> np.ndarray:
     q, tr = _pose_arrays(skeleton, pose)
     R, t = forward_kinematics(skeleton.J, skeleton.P, q, tr)
     return np.einsum("kij,kj->ki", R, skeleton.J) + t
+
+
+def fixed_joints(skeleton: Skeleton) -> np.ndarray:
+    """Which joints a drag does not move: the root, and joints of kind ``"root"`` (where a branch
+    hangs from the body, :func:`creator_nb.pipelines.rig.rigging.chains_to_skeleton`).
+
+    Returns
+    -------
+    (k,) bool
+    """
+    P = np.asarray(skeleton.P)
+    kinds = list(skeleton.kinds) or ["parent"] * len(P)
+    return (P < 0) | np.array([kd == "root" for kd in kinds], bool)
 
 
 def _turn(d, e):
@@ -121,9 +134,71 @@ def _chain(skeleton: Skeleton, joint: int, length: int) -> list[int]:
     return chain
 
 
+def _on_ray(origin, through, centre, r_min, r_max):
+    """The point of the ray from ``origin`` through ``through`` nearest ``through`` whose distance to
+    ``centre`` lies in ``[r_min, r_max]`` (the reach of a chain turning about ``centre``); the ray's
+    point nearest ``centre`` when none is.
+
+    Parameters
+    ----------
+    origin, through, centre : (3,) float64
+    r_min, r_max : float
+        ``0 <= r_min <= r_max``.
+
+    Returns
+    -------
+    (3,) float64
+    """
+    d = through - origin
+    n = float(np.linalg.norm(d))
+    if n <= TINY:
+        return through
+    d = d / n
+    s_t = n                                   # ``through`` is at s_t along the ray
+    w = origin - centre
+    b = float(w @ d)
+    c0 = float(w @ w)
+
+    def crossings(r):                         # where the ray is at distance r from the centre
+        disc = b * b - (c0 - r * r)
+        if disc < 0:
+            return []
+        root = np.sqrt(disc)
+        return [s for s in (-b - root, -b + root) if s >= 0]
+
+    dist = float(np.linalg.norm(through - centre))
+    if r_min - ROUNDING * max(r_max, 1.0) <= dist <= r_max + ROUNDING * max(r_max, 1.0):
+        return through
+    cands = crossings(r_max if dist > r_max else r_min)
+    if not cands:
+        return origin + max(-b, 0.0) * d      # out of reach: the ray's point nearest the centre
+    s = min(cands, key=lambda x: abs(x - s_t))
+    return origin + s * d
+
+
+def _reach(skeleton: Skeleton, joint: int, ancestors: list[int]):
+    """Shortest and longest distance from the topmost of ``ancestors`` that ``joint`` can reach by turning them."""
+    J, P = skeleton.J, skeleton.P
+    lengths, j = [], int(joint)
+    while j >= 0 and ancestors and j != ancestors[-1]:
+        p = int(P[j])
+        lengths.append(float(np.linalg.norm(J[j] - J[p])))
+        j = p
+    if not lengths:
+        return 0.0, 0.0
+    total, longest = sum(lengths), max(lengths)
+    return max(0.0, 2 * longest - total), total
+
+
 def drag_joint(skeleton: Skeleton, pose: Pose | None, joint: int, target, *,
-               move_root: bool = False, chain: int = DEFAULT_CHAIN) -> Pose:
+               move_root: bool = False, chain: int = DEFAULT_CHAIN, ray_origin=None) -> Pose:
     """The pose after dragging ``joint`` to ``target``, by CREATOR's joint kinds.
+
+    With ``ray_origin`` (the camera of a perspective view), ``target`` stands for the
+    pointer's ray from ``ray_origin`` through it: the joint goes to the point of that ray
+    it can reach nearest ``target`` (a bone that only turns puts its end where the ray
+    meets the sphere it sweeps), so it stays under the pointer wherever the ray passes
+    within its reach. Without it, the joint goes as near ``target`` itself as it can.
 
     Parameters
     ----------
@@ -138,6 +213,8 @@ def drag_joint(skeleton: Skeleton, pose: Pose | None, joint: int, target, *,
         fixed, as CREATOR has it).
     chain : int
         How many bones a child joint's drag may bend.
+    ray_origin : (3,) array_like, optional
+        Where the pointer's ray starts (world units).
 
     Returns
     -------
@@ -154,10 +231,14 @@ def drag_joint(skeleton: Skeleton, pose: Pose | None, joint: int, target, *,
             X = joint_positions(skeleton, pose)
             tr = tr + (target - X[joint])
         return Pose(rotations=q, root_translation=tr)
+    ancestors = [int(skeleton.P[joint])] if kind != "child" else _chain(skeleton, joint, max(1, int(chain)))
+    if ray_origin is not None:
+        X = joint_positions(skeleton, Pose(rotations=q, root_translation=tr))
+        r_min, r_max = _reach(skeleton, joint, ancestors)
+        target = _on_ray(np.asarray(ray_origin, dtype=float).reshape(3), target, X[ancestors[-1]], r_min, r_max)
     if kind != "child":
         return aim_bone(skeleton, Pose(rotations=q, root_translation=tr), joint, target)
-    return Pose(rotations=_ccd(skeleton, q, tr, joint, target, _chain(skeleton, joint, max(1, int(chain)))),
-                root_translation=tr)
+    return Pose(rotations=_ccd(skeleton, q, tr, joint, target, ancestors), root_translation=tr)
 
 
 def _rodrigues(d, e):
@@ -193,6 +274,14 @@ def _ccd(skeleton, q, tr, joint, target, ancestors):
                 inside[j] = True
         subtree[a] = inside
     tol = _CCD_TOLERANCE * max(float(np.ptp(J, axis=0).max()), TINY)
+    top = ancestors[-1]
+    if len(ancestors) > 1 and np.linalg.norm(target - X[top]) >= _reach(skeleton, joint, ancestors)[1] - tol:
+        # at (or beyond) full reach CCD creeps: straighten the chain at the target, top bone first
+        for a, b in zip(ancestors[::-1], ancestors[-2::-1] + [joint]):
+            Q = _rodrigues(X[b] - X[a], target - X[a])
+            sub = subtree[a]
+            X[sub] = X[a] + (X[sub] - X[a]) @ Q.T
+            Rw[sub] = Q @ Rw[sub]
     for _ in range(_CCD_ITERATIONS if len(ancestors) > 1 else 1):
         for a in ancestors:  # from the joint's parent upwards
             Q = _rodrigues(X[joint] - X[a], target - X[a])

@@ -49,7 +49,7 @@ def auto_spheres(model, n_spheres=12, progress=None):
     return dataclasses.replace(sm, edges=sphere_links(sm))
 
 
-def chains_to_skeleton(sphere_mesh, chains, root=None, names=None):
+def chains_to_skeleton(sphere_mesh, chains, root=None, names=None, hang=True):
     """A skeleton from chains of sphere indices the user linked.
 
     Sphere centres become joints. Within a chain each sphere is the child of
@@ -59,6 +59,17 @@ def chains_to_skeleton(sphere_mesh, chains, root=None, names=None):
     an arm and on into a hand is fine); linking two joined spheres another way
     would make a loop and is refused.
 
+    A pose turns a joint's whole subtree, so a sphere where chains branch (a
+    chest with a head and two arms) would carry every branch in one frame:
+    turning it to bend one arm swings the other arm and the head too. With
+    ``hang`` (the default) every branch hangs from a joint of its own: each
+    child ``c`` of a branching sphere ``b`` gets a joint on the bone ``b -> c``
+    where the limb leaves ``b``'s sphere (at ``min(radius of b, |c - b| / 2)``
+    from ``b``), named ``"<b's name>><c's name>"``, of kind ``"root"`` (fixed:
+    it is part of the body at ``b``; it turns, when a drag of its limb asks,
+    about its own place, so the limb moves and nothing else does). These
+    joints come after the spheres' joints, which keep their order.
+
     Parameters
     ----------
     sphere_mesh : SphereMesh or (s, 3) array of centres
@@ -67,12 +78,16 @@ def chains_to_skeleton(sphere_mesh, chains, root=None, names=None):
     root : int, optional
         The sphere that becomes the root (default: the first chain's first).
     names : list of str, optional
-        One name per joint in the returned order (default ``sphere<i>``).
+        One name per joint in the returned order (default ``sphere<i>``, and
+        ``sphere<b>>sphere<c>`` for a branch's own joint).
+    hang : bool
+        Give every branch of a branching sphere its own first joint (above).
 
     Returns
     -------
     Skeleton
-        Joints in order of first appearance in the chains.
+        The spheres' joints in order of first appearance in the chains, then
+        (``hang``) the branches' own joints.
     """
     centers = np.asarray(getattr(sphere_mesh, "centers", sphere_mesh), dtype=float)
     s = len(centers)
@@ -124,8 +139,64 @@ def chains_to_skeleton(sphere_mesh, chains, root=None, names=None):
             raise RigError(f"Sphere {root} is not in any chain, so it cannot be the root.")
         P = _reroot(P, joint_of[int(root)])
     J = centers[order]
-    names = [f"sphere{x}" for x in order] if names is None else list(names)
-    return Skeleton(J, P, names=names)
+    auto = [f"sphere{x}" for x in order]
+    kinds = None
+    if hang:
+        radii = getattr(sphere_mesh, "radii", None)
+        radii = None if radii is None else np.asarray(radii, dtype=float)[order]
+        J, P, auto, kinds = _hang_branches(J, P, auto, radii)
+    names = auto if names is None else list(names)
+    if len(names) != len(J):
+        raise RigError(f"{len(names)} names for {len(J)} joints.",
+                       "Give one name per joint, in the skeleton's order.")
+    return Skeleton(J, P, names=names, kinds=kinds)
+
+
+def _hang_branches(J, P, names, radii=None):
+    """Give each child of a branching joint a joint of its own on the bone to it.
+
+    Parameters
+    ----------
+    J : (k, 3) float64
+    P : (k,) int64
+    names : list of k str
+    radii : (k,) float64, optional
+        The spheres' radii: a branch's joint sits where its bone leaves the
+        branching sphere (at most half way along the bone).
+
+    Returns
+    -------
+    J : (k + a, 3) float64
+    P : (k + a,) int64
+    names : list of k + a str
+    kinds : list of k + a str
+        CREATOR kinds; the ``a`` new joints are ``"root"`` (fixed).
+    """
+    from creator_nb.model.skeleton import default_kinds
+
+    J, P, names = np.array(J, float), np.array(P, np.int64), list(names)
+    k = len(J)
+    n_children = np.bincount(P[P >= 0], minlength=k)
+    newJ, newP, newN = [], [], []
+    for c in range(k):
+        b = int(P[c])
+        if b < 0 or n_children[b] < 2:
+            continue
+        bone = J[c] - J[b]
+        length = float(np.linalg.norm(bone))
+        at = 0.5 * length if radii is None else min(float(radii[b]), 0.5 * length)
+        at = max(at, 0.25 * length)     # a branch's joint never sits on the branching joint
+        newJ.append(J[b] + bone * (at / length))
+        newP.append(b)
+        newN.append(f"{names[b]}>{names[c]}")
+        P[c] = k + len(newP) - 1
+    if newJ:
+        J = np.vstack([J, newJ])
+        P = np.concatenate([P, np.asarray(newP, np.int64)])
+        names = names + newN
+    kinds = default_kinds(P)
+    kinds[k:] = ["root"] * len(newJ)
+    return J, P, names, kinds
 
 
 def _reroot(P, r):

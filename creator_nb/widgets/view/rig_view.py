@@ -39,7 +39,7 @@ import pythreejs as p3
 
 from creator_nb.model.scene import Model
 from creator_nb.model.skeleton import Pose
-from creator_nb.pipelines.rig.posing import drag_joint, joint_positions
+from creator_nb.pipelines.rig.posing import drag_joint, fixed_joints, joint_positions
 from creator_nb.pipelines.view import normal_colors, weight_colors
 from creator_nb.widgets.view.pose_bar import PoseBar
 from creator_nb.widgets.three import (
@@ -198,9 +198,9 @@ class RigView:
         size = float(np.ptp(np.asarray(model.V), axis=0).max()) or 1.0
         radius = 0.022 * size
         sphere = self._sphere(radius)
-        handles = []
+        handles, fixed = [], fixed_joints(sk)
         for j, name in enumerate(sk.names):
-            color = _JOINT_FIXED if P[j] < 0 and not self.move_root.value else _JOINT
+            color = _JOINT_FIXED if fixed[j] and not self.move_root.value else _JOINT
             h = p3.Mesh(sphere, self._handle_material(color), name=f"joint:{name}",
                         renderOrder=HANDLE_RENDER_ORDER + 1)   # in the widget's first state: no update message
             handles.append(h)
@@ -388,6 +388,9 @@ class RigView:
         if P[j] < 0:
             return (f"The root joint {names[j]!r} is fixed (CREATOR); tick "
                     "'dragging the root moves the model' to move the whole model.")
+        if fixed_joints(model.skeleton)[j]:
+            return (f"{names[j]!r} is where a limb hangs from the body: it stays, and turns when a joint "
+                    "of its limb is dragged.")
         p = int(P[j])
         if P[p] < 0 and np.count_nonzero(P == p) > 1:
             return (f"{names[j]!r} hangs from the fixed root {names[p]!r}: turning it would turn the whole "
@@ -413,7 +416,8 @@ class RigView:
             self._recolor()
 
     def _on_drag(self, model, j, point):
-        new = drag_joint(model.skeleton, model.pose, j, point, move_root=self.move_root.value)
+        new = drag_joint(model.skeleton, model.pose, j, point, move_root=self.move_root.value,
+                         ray_origin=self.viewport.camera.position)   # the joint stays under the pointer
         model.set_pose(new, undoable=False)
 
     def _on_release(self, model, j, point):
@@ -464,11 +468,10 @@ class RigView:
     def _recolor(self) -> None:
         """Joint colours: selected, fixed root, or draggable."""
         for rig in self._rigs.values():
-            fixed = not self.move_root.value
+            fixed = fixed_joints(rig.model.skeleton) & (not self.move_root.value)
             for j, h in enumerate(rig.handles):
                 sel = self.selected == (id(rig.model), j)
-                color = _JOINT_SELECTED if sel else (
-                    _JOINT_FIXED if rig.model.skeleton.P[j] < 0 and fixed else _JOINT)
+                color = _JOINT_SELECTED if sel else (_JOINT_FIXED if fixed[j] else _JOINT)
                 if self.hovered == (id(rig.model), j):
                     color = hover_color(color)
                 if h.material.color != color:

@@ -391,3 +391,87 @@ def test_the_panel_follows_the_draft_whoever_changes_it(app):
     assert len(panel.markers.children) == 1 and panel.next_joint == PLACED_JOINTS[1]
     model.rig_draft = None
     assert panel.placed == {} and panel.markers.children == ()
+
+
+
+def _subtree(P, j):
+    """(k,) bool: joint ``j`` and every joint below it."""
+    inside = np.zeros(len(P), bool)
+    inside[j] = True
+    for _ in range(len(P)):
+        inside |= (P >= 0) & inside[np.maximum(P, 0)]
+    return inside
+
+
+def test_a_sphere_rig_limb_dragged_with_the_mouse_moves_alone_under_the_pointer(app):
+    """Fake pointer events on a sphere rig: the dragged joint ends on the pointer's last ray, and
+    the vertices of the other limbs (and of the body) stay."""
+    from scipy.spatial.transform import Rotation
+
+    from creator_nb.algorithms.rig.sqem import sphere_chains
+    from creator_nb.pipelines.pick import ray_on_plane
+
+    panel, model = app.rig_panel, app.scene.models[0]
+    panel.method.value = "spheres"
+    panel.n_spheres.value = 10
+    sm = panel.make_spheres()
+    centre = int(np.argmin(np.linalg.norm(sm.centers - model.V.mean(0), axis=1)))
+    panel.linker.chains = sphere_chains(sm, centre)
+    assert panel.rig(), app.status
+    from creator_nb.pipelines.rig.posing import fixed_joints
+
+    sk, rig = model.skeleton, app.viewport.rig
+    P = np.asarray(sk.P)
+    hangs = np.flatnonzero(fixed_joints(sk) & (P >= 0))       # where a limb hangs from the body
+    assert len(hangs) >= 2, "the rig has fewer than two limbs"
+    # every limb's first sphere joint, dragged in turn
+    firsts = [int(np.flatnonzero(P == h)[0]) for h in hangs]
+    cam = app.viewport.camera
+    Rc = Rotation.from_quat(cam.quaternion).as_matrix() if any(cam.quaternion[:3]) else np.eye(3)
+    size = float(np.ptp(model.V, axis=0).max())
+    app.viewport.mode.value = "edit"
+    for j in firsts:
+        rig.rest_pose()
+        ctl = rig.controller_of(model)
+        X0 = joint_positions(sk, model.pose)
+        V0 = model.posed_vertices("lbs")
+        ctl.handle({"type": "press", "object": ctl.handles[j], "point": X0[j]})
+        assert ctl.active == j, app.status
+        origin = np.asarray(cam.position, float)
+        # the pointer goes round the limb's root on the screen, over points the joint can reach
+        a, L = int(sk.P[j]), float(np.linalg.norm(X0[j] - X0[int(sk.P[j])]))
+        start = np.arctan2((X0[j] - X0[a]) @ Rc[:, 1], (X0[j] - X0[a]) @ Rc[:, 0])
+        for s in np.linspace(0.1, 1.2, 8):
+            aim = X0[a] + 0.9 * L * (np.cos(start + s) * Rc[:, 0] + np.sin(start + s) * Rc[:, 1])
+            p = ray_on_plane(origin, aim - origin, ctl.plane.position, ctl.plane.quaternion)
+            ctl.handle({"type": "move", "object": ctl.plane, "point": p})
+        ctl.handle({"type": "release", "object": ctl.plane, "point": p})
+        X = joint_positions(sk, model.pose)
+        d = (p - origin) / np.linalg.norm(p - origin)
+        w = X[j] - origin
+        ray_gap = np.linalg.norm(w - (w @ d) * d)
+        assert ray_gap < 1e-6 * size, f"joint {sk.names[j]} ended {ray_gap / size:.2%} of the model off the pointer"
+        Vp = model.posed_vertices("lbs")
+        moved = np.linalg.norm(Vp - V0, axis=1)
+        limb = _subtree(P, a)
+        dominant = model.W.argmax(axis=1)
+        # the other limbs: those hanging elsewhere (neither above nor below this one)
+        apart = np.zeros(sk.k, bool)
+        for h in hangs:
+            sub = _subtree(P, h)
+            if not sub[a] and not (sub & limb).any():
+                apart |= sub
+        other_limbs, mine = apart[dominant], limb[dominant]
+        assert moved[mine].max() > 0.02 * size                  # the limb moved
+        assert other_limbs.any()
+        # the other limbs and the body move only by this limb's share of their weights (the limb
+        # turns about a); most of the other limbs' vertices have none and stay exactly
+        share = model.W[:, limb].sum(axis=1)
+        bound = share * 2 * np.linalg.norm(V0 - X0[a], axis=1)
+        body = ~mine & ~other_limbs
+        assert (moved[~mine] <= bound[~mine] + 1e-9 * size).all()
+        assert np.median(moved[other_limbs]) < 1e-9 * size, f"{sk.names[j]}: the other limbs moved"
+        print(f"{sk.names[j]}: ray gap {ray_gap / size:.1e}, the limb's vertices up to {moved[mine].max() / size:.1%}, "
+              f"the other limbs' up to {moved[other_limbs].max() / size:.1%} ({(moved[other_limbs] > 1e-3 * size).sum()} "
+              f"of {other_limbs.sum()} vertices over 0.1 %), "
+              f"the rest of the body's up to {moved[body].max() / size:.1%} of the model's size")
