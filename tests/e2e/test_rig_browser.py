@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 from typing import Any, Iterator
 
+import numpy as np
 import pytest
 
 from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, on_screen, wait_until
@@ -216,6 +217,122 @@ def test_rig_step_in_the_browser(rig_run: NotebookRun, screenshot_dir: Path) -> 
     wait_until(lambda: changed_fraction(posed, screenshot(page, canvas, screenshot_dir / "rig-step-weights.png"))
                > 0.05, 30, 0.3, "the weights colours")
     kernel.run("app.viewport.rig.display.value = 'texture'")
+    rig_run.errors.check()
+    tracebacks = kernel.errors()
+    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+
+
+#: Kernel code: rig the app's model from its sphere mesh (chains from the middle sphere out to each
+#: extremity), and the pointer's ray through a pixel of the viewport (normalised device coordinates).
+SPHERE_RIG = """
+from creator_nb.algorithms.rig.sqem import sphere_chains as _chains
+from creator_nb.pipelines.rig.rigging import auto_spheres as _auto, chains_to_skeleton as _c2s, rig_model as _rig
+from creator_nb.pipelines.rig.posing import fixed_joints as _fixed
+import warnings as _warnings
+app.viewport.mode.value = 'orbit'
+_sm = _auto(_m, 10)
+_ctr = int(_np.argmin(_np.linalg.norm(_sm.centers - _m.V.mean(0), axis=1)))
+with _warnings.catch_warnings():
+    _warnings.simplefilter('ignore')
+    _rig(_m, _c2s(_sm, _chains(_sm, _ctr)))
+_sk = _m.skeleton
+_P = _np.asarray(_sk.P)
+_size = float(_np.ptp(_m.V, axis=0).max())
+
+def _subtree(j):
+    inside = _np.zeros(_sk.k, bool); inside[j] = True
+    for _ in range(_sk.k):
+        inside |= (_P >= 0) & inside[_np.maximum(_P, 0)]
+    return inside
+
+def _ray(ndc):
+    c = app.viewport.camera
+    R = _Rot.from_quat(c.quaternion).as_matrix()
+    t = _np.tan(_np.radians(c.fov / 2))
+    d = R @ _np.array([ndc[0] * t * c.aspect, ndc[1] * t, -1.0])
+    return _np.asarray(c.position, float), d / _np.linalg.norm(d)
+
+def _ray_gap(ndc, j):
+    o, d = _ray(ndc)
+    w = _jp(_sk, _m.pose)[j] - o
+    return float(_np.linalg.norm(w - (w @ d) * d) / _size)
+
+# the limb reaching furthest sideways, and its first sphere joint
+_hangs = _np.flatnonzero(_fixed(_sk) & (_P >= 0))
+_hang = max(_hangs, key=lambda h: abs(_sk.J[_np.flatnonzero(_P == h)[0], 0] - _sk.J[_sk.root, 0]))
+_first = int(_np.flatnonzero(_P == _hang)[0])
+
+def _path_ndc(n=12):
+    # the pointer goes round the limb's root on the screen, over points the joint can reach
+    c = app.viewport.camera
+    R = _Rot.from_quat(c.quaternion).as_matrix()
+    X = _jp(_sk, _m.pose)
+    b = X[_first] - X[_hang]
+    L = float(_np.linalg.norm(b))
+    a0 = _np.arctan2(b @ R[:, 1], b @ R[:, 0])
+    turn = _np.sign(b @ R[:, 0]) or 1.0
+    return [_ndc(X[_hang] + 0.9 * L * (_np.cos(a0 + turn * s) * R[:, 0] + _np.sin(a0 + turn * s) * R[:, 1]))
+            for s in _np.linspace(0.08, 1.0, n)]
+"""
+
+#: Kernel code after the drag: how far the vertices of the body's other limbs moved (fractions of the size).
+OTHER_LIMBS = """
+_Vp = _m.posed_vertices('lbs')
+_moved = _np.linalg.norm(_Vp - _V_before, axis=1) / _size
+_apart = _np.zeros(_sk.k, bool)
+for _h in _hangs:
+    if not (_subtree(_h) & _subtree(_hang)).any():
+        _apart |= _subtree(_h)
+_others = _apart[_m.W.argmax(axis=1)]
+_mine = _subtree(_hang)[_m.W.argmax(axis=1)]
+"""
+
+
+def test_a_sphere_rig_limb_follows_a_real_mouse_and_moves_alone(rig_run: NotebookRun, screenshot_dir: Path) -> None:
+    """CREATOR's sphere rig: a real mouse drags a limb's first joint in edit mode; at the end the
+    joint is under the pointer, and the other limbs' vertices have not moved."""
+    page, kernel = rig_run.page, rig_run.kernel
+    canvas = ".creator-viewport canvas"
+    kernel.run(SPHERE_RIG)
+    wait_until(lambda: kernel.eval("type(app.viewport.mesh_of(_m)).__name__ == 'SkinnedMesh' and "
+                                   "len(app.viewport.rig.bones_of(_m)) == _sk.k"), 60, 0.3, "the sphere rig drawn")
+    kernel.run("_V_before = _m.posed_vertices('lbs')")
+    page.wait_for_timeout(1500)
+    before = screenshot(page, canvas, screenshot_dir / "sphere-rig-before.png")
+    kernel.run("app.viewport.mode.value = 'edit'")
+    wait_until(lambda: kernel.eval("app.viewport.mode.value == 'edit'"), 20, 0.2, "edit mode")
+    box = on_screen(page, canvas).bounding_box()
+    j = kernel.eval("_first")
+    x0, y0 = _page_xy(box, kernel.eval(f"_joint_ndc({j})"))
+    page.mouse.move(x0, y0)
+    page.mouse.down()
+    wait_until(lambda: kernel.eval(f"app.viewport.rig.controller_of(_m).active == {j}"), 20, 0.1,
+               "the press on the limb's first joint")
+    _until_moves_arrive(page, kernel, x0, y0)
+    path = [_page_xy(box, ndc) for ndc in kernel.eval("_path_ndc()")]
+    for x, y in path:
+        page.mouse.move(x, y, steps=2)
+        page.wait_for_timeout(60)
+    page.mouse.up()
+    wait_until(lambda: kernel.eval("app.viewport.rig.controller_of(_m).active is None"), 20, 0.1, "the release")
+    assert not kernel.eval("_m.pose.is_identity()")
+    x1, y1 = path[-1]
+    ndc1 = [2 * (x1 - box["x"]) / box["width"] - 1, 1 - 2 * (y1 - box["y"]) / box["height"]]
+    jx, jy = _page_xy(box, kernel.eval(f"_joint_ndc({j})"))
+    pixel_gap = float(np.hypot(jx - x1, jy - y1))
+    ray_gap = kernel.eval(f"_ray_gap({ndc1}, {j})")
+    kernel.run(OTHER_LIMBS)
+    other_max, other_median, n_other = kernel.eval(
+        "[float(_moved[_others].max()), float(_np.median(_moved[_others])), int(_others.sum())]")
+    limb_max = kernel.eval("float(_moved[_mine].max())")
+    wait_until(lambda: changed_fraction(before, screenshot(page, canvas, screenshot_dir / "sphere-rig-after.png"))
+               > 0.002, 30, 0.3, "the posed limb to be drawn")
+    print(f"\nsphere rig: joint {kernel.eval(f'_sk.names[{j}]')} ends {pixel_gap:.2f} px from the pointer "
+          f"({ray_gap:.1e} of the model's size off its ray); the limb's vertices moved up to {limb_max:.1%}, "
+          f"the other limbs' ({n_other} vertices) up to {other_max:.1e} (median {other_median:.0e}) of the model's size")
+    assert limb_max > 0.02
+    assert pixel_gap < 2.0 and ray_gap < 0.01, (pixel_gap, ray_gap)
+    assert other_median < 1e-9
     rig_run.errors.check()
     tracebacks = kernel.errors()
     assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)

@@ -212,14 +212,19 @@ class SphereLinker(W.VBox):
         return named
 
     def named(self, skeleton):
-        """``skeleton`` (made from the chains, joints named ``sphere<i>``) with the names box's names."""
+        """``skeleton`` (made from the chains, joints named ``sphere<i>``) with the names box's names.
+
+        A branch's own joint, ``sphere<b>>sphere<c>``, becomes ``<b's name>><c's name>``.
+        """
         named = self.joint_names()
         if not named:
             return skeleton
-        names = []
-        for n in skeleton.names:
+        def one(n):
             i = int(n[len("sphere"):]) if n.startswith("sphere") and n[len("sphere"):].isdigit() else None
-            names.append(named.get(i, n))
+            return named.get(i, n)
+
+        # a branch's own joint ("sphere<b>>sphere<c>") takes the names of the two spheres
+        names = [">".join(one(part) for part in n.split(">")) for n in skeleton.names]
         clash = sorted({n for n in names if names.count(n) > 1})
         if clash:
             raise RigError(f"The name {clash[0]!r} is also a sphere's own name.", "Choose another name.")

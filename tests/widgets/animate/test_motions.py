@@ -128,12 +128,14 @@ def test_four_legged_figure_rigged_with_named_spheres_walks_by_a_retarget_file(t
             rig.linker.link(i)
     rig.linker.names.value = ", ".join(names)         # the naming control, in link order
     assert "1=torso" in rig.linker.status.value
-    assert rig.rig() and animal.skeleton.names == names
+    assert rig.rig() and animal.skeleton.names[:len(names)] == names
+    # each branch hangs from a joint of its own, named by the two spheres
+    assert "torso>left_front_shoulder" in animal.skeleton.names and "hip>torso" in animal.skeleton.names
     panel = MotionPanel(s, tl)
     upload(panel.bvh_upload, "walk.bvh", bvh_of(tmp_path, "walk"))
     first = s.clips[-1]
     # the human naming reaches only the back: the status says how few joints it drives
-    assert "CMU" in panel.status.value and f"of {len(names)} joints" in panel.status.value
+    assert "CMU" in panel.status.value and f"of {animal.skeleton.k} joints" in panel.status.value
     upload(panel.map_upload, "four_legs.yaml", retarget_yaml(FOUR_LEGGED_CMU).encode())
     clip = s.clips[-1]
     assert clip is not first and tl.clip is clip and clip.drives(animal)
@@ -155,7 +157,7 @@ def test_four_legged_figure_rigged_with_named_spheres_walks_by_a_retarget_file(t
     assert "tentacle_3" in panel.status.value and "data-kind='error'" in panel.status.value
     s.save(tmp_path / "animal.creator.zip")
     back = Scene.load(tmp_path / "animal.creator.zip")
-    assert back.models[0].skeleton.names == names and any(c.name == clip.name for c in back.clips)
+    assert back.models[0].skeleton.names == animal.skeleton.names and any(c.name == clip.name for c in back.clips)
 
 
 def test_names_box_refuses_duplicates_and_too_many():

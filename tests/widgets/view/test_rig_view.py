@@ -120,10 +120,17 @@ def test_dragging_a_joint_poses_the_model(view):
 def test_a_parent_joint_rotates_its_bone(view):
     vp, model = view
     vp.mode.value = "edit"
-    _drag(vp, model, 1, [np.array([0.5, -0.5, 0])])   # the middle joint swings about the root
+    X0 = joint_positions(model.skeleton, model.pose)
+    point = np.array([0.5, -0.5, 0])
+    _drag(vp, model, 1, [point])   # the middle joint swings about the root
     X = joint_positions(model.skeleton, model.pose)
-    d = (X[1] - X[0]) / np.linalg.norm(X[1] - X[0])
-    np.testing.assert_allclose(d, [np.sqrt(0.5), np.sqrt(0.5), 0], atol=1e-9)
+    np.testing.assert_allclose(np.linalg.norm(X[1] - X[0]), np.linalg.norm(X0[1] - X0[0]), atol=1e-9)
+    # it swung to where the pointer's ray (from the camera through the picked point) meets its reach
+    cam = np.asarray(vp.camera.position, float)
+    d = (point - cam) / np.linalg.norm(point - cam)
+    w = X[1] - cam
+    assert np.linalg.norm(w - (w @ d) * d) < 1e-9
+    assert not np.allclose(X[1], X0[1])
 
 
 def test_one_drag_is_one_undo_step(view):
