@@ -70,8 +70,11 @@ def test_animate_stores_keys_and_frames_follow(person):
     rows = h.indices("left hand")
     d = h.key_bc[1, rows] - h.rest[rows]
     np.testing.assert_allclose(d, d[:1].repeat(len(rows), 0))
-    U = HandleDeformer(m).at_time(plan.times[1], fps=24)
-    np.testing.assert_array_equal(U[h.b], h.key_bc[1])
+    # at a key on a frame (the first clap; in-between keys of an arm's swing need not be on one)
+    k = int(np.argmin(np.linalg.norm(plan.positions["left hand"] - plan.positions["right hand"], axis=1)))
+    assert float(plan.times[k] * 24).is_integer()
+    U = HandleDeformer(m).at_time(plan.times[k], fps=24)
+    np.testing.assert_array_equal(U[h.b], h.key_bc[k])
 
 
 @pytest.mark.parametrize("prompt, label, axis, sign", [
@@ -352,7 +355,8 @@ def test_clapping_hands_meet_in_front_at_their_arms_length_and_the_torso_handle_
         i = req.labels.index(lab)
         P = req.positions[i]
         shoulder = np.array([req.center[0] + SHOULDER_REACH * (P[0] - req.center[0]), P[1], P[2]])
-        meet = plan.positions[lab][1]
+        gap = np.linalg.norm(plan.positions["left hand"] - plan.positions["right hand"], axis=1)
+        meet = plan.positions[lab][int(np.argmin(gap))]
         assert abs(np.linalg.norm(meet - shoulder) / np.linalg.norm(P - shoulder) - 1) < 0.05
         assert meet[2] > req.center[2] + 0.5 * req.extent[2]            # in front of the body
         assert abs(meet[0] - req.center[0]) < 0.05 * H                   # together

@@ -304,6 +304,89 @@ def parse_prompt(prompt: str) -> list:
 #: (ANIMA's, the example person) has its shoulders at about 0.3 of the reach.
 SHOULDER_REACH = 0.3
 
+#: Largest turn of an arm about its shoulder between two keys of an offline plan. Handles move
+#: linearly between keys (ANIMA, Sec. 2.3.8), so a hand swung from its rest to a clap in one step
+#: cuts the chord of its arc: its arm was 0.57 of its length mid-swing, and ARAP squeezed the arm
+#: into the chest. With keys at most this angle apart the chord is within 1 - cos(7.5 deg) < 0.9 %
+#: of the arc.
+MAX_ARM_TURN = np.radians(15.0)
+
+
+def shoulder_of(req: "PlanRequest", hand) -> np.ndarray:
+    """Where the offline planner puts the shoulder of a hand at rest position ``hand`` (3,).
+
+    :data:`SHOULDER_REACH` of the way from the body's axis to the hand, at the hand's height and
+    depth (the arm's root is not among the handles).
+
+    Returns
+    -------
+    (3,) float64
+    """
+    hand = np.asarray(hand, dtype=np.float64)
+    return np.array([req.center[0] + SHOULDER_REACH * (hand[0] - req.center[0]), hand[1], hand[2]])
+
+
+def _slerp_dirs(u, v, f):
+    """Unit directions ``f`` of the way from unit ``u`` (3,) to unit ``v`` (3,) along the great circle."""
+    c = float(np.clip(u @ v, -1.0, 1.0))
+    ang = np.arccos(c)
+    if ang < 1e-9:
+        return u.copy()
+    return (np.sin((1 - f) * ang) * u + np.sin(f * ang) * v) / np.sin(ang)
+
+
+def _arm_arcs(req, times, body, arm, arms):
+    """Key times and positions with the arms turning about their shoulders, at their length.
+
+    Parameters
+    ----------
+    req : PlanRequest
+    times : (s,) float64
+    body : (s, h, 3) float64
+        Offsets of every handle from rest that move the body (jump, turn) and the other limbs:
+        linear between keys.
+    arm : (s, h, 3) float64
+        Offsets of the ``arms`` handles from the arm motions (clap, wave, raise, ...): each key's
+        hand goes to its arm's length from the shoulder, the same way, and between keys the hand
+        turns about the shoulder (keys are added so that no step turns more than
+        :data:`MAX_ARM_TURN`).
+    arms : list of int
+        The handles that are hands or arms.
+
+    Returns
+    -------
+    times : (t,) float64
+    offsets : (t, h, 3) float64
+    """
+    rest = np.asarray(req.positions, dtype=np.float64)
+    s = len(times)
+    dirs, length, shoulder = {}, {}, {}
+    for i in arms:
+        shoulder[i] = shoulder_of(req, rest[i])
+        length[i] = float(np.linalg.norm(rest[i] - shoulder[i]))
+        d = rest[i] + arm[:, i] - shoulder[i]
+        n = np.linalg.norm(d, axis=1, keepdims=True)
+        dirs[i] = np.where(n > ZERO_NORM * max(length[i], 1.0), d / np.maximum(n, ZERO_NORM),
+                           (rest[i] - shoulder[i]) / max(length[i], ZERO_NORM))
+    out_t, out = [], []
+    for k in range(s):
+        last = k == s - 1
+        turn = 0.0 if last else max((float(np.arccos(np.clip(dirs[i][k] @ dirs[i][k + 1], -1, 1))) for i in arms),
+                                    default=0.0)
+        steps = 1 if last else max(1, int(np.ceil(turn / MAX_ARM_TURN - 1e-9)))
+        for j in range(steps):
+            f = j / steps
+            t = times[k] if last else (1 - f) * times[k] + f * times[k + 1]
+            row = body[k] if last else (1 - f) * body[k] + f * body[k + 1]
+            row = row + (arm[k] if last else (1 - f) * arm[k] + f * arm[k + 1])
+            for i in arms:
+                u = dirs[i][k] if last else _slerp_dirs(dirs[i][k], dirs[i][k + 1], f)
+                row[i] = (body[k, i] if last else (1 - f) * body[k, i] + f * body[k + 1, i]) \
+                    + shoulder[i] + length[i] * u - rest[i]
+            out_t.append(t)
+            out.append(row)
+    return np.asarray(out_t), np.asarray(out)
+
 
 class OfflinePlanner:
     """Rule-based plans from verbs x body parts x sides; needs no network.
@@ -373,6 +456,7 @@ class OfflinePlanner:
         times = np.linspace(0.0, req.duration, n_keys)
         rest = np.asarray(req.positions, dtype=np.float64)
         offsets = np.zeros((n_keys, len(req.labels), 3))
+        arm_offsets = np.zeros_like(offsets)     # the arms' own motions, turned about the shoulders below
         phase = np.array([0.0 if k % 2 == 0 else 1.0 for k in range(n_keys)])   # rest, act, rest, act ...
         swing = np.array([0.0] + [(-1.0) ** k for k in range(n_keys - 1)])     # 0, +1, -1, +1 ...
         notes = []
@@ -383,6 +467,7 @@ class OfflinePlanner:
             if not targets:
                 continue
             moved.update(targets)
+            before = offsets.copy()
             names = [req.labels[i] for i in targets]
             notes.append(f"{c.verb} {', '.join(names)}")
             P = rest[targets]
@@ -397,8 +482,7 @@ class OfflinePlanner:
                 side = P - mid
                 side /= np.maximum(np.linalg.norm(side, axis=1, keepdims=True), ZERO_NORM)
                 meet = mid + 0.02 * H * side
-                shoulder = req.center + SHOULDER_REACH * (P - req.center) * [1, 0, 0]
-                shoulder[:, 1:] = P[:, 1:]
+                shoulder = np.array([shoulder_of(req, p) for p in P])
                 arm = np.linalg.norm(P - shoulder, axis=1)
                 across = np.abs(meet[:, 0] - shoulder[:, 0])
                 forward = np.sqrt(np.maximum(arm ** 2 - across ** 2, 0.0))
@@ -461,6 +545,10 @@ class OfflinePlanner:
                     vec = np.broadcast_to(np.asarray(d, float) * amount, P.shape)
                 ramp = np.minimum(times / (times[-1] * 0.5), 1.0)
                 offsets[:, targets] += ramp[:, None, None] * vec[None]
+            if c.verb not in ("jump", "turn"):     # an arm's own motion turns about its shoulder
+                arms_here = [i for i in range(len(req.labels)) if _label_part(req.labels[i]) in ("hand", "arm")]
+                arm_offsets[:, arms_here] += offsets[:, arms_here] - before[:, arms_here]
+                offsets[:, arms_here] = before[:, arms_here]
             if progress is not None:
                 progress((ci + 1) / len(clauses), f"planned: {c.text}")
         if not moved:
@@ -469,6 +557,9 @@ class OfflinePlanner:
         still = [lab for i, lab in enumerate(req.labels) if i not in moved]
         if still:
             notes.append(f"held still: {', '.join(still)}")
+        arms = [i for i in range(len(req.labels)) if np.abs(arm_offsets[:, i]).max(initial=0.0) > 0]
+        if arms:
+            times, offsets = _arm_arcs(req, times, offsets, arm_offsets, arms)
         positions = {lab: rest[i] + offsets[:, i] for i, lab in enumerate(req.labels)}
         return Plan(times, positions, self.name, notes, _time.perf_counter() - t0)
 
