@@ -205,11 +205,13 @@ def test_prompt_animates_the_person():
     ok = panel.animate("make the model's hands clap while having his left leg move forward and right leg move backwards")
     assert ok and "offline plan" in panel.status_text
     h = model.handles
-    assert len(h.key_times) == 5 and panel.deformer.cached_frames
+    n_keys = len(h.key_times)
+    assert n_keys > 5 and panel.deformer.cached_frames          # the main keys, and the arms' swings between
+    assert set(np.linspace(0.0, 2.0, 5)) <= set(np.round(h.key_times, 9))
     gap = [np.linalg.norm(k[h.indices("left hand")].mean(0) - k[h.indices("right hand")].mean(0)) for k in h.key_bc]
     assert min(gap) < 0.3 * gap[0]
     assert not panel.animate("wag the tail")
-    assert "tail" in panel.status_text and len(h.key_times) == 5     # the keys are kept
+    assert "tail" in panel.status_text and len(h.key_times) == n_keys     # the keys are kept
 
 
 def test_app_has_an_open_mesh_tab(tmp_path):
