@@ -196,8 +196,8 @@ def stick_figure(height=2.0, detail=8, name="figure"):
     -------
     Model
         With ``skeleton``, weights ``W`` (a smooth falloff from each vertex's
-        bone to its neighbours, carried by the bone's parent joint) and the
-        rest pose.
+        bone to the bones it meets at a joint, carried by the bone's parent
+        joint) and the rest pose.
     """
     return tube_model(default_human(height), radius=0.045 * height, detail=detail, name=name)
 
@@ -216,7 +216,8 @@ def tube_model(skel, radius, detail=8, name="figure"):
     Returns
     -------
     Model
-        With ``skeleton``, smooth weights ``W (n, k)`` carried by each bone's parent joint, the rest pose.
+        With ``skeleton``, smooth weights ``W (n, k)`` carried by each bone's parent joint (a vertex is
+        weighted by its tube's bone and the bones that meet it at a joint), the rest pose.
     """
     from creator_nb.model.scene import Model
     from creator_nb.model.skeleton import Pose
@@ -252,12 +253,17 @@ def tube_model(skel, radius, detail=8, name="figure"):
         Fs.append(np.vstack([tri, fan0, fan1]) + off)
         off += len(pts)
     V, F = np.vstack(Vs), np.vstack(Fs).astype(np.int64)
-    # weights: a Gaussian of the distance to every bone segment, carried by the bone's parent joint
+    tube = np.repeat(np.arange(len(bones)), [len(x) for x in Vs])       # the bone each vertex's tube is around
+    # weights: a Gaussian of the distance to the tube's own bone and the bones it meets at a joint, carried
+    # by the bone's parent joint. Every bone's Gaussian on every vertex let a hand hanging beside a thigh
+    # lend the thigh the forearm's weight (the thigh bulged when the arm moved); a limb's tubes now blend
+    # only where the bones meet.
     a, b = J[bones[:, 0]], J[bones[:, 1]]
     ab = b - a
     t = np.clip(np.einsum("nbk,bk->nb", V[:, None] - a[None], ab) / np.einsum("bk,bk->b", ab, ab), 0, 1)
     d = np.linalg.norm(V[:, None] - (a[None] + t[..., None] * ab[None]), axis=2)
-    wb = np.exp(-(d / (1.5 * r)) ** 2) + 1e-12
+    meet = (bones[:, None, :, None] == bones[None, :, None, :]).any(axis=(2, 3))    # (b, b): share a joint
+    wb = np.where(meet[tube], np.exp(-(d / (1.5 * r)) ** 2) + 1e-12, 0.0)
     W = np.zeros((len(V), skel.k))
     np.add.at(W.T, bones[:, 0], wb.T)
     W /= W.sum(axis=1, keepdims=True)
