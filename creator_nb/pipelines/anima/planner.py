@@ -312,7 +312,7 @@ SHOULDER_REACH = 0.3
 MAX_ARM_TURN = np.radians(15.0)
 
 
-def shoulder_of(req: "PlanRequest", hand) -> np.ndarray:
+def shoulder_of(req: PlanRequest, hand) -> np.ndarray:
     """Where the offline planner puts the shoulder of a hand at rest position ``hand`` (3,).
 
     :data:`SHOULDER_REACH` of the way from the body's axis to the hand, at the hand's height and

@@ -9,8 +9,8 @@ from creator_nb.model.handles import lerp_keys
 from creator_nb.pipelines.anima.planner import MAX_ARM_TURN, OfflinePlanner, PlanRequest, shoulder_of
 
 LABELS = ["left hand", "right hand", "left foot", "right foot", "torso", "head"]
-PROMPTS = ["clap the hands", "make the model's hands clap while having his left leg move forward and right leg "
-           "move backwards", "wave the right hand", "wave the left hand", "raise the hands", "raise both arms",
+PROMPTS = ["clap the hands", ("make the model's hands clap while having his left leg move forward and right leg "
+                              "move backwards"), "wave the right hand", "wave the left hand", "raise the hands", "raise both arms",
            "raise the left hand and wave the right hand", "lower the hands", "clap and jump",
            "walk forward", "move the hands up", "nod the head and wave the left hand"]
 

@@ -59,7 +59,7 @@ def test_without_the_ray_a_turning_bone_ends_off_it():
     pointer = camera + 0.5 * (goal - camera)
     off = _ray_distance(camera, pointer, joint_positions(sk, drag_joint(sk, None, 3, pointer))[3])
     on = _ray_distance(camera, pointer, joint_positions(sk, drag_joint(sk, None, 3, pointer, ray_origin=camera))[3])
-    assert on < 1e-9 < 1e-3 < off
+    assert on < 1e-9 and off > 1e-3
 
 
 def test_a_ray_out_of_reach_brings_the_joint_as_near_as_it_can():
