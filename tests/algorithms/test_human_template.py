@@ -9,7 +9,9 @@ import yaml
 from hypothesis import given, settings, strategies as st
 
 from creator_nb import human_skeleton
-from creator_nb.algorithms.rig.human_template import JOINTS, PLACED, RULES, pull_inside, template_joints
+from creator_nb.algorithms.rig.human_template import (
+    JOINTS, LIMB_JOINTS, PLACED, RULES, pull_inside, refine_on_mask, template_joints,
+)
 from creator_nb.errors import RigError, RigWarning
 from creator_nb.model.skeleton import Skeleton
 
@@ -102,6 +104,27 @@ def test_a_bent_arm_gets_its_elbow_on_the_bend(angle, seed):
         err_plain = np.linalg.norm(plain.J[plain.index(n), :2] - truth[n]) / H
         assert err < 0.025, (n, err)
         assert err < err_plain
+
+
+@settings(max_examples=4, deadline=None)
+@given(angle=st.floats(60, 110), knee=st.floats(10, 50), seed=st.integers(0, 100),
+       pick=st.sets(st.sampled_from(LIMB_JOINTS)), pad=st.integers(3, 12))
+def test_refining_some_limbs_or_a_crop_moves_those_joints_as_refining_all(angle, knee, seed, pick, pad):
+    # one path per limb, each limb on its own: asking for fewer (or a crop of the figure with a
+    # background margin, as a part drawn on its own is refined) gives the same joints
+    mask, placed, _ = figure(elbow_angle=angle, knee_bend=knee, seed=seed)
+    J = template_joints(placed)
+    full, _ = refine_on_mask(J, mask)
+    some, _ = refine_on_mask(J, mask, joints=pick)
+    ix = [JOINTS.index(n) for n in pick]
+    rest = [i for i in range(len(JOINTS)) if i not in ix]
+    np.testing.assert_array_equal(some[ix], full[ix])
+    np.testing.assert_array_equal(some[rest], J[rest])
+    ys, xs = np.nonzero(mask)
+    x0, y0 = max(min(xs.min(), J[:, 0].min()) - pad, 0), max(min(ys.min(), J[:, 1].min()) - pad, 0)
+    shift = np.array([int(x0), int(y0), 0.0])
+    crop, _ = refine_on_mask(J - shift, mask[int(y0):, int(x0):])
+    np.testing.assert_allclose(crop[ix] + shift, full[ix], atol=1e-9)
 
 
 def test_knees_and_hips_go_onto_the_legs():

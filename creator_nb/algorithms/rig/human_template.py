@@ -35,7 +35,7 @@ import numpy as np
 from creator_nb.errors import RigError
 
 __all__ = ["PLACED", "JOINTS", "PARENTS", "RULES", "template_joints", "refine_on_mask",
-           "limb_path", "BEND_TOLERANCE", "pull_inside", "rule_sources", "INSIDE_MARGIN"]
+           "limb_path", "limb_router", "LIMB_JOINTS", "BEND_TOLERANCE", "pull_inside", "rule_sources", "INSIDE_MARGIN"]
 
 #: The nine joints the user places.
 PLACED = ("head", "neck", "pelvis", "left_shoulder", "right_shoulder",
@@ -68,6 +68,8 @@ RULES = {
 
 #: How far inside the outline (pixels) a joint pulled back into the figure lands.
 INSIDE_MARGIN = 2.0
+#: The inferred joints :func:`refine_on_mask` puts on the limbs' medial axis.
+LIMB_JOINTS = ("left_knee", "left_elbow", "right_knee", "right_elbow")
 
 #: A limb counts as bent when its medial path strays further than this fraction
 #: of the start-to-end distance from the straight line.
@@ -146,18 +148,42 @@ def _skeleton_cost(mask):
     return np.where(skel, 1.0, np.where(mask, 25.0, 400.0)), skel
 
 
-def limb_path(cost, start_xy, end_xy):
-    """Cheapest 8-connected pixel path (x, y) between two points over a cost image."""
-    from skimage.graph import route_through_array
+def limb_path(cost, start_xy, end_xy, mcp=None):
+    """Cheapest 8-connected pixel path (x, y) between two points over a cost image.
 
+    Parameters
+    ----------
+    cost : (h, w) float64
+        Positive cost per pixel.
+    start_xy, end_xy : (2,) float64
+        Pixel points ``(x, y)``; rounded and clipped into the image.
+    mcp : skimage.graph.MCP_Geometric, optional
+        Made for ``cost`` (:func:`limb_router`): several paths over one image
+        then share its setup (the same paths as without it).
+
+    Returns
+    -------
+    path : (p, 2) float64
+        Pixel centres ``(x, y)`` from the start to the end.
+    """
     h, w = cost.shape
 
     def rc(p):
         return (int(np.clip(round(p[1]), 0, h - 1)), int(np.clip(round(p[0]), 0, w - 1)))
 
-    path, _ = route_through_array(cost, rc(start_xy), rc(end_xy), fully_connected=True, geometric=True)
-    path = np.asarray(path, dtype=float)
+    if mcp is None:
+        mcp = limb_router(cost)
+    start, end = rc(start_xy), rc(end_xy)
+    mcp.find_costs([start], [end])   # stops once the end is reached (as route_through_array)
+    path = np.asarray(mcp.traceback(end), dtype=float)
     return path[:, ::-1]  # (x, y)
+
+
+def limb_router(cost):
+    """The minimum-cost-path solver of :func:`limb_path` for one cost image (8-connected, geometric)."""
+    from skimage.graph import MCP_Geometric
+
+    return MCP_Geometric(cost, fully_connected=True)
 
 
 def _bend_point(path, on_axis, ratio, tol=BEND_TOLERANCE, window=0.2):
@@ -190,7 +216,7 @@ def _bend_point(path, on_axis, ratio, tol=BEND_TOLERANCE, window=0.2):
     return path[i - 1] + f * (path[i] - path[i - 1]), False
 
 
-def refine_on_mask(J, mask):
+def refine_on_mask(J, mask, joints=None):
     """Move the inferred elbows and knees onto the limbs' medial axis.
 
     Parameters
@@ -199,6 +225,10 @@ def refine_on_mask(J, mask):
         Template joints in image pixels (x right, y down; z ignored).
     mask : (h, w) bool
         The figure's silhouette.
+    joints : iterable of str, optional
+        Only these of ``{left,right}_{elbow,knee}`` (default all four): each
+        is one minimum-cost path over the image, and a caller that wants one
+        limb's joint need not pay for the others.
 
     Returns
     -------
@@ -215,7 +245,11 @@ def refine_on_mask(J, mask):
     if mask.ndim != 2 or not (mask > 0).any():
         raise RigError("The mask must be a non-empty 2-D image of the figure.",
                        "Pass the drawing's (h, w) silhouette, nonzero inside the figure.")
+    want = set(LIMB_JOINTS if joints is None else joints)
+    if not want:
+        return J, {}
     cost, skel = _skeleton_cost(mask)
+    router = limb_router(cost)   # one solver setup for every limb's path
     ix = {n: i for i, n in enumerate(JOINTS)}
     bent = {}
 
@@ -228,13 +262,13 @@ def refine_on_mask(J, mask):
         # the hip stays where the template puts it, at the pelvis' height beside it (as the annotated
         # drawings of AnimatedDrawings have it): following the foot-to-pelvis medial path instead put
         # it far below the pelvis on a figure in a skirt, where that path runs down the skirt's middle
-        leg = limb_path(cost, J[ix[f"{side}_foot"], :2], J[ix[f"{side}_hip"], :2])
-        near = len(leg) - 1
-        thigh = leg[: near + 1]  # foot ... hip
+        thigh = limb_path(cost, J[ix[f"{side}_foot"], :2], J[ix[f"{side}_hip"], :2], router) \
+            if f"{side}_knee" in want else ()   # foot ... hip
         if len(thigh) >= 3:
             p, bent[f"{side}_knee"] = _bend_point(thigh[::-1], on_axis(thigh[::-1]), RULES[f"{side}_knee"][2])
             J[ix[f"{side}_knee"], :2] = p
-        arm = limb_path(cost, J[ix[f"{side}_shoulder"], :2], J[ix[f"{side}_hand"], :2])
+        arm = limb_path(cost, J[ix[f"{side}_shoulder"], :2], J[ix[f"{side}_hand"], :2], router) \
+            if f"{side}_elbow" in want else ()
         if len(arm) >= 3:
             p, bent[f"{side}_elbow"] = _bend_point(arm, on_axis(arm), RULES[f"{side}_elbow"][2])
             J[ix[f"{side}_elbow"], :2] = p

@@ -284,6 +284,10 @@ def silhouette_mask(P, F, shape):
     return np.cumsum(span, axis=1)[:, :w] > 0
 
 
+#: The joints a limb's medial path runs between, by the joint placed on it.
+_LIMB_ENDS = {"elbow": ("shoulder", "hand"), "knee": ("foot", "hip")}
+
+
 def _refine_on_model(J, model, resolution=400):
     V, F = _mesh_of(model)
     lo, hi = V[:, :2].min(axis=0), V[:, :2].max(axis=0)
@@ -300,7 +304,8 @@ def _refine_on_model(J, model, resolution=400):
     Vp = to_px(V)
     mask = silhouette_mask(Vp, F, (h, w))
     Jp = np.column_stack([to_px(J), np.zeros(len(J))])
-    Jr, _ = _ht.refine_on_mask(Jp, mask)
+    Jr = Jp.copy()
+    on_body = list(_ht.LIMB_JOINTS)          # the elbows and knees the whole silhouette places
     labels = getattr(model, "parts", None)
     if labels is not None and len(labels) == len(V) and len(np.unique(labels)) > 1:
         # a limb drawn as a part of its own (Monster Mash): its elbow or knee goes onto that part's
@@ -314,8 +319,22 @@ def _refine_on_model(J, model, resolution=400):
                 holding = [p for p in np.unique(face_part) if p != 0
                            and footprint_contains(V, F[face_part == p], e[None])[0]]
                 if holding:
-                    Jl, _ = _ht.refine_on_mask(Jp, silhouette_mask(Vp, F[np.isin(face_part, holding)], (h, w)))
-                    Jr[ix[f"{side}_{mid}"]] = Jl[ix[f"{side}_{mid}"]]
+                    # the part's own silhouette, cropped to it and the limb's ends (with a margin
+                    # of background: the medial axis and the cheapest path are the same there)
+                    Fh = F[np.isin(face_part, holding)]
+                    ends = Jp[[ix[f"{side}_{a}"] for a in _LIMB_ENDS[mid]], :2]
+                    pts = np.vstack([Vp[np.unique(Fh)], ends])
+                    o = np.maximum(np.floor(pts.min(axis=0)) - pad, 0)
+                    e = np.minimum(np.ceil(pts.max(axis=0)) + pad + 1, [w, h])
+                    sub = silhouette_mask(Vp - o, Fh, (int(e[1] - o[1]), int(e[0] - o[0])))
+                    shift = np.r_[o, 0.0]
+                    Jl, _ = _ht.refine_on_mask(Jp - shift, sub, joints=[f"{side}_{mid}"])   # the one joint used
+                    Jr[ix[f"{side}_{mid}"]] = Jl[ix[f"{side}_{mid}"]] + shift
+                    on_body.remove(f"{side}_{mid}")
+    if on_body:   # each limb's joint depends on its own path only: the parts' ones are not made again
+        Jb, _ = _ht.refine_on_mask(Jp, mask, joints=on_body)
+        ib = [HUMAN_JOINTS.index(n) for n in on_body]
+        Jr[ib] = Jb[ib]
     Jr, report = _ht.pull_inside(Jr, mask)
     out = J.copy()
     moved = np.flatnonzero(np.any(Jr[:, :2] != Jp[:, :2], axis=1))
