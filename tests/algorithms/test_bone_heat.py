@@ -8,7 +8,9 @@ import pytest
 import trimesh
 from hypothesis import given, settings, strategies as st
 
-from creator_nb.algorithms.rig.bone_heat import bone_heat, bone_segments, keep_top_k, mesh_islands
+from creator_nb.algorithms.rig.bone_heat import (
+    bone_heat, bone_segments, cotan_laplacian_and_mass, keep_top_k, mesh_islands,
+)
 from creator_nb.errors import RigError, RigWarning
 
 
@@ -234,3 +236,20 @@ def test_in_plane_distances_ignore_the_made_up_depth():
     np.testing.assert_allclose(W_turned, W, atol=1e-7)
     with pytest.raises(RigError, match="plane_normal"):
         bone_heat(V, F, J, P, plane_normal=(0, 0, 0))
+
+
+@settings(max_examples=10, deadline=None)
+@given(seed=st.integers(0, 10_000), count=st.integers(3, 24), noise=st.floats(0.0, 0.4))
+def test_cotan_laplacian_and_mass_equal_libigls(seed, count, noise):
+    # jittered capsules have obtuse triangles too (the Voronoi area's quarter / eighth rule)
+    import igl
+
+    V, F = capsule(count)
+    V = V + np.random.default_rng(seed).normal(scale=noise / count, size=V.shape)
+    L, m = cotan_laplacian_and_mass(V, F)
+    L0 = igl.cotmatrix(V, F)
+    m0 = np.asarray(igl.massmatrix(V, F, igl.MASSMATRIX_TYPE_VORONOI).diagonal()).ravel()
+    # the diagonal sums a vertex's cotangents in another order: rounding of the largest term
+    scale = np.abs(igl.cotmatrix_entries(V, F)).max()
+    assert abs(L - L0).max() <= 1e-12 * 16 * scale
+    np.testing.assert_allclose(m, m0, rtol=1e-12, atol=1e-15 * m0.max())

@@ -50,7 +50,7 @@ from creator_nb.algorithms.mesh.check import DEGENERATE_AREA, vertex_islands
 from creator_nb.algorithms.rig.heat_solver import solve_spd
 from creator_nb.algorithms.rig.visibility import bone_visibility, visibility_backend
 
-__all__ = ["bone_heat", "point_heat", "bone_segments", "point_segment_distances", "mesh_islands", "keep_top_k",
+__all__ = ["bone_heat", "point_heat", "cotan_laplacian_and_mass", "bone_segments", "point_segment_distances", "mesh_islands", "keep_top_k",
            "HEAT_CONSTANT"]
 
 #: Baran and Popovic's heat constant c.
@@ -133,19 +133,81 @@ def keep_top_k(W, top_k):
     return out / out.sum(axis=1, keepdims=True)
 
 
-def _laplacian_and_mass(V, F, laplacian):
-    import igl
+def cotan_laplacian_and_mass(V, F):
+    """The cotangent Laplacian and the Voronoi mass of a triangle mesh, from one pass over its faces.
 
+    The formulas of libigl's ``cotmatrix`` and ``massmatrix(..., MASSMATRIX_TYPE_VORONOI)``
+    (Meyer et al., "Discrete differential-geometry operators for triangulated
+    2-manifolds": the mixed Voronoi area, a quarter or an eighth of an obtuse
+    triangle's area at its corners), evaluated in the same order of operations on
+    the edge lengths and Kahan's area they share, so the entries equal libigl's up
+    to rounding (about 1e-15 relative); one sparse assembly instead of two.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+    F : (m, 3) int64
+        Non-degenerate triangles.
+
+    Returns
+    -------
+    L : (n, n) scipy.sparse.csc_matrix
+        Symmetric, negative semidefinite, rows summing to zero.
+    mass : (n,) float64
+        The Voronoi area of each vertex (0 for a vertex no triangle uses).
+    """
+    V = np.asarray(V, dtype=float)
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    n = len(V)
+    if len(F) == 0:
+        return sp.csc_matrix((n, n)), np.zeros(n)
+    P = V[F]                                        # (m, 3 corners, 3)
+    l2 = [np.einsum("ij,ij->i", d, d) for d in (P[:, 1] - P[:, 2], P[:, 2] - P[:, 0], P[:, 0] - P[:, 1])]
+    l = [np.sqrt(x) for x in l2]                    # l[k]: the edge opposite corner k
+    s = np.sort(np.column_stack(l), axis=1)         # Kahan's area formula on the sorted lengths
+    x, y, z = s[:, 2], s[:, 1], s[:, 0]
+    dblA = 0.5 * np.sqrt((x + (y + z)) * (z - (x - y)) * (z + (x - y)) * (x + (y - z)))
+    dblA[~np.isfinite(dblA)] = 0.0
+    C = np.empty((3, len(F)))                       # half the cotangent at each corner
+    quads = np.empty((3, len(F)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cos = []
+        for k in range(3):
+            i, j = (k + 1) % 3, (k + 2) % 3
+            C[k] = (l2[i] + l2[j] - l2[k]) / dblA / 4.0
+            cos.append((l[j] ** 2 + l[i] ** 2 - l[k] ** 2) / (l[i] * l[j] * 2.0))
+        bary = [cos[k] * l[k] for k in range(3)]
+        total = bary[0] + bary[1] + bary[2]
+        part = [bary[k] / total * (dblA * 0.5) for k in range(3)]
+    for k in range(3):
+        quads[k] = (part[(k + 1) % 3] + part[(k + 2) % 3]) * 0.5
+    for k in range(3):                              # an obtuse corner: a half there, quarters elsewhere
+        obtuse = cos[k] < 0
+        for j in range(3):
+            quads[j][obtuse] = (0.25 if j == k else 0.125) * dblA[obtuse]
+    mass = np.bincount(F.T.ravel(), weights=quads.ravel(), minlength=n)
+    # the edge opposite corner k joins the other two (libigl's edges [1,2], [2,0], [0,1])
+    src, dst, w = F[:, [1, 2, 0]].T.ravel(), F[:, [2, 0, 1]].T.ravel(), C.ravel()
+    diag = -(np.bincount(src, weights=w, minlength=n) + np.bincount(dst, weights=w, minlength=n))
+    ends = np.arange(n)
+    L = sp.csc_matrix((np.concatenate([w, w, diag]), (np.concatenate([src, dst, ends]),
+                                                      np.concatenate([dst, src, ends]))), shape=(n, n))
+    L.sum_duplicates()
+    return L, mass
+
+
+def _laplacian_and_mass(V, F, laplacian):
     n = len(V)
     if len(F):
         if laplacian == "intrinsic_delaunay":
-            L = igl.intrinsic_delaunay_cotmatrix(V, F)[0]
+            import igl
+
+            L = sp.csc_matrix(igl.intrinsic_delaunay_cotmatrix(V, F)[0])
+            m = np.asarray(igl.massmatrix(V, F, igl.MASSMATRIX_TYPE_VORONOI).diagonal()).ravel()
         elif laplacian == "cotan":
-            L = igl.cotmatrix(V, F)
+            L, m = cotan_laplacian_and_mass(V, F)
         else:
             raise RigError(f"Unknown laplacian {laplacian!r}.", "Use 'cotan' or 'intrinsic_delaunay'.")
-        m = np.asarray(igl.massmatrix(V, F, igl.MASSMATRIX_TYPE_VORONOI).diagonal()).ravel()
-        L = sp.csc_matrix(L)
     else:
         L = sp.csc_matrix((n, n))
         m = np.zeros(n)
