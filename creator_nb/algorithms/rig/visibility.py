@@ -13,7 +13,9 @@ with it), and which bones no vertex sees at all. With ``nearest_first`` the
 test walks each vertex's bones from the nearest outwards and stops there, so it
 casts about one ray per vertex instead of one per vertex and bone; the bones
 no vertex saw on that walk are then tested against every vertex. Entries it
-did not need stay ``False`` ("hidden or not needed").
+did not need stay ``False`` ("hidden or not needed"). A vertex near a joint is
+as far from the bones meeting there (the joint is the nearest point of each):
+that one segment is cast once, not once per bone.
 
 Ray casting, one acceleration structure per call built over the model's own
 triangles:
@@ -45,6 +47,9 @@ BACKEND_NAMES = {
 #: enough that a single-precision ray (Embree) grazing the faces around the vertex stops short of
 #: them (at 1e-5, hypothesis found rays on a coarse torus that Embree saw hit those faces).
 END_GAP = 1e-3
+#: Segment starts closer than this (relative to the model's size) are one point: a vertex tied between
+#: two bones at the joint they share tests that joint once (the two nearest points differ by rounding).
+SAME_POINT = 1e-12
 #: Relative slack on the distance ties bone heat takes (wider than its own tie rule: testing more is harmless).
 SLACK = 1e-3
 
@@ -241,6 +246,9 @@ def bone_visibility(V, F, A, B, *, nearest_first=None, slack=SLACK, backend=None
     tested = np.zeros((n, b), bool)
     found = np.full(n, np.inf)              # distance of the nearest bone seen so far
     rows = np.arange(n)
+    last_q = np.full((n, 3), np.nan)        # each vertex's last segment start and what its ray found
+    last_ok = np.zeros(n, bool)
+    same = SAME_POINT * (caster.size or 1.0)
     for rank in range(b):
         d = Ds[rows, rank]
         want = ~np.isfinite(found[rows]) | (d <= found[rows] * (1 + slack) + TINY)
@@ -248,7 +256,14 @@ def bone_visibility(V, F, A, B, *, nearest_first=None, slack=SLACK, backend=None
         if rows.size == 0:
             break
         bones = order[rows, rank]
-        ok = test(rows, bones)
+        Q = nearest_on_segments(V[rows], A[bones], B[bones])
+        # bones tied at a joint they share have the same nearest point: the same segment, no new ray
+        again = np.einsum("ij,ij->i", Q - last_q[rows], Q - last_q[rows]) <= same * same
+        ok = last_ok[rows].copy()
+        cast = np.flatnonzero(~again)
+        ok[cast] = ~caster.blocked(Q[cast], V[rows[cast]])
+        vis[rows[ok], bones[ok]] = True
+        last_q[rows], last_ok[rows] = Q, ok
         tested[rows, bones] = True
         found[rows[ok]] = np.minimum(found[rows[ok]], d[ok])
     for s in np.flatnonzero(~vis.any(axis=0)):   # seen by none on the walk: by any at all?

@@ -155,7 +155,8 @@ def test_the_walk_casts_about_one_ray_per_vertex_on_a_body_that_sees_its_bones()
 
     m = trimesh.creation.capsule(height=3.0, radius=0.5, count=[16, 16])
     V, F = np.asarray(m.vertices, float), np.asarray(m.faces, np.int64)
-    J = np.array([[0, 0, -1.5], [0, 0, 0], [0, 0, 1.5]])
+    ring = float(np.unique(V[:, 2].round(9))[len(np.unique(V[:, 2].round(9))) // 2])
+    J = np.array([[0, 0, -1.5], [0, 0, ring], [0, 0, 1.5]])   # the middle joint at a ring of vertices
     A, B, _ = bone_segments(J, np.array([-1, 0, 1]))
     D = point_segment_distances(V, A, B)
     counted = []
@@ -171,5 +172,9 @@ def test_the_walk_casts_about_one_ray_per_vertex_on_a_body_that_sees_its_bones()
     finally:
         vz._Caster.blocked = orig
     ties = np.abs(D[:, 0] - D[:, 1]) <= 1e-3 * D.min(axis=1) + TINY
-    assert sum(counted) == len(V) + int(ties.sum())   # one each, a second where the two bones tie
+    q0, q1 = (vz.nearest_on_segments(V, np.repeat(A[[s]], len(V), 0), np.repeat(B[[s]], len(V), 0)) for s in (0, 1))
+    apart = ties & (np.linalg.norm(q0 - q1, axis=1) > vz.SAME_POINT * np.linalg.norm(np.ptp(V, axis=0)))
+    assert ties.sum() > apart.sum()                   # the ring around the middle joint ties at the joint
+    # one ray each, a second where the two bones tie at different points (at the joint: the same segment)
+    assert sum(counted) == len(V) + int(apart.sum())
     assert vis[np.arange(len(V)), D.argmin(axis=1)].all()
