@@ -17,6 +17,8 @@ connects. Arrays go as float32 (uint32 indices), binary buffers.
 """
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 import pythreejs as p3
 from scipy.spatial.transform import Rotation
@@ -102,11 +104,29 @@ def image_texture(image, **kwargs) -> p3.DataTexture:
                           magFilter="LinearFilter", minFilter="LinearFilter", **kwargs)
 
 
+#: model -> (its texture array, the DataTexture made of it): a new material (the skinned one of a
+#: rig, a display mode) reuses the texture already in the page instead of sending the image again.
+_TEXTURES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
 def model_texture(model) -> p3.DataTexture | None:
-    """The model's texture for three.js; None for a model that cannot show one (no image or no uv)."""
+    """The model's texture for three.js; None for a model that cannot show one (no image or no uv).
+
+    The same DataTexture widget while ``model.texture`` is the same array (a new image is a new
+    array: the trait is replaced, never written in place), so materials made later share it.
+    """
     if model.texture is None or np.asarray(model.texture).size == 0 or not has_uv(model):
         return None
-    return image_texture(model.texture)
+    img = model.texture
+    try:
+        held = _TEXTURES.get(model)
+    except TypeError:   # pragma: no cover - an object without weak references
+        return image_texture(img)
+    if held is not None and held[0] is img and held[1].comm is not None:
+        return held[1]
+    tex = image_texture(img)
+    _TEXTURES[model] = (img, tex)
+    return tex
 
 
 def surface_material(model, *, toon: bool = False, skinning: bool = False):

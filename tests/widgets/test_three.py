@@ -71,6 +71,19 @@ def test_a_texture_shows_only_with_uvs_and_top_row_first():
     assert image_texture(IMG, generateMipmaps=False).generateMipmaps is False
 
 
+def test_materials_of_one_texture_share_its_widget_until_the_texture_changes():
+    m = _model()
+    lit, skinned = surface_material(m), surface_material(m, skinning=True)
+    assert skinned.map is lit.map                            # the image is not sent to the page again
+    assert surface_material(_model()).map is not lit.map      # another model: its own
+    m.texture = IMG.copy()                                    # a new image: a new texture
+    fresh = surface_material(m)
+    assert fresh.map is not lit.map
+    np.testing.assert_array_equal(fresh.map.data, lit.map.data)
+    fresh.map.close()                                         # a closed widget is never handed out
+    assert surface_material(m).map is not fresh.map
+
+
 def test_surface_material_textured_plain_toon_and_skinned():
     lit = surface_material(_model())
     assert isinstance(lit, p3.MeshLambertMaterial) and lit.map is not None and not lit.skinning

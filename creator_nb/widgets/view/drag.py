@@ -380,6 +380,41 @@ class DragController:
             self.plane.quaternion = tuple(float(v) for v in q)
             self.plane.visible = True
 
+    #: The callbacks :meth:`reuse` may replace.
+    CALLBACKS = ("on_drag", "on_release", "on_press", "on_select", "position_of", "key_for", "constrain",
+                 "can_grab", "on_hover", "hit_test")
+
+    def park(self) -> None:
+        """Grab nothing for now, keeping the pickers and the drag surface in the page for :meth:`reuse`.
+
+        Every widget is a message and an object for the browser to make, and each change of the
+        scene or of the renderer's controls is a redraw there: a rig made again (unrigged and
+        rigged, a new skeleton) reuses its viewport's controller instead of replacing them.
+        """
+        self.set_hover(None)
+        self.set_handles({})
+        self.watch.remove(self)
+        if self._own_root:
+            return
+        idle = getattr(self, "_idle", None)
+        if idle is None:
+            idle = self._idle = p3.Group()   # a press picker tests its descendants: none
+        self.root = idle
+        self.press_picker.controlling = idle
+
+    def reuse(self, handles, *, root=None, **callbacks) -> None:
+        """Drag ``handles`` under ``root`` with new callbacks (the parameters of the constructor)."""
+        unknown = set(callbacks) - set(self.CALLBACKS)
+        if unknown:
+            raise TypeError(f"unknown callbacks: {sorted(unknown)}")
+        for name in self.CALLBACKS:
+            setattr(self, name, callbacks.get(name))
+        if root is not None and not self._own_root and root is not self.root:
+            self.root = root
+            self.press_picker.controlling = root
+        self.set_handles(handles)
+        self.watch.add(self)
+
     def close(self) -> None:
         """Remove the pickers and the drag surface from the viewport."""
         self.set_hover(None)

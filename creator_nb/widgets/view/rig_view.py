@@ -120,6 +120,8 @@ class RigView:
             renderer._view_count = 0
             renderer.observe(self._on_view_count, "_view_count")
         self._parked: _Rig | None = None   # the rig forgotten last, until it is built again or dropped
+        self._spare: DragController | None = None   # a dropped rig's controller, parked for the next rig
+        self._spare_of: Model | None = None         # the model it served
         self._materials: dict = {}         # shared handle materials, by colour (and "bone")
         self._spheres: dict = {}           # shared joint-sphere geometries, by radius
         viewport.scene.observe(self._drop_parked_if_gone, "models")
@@ -213,8 +215,7 @@ class RigView:
         skeleton = p3.Skeleton(bones=bones)
         mesh.skeleton = skeleton   # binds with the bones at rest
         rods.skeleton = skeleton
-        controller = DragController(
-            self.viewport, handles, root=root,
+        callbacks = dict(
             on_drag=lambda j, p, m=model: self._on_drag(m, j, p),
             on_release=lambda j, p, m=model: self._on_release(m, j, p),
             on_press=lambda j, p, m=model: self._on_press(m, j, p),
@@ -222,6 +223,11 @@ class RigView:
             position_of=lambda j, m=model: joint_positions(m.skeleton, m.pose)[j],
             can_grab=lambda j, p, m=model: self.refusal(m, j) is None,
             on_hover=lambda j, m=model: self._hover(m, j))
+        controller, self._spare = self._spare, None
+        if controller is not None:   # its pickers and drag surface are in the page already
+            controller.reuse(handles, root=root, **callbacks)
+        else:
+            controller = DragController(self.viewport, handles, root=root, **callbacks)
         rig = _Rig(model, mesh, bones, handles, controller, built_for=self._key(model), rods=rods)
         self._rigs[id(model)] = rig
         self._attach(rig)
@@ -297,7 +303,9 @@ class RigView:
         self._drop_parked()
         if self.wants(model) and any(m is model for m in self.viewport.scene.models):
             self._parked = rig   # kept: the viewport may build the very same rig next
-        else:                    # unrigged or gone: nothing will build it again
+        elif any(m is model for m in self.viewport.scene.models):
+            self._shelve(rig.controller, model)   # unrigged: rigged again soon, most likely
+        else:                    # gone: its pickers go
             rig.controller.close()
         if self.selected and self.selected[0] == id(model):
             self.selected = None
@@ -306,11 +314,26 @@ class RigView:
     def _drop_parked(self) -> None:
         rig, self._parked = self._parked, None
         if rig is not None:
-            rig.controller.close()
+            self._shelve(rig.controller, rig.model)
+
+    def _shelve(self, controller: DragController, model: Model) -> None:
+        """Keep one dropped controller for the next rig (its pickers stay in the page); close others."""
+        if controller is self._spare:
+            return
+        if self._spare is None:
+            controller.park()
+            self._spare, self._spare_of = controller, model
+        else:
+            controller.close()
 
     def _drop_parked_if_gone(self, change=None) -> None:
-        if self._parked is not None and not any(m is self._parked.model for m in self.viewport.scene.models):
-            self._drop_parked()
+        models = self.viewport.scene.models
+        if self._parked is not None and not any(m is self._parked.model for m in models):
+            rig, self._parked = self._parked, None
+            rig.controller.close()
+        if self._spare is not None and not any(m is self._spare_of for m in models):
+            spare, self._spare = self._spare, None   # the model it served is gone: so are its pickers
+            spare.close()
 
     def _watch_pose(self, rig: _Rig) -> None:
         """Follow in-place changes of the model's Pose object too (an animation may set its traits)."""

@@ -266,4 +266,15 @@ def test_rigging_builds_the_rig_once_and_unrigging_drops_its_joints():
     with model.hold_trait_notifications():
         model.skeleton, model.W, model.pose = None, None, None
     assert vp.rig.controller_of(model) is None and vp.rig._parked is None
-    assert not any(c is ctl.surface for c in vp.three.children)   # its drag surface left the view
+    # its joints are dropped; its pickers and drag surface wait (parked) for the next rig ...
+    assert ctl.handles == {} and not ctl.press_picker.controlling.children
+    controls = list(vp.renderer.controls)
+    with model.hold_trait_notifications():
+        model.skeleton, model.W, model.pose = sk, W, Pose.identity(sk)
+    again = vp.rig.controller_of(model)
+    # ... which uses them: no new pickers or surface for the browser to make, its new joints grabbed
+    assert again is ctl and list(vp.renderer.controls) == controls
+    assert ctl.press_picker.controlling is vp.rig.bones_of(model)[0] and len(ctl.handles) == 3
+    scene.set_models([])
+    assert not any(c is ctl.surface for c in vp.three.children)   # the model gone: its drag surface too
+    assert ctl.press_picker not in vp.renderer.controls
