@@ -3,8 +3,12 @@
 **Rig click** (first): the app's example model (the bear) with the nine template joints
 placed, the *Rig* button clicked in the page; it reports the time from the click to the
 last draw of the rigged model in the page (the page's WebGL hook, below), beside the
-kernel's stages as the Rig handler times them (skeleton, weights, drawing the rig) and the
-rest (messages and the browser's work). ``--rig-runs`` clicks (unrigged again between them).
+kernel's *compute*: the whole Rig handler (skeleton, weights, building the rig's widgets),
+and the weights (bone heat) alone; the *rest* is click->drawn minus the compute (messages,
+the page's work, its draws), with rest/compute (the target: at most 1 on an idle machine). A
+hook on the page's websocket timestamps the widget messages, so the ones arriving after the
+first draw (each a reason for another draw) are listed. ``--rig-runs`` clicks (unrigged
+again between them).
 
 **Posing**:
 
@@ -179,6 +183,46 @@ def _bench_top_ndc():
 """
 
 
+#: Timestamps every kernel message the page receives (its channel, type, and for widget messages the
+#: model and the state keys), so a late draw can be matched with the message that caused it.
+WS_HOOK = """
+(() => {
+  const now = () => performance.timeOrigin + performance.now();
+  window.__ws = [];
+  const text = new TextDecoder();
+  const describe = (data) => {
+    let channel = '', header = {}, content = {};
+    try {
+      if (typeof data === 'string') {
+        const m = JSON.parse(data); channel = m.channel; header = m.header || {}; content = m.content || {};
+      } else {   // the v1 kernel websocket protocol: offsets, then channel, header, parent, metadata, content
+        const dv = new DataView(data), n = Number(dv.getBigUint64(0, true));
+        const off = []; for (let i = 1; i <= n; i++) off.push(Number(dv.getBigUint64(8 * i, true)));
+        const part = (i) => text.decode(new Uint8Array(data, off[i], off[i + 1] - off[i]));
+        channel = part(0); header = JSON.parse(part(1)) || {}; content = JSON.parse(part(4)) || {};
+      }
+    } catch (e) { return ['?', '', '']; }
+    header = header || {}; content = content || {};
+    const d = content.data || {}, st = d.state || {};
+    const what = header.msg_type === 'comm_open' ? (st._model_name || '') :
+                 (d.method || '') + ' ' + Object.keys(st).join(',');
+    return [channel, header.msg_type || '', what];
+  };
+  const Native = window.WebSocket;
+  window.WebSocket = function (...args) {
+    const ws = new Native(...args);
+    ws.addEventListener('message', (ev) => {
+      const size = typeof ev.data === 'string' ? ev.data.length : ev.data.byteLength;
+      window.__ws.push([now(), size, ...describe(ev.data)]);
+    });
+    return ws;
+  };
+  window.WebSocket.prototype = Native.prototype;
+  Object.assign(window.WebSocket, {CONNECTING: 0, OPEN: 1, CLOSING: 2, CLOSED: 3});
+})();
+"""
+
+
 def _draws(page, since_ms: float) -> list[float]:
     return page.evaluate("(t) => window.__draws.filter(d => d[0] >= t).map(d => d[0])", since_ms)
 
@@ -258,7 +302,8 @@ def measure_rig_click(run, page, runs: int) -> list[dict]:
         wait_until(lambda: k.eval("type(app.viewport.mesh_of(app.scene.models[0])).__name__ == 'Mesh'"),
                    60, 0.2, "the model unrigged")
         _wait_quiet(page, 1.5)
-        page.evaluate("(m) => { window.__drawMin = m; window.__draws = []; }", 0.8 * 3 * info["nf"])
+        page.evaluate("(m) => { window.__drawMin = m; window.__draws = []; window.__ws = []; }",
+                      0.8 * 3 * info["nf"])
         button = on_screen(page, ".creator-rig")
         t_click = page.evaluate("() => performance.timeOrigin + performance.now()") / 1000
         button.click()
@@ -268,11 +313,25 @@ def measure_rig_click(run, page, runs: int) -> list[dict]:
         timing = k.eval("app.rig_panel.last_timing")
         k0, k1 = k.eval("[_bench['rig_start'], _bench['rig_end']]")
         draws = _draws(page, k1 * 1000)
+        msgs = [m for m in page.evaluate("() => window.__ws") if m[0] >= t_click * 1000 and m[2] == "iopub"
+                and m[3] in ("comm_open", "comm_msg")]
         out.append({"nv": info["nv"], "click_to_drawn": last - t_click, "to_kernel": k0 - t_click,
                     "kernel": k1 - k0, "to_first_draw": (draws[0] / 1000 - k1) if draws else float("nan"),
-                    "draws": len(draws), **{a.replace("_ms", "_s"): b / 1000 for a, b in timing.items()}})
-        print(f"# Rig click: {out[-1]['click_to_drawn']:.2f} s to drawn; the model's draws at (s after the click) "
-              + " ".join(f"{d / 1000 - t_click:.1f}" for d in _draws(page, t_click * 1000)), flush=True)
+                    "draws": len(draws), "widget_msgs": len(msgs), "widget_kb": sum(m[1] for m in msgs) / 1024,
+                    "last_msg": (msgs[-1][0] / 1000 - t_click) if msgs else float("nan"),
+                    **{a.replace("_ms", "_s"): b / 1000 for a, b in timing.items()}})
+        all_draws = _draws(page, t_click * 1000)
+        print(f"# Rig click: {out[-1]['click_to_drawn']:.2f} s to drawn; handler {k0 - t_click:.2f}-{k1 - t_click:.2f} s;"
+              f" the model's draws at (s after the click) " + " ".join(f"{d / 1000 - t_click:.2f}" for d in all_draws)
+              + f"; {len(msgs)} widget messages ({out[-1]['widget_kb']:.0f} kB), the last at {out[-1]['last_msg']:.2f} s",
+              flush=True)
+        if all_draws:   # what arrived after the first draw that followed the handler: what each later draw shows
+            first = next((d for d in all_draws if d >= k1 * 1000), all_draws[-1])
+            late = [m for m in msgs if m[0] > first]
+            if late:
+                print("#   widget messages after the first draw after the handler: "
+                      + "; ".join(f"+{m[0] / 1000 - t_click:.2f} {m[3]} {m[4]}".strip() for m in late[:12])
+                      + (" ..." if len(late) > 12 else ""), flush=True)
     return out
 
 
@@ -289,7 +348,7 @@ def main(argv=None) -> None:
         sys.exit("chromium not found: run scripts/ensure_chromium.sh")
     rows = []
     with LabServer(notebooks=NOTEBOOKS_DIR) as server, launch_chromium(chromium) as browser:
-        context, page, errors = new_page(browser, init_scripts=(DRAW_HOOK,))
+        context, page, errors = new_page(browser, init_scripts=(DRAW_HOOK, WS_HOOK))
         run = open_notebook(page, server, "app.ipynb", errors, timeout=180)
         try:
             wait_visible(page, ".creator-viewport canvas", timeout=60)
@@ -313,20 +372,22 @@ def main(argv=None) -> None:
     la = " ".join(f"{x:.1f}" for x in os.getloadavg())
     if clicks:
         print(f"\nRig click to the rigged model drawn in the page (the app's bear; load average at the end {la})")
-        print(f"{'V':>7} {'click->drawn s':>15} {'weights s':>10} {'skeleton s':>11} {'drawing (kernel) s':>19}"
-              f" {'Rig handler s':>14} {'rest s':>8} {'rest/weights':>13} {'rest/handler':>13} |"
-              f" {'click->kernel':>14} {'kernel->1st draw':>17} {'draws':>6}")
+        print("compute = the kernel's whole Rig handler (skeleton + weights + building the rig's widgets);"
+              " weights = bone heat alone; rest = click->drawn - compute (messages, the page's work, its draws)")
+        print(f"{'V':>7} {'click->drawn s':>15} {'compute s':>10} {'weights s':>10} {'rest s':>8}"
+              f" {'rest/compute':>13} {'rest/weights':>13} | {'skeleton s':>11} {'drawing (kernel) s':>19}"
+              f" {'click->kernel':>14} {'kernel->1st draw':>17} {'draws':>6} {'widget msgs':>12} {'kB':>6}")
         for r in clicks:
-            rest = r["click_to_drawn"] - r["weights_s"]
-            rest_h = r["click_to_drawn"] - r["total_s"]
-            print(f"{r['nv']:>7} {r['click_to_drawn']:>15.2f} {r['weights_s']:>10.2f} {r['skeleton_s']:>11.2f}"
-                  f" {r['drawing_s']:>19.2f} {r['total_s']:>14.2f} {rest:>8.2f} {rest / max(r['weights_s'], 1e-9):>13.2f}"
-                  f" {rest_h / max(r['total_s'], 1e-9):>13.2f} | {r['to_kernel']:>14.2f} {r['to_first_draw']:>17.2f}"
-                  f" {r['draws']:>6}")
-        print("weights: bone heat (rig_model's 'weights' stage); Rig handler: the kernel's whole Rig (skeleton,"
-              " weights, building the skinned mesh, bones and joints); rest: click -> last draw minus weights"
-              " (rest/handler: minus the handler); click->kernel: the click reaching the handler;"
-              " kernel->1st draw: handler done -> the model's next draw in the page; draws: the model's draws since.")
+            rest = r["click_to_drawn"] - r["total_s"]
+            print(f"{r['nv']:>7} {r['click_to_drawn']:>15.2f} {r['total_s']:>10.2f} {r['weights_s']:>10.2f}"
+                  f" {rest:>8.2f} {rest / max(r['total_s'], 1e-9):>13.2f}"
+                  f" {(r['click_to_drawn'] - r['weights_s']) / max(r['weights_s'], 1e-9):>13.2f} |"
+                  f" {r['skeleton_s']:>11.2f} {r['drawing_s']:>19.2f} {r['to_kernel']:>14.2f}"
+                  f" {r['to_first_draw']:>17.2f} {r['draws']:>6} {r['widget_msgs']:>12} {r['widget_kb']:>6.0f}")
+        print("rest/compute: the target is <= 1 on an idle machine; rest/weights: (click->drawn - weights) / weights."
+              " skeleton and drawing (kernel): the handler's stages; click->kernel: the click reaching the handler;"
+              " kernel->1st draw: handler done -> the model's next draw in the page; draws: the model's draws"
+              " since; widget msgs / kB: widget messages (comm open and update) the page received after the click.")
     if not rows:
         if errors.page_errors:
             print("\npage errors:", *errors.page_errors, sep="\n  ")

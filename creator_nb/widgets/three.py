@@ -104,6 +104,13 @@ def image_texture(image, **kwargs) -> p3.DataTexture:
                           magFilter="LinearFilter", minFilter="LinearFilter", **kwargs)
 
 
+# The page writes ``morphTargetInfluences`` back for every Mesh it makes (three leaves it undefined,
+# pythreejs sends []), and ipywidgets echoes each write to the page again: per mesh a message, a state
+# change and a redraw there, with nothing changed (no model here has morph targets). The echo goes.
+for _cls in (p3.Mesh, p3.SkinnedMesh):
+    _cls.class_traits()["morphTargetInfluences"].metadata["echo_update"] = False
+
+
 #: model -> (its texture array, the DataTexture made of it): a new material (the skinned one of a
 #: rig, a display mode) reuses the texture already in the page instead of sending the image again.
 _TEXTURES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()

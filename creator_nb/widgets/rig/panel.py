@@ -44,6 +44,9 @@ __all__ = ["RigPanel"]
 
 #: The draft's traits the panel shows.
 _DRAFT_SHOWN = ["placed", "placed_on", "rigged"]
+#: The Rig's last stage, after :data:`creator_nb.pipelines.rig.rigging.RIG_STAGES`: the page builds and
+#: draws what the kernel sent (name, where the progress bar stands).
+PAGE_STAGE = ("drawing the rig in the page", 0.95)
 
 
 def _say_default(text, kind="info"):
@@ -279,7 +282,8 @@ class RigPanel(W.VBox):
 
         The progress bar names each stage: "skeleton", "weights" (bone heat),
         "drawing the rig" (the viewport builds the skinned mesh, bones and joint
-        handles); the status line gives the weights' time and the whole step's.
+        handles), "drawing the rig in the page" (until the page has taken the
+        rig's messages); the status line gives the weights' time and the whole step's.
         """
         t0 = time.perf_counter()
         self.warnings = []
@@ -306,6 +310,9 @@ class RigPanel(W.VBox):
                 self.ensure_draft().rigged = True
             self.refresh()
             self.viewport.mode.value = "edit"
+            # the page builds and draws what was sent: the page takes messages in order, so the
+            # bar, hidden by the next message, stays until the page has taken every one of the rig
+            stage(PAGE_STAGE[1], PAGE_STAGE[0])
         except CreatorError as exc:
             self.error(exc)
             return False
