@@ -43,6 +43,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+from collections import Counter
 import os
 import platform
 import sys
@@ -329,9 +330,10 @@ def measure_rig_click(run, page, runs: int) -> list[dict]:
             first = next((d for d in all_draws if d >= k1 * 1000), all_draws[-1])
             late = [m for m in msgs if m[0] > first]
             if late:
-                print("#   widget messages after the first draw after the handler: "
-                      + "; ".join(f"+{m[0] / 1000 - t_click:.2f} {m[3]} {m[4]}".strip() for m in late[:12])
-                      + (" ..." if len(late) > 12 else ""), flush=True)
+                kinds = Counter(f"{m[3]} {m[4]}".strip() for m in late)
+                print(f"#   widget messages after the first draw after the handler ({len(late)},"
+                      f" +{late[0][0] / 1000 - t_click:.2f} to +{late[-1][0] / 1000 - t_click:.2f} s): "
+                      + "; ".join(f"{n} x {k}" for k, n in kinds.most_common(10)), flush=True)
     return out
 
 

@@ -104,11 +104,15 @@ def image_texture(image, **kwargs) -> p3.DataTexture:
                           magFilter="LinearFilter", minFilter="LinearFilter", **kwargs)
 
 
-# The page writes ``morphTargetInfluences`` back for every Mesh it makes (three leaves it undefined,
-# pythreejs sends []), and ipywidgets echoes each write to the page again: per mesh a message, a state
-# change and a redraw there, with nothing changed (no model here has morph targets). The echo goes.
-for _cls in (p3.Mesh, p3.SkinnedMesh):
-    _cls.class_traits()["morphTargetInfluences"].metadata["echo_update"] = False
+#: What the page computes and writes back for every object it makes (three's matrices; a Mesh's
+#: ``morphTargetInfluences``, which three leaves undefined and pythreejs sends as []). ipywidgets echoed
+#: each write to the page again: per object a message, a state change and a redraw there (a rig makes
+#: some fifty objects) with nothing new in it. Nothing here reads them from the page, so no echo.
+PAGE_COMPUTED = {p3.Object3D: ("matrix", "matrixWorld", "modelViewMatrix", "normalMatrix"),
+                 p3.Mesh: ("morphTargetInfluences",), p3.SkinnedMesh: ("morphTargetInfluences",)}
+for _cls, _names in PAGE_COMPUTED.items():
+    for _name in _names:
+        _cls.class_traits()[_name].metadata["echo_update"] = False
 
 
 #: model -> (its texture array, the DataTexture made of it): a new material (the skinned one of a

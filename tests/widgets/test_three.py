@@ -122,14 +122,18 @@ def test_rest_bones_rebuild_the_rest_joints_as_a_hierarchy():
     np.testing.assert_allclose([world(j) for j in range(4)], sk.J)
 
 
-def test_the_pages_write_of_morph_targets_is_not_echoed_but_other_writes_are():
+def test_what_the_page_computes_is_not_echoed_but_other_writes_are():
     # the page writes morphTargetInfluences back for every mesh it makes: its echo was a message
     # and a redraw per mesh (a rig's twenty); what the page sets otherwise is echoed as before
     for mesh in (p3.Mesh(p3.BoxBufferGeometry(), p3.MeshBasicMaterial()),
-                 p3.SkinnedMesh(p3.BufferGeometry(), p3.MeshBasicMaterial(skinning=True))):
+                 p3.SkinnedMesh(p3.BufferGeometry(), p3.MeshBasicMaterial(skinning=True)), p3.Bone()):
+        if not isinstance(mesh, p3.Mesh):
+            mesh.set_state({"matrix": tuple(np.eye(4).ravel())})
+            mesh.morphTargetInfluences = []   # (a Bone has none: the same checks below)
         sent = []
         mesh._send = lambda msg, buffers=None, sent=sent: sent.append(msg)
         mesh.set_state({"morphTargetInfluences": []})
+        mesh.set_state({"matrix": tuple(np.eye(4).ravel()), "matrixWorld": tuple(np.eye(4).ravel())})
         assert sent == []
         mesh.set_state({"morphTargetInfluences": [], "visible": False})
         assert [m["state"] for m in sent] == [{"visible": False}] and mesh.visible is False
