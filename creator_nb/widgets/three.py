@@ -105,11 +105,13 @@ def image_texture(image, **kwargs) -> p3.DataTexture:
 
 
 #: What the page computes and writes back for every object it makes (three's matrices; a Mesh's
-#: ``morphTargetInfluences``, which three leaves undefined and pythreejs sends as []). ipywidgets echoed
+#: ``morphTargetInfluences``, which three leaves undefined and pythreejs sends as []; the upload
+#: count ``version`` of each array and texture). ipywidgets echoed
 #: each write to the page again: per object a message, a state change and a redraw there (a rig makes
 #: some fifty objects) with nothing new in it. Nothing here reads them from the page, so no echo.
 PAGE_COMPUTED = {p3.Object3D: ("matrix", "matrixWorld", "modelViewMatrix", "normalMatrix"),
-                 p3.Mesh: ("morphTargetInfluences",), p3.SkinnedMesh: ("morphTargetInfluences",)}
+                 p3.Mesh: ("morphTargetInfluences",), p3.SkinnedMesh: ("morphTargetInfluences",),
+                 p3.BufferAttribute: ("version",), p3.Texture: ("version",), p3.DataTexture: ("version",)}
 for _cls, _names in PAGE_COMPUTED.items():
     for _name in _names:
         _cls.class_traits()[_name].metadata["echo_update"] = False

@@ -135,5 +135,8 @@ def test_what_the_page_computes_is_not_echoed_but_other_writes_are():
         mesh.set_state({"morphTargetInfluences": []})
         mesh.set_state({"matrix": tuple(np.eye(4).ravel()), "matrixWorld": tuple(np.eye(4).ravel())})
         assert sent == []
+        attribute = p3.BufferAttribute(np.zeros((3, 3), np.float32))
+        attribute._send = mesh._send
+        attribute.set_state({"version": 1})                   # the page uploaded it
         mesh.set_state({"morphTargetInfluences": [], "visible": False})
         assert [m["state"] for m in sent] == [{"visible": False}] and mesh.visible is False
