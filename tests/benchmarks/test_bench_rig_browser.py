@@ -23,3 +23,10 @@ def test_the_rig_click_helpers_place_nine_joints_and_time_the_handler(bench):
     t = ns["app"].rig_panel.last_timing
     assert set(t) == {"total_ms", "weights_ms", "skeleton_ms", "drawing_ms"}
     assert t["total_ms"] >= t["weights_ms"] + t["skeleton_ms"] > 0
+
+
+def test_the_websocket_hook_is_a_script_that_describes_kernel_messages(bench):
+    # the page's hook (run by Chromium): it wraps WebSocket and reads the v1 protocol's parts
+    hook = bench.WS_HOOK
+    assert "window.WebSocket = function" in hook and "getBigUint64" in hook
+    assert hook.count("(") == hook.count(")") and hook.count("{") == hook.count("}")
