@@ -116,6 +116,9 @@ class TemplatePlacer(W.VBox):
     def _on_placing(self, change):
         if change["new"]:
             self.panel.viewport.mode.value = "edit"   # clicks place joints instead of turning the view
+            rig = getattr(self.panel.viewport, "rig", None)
+            if rig is not None and self.model is not None:
+                rig.prepare(self.model)   # the rig's joint dragging reaches the page now, not after Rig
         self.show_prompt()
 
     def start_placing(self) -> None:

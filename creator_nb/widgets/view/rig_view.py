@@ -233,6 +233,20 @@ class RigView:
         self._attach(rig)
         return mesh
 
+    def prepare(self, model: Model) -> None:
+        """Make the drag controller the next rig of ``model`` will use, parked until then.
+
+        Its pickers and drag surface reach the page now (joints being placed, the person busy
+        clicking), not after the Rig click with the rig, where each is a redraw more to wait for.
+        """
+        if self._spare is not None or id(model) in self._rigs:
+            return
+        idle = p3.Group()
+        controller = DragController(self.viewport, {}, root=idle, on_drag=lambda j, p: None)
+        controller._idle = idle
+        controller.park()
+        self._spare, self._spare_of = controller, model
+
     def _attach(self, rig: _Rig) -> None:
         """Follow the model's pose (observers), pose the bones, show the pose buttons."""
         model = rig.model

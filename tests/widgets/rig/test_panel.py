@@ -391,3 +391,20 @@ def test_the_panel_follows_the_draft_whoever_changes_it(app):
     assert len(panel.markers.children) == 1 and panel.next_joint == PLACED_JOINTS[1]
     model.rig_draft = None
     assert panel.placed == {} and panel.markers.children == ()
+
+
+def test_a_first_rig_after_placing_joints_sends_no_new_pickers_or_drag_surface():
+    # the joint dragging is made while joints are placed: the Rig click's rig then changes neither
+    # the renderer's controls nor the scene's top level (each a redraw in the page after the click)
+    app = CreatorApp.with_example("bear", make=True)
+    model, panel, vp = app.scene.models[0], app.rig_panel, app.viewport
+    app.show_tab("Rig")
+    panel.method.value = "template"
+    panel.placing.value = True
+    for name in PLACED_JOINTS:
+        panel.on_model_click(_click_point(model, name))
+    controls, top = list(vp.renderer.controls), list(vp.three.children)
+    assert panel.rig()
+    ctl = vp.rig.controller_of(model)
+    assert list(vp.renderer.controls) == controls and list(vp.three.children) == top
+    assert len(ctl.handles) == model.skeleton.k and ctl.press_picker in controls
