@@ -24,7 +24,8 @@ and because no vertex can see a bone outside the volume (its template allows
 joints outside the model); here a bone no vertex sees is tested by distance
 alone instead, so outside bones still get weights (and a vertex's own surface
 faces it, so a bone leaving the model is seen from the part it leaves). The
-test makes bone heat about 1.5 times slower (``benchmarks/bench_rigging.py``);
+test makes bone heat 1.5 to 2.5 times slower (``benchmarks/bench_rigging.py``: building
+the model's BVH is most of it);
 ``visibility=False`` skips it. The linear solve is
 :func:`creator_nb.algorithms.rig.heat_solver.solve_spd` (a sparse Cholesky).
 
