@@ -53,13 +53,45 @@ def has_uv(model) -> bool:
     return model.UV is not None and len(model.UV) == len(model.V)
 
 
+#: model -> {"index" | "uv": (the model's array, the BufferAttribute made of it)}: the triangles and
+#: uv of a model go to the page once, and every geometry of it (a rig's skinned one, a rebuilt one)
+#: shares them. Only arrays nothing writes in place are shared (positions and normals are replaced
+#: in place as a model moves, and two views of one model must not move each other's).
+_ATTRIBUTES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _model_attribute(model, name: str, source, make) -> p3.BufferAttribute:
+    try:
+        held = _ATTRIBUTES.setdefault(model, {})
+    except TypeError:   # pragma: no cover - an object without weak references
+        return make()
+    old = held.get(name)
+    if old is not None and old[0] is source and old[1].comm is not None:
+        return old[1]
+    attribute = make()
+    held[name] = (source, attribute)
+    return attribute
+
+
+def _index_attribute(model) -> p3.BufferAttribute:
+    return _model_attribute(model, "index", model.F, lambda: _attribute(np.asarray(model.F).ravel(), np.uint32))
+
+
+def _uv_attribute(model) -> p3.BufferAttribute:
+    return _model_attribute(model, "uv", model.UV, lambda: _attribute(model.UV))
+
+
 def model_geometry(model) -> p3.BufferGeometry:
-    """A BufferGeometry with position, normal, index and (when the model has them) uv of ``model``."""
+    """A BufferGeometry with position, normal, index and (when the model has them) uv of ``model``.
+
+    The index and uv attributes are the model's own widgets while its ``F`` and ``UV`` stay the same
+    arrays (the page has them already); position and normal are new.
+    """
     position, normal = surface_arrays(model.V, model.F)
     attributes = {"position": _attribute(position), "normal": _attribute(normal)}
     if has_uv(model):
-        attributes["uv"] = _attribute(model.UV)
-    return p3.BufferGeometry(index=_attribute(np.asarray(model.F).ravel(), np.uint32), attributes=attributes)
+        attributes["uv"] = _uv_attribute(model)
+    return p3.BufferGeometry(index=_index_attribute(model), attributes=attributes)
 
 
 def skinned_geometry(model) -> p3.BufferGeometry:
@@ -71,10 +103,10 @@ def skinned_geometry(model) -> p3.BufferGeometry:
     position, normal = surface_arrays(model.V, model.F)
     index, weight = skin_arrays(model.W)
     n = len(position)
-    UV = model.UV if model.UV is not None else np.zeros((n, 2))
+    uv = _uv_attribute(model) if has_uv(model) and len(model.UV) == n else _attribute(np.zeros((n, 2)))
     return p3.BufferGeometry(
-        index=_attribute(np.asarray(model.F).ravel(), np.uint32),
-        attributes={"position": _attribute(position), "normal": _attribute(normal), "uv": _attribute(UV),
+        index=_index_attribute(model),
+        attributes={"position": _attribute(position), "normal": _attribute(normal), "uv": uv,
                     "color": _attribute(np.ones((n, 3))), "skinIndex": _attribute(index),
                     "skinWeight": _attribute(weight)})
 

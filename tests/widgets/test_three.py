@@ -140,3 +140,16 @@ def test_what_the_page_computes_is_not_echoed_but_other_writes_are():
         attribute.set_state({"version": 1})                   # the page uploaded it
         mesh.set_state({"morphTargetInfluences": [], "visible": False})
         assert [m["state"] for m in sent] == [{"visible": False}] and mesh.visible is False
+
+
+def test_a_models_geometries_share_its_triangles_and_uv_but_not_positions():
+    m = _model(weights=True)
+    plain, skinned = model_geometry(m), skinned_geometry(m)
+    assert skinned.index is plain.index and skinned.attributes["uv"] is plain.attributes["uv"]
+    assert skinned.attributes["position"] is not plain.attributes["position"]   # moved in place per view
+    set_surface(plain, V + 1.0, F)
+    np.testing.assert_array_equal(skinned.attributes["position"].array, surface_arrays(V, F)[0])
+    m.F = F[:, ::-1].copy()                      # new triangles: a new index
+    again = model_geometry(m)
+    assert again.index is not plain.index and again.attributes["uv"] is plain.attributes["uv"]
+    np.testing.assert_array_equal(again.index.array, m.F.ravel())
