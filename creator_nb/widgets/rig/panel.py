@@ -292,6 +292,10 @@ class RigPanel(W.VBox):
         def stage(fraction, name):
             times[name] = time.perf_counter()
             self._progress(fraction, name)
+            if name == "drawing the rig" and self.method.value == "template":
+                # the placed joints' markers go before the rig comes (the rig's joints show them):
+                # after it, their going was one more redraw in the page to wait for
+                self.template.markers.children = ()
 
         try:
             m = self.need_model()
@@ -314,6 +318,7 @@ class RigPanel(W.VBox):
             # bar, hidden by the next message, stays until the page has taken every one of the rig
             stage(PAGE_STAGE[1], PAGE_STAGE[0])
         except CreatorError as exc:
+            self.refresh()   # the placed joints' markers again, if they went
             self.error(exc)
             return False
         finally:

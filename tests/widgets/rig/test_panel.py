@@ -408,3 +408,32 @@ def test_a_first_rig_after_placing_joints_sends_no_new_pickers_or_drag_surface()
     ctl = vp.rig.controller_of(model)
     assert list(vp.renderer.controls) == controls and list(vp.three.children) == top
     assert len(ctl.handles) == model.skeleton.k and ctl.press_picker in controls
+
+
+def test_the_markers_go_before_the_rig_comes_and_come_back_when_rigging_fails(app, monkeypatch):
+    from creator_nb.errors import RigError
+    from creator_nb.widgets.rig import panel as panel_module
+
+    model, panel, vp = app.scene.models[0], app.rig_panel, app.viewport
+    for name in PLACED_JOINTS:
+        panel.on_model_click(_click_point(model, name))
+    assert len(panel.markers.children) == 9
+    seen = []
+    vp.root.observe(lambda c: seen.append(len(panel.markers.children)), "children")
+    assert panel.rig()
+    assert seen and seen[0] == 0 and panel.markers.children == ()   # gone when the rig entered the view
+    with model.hold_trait_notifications():
+        model.skeleton, model.pose, model.W = None, None, None
+    panel.clear_placed()
+    panel.placing.value = True
+    for name in PLACED_JOINTS:
+        panel.on_model_click(_click_point(model, name))
+    assert len(panel.markers.children) == 9
+
+    def failing(m, sk, progress=None):
+        progress(0.8, "drawing the rig")
+        raise RigError("no room for bones")
+
+    monkeypatch.setattr(panel_module, "rig_model", failing)
+    assert not panel.rig()
+    assert len(panel.markers.children) == 9 and not model.is_rigged
