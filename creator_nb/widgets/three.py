@@ -17,6 +17,8 @@ connects. Arrays go as float32 (uint32 indices), binary buffers.
 """
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 import pythreejs as p3
 from scipy.spatial.transform import Rotation
@@ -51,13 +53,45 @@ def has_uv(model) -> bool:
     return model.UV is not None and len(model.UV) == len(model.V)
 
 
+#: model -> {"index" | "uv": (the model's array, the BufferAttribute made of it)}: the triangles and
+#: uv of a model go to the page once, and every geometry of it (a rig's skinned one, a rebuilt one)
+#: shares them. Only arrays nothing writes in place are shared (positions and normals are replaced
+#: in place as a model moves, and two views of one model must not move each other's).
+_ATTRIBUTES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _model_attribute(model, name: str, source, make) -> p3.BufferAttribute:
+    try:
+        held = _ATTRIBUTES.setdefault(model, {})
+    except TypeError:   # pragma: no cover - an object without weak references
+        return make()
+    old = held.get(name)
+    if old is not None and old[0] is source and old[1].comm is not None:
+        return old[1]
+    attribute = make()
+    held[name] = (source, attribute)
+    return attribute
+
+
+def _index_attribute(model) -> p3.BufferAttribute:
+    return _model_attribute(model, "index", model.F, lambda: _attribute(np.asarray(model.F).ravel(), np.uint32))
+
+
+def _uv_attribute(model) -> p3.BufferAttribute:
+    return _model_attribute(model, "uv", model.UV, lambda: _attribute(model.UV))
+
+
 def model_geometry(model) -> p3.BufferGeometry:
-    """A BufferGeometry with position, normal, index and (when the model has them) uv of ``model``."""
+    """A BufferGeometry with position, normal, index and (when the model has them) uv of ``model``.
+
+    The index and uv attributes are the model's own widgets while its ``F`` and ``UV`` stay the same
+    arrays (the page has them already); position and normal are new.
+    """
     position, normal = surface_arrays(model.V, model.F)
     attributes = {"position": _attribute(position), "normal": _attribute(normal)}
     if has_uv(model):
-        attributes["uv"] = _attribute(model.UV)
-    return p3.BufferGeometry(index=_attribute(np.asarray(model.F).ravel(), np.uint32), attributes=attributes)
+        attributes["uv"] = _uv_attribute(model)
+    return p3.BufferGeometry(index=_index_attribute(model), attributes=attributes)
 
 
 def skinned_geometry(model) -> p3.BufferGeometry:
@@ -69,10 +103,10 @@ def skinned_geometry(model) -> p3.BufferGeometry:
     position, normal = surface_arrays(model.V, model.F)
     index, weight = skin_arrays(model.W)
     n = len(position)
-    UV = model.UV if model.UV is not None else np.zeros((n, 2))
+    uv = _uv_attribute(model) if has_uv(model) and len(model.UV) == n else _attribute(np.zeros((n, 2)))
     return p3.BufferGeometry(
-        index=_attribute(np.asarray(model.F).ravel(), np.uint32),
-        attributes={"position": _attribute(position), "normal": _attribute(normal), "uv": _attribute(UV),
+        index=_index_attribute(model),
+        attributes={"position": _attribute(position), "normal": _attribute(normal), "uv": uv,
                     "color": _attribute(np.ones((n, 3))), "skinIndex": _attribute(index),
                     "skinWeight": _attribute(weight)})
 
@@ -102,11 +136,42 @@ def image_texture(image, **kwargs) -> p3.DataTexture:
                           magFilter="LinearFilter", minFilter="LinearFilter", **kwargs)
 
 
+#: What the page computes and writes back for every object it makes (three's matrices; a Mesh's
+#: ``morphTargetInfluences``, which three leaves undefined and pythreejs sends as []; the upload
+#: count ``version`` of each array and texture). ipywidgets echoed
+#: each write to the page again: per object a message, a state change and a redraw there (a rig makes
+#: some fifty objects) with nothing new in it. Nothing here reads them from the page, so no echo.
+PAGE_COMPUTED = {p3.Object3D: ("matrix", "matrixWorld", "modelViewMatrix", "normalMatrix"),
+                 p3.Mesh: ("morphTargetInfluences",), p3.SkinnedMesh: ("morphTargetInfluences",),
+                 p3.BufferAttribute: ("version",), p3.Texture: ("version",), p3.DataTexture: ("version",)}
+for _cls, _names in PAGE_COMPUTED.items():
+    for _name in _names:
+        _cls.class_traits()[_name].metadata["echo_update"] = False
+
+
+#: model -> (its texture array, the DataTexture made of it): a new material (the skinned one of a
+#: rig, a display mode) reuses the texture already in the page instead of sending the image again.
+_TEXTURES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
 def model_texture(model) -> p3.DataTexture | None:
-    """The model's texture for three.js; None for a model that cannot show one (no image or no uv)."""
+    """The model's texture for three.js; None for a model that cannot show one (no image or no uv).
+
+    The same DataTexture widget while ``model.texture`` is the same array (a new image is a new
+    array: the trait is replaced, never written in place), so materials made later share it.
+    """
     if model.texture is None or np.asarray(model.texture).size == 0 or not has_uv(model):
         return None
-    return image_texture(model.texture)
+    img = model.texture
+    try:
+        held = _TEXTURES.get(model)
+    except TypeError:   # pragma: no cover - an object without weak references
+        return image_texture(img)
+    if held is not None and held[0] is img and held[1].comm is not None:
+        return held[1]
+    tex = image_texture(img)
+    _TEXTURES[model] = (img, tex)
+    return tex
 
 
 def surface_material(model, *, toon: bool = False, skinning: bool = False):

@@ -71,6 +71,19 @@ def test_a_texture_shows_only_with_uvs_and_top_row_first():
     assert image_texture(IMG, generateMipmaps=False).generateMipmaps is False
 
 
+def test_materials_of_one_texture_share_its_widget_until_the_texture_changes():
+    m = _model()
+    lit, skinned = surface_material(m), surface_material(m, skinning=True)
+    assert skinned.map is lit.map                            # the image is not sent to the page again
+    assert surface_material(_model()).map is not lit.map      # another model: its own
+    m.texture = IMG.copy()                                    # a new image: a new texture
+    fresh = surface_material(m)
+    assert fresh.map is not lit.map
+    np.testing.assert_array_equal(fresh.map.data, lit.map.data)
+    fresh.map.close()                                         # a closed widget is never handed out
+    assert surface_material(m).map is not fresh.map
+
+
 def test_surface_material_textured_plain_toon_and_skinned():
     lit = surface_material(_model())
     assert isinstance(lit, p3.MeshLambertMaterial) and lit.map is not None and not lit.skinning
@@ -107,3 +120,36 @@ def test_rest_bones_rebuild_the_rest_joints_as_a_hierarchy():
     def world(j):   # rest bones are not turned: positions add up along the chain
         return np.asarray(bones[j].position) + (world(int(sk.P[j])) if sk.P[j] >= 0 else 0)
     np.testing.assert_allclose([world(j) for j in range(4)], sk.J)
+
+
+def test_what_the_page_computes_is_not_echoed_but_other_writes_are():
+    # the page writes morphTargetInfluences back for every mesh it makes: its echo was a message
+    # and a redraw per mesh (a rig's twenty); what the page sets otherwise is echoed as before
+    for mesh in (p3.Mesh(p3.BoxBufferGeometry(), p3.MeshBasicMaterial()),
+                 p3.SkinnedMesh(p3.BufferGeometry(), p3.MeshBasicMaterial(skinning=True)), p3.Bone()):
+        if not isinstance(mesh, p3.Mesh):
+            mesh.set_state({"matrix": tuple(np.eye(4).ravel())})
+            mesh.morphTargetInfluences = []   # (a Bone has none: the same checks below)
+        sent = []
+        mesh._send = lambda msg, buffers=None, sent=sent: sent.append(msg)
+        mesh.set_state({"morphTargetInfluences": []})
+        mesh.set_state({"matrix": tuple(np.eye(4).ravel()), "matrixWorld": tuple(np.eye(4).ravel())})
+        assert sent == []
+        attribute = p3.BufferAttribute(np.zeros((3, 3), np.float32))
+        attribute._send = mesh._send
+        attribute.set_state({"version": 1})                   # the page uploaded it
+        mesh.set_state({"morphTargetInfluences": [], "visible": False})
+        assert [m["state"] for m in sent] == [{"visible": False}] and mesh.visible is False
+
+
+def test_a_models_geometries_share_its_triangles_and_uv_but_not_positions():
+    m = _model(weights=True)
+    plain, skinned = model_geometry(m), skinned_geometry(m)
+    assert skinned.index is plain.index and skinned.attributes["uv"] is plain.attributes["uv"]
+    assert skinned.attributes["position"] is not plain.attributes["position"]   # moved in place per view
+    set_surface(plain, V + 1.0, F)
+    np.testing.assert_array_equal(skinned.attributes["position"].array, surface_arrays(V, F)[0])
+    m.F = F[:, ::-1].copy()                      # new triangles: a new index
+    again = model_geometry(m)
+    assert again.index is not plain.index and again.attributes["uv"] is plain.attributes["uv"]
+    np.testing.assert_array_equal(again.index.array, m.F.ravel())
