@@ -22,6 +22,7 @@ __all__ = [
     "SceneFileError",
     "ImageError",
     "SegmentationError",
+    "OpenOutlineError",
     "StudyDataError",
     "InvalidModelError",
     "PhotoARError",
@@ -109,6 +110,10 @@ class ImageError(CreatorError):
 
 class SegmentationError(CreatorError):
     """A drawing's outlines cannot be segmented into closed regions."""
+
+
+class OpenOutlineError(SegmentationError):
+    """A drawn outline has a gap too wide to close safely; ``where`` is the gap, in the input's pixels."""
 
 
 class StudyDataError(CreatorError):

@@ -164,8 +164,10 @@ def test_bad_inputs_fail_clearly(tmp_path):
         from_drawing(tmp_path / "x.png")
     with pytest.raises(CreatorError):
         from_drawing(blank, no_such_option=1)
-    open_ring = from_drawing(ring)                  # the default sees a C-shaped stroke: one part
-    assert open_ring.kinds == ["part"] and open_ring.models[0].to_trimesh().is_watertight
+    with pytest.warns(UserWarning, match="was closed"):
+        open_ring = from_drawing(ring)              # the default closes the 40-px gap of a 400-px ring
+    assert open_ring.kinds == ["region"] and open_ring.models[0].to_trimesh().is_watertight
+    assert open_ring.foreground[rad < 190].mean() > 0.99
 
 
 def _blur(rgb, sigma):

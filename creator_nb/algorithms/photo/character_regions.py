@@ -19,34 +19,17 @@ from __future__ import annotations
 
 import numpy as np
 from scipy import ndimage as ndi
-from skimage.morphology import skeletonize
 from skimage.segmentation import expand_labels
 
 from creator_nb.algorithms.photo.foreground import character_mask
-from creator_nb.algorithms.photo.masks import SegmentationFailure, bbox, dilate, grow_box, label_map
+from creator_nb.algorithms.photo.gaps import CLOSE_FRACTION
+from creator_nb.algorithms.photo.masks import SegmentationFailure, bbox, dilate, grow_box, label_map, line_width
 from creator_nb.algorithms.photo.segment import Segmentation, segment
 
 __all__ = ["line_width", "split_character", "merge_same_colour", "segment_character", "REGION", "PART"]
 
 REGION, PART = "region", "part"
 _CROSS = ndi.generate_binary_structure(2, 1)
-
-
-def line_width(ink):
-    """Typical drawn line width (px): twice the median distance to the paper along the ink's skeleton.
-
-    Robust to filled areas (a crayon fill is a few skeleton pixels against the lines' many).
-    """
-    ink = np.asarray(ink, bool)
-    box = bbox(ink)
-    if box is None:
-        return 1.0
-    sub = np.pad(ink[box], 1)
-    sk = skeletonize(sub)
-    if not sk.any():
-        return 1.0
-    d = ndi.distance_transform_edt(sub)[sk]
-    return float(max(2.0 * np.median(d) - 1.0, 1.0))
 
 
 def split_character(foreground, ink, regions, *, min_area=50, part_min_area=None, region_fraction=0.002,
@@ -252,7 +235,7 @@ def merge_same_colour(L, rgb, ink, n_regions, tolerance=12.0, line_depth=6.0):
 
 
 def segment_character(rgb, *, min_area=50, part_min_area=None, region_fraction=0.002, block_size=None,
-                      contrast=None, bridge=4, **paper_options):
+                      contrast=None, bridge=4, gap_fraction=CLOSE_FRACTION, **paper_options):
     """Segment a drawing into the whole character's regions and parts.
 
     Parameters
@@ -261,7 +244,7 @@ def segment_character(rgb, *, min_area=50, part_min_area=None, region_fraction=0
         The drawing at the working height (600 px).
     min_area, part_min_area, region_fraction
         See :func:`split_character`.
-    block_size, contrast, bridge
+    block_size, contrast, bridge, gap_fraction
         See :func:`.foreground.character_mask`.
     **paper_options
         Passed to :func:`.segment.segment` (MagicToon's regions; ``bridge`` defaults to 0 and
@@ -271,7 +254,8 @@ def segment_character(rgb, *, min_area=50, part_min_area=None, region_fraction=0
     -------
     Segmentation
         ``mode == "character"``; ``masks`` and ``kinds`` as :func:`split_character`,
-        ``character`` the silhouette, ``outline`` the ink, ``width`` the line width; the
+        ``character`` the silhouette, ``outline`` the ink, ``width`` the line width,
+        ``outline_gaps`` the gaps closed and those too wide to close (:func:`.gaps.outline_gaps`); the
         saturation and threshold maps are MagicToon's when its route found regions.
 
     Raises
@@ -279,7 +263,8 @@ def segment_character(rgb, *, min_area=50, part_min_area=None, region_fraction=0
     SegmentationFailure
         No drawing, noise, a blurred photo.
     """
-    fg, ink = character_mask(rgb, block_size=block_size, contrast=contrast, bridge=bridge)
+    fg, ink, gaps = character_mask(rgb, block_size=block_size, contrast=contrast, bridge=bridge,
+                                   gap_fraction=gap_fraction, return_gaps=True)
     # gaps are the silhouette's business here: the paper's regions are found without bridging
     # unless asked (areas behind a gap come in as enclosed areas of the ink)
     paper_options.setdefault("bridge", 0)
@@ -302,9 +287,9 @@ def segment_character(rgb, *, min_area=50, part_min_area=None, region_fraction=0
         sat, val = hsv_channels(rgb)
         thr = ink
     params = dict(paper.params if paper is not None else {}, min_area=min_area, silhouette_bridge=bridge,
-                  part_min_area=part_min_area)
+                  part_min_area=part_min_area, gap_fraction=gap_fraction)
     width = max(int(round(w)), 1)
     return Segmentation(saturation=sat, value=val, threshold=thr, outline_raw=ink, outline=ink,
                         fill=label_map(masks, fg.shape), background=~fg, masks=masks, width=width,
                         mode="character", params=params, boxes=[bbox(m) for m in masks],
-                        kinds=kinds, character=fg, paper=paper)
+                        kinds=kinds, character=fg, paper=paper, outline_gaps=gaps)

@@ -26,6 +26,7 @@ from skimage.morphology import closing, dilation, footprint_rectangle
 
 from creator_nb.algorithms.photo.masks import SegmentationFailure, close, dilate, erode, fill_holes
 from creator_nb.algorithms.photo.characters import CHARACTER_FRACTION, significant_parts
+from creator_nb.algorithms.photo.gaps import CLOSE_FRACTION, outline_gaps
 
 __all__ = ["darkest_channel", "animated_drawings_mask", "ink_map", "character_mask", "blur_ratio",
            "check_sharp", "NOT_A_DRAWING", "BLUR_LIMIT"]
@@ -148,7 +149,8 @@ def ink_map(rgb, *, block_size=None, contrast=None, smooth=1.0):
 
 
 def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radius=1,
-                   min_fraction=0.002, keep_near=0.25, keep_fraction=0.02, character_fraction=CHARACTER_FRACTION):
+                   min_fraction=0.002, keep_near=0.25, keep_fraction=0.02, character_fraction=CHARACTER_FRACTION,
+                   gap_fraction=CLOSE_FRACTION, return_gaps=False):
     """The character as a person sees it: enclosed areas, the lines and open strokes.
 
     Parameters
@@ -160,6 +162,12 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
     bridge : int
         Gaps in the outline up to about ``2 * bridge`` px are closed for the fill; the
         bridge is taken back afterwards, so lines keep their drawn width.
+    gap_fraction : float
+        Wider gaps, up to this fraction of the drawing's size and narrow next to the area they
+        open onto, are closed by linking the open line's end to the line across
+        (:func:`.gaps.outline_gaps`); 0 closes none.
+    return_gaps : bool
+        Also return the gaps (:class:`.gaps.Gap`: the closed ones and those too wide to close).
     close_radius : int
         Radius of the closing that joins broken pencil grain before anything else.
     min_fraction : float
@@ -177,6 +185,8 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
     mask : (H, W) bool
     ink : (H, W) bool
         The ink map after the small closing (the lines, inside ``mask``).
+    gaps : list of Gap
+        Only with ``return_gaps``: the outline's gaps on the kept drawing, in ``(x, y)`` px.
 
     Raises
     ------
@@ -205,9 +215,11 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
             f"The picture looks like noise or texture ({n} separate specks), not a drawing.",
             hint=NOT_A_DRAWING)
     ink = keep[lab]
+    # gaps wider than the bridge: linked across where they are narrow next to the area they close
+    links, gaps = outline_gaps(ink, bridge=bridge, close_fraction=gap_fraction, min_room=character_fraction * n_px)
     p = bridge + 1
     # bridge the gaps, fill, take the bridge back (what the dilation added outside the enclosed areas)
-    solid = erode(fill_holes(dilate(np.pad(ink, p), bridge)), bridge)[p:-p, p:-p] | ink
+    solid = erode(fill_holes(dilate(np.pad(ink, p), bridge) | np.pad(links, p)), bridge)[p:-p, p:-p] | ink
     lab, n = ndi.label(solid, structure=np.ones((3, 3), bool))
     if n == 0:
         raise SegmentationFailure("No drawing was found.", hint=NOT_A_DRAWING)
@@ -241,4 +253,8 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
     ok[border] = False
     ok[main] = True
     mask = ok[lab]
-    return mask, ink & mask
+    if not return_gaps:
+        return mask, ink & mask
+    near = dilate(mask, bridge + 2)      # the gap's end lies on the kept drawing's (bridged) lines
+    on = [g for g in gaps if near[int(round(g.end[1])), int(round(g.end[0]))]]
+    return mask, ink & mask, on

@@ -8,9 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 from scipy import ndimage as ndi
+from skimage.morphology import skeletonize
 
 __all__ = ["SegmentationFailure", "bbox", "grow_box", "fill_holes", "dilate", "erode", "close",
-           "open_", "label_map", "masks_of"]
+           "open_", "label_map", "masks_of", "line_width"]
 
 
 class SegmentationFailure(ValueError):
@@ -92,3 +93,20 @@ def masks_of(labels, n=None):
     labels = np.asarray(labels)
     n = int(labels.max()) if n is None else int(n)
     return [labels == i for i in range(1, n + 1)]
+
+
+def line_width(ink):
+    """Typical drawn line width (px): twice the median distance to the paper along the ink's skeleton.
+
+    Robust to filled areas (a crayon fill is a few skeleton pixels against the lines' many).
+    """
+    ink = np.asarray(ink, bool)
+    box = bbox(ink)
+    if box is None:
+        return 1.0
+    sub = np.pad(ink[box], 1)
+    sk = skeletonize(sub)
+    if not sk.any():
+        return 1.0
+    d = ndi.distance_transform_edt(sub)[sk]
+    return float(max(2.0 * np.median(d) - 1.0, 1.0))

@@ -95,6 +95,9 @@ class Segmentation:
         The whole character's silhouette when the segmentation made one.
     paper : Segmentation or None
         MagicToon's own segmentation, when this one was built on it.
+    outline_gaps : list of Gap
+        ``"character"``: the outline's gaps wider than the silhouette's bridge
+        (:func:`.gaps.outline_gaps`): those closed, then those too wide to close.
     """
 
     saturation: np.ndarray
@@ -115,6 +118,7 @@ class Segmentation:
     kinds: list = field(default_factory=list)
     character: np.ndarray = None
     paper: object = None
+    outline_gaps: list = field(default_factory=list)
 
     @property
     def regions(self):

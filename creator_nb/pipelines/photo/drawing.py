@@ -9,7 +9,10 @@ Sec. 4.1 (segmentation), 4.2 (mesh generation) and the Merge of 4.3 of Feng et a
    * ``"character"`` (default): :func:`creator_nb.algorithms.photo.character_regions.segment_character`,
      the whole character as a person sees it (every enclosed area, the lines, open strokes
      such as stick limbs as parts of their own, attached to the body), MagicToon's regions
-     inside it;
+     inside it. Gaps in an outline that are narrow next to the area they open onto are closed
+     (:func:`creator_nb.algorithms.photo.gaps.outline_gaps`); one too wide to close is said
+     (``_gap_notes``): an :class:`~creator_nb.errors.OpenOutlineError` when the open
+     outline is most of the drawing, a warning otherwise, never a silent thin line;
    * ``"magictoon"``: :func:`creator_nb.algorithms.photo.segment.segment`, the paper's pipeline
      (the maps of Fig. 3 a-d; regions stop at the outline, meshes enlarged by 1.08).
 3. per region: :func:`creator_nb.algorithms.photo.regions.piece_loops` (outer boundaries only by
@@ -35,7 +38,7 @@ from creator_nb.algorithms.photo import foreground as _fgmod
 from creator_nb.algorithms.photo import regions as _regions
 from creator_nb.algorithms.photo import segment as _segment
 from creator_nb.algorithms.photo.merge import merge_regions as _merge_regions
-from creator_nb.errors import CreatorError, ModelingError, SegmentationError
+from creator_nb.errors import CreatorError, ModelingError, OpenOutlineError, SegmentationError
 from creator_nb.io.image import DrawingImage, load_drawing
 from creator_nb.pipelines.sketch.modeling import Frame, model_from_loops
 from creator_nb.model.drawing import TABLE2_STEPS, DrawingResult
@@ -57,7 +60,8 @@ _SEGMENT_OPTIONS = {
     "width_method": ("choice", ("distance", "thinning")), "cover_outline": ("bool",),
 }
 #: Options of the ``"character"`` method only.
-_CHARACTER_OPTIONS = {"part_min_area": ("int", 1, 100000), "contrast": ("float", 0.5, 128)}
+_CHARACTER_OPTIONS = {"part_min_area": ("int", 1, 100000), "contrast": ("float", 0.5, 128),
+                      "gap_fraction": ("float", 0, 0.5)}
 
 
 def _check_option(name, value, rule):
@@ -204,6 +208,41 @@ def _foreground(loops, holes, image: DrawingImage):
     return np.asarray(canvas, dtype=bool)
 
 
+def _gap_notes(seg, image: DrawingImage):
+    """What to say about the outline's gaps (``seg.outline_gaps``), in the input's pixels.
+
+    Raises :class:`~creator_nb.errors.OpenOutlineError` when the areas behind the gaps too wide
+    to close outweigh the whole silhouette (the model would be the line, not the shape).
+    """
+    def at(g):
+        x, y = image.to_input(np.array([g.where]))[0]
+        return f"({x:.0f}, {y:.0f})"
+
+    closed = [g for g in seg.outline_gaps if g.closed]
+    wide = [g for g in seg.outline_gaps if not g.closed]
+    notes = []
+    if closed:
+        widest = max(g.width for g in closed) / image.scale
+        notes.append(f"{'A gap' if len(closed) == 1 else f'{len(closed)} gaps'} in the outline "
+                     f"(up to {widest:.0f} px) near {', '.join(at(g) for g in closed[:3])} "
+                     f"{'was' if len(closed) == 1 else 'were'} closed.")
+    if not wide:
+        return notes
+    g = max(wide, key=lambda g: g.room_area)
+    where = tuple(float(v) for v in image.to_input(np.array([g.where]))[0])
+    gap = g.width / image.scale
+    if sum(o.room_area for o in wide) > int(seg.foreground.sum()):
+        raise OpenOutlineError(
+            f"The outline is not closed near {at(g)}: a {gap:.0f}-px gap, too wide to close safely, so only "
+            "the line would be modelled, not the shape it outlines.",
+            hint=f"Close the outline near {at(g)} (draw over the gap) and photograph the drawing again.",
+            where=where)
+    notes.append(f"An outline is not closed near {', '.join(at(o) for o in wide[:3])} (a {gap:.0f}-px gap, "
+                 "too wide to close safely): that part is modelled as a thin line. Close the outline there "
+                 "for a filled shape.")
+    return notes
+
+
 def _timings_ms(seg_s, t, load_s):
     ms = {
         "load": 1000 * load_s,
@@ -293,7 +332,9 @@ def from_drawing(image, *, method="character", holes=False, enlarge=None, densit
     **segment_options
         MagicToon's segmentation options, passed to :func:`creator_nb.algorithms.photo.segment.segment`
         (``mode="auto" | "saturation" | "darkness"``, ``min_area=50``, ``bridge=(0, 2, 4, 6)``,
-        ...); with ``method="character"`` also ``part_min_area`` and ``contrast`` (see
+        ...); with ``method="character"`` also ``part_min_area``, ``contrast`` and
+        ``gap_fraction`` (the widest outline gap closed, as a fraction of the drawing's size;
+        0 closes none and says nothing; see
         :func:`creator_nb.algorithms.photo.character_regions.segment_character`).
 
     Returns
@@ -309,6 +350,9 @@ def from_drawing(image, *, method="character", holes=False, enlarge=None, densit
     SegmentationError
         Blank page, no drawing, noise, too little contrast, or (``"magictoon"``) no closed
         outline (``where`` points at the gap, in the input's pixels).
+    OpenOutlineError
+        (``"character"``) an outline with a gap too wide to close that is most of the drawing
+        (``where`` is the gap); when it is a smaller part, a warning says where it is instead.
     """
     opts, seg_opts = _check_args(method, holes, enlarge, density, inflation, thickness, smooth_iterations,
                                  height, name, progress, segment_options)
@@ -340,6 +384,8 @@ def from_drawing(image, *, method="character", holes=False, enlarge=None, densit
         notes.append(f"The outline has gaps (up to {2 * seg.bridge} px at 600 px high)"
                      + (f" near {pts}" if pts else "") + "; they were bridged. "
                      "Close them on paper for cleaner regions.")
+    if method == "character":
+        notes += _gap_notes(seg, img)
     if seg.mode == "darkness" and seg_opts.get("mode", "auto") == "auto":
         notes.append("The saturation route found no closed outline; darkness contrast was used "
                      "(pencil or plain ink).")

@@ -1,0 +1,310 @@
+"""Gaps in a drawn outline: closed when narrow next to the area they open onto, reported when wider.
+
+A child's outline often does not quite close. Line-art fill tools close such gaps before they
+flood an area: Fourey, Tschumperlé and Revoy, "A Fast and Efficient Semi-guided Algorithm for
+Flat Coloring Line-arts" (VMV 2018; GIMP's "fill by line art detection") link the end points of
+the lines to other line points within a maximum distance. Here the same links are judged by the
+area they would close (the *room* behind the gap), so that open strokes stay strokes:
+
+1. the skeleton of the ink (already thickened by the silhouette's small bridge) and its end
+   points (skeleton pixels with one 8-neighbour);
+2. for every end, the nearest skeleton point *across a gap*: within :data:`REACH` of the
+   drawing's size, and far from the end along the lines (the geodesic distance along the
+   skeleton, ``scipy.sparse.csgraph.dijkstra``, is more than three times the straight one),
+   so never a point of the end's own line;
+3. the link from the end to that point closes a room, the new enclosed area
+   (``scipy.ndimage.binary_fill_holes``); its *width* is the diameter of the largest disc
+   inside it (``distance_transform_edt``). The gap is
+
+   * **closed** when it is at most :data:`CLOSE_RATIO` of the room's width and at most
+     :data:`CLOSE_FRACTION` of the drawing's size (a circle whose outline misses up to about
+     39 degrees, a body with a pencil break);
+   * **open** (reported, never closed) when it is wider but at most :data:`OPEN_RATIO` of the
+     room's width (the room is still a nearly closed outline: a circle missing up to 60 degrees)
+     and the room is worth a model;
+   * otherwise a stroke's end: a wedge between two strokes (stick limbs, a star of crossing
+     lines, a V), the channel of a spiral, the mouth of a U or a C are as wide as or wider than
+     their room.
+
+Rooms with several gaps (an outline broken twice) are tried with all their links at once.
+Pure numpy / scipy / scikit-image.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage as ndi
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+from skimage.draw import line as _line
+from skimage.morphology import skeletonize
+
+from creator_nb.algorithms.photo.masks import bbox, dilate, grow_box, line_width
+
+__all__ = ["Gap", "outline_gaps", "CLOSE_FRACTION", "CLOSE_RATIO", "OPEN_RATIO", "REACH"]
+
+#: A gap is closed only when it is at most this fraction of the drawing's size (the larger side
+#: of the ink's bounding box): 12 %, 36 px of a 300-px-wide shape at the 600-px working height.
+CLOSE_FRACTION = 0.12
+#: ... and at most this fraction of the width of the room it closes (the diameter of the largest
+#: disc inside it): a circle missing up to 39 degrees of its outline.
+CLOSE_RATIO = 1 / 3
+#: Wider gaps, up to this fraction of their room's width (a circle missing up to 60 degrees), are
+#: an outline left open: reported, not closed.
+OPEN_RATIO = 0.5
+#: Ends are linked to line points at most this fraction of the drawing's size away.
+REACH = 0.5
+#: Geodesic over straight distance above which a line point is "across the gap" from an end.
+_ACROSS = 3.0
+#: A link leaves an end within this angle of the line's own direction there (degrees), as a gap
+#: continues the line; gaps narrower than two line widths are linked whatever the direction.
+CONE = 60.0
+_CROSS = ndi.generate_binary_structure(2, 1)
+
+
+@dataclass(frozen=True)
+class Gap:
+    """One gap of a drawn outline, in the picture's pixels.
+
+    Attributes
+    ----------
+    end : (x, y)
+        The open line's end (on its centre line).
+    to : (x, y)
+        The nearest line point across the gap (on its centre line).
+    width : float
+        The gap between the lines, px.
+    room_width : float
+        The diameter of the largest disc inside the area the gap leaves open, px.
+    room_area : int
+        That area, px.
+    closed : bool
+        True when the gap was closed; False when it was too wide to close safely.
+    """
+
+    end: tuple
+    to: tuple
+    width: float
+    room_width: float
+    room_area: int
+    closed: bool
+
+    @property
+    def where(self):
+        """(x, y): the middle of the gap."""
+        return (0.5 * (self.end[0] + self.to[0]), 0.5 * (self.end[1] + self.to[1]))
+
+
+def _ends(sk):
+    """(k, 2) (row, col) of the skeleton pixels with one 8-neighbour."""
+    nb = ndi.convolve(sk.astype(np.uint8), np.ones((3, 3), np.uint8), mode="constant")
+    return np.argwhere(sk & (nb == 2))
+
+
+def _skeleton_graph(sk):
+    """Pixel coordinates (n, 2) of the skeleton and its 8-neighbour graph (CSR, weights 1 or sqrt 2)."""
+    pts = np.argwhere(sk)
+    idx = np.full(sk.shape, -1, np.int64)
+    idx[sk] = np.arange(len(pts))
+    rows, cols, w = [], [], []
+    h, wd = sk.shape
+    for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        ca, cb = (slice(0, wd - dc), slice(dc, wd)) if dc >= 0 else (slice(-dc, wd), slice(0, wd + dc))
+        a, b = idx[0:h - dr, ca], idx[dr:h, cb]     # pixel (r, c) and its neighbour (r + dr, c + dc)
+        ok = (a >= 0) & (b >= 0)
+        rows.append(a[ok])
+        cols.append(b[ok])
+        w.append(np.full(int(ok.sum()), np.hypot(dr, dc)))
+    n = len(pts)
+    g = coo_matrix((np.concatenate(w), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)).tocsr()
+    return pts, g
+
+
+def _between(ink, p, q, r):
+    """The gap (px) between the drawn lines near ``p`` and near ``q`` (row, col): the least distance
+    between ink pixels within ``r`` of each (0 when they touch)."""
+    def near(c):
+        lo = np.maximum(np.floor(c - r).astype(int), 0)
+        box = ink[lo[0]:int(c[0] + r) + 1, lo[1]:int(c[1] + r) + 1]
+        P = np.argwhere(box) + lo
+        return P[np.hypot(*(P - c).T) <= r] if len(P) else P
+
+    P, Q = near(np.asarray(p, float)), near(np.asarray(q, float))
+    if len(P) == 0 or len(Q) == 0:
+        return max(float(np.hypot(*np.subtract(p, q))) - 2 * r, 0.0)
+    d = np.sqrt(((P[:, None, :] - Q[None, :, :]) ** 2).sum(axis=2)).min()
+    return max(float(d) - 1.0, 0.0)      # pixel centres one apart touch: no gap
+
+
+def _segment(shape, p, q, radius):
+    """(H, W) bool: the segment p-q (row, col) drawn ``radius`` px thick (a square brush)."""
+    m = np.zeros(shape, bool)
+    rr, cc = _line(int(p[0]), int(p[1]), int(q[0]), int(q[1]))
+    m[rr, cc] = True
+    box = grow_box(bbox(m), radius + 1, shape)
+    m[box] = dilate(m[box], radius)
+    return m
+
+
+def _enclosed(wall):
+    """(H, W) bool: ``wall`` and what it encloses (``binary_fill_holes``, by one labelling)."""
+    lab, _ = ndi.label(~wall, structure=_CROSS)
+    border = np.zeros(int(lab.max()) + 1, bool)
+    border[np.concatenate([lab[0], lab[-1], lab[:, 0], lab[:, -1]])] = True
+    border[0] = False
+    return ~border[lab]
+
+
+def _rooms(wall, filled, link):
+    """The areas ``link`` newly encloses in ``wall``: list of (mask, width px, area px)."""
+    new = _enclosed(wall | link) & ~filled & ~link
+    if not new.any():
+        return []
+    lab, n = ndi.label(new, structure=_CROSS)
+    touch = np.unique(lab[dilate(link, 1) & new])
+    out = []
+    for i in touch[touch > 0]:
+        m = lab == i
+        box = grow_box(bbox(m), 1, m.shape)
+        r = float(ndi.distance_transform_edt(m[box]).max())
+        out.append((m, 2.0 * r, int(m.sum())))
+    return out
+
+
+def outline_gaps(ink, *, bridge=0, close_fraction=CLOSE_FRACTION, min_room=50, reach=REACH):
+    """Find the gaps of a drawing's outlines; close the narrow ones.
+
+    Parameters
+    ----------
+    ink : (H, W) bool
+        The drawn lines (and fills), specks removed.
+    bridge : int
+        The radius the silhouette dilates the ink by before its fill (gaps up to ``2 * bridge`` px
+        are closed by that dilation already); the gaps are measured on the dilated ink.
+    close_fraction : float
+        Largest gap closed, as a fraction of the drawing's size (:data:`CLOSE_FRACTION`; 0 closes
+        nothing and reports nothing).
+    min_room : int
+        Smallest room (px) whose open gap is reported.
+    reach : float
+        Largest gap looked at, as a fraction of the drawing's size.
+
+    Returns
+    -------
+    links : (H, W) bool
+        The closing links, drawn as thick as the dilated ink (add them to it before the fill).
+    gaps : list of Gap
+        The closed gaps, then the open ones, in ``(x, y)`` pixels of ``ink``.
+    """
+    ink = np.asarray(ink, bool)
+    links = np.zeros(ink.shape, bool)
+    box = bbox(ink)
+    if box is None or close_fraction <= 0:
+        return links, []
+    bridge = int(bridge)
+    pad = bridge + 2
+    sub = np.pad(ink[box], pad)
+    size = float(max(box[0].stop - box[0].start, box[1].stop - box[1].start))
+    w = line_width(sub)
+    wall = dilate(sub, bridge)
+    sk = skeletonize(wall)
+    ends = _ends(sk)
+    if len(ends) == 0:
+        return links, []
+    pts, graph = _skeleton_graph(sk)
+    lookup = np.full(sk.shape, -1, np.int64)
+    lookup[sk] = np.arange(len(pts))
+    far = reach * size
+    geo = dijkstra(graph, directed=False, indices=lookup[ends[:, 0], ends[:, 1]],
+                   limit=_ACROSS * far + 2 * (w + 2 * bridge) + 2)
+    geo = np.atleast_2d(geo)
+    step = w + 2 * bridge              # the direction at an end: from the line this far back
+    cands = []
+    for k, e in enumerate(ends):
+        v = pts - e
+        d = np.hypot(v[:, 0], v[:, 1])
+        ok = (d <= far) & (geo[k] > _ACROSS * d + 2 * step)
+        back = (geo[k] > step) & (geo[k] <= 3 * step)
+        if back.any():
+            u = e - pts[back].mean(axis=0)
+            u = u / max(np.hypot(*u), 1e-9)
+            ahead = v @ u >= np.cos(np.deg2rad(CONE)) * d
+            ok &= ahead | (d <= 2 * w + 2 * bridge)
+        if ok.any():
+            j = int(np.argmin(np.where(ok, d, np.inf)))
+            cands.append((_between(sub, e, pts[j], step), tuple(e), tuple(pts[j])))
+    cands.sort()
+    radius = max(int(round((w - 1) / 2)), 0) + bridge
+    limit = close_fraction * size
+    segs = [_segment(wall.shape, e, q, radius) for _, e, q in cands]
+    closed, gaps = np.zeros(len(cands), bool), {}
+    filled = _enclosed(wall)
+
+    def closable(g, room):
+        return g <= limit and g <= CLOSE_RATIO * room[1]
+
+    # one gap at a time, narrowest first
+    for i, (g, e, q) in enumerate(cands):
+        if g > limit:
+            break
+        rooms = _rooms(wall, filled, segs[i])
+        if rooms and all(closable(g, r) for r in rooms):
+            wall |= segs[i]
+            filled = _enclosed(wall)
+            closed[i] = True
+            big = max(rooms, key=lambda r: r[2])
+            gaps[i] = (big[1], sum(r[2] for r in rooms), True)
+    # rooms with several gaps: all the remaining narrow links at once, a room kept when all its gaps are narrow
+    rest = [i for i, (g, _, _) in enumerate(cands) if not closed[i] and g <= limit]
+    if len(rest) > 1:
+        together = np.logical_or.reduce([segs[i] for i in rest])
+        for m, width, area in _rooms(wall, filled, together):
+            ring = dilate(m, 1)
+            doors = [i for i in rest if (segs[i] & ring).any() and not closed[i]]
+            if len(doors) > 1 and all(cands[i][0] <= CLOSE_RATIO * width for i in doors):
+                for i in doors:
+                    wall |= segs[i]
+                    closed[i] = True
+                    gaps[i] = (width, area, True)
+        filled = _enclosed(wall)
+    # the wider gaps left: an outline left open when its room is round beyond the gap
+    for i, (g, e, q) in enumerate(cands):
+        if closed[i]:
+            continue
+        rooms = _rooms(wall, filled, segs[i])
+        if not rooms:
+            continue
+        big = max(rooms, key=lambda r: r[2])
+        if big[2] >= min_room and g <= OPEN_RATIO * big[1]:
+            gaps[i] = (big[1], big[2], False)
+    for i in closed.nonzero()[0]:
+        links |= _place(segs[i], box, pad, ink.shape)
+    off = np.array([box[0].start - pad, box[1].start - pad])
+
+    def xy(p):
+        r, c = np.asarray(p) + off
+        return (float(c), float(r))
+
+    out = [Gap(end=xy(cands[i][1]), to=xy(cands[i][2]), width=cands[i][0], room_width=gaps[i][0],
+               room_area=int(gaps[i][1]), closed=gaps[i][2])
+           for i in sorted(gaps, key=lambda i: (not gaps[i][2], cands[i][0]))]
+    return links, _distinct(out)
+
+
+def _place(m, box, pad, shape):
+    """A crop-frame mask (the box grown by ``pad``) put back into a full (H, W) mask."""
+    full = np.zeros((shape[0] + 2 * pad, shape[1] + 2 * pad), bool)
+    full[box[0].start:box[0].stop + 2 * pad, box[1].start:box[1].stop + 2 * pad] = m
+    return full[pad:-pad, pad:-pad]
+
+
+def _distinct(gaps):
+    """The gaps without the second end of a reported gap (both ends of one open gap find each other)."""
+    out = []
+    for g in gaps:
+        if not g.closed and any(not o.closed and np.hypot(*np.subtract(g.where, o.where)) < max(g.width, 4.0)
+                                for o in out):
+            continue
+        out.append(g)
+    return out
