@@ -163,8 +163,8 @@ def character_mask(rgb, *, block_size=None, contrast=None, bridge=4, close_radiu
         Gaps in the outline up to about ``2 * bridge`` px are closed for the fill; the
         bridge is taken back afterwards, so lines keep their drawn width.
     gap_fraction : float
-        Wider gaps, up to this fraction of the drawing's size and narrow next to the area they
-        open onto, are closed by linking the open line's end to the line across
+        Wider gaps, up to this fraction of the size of the shape they open and narrow next to
+        the area they open onto, are closed by linking the open line's end to the line across
         (:func:`.gaps.outline_gaps`); 0 closes none.
     return_gaps : bool
         Also return the gaps (:class:`.gaps.Gap`: the closed ones and those too wide to close).

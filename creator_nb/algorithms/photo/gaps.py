@@ -8,17 +8,19 @@ area they would close (the *room* behind the gap), so that open strokes stay str
 
 1. the skeleton of the ink (already thickened by the silhouette's small bridge) and its end
    points (skeleton pixels with one 8-neighbour);
-2. for every end, the nearest skeleton point *across a gap*: within :data:`REACH` of the
-   drawing's size, and far from the end along the lines (the geodesic distance along the
+2. for every end, the nearest skeleton point *across a gap* on each of the nearest few lines:
+   within :data:`REACH` of the drawing's size, ahead of the end (within :data:`CONE` of the
+   line's direction there), and far from the end along the lines (the geodesic distance along the
    skeleton, ``scipy.sparse.csgraph.dijkstra``, is more than three times the straight one),
    so never a point of the end's own line;
 3. the link from the end to that point closes a room, the new enclosed area
    (``scipy.ndimage.binary_fill_holes``); its *width* is the diameter of the largest disc
    inside it (``distance_transform_edt``). The gap is
 
-   * **closed** when it is at most :data:`CLOSE_RATIO` of the room's width and at most
-     :data:`CLOSE_FRACTION` of the drawing's size (a circle whose outline misses up to about
-     39 degrees, a body with a pencil break);
+   * **closed** when it is at most :data:`CLOSE_FRACTION` of the size of the shape it closes
+     (the larger side of the room's box: a circle whose outline misses up to 14 degrees) and at
+     most :data:`CLOSE_RATIO` of the room's width (a long thin shape is closed only across a
+     narrow gap);
    * **open** (reported, never closed) when it is wider but at most :data:`OPEN_RATIO` of the
      room's width (the room is still a nearly closed outline: a circle missing up to 60 degrees)
      and the room is worth a model;
@@ -44,11 +46,11 @@ from creator_nb.algorithms.photo.masks import bbox, dilate, grow_box, line_width
 
 __all__ = ["Gap", "outline_gaps", "CLOSE_FRACTION", "CLOSE_RATIO", "OPEN_RATIO", "REACH"]
 
-#: A gap is closed only when it is at most this fraction of the drawing's size (the larger side
-#: of the ink's bounding box): 12 %, 36 px of a 300-px-wide shape at the 600-px working height.
+#: A gap is closed only when it is at most this fraction of the size of the shape it closes (the
+#: larger side of the room's bounding box): 36 px of a 300-px-wide shape.
 CLOSE_FRACTION = 0.12
-#: ... and at most this fraction of the width of the room it closes (the diameter of the largest
-#: disc inside it): a circle missing up to 39 degrees of its outline.
+#: ... and at most this fraction of the width of the room (the diameter of the largest disc
+#: inside it).
 CLOSE_RATIO = 1 / 3
 #: Wider gaps, up to this fraction of their room's width (a circle missing up to 60 degrees), are
 #: an outline left open: reported, not closed.
@@ -61,6 +63,8 @@ _ACROSS = 3.0
 #: continues the line; gaps narrower than two line widths are linked whatever the direction.
 CONE = 60.0
 _CROSS = ndi.generate_binary_structure(2, 1)
+#: Links tried per end: to the nearest point of each of this many nearest lines.
+_PER_END = 3
 
 
 @dataclass(frozen=True)
@@ -122,18 +126,17 @@ def _skeleton_graph(sk):
 
 
 def _between(ink, p, q, r):
-    """The gap (px) between the drawn lines near ``p`` and near ``q`` (row, col): the least distance
-    between ink pixels within ``r`` of each (0 when they touch)."""
-    def near(c):
-        lo = np.maximum(np.floor(c - r).astype(int), 0)
-        box = ink[lo[0]:int(c[0] + r) + 1, lo[1]:int(c[1] + r) + 1]
-        P = np.argwhere(box) + lo
-        return P[np.hypot(*(P - c).T) <= r] if len(P) else P
-
-    P, Q = near(np.asarray(p, float)), near(np.asarray(q, float))
-    if len(P) == 0 or len(Q) == 0:
-        return max(float(np.hypot(*np.subtract(p, q))) - 2 * r, 0.0)
-    d = np.sqrt(((P[:, None, :] - Q[None, :, :]) ** 2).sum(axis=2)).min()
+    """The gap (px) between the drawn line near ``p`` and the one near ``q`` (row, col): the least
+    distance between the ink pixels within ``r`` of each, each nearer its own point (0: they touch)."""
+    p, q = np.asarray(p, float), np.asarray(q, float)
+    lo = np.maximum(np.floor(np.minimum(p, q) - r).astype(int), 0)
+    hi = np.ceil(np.maximum(p, q) + r).astype(int) + 1
+    P = np.argwhere(ink[lo[0]:hi[0], lo[1]:hi[1]]) + lo
+    dp, dq = np.hypot(*(P - p).T), np.hypot(*(P - q).T)
+    A, B = P[(dp <= r) & (dp < dq)], P[(dq <= r) & (dq <= dp)]
+    if len(A) == 0 or len(B) == 0:
+        return max(float(np.hypot(*(p - q))) - 2 * r, 0.0)
+    d = np.sqrt(((A[:, None, :] - B[None, :, :]) ** 2).sum(axis=2)).min()
     return max(float(d) - 1.0, 0.0)      # pixel centres one apart touch: no gap
 
 
@@ -157,7 +160,9 @@ def _enclosed(wall):
 
 
 def _rooms(wall, filled, link):
-    """The areas ``link`` newly encloses in ``wall``: list of (mask, width px, area px)."""
+    """The areas ``link`` newly encloses in ``wall``: list of (mask, width px, area px, size px).
+
+    The width is the diameter of the largest disc inside, the size the larger side of the box."""
     new = _enclosed(wall | link) & ~filled & ~link
     if not new.any():
         return []
@@ -168,7 +173,8 @@ def _rooms(wall, filled, link):
         m = lab == i
         box = grow_box(bbox(m), 1, m.shape)
         r = float(ndi.distance_transform_edt(m[box]).max())
-        out.append((m, 2.0 * r, int(m.sum())))
+        extent = max(box[0].stop - box[0].start, box[1].stop - box[1].start) - 2
+        out.append((m, 2.0 * r, int(m.sum()), float(extent)))
     return out
 
 
@@ -183,12 +189,12 @@ def outline_gaps(ink, *, bridge=0, close_fraction=CLOSE_FRACTION, min_room=50, r
         The radius the silhouette dilates the ink by before its fill (gaps up to ``2 * bridge`` px
         are closed by that dilation already); the gaps are measured on the dilated ink.
     close_fraction : float
-        Largest gap closed, as a fraction of the drawing's size (:data:`CLOSE_FRACTION`; 0 closes
-        nothing and reports nothing).
+        Largest gap closed, as a fraction of the size of the shape it closes
+        (:data:`CLOSE_FRACTION`; 0 closes nothing and reports nothing).
     min_room : int
         Smallest room (px) whose open gap is reported.
     reach : float
-        Largest gap looked at, as a fraction of the drawing's size.
+        Largest gap looked at, as a fraction of the drawing's size (the larger side of the ink's box).
 
     Returns
     -------
@@ -216,6 +222,7 @@ def outline_gaps(ink, *, bridge=0, close_fraction=CLOSE_FRACTION, min_room=50, r
     lookup = np.full(sk.shape, -1, np.int64)
     lookup[sk] = np.arange(len(pts))
     far = reach * size
+    part = ndi.label(wall, structure=np.ones((3, 3), bool))[0][pts[:, 0], pts[:, 1]]   # each point's line
     geo = dijkstra(graph, directed=False, indices=lookup[ends[:, 0], ends[:, 1]],
                    limit=_ACROSS * far + 2 * (w + 2 * bridge) + 2)
     geo = np.atleast_2d(geo)
@@ -231,18 +238,24 @@ def outline_gaps(ink, *, bridge=0, close_fraction=CLOSE_FRACTION, min_room=50, r
             u = u / max(np.hypot(*u), 1e-9)
             ahead = v @ u >= np.cos(np.deg2rad(CONE)) * d
             ok &= ahead | (d <= 2 * w + 2 * bridge)
-        if ok.any():
-            j = int(np.argmin(np.where(ok, d, np.inf)))
+        if not ok.any():
+            continue
+        # the nearest point across on each of the nearest few lines (a speck nearer than the
+        # line across the gap must not hide it)
+        js = np.flatnonzero(ok)
+        js = js[np.argsort(d[js], kind="stable")]
+        _, first = np.unique(part[js], return_index=True)
+        for j in js[np.sort(first)][:_PER_END]:
             cands.append((_between(sub, e, pts[j], step), tuple(e), tuple(pts[j])))
     cands.sort()
     radius = max(int(round((w - 1) / 2)), 0) + bridge
-    limit = close_fraction * size
+    limit = close_fraction * size        # no room is larger than the drawing
     segs = [_segment(wall.shape, e, q, radius) for _, e, q in cands]
     closed, gaps = np.zeros(len(cands), bool), {}
     filled = _enclosed(wall)
 
     def closable(g, room):
-        return g <= limit and g <= CLOSE_RATIO * room[1]
+        return g <= close_fraction * (room[3] + 2 * bridge) and g <= CLOSE_RATIO * room[1]
 
     # one gap at a time, narrowest first
     for i, (g, e, q) in enumerate(cands):
@@ -259,10 +272,11 @@ def outline_gaps(ink, *, bridge=0, close_fraction=CLOSE_FRACTION, min_room=50, r
     rest = [i for i, (g, _, _) in enumerate(cands) if not closed[i] and g <= limit]
     if len(rest) > 1:
         together = np.logical_or.reduce([segs[i] for i in rest])
-        for m, width, area in _rooms(wall, filled, together):
+        for room in _rooms(wall, filled, together):
+            m, width, area = room[:3]
             ring = dilate(m, 1)
             doors = [i for i in rest if (segs[i] & ring).any() and not closed[i]]
-            if len(doors) > 1 and all(cands[i][0] <= CLOSE_RATIO * width for i in doors):
+            if len(doors) > 1 and all(closable(cands[i][0], room) for i in doors):
                 for i in doors:
                     wall |= segs[i]
                     closed[i] = True
@@ -300,11 +314,11 @@ def _place(m, box, pad, shape):
 
 
 def _distinct(gaps):
-    """The gaps without the second end of a reported gap (both ends of one open gap find each other)."""
+    """The gaps without repeats (both ends of one gap find each other; a thick line's end may have two)."""
     out = []
     for g in gaps:
-        if not g.closed and any(not o.closed and np.hypot(*np.subtract(g.where, o.where)) < max(g.width, 4.0)
-                                for o in out):
+        if any(o.closed == g.closed and np.hypot(*np.subtract(g.where, o.where)) < max(g.width, o.width, 4.0)
+               for o in out):
             continue
         out.append(g)
     return out

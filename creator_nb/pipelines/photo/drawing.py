@@ -333,7 +333,7 @@ def from_drawing(image, *, method="character", holes=False, enlarge=None, densit
         MagicToon's segmentation options, passed to :func:`creator_nb.algorithms.photo.segment.segment`
         (``mode="auto" | "saturation" | "darkness"``, ``min_area=50``, ``bridge=(0, 2, 4, 6)``,
         ...); with ``method="character"`` also ``part_min_area``, ``contrast`` and
-        ``gap_fraction`` (the widest outline gap closed, as a fraction of the drawing's size;
+        ``gap_fraction`` (the widest outline gap closed, as a fraction of the shape's size;
         0 closes none and says nothing; see
         :func:`creator_nb.algorithms.photo.character_regions.segment_character`).
 
