@@ -251,8 +251,12 @@ def _export(job, options, scene):
 
 
 def _auto(result):
+    """The nine joints (input pixels) measured on the silhouette at the working resolution (the
+    cost does not grow with the photo)."""
     from creator_nb.batch.joints import auto_joints
-    return auto_joints(result.foreground)
+    from creator_nb.pipelines.photo.drawing import working_foreground
+
+    return {k: np.asarray(p, float) / result.image.scale for k, p in auto_joints(working_foreground(result)).items()}
 
 
 def run_job(job: Job, options: Options, key: str | None = None) -> dict:

@@ -140,14 +140,24 @@ def _between(ink, p, q, r):
     return max(float(d) - 1.0, 0.0)      # pixel centres one apart touch: no gap
 
 
-def _segment(shape, p, q, radius):
-    """(H, W) bool: the segment p-q (row, col) drawn ``radius`` px thick (a square brush)."""
-    m = np.zeros(shape, bool)
-    rr, cc = _line(int(p[0]), int(p[1]), int(q[0]), int(q[1]))
-    m[rr, cc] = True
-    box = grow_box(bbox(m), radius + 1, shape)
-    m[box] = dilate(m[box], radius)
-    return m
+class _Link:
+    """A link from ``p`` to ``q`` (row, col) drawn ``radius`` px thick (a square brush), kept as
+    its box in the crop and its pixels there."""
+
+    def __init__(self, shape, p, q, radius):
+        lo = np.maximum(np.minimum(p, q) - radius - 1, 0).astype(int)
+        hi = np.minimum(np.maximum(p, q) + radius + 2, shape).astype(int)
+        self.box = (slice(lo[0], hi[0]), slice(lo[1], hi[1]))
+        m = np.zeros((hi[0] - lo[0], hi[1] - lo[1]), bool)
+        rr, cc = _line(int(p[0]) - lo[0], int(p[1]) - lo[1], int(q[0]) - lo[0], int(q[1]) - lo[1])
+        m[rr, cc] = True
+        self.pixels = dilate(m, radius)
+        self.p, self.q = tuple(int(v) for v in p), tuple(int(v) for v in q)
+
+    def draw(self, out):
+        """Add the link to the (H, W) bool ``out`` (in place)."""
+        out[self.box] |= self.pixels
+        return out
 
 
 def _enclosed(wall):
@@ -159,23 +169,49 @@ def _enclosed(wall):
     return ~border[lab]
 
 
-def _rooms(wall, filled, link):
-    """The areas ``link`` newly encloses in ``wall``: list of (mask, width px, area px, size px).
+def _rooms(wall, filled, links, box=None):
+    """The areas ``links`` (a list of _Link) newly enclose in ``wall``: list of (mask, width px,
+    area px, size px), masks in ``box`` (a crop of ``wall``; the whole of it by default).
 
-    The width is the diameter of the largest disc inside, the size the larger side of the box."""
-    new = _enclosed(wall | link) & ~filled & ~link
+    A room lies inside the loop a link closes, so within the box of the lines the link joins.
+    The width is the diameter of the largest disc inside, the size the larger side of the box.
+    """
+    box = box or (slice(0, wall.shape[0]), slice(0, wall.shape[1]))
+    off = (box[0].start, box[1].start)
+    drawn = np.zeros((box[0].stop - off[0], box[1].stop - off[1]), bool)
+    for k in links:
+        r0, c0 = k.box[0].start - off[0], k.box[1].start - off[1]
+        h, w = k.pixels.shape
+        drawn[max(r0, 0):r0 + h, max(c0, 0):c0 + w] |= k.pixels[max(-r0, 0):, max(-c0, 0):][:drawn.shape[0] - max(r0, 0),
+                                                                                             :drawn.shape[1] - max(c0, 0)]
+    new = _enclosed(wall[box] | drawn) & ~filled[box] & ~drawn
     if not new.any():
         return []
     lab, n = ndi.label(new, structure=_CROSS)
-    touch = np.unique(lab[dilate(link, 1) & new])
+    touch = np.unique(lab[dilate(drawn, 1) & new])
     out = []
     for i in touch[touch > 0]:
         m = lab == i
-        box = grow_box(bbox(m), 1, m.shape)
-        r = float(ndi.distance_transform_edt(m[box]).max())
-        extent = max(box[0].stop - box[0].start, box[1].stop - box[1].start) - 2
+        b = grow_box(bbox(m), 1, m.shape)
+        r = float(ndi.distance_transform_edt(m[b]).max())
+        extent = max(b[0].stop - b[0].start, b[1].stop - b[1].start) - 2
         out.append((m, 2.0 * r, int(m.sum()), float(extent)))
     return out
+
+
+def _around(lines, boxes, link):
+    """The box of the line ``link`` starts on, grown by one pixel and to hold the link; None when
+    its two ends are on different lines (one link alone then closes nothing)."""
+    a, b = lines[link.p], lines[link.q]
+    if a == 0 or a != b:
+        return None
+    sl = boxes[a - 1]
+    shape = lines.shape
+    r0 = max(min(sl[0].start, link.box[0].start) - 1, 0)
+    c0 = max(min(sl[1].start, link.box[1].start) - 1, 0)
+    r1 = min(max(sl[0].stop, link.box[0].stop) + 1, shape[0])
+    c1 = min(max(sl[1].stop, link.box[1].stop) + 1, shape[1])
+    return (slice(r0, r1), slice(c0, c1))
 
 
 def outline_gaps(ink, *, bridge=0, close_fraction=CLOSE_FRACTION, min_room=50, reach=REACH):
@@ -250,9 +286,16 @@ def outline_gaps(ink, *, bridge=0, close_fraction=CLOSE_FRACTION, min_room=50, r
     cands.sort()
     radius = max(int(round((w - 1) / 2)), 0) + bridge
     limit = close_fraction * size        # no room is larger than the drawing
-    segs = [_segment(wall.shape, e, q, radius) for _, e, q in cands]
+    segs = [_Link(wall.shape, e, q, radius) for _, e, q in cands]
     closed, gaps = np.zeros(len(cands), bool), {}
     filled = _enclosed(wall)
+    eight = np.ones((3, 3), bool)
+    lines, _ = ndi.label(wall, structure=eight)
+    boxes = ndi.find_objects(lines)
+
+    def alone(i):
+        box = _around(lines, boxes, segs[i])
+        return [] if box is None else _rooms(wall, filled, [segs[i]], box)
 
     def closable(g, room):
         return g <= close_fraction * (room[3] + 2 * bridge) and g <= CLOSE_RATIO * room[1]
@@ -261,39 +304,45 @@ def outline_gaps(ink, *, bridge=0, close_fraction=CLOSE_FRACTION, min_room=50, r
     for i, (g, e, q) in enumerate(cands):
         if g > limit:
             break
-        rooms = _rooms(wall, filled, segs[i])
+        rooms = alone(i)
         if rooms and all(closable(g, r) for r in rooms):
-            wall |= segs[i]
+            segs[i].draw(wall)
             filled = _enclosed(wall)
+            lines, _ = ndi.label(wall, structure=eight)
+            boxes = ndi.find_objects(lines)
             closed[i] = True
             big = max(rooms, key=lambda r: r[2])
             gaps[i] = (big[1], sum(r[2] for r in rooms), True)
     # rooms with several gaps: all the remaining narrow links at once, a room kept when all its gaps are narrow
     rest = [i for i, (g, _, _) in enumerate(cands) if not closed[i] and g <= limit]
     if len(rest) > 1:
-        together = np.logical_or.reduce([segs[i] for i in rest])
-        for room in _rooms(wall, filled, together):
+        for room in _rooms(wall, filled, [segs[i] for i in rest]):
             m, width, area = room[:3]
             ring = dilate(m, 1)
-            doors = [i for i in rest if (segs[i] & ring).any() and not closed[i]]
+            doors = [i for i in rest if ring[segs[i].box].any() and (ring[segs[i].box] & segs[i].pixels).any()
+                     and not closed[i]]
             if len(doors) > 1 and all(closable(cands[i][0], room) for i in doors):
                 for i in doors:
-                    wall |= segs[i]
+                    segs[i].draw(wall)
                     closed[i] = True
                     gaps[i] = (width, area, True)
         filled = _enclosed(wall)
+        lines, _ = ndi.label(wall, structure=eight)
+        boxes = ndi.find_objects(lines)
     # the wider gaps left: an outline left open when its room is round beyond the gap
     for i, (g, e, q) in enumerate(cands):
         if closed[i]:
             continue
-        rooms = _rooms(wall, filled, segs[i])
+        rooms = alone(i)
         if not rooms:
             continue
         big = max(rooms, key=lambda r: r[2])
         if big[2] >= min_room and g <= OPEN_RATIO * big[1]:
             gaps[i] = (big[1], big[2], False)
+    drawn = np.zeros(wall.shape, bool)
     for i in closed.nonzero()[0]:
-        links |= _place(segs[i], box, pad, ink.shape)
+        segs[i].draw(drawn)
+    links = _place(drawn, box, pad, ink.shape)
     off = np.array([box[0].start - pad, box[1].start - pad])
 
     def xy(p):

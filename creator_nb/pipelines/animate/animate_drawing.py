@@ -54,6 +54,22 @@ def _skeleton_in_pixels(joints, image_path, mask):
                          f"{type(joints).__name__}.")
 
 
+def _scaled(joints, scale):
+    """Placed joints ``{name: (x, y)}`` in input pixels -> working pixels (``scale`` per input pixel).
+
+    Joints that are not points are passed on as they are, for :func:`human_skeleton` to name.
+    """
+    try:
+        out = {}
+        for k, v in joints.items():
+            p = np.array(v, dtype=float)
+            p[:2] *= scale
+            out[k] = p
+        return out
+    except (TypeError, ValueError, IndexError):
+        return joints
+
+
 def _rig_rigidly(model, skel):
     """Weights 1 for the joint carrying the bone nearest to the model's centre."""
     from creator_nb.model.skeleton import Pose
@@ -129,7 +145,7 @@ def animate_drawing(image, motion="jump", joints=None, *, joint_map=None, progre
         Every region of the drawing as a model rigged with the same skeleton,
         and one clip (``scene.clips[0]``) that animates them all.
     """
-    from creator_nb.pipelines.photo.drawing import from_drawing
+    from creator_nb.pipelines.photo.drawing import from_drawing, working_foreground
     from creator_nb.pipelines.rig.rigging import rig_model, skeleton_to_world
     from creator_nb.model.scene import Scene
     from creator_nb.model.skeleton import Skeleton
@@ -145,12 +161,15 @@ def animate_drawing(image, motion="jump", joints=None, *, joint_map=None, progre
     scale = result.image.scale
     if callable(joints):                           # joints found from the drawing itself
         joints = joints(result)
-    mask = None
+    mask, to_work = None, scale
     if isinstance(joints, dict):
-        mask = result.foreground
+        # placed and refined at the working resolution, whatever the photo's size: the cost
+        # stays that of a 600-px photo (the silhouette there is the models' own)
+        mask = working_foreground(result)
+        joints, to_work = _scaled(joints, scale), 1.0
     skel_px = _skeleton_in_pixels(joints, image_path, mask)
     J = np.asarray(skel_px.J, float).copy()
-    J[:, :2] *= scale                              # input pixels -> working pixels
+    J[:, :2] *= to_work                            # input pixels -> working pixels
     skel_work = Skeleton(J, skel_px.P.copy(), list(skel_px.names), list(skel_px.kinds))
     skel = skeleton_to_world(skel_work, result.frame)
     # joints in the drawing's plane sit half-way through the models' depth

@@ -43,7 +43,8 @@ from creator_nb.io.image import DrawingImage, load_drawing
 from creator_nb.pipelines.sketch.modeling import Frame, model_from_loops
 from creator_nb.model.drawing import TABLE2_STEPS, DrawingResult
 
-__all__ = ["from_drawing", "merge", "max_area_for_region", "synthetic_drawing", "characters_of", "METHODS"]
+__all__ = ["from_drawing", "merge", "max_area_for_region", "synthetic_drawing", "characters_of", "METHODS",
+           "working_foreground"]
 
 #: The columns of the paper's Table 2.
 
@@ -190,22 +191,38 @@ def _inset(P, d):
     return P - side * d * N
 
 
-def _foreground(loops, holes, image: DrawingImage):
-    """(H0, W0) bool: the loops filled (holes cleared) in the input's pixel frame.
+def _fill_loops(loops, holes, size, scale):
+    """(H, W) bool, ``size = (W, H)``: the working-pixel loops filled (holes cleared) at ``scale``
+    pixels per working pixel.
 
     PIL's scanline fill also sets the pixels the boundary crosses, about half a pixel more on
     every side than "pixel centre inside"; the loops are moved in by that half pixel first, so
     a 3-px stroke stays 3 px wide.
     """
-    w0, h0 = image.input_size
+    w0, h0 = size
     canvas = Image.new("1", (int(w0), int(h0)), 0)
     draw = ImageDraw.Draw(canvas)
     outers = [L for Ls in loops for L in Ls]
     for group, value, d in ((outers, 1, 0.5), ([h for hl in holes for h in hl], 0, -0.5)):
         for L in group:
-            P = _inset((np.asarray(L, float) + 0.5) / image.scale - 0.5, d)  # pixel centres stay centres
+            P = _inset((np.asarray(L, float) + 0.5) * scale - 0.5, d)  # pixel centres stay centres
             draw.polygon([tuple(p) for p in P.tolist()], fill=value)
     return np.asarray(canvas, dtype=bool)
+
+
+def _foreground(loops, holes, image: DrawingImage):
+    """(H0, W0) bool: the loops filled (holes cleared) in the input's pixel frame."""
+    return _fill_loops(loops, holes, image.input_size, 1.0 / image.scale)
+
+
+def working_foreground(result: DrawingResult):
+    """(H, W) bool: the pixels the models cover (``result.foreground``) at the working resolution.
+
+    The same as ``result.foreground`` for a photo at the working height; for a larger photo its
+    cost does not grow with the photo (joints are placed and refined on it).
+    """
+    h, w = result.image.shape
+    return _fill_loops(result.loops, result.holes, (w, h), 1.0)
 
 
 def _gap_notes(seg, image: DrawingImage):
