@@ -108,6 +108,18 @@ def _cpu_s() -> float:
 
 
 def _peak_mb() -> float:
+    """This process's peak resident memory, MB.
+
+    On Linux ``VmHWM`` of ``/proc/self/status``: ``ru_maxrss`` is kept across ``execve``, so a
+    spawned worker would report its parent's peak at the fork (a benchmark that made large photos).
+    """
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0
+    except (OSError, ValueError, IndexError):
+        pass
     kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return kb / 1024.0 if platform.system() != "Darwin" else kb / 2**20
 

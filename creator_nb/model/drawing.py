@@ -58,7 +58,9 @@ class DrawingResult(Stored):
 
     models = List(Instance(Model), help="One closed, textured model per region.").tag(stored=True)
     masks = List(help="Each model's region mask, (H, W) bool at the working resolution.").tag(stored=True)
-    foreground = Any(None, help="(H0, W0) bool: the pixels the models cover, input frame.").tag(stored=True)
+    # an Array trait: assigning never compares the (H0, W0) mask element by element (seconds at 4000 px)
+    foreground = Array(dtype=bool, shape=(None, None), finite=False,
+                       help="(H0, W0) bool: the pixels the models cover, input frame.").tag(stored=True)
     loops = List(help="Each model's outer loops (working pixels).").tag(stored=True)
     holes = List(help="Each model's hole loops (working pixels).").tag(stored=True)
     picture = Array(dtype=np.uint8, shape=(None, None, 3), help="The working picture, (H, W, 3) uint8.").tag(stored=True)
