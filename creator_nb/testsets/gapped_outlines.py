@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import ndimage as ndi
 
-from creator_nb.testsets.paper_photos import TOOLS, _camera, _densify, _draw, _grain, _wobble
+from creator_nb.testsets.paper_photos import TOOLS, densify, draw_coverage, grain, photograph, wobble
 
 __all__ = ["SHAPES", "STYLES", "STROKES", "GappedPhoto", "gapped", "strokes"]
 
@@ -112,17 +112,17 @@ def _paper_photo(rng, H, W, lines, inside, style, camera):
     t = STYLES[style]
     k = H / 600.0
     width = t["width"] * k * rng.uniform(0.85, 1.15)
-    ink, _ = _draw((H, W), [], lines, width)
+    ink, _ = draw_coverage((H, W), [], lines, width)
     paper = np.array([rng.uniform(236, 250), rng.uniform(232, 246), rng.uniform(220, 238)], np.float32)
     img = np.broadcast_to(paper, (H, W, 3)).copy()
-    img *= (1 + 0.012 * _grain(rng, (H, W), 1.2) + 0.015 * _grain(rng, (H, W), 12))[..., None]
-    cov = ink * t["opacity"] * np.clip(1 - t["grain"] * np.abs(_grain(rng, (H, W), 0.7)), 0.2, 1)
+    img *= (1 + 0.012 * grain(rng, (H, W), 1.2) + 0.015 * grain(rng, (H, W), 12))[..., None]
+    cov = ink * t["opacity"] * np.clip(1 - t["grain"] * np.abs(grain(rng, (H, W), 0.7)), 0.2, 1)
     a = cov[..., None]
     img = img * (1 - a) + img * (np.array(t["colour"], np.float32) / 255.0) * a
     if inside is None:
         inside = ndi.binary_fill_holes(ink >= 0.5)
     mask = (ink >= 0.5) | inside
-    jpeg, rgb, m, meta = _camera(rng, img, mask, camera)
+    jpeg, rgb, m, meta = photograph(rng, img, mask, camera)
     return jpeg, rgb, m, dict(meta, width_px=float(width)), width
 
 
@@ -158,9 +158,9 @@ def gapped(shape, seed=0, *, gap=0.05, style="pencil", size=(600, 800), camera=1
     rng = np.random.default_rng([seed, SHAPES.index(shape), sorted(STYLES).index(style), int(1000 * gap)])
     H, W = size
     P = _shape(shape, rng, H, W)
-    P = _wobble(_densify(P, 3.0, True), rng, 1.0 * H / 600, True)
-    loop = _densify(P, 1.0, True)
-    _, inside = _draw((H, W), [P], [], 0.0)
+    P = wobble(densify(P, 3.0, True), rng, 1.0 * H / 600, True)
+    loop = densify(P, 1.0, True)
+    _, inside = draw_coverage((H, W), [P], [], 0.0)
     inside = inside >= 0.5
     drawn = _size(inside)
     width0 = STYLES[style]["width"] * H / 600.0          # the nominal width; the drawn one varies by 15 %
@@ -182,7 +182,7 @@ def _stroke_lines(kind, rng, H, W):
     if kind == "stick-figure":
         r = s * 0.08
         hy = cy - s * 0.3
-        head = _densify(np.column_stack([cx + r * np.cos(np.linspace(0, 2 * np.pi, 60)),
+        head = densify(np.column_stack([cx + r * np.cos(np.linspace(0, 2 * np.pi, 60)),
                                          hy + r * np.sin(np.linspace(0, 2 * np.pi, 60))]), 1.0, False)
         neck, hip = (cx, hy + r), (cx + rng.uniform(-8, 8), cy + s * 0.08)
         sh = (cx, hy + r + s * 0.06)
@@ -227,7 +227,7 @@ def strokes(kind, seed=0, *, style="pencil", size=(600, 800), camera=1.0) -> Gap
     rng = np.random.default_rng([seed, 100 + STROKES.index(kind) if kind in STROKES else 0,
                                  sorted(STYLES).index(style)])
     H, W = size
-    lines = [_wobble(_densify(P, 3.0, False), rng, 0.8 * H / 600, False) for P in _stroke_lines(kind, rng, H, W)]
+    lines = [wobble(densify(P, 3.0, False), rng, 0.8 * H / 600, False) for P in _stroke_lines(kind, rng, H, W)]
     jpeg, rgb, m, meta, _ = _paper_photo(rng, H, W, lines, None, style, camera)
     return GappedPhoto(name=f"{kind}-{style}-{seed}", kind=kind, style=style, rgb=rgb, mask=m, jpeg=jpeg,
                        size=_size(m), meta=dict(meta, seed=seed))

@@ -26,7 +26,7 @@ from scipy import ndimage as ndi
 from skimage.transform import ProjectiveTransform, warp
 
 __all__ = ["KINDS", "TOOLS", "QUICKDRAW_GAP", "PaperPhoto", "photo", "quickdraw_photo", "samples",
-           "read_quickdraw"]
+           "read_quickdraw", "draw_coverage", "photograph", "densify", "wobble", "grain"]
 
 #: Drawing tools: ink colour (RGB), line width in px at a 600-px-high photo, opacity, grain.
 TOOLS = {
@@ -89,7 +89,7 @@ def _ellipse(cx, cy, rx, ry, rot=0.0, n=96):
     return np.column_stack([cx + c * x - s * y, cy + s * x + c * y])
 
 
-def _wobble(P, rng, amount, closed):
+def wobble(P, rng, amount, closed):
     """Hand tremor: a smooth random offset along the line."""
     n = len(P)
     k = max(n // 12, 2)
@@ -147,7 +147,7 @@ def _figure(rng, H, W, spec):
     return shapes, strokes
 
 
-def _draw(size, shapes_px, strokes_px, width):
+def draw_coverage(size, shapes_px, strokes_px, width):
     """Supersampled coverage of the outlines and strokes, and of the shape interiors: float (H, W) each."""
     H, W = size
     ink = Image.new("L", (W * _SS, H * _SS), 0)
@@ -172,7 +172,8 @@ def _draw(size, shapes_px, strokes_px, width):
     return down(ink), down(inside)
 
 
-def _densify(P, step, closed):
+def densify(P, step, closed):
+    """A (k, 2) polyline resampled every ``step`` px along its length (``closed``: back to its start)."""
     Q = np.vstack([P, P[:1]]) if closed else P
     seg = np.linalg.norm(np.diff(Q, axis=0), axis=1)
     s = np.concatenate([[0], np.cumsum(seg)])
@@ -185,14 +186,15 @@ def _gap_shapes(shapes, rng, gap):
     """Cut one ``gap``-px opening in each closed outline: each becomes an open polyline."""
     out = []
     for P in shapes:
-        D = _densify(P, 1.0, True)
+        D = densify(P, 1.0, True)
         k = int(rng.integers(0, len(D)))
         g = int(round(gap))
         out.append(np.roll(D, -k - g, axis=0)[: len(D) - g])
     return out
 
 
-def _grain(rng, shape, sigma):
+def grain(rng, shape, sigma):
+    """(H, W) float32 smooth noise of unit spread (Gaussian-filtered, ``sigma`` px): paper or tool grain."""
     g = ndi.gaussian_filter(rng.standard_normal(shape).astype(np.float32), sigma)
     return g / (g.std() + 1e-9)
 
@@ -202,25 +204,25 @@ def _compose(rng, size, ink, tool, fill_kind, fill_colours, regions):
     H, W = size
     paper = np.array([rng.uniform(236, 250), rng.uniform(232, 246), rng.uniform(220, 238)], np.float32)
     img = np.broadcast_to(paper, (H, W, 3)).copy()
-    img *= (1 + 0.012 * _grain(rng, (H, W), 1.2) + 0.015 * _grain(rng, (H, W), 12))[..., None]
+    img *= (1 + 0.012 * grain(rng, (H, W), 1.2) + 0.015 * grain(rng, (H, W), 12))[..., None]
     if fill_kind is not None:
         for lab, col in zip(regions, fill_colours):
             m = lab.astype(np.float32)
             if fill_kind == "crayon":    # waxy strokes: grain shows through
-                cov = np.clip(0.78 + 0.25 * _grain(rng, (H, W), 0.8) + 0.1 * _grain(rng, (H, W), 4), 0, 1)
+                cov = np.clip(0.78 + 0.25 * grain(rng, (H, W), 0.8) + 0.1 * grain(rng, (H, W), 4), 0, 1)
             else:
                 cov = np.full((H, W), 0.95, np.float32)
             a = (m * cov)[..., None]
             img = img * (1 - a) + img * (np.array(col, np.float32) / 255.0) * a
     if tool is not None:
         t = TOOLS[tool]
-        cov = ink * t["opacity"] * np.clip(1 - t["grain"] * np.abs(_grain(rng, (H, W), 0.7)), 0.2, 1)
+        cov = ink * t["opacity"] * np.clip(1 - t["grain"] * np.abs(grain(rng, (H, W), 0.7)), 0.2, 1)
         a = cov[..., None]
         img = img * (1 - a) + img * (np.array(t["colour"], np.float32) / 255.0) * a
     return img
 
 
-def _camera(rng, img, mask, strength=1.0):
+def photograph(rng, img, mask, strength=1.0):
     """Light, shadow, rotation, perspective, noise, JPEG: (jpeg bytes, rgb uint8, mask bool, meta)."""
     H, W = mask.shape
     yy, xx = np.mgrid[:H, :W].astype(np.float32)
@@ -282,8 +284,8 @@ def photo(kind, seed=0, *, size=(600, 800), camera=1.0) -> PaperPhoto:
     H, W = size
     k = H / 600.0
     shapes, strokes = _figure(rng, H, W, spec)
-    shapes = [_wobble(_densify(P, 3.0, True), rng, 1.2 * k, True) for P in shapes]
-    strokes = [_wobble(_densify(P, 3.0, False), rng, 1.0 * k, False) for P in strokes]
+    shapes = [wobble(densify(P, 3.0, True), rng, 1.2 * k, True) for P in shapes]
+    strokes = [wobble(densify(P, 3.0, False), rng, 1.0 * k, False) for P in strokes]
     tool = spec["tool"]
     width = TOOLS[tool]["width"] * k * rng.uniform(0.85, 1.2) if tool else 0.0
     if tool is None:    # a fill alone draws no lines: no open strokes, and none in the mask
@@ -293,18 +295,18 @@ def photo(kind, seed=0, *, size=(600, 800), camera=1.0) -> PaperPhoto:
     if spec.get("gaps"):
         open_lines += _gap_shapes(shapes, rng, spec["gaps"] * k + width)
         outlines = []
-    ink, inside = _draw((H, W), outlines, open_lines, width)
+    ink, inside = draw_coverage((H, W), outlines, open_lines, width)
     if spec.get("gaps"):
-        _, inside = _draw((H, W), shapes, [], 0.0)
+        _, inside = draw_coverage((H, W), shapes, [], 0.0)
     regions = []
     if spec["fill"] is not None:
         # each shape filled in its own colour (later shapes on top), crayon slightly over the line
         for P in shapes:
-            regions.append(_draw((H, W), [P], [], 0.0)[1] >= 0.5)
+            regions.append(draw_coverage((H, W), [P], [], 0.0)[1] >= 0.5)
     cols = [_FILL_COLOURS[i % len(_FILL_COLOURS)] for i in rng.permutation(len(regions))] if regions else []
     img = _compose(rng, (H, W), ink, tool, spec["fill"], cols, regions)
     mask = (ink >= 0.5) | (inside >= 0.5)
-    jpeg, rgb, m, meta = _camera(rng, img, mask, camera)
+    jpeg, rgb, m, meta = photograph(rng, img, mask, camera)
     return PaperPhoto(name=f"{kind}-{seed}", kind=kind, rgb=rgb, mask=m, jpeg=jpeg,
                       meta=dict(seed=seed, tool=tool, width_px=float(width), **meta))
 
@@ -331,10 +333,10 @@ def quickdraw_photo(strokes, index=0, *, tool="pencil", size=(600, 800), camera=
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     scale = 0.8 * min(H / max(hi[1] - lo[1], 1), W / max(hi[0] - lo[0], 1))
     off = np.array([W, H]) / 2 - scale * (lo + hi) / 2
-    lines = [_wobble(_densify(s * scale + off, 3.0, False), rng, 0.8 * k, False) if len(s) > 1 else s * scale + off
+    lines = [wobble(densify(s * scale + off, 3.0, False), rng, 0.8 * k, False) if len(s) > 1 else s * scale + off
              for s in strokes]
     width = TOOLS[tool]["width"] * k * rng.uniform(0.9, 1.2)
-    ink, _ = _draw((H, W), [], lines, width)
+    ink, _ = draw_coverage((H, W), [], lines, width)
     r = max(int(round(QUICKDRAW_GAP * H / 2)), 1)
     yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
     disk = xx ** 2 + yy ** 2 <= r * r
@@ -342,7 +344,7 @@ def quickdraw_photo(strokes, index=0, *, tool="pencil", size=(600, 800), camera=
     closed = ndi.binary_closing(np.pad(solid, r + 1), disk)[r + 1:-(r + 1), r + 1:-(r + 1)]
     mask = solid | ndi.binary_fill_holes(closed)
     img = _compose(rng, (H, W), ink, tool, None, [], [])
-    jpeg, rgb, m, meta = _camera(rng, img, mask, camera)
+    jpeg, rgb, m, meta = photograph(rng, img, mask, camera)
     return PaperPhoto(name=f"quickdraw-{tool}-{index}", kind=f"quickdraw-{tool}", rgb=rgb, mask=m,
                       jpeg=jpeg, meta=dict(index=index, tool=tool, width_px=float(width), **meta))
 
