@@ -13,10 +13,15 @@ machine's load average is printed before and after.
 * a LocalCluster: the run alone on a cluster already running (as with ``--scheduler``).
 
 Then, for a few drawings photographed at 600 to 4000 px high, the serial time per stage and the
-peak memory of a fresh process per size.
+peak memory (``VmHWM``) of a fresh process per size, each beside the same drawing at 600 px run just
+before it: the ratio is the figure to read on a busy machine. Every stage works at the 600-px working
+resolution (segmentation, the joints and their refinement, the texture), so the cost is nearly flat
+beyond it; only the JPEG decoding (at 1/2 to 1/8 scale from the DCT) and the input-frame silhouette
+grow with the photo.
 
     python benchmarks/bench_batch.py                 # 200 drawings, sizes 600 1200 2400 4000
     python benchmarks/bench_batch.py --quick         # a smoke test: 4 drawings, sizes 600 and 900
+    python benchmarks/bench_batch.py --sizes-only    # only the cost against photo size
 """
 from __future__ import annotations
 
@@ -71,28 +76,44 @@ def report(label, summary, n, ref=None):
     return fpm
 
 
+def _fresh(ctx, job, opts):
+    """``measured_job`` in a fresh process: its own time and peak memory."""
+    with ProcessPoolExecutor(1, mp_context=ctx) as ex:
+        return ex.submit(measured_job, job, opts).result()
+
+
 def size_scaling(work: Path, heights, kinds):
-    print(f"\ncost against photo size ({', '.join(kinds)}; serial, a fresh process per photo; load {load()})")
-    print(f"{'height px':>9} {'input KB':>9} {'total s':>8} " + " ".join(f"{s:>12}" for s in STAGES) + f" {'peak MB':>8}")
-    base = None
+    """Serial time per stage against the photo's height, each photo beside a 600-px one of the same
+    drawing run just before it (the reference: the ratio holds under a changing load)."""
+    print(f"\ncost against photo size ({', '.join(kinds)}; serial, a fresh process per photo, each beside "
+          f"the same drawing at 600 px; load {load()})")
+    print(f"{'height px':>9} {'input KB':>9} {'total s':>8} " + " ".join(f"{s:>12}" for s in STAGES)
+          + f" {'peak MB':>8}  {'/ 600 px beside it':>18}")
     ctx = mp.get_context("spawn")
+    opts = options_from("glb", motion="jump")
+    refs = {}
+    for kind in kinds:
+        d = work / "size600ref"
+        d.mkdir(parents=True, exist_ok=True)
+        refs[kind] = d / f"{kind}.jpg"
+        refs[kind].write_bytes(photo(kind, 0, size=(600, 800)).jpeg)
     for h in heights:
-        rows = []
+        rows, ref_s = [], []
         for kind in kinds:
             d = work / f"size{h}"
             d.mkdir(parents=True, exist_ok=True)
             p = d / f"{kind}.jpg"
             p.write_bytes(photo(kind, 0, size=(h, h * 4 // 3)).jpeg)
-            job = Job(image=str(p), out_dir=str(d / "out"), name=kind)
-            with ProcessPoolExecutor(1, mp_context=ctx) as ex:     # a fresh process: its own peak memory
-                rec = ex.submit(measured_job, job, options_from("glb", motion="jump")).result()
+            ref = _fresh(ctx, Job(image=str(refs[kind]), out_dir=str(d / "ref"), name=kind), opts)
+            rec = _fresh(ctx, Job(image=str(p), out_dir=str(d / "out"), name=kind), opts)
             rows.append((p.stat().st_size, rec, rec["peak_mb"]))
+            ref_s.append(ref["seconds"])
         secs = sum(r[1]["seconds"] for r in rows) / len(rows)
-        base = base or secs
         stages = {s: sum(r[1]["stages"][s] for r in rows) / len(rows) for s in STAGES}
         print(f"{h:>9} {sum(r[0] for r in rows) / len(rows) / 1024:>9.0f} {secs:>8.2f} "
               + " ".join(f"{stages[s]:>12.2f}" for s in STAGES)
-              + f" {max(r[2] for r in rows):>8.0f}   {secs / base:4.2f}x the 600-px time"
+              + f" {max(r[2] for r in rows):>8.0f}  {secs / (sum(ref_s) / len(ref_s)):>17.2f}x"
+              + f"  load {os.getloadavg()[0]:.1f}"
               + ("" if all(r[1]["status"] == "done" for r in rows) else "  (some failed)"))
 
 
@@ -103,6 +124,7 @@ def main(argv=None):
     ap.add_argument("--sizes", default="600,1200,2400,4000", help="photo heights for the size scaling")
     ap.add_argument("--quick", action="store_true", help="a smoke test: 4 drawings, sizes 600 and 900")
     ap.add_argument("--keep", default=None, help="a folder to keep inputs and outputs in (default: a temporary one)")
+    ap.add_argument("--sizes-only", action="store_true", help="only the cost against photo size")
     args = ap.parse_args(argv)
     n = 4 if args.quick else args.n
     heights = [600, 900] if args.quick else [int(h) for h in args.sizes.split(",")]
@@ -110,6 +132,10 @@ def main(argv=None):
     print(f"machine: {os.cpu_count()} cores; load average before {load()}")
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(args.keep or tmp)
+        if args.sizes_only:
+            size_scaling(work, heights, kinds)
+            print(f"load average after {load()}")
+            return
         t0 = time.perf_counter()
         make_inputs(work / "in", n)
         print(f"{n} drawings of the procedural test set at 600 px made in {time.perf_counter() - t0:.1f} s "
