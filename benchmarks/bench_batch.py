@@ -14,7 +14,7 @@ machine's load average is printed before and after.
 
 Then, for a few drawings photographed at 600 to 4000 px high, the serial time per stage and the
 peak memory (``VmHWM``) of a fresh process per size, each beside the same drawing at 600 px run just
-before it: the ratio is the figure to read on a busy machine. Every stage works at the 600-px working
+before and just after it: the ratio is the figure to read on a busy machine. Every stage works at the 600-px working
 resolution (segmentation, the joints and their refinement, the texture), so the cost is nearly flat
 beyond it; only the JPEG decoding (at 1/2 to 1/8 scale from the DCT) and the input-frame silhouette
 grow with the photo.
@@ -84,7 +84,7 @@ def _fresh(ctx, job, opts):
 
 def size_scaling(work: Path, heights, kinds):
     """Serial time per stage against the photo's height, each photo beside a 600-px one of the same
-    drawing run just before it (the reference: the ratio holds under a changing load)."""
+    drawing run just before and just after it (the reference: the ratio holds under a changing load)."""
     print(f"\ncost against photo size ({', '.join(kinds)}; serial, a fresh process per photo, each beside "
           f"the same drawing at 600 px; load {load()})")
     print(f"{'height px':>9} {'input KB':>9} {'total s':>8} " + " ".join(f"{s:>12}" for s in STAGES)
@@ -104,10 +104,12 @@ def size_scaling(work: Path, heights, kinds):
             d.mkdir(parents=True, exist_ok=True)
             p = d / f"{kind}.jpg"
             p.write_bytes(photo(kind, 0, size=(h, h * 4 // 3)).jpeg)
-            ref = _fresh(ctx, Job(image=str(refs[kind]), out_dir=str(d / "ref"), name=kind), opts)
+            # the 600-px reference just before and just after (the first of two runs is slower)
+            ref = [_fresh(ctx, Job(image=str(refs[kind]), out_dir=str(d / "ref"), name=kind), opts)]
             rec = _fresh(ctx, Job(image=str(p), out_dir=str(d / "out"), name=kind), opts)
+            ref.append(_fresh(ctx, Job(image=str(refs[kind]), out_dir=str(d / "ref"), name=kind), opts))
             rows.append((p.stat().st_size, rec, rec["peak_mb"]))
-            ref_s.append(ref["seconds"])
+            ref_s += [r["seconds"] for r in ref]
         secs = sum(r[1]["seconds"] for r in rows) / len(rows)
         stages = {s: sum(r[1]["stages"][s] for r in rows) / len(rows) for s in STAGES}
         print(f"{h:>9} {sum(r[0] for r in rows) / len(rows) / 1024:>9.0f} {secs:>8.2f} "
