@@ -148,11 +148,19 @@ class _Link:
         lo = np.maximum(np.minimum(p, q) - radius - 1, 0).astype(int)
         hi = np.minimum(np.maximum(p, q) + radius + 2, shape).astype(int)
         self.box = (slice(lo[0], hi[0]), slice(lo[1], hi[1]))
-        m = np.zeros((hi[0] - lo[0], hi[1] - lo[1]), bool)
-        rr, cc = _line(int(p[0]) - lo[0], int(p[1]) - lo[1], int(q[0]) - lo[0], int(q[1]) - lo[1])
-        m[rr, cc] = True
-        self.pixels = dilate(m, radius)
         self.p, self.q = tuple(int(v) for v in p), tuple(int(v) for v in q)
+        self.radius, self._pixels = radius, None
+
+    @property
+    def pixels(self):
+        """The link's pixels in its box (drawn when first needed: most links are never tried)."""
+        if self._pixels is None:
+            lo = (self.box[0].start, self.box[1].start)
+            m = np.zeros((self.box[0].stop - lo[0], self.box[1].stop - lo[1]), bool)
+            rr, cc = _line(self.p[0] - lo[0], self.p[1] - lo[1], self.q[0] - lo[0], self.q[1] - lo[1])
+            m[rr, cc] = True
+            self._pixels = dilate(m, self.radius)
+        return self._pixels
 
     def draw(self, out):
         """Add the link to the (H, W) bool ``out`` (in place)."""
@@ -196,6 +204,21 @@ def _rooms(wall, filled, links, box=None):
         r = float(ndi.distance_transform_edt(m[b]).max())
         extent = max(b[0].stop - b[0].start, b[1].stop - b[1].start) - 2
         out.append((m, 2.0 * r, int(m.sum()), float(extent)))
+    return out
+
+
+def _doors(room, links):
+    """Indices of ``links`` whose pixels touch the (H, W) bool ``room`` (8-neighbours), on boxes only."""
+    b = grow_box(bbox(room), 1, room.shape)
+    ring = dilate(room[b], 1)
+    out = []
+    for i, k in enumerate(links):
+        r0, r1 = max(k.box[0].start, b[0].start), min(k.box[0].stop, b[0].stop)
+        c0, c1 = max(k.box[1].start, b[1].start), min(k.box[1].stop, b[1].stop)
+        if r0 < r1 and c0 < c1 and (ring[r0 - b[0].start:r1 - b[0].start, c0 - b[1].start:c1 - b[1].start]
+                                    & k.pixels[r0 - k.box[0].start:r1 - k.box[0].start,
+                                               c0 - k.box[1].start:c1 - k.box[1].start]).any():
+            out.append(i)
     return out
 
 
@@ -318,9 +341,7 @@ def outline_gaps(ink, *, bridge=0, close_fraction=CLOSE_FRACTION, min_room=50, r
     if len(rest) > 1:
         for room in _rooms(wall, filled, [segs[i] for i in rest]):
             m, width, area = room[:3]
-            ring = dilate(m, 1)
-            doors = [i for i in rest if ring[segs[i].box].any() and (ring[segs[i].box] & segs[i].pixels).any()
-                     and not closed[i]]
+            doors = [rest[j] for j in _doors(m, [segs[i] for i in rest]) if not closed[rest[j]]]
             if len(doors) > 1 and all(closable(cands[i][0], room) for i in doors):
                 for i in doors:
                     segs[i].draw(wall)
