@@ -925,3 +925,40 @@ def screenshot_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     d = Path(env)
     d.mkdir(parents=True, exist_ok=True)
     return d
+
+
+@pytest.fixture(scope="session")
+def voila() -> Iterator[Any]:
+    """The classroom's Voila server as `make voila` starts it (tests/e2e/voila_server.py), one preheated
+    kernel; started once for the session's Voila tests (each page takes its own kernel from the pool,
+    which refills while other tests run)."""
+    pytest.importorskip("voila")
+    from .voila_server import VoilaServer
+
+    server = VoilaServer(extra=("--VoilaConfiguration.default_pool_size=1",))
+    server.start()
+    try:
+        yield server
+    finally:
+        server.stop()
+
+
+@pytest.fixture(scope="module")
+def app_notebook(browser: Any, lab_server: LabServer) -> Iterator[NotebookRun]:
+    """``app.ipynb`` opened and run in a fresh page (1600 x 1100), the app scrolled into view; one per
+    module (tests/e2e/app_page.py has the helpers that drive it)."""
+    with notebook_session(browser, lab_server, "app.ipynb", scroll_to=".creator-app") as run:
+        yield run
+
+
+@pytest.fixture(scope="session")
+def anima_page(browser: Any, lab_server: LabServer) -> Iterator[NotebookRun]:
+    """``app.ipynb`` run once, with the ANIMA example person (tests/e2e/app_page.py ``ANIMA_PERSON``), for
+    the session's ANIMA drag tests; each module takes it through ``app_page.fresh_person``, which puts
+    a new person in (the notebook, its kernel and the page are opened once, not once per module)."""
+    from .app_page import ANIMA_PERSON, ANIMA_READY, APP_NOTEBOOK, VIEW
+
+    with notebook_session(browser, lab_server, APP_NOTEBOOK, setup=ANIMA_PERSON, ready=ANIMA_READY,
+                          scroll_to=VIEW) as run:
+        run.users = 0
+        yield run

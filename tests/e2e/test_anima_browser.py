@@ -10,46 +10,19 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
-from typing import Any, Iterator
 
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, on_screen, wait_until
+from .app_page import VIEW, fresh_person, no_kernel_tracebacks, page_xy
+from .conftest import NotebookRun, changed_fraction, screenshot, on_screen, wait_until
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
-
-#: Kernel code: the example person with labelled handles, in the app's Open mesh tab.
-SETUP = """
-import numpy as _np
-from scipy.spatial.transform import Rotation as _Rot
-from creator_nb.pipelines.anima.examples import person_model as _pm, label_person as _lp
-_m = _pm(target_vertices=1500)
-_lp(_m)
-app.inputs.selected_index = [app.inputs.get_title(i) for i in range(len(app.inputs.children))].index("Open mesh")
-app.scene.set_models([_m])
-_panel = app.anima
-
-def _ndc(p):
-    c = app.viewport.camera
-    R = _Rot.from_quat(c.quaternion).as_matrix()
-    q = R.T @ (_np.asarray(p, float) - _np.asarray(c.position, float))
-    t = _np.tan(_np.radians(c.fov / 2))
-    return [float(q[0] / (-q[2] * t * c.aspect)), float(q[1] / (-q[2] * t))]
-"""
-
-
 @pytest.fixture(scope="module")
-def anima_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, NOTEBOOK, setup=SETUP, ready="len(_panel.drag.handles) == 6",
-                          scroll_to=".creator-viewport canvas") as run:
-        yield run
-
-
-def _page_xy(box: dict, ndc) -> tuple[float, float]:
-    return box["x"] + (ndc[0] + 1) / 2 * box["width"], box["y"] + (1 - ndc[1]) / 2 * box["height"]
+def anima_run(anima_page: NotebookRun) -> NotebookRun:
+    """The session's ANIMA page (conftest.anima_page) with a fresh person in."""
+    return fresh_person(anima_page, scroll_to=VIEW)
 
 
 def test_double_click_picks_a_vertex(anima_run: NotebookRun) -> None:
@@ -58,7 +31,7 @@ def test_double_click_picks_a_vertex(anima_run: NotebookRun) -> None:
     box = on_screen(page, ".creator-viewport canvas").bounding_box()
     # a point on the torso's front surface
     target = kernel.eval("_m.V[_np.argmax(_m.V[:, 2] - 10 * _np.abs(_m.V[:, 0]) - 10 * _np.abs(_m.V[:, 1]))].tolist()")
-    x, y = _page_xy(box, kernel.eval(f"_ndc({target})"))
+    x, y = page_xy(box, kernel.eval(f"_ndc({target})"))
     page.mouse.dblclick(x, y)
     wait_until(lambda: kernel.eval("len(_panel.selection) == 1"), 20, 0.2, "the pick to reach the kernel")
     v = kernel.eval("_panel.selection[0]")
@@ -79,7 +52,7 @@ def test_drag_a_handle_and_the_mesh_moves(anima_run: NotebookRun, screenshot_dir
     wait_until(lambda: kernel.eval("app.viewport.mode.value == 'edit'"), 20, 0.2, "edit mode")
     box = on_screen(page, canvas).bounding_box()
     start = np.asarray(kernel.eval("_panel._marker_world('left hand').tolist()"))
-    x0, y0 = _page_xy(box, kernel.eval(f"_ndc({start.tolist()})"))
+    x0, y0 = page_xy(box, kernel.eval(f"_ndc({start.tolist()})"))
     page.mouse.move(x0, y0)
     page.mouse.down()
     wait_until(lambda: kernel.eval("_panel.drag.active == 'left hand'"), 20, 0.1, "the press on the left hand")
@@ -110,5 +83,4 @@ def test_drag_a_handle_and_the_mesh_moves(anima_run: NotebookRun, screenshot_dir
           f"{changed_fraction(before, shots['after']):.1%} of the viewport changed; screenshots in {screenshot_dir}")
     kernel.run("app.viewport.mode.value = 'orbit'")
     anima_run.errors.check()
-    tracebacks = kernel.errors()
-    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+    no_kernel_tracebacks(kernel)

@@ -9,28 +9,24 @@ highlighted while held, and the positions sent back move the drawn mesh's pixels
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, on_screen, wait_until
-from .test_anima_browser import SETUP, _page_xy
+from .app_page import VIEW, fresh_person, no_kernel_tracebacks, page_xy
+from .conftest import NotebookRun, changed_fraction, screenshot, on_screen, wait_until
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
-CANVAS = ".creator-viewport canvas"
+CANVAS = VIEW
 LABEL = "left hand"
 
 
 @pytest.fixture(scope="module")
-def gizmo_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, NOTEBOOK, setup=SETUP, ready="len(_panel.drag.handles) == 6",
-                          scroll_to=CANVAS) as run:
-        yield run
+def gizmo_run(anima_page: NotebookRun) -> NotebookRun:
+    """The session's ANIMA page (conftest.anima_page) with a fresh person in."""
+    return fresh_person(anima_page, scroll_to=CANVAS)
 
 
 def _yellow(img: np.ndarray) -> int:
@@ -54,7 +50,7 @@ def test_drag_the_y_arrow_moves_the_handle_along_y_only(gizmo_run: NotebookRun, 
     start = np.asarray(kernel.eval(f"_panel._marker_world({LABEL!r}).tolist()"))
     scale = kernel.eval("_panel.gizmo.scale_for_view()")
     grab = (start + [0.0, 0.6 * scale, 0.0]).tolist()             # on the Y arrow's shaft
-    x0, y0 = _page_xy(box, kernel.eval(f"_ndc({grab})"))
+    x0, y0 = page_xy(box, kernel.eval(f"_ndc({grab})"))
     before = screenshot(page, CANVAS, screenshot_dir / "gizmo-before.png")
     # the arrow is drawn where the kernel thinks it is
     px, py = int(x0 - box["x"]), int(y0 - box["y"])
@@ -98,5 +94,4 @@ def test_drag_the_y_arrow_moves_the_handle_along_y_only(gizmo_run: NotebookRun, 
           f"changed; screenshots in {screenshot_dir}")
     kernel.run("app.viewport.mode.value = 'orbit'")
     gizmo_run.errors.check()
-    tracebacks = kernel.errors()
-    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+    no_kernel_tracebacks(kernel)

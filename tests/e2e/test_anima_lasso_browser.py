@@ -15,11 +15,10 @@ from typing import Any
 import numpy as np
 import pytest
 
+from .app_page import APP_NOTEBOOK, VIEW, no_kernel_tracebacks, page_xy
 from .conftest import NotebookRun, notebook_session, screenshot, on_screen, wait_until
 
 pytestmark = pytest.mark.e2e
-
-NOTEBOOK = "app.ipynb"
 
 #: Kernel code: a subdivided bar, stored far from the origin and large, opened in the Open mesh tab.
 SETUP = """
@@ -74,13 +73,9 @@ _END = _m.V[:, 0] >= 55.0 - 1e-9
 
 @pytest.fixture(scope="module")
 def lasso_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, NOTEBOOK, setup=SETUP, ready="_panel.model is not None",
-                          scroll_to=".creator-viewport canvas") as run:
+    with notebook_session(browser, lab_server, APP_NOTEBOOK, setup=SETUP, ready="_panel.model is not None",
+                          scroll_to=VIEW) as run:
         yield run
-
-
-def _page_xy(box: dict, ndc) -> tuple[float, float]:
-    return box["x"] + (ndc[0] + 1) / 2 * box["width"], box["y"] + (1 - ndc[1]) / 2 * box["height"]
 
 
 def _outline_pixels(shot) -> int:
@@ -103,7 +98,7 @@ def _listening(page, kernel, box) -> None:
 
 def _draw(page, box, outline, screenshot_at=None):
     """Press, move around the outline (and back to its start), release; a screenshot mid-way."""
-    pts = [_page_xy(box, p) for p in outline]
+    pts = [page_xy(box, p) for p in outline]
     page.mouse.move(*pts[0])
     page.mouse.down()
     shot = None
@@ -187,8 +182,7 @@ def test_lasso_after_an_orbit_selects_the_visible_end(lasso_run: NotebookRun, sc
     wait_until(lambda: kernel.eval("not _panel.lasso.on and app.viewport.controls.enableRotate"), 20, 0.2,
                "the orbit back")
     lasso_run.errors.check()
-    tracebacks = kernel.errors()
-    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+    no_kernel_tracebacks(kernel)
     print(f"\nlasso: {len(sel)} of {len(expected)} visible end vertices selected, "
           f"{len(hidden)} hidden left out; screenshot {screenshot_dir / 'lasso-drawing.png'}")
 

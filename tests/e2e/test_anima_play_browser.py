@@ -16,20 +16,13 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
+from .app_page import ANIMA_PERSON, ANIMA_READY, APP_NOTEBOOK, no_kernel_tracebacks
 from .conftest import NotebookRun, changed_fraction, notebook_session, on_screen, screenshot, wait_until
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
-
-SETUP = """
-from creator_nb.pipelines.anima.examples import person_model as _pm, label_person as _lp
+SETUP = ANIMA_PERSON + """
 from creator_nb.model.deform_clip import DeformClip as _DC
-_m = _pm(target_vertices=1500)
-_lp(_m)
-app.inputs.selected_index = [app.inputs.get_title(i) for i in range(len(app.inputs.children))].index("Open mesh")
-app.scene.set_models([_m])
-_panel = app.anima
 """
 
 _TIME = re.compile(r"([0-9.]+) s / ([0-9.]+) s")
@@ -37,7 +30,7 @@ _TIME = re.compile(r"([0-9.]+) s / ([0-9.]+) s")
 
 @pytest.fixture(scope="module")
 def play_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, NOTEBOOK, setup=SETUP, ready="len(_panel.drag.handles) == 6",
+    with notebook_session(browser, lab_server, APP_NOTEBOOK, setup=SETUP, ready=ANIMA_READY,
                           scroll_to=".creator-anima textarea") as run:
         yield run
 
@@ -109,5 +102,4 @@ def test_a_prompt_animation_plays_in_the_browser(play_run: NotebookRun, screensh
     again = screenshot(page, canvas)
     assert changed_fraction(paused, again) < 0.002, "the mesh still moves after pause"
     play_run.errors.check()
-    tracebacks = kernel.errors()
-    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+    no_kernel_tracebacks(kernel)

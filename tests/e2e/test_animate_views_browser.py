@@ -13,6 +13,7 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
+from .app_page import APP_NOTEBOOK, AR_VIEW, STICK_FIGURE, no_kernel_tracebacks
 from .conftest import (
     NotebookRun,
     changed_fraction,
@@ -25,13 +26,8 @@ from .conftest import (
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
-
-FIGURE = """
-from creator_nb.pipelines.animate.motions import builtin_motion as _bm, stick_figure as _sf
-_m = _sf(height=1.6, detail=10, name="figure")
-_m.V = _m.V - [0.0, 0.8, 0.0]
-_m.skeleton = _m.skeleton.transformed(offset=(0.0, -0.8, 0.0))
+FIGURE = STICK_FIGURE + """
+from creator_nb.pipelines.animate.motions import builtin_motion as _bm
 app.scene.set_models([_m])
 """
 
@@ -54,7 +50,7 @@ def _near(img: np.ndarray, rgb, tol: int = 40) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def two_views(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, NOTEBOOK, setup=SECOND_VIEW,
+    with notebook_session(browser, lab_server, APP_NOTEBOOK, setup=SECOND_VIEW,
                           ready="type(_vp2.mesh_of(_m)).__name__ == 'SkinnedMesh'",
                           scroll_to=".creator-second-view") as run:
         wait_visible(run.page, ".creator-second-view canvas", timeout=60)
@@ -93,8 +89,7 @@ def test_a_second_view_plays_and_pauses_with_the_first(two_views: NotebookRun, s
     print(f"changing while paused: {seen}")
     assert not kernel.eval("app.timeline.play_button.value")
     two_views.errors.check()
-    tracebacks = kernel.errors()
-    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+    no_kernel_tracebacks(kernel)
 
 
 def test_the_end_copy_is_in_view_and_labelled(two_views: NotebookRun, screenshot_dir: Path) -> None:
@@ -125,8 +120,7 @@ def test_the_end_copy_is_in_view_and_labelled(two_views: NotebookRun, screenshot
     assert xs.mean() > np.median(model_cols), "the label is not to the right, over the copy"
     assert ys.mean() < h / 2, "the label is not above the copy"
     two_views.errors.check()
-    tracebacks = kernel.errors()
-    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+    no_kernel_tracebacks(kernel)
 
 
 def _moving(page, selectors, rounds=6):
@@ -140,7 +134,7 @@ def _moving(page, selectors, rounds=6):
             for s, v in shots.items()}
 
 AR_NOTEBOOK = "ar_view.ipynb"
-AR_CANVAS = ".creator-ar-view canvas"
+AR_CANVAS = AR_VIEW
 AR_SETUP = """
 from creator_nb.pipelines.animate.motions import builtin_motion as _bm, stick_figure as _sf
 from creator_nb.widgets.timeline import Timeline as _TL
@@ -186,5 +180,4 @@ def test_the_photo_plays_the_clip_while_the_scene_plays(ar_play: NotebookRun, sc
     # paused, the photo shows the frame playback got to (the kernel-posed mesh), not the rest pose
     assert kernel.eval("not np.allclose(view.shown_vertices(_m), _m.V, atol=1e-3)")
     ar_play.errors.check()
-    tracebacks = kernel.errors()
-    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+    no_kernel_tracebacks(kernel)

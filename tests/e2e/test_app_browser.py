@@ -19,6 +19,7 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
+from .app_page import APP_NOTEBOOK, kernel_wait, no_kernel_tracebacks
 from .conftest import (
     NotebookRun,
     changed_fraction,
@@ -32,15 +33,7 @@ from .conftest import (
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
-
-
 # --------------------------------------------------------------------------- helpers
-
-
-def kernel_wait(run: NotebookRun, expr: str, timeout: float = 60) -> Any:
-    """Poll ``expr`` in the kernel until truthy (bounded); return its value."""
-    return wait_until(lambda: run.kernel.eval(expr), timeout, 0.2, f"kernel: {expr}")
 
 
 def click(page: Any, css_class: str) -> None:
@@ -60,8 +53,8 @@ def clear_scene(run: NotebookRun) -> None:
 @pytest.fixture(scope="module")
 def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
     """``notebooks/app.ipynb`` opened in a page and run; widgets rendered."""
-    assert (lab_server.root_dir / NOTEBOOK).exists(), f"{NOTEBOOK} missing from {lab_server.root_dir}"
-    with notebook_session(browser, lab_server, NOTEBOOK,
+    assert (lab_server.root_dir / APP_NOTEBOOK).exists(), f"{APP_NOTEBOOK} missing from {lab_server.root_dir}"
+    with notebook_session(browser, lab_server, APP_NOTEBOOK,
                           visible=(".creator-sketch", ".creator-viewport", ".creator-make3d", ".creator-clear"),
                           scroll_to=".creator-sketch") as run:
         yield run
@@ -72,8 +65,7 @@ def no_errors(app_run: NotebookRun) -> Iterator[None]:
     """After each test: fail on uncaught page errors, widget console errors, kernel tracebacks."""
     yield
     app_run.errors.check()
-    tracebacks = app_run.kernel.errors()
-    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+    no_kernel_tracebacks(app_run.kernel)
 
 
 # --------------------------------------------------------------------------- tests

@@ -17,6 +17,7 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
+from .app_page import APP_NOTEBOOK
 from .conftest import (
     NotebookRun,
     draw_stroke,
@@ -29,7 +30,6 @@ from .conftest import (
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
 TOL = 0.5   # px of rounding in bounding boxes
 
 _JS_BOXES = """
@@ -80,7 +80,7 @@ def open_file_browser(page: Any) -> None:
 
 @pytest.fixture(scope="module")
 def lab_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, NOTEBOOK, width=1400, height=900) as run:
+    with notebook_session(browser, lab_server, APP_NOTEBOOK, width=1400, height=900) as run:
         open_file_browser(run.page)
         yield run
 
@@ -123,20 +123,10 @@ def test_stroke_on_a_scaled_canvas_lands_where_it_is_drawn(lab_run: NotebookRun)
 # --------------------------------------------------------------------------- Voila
 
 
-@pytest.fixture(scope="module")
-def voila_url() -> Iterator[str]:
-    """The classroom server as `make voila` starts it (tests/e2e/voila_server.py), one preheated kernel."""
-    pytest.importorskip("voila")
-    from .voila_server import VoilaServer
-
-    with VoilaServer(extra=("--VoilaConfiguration.default_pool_size=1",)) as server:
-        yield server.url
-
-
-def test_app_fits_voila_at_1024(browser: Any, voila_url: str, screenshot_dir: Path) -> None:
+def test_app_fits_voila_at_1024(browser: Any, voila: Any, screenshot_dir: Path) -> None:
     context, page, errors = new_page(browser, width=1024, height=900)
     try:
-        page.goto(voila_url, timeout=120_000)
+        page.goto(voila.url, timeout=120_000)
         wait_visible(page, ".creator-viewport canvas", timeout=120)
         time.sleep(1.0)
         page.screenshot(path=str(screenshot_dir / "voila-1024.png"), full_page=True)

@@ -3,55 +3,26 @@
 What only a browser proves: a model without a texture (a loaded mesh) is drawn by
 WebGL in the plain colour, not left out; Export GLB's download link hands the browser
 the file; the "In a photo" tab's buttons show their whole labels in the app's pane.
-One notebook run serves the module.
+One notebook run serves the module (conftest.app_notebook).
 """
 from __future__ import annotations
 
-import contextlib
 from pathlib import Path
-from typing import Any, Iterator
 
 import numpy as np
 import pytest
 
-from .conftest import (
-    NotebookRun,
-    new_page,
-    open_notebook,
-    screenshot,
-    on_screen,
-    wait_until,
-    wait_visible,
-)
+from .app_page import VIEW, open_tab
+from .conftest import NotebookRun, on_screen, screenshot, wait_until, wait_visible
 
 pytestmark = pytest.mark.e2e
-
-NOTEBOOK = "app.ipynb"
-VIEW = ".creator-viewport canvas"
-
-
-@pytest.fixture(scope="module")
-def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    context, page, errors = new_page(browser)
-    run = None
-    try:
-        run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
-        wait_visible(page, VIEW, timeout=60)
-        on_screen(page, ".creator-app").scroll_into_view_if_needed()
-        yield run
-    finally:
-        if run is not None:
-            run.close()
-        with contextlib.suppress(Exception):
-            context.close()
-
 
 def _hex(color: str) -> np.ndarray:
     return np.array([int(color[i:i + 2], 16) for i in (1, 3, 5)], float)
 
 
-def test_a_model_without_texture_is_drawn_plain(app_run: NotebookRun, screenshot_dir: Path) -> None:
-    page, kernel = app_run.page, app_run.kernel
+def test_a_model_without_texture_is_drawn_plain(app_notebook: NotebookRun, screenshot_dir: Path) -> None:
+    page, kernel = app_notebook.page, app_notebook.kernel
     kernel.run("from creator_nb import Model as _Model\n"
                "_made = app.scene.models[0]\n"
                "app.scene.set_models([_Model(V=_made.V, F=_made.F, name='loaded mesh')])")
@@ -72,13 +43,13 @@ def test_a_model_without_texture_is_drawn_plain(app_run: NotebookRun, screenshot
     print(f"\nplain model covers {covered:.0%} of the view, {grey:.0%} of it grey, mean {mean.round()}")
     assert grey > 0.9, "an untextured model should be drawn in the plain (grey) colour"
     assert np.all(mean < plain + 40), "the plain model is lit, not blank white"
-    app_run.errors.check()
+    app_notebook.errors.check()
 
 
-def test_export_glb_downloads_the_file(app_run: NotebookRun, tmp_path: Path) -> None:
+def test_export_glb_downloads_the_file(app_notebook: NotebookRun, tmp_path: Path) -> None:
     import pygltflib
 
-    page, kernel = app_run.page, app_run.kernel
+    page, kernel = app_notebook.page, app_notebook.kernel
     kernel.run("app.make_3d()")
     on_screen(page, ".creator-export").click()
     wait_visible(page, ".creator-download", timeout=30)
@@ -92,9 +63,9 @@ def test_export_glb_downloads_the_file(app_run: NotebookRun, tmp_path: Path) -> 
     assert out.read_bytes() == Path(kernel.eval("str(__import__('pathlib').Path('my_sketch.glb').resolve())")).read_bytes()
 
 
-def test_the_photo_tab_shows_whole_button_labels(app_run: NotebookRun, screenshot_dir: Path) -> None:
-    page = app_run.page
-    page.locator(".creator-app .lm-TabBar-tab").filter(has_text="In a photo").filter(visible=True).first.click()
+def test_the_photo_tab_shows_whole_button_labels(app_notebook: NotebookRun, screenshot_dir: Path) -> None:
+    page = app_notebook.page
+    open_tab(page, "In a photo")
     wait_visible(page, ".creator-ar-view canvas", timeout=30)
     page.wait_for_timeout(500)
     on_screen(page, ".creator-app").screenshot(path=str(screenshot_dir / "photo-tab.png"))

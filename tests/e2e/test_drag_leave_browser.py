@@ -9,28 +9,24 @@ reported) lands on the marker drawn under the pointer.
 """
 from __future__ import annotations
 
-from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, notebook_session, screenshot, on_screen, wait_until
-from .test_anima_browser import SETUP, _page_xy
+from .app_page import VIEW, fresh_person, no_kernel_tracebacks, page_xy
+from .conftest import NotebookRun, screenshot, on_screen, wait_until
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
-CANVAS = ".creator-viewport canvas"
+CANVAS = VIEW
 LABEL = "left hand"
 
 
 @pytest.fixture(scope="module")
-def leave_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, NOTEBOOK, setup=SETUP, ready="len(_panel.drag.handles) == 6",
-                          scroll_to=CANVAS) as run:
-        yield run
+def leave_run(anima_page: NotebookRun) -> NotebookRun:
+    """The session's ANIMA page (conftest.anima_page) with a fresh person in."""
+    return fresh_person(anima_page, scroll_to=CANVAS)
 
 
 def _outside(box: dict, y: float) -> tuple[float, float]:
@@ -52,7 +48,7 @@ def test_released_outside_the_view_the_handle_does_not_follow(leave_run: Noteboo
     page.wait_for_timeout(500)                                  # its listeners reach the page
     box = on_screen(page, CANVAS).bounding_box()
     start = np.asarray(kernel.eval(f"_panel._marker_world({LABEL!r}).tolist()"))
-    x0, y0 = _page_xy(box, kernel.eval(f"_ndc({start.tolist()})"))
+    x0, y0 = page_xy(box, kernel.eval(f"_ndc({start.tolist()})"))
 
     # hovering over the marker lightens it: the kernel's ray meets the marker drawn under the pointer
     k = [0]
@@ -119,5 +115,4 @@ def test_released_outside_the_view_the_handle_does_not_follow(leave_run: Noteboo
           f"{events} pointer events reached the kernel (throttled)")
     kernel.run("app.viewport.mode.value = 'orbit'")
     leave_run.errors.check()
-    tracebacks = kernel.errors()
-    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+    no_kernel_tracebacks(kernel)

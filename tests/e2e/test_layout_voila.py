@@ -12,15 +12,15 @@ harness (conftest.no_bad_requests): none fails, none leaves 127.0.0.1.
 from __future__ import annotations
 
 import contextlib
-import json
 from pathlib import Path
 from typing import Any, Iterator
 
 import numpy as np
 import pytest
 
+from .app_page import (APP_NOTEBOOK, HEIGHT, NDC, VIEW, WIDTH, check_layout, no_kernel_tracebacks, page_kernel,
+                       page_xy)
 from .conftest import (
-    KernelProbe,
     NotebookRun,
     changed_fraction,
     draw_stroke,
@@ -35,68 +35,6 @@ from .voila_server import VoilaServer
 
 pytestmark = pytest.mark.e2e
 
-WIDTH, HEIGHT = 1024, 768
-VIEW = ".creator-viewport canvas"
-
-#: Every visible box of the app, and the elements whose text does not fit their box.
-JS_LAYOUT = """
-() => {
-  const box = (sel) => { const e = [...document.querySelectorAll(sel)].find(x => x.offsetParent !== null);
-                         if (!e) return null; const b = e.getBoundingClientRect();
-                         return {left: b.left, right: b.right, top: b.top, bottom: b.bottom}; };
-  const cut = [...document.querySelectorAll(
-      '.creator-app button, .creator-app .widget-label, .creator-app label, .creator-app select,' +
-      ' .creator-app .lm-TabBar-tabLabel, .creator-app .widget-html-content')]
-    .filter(e => e.offsetParent !== null && e.clientWidth > 0 && e.scrollWidth > e.clientWidth + 1)
-    .map(e => `${e.tagName.toLowerCase()}.${String(e.className).split(' ')[0]}: "${(e.textContent || '').trim().slice(0, 40)}"` +
-              ` (${e.scrollWidth} > ${e.clientWidth} px)`);
-  return {view: box('.creator-viewport canvas'), timeline: box('.creator-timeline'),
-          tools: box('.creator-left'), tabs: box('.creator-inputs'),
-          window: {width: window.innerWidth, height: window.innerHeight}, cut};
-}
-"""
-
-
-def check_layout(page: Any, where: str, vertical: bool = True, shots: Path | None = None) -> dict:
-    """Assert the 3-D view and the timeline are in the window beside the tools and nothing is cut off."""
-    b = page.evaluate(JS_LAYOUT)
-    if shots is not None:
-        page.screenshot(path=str(shots / f"layout-{where.replace(' ', '_').replace(',', '')}.png"))
-    print(f"\n{where}: {json.dumps({k: v for k, v in b.items() if k != 'cut'})}")
-    win = b["window"]
-    for name in ("view", "timeline"):
-        r = b[name]
-        assert r is not None, f"{where}: the {name} is not on the page"
-        assert r["left"] >= -0.5 and r["right"] <= win["width"] + 0.5, f"{where}: the {name} sticks out sideways: {r}"
-        if vertical:
-            assert r["top"] >= -0.5 and r["bottom"] <= win["height"] + 0.5, \
-                f"{where}: the {name} is not in the window ({win}): {r}"
-        assert r["left"] >= b["tools"]["right"] - 0.5, f"{where}: the {name} is not beside the tools: {r}, {b['tools']}"
-    assert not b["cut"], f"{where}: text cut off in: " + "; ".join(b["cut"])
-    return b
-
-
-# --------------------------------------------------------------------------- Voila
-
-
-@pytest.fixture(scope="module")
-def voila() -> Iterator[VoilaServer]:
-    pytest.importorskip("voila")
-    server = VoilaServer(extra=("--VoilaConfiguration.default_pool_size=1",))
-    server.start()
-    try:
-        yield server
-    finally:
-        server.stop()
-
-
-def page_kernel(page: Any, server: VoilaServer) -> KernelProbe:
-    """A probe on the kernel of the Voila page (its id is in the page's config)."""
-    kid = page.evaluate("JSON.parse(document.getElementById('jupyter-config-data').textContent).kernelId")
-    files = wait_until(lambda: list(server.connections.glob(f"*/kernel-{kid}.json")), 30, 0.2,
-                       "the page's kernel connection file")
-    return KernelProbe(files[0])
-
 
 #: Where a person clicks the nine template joints on a drawn oval figure: fractions of the model's
 #: half-size from its centre (x to the character's left, y up), away from the thin rim so that the
@@ -109,19 +47,10 @@ CLICKS = {
 }
 
 #: Kernel code: the normalised device coordinates (in the 3-D view) of a template joint's click.
-PROJECT = f"""
-import numpy as _np
-from scipy.spatial.transform import Rotation as _Rot
+PROJECT = NDC + f"""
 _CLICKS = {CLICKS!r}
 
-def _ndc(p):
-    c = app.viewport.camera
-    R = _Rot.from_quat(c.quaternion).as_matrix()
-    q = R.T @ (_np.asarray(p, float) - _np.asarray(c.position, float))
-    t = _np.tan(_np.radians(c.fov / 2))
-    return [float(q[0] / (-q[2] * t * c.aspect)), float(q[1] / (-q[2] * t))]
-
-def _joint_ndc(name):
+def _click_ndc(name):
     V = app.scene.models[0].V
     c, h = (V.max(0) + V.min(0)) / 2, (V.max(0) - V.min(0)) / 2
     fx, fy = _CLICKS[name]
@@ -129,10 +58,6 @@ def _joint_ndc(name):
 """
 
 JOINTS = tuple(CLICKS)
-
-
-def _page_xy(box: dict, ndc) -> tuple[float, float]:
-    return box["x"] + (ndc[0] + 1) / 2 * box["width"], box["y"] + (1 - ndc[1]) / 2 * box["height"]
 
 
 def test_the_classroom_flow_in_voila_at_1024(browser: Any, voila: VoilaServer, screenshot_dir: Path) -> None:
@@ -174,7 +99,7 @@ def test_the_classroom_flow_in_voila_at_1024(browser: Any, voila: VoilaServer, s
             mode.get_by_text("edit", exact=True).click()
         for k, name in enumerate(JOINTS):
             view = on_screen(page, VIEW).bounding_box()
-            x, y = _page_xy(view, kernel.eval(f"_joint_ndc({name!r})"))
+            x, y = page_xy(view, kernel.eval(f"_click_ndc({name!r})"))
             page.mouse.click(x, y)
             wait_until(lambda: kernel.eval("len(app.rig_panel.placed)") >= k + 1, 90, 0.2, f"the {name} joint")
         on_screen(page, ".creator-rig").click()
@@ -200,8 +125,7 @@ def test_the_classroom_flow_in_voila_at_1024(browser: Any, voila: VoilaServer, s
         check_layout(page, shots=screenshot_dir, where="voila, playing")
         page.screenshot(path=str(screenshot_dir / "voila-1024x768.png"))
         errors.check()
-        tracebacks = kernel.errors()
-        assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+        no_kernel_tracebacks(kernel)
         assert not page.locator("#creator-watchdog >> visible=true").count(), "the page says the app did not start"
     finally:
         if kernel is not None:
@@ -215,7 +139,7 @@ def test_the_classroom_flow_in_voila_at_1024(browser: Any, voila: VoilaServer, s
 
 @pytest.fixture(scope="module")
 def lab_app(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, "app.ipynb", width=WIDTH, height=HEIGHT) as run:
+    with notebook_session(browser, lab_server, APP_NOTEBOOK, width=WIDTH, height=HEIGHT) as run:
         yield run
 
 

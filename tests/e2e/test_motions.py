@@ -13,40 +13,27 @@ One notebook session, three flows:
 """
 from __future__ import annotations
 
-import time
 from pathlib import Path
 from typing import Any, Iterator
 
 import pytest
 
+from .app_page import (APP_NOTEBOOK, JOINT_NDC, NDC, STICK_FIGURE, choose_file, no_kernel_tracebacks,
+                       page_xy, until_moves_arrive)
 from .conftest import NotebookRun, changed_fraction, notebook_session, on_screen, screenshot, wait_until, wait_visible
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
-
-SETUP = """
-import numpy as _np
-from scipy.spatial.transform import Rotation as _Rot
-from creator_nb.pipelines.animate.motions import stick_figure as _sf
-from creator_nb.pipelines.rig.posing import joint_positions as _jp
-_m = _sf(height=1.6, detail=10, name="figure")
-_m.V = _m.V - [0.0, 0.8, 0.0]
-_m.skeleton = _m.skeleton.transformed(offset=(0.0, -0.8, 0.0))
+#: Kernel code: the rigged stick figure ``_m`` as the app's only model, no clips, and the 3-D view's
+#: projections of points and joints (``_ndc``, ``_joint_ndc``).
+FIGURE = NDC + JOINT_NDC + STICK_FIGURE + """
 app.scene.models = [_m]
 app.scene.selection = 0
 app.scene.clips = []
+"""
+
+SETUP = FIGURE + """
 app.show_tab("Animate")   # moves, motion files, video: the Animate tab
-
-def _ndc(p):
-    c = app.viewport.camera
-    R = _Rot.from_quat(c.quaternion).as_matrix()
-    q = R.T @ (_np.asarray(p, float) - _np.asarray(c.position, float))
-    t = _np.tan(_np.radians(c.fov / 2))
-    return [float(q[0] / (-q[2] * t * c.aspect)), float(q[1] / (-q[2] * t))]
-
-def _joint_ndc(j):
-    return _ndc(_jp(_m.skeleton, _m.pose)[j])
 """
 
 
@@ -63,23 +50,10 @@ def _bvh(tmp: Path, family: str = "cmu") -> Path:
 
 @pytest.fixture(scope="module")
 def run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, NOTEBOOK, setup=SETUP,
+    with notebook_session(browser, lab_server, APP_NOTEBOOK, setup=SETUP,
                           ready="type(app.viewport.mesh_of(_m)).__name__ == 'SkinnedMesh'",
                           scroll_to=".creator-motion-panel") as r:
         yield r
-
-
-def _choose_file(page: Any, selector: str, path: Path, keyboard: bool = False) -> None:
-    """Press an upload button (a click, or Enter on it when ``keyboard``) and pick ``path`` in the
-    file chooser it opens."""
-    button = on_screen(page, selector)
-    with page.expect_file_chooser(timeout=30_000) as chooser:
-        if keyboard:
-            button.focus()
-            page.keyboard.press("Enter")
-        else:
-            button.click()
-    chooser.value.set_files(str(path))
 
 
 def _status(kernel) -> str:
@@ -94,7 +68,7 @@ def test_moves_motion_files_and_video(run: NotebookRun, tmp_path: Path, screensh
     wait_until(lambda: kernel.eval("len(app.scene.clips) == 1 and app.timeline.clip.name == 'figure wave'"),
                30, 0.2, "the wave clip")
     # a BVH file through the upload's file chooser: retargeted, the map named in the status
-    _choose_file(page, ".creator-bvh-upload", _bvh(tmp_path, "mixamo"))
+    choose_file(page, ".creator-bvh-upload", _bvh(tmp_path, "mixamo"))
     wait_until(lambda: kernel.eval("len(app.scene.clips) == 2"), 60, 0.3, "the uploaded motion's clip")
     assert "Mixamo/Rokoko" in _status(kernel)
     wait_until(lambda: on_screen(page, ".creator-motion-status").inner_text().count("Mixamo/Rokoko"), 20, 0.2,
@@ -135,18 +109,6 @@ def test_moves_motion_files_and_video(run: NotebookRun, tmp_path: Path, screensh
     run.errors.check()
 
 
-def _until_moves_arrive(page: Any, kernel: Any, x: float, y: float, timeout: float = 30) -> None:
-    t_end = time.monotonic() + timeout
-    i = 0
-    while time.monotonic() < t_end:
-        i += 1
-        page.mouse.move(x + (i % 2), y)
-        page.wait_for_timeout(100)
-        if kernel.eval("app.viewport.rig.controller_of(_m).n_moves") > 0:
-            return
-    raise TimeoutError("no drag move reached the kernel")
-
-
 def test_whole_model_keys_and_recording(run: NotebookRun, screenshot_dir: Path) -> None:
     page, kernel = run.page, run.kernel
     kernel.run("app.scene.clips = []; app.scene.current_time = 0.0")
@@ -184,12 +146,12 @@ def test_whole_model_keys_and_recording(run: NotebookRun, screenshot_dir: Path) 
     canvas = on_screen(page, ".creator-viewport canvas")
     box = canvas.bounding_box()
     ndc = kernel.eval(f"_joint_ndc({hand})")
-    x0, y0 = box["x"] + (ndc[0] + 1) / 2 * box["width"], box["y"] + (1 - ndc[1]) / 2 * box["height"]
+    x0, y0 = page_xy(box, ndc)
     page.mouse.move(x0, y0)
     page.mouse.down()
     wait_until(lambda: kernel.eval(f"app.viewport.rig.controller_of(_m).active == {hand}"), 30, 0.1,
                "the press on the hand")
-    _until_moves_arrive(page, kernel, x0, y0)
+    until_moves_arrive(page, kernel, x0, y0, "app.viewport.rig.controller_of(_m).n_moves")
     for i in range(1, 25):
         page.mouse.move(x0 + 3 * i, y0 - 4 * i)
         page.wait_for_timeout(60)
@@ -252,7 +214,7 @@ def test_four_legged_figure_takes_a_motion_through_a_retarget_file(run: Notebook
     # (after the rig the page may still be moving: the uploads are pressed from the keyboard)
     kernel.run("app.show_tab('Animate')")       # the joint map and motion file uploads are in its tab
     wait_visible(page, ".creator-map-upload", timeout=60)
-    _choose_file(page, ".creator-map-upload", yaml_path, keyboard=True)
+    choose_file(page, ".creator-map-upload", yaml_path, keyboard=True)
     # held for the next motion file (and, when one was uploaded before, tried on it at once: here the
     # Mixamo walk of the first flow, which this CMU map does not fit; the status says so)
     try:
@@ -261,10 +223,9 @@ def test_four_legged_figure_takes_a_motion_through_a_retarget_file(run: Notebook
         raise AssertionError(f"{exc}; status: {_status(kernel)!r}; "
                              f"upload: {kernel.eval('len(app.animate_panel.motions.map_upload.value)')}") from None
     n = kernel.eval("len(app.scene.clips)")
-    _choose_file(page, ".creator-bvh-upload", _bvh(tmp_path, "cmu"), keyboard=True)
+    choose_file(page, ".creator-bvh-upload", _bvh(tmp_path, "cmu"), keyboard=True)
     wait_until(lambda: kernel.eval(f"len(app.scene.clips) == {n + 1}"), 60, 0.3, "the animal's clip")
     assert "retarget file four_legs.yaml" in _status(kernel)
     assert kernel.eval("bool(_np.ptp(app.timeline.clip.rotations[:, _names.index('left_back_hip'), 0]) > 0.05)")
-    tracebacks = kernel.errors()
-    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+    no_kernel_tracebacks(kernel)
     run.errors.check()

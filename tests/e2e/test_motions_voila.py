@@ -12,20 +12,20 @@ from typing import Any
 
 import pytest
 
+from .app_page import HEIGHT, VIEW, WIDTH, check_layout, page_kernel
 from .conftest import changed_fraction, new_page, on_screen, screenshot, wait_until, wait_visible
-from .test_layout_voila import HEIGHT, VIEW, WIDTH, check_layout, page_kernel, voila  # noqa: F401 (a fixture)
-from .test_motions import SETUP
+from .test_motions import FIGURE
 
 pytestmark = pytest.mark.e2e
 
 
-def test_add_move_and_play_in_voila_at_1024(browser: Any, voila, screenshot_dir: Path) -> None:  # noqa: F811
+def test_add_move_and_play_in_voila_at_1024(browser: Any, voila: Any, screenshot_dir: Path) -> None:
     context, page, errors = new_page(browser, width=WIDTH, height=HEIGHT)
     try:
         page.goto(voila.url, timeout=300_000)
         wait_visible(page, VIEW, timeout=300)
         kernel = page_kernel(page, voila)
-        kernel.run(SETUP.replace('app.show_tab("Animate")', ""))
+        kernel.run(FIGURE)
         wait_until(lambda: kernel.eval("type(app.viewport.mesh_of(_m)).__name__ == 'SkinnedMesh'"), 60, 0.3,
                    "the rigged figure in the 3-D view")
         on_screen(page, ".lm-TabBar-tab", has_text="Animate").click()      # the tab, by a person's click

@@ -6,6 +6,7 @@ from typing import Any, Iterator
 
 import pytest
 
+from .app_page import APP_NOTEBOOK, kernel_wait
 from .conftest import (
     NotebookRun,
     changed_fraction,
@@ -19,16 +20,9 @@ from .conftest import (
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
-
-
-def kernel_wait(run: NotebookRun, expr: str, timeout: float = 60) -> Any:
-    return wait_until(lambda: run.kernel.eval(expr), timeout, 0.2, f"kernel: {expr}")
-
-
 @pytest.fixture(scope="module")
 def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, NOTEBOOK,
+    with notebook_session(browser, lab_server, APP_NOTEBOOK,
                           visible=(".creator-sketch", ".creator-part", ".creator-make3d", ".creator-clear"),
                           scroll_to=".creator-sketch") as run:
         yield run

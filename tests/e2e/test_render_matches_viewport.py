@@ -17,17 +17,17 @@ import pytest
 from PIL import Image
 from scipy.ndimage import binary_dilation, binary_erosion
 
+from .app_page import APP_NOTEBOOK, VIEW
 from .conftest import NotebookRun, notebook_session, on_screen
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
 BACKGROUND = np.array([246, 245, 239])
 
 
 @pytest.fixture(scope="module")
 def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, NOTEBOOK, ready="len(app.scene.models) == 1") as run:
+    with notebook_session(browser, lab_server, APP_NOTEBOOK, ready="len(app.scene.models) == 1") as run:
         yield run
 
 
@@ -35,7 +35,7 @@ def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
 def test_static_render_matches_the_webgl_viewport(app_run: NotebookRun, screenshot_dir: Path, shading: str) -> None:
     page = app_run.page
     app_run.kernel.run(f"app.viewport.toon.value = {shading == 'toon'}")
-    on_screen(page, ".creator-viewport canvas").scroll_into_view_if_needed()
+    on_screen(page, VIEW).scroll_into_view_if_needed()
     page.wait_for_timeout(1500)      # let three.js draw the textured model
     # the canvas's own pixels (an element screenshot may take in a row of its neighbour at a fractional offset)
     size = page.evaluate("() => { const c = document.querySelector('.creator-viewport canvas');"

@@ -13,17 +13,13 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
+from .app_page import APP_NOTEBOOK, STICK_FIGURE, VIEW, no_kernel_tracebacks
 from .conftest import NotebookRun, changed_fraction, notebook_session, screenshot, on_screen, wait_until
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
-
-SETUP = """
-from creator_nb.pipelines.animate.motions import builtin_motion as _bm, stick_figure as _sf
-_m = _sf(height=1.6, detail=10, name="figure")
-_m.V = _m.V - [0.0, 0.8, 0.0]
-_m.skeleton = _m.skeleton.transformed(offset=(0.0, -0.8, 0.0))
+SETUP = STICK_FIGURE + """
+from creator_nb.pipelines.animate.motions import builtin_motion as _bm
 _clip = _bm("run", _m.skeleton)
 _clip.target = _m.name
 app.scene.models = [_m]
@@ -35,7 +31,7 @@ app.scene.clips = [_clip]
 @pytest.fixture(scope="module")
 def anim_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
     """The app notebook run in a page, with a rigged figure and a run clip on its timeline."""
-    with notebook_session(browser, lab_server, NOTEBOOK, setup=SETUP,
+    with notebook_session(browser, lab_server, APP_NOTEBOOK, setup=SETUP,
                           ready="type(app.viewport.mesh_of(_m)).__name__ == 'SkinnedMesh'",
                           scroll_to=".creator-timeline-play") as run:
         yield run
@@ -43,7 +39,7 @@ def anim_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
 
 def test_play_runs_in_the_browser_while_the_kernel_sleeps(anim_run: NotebookRun, screenshot_dir: Path) -> None:
     page, kernel = anim_run.page, anim_run.kernel
-    canvas = ".creator-viewport canvas"
+    canvas = VIEW
     page.wait_for_timeout(1500)
     rest = screenshot(page, canvas, screenshot_dir / "timeline-rest.png")
     assert rest.reshape(-1, 3).std(axis=0).max() > 5, "the viewport is blank"
@@ -85,5 +81,4 @@ def test_play_runs_in_the_browser_while_the_kernel_sleeps(anim_run: NotebookRun,
     # (the slider snaps to its frame step in the browser and echoes the frame's time back)
     assert kernel.eval("abs(app.scene.current_time - 0.17) <= 0.5 / app.scene.fps")
     anim_run.errors.check()
-    tracebacks = kernel.errors()
-    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+    no_kernel_tracebacks(kernel)
