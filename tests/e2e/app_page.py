@@ -177,7 +177,7 @@ def check_layout(page: Any, where: str, vertical: bool = True, shots: Path | Non
 
 #: Kernel code: what a test may have left in :data:`ANIMA_PERSON`'s app undone, and a new person put
 #: in, as a fresh notebook run has it (orbit mode, no clips, time 0, nothing picked, the gizmo on
-#: the first handle).
+#: the first handle, the live shape shown).
 _FRESH_PERSON = """
 app.viewport.mode.value = 'orbit'
 app.scene.clips = []
@@ -185,6 +185,7 @@ app.scene.current_time = 0.0
 """ + ANIMA_PERSON + """
 _panel.clear_selection()
 _panel._select_handle(None)
+_panel._showing_frames = False
 """
 
 
@@ -195,6 +196,26 @@ def fresh_person(run: NotebookRun, scroll_to: str = VIEW) -> NotebookRun:
         run.kernel.run("_old_person = _m\n" + _FRESH_PERSON)
         wait_until(lambda: run.kernel.eval(f"_m is not _old_person and _panel.model is _m and {ANIMA_READY}"),
                    60, 0.2, "a fresh ANIMA person in the app")
+    run.users = getattr(run, "users", 0) + 1
+    on_screen(run.page, scroll_to).scroll_into_view_if_needed()
+    return run
+
+
+#: The scene file ``app.ipynb`` saves (its drawing and the model made from it), in the notebook's folder.
+APP_SCENE_FILE = "my_sketch.creator.zip"
+
+
+def fresh_app(run: NotebookRun, scroll_to: str = ".creator-app") -> NotebookRun:
+    """The session's app page (conftest ``shared_app``) as the notebook left it, from its second user on
+    (the first gets the notebook's own run): orbit mode, the notebook's scene file reopened (its
+    drawing and model), the Sketch tab shown; ``scroll_to`` scrolled into view."""
+    if getattr(run, "users", 0):
+        run.kernel.run("app.viewport.mode.value = 'orbit'\n"
+                       f"assert app.open_scene({APP_SCENE_FILE!r}), app.status\n"
+                       "app.show_tab('Sketch')")
+        wait_until(lambda: run.kernel.eval("len(app.scene.models) == 1 and len(app.scene.strokes) > 0"), 60, 0.2,
+                   "the notebook's scene reopened")
+        wait_until(lambda: on_screen(run.page, ".creator-sketch").is_visible(), 60, 0.2, "the Sketch tab")
     run.users = getattr(run, "users", 0) + 1
     on_screen(run.page, scroll_to).scroll_into_view_if_needed()
     return run

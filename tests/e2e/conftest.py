@@ -962,3 +962,17 @@ def anima_page(browser: Any, lab_server: LabServer) -> Iterator[NotebookRun]:
                           scroll_to=VIEW) as run:
         run.users = 0
         yield run
+
+
+@pytest.fixture(scope="session")
+def shared_app(browser: Any, lab_server: LabServer) -> Iterator[NotebookRun]:
+    """``app.ipynb`` run once (1600 x 1100) for the session's modules that drive the app as the notebook
+    leaves it; each module takes it through ``app_page.fresh_app``, which reopens the notebook's own
+    scene file (the notebook, its kernel and the page are opened once, not once per module)."""
+    from .app_page import APP_NOTEBOOK, VIEW
+
+    with notebook_session(browser, lab_server, APP_NOTEBOOK,
+                          visible=(VIEW, ".creator-sketch", ".creator-part", ".creator-make3d", ".creator-clear"),
+                          scroll_to=".creator-app") as run:
+        run.users = 0
+        yield run

@@ -11,17 +11,16 @@ from __future__ import annotations
 import re
 import time
 from pathlib import Path
-from typing import Any, Iterator
 
 import numpy as np
 import pytest
 
-from .app_page import ANIMA_PERSON, ANIMA_READY, APP_NOTEBOOK, no_kernel_tracebacks
-from .conftest import NotebookRun, changed_fraction, notebook_session, on_screen, screenshot, wait_until
+from .app_page import fresh_person, no_kernel_tracebacks
+from .conftest import NotebookRun, changed_fraction, on_screen, screenshot, wait_until
 
 pytestmark = pytest.mark.e2e
 
-SETUP = ANIMA_PERSON + """
+PLAY_SETUP = """
 from creator_nb.model.deform_clip import DeformClip as _DC
 """
 
@@ -29,10 +28,10 @@ _TIME = re.compile(r"([0-9.]+) s / ([0-9.]+) s")
 
 
 @pytest.fixture(scope="module")
-def play_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, APP_NOTEBOOK, setup=SETUP, ready=ANIMA_READY,
-                          scroll_to=".creator-anima textarea") as run:
-        yield run
+def play_run(anima_page: NotebookRun) -> NotebookRun:
+    """The session's ANIMA page (conftest.anima_page) with a fresh person in."""
+    anima_page.kernel.run(PLAY_SETUP)
+    return fresh_person(anima_page, scroll_to=".creator-anima textarea")
 
 
 def _label_time(page) -> float:

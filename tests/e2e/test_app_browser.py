@@ -19,12 +19,11 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
-from .app_page import APP_NOTEBOOK, kernel_wait, no_kernel_tracebacks
+from .app_page import APP_NOTEBOOK, fresh_app, kernel_wait, no_kernel_tracebacks
 from .conftest import (
     NotebookRun,
     changed_fraction,
     draw_stroke,
-    notebook_session,
     screenshot,
     shape_points,
     on_screen,
@@ -51,13 +50,11 @@ def clear_scene(run: NotebookRun) -> None:
 
 
 @pytest.fixture(scope="module")
-def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    """``notebooks/app.ipynb`` opened in a page and run; widgets rendered."""
+def app_run(shared_app: NotebookRun, lab_server: Any) -> NotebookRun:
+    """``notebooks/app.ipynb`` run in a page (conftest.shared_app, shared with other modules), as the
+    notebook left it; widgets rendered."""
     assert (lab_server.root_dir / APP_NOTEBOOK).exists(), f"{APP_NOTEBOOK} missing from {lab_server.root_dir}"
-    with notebook_session(browser, lab_server, APP_NOTEBOOK,
-                          visible=(".creator-sketch", ".creator-viewport", ".creator-make3d", ".creator-clear"),
-                          scroll_to=".creator-sketch") as run:
-        yield run
+    return fresh_app(shared_app, scroll_to=".creator-sketch")
 
 
 @pytest.fixture(autouse=True)

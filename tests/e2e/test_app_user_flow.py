@@ -3,7 +3,7 @@
 What only a browser proves: a model without a texture (a loaded mesh) is drawn by
 WebGL in the plain colour, not left out; Export GLB's download link hands the browser
 the file; the "In a photo" tab's buttons show their whole labels in the app's pane.
-One notebook run serves the module (conftest.app_notebook).
+One notebook run serves the module (conftest.shared_app, shared with other modules).
 """
 from __future__ import annotations
 
@@ -12,10 +12,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from .app_page import VIEW, open_tab
+from .app_page import VIEW, fresh_app, open_tab
 from .conftest import NotebookRun, on_screen, screenshot, wait_until, wait_visible
 
 pytestmark = pytest.mark.e2e
+
+
+@pytest.fixture(scope="module")
+def app_notebook(shared_app: NotebookRun) -> NotebookRun:
+    """The session's app page (conftest.shared_app) as the notebook left it."""
+    return fresh_app(shared_app)
 
 def _hex(color: str) -> np.ndarray:
     return np.array([int(color[i:i + 2], 16) for i in (1, 3, 5)], float)

@@ -2,16 +2,14 @@
 Make 3D gives the part its own surface (Monster Mash's layers)."""
 from __future__ import annotations
 
-from typing import Any, Iterator
 
 import pytest
 
-from .app_page import APP_NOTEBOOK, kernel_wait
+from .app_page import fresh_app, kernel_wait
 from .conftest import (
     NotebookRun,
     changed_fraction,
     draw_stroke,
-    notebook_session,
     on_screen,
     screenshot,
     shape_points,
@@ -21,11 +19,9 @@ from .conftest import (
 pytestmark = pytest.mark.e2e
 
 @pytest.fixture(scope="module")
-def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, APP_NOTEBOOK,
-                          visible=(".creator-sketch", ".creator-part", ".creator-make3d", ".creator-clear"),
-                          scroll_to=".creator-sketch") as run:
-        yield run
+def app_run(shared_app: NotebookRun) -> NotebookRun:
+    """The session's app page (conftest.shared_app) as the notebook left it."""
+    return fresh_app(shared_app, scroll_to=".creator-sketch")
 
 
 def test_a_part_drawn_in_front_is_outlined_and_made_its_own_surface(app_run: NotebookRun, screenshot_dir) -> None:
