@@ -10,15 +10,14 @@ lights per pixel and supersamples, so pixels differ slightly, most along the out
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Iterator
 
 import numpy as np
 import pytest
 from PIL import Image
 from scipy.ndimage import binary_dilation, binary_erosion
 
-from .app_page import APP_NOTEBOOK, VIEW
-from .conftest import NotebookRun, notebook_session, on_screen
+from .app_page import VIEW, fresh_app
+from .conftest import NotebookRun, on_screen, wait_until
 
 pytestmark = pytest.mark.e2e
 
@@ -26,9 +25,11 @@ BACKGROUND = np.array([246, 245, 239])
 
 
 @pytest.fixture(scope="module")
-def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, APP_NOTEBOOK, ready="len(app.scene.models) == 1") as run:
-        yield run
+def app_run(shared_app: NotebookRun) -> NotebookRun:
+    """The session's app page (conftest.shared_app) as the notebook left it: the bear made 3D."""
+    run = fresh_app(shared_app)
+    wait_until(lambda: run.kernel.eval("len(app.scene.models) == 1"), 60, 0.2, "the notebook's model")
+    return run
 
 
 @pytest.mark.parametrize("shading", ["lambert", "toon"])
