@@ -19,16 +19,17 @@ pytestmark = pytest.mark.e2e
 
 
 @pytest.fixture(scope="module")
-def app_notebook(shared_app: NotebookRun) -> NotebookRun:
+def app_run(shared_app: NotebookRun) -> NotebookRun:
     """The session's app page (conftest.shared_app) as the notebook left it."""
     return fresh_app(shared_app)
+
 
 def _hex(color: str) -> np.ndarray:
     return np.array([int(color[i:i + 2], 16) for i in (1, 3, 5)], float)
 
 
-def test_a_model_without_texture_is_drawn_plain(app_notebook: NotebookRun, screenshot_dir: Path) -> None:
-    page, kernel = app_notebook.page, app_notebook.kernel
+def test_a_model_without_texture_is_drawn_plain(app_run: NotebookRun, screenshot_dir: Path) -> None:
+    page, kernel = app_run.page, app_run.kernel
     kernel.run("from creator_nb import Model as _Model\n"
                "_made = app.scene.models[0]\n"
                "app.scene.set_models([_Model(V=_made.V, F=_made.F, name='loaded mesh')])")
@@ -49,13 +50,13 @@ def test_a_model_without_texture_is_drawn_plain(app_notebook: NotebookRun, scree
     print(f"\nplain model covers {covered:.0%} of the view, {grey:.0%} of it grey, mean {mean.round()}")
     assert grey > 0.9, "an untextured model should be drawn in the plain (grey) colour"
     assert np.all(mean < plain + 40), "the plain model is lit, not blank white"
-    app_notebook.errors.check()
+    app_run.errors.check()
 
 
-def test_export_glb_downloads_the_file(app_notebook: NotebookRun, tmp_path: Path) -> None:
+def test_export_glb_downloads_the_file(app_run: NotebookRun, tmp_path: Path) -> None:
     import pygltflib
 
-    page, kernel = app_notebook.page, app_notebook.kernel
+    page, kernel = app_run.page, app_run.kernel
     kernel.run("app.make_3d()")
     on_screen(page, ".creator-export").click()
     wait_visible(page, ".creator-download", timeout=30)
@@ -69,8 +70,8 @@ def test_export_glb_downloads_the_file(app_notebook: NotebookRun, tmp_path: Path
     assert out.read_bytes() == Path(kernel.eval("str(__import__('pathlib').Path('my_sketch.glb').resolve())")).read_bytes()
 
 
-def test_the_photo_tab_shows_whole_button_labels(app_notebook: NotebookRun, screenshot_dir: Path) -> None:
-    page = app_notebook.page
+def test_the_photo_tab_shows_whole_button_labels(app_run: NotebookRun, screenshot_dir: Path) -> None:
+    page = app_run.page
     open_tab(page, "In a photo")
     wait_visible(page, ".creator-ar-view canvas", timeout=30)
     page.wait_for_timeout(500)
