@@ -951,27 +951,40 @@ def app_notebook(browser: Any, lab_server: LabServer) -> Iterator[NotebookRun]:
         yield run
 
 
+def _own_app_copy(server: LabServer, name: str) -> str:
+    """A copy of ``app.ipynb`` beside it, ``e2e-<name>.ipynb``, for a page that stays open across modules.
+
+    JupyterLab gives a notebook opened again the running session (kernel) of its path: a module that
+    opens ``app.ipynb`` runs it in the kernel the previous module's page used. A page kept open for
+    the session needs a path, and so a kernel, of its own, or another module's run would rebind its
+    ``app``."""
+    shutil.copyfile(server.root_dir / "app.ipynb", server.root_dir / f"e2e-{name}.ipynb")
+    return f"e2e-{name}.ipynb"
+
+
 @pytest.fixture(scope="session")
 def anima_page(browser: Any, lab_server: LabServer) -> Iterator[NotebookRun]:
-    """``app.ipynb`` run once, with the ANIMA example person (tests/e2e/app_page.py ``ANIMA_PERSON``), for
-    the session's ANIMA drag tests; each module takes it through ``app_page.fresh_person``, which puts
-    a new person in (the notebook, its kernel and the page are opened once, not once per module)."""
-    from .app_page import ANIMA_PERSON, ANIMA_READY, APP_NOTEBOOK, VIEW
+    """``app.ipynb`` (a copy: a kernel of its own, see :func:`_own_app_copy`) run once, with the ANIMA
+    example person (tests/e2e/app_page.py ``ANIMA_PERSON``), for the session's ANIMA drag tests; each
+    module takes it through ``app_page.fresh_person``, which puts a new person in (the notebook, its
+    kernel and the page are opened once, not once per module)."""
+    from .app_page import ANIMA_PERSON, ANIMA_READY, VIEW
 
-    with notebook_session(browser, lab_server, APP_NOTEBOOK, setup=ANIMA_PERSON, ready=ANIMA_READY,
-                          scroll_to=VIEW) as run:
+    with notebook_session(browser, lab_server, _own_app_copy(lab_server, "anima"), setup=ANIMA_PERSON,
+                          ready=ANIMA_READY, scroll_to=VIEW) as run:
         run.users = 0
         yield run
 
 
 @pytest.fixture(scope="session")
 def shared_app(browser: Any, lab_server: LabServer) -> Iterator[NotebookRun]:
-    """``app.ipynb`` run once (1600 x 1100) for the session's modules that drive the app as the notebook
-    leaves it; each module takes it through ``app_page.fresh_app``, which reopens the notebook's own
-    scene file (the notebook, its kernel and the page are opened once, not once per module)."""
-    from .app_page import APP_NOTEBOOK, VIEW
+    """``app.ipynb`` (a copy: a kernel of its own, see :func:`_own_app_copy`) run once (1600 x 1100) for
+    the session's modules that drive the app as the notebook leaves it; each module takes it through
+    ``app_page.fresh_app``, which reopens the notebook's own scene file (the notebook, its kernel and
+    the page are opened once, not once per module)."""
+    from .app_page import VIEW
 
-    with notebook_session(browser, lab_server, APP_NOTEBOOK,
+    with notebook_session(browser, lab_server, _own_app_copy(lab_server, "shared"),
                           visible=(VIEW, ".creator-sketch", ".creator-part", ".creator-make3d", ".creator-clear"),
                           scroll_to=".creator-app") as run:
         run.users = 0
