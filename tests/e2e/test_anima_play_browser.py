@@ -11,35 +11,27 @@ from __future__ import annotations
 import re
 import time
 from pathlib import Path
-from typing import Any, Iterator
 
 import numpy as np
 import pytest
 
-from .conftest import NotebookRun, changed_fraction, notebook_session, on_screen, screenshot, wait_until
+from .app_page import fresh_person, no_kernel_tracebacks
+from .conftest import NotebookRun, changed_fraction, on_screen, screenshot, wait_until
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
-
-SETUP = """
-from creator_nb.pipelines.anima.examples import person_model as _pm, label_person as _lp
+PLAY_SETUP = """
 from creator_nb.model.deform_clip import DeformClip as _DC
-_m = _pm(target_vertices=1500)
-_lp(_m)
-app.inputs.selected_index = [app.inputs.get_title(i) for i in range(len(app.inputs.children))].index("Open mesh")
-app.scene.set_models([_m])
-_panel = app.anima
 """
 
 _TIME = re.compile(r"([0-9.]+) s / ([0-9.]+) s")
 
 
 @pytest.fixture(scope="module")
-def play_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    with notebook_session(browser, lab_server, NOTEBOOK, setup=SETUP, ready="len(_panel.drag.handles) == 6",
-                          scroll_to=".creator-anima textarea") as run:
-        yield run
+def play_run(anima_page: NotebookRun) -> NotebookRun:
+    """The session's ANIMA page (conftest.anima_page) with a fresh person in."""
+    anima_page.kernel.run(PLAY_SETUP)
+    return fresh_person(anima_page, scroll_to=".creator-anima textarea")
 
 
 def _label_time(page) -> float:
@@ -109,5 +101,4 @@ def test_a_prompt_animation_plays_in_the_browser(play_run: NotebookRun, screensh
     again = screenshot(page, canvas)
     assert changed_fraction(paused, again) < 0.002, "the mesh still moves after pause"
     play_run.errors.check()
-    tracebacks = kernel.errors()
-    assert not tracebacks, "kernel raised:\n" + "\n\n".join(tracebacks)
+    no_kernel_tracebacks(kernel)

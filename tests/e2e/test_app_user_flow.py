@@ -3,47 +3,25 @@
 What only a browser proves: a model without a texture (a loaded mesh) is drawn by
 WebGL in the plain colour, not left out; Export GLB's download link hands the browser
 the file; the "In a photo" tab's buttons show their whole labels in the app's pane.
-One notebook run serves the module.
+One notebook run serves the module (conftest.shared_app, shared with other modules).
 """
 from __future__ import annotations
 
-import contextlib
 from pathlib import Path
-from typing import Any, Iterator
 
 import numpy as np
 import pytest
 
-from .conftest import (
-    NotebookRun,
-    new_page,
-    open_notebook,
-    screenshot,
-    on_screen,
-    wait_until,
-    wait_visible,
-)
+from .app_page import VIEW, fresh_app, open_tab
+from .conftest import NotebookRun, on_screen, screenshot, wait_until, wait_visible
 
 pytestmark = pytest.mark.e2e
 
-NOTEBOOK = "app.ipynb"
-VIEW = ".creator-viewport canvas"
-
 
 @pytest.fixture(scope="module")
-def app_run(browser: Any, lab_server: Any) -> Iterator[NotebookRun]:
-    context, page, errors = new_page(browser)
-    run = None
-    try:
-        run = open_notebook(page, lab_server, NOTEBOOK, errors, timeout=150)
-        wait_visible(page, VIEW, timeout=60)
-        on_screen(page, ".creator-app").scroll_into_view_if_needed()
-        yield run
-    finally:
-        if run is not None:
-            run.close()
-        with contextlib.suppress(Exception):
-            context.close()
+def app_run(shared_app: NotebookRun) -> NotebookRun:
+    """The session's app page (conftest.shared_app) as the notebook left it."""
+    return fresh_app(shared_app)
 
 
 def _hex(color: str) -> np.ndarray:
@@ -94,7 +72,7 @@ def test_export_glb_downloads_the_file(app_run: NotebookRun, tmp_path: Path) -> 
 
 def test_the_photo_tab_shows_whole_button_labels(app_run: NotebookRun, screenshot_dir: Path) -> None:
     page = app_run.page
-    page.locator(".creator-app .lm-TabBar-tab").filter(has_text="In a photo").filter(visible=True).first.click()
+    open_tab(page, "In a photo")
     wait_visible(page, ".creator-ar-view canvas", timeout=30)
     page.wait_for_timeout(500)
     on_screen(page, ".creator-app").screenshot(path=str(screenshot_dir / "photo-tab.png"))
