@@ -208,7 +208,10 @@ def test_four_legged_figure_takes_a_motion_through_a_retarget_file(run: Notebook
     rig_button.focus()
     page.keyboard.press("Enter")                # the Rig button, pressed from the keyboard
     wait_until(lambda: kernel.eval("_a.skeleton is not None"), 120, 0.5, "the rig")
-    assert kernel.eval("list(_a.skeleton.names)") == names
+    rigged = kernel.eval("list(_a.skeleton.names)")
+    # the spheres' joints keep their order and the typed names; each branch's own joint comes after
+    # them, named for its two spheres (creator_nb.pipelines.rig.rigging.chains_to_skeleton)
+    assert rigged[:len(names)] == names and all(">" in n for n in rigged[len(names):]), rigged
     yaml_path = tmp_path / "four_legs.yaml"
     yaml_path.write_text(retarget_yaml(FOUR_LEGGED_CMU))
     # (after the rig the page may still be moving: the uploads are pressed from the keyboard)
