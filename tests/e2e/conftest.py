@@ -931,11 +931,12 @@ def screenshot_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def voila() -> Iterator[Any]:
     """The classroom's Voila server as `make voila` starts it (tests/e2e/voila_server.py), one preheated
     kernel; started once for the session's Voila tests (each page takes its own kernel from the pool,
-    which refills while other tests run)."""
+    which refills while other tests run: at once, not after the classroom's ``fill_delay``, so the next
+    page finds a warm kernel instead of waiting for a cold one)."""
     pytest.importorskip("voila")
     from .voila_server import VoilaServer
 
-    server = VoilaServer(extra=("--VoilaConfiguration.default_pool_size=1",))
+    server = VoilaServer(extra=("--VoilaConfiguration.default_pool_size=1", "--VoilaKernelManager.fill_delay=0"))
     server.start()
     try:
         yield server
