@@ -23,6 +23,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from creator_nb.constants import ROUNDING, TINY
+from creator_nb.errors import RigError
 from creator_nb.algorithms.rig.skinning import forward_kinematics
 from creator_nb.model.skeleton import Pose, Skeleton
 
@@ -223,6 +224,11 @@ def drag_joint(skeleton: Skeleton, pose: Pose | None, joint: int, target, *,
     """
     joint = int(joint)
     target = np.asarray(target, dtype=float).reshape(3)
+    if ray_origin is not None:
+        ray_origin = np.asarray(ray_origin, dtype=float).reshape(3)
+    if not np.isfinite(target).all() or (ray_origin is not None and not np.isfinite(ray_origin).all()):
+        raise RigError("The drag's target is not a point (NaN or infinite).",
+                       "Drag the joint inside the 3-D view.")
     q, tr = _pose_arrays(skeleton, pose)
     kinds = list(skeleton.kinds) or ["parent"] * skeleton.k
     kind = "root" if skeleton.P[joint] < 0 else kinds[joint]
@@ -235,7 +241,7 @@ def drag_joint(skeleton: Skeleton, pose: Pose | None, joint: int, target, *,
     if ray_origin is not None:
         X = joint_positions(skeleton, Pose(rotations=q, root_translation=tr))
         r_min, r_max = _reach(skeleton, joint, ancestors)
-        target = _on_ray(np.asarray(ray_origin, dtype=float).reshape(3), target, X[ancestors[-1]], r_min, r_max)
+        target = _on_ray(ray_origin, target, X[ancestors[-1]], r_min, r_max)
     if kind != "child":
         return aim_bone(skeleton, Pose(rotations=q, root_translation=tr), joint, target)
     return Pose(rotations=_ccd(skeleton, q, tr, joint, target, ancestors), root_translation=tr)

@@ -71,3 +71,15 @@ def test_a_ray_out_of_reach_brings_the_joint_as_near_as_it_can():
     X = joint_positions(sk, drag_joint(sk, None, 3, pointer, ray_origin=camera))
     d = _ray_distance(camera, pointer, X0[2])
     np.testing.assert_allclose(_ray_distance(camera, pointer, X[3]), d - L, atol=1e-9)
+
+
+def test_a_target_or_ray_that_is_not_a_point_is_refused():
+    import pytest
+
+    from creator_nb.errors import RigError
+
+    sk = _arm(3)
+    X0 = joint_positions(sk)
+    for target, origin in [((np.nan, 0.0, 0.0), None), (X0[3], (0.0, np.inf, 6.0))]:
+        with pytest.raises(RigError, match="not a point"):
+            drag_joint(sk, None, 3, target, ray_origin=origin)
